@@ -1,0 +1,1 @@
+//! The hybrid force/velocity controller (paper §5).

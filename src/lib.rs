@@ -1,0 +1,29 @@
+//! # cfplan — compliant motion planning and execution between polyhedra
+//!
+//! cfplan implements Meeussen, Staffetti, Bruyninckx, Xiao & De Schutter, *Integration of
+//! planning and execution in force controlled compliant motion*, Robotics and Autonomous
+//! Systems 56 (2008) 437–450. Equation numbers in the docs refer to that paper.
+//!
+//! The pipeline, and the module that holds each stage:
+//!
+//! | stage | module | paper |
+//! |---|---|---|
+//! | poses, twists, wrenches; exp/log, adjoint | [`se3`] | §3.2, eqs 1–3, 13, 17 |
+//! | polyhedral models, topology, validation, import | [`model`] | §2.1 |
+//! | principal contacts, contact formations, elementary contacts | [`contact`] | §2.1, Figs 1–2 |
+//! | norms, magnitudes and the Compliant Task Generator | [`task_generator`] | §4, eqs 4–30 |
+//! | the hybrid force/velocity controller | [`control`] | §5, eqs 31–41 |
+//! | the simulated Kuka 361 arm | [`sim`] | §7.1 |
+//!
+//! Every stage is a plain library module; the `cfplan` binary is a thin command-line layer on
+//! top. Conventions (fixed once, used everywhere): SI units and `f64`; twists `[v; ω]` and
+//! wrenches `[f; τ]` that carry the frame they are expressed in and the point they are reduced
+//! to; the task frame is the environment frame; a pose is the manipulated object's frame
+//! relative to the environment frame.
+
+pub mod contact;
+pub mod control;
+pub mod model;
+pub mod se3;
+pub mod sim;
+pub mod task_generator;

@@ -1,0 +1,173 @@
+//! [`Wrench`]: a force screw `[f; τ]` with its frame and reference point.
+
+use nalgebra::{Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::frame::same_frame;
+use super::{Frame, FrameChange, FrameError, Twist, Vector6};
+
+/// A force and a moment acting on a body, `w = [f; τ]` (paper eq 2).
+///
+/// `torque` is the moment about `ref_point`; both vectors are expressed in `frame` and
+/// `ref_point` is given in `frame`'s coordinates. Moving the reference point changes `τ`
+/// (`τ_p = τ_r + (r − p) × f`). Which body exerts it on which is a convention of the user of the
+/// type; cfplan's contact wrenches are *exerted by the environment on the manipulated object*
+/// (paper eq 19: the unit force points from the environment towards the object).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Wrench {
+    /// `f` (N).
+    pub force: Vector3<f64>,
+    /// `τ` (N·m), the moment about `ref_point`.
+    pub torque: Vector3<f64>,
+    /// The frame both vectors and `ref_point` are expressed in.
+    pub frame: Frame,
+    /// The reference point (m), in `frame` coordinates.
+    pub ref_point: Point3<f64>,
+}
+
+impl Wrench {
+    /// A wrench from its parts.
+    pub fn new(
+        force: Vector3<f64>,
+        torque: Vector3<f64>,
+        frame: Frame,
+        ref_point: Point3<f64>,
+    ) -> Self {
+        Self {
+            force,
+            torque,
+            frame,
+            ref_point,
+        }
+    }
+
+    /// The zero wrench in `frame` at `ref_point`.
+    pub fn zero(frame: Frame, ref_point: Point3<f64>) -> Self {
+        Self::new(Vector3::zeros(), Vector3::zeros(), frame, ref_point)
+    }
+
+    /// The wrench of a pure force `f` whose line of action passes through `point`, reduced to
+    /// `ref_point` (paper eq 19 with `f` the contact normal: `[n; (c − r) × n]`).
+    pub fn from_force_at(
+        force: Vector3<f64>,
+        point: Point3<f64>,
+        frame: Frame,
+        ref_point: Point3<f64>,
+    ) -> Self {
+        Self::new(force, (point - ref_point).cross(&force), frame, ref_point)
+    }
+
+    /// A wrench from `[f; τ]` coordinates.
+    pub fn from_vector(coords: &Vector6, frame: Frame, ref_point: Point3<f64>) -> Self {
+        Self::new(
+            coords.fixed_rows::<3>(0).into_owned(),
+            coords.fixed_rows::<3>(3).into_owned(),
+            frame,
+            ref_point,
+        )
+    }
+
+    /// The `[f; τ]` coordinates (in `frame`, about `ref_point`).
+    pub fn to_vector(&self) -> Vector6 {
+        Vector6::new(
+            self.force.x,
+            self.force.y,
+            self.force.z,
+            self.torque.x,
+            self.torque.y,
+            self.torque.z,
+        )
+    }
+
+    /// The same wrench with its moment taken about `p` (coordinates in `frame`).
+    pub fn reduced_to(&self, p: Point3<f64>) -> Self {
+        Self {
+            torque: self.torque + (self.ref_point - p).cross(&self.force),
+            ref_point: p,
+            ..*self
+        }
+    }
+
+    /// The same wrench expressed in `change.to`.
+    pub fn expressed_in(&self, change: &FrameChange) -> Result<Self, FrameError> {
+        same_frame(self.frame, change.from)?;
+        Ok(Self {
+            force: change.pose.rotation * self.force,
+            torque: change.pose.rotation * self.torque,
+            frame: change.to,
+            ref_point: change.pose * self.ref_point,
+        })
+    }
+
+    /// The wrench multiplied by `k`.
+    pub fn scaled(&self, k: f64) -> Self {
+        Self {
+            force: self.force * k,
+            torque: self.torque * k,
+            ..*self
+        }
+    }
+
+    /// `self + other`, with `other` first reduced to `self`'s reference point.
+    pub fn try_add(&self, other: &Wrench) -> Result<Self, FrameError> {
+        same_frame(self.frame, other.frame)?;
+        let o = other.reduced_to(self.ref_point);
+        Ok(Self {
+            force: self.force + o.force,
+            torque: self.torque + o.torque,
+            ..*self
+        })
+    }
+
+    /// The power `w · t = f·v + τ·ω` (W) of this wrench on the motion `t` (the pairing behind
+    /// reciprocity, eq 30). The twist is reduced to this wrench's point first; both must be
+    /// expressed in the same frame.
+    pub fn power(&self, t: &Twist) -> Result<f64, FrameError> {
+        same_frame(self.frame, t.frame)?;
+        let t = t.reduced_to(self.ref_point);
+        Ok(self.force.dot(&t.linear) + self.torque.dot(&t.angular))
+    }
+
+    /// True when all six coordinates and the reference point are finite.
+    pub fn is_finite(&self) -> bool {
+        self.force
+            .iter()
+            .chain(self.torque.iter())
+            .all(|x| x.is_finite())
+            && self.ref_point.iter().all(|x| x.is_finite())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::se3::coadjoint;
+    use crate::se3::exp_log::tests::pose;
+    use proptest::prelude::*;
+
+    #[test]
+    fn force_through_the_reference_point_has_no_moment() {
+        let p = Point3::new(0.1, 0.2, 0.3);
+        let w = Wrench::from_force_at(Vector3::z(), p, Frame::Environment, p);
+        assert_eq!(w.torque, Vector3::zeros());
+        // Reduced to a point 1 m along x, a unit force along z has moment (0, −1, 0) ... about
+        // that point: r − p = (−1, 0, 0), (−1,0,0) × (0,0,1) = (0, 1, 0).
+        let moved = w.reduced_to(p + Vector3::x());
+        assert!((moved.torque - Vector3::new(0.0, 1.0, 0.0)).norm() < 1e-15);
+    }
+
+    proptest! {
+        #[test]
+        fn change_of_frame_agrees_with_the_coadjoint(
+            x in pose(1.0),
+            f in proptest::array::uniform3(-5.0f64..5.0),
+            t in proptest::array::uniform3(-5.0f64..5.0),
+        ) {
+            let w = Wrench::new(f.into(), t.into(), Frame::Sensor, Point3::origin());
+            let change = FrameChange::new(Frame::Sensor, Frame::Flange, x);
+            let moved = w.expressed_in(&change).unwrap().reduced_to(Point3::origin());
+            let expected = coadjoint(&x) * w.to_vector();
+            prop_assert!((moved.to_vector() - expected).norm() < 1e-11);
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! The simulated robot: Kuka 361 kinematics (paper §7.1).

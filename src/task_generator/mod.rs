@@ -1,0 +1,1 @@
+//! The Compliant Task Generator (paper §4).
