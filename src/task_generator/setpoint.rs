@@ -1,0 +1,54 @@
+//! [`Setpoint`]: one tick of the hybrid controller's task specification (§3.2).
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+use super::Subspaces;
+use crate::se3::{Pose, PoseJson, Twist, Wrench};
+
+/// The controller primitives for one control tick (paper §3.2, Fig. 4): desired pose `X_d`,
+/// twist `t_d`, wrench `w_d` and the subspaces `W`, `T`.
+///
+/// Frames and points: everything is expressed in the task (environment) frame. `twist` is
+/// reduced to the object's reference point at the desired pose `X_d`; `wrench` and `subspaces`
+/// are reduced to the object's reference point at the end pose `X_{i+1}` of the segment, where
+/// the contact information was taken (§4.3). Each carries its point, so a consumer reduces them
+/// to one common point before combining them (the controller does).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Setpoint {
+    /// Sequence number, 0-based, one per tick.
+    pub seq: u64,
+    /// Time since the start of the task (s).
+    #[serde(rename = "t")]
+    pub time: f64,
+    /// Index `i` of the path segment `X_i → X_{i+1}` this tick lies on.
+    pub segment: usize,
+    /// Index of the contact formation whose contact information is used (that of `X_{i+1}`).
+    #[serde(rename = "cf")]
+    pub cf_index: usize,
+    /// `X_d` (eq 17): desired object pose in the environment frame.
+    #[serde(serialize_with = "ser_pose", deserialize_with = "de_pose")]
+    pub pose: Pose,
+    /// `t_d` (eq 14).
+    pub twist: Twist,
+    /// `w_d` (eq 21): the wrench the environment should exert on the object.
+    pub wrench: Wrench,
+    /// `W` and `T` (eqs 25–29).
+    pub subspaces: Subspaces,
+}
+
+impl Setpoint {
+    /// `dim(W)` of this tick.
+    pub fn dim_wrench(&self) -> usize {
+        self.subspaces.dim_wrench
+    }
+}
+
+fn ser_pose<S: Serializer>(x: &Pose, s: S) -> Result<S::Ok, S::Error> {
+    PoseJson::from(x).serialize(s)
+}
+
+fn de_pose<'de, D: Deserializer<'de>>(d: D) -> Result<Pose, D::Error> {
+    PoseJson::deserialize(d)?
+        .to_pose()
+        .map_err(serde::de::Error::custom)
+}
