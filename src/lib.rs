@@ -23,6 +23,7 @@
 
 pub mod contact;
 pub mod control;
+pub mod linalg;
 pub mod model;
 pub mod se3;
 pub mod sim;

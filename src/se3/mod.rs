@@ -32,7 +32,7 @@ mod wrench;
 pub use exp_log::{adjoint, coadjoint, exp, hat, log, vee};
 pub use frame::{Frame, FrameChange, FrameError};
 pub use jacobian::{left_jacobian, right_jacobian};
-pub use pose::{Pose, PoseJson, PoseJsonError, pose_distance};
+pub use pose::{Pose, PoseJson, PoseJsonError, pose_distance, pose_serde};
 pub use twist::Twist;
 pub use wrench::Wrench;
 

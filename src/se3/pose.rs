@@ -100,12 +100,13 @@ pub fn pose_distance(a: &Pose, b: &Pose) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_1_SQRT_2;
 
     #[test]
     fn json_round_trip() {
         let j = PoseJson {
             position: [0.1, -0.2, 0.3],
-            orientation: [0.0, 0.0, 0.70710678118654752, 0.70710678118654752],
+            orientation: [0.0, 0.0, FRAC_1_SQRT_2, FRAC_1_SQRT_2],
         };
         let x = j.to_pose().unwrap();
         let back = PoseJson::from(&x);
@@ -134,5 +135,24 @@ mod tests {
             nan.to_pose(),
             Err(PoseJsonError::NonFinite { .. })
         ));
+    }
+}
+
+/// `#[serde(with = "crate::se3::pose_serde")]` for a [`Pose`] field in its [`PoseJson`] form
+/// (checked for finiteness and unit norm on the way in).
+pub mod pose_serde {
+    use super::{Pose, PoseJson};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// Writes the pose as [`PoseJson`].
+    pub fn serialize<S: Serializer>(x: &Pose, s: S) -> Result<S::Ok, S::Error> {
+        PoseJson::from(x).serialize(s)
+    }
+
+    /// Reads a [`PoseJson`] and checks it.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Pose, D::Error> {
+        PoseJson::deserialize(d)?
+            .to_pose()
+            .map_err(serde::de::Error::custom)
     }
 }

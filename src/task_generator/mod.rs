@@ -1,9 +1,33 @@
 //! The Compliant Task Generator (paper §4): from a compliant path (poses `X_1..X_n` and the
-//! contact formation of each) and a user's norms and magnitudes, the time-stamped controller
-//! primitives `X_d`, `t_d`, `w_d`, `W`, `T` for every control tick.
+//! contact formation of each, [`PathPoint`]) and a user's norms and magnitudes
+//! ([`MagnitudeSpec`]), the time-stamped controller primitives `X_d`, `t_d`, `w_d`, `W`, `T`
+//! for every control tick ([`Setpoint`]), streamed by [`CompliantTask::setpoints`].
+//!
+//! | file | what | paper |
+//! |---|---|---|
+//! | `norms.rs` | direct and indirect norm/magnitude specs | §4.1, eqs 4–11 |
+//! | `path.rs` | the planner primitives the generator consumes | §3.1 |
+//! | `subspaces.rs` | `W` and `T` from the elementary contacts | §4.3, eqs 25–30 |
+//! | `generator.rs` | twist, pose, wrench per segment; the tick stream | §4.2, eqs 12–24 |
+//! | `setpoint.rs` | the controller primitives of one tick | §3.2 |
 
+mod generator;
+mod norms;
+mod path;
 mod setpoint;
 mod subspaces;
 
+pub use generator::{
+    CfSpan, CompliantTask, GeneratorConfig, Segment, Setpoints, TaskGeneratorError,
+};
+pub use norms::{DirectSpec, IndirectSpec, MagnitudeSpec, NormError, Norms};
+pub use path::PathPoint;
 pub use setpoint::Setpoint;
 pub use subspaces::{DEFAULT_SINGULAR_VALUE_THRESHOLD, Subspaces};
+
+#[cfg(test)]
+mod invariance_tests;
+#[cfg(test)]
+mod test_support;
+#[cfg(test)]
+mod tests;

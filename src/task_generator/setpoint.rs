@@ -1,9 +1,9 @@
 //! [`Setpoint`]: one tick of the hybrid controller's task specification (§3.2).
 
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
+use serde::{Deserialize, Serialize};
 
 use super::Subspaces;
-use crate::se3::{Pose, PoseJson, Twist, Wrench};
+use crate::se3::{Pose, Twist, Wrench};
 
 /// The controller primitives for one control tick (paper §3.2, Fig. 4): desired pose `X_d`,
 /// twist `t_d`, wrench `w_d` and the subspaces `W`, `T`.
@@ -26,7 +26,7 @@ pub struct Setpoint {
     #[serde(rename = "cf")]
     pub cf_index: usize,
     /// `X_d` (eq 17): desired object pose in the environment frame.
-    #[serde(serialize_with = "ser_pose", deserialize_with = "de_pose")]
+    #[serde(with = "crate::se3::pose_serde")]
     pub pose: Pose,
     /// `t_d` (eq 14).
     pub twist: Twist,
@@ -41,14 +41,4 @@ impl Setpoint {
     pub fn dim_wrench(&self) -> usize {
         self.subspaces.dim_wrench
     }
-}
-
-fn ser_pose<S: Serializer>(x: &Pose, s: S) -> Result<S::Ok, S::Error> {
-    PoseJson::from(x).serialize(s)
-}
-
-fn de_pose<'de, D: Deserializer<'de>>(d: D) -> Result<Pose, D::Error> {
-    PoseJson::deserialize(d)?
-        .to_pose()
-        .map_err(serde::de::Error::custom)
 }

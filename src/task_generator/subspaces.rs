@@ -14,7 +14,7 @@
 //! `w̃ · t̃ = (Lᵀw)·(L⁻¹t) = w · t`, the orthogonality of `Ũ`'s columns becomes exactly the
 //! reciprocity `Wᵀ T = 0` of eq 30.
 
-use nalgebra::{DMatrix, Point3};
+use nalgebra::Point3;
 use serde::{Deserialize, Serialize, Serializer};
 
 use crate::contact::ElementaryContact;
@@ -63,7 +63,7 @@ impl Subspaces {
     }
 
     /// The subspaces spanned by the unit wrenches of `contacts` (eqs 25–29), reduced to
-    /// `ref_point` in the environment frame.
+    /// `ref_point` in the environment frame. Allocation-free.
     ///
     /// `compliance_cholesky` is `L` with `C = L Lᵀ` for the wrench norm `C` expressed at the same
     /// frame and point; `threshold` is the relative ε of eq 29.
@@ -77,22 +77,16 @@ impl Subspaces {
         if contacts.is_empty() {
             return Self::free(frame, ref_point);
         }
-        // W̃_CF = Lᵀ W_CF, padded with zero columns to at least six so that the SVD returns a
-        // full 6×6 U (zero columns change neither U's span split nor the non-zero singular
-        // values).
-        let cols = contacts.len().max(6);
+        // The SVD of W̃_CF = Lᵀ W_CF (eq 26) through its Gram matrix W̃ W̃ᵀ = Σ w̃_k w̃_kᵀ:
+        // see `crate::linalg` for why not nalgebra's SVD.
         let lt = compliance_cholesky.transpose();
-        let mut w_cf = DMatrix::<f64>::zeros(6, cols);
-        for (k, ec) in contacts.iter().enumerate() {
+        let mut gram = Matrix6::zeros();
+        for ec in contacts {
             let w = lt * ec.unit_wrench(ref_point).to_vector();
-            w_cf.set_column(k, &w);
+            gram += w * w.transpose();
         }
-        let mut svd = w_cf.svd(true, false);
-        svd.sort_by_singular_values();
-        let u = svd.u.expect("SVD was asked for U");
-        let s = &svd.singular_values;
-        let s1 = s[0];
-        let dim_wrench = s.iter().filter(|&&si| si > threshold * s1).count().min(6);
+        let (u, s) = crate::linalg::left_singular_vectors(&gram);
+        let dim_wrench = s.iter().filter(|&&si| si > threshold * s[0]).count(); // eq 29
 
         let l = compliance_cholesky;
         let l_inv_t = l
@@ -102,7 +96,7 @@ impl Subspaces {
         let mut wrench_basis = Matrix6::zeros();
         let mut twist_basis = Matrix6::zeros();
         for j in 0..6 {
-            let uj: Vector6 = u.fixed_view::<6, 1>(0, j).into_owned();
+            let uj: Vector6 = u.column(j).into_owned();
             if j < dim_wrench {
                 wrench_basis.set_column(j, &(l_inv_t * uj));
             } else {

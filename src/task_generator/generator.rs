@@ -1,0 +1,473 @@
+//! [`CompliantTask`]: the Compliant Task Generator proper (§4.2–4.3) and its setpoint stream.
+//!
+//! Construction does the per-segment work once — the twist of eq 13 and its scaling (eqs
+//! 14–16), the desired wrench (eqs 19–24) and the subspaces (eqs 25–29) — so memory is
+//! proportional to the number of poses, not to the number of ticks. The ticks themselves are
+//! produced on demand by [`CompliantTask::setpoints`] (an iterator) or
+//! [`CompliantTask::setpoint`] (random access, for resuming a stream at a sequence number).
+//! Producing one tick is one SE(3) exponential (eq 17) and a few rotations.
+//!
+//! Timing: the scaled twist of segment `i` covers `log(X_i⁻¹ X_{i+1})` in `1/s_t` seconds, so
+//! segment durations follow from `E_kin`. Ticks are at `t_k = k / rate`; after the last tick
+//! before the end comes one final tick that holds `X_n` with zero twist.
+
+use nalgebra::{Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::{Norms, PathPoint, Setpoint, Subspaces};
+use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
+
+/// Tolerance on `|n| − 1` for an elementary contact's normal.
+const NORMAL_TOLERANCE: f64 = 1e-6;
+
+/// Settings of the generator that are not norms or magnitudes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GeneratorConfig {
+    /// Control rate (Hz); the paper's controller ran at 100 Hz.
+    pub rate_hz: f64,
+    /// Relative singular value threshold ε of eq 29 on the normalised `W_CF`.
+    pub singular_value_threshold: f64,
+}
+
+impl Default for GeneratorConfig {
+    fn default() -> Self {
+        Self {
+            rate_hz: 100.0,
+            singular_value_threshold: super::DEFAULT_SINGULAR_VALUE_THRESHOLD,
+        }
+    }
+}
+
+/// Why a path cannot be turned into setpoints.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TaskGeneratorError {
+    /// Fewer than two poses: there is no motion to generate.
+    #[error("a compliant path needs at least two poses, got {count}")]
+    TooFewPoses {
+        /// The number of poses given.
+        count: usize,
+    },
+    /// The rate is not a positive finite number.
+    #[error("the setpoint rate must be a positive number of Hz, got {rate}")]
+    InvalidRate {
+        /// The rate given.
+        rate: f64,
+    },
+    /// The singular value threshold is outside (0, 1).
+    #[error("the singular value threshold must lie in (0, 1), got {threshold}")]
+    InvalidThreshold {
+        /// The threshold given.
+        threshold: f64,
+    },
+    /// A pose has a non-finite entry.
+    #[error("pose {index} of the path has a non-finite coordinate")]
+    NonFinitePose {
+        /// Index of the pose in the path.
+        index: usize,
+    },
+    /// Two consecutive poses are half a turn apart: the interpolating twist is ambiguous.
+    #[error(
+        "poses {index} and {next} are {angle_deg:.1}° apart; consecutive poses must differ by less \
+         than 180° (the planner's Δrot is 5°)",
+        next = index + 1
+    )]
+    StepTooLarge {
+        /// Index of the first pose of the segment.
+        index: usize,
+        /// The rotation angle between the two poses (degrees).
+        angle_deg: f64,
+    },
+    /// An elementary contact is not finite or its normal is not unit.
+    #[error("elementary contact {contact} of pose {pose}: {reason}")]
+    InvalidContact {
+        /// Index of the pose.
+        pose: usize,
+        /// Index of the contact in the pose's list.
+        contact: usize,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// One segment `X_i → X_{i+1}` of the path with everything that is constant along it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// `i`.
+    pub index: usize,
+    /// `t_i` (s).
+    pub start_time: f64,
+    /// `t_{i+1} − t_i` (s); zero when `X_i = X_{i+1}`.
+    pub duration: f64,
+    /// `X_i`.
+    pub start_pose: Pose,
+    /// `X_{i+1}`.
+    pub end_pose: Pose,
+    /// `t_d` in body coordinates: `s_t · log(X_i⁻¹ X_{i+1})` per second, expressed in the object
+    /// frame and reduced to the object's origin (eqs 13–14).
+    pub body_twist: Vector6,
+    /// `s_t` of eq 16 (with `t_{i+1} − t_i = 1` in eq 13).
+    pub twist_scale: f64,
+    /// The contact formation used (that of `X_{i+1}`).
+    pub cf_index: usize,
+    /// The number `p` of elementary contacts at `X_{i+1}`.
+    pub contact_count: usize,
+    /// `E'_pot = dim(W) · E_pot` (eq 24).
+    pub scaled_potential_energy: f64,
+    /// `w_d` (eq 21), task frame, at the reference point of `X_{i+1}`.
+    pub desired_wrench: Wrench,
+    /// True when the unit wrenches cancel (e.g. two opposite faces pinched), so that no
+    /// direction `w_i` exists and `w_d` is zero although `dim(W) > 0`.
+    pub wrench_cancelled: bool,
+    /// `W` and `T` at `X_{i+1}`.
+    pub subspaces: Subspaces,
+    /// Body-frame velocity of the reference point, `v + ω × o` (precomputed for the ticks).
+    reference_velocity_body: Vector3<f64>,
+}
+
+/// A compliant task: the path turned into controller primitives, ready to stream.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CompliantTask {
+    segments: Vec<Segment>,
+    norms: Norms,
+    config: GeneratorConfig,
+    duration: f64,
+    setpoint_count: u64,
+}
+
+/// The time a contact formation is held along the path, for summaries.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct CfSpan {
+    /// The contact formation's index.
+    pub cf_index: usize,
+    /// `dim(W)` in that span (of its last segment).
+    pub dim_wrench: usize,
+    /// First segment of the span.
+    pub first_segment: usize,
+    /// Number of segments.
+    pub segment_count: usize,
+    /// Start time (s).
+    pub start_time: f64,
+    /// Duration (s).
+    pub duration: f64,
+}
+
+impl CompliantTask {
+    /// Runs the generator over `path` (eqs 12–29).
+    pub fn new(
+        path: &[PathPoint],
+        norms: &Norms,
+        config: &GeneratorConfig,
+    ) -> Result<Self, TaskGeneratorError> {
+        if path.len() < 2 {
+            return Err(TaskGeneratorError::TooFewPoses { count: path.len() });
+        }
+        if !(config.rate_hz.is_finite() && config.rate_hz > 0.0) {
+            return Err(TaskGeneratorError::InvalidRate {
+                rate: config.rate_hz,
+            });
+        }
+        let eps = config.singular_value_threshold;
+        if !(eps > 0.0 && eps < 1.0) {
+            return Err(TaskGeneratorError::InvalidThreshold { threshold: eps });
+        }
+        validate_path(path)?;
+
+        let o = norms.reference_point.coords;
+        let mut segments = Vec::with_capacity(path.len() - 1);
+        let mut start_time = 0.0;
+        for (i, pair) in path.windows(2).enumerate() {
+            let (a, b) = (&pair[0], &pair[1]);
+            let relative = a.pose.inverse() * b.pose;
+            let angle = relative.rotation.angle();
+            if angle > std::f64::consts::PI - 1e-6 {
+                return Err(TaskGeneratorError::StepTooLarge {
+                    index: i,
+                    angle_deg: angle.to_degrees(),
+                });
+            }
+            // Eq 13 with unit time: the body twist that reaches X_{i+1} from X_i in 1 s.
+            let xi = se3::log(&relative);
+            let (v_b, w_b) = split(&xi);
+            // Eq 16 needs t_i at the reference point in the task frame (footnote 3).
+            let t_task = join(
+                &(a.pose.rotation * (v_b + w_b.cross(&o))),
+                &(a.pose.rotation * w_b),
+            );
+            let energy = norms.kinetic_energy_of(&t_task);
+            let (twist_scale, duration) = if energy > 0.0 {
+                let s_t = (norms.kinetic_energy / energy).sqrt(); // eq 16
+                (s_t, 1.0 / s_t)
+            } else {
+                (0.0, 0.0)
+            };
+            let body_twist = xi * twist_scale; // eq 14
+
+            // Eqs 19–29 from the contacts of X_{i+1} (§4.3).
+            let r_end = b.pose * norms.reference_point;
+            let subspaces = Subspaces::from_contacts(
+                &b.contacts,
+                r_end,
+                &norms.compliance_cholesky,
+                config.singular_value_threshold,
+            );
+            let (desired_wrench, scaled_potential_energy, wrench_cancelled) =
+                desired_wrench(&b.contacts, r_end, subspaces.dim_wrench, norms);
+
+            segments.push(Segment {
+                index: i,
+                start_time,
+                duration,
+                start_pose: a.pose,
+                end_pose: b.pose,
+                body_twist,
+                twist_scale,
+                cf_index: b.cf_index,
+                contact_count: b.contacts.len(),
+                scaled_potential_energy,
+                desired_wrench,
+                wrench_cancelled,
+                subspaces,
+                reference_velocity_body: (v_b + w_b.cross(&o)) * twist_scale,
+            });
+            start_time += duration;
+        }
+        let duration = start_time;
+        // Ticks at k/rate while k/rate < duration, then one final tick holding X_n.
+        let moving_ticks = (duration * config.rate_hz).ceil() as u64;
+        Ok(Self {
+            segments,
+            norms: norms.clone(),
+            config: *config,
+            duration,
+            setpoint_count: moving_ticks + 1,
+        })
+    }
+
+    /// The segments, in path order.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// The norms the task was generated with.
+    pub fn norms(&self) -> &Norms {
+        &self.norms
+    }
+
+    /// The generator settings.
+    pub fn config(&self) -> &GeneratorConfig {
+        &self.config
+    }
+
+    /// Total duration of the motion (s).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// Number of setpoints the stream yields (including the final holding tick).
+    pub fn setpoint_count(&self) -> u64 {
+        self.setpoint_count
+    }
+
+    /// The contact formations in path order with the time spent in each (consecutive segments
+    /// with the same CF index form one span).
+    pub fn cf_spans(&self) -> Vec<CfSpan> {
+        let mut spans: Vec<CfSpan> = Vec::new();
+        for s in &self.segments {
+            match spans.last_mut() {
+                Some(last) if last.cf_index == s.cf_index => {
+                    last.segment_count += 1;
+                    last.duration += s.duration;
+                    last.dim_wrench = s.subspaces.dim_wrench;
+                }
+                _ => spans.push(CfSpan {
+                    cf_index: s.cf_index,
+                    dim_wrench: s.subspaces.dim_wrench,
+                    first_segment: s.index,
+                    segment_count: 1,
+                    start_time: s.start_time,
+                    duration: s.duration,
+                }),
+            }
+        }
+        spans
+    }
+
+    /// The setpoint with sequence number `seq`, or `None` past the end. `O(log n)`.
+    pub fn setpoint(&self, seq: u64) -> Option<Setpoint> {
+        if seq >= self.setpoint_count {
+            return None;
+        }
+        let t = seq as f64 / self.config.rate_hz;
+        let i = self
+            .segments
+            .partition_point(|s| s.start_time <= t)
+            .saturating_sub(1);
+        Some(self.tick(seq, t, i))
+    }
+
+    /// The setpoint stream from the first tick.
+    pub fn setpoints(&self) -> Setpoints<'_> {
+        self.setpoints_from(0)
+    }
+
+    /// The setpoint stream from sequence number `seq` on (resuming a stream).
+    pub fn setpoints_from(&self, seq: u64) -> Setpoints<'_> {
+        let t = seq as f64 / self.config.rate_hz;
+        let segment = self
+            .segments
+            .partition_point(|s| s.start_time <= t)
+            .saturating_sub(1);
+        Setpoints {
+            task: self,
+            next: seq.min(self.setpoint_count),
+            segment,
+        }
+    }
+
+    /// Tick `seq` at time `t`, on segment `i` (or the final hold when `seq` is the last).
+    fn tick(&self, seq: u64, t: f64, i: usize) -> Setpoint {
+        let s = &self.segments[i];
+        let o = self.norms.reference_point;
+        if seq + 1 == self.setpoint_count {
+            let last = self.segments.last().expect("at least one segment");
+            return Setpoint {
+                seq,
+                time: t,
+                segment: last.index,
+                cf_index: last.cf_index,
+                pose: last.end_pose,
+                twist: Twist::zero(Frame::Environment, last.end_pose * o),
+                wrench: last.desired_wrench,
+                subspaces: last.subspaces,
+            };
+        }
+        let tau = (t - s.start_time).clamp(0.0, s.duration);
+        let pose = s.start_pose * se3::exp(&(s.body_twist * tau)); // eq 17
+        let rotation = pose.rotation;
+        let angular = Vector3::new(s.body_twist[3], s.body_twist[4], s.body_twist[5]);
+        let twist = Twist::new(
+            rotation * s.reference_velocity_body,
+            rotation * angular,
+            Frame::Environment,
+            pose * o,
+        );
+        Setpoint {
+            seq,
+            time: t,
+            segment: s.index,
+            cf_index: s.cf_index,
+            pose,
+            twist,
+            wrench: s.desired_wrench,
+            subspaces: s.subspaces,
+        }
+    }
+}
+
+/// The stream of setpoints of a [`CompliantTask`], one per tick, computed as they are taken.
+#[derive(Debug, Clone)]
+pub struct Setpoints<'a> {
+    task: &'a CompliantTask,
+    next: u64,
+    segment: usize,
+}
+
+impl Iterator for Setpoints<'_> {
+    type Item = Setpoint;
+
+    fn next(&mut self) -> Option<Setpoint> {
+        let task = self.task;
+        if self.next >= task.setpoint_count {
+            return None;
+        }
+        let seq = self.next;
+        let t = seq as f64 / task.config.rate_hz;
+        // Ticks move forward in time: advance the segment cursor past finished segments.
+        while self.segment + 1 < task.segments.len()
+            && task.segments[self.segment + 1].start_time <= t
+        {
+            self.segment += 1;
+        }
+        self.next += 1;
+        Some(task.tick(seq, t, self.segment))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        let n = (self.task.setpoint_count - self.next) as usize;
+        (n, Some(n))
+    }
+}
+
+impl ExactSizeIterator for Setpoints<'_> {}
+
+/// `w_d` of eqs 20–24 at `ref_point`, `E'_pot`, and whether the unit wrenches cancelled.
+fn desired_wrench(
+    contacts: &[crate::contact::ElementaryContact],
+    ref_point: Point3<f64>,
+    dim_wrench: usize,
+    norms: &Norms,
+) -> (Wrench, f64, bool) {
+    let mut sum = Vector6::zeros();
+    let mut parts = 0.0;
+    for ec in contacts {
+        let w = ec.unit_wrench(ref_point).to_vector();
+        parts += w.dot(&(norms.compliance * w));
+        sum += w; // eq 20
+    }
+    let e_pot = dim_wrench as f64 * norms.potential_energy; // eq 24
+    let q = sum.dot(&(norms.compliance * sum));
+    let zero = Wrench::zero(Frame::Environment, ref_point);
+    if dim_wrench == 0 {
+        return (zero, e_pot, false);
+    }
+    if q <= 1e-18 * parts {
+        return (zero, e_pot, true);
+    }
+    let s_w = (2.0 * e_pot / q).sqrt(); // eq 23
+    (
+        Wrench::from_vector(&(sum * s_w), Frame::Environment, ref_point),
+        e_pot,
+        false,
+    )
+}
+
+fn validate_path(path: &[PathPoint]) -> Result<(), TaskGeneratorError> {
+    for (index, p) in path.iter().enumerate() {
+        let h = p.pose.to_homogeneous();
+        if !h.iter().all(|x| x.is_finite()) {
+            return Err(TaskGeneratorError::NonFinitePose { index });
+        }
+        for (k, ec) in p.contacts.iter().enumerate() {
+            let invalid = |reason: String| TaskGeneratorError::InvalidContact {
+                pose: index,
+                contact: k,
+                reason,
+            };
+            if !ec
+                .point
+                .iter()
+                .chain(ec.normal.iter())
+                .all(|x| x.is_finite())
+            {
+                return Err(invalid("non-finite point or normal".into()));
+            }
+            let norm = ec.normal.norm();
+            if (norm - 1.0).abs() > NORMAL_TOLERANCE {
+                return Err(invalid(format!("normal has length {norm}, not 1")));
+            }
+        }
+    }
+    Ok(())
+}
+
+fn split(xi: &Vector6) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(xi[0], xi[1], xi[2]),
+        Vector3::new(xi[3], xi[4], xi[5]),
+    )
+}
+
+fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6 {
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+}

@@ -1,0 +1,314 @@
+//! Tests of the generator against the paper's equations and Table 1.
+
+use approx::assert_relative_eq;
+use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
+
+use super::test_support::*;
+use super::*;
+use crate::contact::ElementaryContact;
+use crate::se3::{self, Pose, pose_distance};
+
+fn norms() -> Norms {
+    MagnitudeSpec::paper_cube_corner().resolve().unwrap()
+}
+
+fn subspaces_at(pose: &Pose) -> Subspaces {
+    let n = norms();
+    Subspaces::from_contacts(
+        &cube_corner_contacts(pose),
+        pose * n.reference_point,
+        &n.compliance_cholesky,
+        DEFAULT_SINGULAR_VALUE_THRESHOLD,
+    )
+}
+
+/// Table 1 at the level of elementary contacts: the dimensions of W and T for each PC kind of
+/// the cube-corner experiment, from hand-built contacts at real poses.
+#[test]
+fn table_1_dimensions_from_elementary_contacts() {
+    let x1 = in_corner();
+    // CF1: 3×face-face.
+    assert_eq!(cube_corner_contacts(&x1).len(), 12);
+    assert_eq!(subspaces_at(&x1).dim_wrench, 6);
+    // CF2: 2×face-face (slid away from wall y).
+    let x2 = Translation3::new(0.0, 0.03, 0.0) * x1;
+    assert_eq!(cube_corner_contacts(&x2).len(), 8);
+    assert_eq!(subspaces_at(&x2).dim_wrench, 5);
+    // CF5 / CF9: 1×face-face (floor only).
+    let x5 = Translation3::new(0.03, 0.03, 0.0) * x1;
+    assert_eq!(subspaces_at(&x5).dim_wrench, 3);
+    // CF4 / CF6 / CF8: 1×edge-face: tilted about a bottom edge away from the walls.
+    let pivot = Point3::new(0.28, 0.0, 0.0);
+    let x4 = rotated_about(&x5, Vector3::y(), 4f64.to_radians(), pivot);
+    assert_eq!(cube_corner_contacts(&x4).len(), 2);
+    assert_eq!(subspaces_at(&x4).dim_wrench, 2);
+    // CF3 / CF7: 2×edge-face: yawed about the floor normal in the corner, both walls touch
+    // the cube at a vertical edge each... that is edge-face twice with a face-face on the
+    // floor; instead tilt about the floor-wall_x corner line so one bottom edge is on the
+    // floor and one top edge leans on wall x.
+    let a = 10f64.to_radians();
+    // Rotate the cube about y by −a around its bottom edge at x = 0 (the edge touching both
+    // floor and wall x), then lift so that that edge is on the floor and slide it away from
+    // wall x until the upper left edge touches wall x.
+    let r = UnitQuaternion::from_scaled_axis(Vector3::y() * -a);
+    let lowest_x = cube_vertices()
+        .iter()
+        .map(|v| (r * v).x)
+        .fold(f64::INFINITY, f64::min);
+    let lowest_z = cube_vertices()
+        .iter()
+        .map(|v| (r * v).z)
+        .fold(f64::INFINITY, f64::min);
+    let x3 = Pose::from_parts(Translation3::new(-lowest_x, 0.1, -lowest_z), r);
+    let ecs = cube_corner_contacts(&x3);
+    assert_eq!(ecs.len(), 4, "{ecs:?}");
+    assert_eq!(subspaces_at(&x3).dim_wrench, 4);
+    // Free space.
+    let free = Translation3::new(0.1, 0.1, 0.1) * x1;
+    assert_eq!(subspaces_at(&free).dim_wrench, 0);
+    assert_eq!(subspaces_at(&free).dim_twist(), 6);
+}
+
+#[test]
+fn wrench_and_twist_spaces_are_reciprocal_and_span_the_contacts() {
+    for point in sample_path() {
+        let n = norms();
+        let r = point.pose * n.reference_point;
+        let s = Subspaces::from_contacts(&point.contacts, r, &n.compliance_cholesky, 1e-6);
+        // Eq 30: Wᵀ T = 0.
+        for w in s.wrench_directions() {
+            for t in s.twist_directions() {
+                assert!(w.dot(&t).abs() < 1e-10, "{w} · {t}");
+            }
+        }
+        // Every unit wrench lies in span(W): no work on any twist of T.
+        for ec in &point.contacts {
+            let w = ec.unit_wrench(r).to_vector();
+            for t in s.twist_directions() {
+                assert!(w.dot(&t).abs() < 1e-10);
+            }
+        }
+    }
+}
+
+#[test]
+fn desired_twist_has_the_kinetic_energy_and_wrench_the_scaled_potential_energy() {
+    let n = norms();
+    let task = CompliantTask::new(&sample_path(), &n, &GeneratorConfig::default()).unwrap();
+    let last = task.setpoint_count() - 1;
+    for sp in task.setpoints().filter(|s| s.seq < last) {
+        let e_kin = n.kinetic_energy_of(&sp.twist.to_vector());
+        assert_relative_eq!(e_kin, n.kinetic_energy, max_relative = 1e-9);
+        // Eq 24: E'_pot = dim(W) E_pot.
+        let e_pot = n.potential_energy_of(&sp.wrench.to_vector());
+        assert_relative_eq!(
+            e_pot,
+            sp.dim_wrench() as f64 * n.potential_energy,
+            max_relative = 1e-9
+        );
+        // The twist is reduced to the reference point at X_d; the wrench and the subspaces
+        // to the reference point at X_{i+1}.
+        assert!((sp.twist.ref_point - sp.pose * n.reference_point).norm() < 1e-12);
+        assert_eq!(sp.wrench.ref_point, sp.subspaces.ref_point);
+    }
+}
+
+#[test]
+fn desired_wrench_lies_in_the_wrench_space_and_pushes_the_object_away() {
+    let task = CompliantTask::new(&sample_path(), &norms(), &GeneratorConfig::default()).unwrap();
+    for s in task.segments() {
+        let w = s.desired_wrench.to_vector();
+        for t in s.subspaces.twist_directions() {
+            assert!(w.dot(&t).abs() < 1e-8 * w.norm());
+        }
+        // Every contact here has the floor among its normals: the net force is upward.
+        assert!(s.desired_wrench.force.z > 0.0);
+    }
+}
+
+#[test]
+fn desired_pose_follows_the_path() {
+    let path = sample_path();
+    let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
+    // Eq 17 integrates the twist of eq 13: at the end of each segment X_d = X_{i+1}.
+    for s in task.segments() {
+        let end = s.start_pose * se3::exp(&(s.body_twist * s.duration));
+        let (dp, dr) = pose_distance(&end, &s.end_pose);
+        assert!(dp < 1e-12 && dr < 1e-12);
+    }
+    // The stream starts at X_1, ends holding X_n, and moves at most |t_d|·dt per tick.
+    let sps: Vec<_> = task.setpoints().collect();
+    assert_eq!(sps.len() as u64, task.setpoint_count());
+    assert_eq!(sps[0].pose, path[0].pose);
+    let final_sp = sps.last().unwrap();
+    assert_eq!(final_sp.pose, path.last().unwrap().pose);
+    assert_eq!(final_sp.twist.to_vector(), se3::Vector6::zeros());
+    let dt = 1.0 / task.config().rate_hz;
+    let vmax = norms().pure_translation_speed() * 1.5;
+    for pair in sps.windows(2) {
+        assert_relative_eq!(pair[1].time - pair[0].time, dt, max_relative = 1e-9);
+        let (dp, _) = pose_distance(&pair[0].pose, &pair[1].pose);
+        assert!(dp <= vmax * dt, "{dp} at seq {}", pair[0].seq);
+    }
+    // The CF index of a tick is that of the segment's end pose (§4.3).
+    for sp in &sps {
+        assert_eq!(sp.cf_index, path[sp.segment + 1].cf_index);
+    }
+}
+
+#[test]
+fn random_access_and_resume_agree_with_the_stream() {
+    let task = CompliantTask::new(&sample_path(), &norms(), &GeneratorConfig::default()).unwrap();
+    let all: Vec<_> = task.setpoints().collect();
+    for k in [0, 1, 17, all.len() as u64 / 2, all.len() as u64 - 1] {
+        assert_eq!(task.setpoint(k).as_ref(), all.get(k as usize));
+        let resumed: Vec<_> = task.setpoints_from(k).collect();
+        assert_eq!(&resumed[..], &all[k as usize..]);
+    }
+    assert_eq!(task.setpoint(all.len() as u64), None);
+    assert_eq!(task.setpoints_from(u64::MAX).count(), 0);
+}
+
+#[test]
+fn durations_follow_from_the_kinetic_energy() {
+    // A pure translation of 3 cm at √2·v̄ takes 0.03 / (√2 · 0.018) s.
+    let x1 = Translation3::new(0.3, 0.3, H) * UnitQuaternion::identity();
+    let x2 = Translation3::new(0.33, 0.3, H) * UnitQuaternion::identity();
+    let path: Vec<_> = [x1, x2]
+        .iter()
+        .map(|p| PathPoint {
+            pose: *p,
+            cf_index: 0,
+            contacts: cube_corner_contacts(p),
+        })
+        .collect();
+    let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
+    assert_relative_eq!(
+        task.duration(),
+        0.03 / (2f64.sqrt() * 0.018),
+        max_relative = 1e-12
+    );
+    assert_eq!(
+        task.setpoint_count(),
+        (task.duration() * 100.0).ceil() as u64 + 1
+    );
+    let spans = task.cf_spans();
+    assert_eq!(spans.len(), 1);
+    assert_eq!(spans[0].dim_wrench, 3);
+}
+
+#[test]
+fn repeated_poses_give_zero_length_segments() {
+    let mut path = sample_path();
+    let dup = path[2].clone();
+    path.insert(2, dup);
+    let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
+    assert_eq!(task.segments()[2].duration, 0.0);
+    assert!(task.setpoints().all(|s| s.segment != 2));
+    assert!(
+        task.setpoints()
+            .all(|s| s.twist.is_finite() && s.wrench.is_finite())
+    );
+}
+
+#[test]
+fn opposing_contacts_cancel_to_a_zero_wrench() {
+    // A block pinched between two parallel walls: x, and rotations about y and z are
+    // constrained (dim W = 3), but Σ w_unit = 0.
+    let p = Pose::identity();
+    let ecs: Vec<_> = [(-1.0, 1.0), (1.0, -1.0)]
+        .iter()
+        .flat_map(|&(x, nx)| {
+            [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+                .iter()
+                .map(move |&(y, z)| {
+                    ElementaryContact::new(Point3::new(x, y, z), Vector3::new(nx, 0.0, 0.0))
+                        .unwrap()
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let path = vec![
+        PathPoint {
+            pose: p,
+            cf_index: 0,
+            contacts: ecs.clone(),
+        },
+        PathPoint {
+            pose: Translation3::new(0.0, 0.01, 0.0) * p,
+            cf_index: 0,
+            contacts: ecs,
+        },
+    ];
+    let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
+    let s = &task.segments()[0];
+    assert_eq!(s.subspaces.dim_wrench, 3);
+    assert!(s.wrench_cancelled);
+    assert_eq!(s.desired_wrench.to_vector(), se3::Vector6::zeros());
+}
+
+#[test]
+fn invalid_inputs_are_typed_errors() {
+    let n = norms();
+    let cfg = GeneratorConfig::default();
+    let path = sample_path();
+    assert_eq!(
+        CompliantTask::new(&path[..1], &n, &cfg).unwrap_err(),
+        TaskGeneratorError::TooFewPoses { count: 1 }
+    );
+    let bad_rate = GeneratorConfig {
+        rate_hz: 0.0,
+        ..cfg
+    };
+    assert!(matches!(
+        CompliantTask::new(&path, &n, &bad_rate),
+        Err(TaskGeneratorError::InvalidRate { .. })
+    ));
+    let bad_eps = GeneratorConfig {
+        singular_value_threshold: 2.0,
+        ..cfg
+    };
+    assert!(matches!(
+        CompliantTask::new(&path, &n, &bad_eps),
+        Err(TaskGeneratorError::InvalidThreshold { .. })
+    ));
+    let mut flipped = path.clone();
+    flipped[1].pose =
+        flipped[0].pose * UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::PI);
+    assert!(matches!(
+        CompliantTask::new(&flipped, &n, &cfg),
+        Err(TaskGeneratorError::StepTooLarge { index: 0, .. })
+    ));
+    let mut nan = path.clone();
+    nan[3].pose.translation.x = f64::NAN;
+    assert_eq!(
+        CompliantTask::new(&nan, &n, &cfg).unwrap_err(),
+        TaskGeneratorError::NonFinitePose { index: 3 }
+    );
+    // A contact normal that is not unit (as JSON input can give).
+    let mut bad_ec = path;
+    let json = r#"{"point": [0.0, 0.0, 0.0], "normal": [0.0, 0.0, 2.0]}"#;
+    bad_ec[1].contacts[0] = serde_json::from_str(json).unwrap();
+    assert!(matches!(
+        CompliantTask::new(&bad_ec, &n, &cfg),
+        Err(TaskGeneratorError::InvalidContact {
+            pose: 1,
+            contact: 0,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn setpoint_json_round_trip() {
+    let task = CompliantTask::new(&sample_path(), &norms(), &GeneratorConfig::default()).unwrap();
+    let sp = task.setpoint(42).unwrap();
+    let text = serde_json::to_string(&sp).unwrap();
+    assert!(text.starts_with(r#"{"seq":42,"t":0.42,"#), "{text}");
+    let back: Setpoint = serde_json::from_str(&text).unwrap();
+    assert_eq!(back.seq, sp.seq);
+    assert_eq!(back.subspaces.dim_wrench, sp.subspaces.dim_wrench);
+    let (dp, dr) = pose_distance(&back.pose, &sp.pose);
+    assert!(dp < 1e-15 && dr < 1e-7);
+    assert!((back.subspaces.wrench_basis - sp.subspaces.wrench_basis).norm() < 1e-12);
+}
