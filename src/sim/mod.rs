@@ -1,1 +1,3 @@
 //! The simulated robot: Kuka 361 kinematics (paper §7.1).
+
+pub mod kuka361;
