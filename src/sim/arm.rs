@@ -40,9 +40,13 @@ use crate::se3::{Pose, Twist};
 /// A simulated velocity-controlled Kuka 361: joint positions driven by ideal velocity loops.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulatedArm {
+    /// Geometry and velocity limits.
     model: Kuka361,
+    /// Twist → joint velocities, used by [`SimulatedArm::step_twist`].
     resolver: VelocityResolver,
+    /// Joint positions (rad).
     q: [f64; JOINTS],
+    /// Joint velocities applied in the last step (rad/s).
     qdot: [f64; JOINTS],
 }
 

@@ -21,20 +21,21 @@
 //! positive `q5` bends the hand about `a5` by the right-hand rule.
 //!
 //! ```text
-//!        zero configuration                     start configuration (side view, x out of page)
+//!   zero configuration (front view)        start configuration (side view, x out of the page)
 //!
-//!            z6 ^   F                                   z ^
-//!               |   o  L6 (hand, joints 5/6 at W)         |        E o-------_ L3
-//!         W  o--+                                          |    L2  |          -o W
-//!            |  z4                                         |        o S          \  L6
-//!         L3 |                                             |        |             o F  (tool
-//!            |                                             |    L1  |                   points
-//!         E  o   (axis 3 along -x, out of page)            |        |                   down and
-//!         L2 |                                             +--------#-----------> y     forward)
-//!         S  o   (axis 2 along -x)                              base
-//!         L1 |
-//!            |   (axis 1 along z)
-//!    ________#________ base origin
+//!        z6 ^                                 z ^               W (0.61, 1.71)
+//!           |                                   |        L3  __--o
+//!         F o                                   |    E o__--      \  L6: tool axis 40° from
+//!           | L6                                |      |           o F (0.69, 1.62)
+//!         W o  axes 4 (z), 5 (a5) and 6 (z)     |   L2 |             \   the vertical,
+//!           |                                   |    S o              v  pointing down/forward
+//!        L3 |                                   |      |
+//!         E o  axis 3 (−x)                      |   L1 |
+//!        L2 |                                   |      |
+//!         S o  axis 2 (−x)                      +------#-----------------------> y (front)
+//!        L1 |                                        base
+//!           |  axis 1 (z)
+//!   ________#________  base origin, z up, y = front
 //! ```
 //!
 //! # Why this wrist, and what is simplified
