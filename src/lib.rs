@@ -14,7 +14,7 @@
 //! | norms, magnitudes and the Compliant Task Generator | [`task_generator`] | §4, eqs 4–30 |
 //! | the hybrid force/velocity controller | [`control`] | §5, eqs 31–41 |
 //! | the simulated Kuka 361 arm | [`sim`] | §7.1 |
-| task descriptions (JSON) | [`task`] | §3.1, §8.2.1 |
+//! | task descriptions (JSON) | [`task`] | §3.1, §8.2.1 |
 //!
 //! Every stage is a plain library module; the `cfplan` binary is a thin command-line layer on
 //! top. Conventions (fixed once, used everywhere): SI units and `f64`; twists `[v; ω]` and

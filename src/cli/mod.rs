@@ -1,0 +1,44 @@
+//! Subcommands of the `cfplan` binary. Each parses its arguments, calls the library and prints.
+
+mod demo;
+mod plan;
+mod summary;
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// Plans force-controlled compliant motion between polyhedra and turns it into hybrid
+/// force/velocity controller setpoints (Meeussen et al., RAS 56, 2008).
+#[derive(Debug, Parser)]
+#[command(name = "cfplan", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Runs the built-in cube-corner example end to end and prints a Table 1-like summary.
+    Demo {
+        /// Folder for the outputs (setpoints as NDJSON, summary as JSON).
+        #[arg(long, default_value = "cfplan-out")]
+        out: PathBuf,
+    },
+    /// Turns a task file with an explicit compliant path into setpoints and prints a summary.
+    Plan {
+        /// The task (JSON; see fixtures/cube_corner_demonstration.json).
+        task: PathBuf,
+        /// Also write every setpoint, one JSON object per line, to this file.
+        #[arg(long)]
+        setpoints: Option<PathBuf>,
+    },
+}
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
+    match cli.command {
+        Command::Demo { out } => demo::run(&out),
+        Command::Plan { task, setpoints } => plan::run(&task, setpoints.as_deref()),
+    }
+}

@@ -1,0 +1,64 @@
+//! The Table 1-like summary printed by `plan` and `demo`.
+
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::Path;
+
+use cfplan::task::ExplicitPathTask;
+use cfplan::task_generator::CompliantTask;
+
+/// The summary table: one row per contact formation of the path, in path order.
+pub fn table(task: &ExplicitPathTask, ctg: &CompliantTask) -> String {
+    let mut s = String::new();
+    let n = ctg.norms();
+    let _ = writeln!(
+        s,
+        "{:<4} {:<58} {:>6} {:>6} {:>6} {:>9}",
+        "CF", "principal contacts", "dim W", "dim T", "poses", "time (s)"
+    );
+    for span in ctg.cf_spans() {
+        let _ = writeln!(
+            s,
+            "{:<4} {:<58} {:>6} {:>6} {:>6} {:>9.2}",
+            format!("CF{}", span.cf_index + 1),
+            task.cf_label(span.cf_index),
+            span.dim_wrench,
+            6 - span.dim_wrench,
+            span.segment_count,
+            span.duration
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\nnorms: l_t = {:.3} m, l_w = {:.3} m, E_kin = {:.4e} J, E_pot = {:.4} J per wrench DOF",
+        n.twist_length, n.wrench_length, n.kinetic_energy, n.potential_energy
+    );
+    let _ = writeln!(
+        s,
+        "resulting speeds (eq 4 with eq 8): pure translation {:.4} m/s, pure rotation {:.4} rad/s",
+        n.pure_translation_speed(),
+        n.pure_rotation_speed()
+    );
+    let _ = writeln!(
+        s,
+        "{} setpoints at {} Hz over {:.2} s",
+        ctg.setpoint_count(),
+        ctg.config().rate_hz,
+        ctg.duration()
+    );
+    s
+}
+
+/// Writes every setpoint of `ctg` as one JSON line to `path`, streaming.
+pub fn write_ndjson(ctg: &CompliantTask, path: &Path) -> std::io::Result<u64> {
+    let file = std::fs::File::create(path)?;
+    let mut w = std::io::BufWriter::new(file);
+    let mut count = 0;
+    for sp in ctg.setpoints() {
+        serde_json::to_writer(&mut w, &sp)?;
+        w.write_all(b"\n")?;
+        count += 1;
+    }
+    w.flush()?;
+    Ok(count)
+}
