@@ -157,6 +157,8 @@ fn ser_matrix<S: Serializer>(m: &Matrix6, s: S) -> Result<S::Ok, S::Error> {
 }
 
 fn de_matrix<'de, D: Deserializer<'de>>(d: D) -> Result<Matrix6, D::Error> {
+    // Transient and on the stack; boxing the larger variant would only add an allocation.
+    #[allow(clippy::large_enum_variant)]
     #[derive(Deserialize)]
     #[serde(untagged)]
     enum Repr {
