@@ -4,8 +4,12 @@
 //!   (the common case; target ≤ 1 µs median so a 1 kHz loop spends < 0.1 % of its period here).
 //! * `subspace_change`: every tick brings different subspaces (alternating between two contact
 //!   formations), so the weighted pseudo-inverses are recomputed through the SVD each time.
+//!
+//! Before timing, a counting global allocator checks that neither kind of tick touches the heap.
 
+use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use cfplan::contact::ElementaryContact;
 use cfplan::control::{ControllerGains, HybridController};
@@ -15,6 +19,34 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 
 const ENV: Frame = Frame::Environment;
+
+/// The system allocator, counting allocations.
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to `System` unchanged; only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Heap allocations made by `f`.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    f();
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
 
 fn subspaces(ecs: &[(f64, f64, f64, Vector3<f64>)], r: Point3<f64>) -> Subspaces {
     let ecs: Vec<_> = ecs
@@ -66,6 +98,15 @@ fn bench(c: &mut Criterion) {
         ENV,
         Point3::new(r.x + 1e-3, r.y, r.z),
     );
+
+    let mut ctl = HybridController::new(ControllerGains::default()).unwrap();
+    let n = allocations(|| {
+        for k in 0..1000 {
+            let sp = if k % 2 == 0 { &sp_a } else { &sp_b };
+            black_box(ctl.step(black_box(sp), &x_m, &w_m).unwrap());
+        }
+    });
+    assert_eq!(n, 0, "the controller step allocated");
 
     let mut ctl = HybridController::new(ControllerGains::default()).unwrap();
     ctl.step(&sp_a, &x_m, &w_m).unwrap();

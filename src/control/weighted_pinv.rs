@@ -33,7 +33,7 @@
 //!   the wrench loop acts on, reported as telemetry);
 //! * `Q_W = C_c W W^{†C_c} = C_c W (Wᵀ C_c W)⁻¹ Wᵀ C_c`, which maps a wrench error to the twist
 //!   that changes the wrench by that error through the compliance (eqs 36, 39:
-//!   `t_c^w = ∓K_w Q_W (w_d − w_m)`, sign discussed in [`super::hybrid`]).
+//!   `t_c^w = −K_w Q_W (w_d − w_m)`, sign discussed in [the module docs](super)).
 //!
 //! They are computed once per change of the subspaces ([`SubspaceOperators::new`]) and cached by
 //! the controller. Because they come from the pseudo-inverse of `S T`, they stay correct
