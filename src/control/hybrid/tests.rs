@@ -523,3 +523,51 @@ proptest! {
         prop_assert!(close(o1.wrench_error_in_w.to_vector(), o2.wrench_error_in_w.to_vector()));
     }
 }
+
+#[test]
+fn pose_error_is_re_expressed_in_the_task_frame_at_the_working_point() {
+    // X_m = exp(−ε τ) X_d for a spatial twist τ (environment frame, at the origin): then
+    // log(X_m⁻¹ X_d) = ε Ad_{X_d}⁻¹ τ in the body frame, and the controller must report ε τ again
+    // once moved to the environment frame, whatever X_d and the working point are.
+    let r = Point3::new(0.4, -0.3, 0.2);
+    let s = Subspaces::free(ENV, r);
+    let x_d = Isometry3::from_parts(
+        Translation3::new(0.5, -0.2, 0.3),
+        UnitQuaternion::from_euler_angles(0.7, -0.4, 1.2),
+    );
+    let tau = v6([0.2, -0.1, 0.3, 0.5, -0.7, 0.2]);
+    let eps = 1e-2;
+    let x_m = crate::se3::exp(&(-tau * eps)) * x_d;
+    let z = Wrench::zero(ENV, r);
+    let mut c = controller();
+    let out = c
+        .step(&setpoint(x_d, Twist::zero(ENV, r), z, s), &x_m, &z)
+        .unwrap();
+    assert_eq!(out.pose_error.ref_point, r);
+    let at_origin = out.pose_error.reduced_to(Point3::origin()).to_vector();
+    assert_close(&at_origin, &(tau * eps), 1e-12);
+}
+
+#[test]
+fn too_little_contact_force_moves_the_object_into_the_floor() {
+    // w = "environment on object": the floor pushes up (+z). With w_d = 50 N up and nothing
+    // measured yet, the object must move down, at K_w · 50 N / 50 kN/m = 3 mm/s.
+    let r = Point3::new(0.0, 0.0, 0.125);
+    let s = cube_floor_subspaces(r);
+    let x = Isometry3::translation(0.0, 0.0, 0.125);
+    let w_d = Wrench::new(Vector3::new(0.0, 0.0, 50.0), Vector3::zeros(), ENV, r);
+    let mut c = controller();
+    let out = c
+        .step(
+            &setpoint(x, Twist::zero(ENV, r), w_d, s),
+            &x,
+            &Wrench::zero(ENV, r),
+        )
+        .unwrap();
+    assert_close(
+        &out.twist.to_vector(),
+        &v6([0.0, 0.0, -3e-3, 0.0, 0.0, 0.0]),
+        1e-12,
+    );
+    assert_close(&out.wrench_error_in_w.to_vector(), &w_d.to_vector(), 1e-9);
+}
