@@ -38,16 +38,23 @@ pub fn left_singular_vectors(gram: &Matrix6) -> (Matrix6, Vector6) {
 /// directions. Tolerances below [`MIN_RELATIVE_TOLERANCE`] are raised to it (smaller singular
 /// values are lost in the rounding of the Gram matrix). Allocation-free.
 pub fn pseudo_inverse(a: &Matrix6, rel_tol: f64) -> Matrix6 {
+    pseudo_inverse_with_rank(a, rel_tol).0
+}
+
+/// [`pseudo_inverse`] and the numerical rank (the number of singular values kept).
+pub fn pseudo_inverse_with_rank(a: &Matrix6, rel_tol: f64) -> (Matrix6, usize) {
     let (u, s) = left_singular_vectors(&(a * a.transpose()));
     let cut = rel_tol.max(MIN_RELATIVE_TOLERANCE) * s[0];
     let mut inner = Matrix6::zeros();
+    let mut rank = 0;
     for j in 0..6 {
         if s[j] > cut && s[j] > 0.0 {
             let uj = u.column(j);
             inner += uj * uj.transpose() / (s[j] * s[j]);
+            rank += 1;
         }
     }
-    a.transpose() * inner
+    (a.transpose() * inner, rank)
 }
 
 #[cfg(test)]

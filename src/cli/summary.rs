@@ -13,13 +13,13 @@ pub fn table(task: &ExplicitPathTask, ctg: &CompliantTask) -> String {
     let n = ctg.norms();
     let _ = writeln!(
         s,
-        "{:<4} {:<58} {:>6} {:>6} {:>6} {:>9}",
-        "CF", "principal contacts", "dim W", "dim T", "poses", "time (s)"
+        "{:<4} {:<66} {:>6} {:>6} {:>9} {:>9}",
+        "CF", "principal contacts", "dim W", "dim T", "segments", "time (s)"
     );
     for span in ctg.cf_spans() {
         let _ = writeln!(
             s,
-            "{:<4} {:<58} {:>6} {:>6} {:>6} {:>9.2}",
+            "{:<4} {:<66} {:>6} {:>6} {:>9} {:>9.2}",
             format!("CF{}", span.cf_index + 1),
             task.cf_label(span.cf_index),
             span.dim_wrench,

@@ -167,23 +167,18 @@ impl VelocityResolver {
         }
         let t: Vector6 = twist.reduced_to(*flange_origin).to_vector();
 
-        let svd = jacobian.svd(true, true);
-        let (Some(u), Some(v_t)) = (svd.u, svd.v_t) else {
-            unreachable!("SVD was asked for U and Vᵀ");
-        };
-        let sigma = svd.singular_values;
-        let sigma_min = sigma.min();
+        // σ_min from the eigenvalues of J Jᵀ (= σ²); then the damped least-squares solution
+        // q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ t = V diag(σ/(σ²+λ²)) Uᵀ t by Cholesky. nalgebra's SVD is
+        // not used: it can fail to recompose near singular matrices (see `crate::linalg`).
+        let gram = jacobian * jacobian.transpose();
+        let sigma_min = gram.symmetric_eigenvalues().min().max(0.0).sqrt();
         let lambda = self.damping_for(sigma_min);
-        let l2 = lambda * lambda;
-
-        // q̇ = V diag(σ/(σ²+λ²)) Uᵀ t, all 6×6 on the stack.
-        let mut coeffs = u.tr_mul(&t);
-        for i in 0..JOINTS {
-            let s = sigma[i];
-            let d = s * s + l2;
-            coeffs[i] = if d > 0.0 { coeffs[i] * s / d } else { 0.0 };
-        }
-        let raw = v_t.tr_mul(&coeffs);
+        let damped = gram + Matrix6::identity() * (lambda * lambda);
+        let raw = match damped.cholesky() {
+            Some(ch) => jacobian.tr_mul(&ch.solve(&t)),
+            // Only when J is exactly singular and no damping applies: nothing sensible to do.
+            None => Vector6::zeros(),
+        };
         let raw: [f64; JOINTS] = raw.into();
         let (qdot, scale) = scale_to_limits(&raw, limits);
         Ok(Resolution {

@@ -48,9 +48,7 @@ pub enum TaskError {
     #[error("path: {0}")]
     Generator(#[from] TaskGeneratorError),
     /// A pose names a contact formation that has no label.
-    #[error(
-        "pose {pose} has cf_index {cf_index}, but only {count} contact formations are listed"
-    )]
+    #[error("pose {pose} has cf_index {cf_index}, but only {count} contact formations are listed")]
     UnknownContactFormation {
         /// Index of the pose.
         pose: usize,
@@ -124,7 +122,11 @@ mod tests {
         task.path[3].cf_index = 99;
         assert!(matches!(
             task.generate(),
-            Err(TaskError::UnknownContactFormation { pose: 3, cf_index: 99, .. })
+            Err(TaskError::UnknownContactFormation {
+                pose: 3,
+                cf_index: 99,
+                ..
+            })
         ));
         let nan = DEMO.replacen("\"force\": 25.0", "\"force\": -1.0", 1);
         let task = ExplicitPathTask::from_json(&nan).unwrap();

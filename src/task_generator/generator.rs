@@ -129,6 +129,8 @@ pub struct Segment {
 #[derive(Debug, Clone, PartialEq)]
 pub struct CompliantTask {
     segments: Vec<Segment>,
+    /// The contact formation of `X_1` and its `dim(W)`: the state the motion starts from.
+    initial_cf: (usize, usize),
     norms: Norms,
     config: GeneratorConfig,
     duration: f64,
@@ -232,11 +234,22 @@ impl CompliantTask {
             });
             start_time += duration;
         }
+        let initial_cf = (
+            path[0].cf_index,
+            Subspaces::from_contacts(
+                &path[0].contacts,
+                path[0].pose * norms.reference_point,
+                &norms.compliance_cholesky,
+                config.singular_value_threshold,
+            )
+            .dim_wrench,
+        );
         let duration = start_time;
         // Ticks at k/rate while k/rate < duration, then one final tick holding X_n.
         let moving_ticks = (duration * config.rate_hz).ceil() as u64;
         Ok(Self {
             segments,
+            initial_cf,
             norms: norms.clone(),
             config: *config,
             duration,
@@ -270,9 +283,22 @@ impl CompliantTask {
     }
 
     /// The contact formations in path order with the time spent in each (consecutive segments
-    /// with the same CF index form one span).
+    /// with the same CF index form one span). The CF of `X_1` comes first, with no segments
+    /// and zero duration, when the first segment already moves into another CF (§4.3 uses the
+    /// contacts of `X_{i+1}` for segment `i`).
     pub fn cf_spans(&self) -> Vec<CfSpan> {
         let mut spans: Vec<CfSpan> = Vec::new();
+        let (cf0, dim0) = self.initial_cf;
+        if self.segments.first().is_some_and(|s| s.cf_index != cf0) {
+            spans.push(CfSpan {
+                cf_index: cf0,
+                dim_wrench: dim0,
+                first_segment: 0,
+                segment_count: 0,
+                start_time: 0.0,
+                duration: 0.0,
+            });
+        }
         for s in &self.segments {
             match spans.last_mut() {
                 Some(last) if last.cf_index == s.cf_index => {

@@ -1,0 +1,46 @@
+//! Setpoint generation throughput: the Compliant Task Generator's tick stream over the
+//! cube-corner demonstration path (eq 17 per tick), and the per-segment set-up.
+
+use std::hint::black_box;
+
+use cfplan::task::ExplicitPathTask;
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+
+const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
+
+fn bench(c: &mut Criterion) {
+    let task = ExplicitPathTask::from_json(DEMO).unwrap();
+    let ctg = task.generate().unwrap();
+    let n = ctg.setpoint_count();
+
+    let mut g = c.benchmark_group("task_generator");
+    g.throughput(Throughput::Elements(n));
+    g.bench_function("stream_all_setpoints", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for sp in ctg.setpoints() {
+                acc += sp.pose.translation.x + sp.twist.linear.y;
+            }
+            black_box(acc)
+        })
+    });
+    g.finish();
+
+    let mut g = c.benchmark_group("task_generator_setup");
+    g.throughput(Throughput::Elements(task.path.len() as u64));
+    g.bench_function("generate_segments", |b| {
+        b.iter(|| black_box(task.generate().unwrap()))
+    });
+    g.finish();
+
+    c.bench_function("setpoint_random_access", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 7919) % n;
+            black_box(ctg.setpoint(k))
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
