@@ -1,0 +1,315 @@
+//! Mesh clean-up for imported models: weld duplicate vertices, merge coplanar adjacent faces
+//! back into polygonal faces, remove the vertices this leaves in the middle of straight
+//! boundaries, and drop unused vertices.
+//!
+//! Mesh formats (STL always, OBJ and OFF usually) store a solid as triangles, but the contact
+//! model needs the solid's real faces: a cube has 6 faces, not 12 triangles, and a face-face
+//! contact is a contact with the whole square.
+//!
+//! **Merging.** Faces are visited in input order; each unassigned face seeds a *region* in the
+//! seed's plane. The region grows by adjacent faces (across an edge used by exactly two faces in
+//! opposite directions) whose vertices all lie within `coplanarity · size` of the *seed's*
+//! plane (measuring against the seed, not the last neighbour, so a finely tessellated curved
+//! surface cannot drift into one non-planar face). A face is added only if the region stays a
+//! topological disk, i.e. its boundary stays **one simple loop**: the face must meet the region's
+//! boundary in one contiguous chain of edges and touch it nowhere else. So an annulus (the top
+//! of a block with a through-hole) can never close into a ring: it ends up as two or more
+//! simple polygons in one plane, joined by *flat* edges. The merged face's loop starts at the
+//! first boundary vertex of its seed triangle; merged faces keep the order of their seeds.
+//!
+//! **Straight vertices.** Merging can leave a vertex in the middle of a straight boundary (a
+//! triangulation that split an edge). Such a vertex is removed only when it belongs to exactly
+//! two faces and is straight in both: then the edge on each side is the same geometric segment,
+//! and removing it from both faces keeps the mesh watertight. A straight vertex that a third
+//! face also uses (a T-junction, or the end of a flat edge) is kept, so no crack opens.
+//!
+//! **Welding** is exact: vertices with bit-identical coordinates (after `f32 → f64`
+//! conversion, `-0.0 = 0.0`) become one. Consecutive repeats in a face loop are collapsed and
+//! faces left with fewer than three vertices (zero-area slivers) are dropped.
+
+use std::collections::{HashMap, HashSet};
+
+use nalgebra::{Point3, Unit, Vector3};
+
+use super::data::PolyhedronData;
+use super::geometry::{self, Aabb};
+
+fn points_of(data: &PolyhedronData) -> Vec<Point3<f64>> {
+    data.vertices.iter().map(|&c| Point3::from(c)).collect()
+}
+
+fn size_of(points: &[Point3<f64>]) -> f64 {
+    Aabb::of_points(points).diagonal()
+}
+
+/// Welds bit-identical vertices and drops faces that collapse below three vertices.
+/// Out-of-range indices are kept as they are (validation reports them).
+pub fn weld(data: &PolyhedronData) -> PolyhedronData {
+    let mut index: HashMap<[u64; 3], usize> = HashMap::new();
+    let mut vertices = Vec::new();
+    let remap: Vec<usize> = data
+        .vertices
+        .iter()
+        .map(|c| {
+            let key = c.map(|x| if x == 0.0 { 0u64 } else { x.to_bits() });
+            *index.entry(key).or_insert_with(|| {
+                vertices.push(*c);
+                vertices.len() - 1
+            })
+        })
+        .collect();
+    let n_old = data.vertices.len();
+    let faces = data
+        .faces
+        .iter()
+        .filter_map(|lp| {
+            let mut out: Vec<usize> = Vec::with_capacity(lp.len());
+            for &i in lp {
+                let j = if i < n_old {
+                    remap[i]
+                } else {
+                    i - n_old + vertices.len()
+                };
+                if out.last() != Some(&j) {
+                    out.push(j);
+                }
+            }
+            while out.len() > 1 && out.first() == out.last() {
+                out.pop();
+            }
+            (out.len() >= 3).then_some(out)
+        })
+        .collect();
+    PolyhedronData {
+        vertices,
+        faces,
+        face_names: data.face_names.clone(),
+    }
+}
+
+/// A face's plane (unit normal, offset), if it has a non-degenerate one.
+fn plane(points: &[Point3<f64>], lp: &[usize]) -> Option<(Unit<Vector3<f64>>, f64)> {
+    if lp.len() < 3 || lp.iter().any(|&i| i >= points.len()) {
+        return None;
+    }
+    let pts: Vec<Point3<f64>> = lp.iter().map(|&i| points[i]).collect();
+    let n = Unit::try_new(geometry::newell(&pts), 0.0)?;
+    let d = n.dot(&pts[0].coords);
+    Some((n, d))
+}
+
+/// Merges coplanar adjacent faces into simple polygons (see the module docs). Face names are
+/// dropped (face indices change).
+pub fn merge_coplanar(data: &PolyhedronData, coplanarity: f64) -> PolyhedronData {
+    let points = points_of(data);
+    let tol = coplanarity * size_of(&points);
+    let faces = &data.faces;
+    let nf = faces.len();
+    let planes: Vec<_> = faces.iter().map(|lp| plane(&points, lp)).collect();
+    // Directed half-edge -> faces using it.
+    let mut half: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+    for (f, lp) in faces.iter().enumerate() {
+        for i in 0..lp.len() {
+            half.entry((lp[i], lp[(i + 1) % lp.len()]))
+                .or_default()
+                .push(f);
+        }
+    }
+    // The face across half-edge (a, b), if the edge is a clean two-face edge.
+    let across = |a: usize, b: usize| -> Option<usize> {
+        match (half.get(&(a, b)), half.get(&(b, a))) {
+            (Some(x), Some(y)) if x.len() == 1 && y.len() == 1 => Some(y[0]),
+            _ => None,
+        }
+    };
+    let mut assigned = vec![false; nf];
+    let mut out_faces = Vec::new();
+    for seed in 0..nf {
+        if assigned[seed] {
+            continue;
+        }
+        assigned[seed] = true;
+        let lp = &faces[seed];
+        let Some((n, d)) = planes[seed] else {
+            out_faces.push(lp.clone());
+            continue;
+        };
+        let coplanar = |g: usize| -> bool {
+            match planes[g] {
+                Some((ng, _)) => {
+                    ng.dot(&n) > 0.0
+                        && faces[g]
+                            .iter()
+                            .all(|&i| (n.dot(&points[i].coords) - d).abs() <= tol)
+                }
+                None => false,
+            }
+        };
+        let mut next: HashMap<usize, usize> = HashMap::new();
+        for i in 0..lp.len() {
+            next.insert(lp[i], lp[(i + 1) % lp.len()]);
+        }
+        let mut verts: HashSet<usize> = lp.iter().copied().collect();
+        loop {
+            let mut candidates: Vec<usize> = next
+                .iter()
+                .filter_map(|(&a, &b)| across(a, b))
+                .filter(|&g| !assigned[g] && coplanar(g))
+                .collect();
+            candidates.sort_unstable();
+            candidates.dedup();
+            let mut changed = false;
+            for g in candidates {
+                if !assigned[g] && try_add(&mut next, &mut verts, &faces[g]) {
+                    assigned[g] = true;
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let start = lp.iter().copied().find(|v| next.contains_key(v));
+        let Some(start) = start else {
+            out_faces.push(lp.clone());
+            continue;
+        };
+        let mut loop_ = vec![start];
+        let mut v = next[&start];
+        while v != start && loop_.len() <= next.len() {
+            loop_.push(v);
+            v = next[&v];
+        }
+        out_faces.push(loop_);
+    }
+    PolyhedronData {
+        vertices: data.vertices.clone(),
+        faces: out_faces,
+        face_names: Default::default(),
+    }
+}
+
+/// Adds face loop `f` to the disk-shaped region with boundary `next` (vertex → next boundary
+/// vertex) if the union is still a disk; returns whether it was added.
+fn try_add(next: &mut HashMap<usize, usize>, verts: &mut HashSet<usize>, f: &[usize]) -> bool {
+    let m = f.len();
+    // shared[i]: the region's boundary has f[i+1] -> f[i], the reverse of f's edge i.
+    let shared: Vec<bool> = (0..m)
+        .map(|i| next.get(&f[(i + 1) % m]) == Some(&f[i]))
+        .collect();
+    let r = shared.iter().filter(|&&s| s).count();
+    if r == 0 || r == m {
+        return false;
+    }
+    let starts: Vec<usize> = (0..m)
+        .filter(|&i| shared[i] && !shared[(i + m - 1) % m])
+        .collect();
+    if starts.len() != 1 {
+        return false;
+    }
+    let s0 = starts[0];
+    // Vertices of f not on the shared chain must be new to the region.
+    if (r + 1..m).any(|k| verts.contains(&f[(s0 + k) % m])) {
+        return false;
+    }
+    for i in 0..m {
+        if shared[i] {
+            next.remove(&f[(i + 1) % m]);
+        }
+    }
+    for i in 0..m {
+        if !shared[i] {
+            next.insert(f[i], f[(i + 1) % m]);
+        }
+    }
+    verts.extend(f.iter().copied());
+    true
+}
+
+/// Removes vertices that lie in the middle of a straight boundary in both of exactly two faces
+/// (see the module docs); `collinearity` is relative to the model size.
+pub fn remove_straight_vertices(data: &PolyhedronData, collinearity: f64) -> PolyhedronData {
+    let points = points_of(data);
+    let tol = collinearity * size_of(&points);
+    let mut faces = data.faces.clone();
+    let mut faces_of: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (f, lp) in faces.iter().enumerate() {
+        for &v in lp {
+            faces_of.entry(v).or_default().push(f);
+        }
+    }
+    let straight = |lp: &[usize], v: usize| -> Option<usize> {
+        let m = lp.len();
+        let i = lp.iter().position(|&x| x == v)?;
+        let (u, w) = (lp[(i + m - 1) % m], lp[(i + 1) % m]);
+        let (pu, pv, pw) = (*points.get(u)?, *points.get(v)?, *points.get(w)?);
+        let uw = pw - pu;
+        let len = uw.norm();
+        if len == 0.0 {
+            return None;
+        }
+        let dist = (pv - pu).cross(&uw).norm() / len;
+        (m > 3 && dist <= tol && (pv - pu).dot(&(pw - pv)) > 0.0).then_some(i)
+    };
+    let mut vs: Vec<usize> = faces_of.keys().copied().collect();
+    vs.sort_unstable();
+    loop {
+        let mut changed = false;
+        for &v in &vs {
+            let Some(fs) = faces_of.get(&v) else { continue };
+            if fs.len() != 2 {
+                continue;
+            }
+            let (f, g) = (fs[0], fs[1]);
+            if let (Some(i), Some(j)) = (straight(&faces[f], v), straight(&faces[g], v)) {
+                faces[f].remove(i);
+                faces[g].remove(j);
+                faces_of.remove(&v);
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    PolyhedronData {
+        vertices: data.vertices.clone(),
+        faces,
+        face_names: data.face_names.clone(),
+    }
+}
+
+/// Drops vertices no face uses and renumbers the rest, keeping their order. Out-of-range
+/// indices are left for validation to report (renumbered past the kept vertices).
+pub fn remove_unused_vertices(data: &PolyhedronData) -> PolyhedronData {
+    let n = data.vertices.len();
+    let mut used = vec![false; n];
+    for &i in data.faces.iter().flatten() {
+        if i < n {
+            used[i] = true;
+        }
+    }
+    let mut remap = vec![usize::MAX; n];
+    let mut vertices = Vec::new();
+    for i in 0..n {
+        if used[i] {
+            remap[i] = vertices.len();
+            vertices.push(data.vertices[i]);
+        }
+    }
+    let kept = vertices.len();
+    let faces = data
+        .faces
+        .iter()
+        .map(|lp| {
+            lp.iter()
+                .map(|&i| if i < n { remap[i] } else { i - n + kept })
+                .collect()
+        })
+        .collect();
+    PolyhedronData {
+        vertices,
+        faces,
+        face_names: data.face_names.clone(),
+    }
+}
