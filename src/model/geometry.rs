@@ -127,6 +127,55 @@ pub(crate) fn self_intersection(
     None
 }
 
+/// Triangulates a simple planar polygon with normal `n` by ear clipping; returns triangles
+/// as index triples into `points`, counter-clockwise about `n`. Collinear boundary vertices are
+/// never the tip of an ear, so no triangle is degenerate. `O(m³)` in the worst case, fine for
+/// the face sizes [`ModelLimits`](super::ModelLimits) allows.
+pub(crate) fn triangulate_polygon(points: &[Point3<f64>], n: &Vector3<f64>) -> Vec<[usize; 3]> {
+    let p = project(points, n);
+    let m = p.len();
+    let area2: f64 = (0..m)
+        .map(|i| p[i].coords.perp(&p[(i + 1) % m].coords))
+        .sum();
+    let sign = if area2 >= 0.0 { 1.0 } else { -1.0 };
+    let scale = area2.abs().max(f64::MIN_POSITIVE);
+    let mut idx: Vec<usize> = (0..m).collect();
+    let mut out = Vec::with_capacity(m.saturating_sub(2));
+    while idx.len() > 3 {
+        let k = idx.len();
+        let ear = (0..k).find(|&i| {
+            let (a, b, c) = (idx[(i + k - 1) % k], idx[i], idx[(i + 1) % k]);
+            if sign * orient(&p[a], &p[b], &p[c]) <= 1e-12 * scale {
+                return false;
+            }
+            idx.iter().all(|&q| {
+                if q == a || q == b || q == c || p[q] == p[a] || p[q] == p[b] || p[q] == p[c] {
+                    return true;
+                }
+                let inside = sign * orient(&p[a], &p[b], &p[q]) >= 0.0
+                    && sign * orient(&p[b], &p[c], &p[q]) >= 0.0
+                    && sign * orient(&p[c], &p[a], &p[q]) >= 0.0;
+                !inside
+            })
+        });
+        match ear {
+            Some(i) => {
+                out.push([idx[(i + k - 1) % k], idx[i], idx[(i + 1) % k]]);
+                idx.remove(i);
+            }
+            None => {
+                // Numerically hopeless remainder: fan it (never reached for valid faces).
+                for j in 1..k - 1 {
+                    out.push([idx[0], idx[j], idx[j + 1]]);
+                }
+                return out;
+            }
+        }
+    }
+    out.push([idx[0], idx[1], idx[2]]);
+    out
+}
+
 /// An axis-aligned bounding box.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Aabb {
@@ -200,6 +249,23 @@ mod tests {
         let c = polygon_centroid(&pts, &Vector3::z());
         assert!((c - Point3::new(5.0 / 6.0, 5.0 / 6.0, 0.0)).norm() < 1e-12);
         assert!(self_intersection(&pts, &Vector3::z(), 1e-9).is_none());
+        let tris = triangulate_polygon(&pts, &Vector3::z());
+        assert_eq!(tris.len(), 4);
+        let area: f64 = tris
+            .iter()
+            .map(|t| 0.5 * (pts[t[1]] - pts[t[0]]).cross(&(pts[t[2]] - pts[t[0]])).z)
+            .sum();
+        assert!((area - 3.0).abs() < 1e-12);
+        // Every triangle is counter-clockwise and non-degenerate.
+        for t in &tris {
+            assert!((pts[t[1]] - pts[t[0]]).cross(&(pts[t[2]] - pts[t[0]])).z > 1e-12);
+        }
+        // Seen from below (normal −z, loop reversed) it still works.
+        let rev: Vec<_> = pts.iter().rev().copied().collect();
+        let tris = triangulate_polygon(&rev, &-Vector3::z());
+        for t in &tris {
+            assert!((rev[t[1]] - rev[t[0]]).cross(&(rev[t[2]] - rev[t[0]])).z < -1e-12);
+        }
     }
 
     #[test]

@@ -9,7 +9,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use super::data::PolyhedronData;
 use super::error::ModelError;
 use super::feature::FeatureId;
-use super::geometry::Aabb;
+use super::geometry::{self, Aabb};
 use super::limits::ModelOptions;
 use super::topology::{self, Convexity, Edge, Face, Vertex};
 use super::validate;
@@ -266,6 +266,24 @@ impl Polyhedron {
             .iter()
             .copied()
             .find(|&e| self.edges[e].other_face(f) == Some(g))
+    }
+
+    /// Face `f` split into triangles (vertex ids, counter-clockwise seen from outside), by ear
+    /// clipping. Panics if `f` is out of range.
+    pub fn face_triangles(&self, f: usize) -> Vec<[usize; 3]> {
+        let face = &self.faces[f];
+        geometry::triangulate_polygon(&self.face_points(f), &face.normal)
+            .into_iter()
+            .map(|t| t.map(|k| face.vertices[k]))
+            .collect()
+    }
+
+    /// The whole surface as triangles (vertex ids, outward), face by face — e.g. for a
+    /// tri-mesh collision shape.
+    pub fn triangles(&self) -> Vec<[usize; 3]> {
+        (0..self.faces.len())
+            .flat_map(|f| self.face_triangles(f))
+            .collect()
     }
 
     /// Number of edges of each convexity.

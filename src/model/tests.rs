@@ -11,7 +11,9 @@ use super::*;
 use crate::se3::Pose;
 
 fn fixture_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("fixtures/models").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("fixtures/models")
+        .join(name)
 }
 
 fn fixture(name: &str) -> Polyhedron {
@@ -30,15 +32,12 @@ fn convexity_counts(p: &Polyhedron) -> (usize, usize, usize) {
     )
 }
 
-/// Fan-triangulates every face (a raw mesh as an exporter would write it).
+/// Triangulates every face (a raw mesh as an exporter would write it).
 fn triangulate(data: &PolyhedronData) -> PolyhedronData {
+    let p = Polyhedron::from_data(data.clone(), &ModelOptions::for_import()).unwrap();
     PolyhedronData {
         vertices: data.vertices.clone(),
-        faces: data
-            .faces
-            .iter()
-            .flat_map(|f| (1..f.len() - 1).map(move |k| vec![f[0], f[k], f[k + 1]]))
-            .collect(),
+        faces: p.triangles().into_iter().map(|t| t.to_vec()).collect(),
         face_names: Default::default(),
     }
 }
@@ -115,14 +114,26 @@ fn cube_geometry_and_topology() {
     for f in c.faces() {
         assert_relative_eq!(f.area(), 0.0625, epsilon = 1e-15);
         assert_relative_eq!(f.offset(), 0.125, epsilon = 1e-15);
-        assert_relative_eq!(f.centroid().coords, f.normal().into_inner() * 0.125, epsilon = 1e-15);
+        assert_relative_eq!(
+            f.centroid().coords,
+            f.normal().into_inner() * 0.125,
+            epsilon = 1e-15
+        );
     }
     for e in c.edges() {
-        assert_relative_eq!(e.dihedral_angle(), std::f64::consts::FRAC_PI_2, epsilon = 1e-12);
+        assert_relative_eq!(
+            e.dihedral_angle(),
+            std::f64::consts::FRAC_PI_2,
+            epsilon = 1e-12
+        );
     }
     let top = c.feature("top").unwrap();
     assert_eq!(top, FeatureId::Face(1));
-    assert_relative_eq!(c.faces()[1].normal().into_inner(), Vector3::z(), epsilon = 1e-15);
+    assert_relative_eq!(
+        c.faces()[1].normal().into_inner(),
+        Vector3::z(),
+        epsilon = 1e-15
+    );
     assert_eq!(c.shells().len(), 1);
     let bb = c.bounding_box();
     assert_relative_eq!(bb.extents(), Vector3::repeat(0.25), epsilon = 1e-15);
@@ -162,7 +173,10 @@ fn adjacency_queries() {
     let bd = c.boundary(FeatureId::Face(top));
     assert_eq!(bd.len(), 8);
     assert!(bd.contains(&FeatureId::Edge(e)) && bd.contains(&FeatureId::Vertex(a)));
-    assert_eq!(c.boundary(FeatureId::Edge(e)), vec![FeatureId::Vertex(a), FeatureId::Vertex(b)]);
+    assert_eq!(
+        c.boundary(FeatureId::Edge(e)),
+        vec![FeatureId::Vertex(a), FeatureId::Vertex(b)]
+    );
     assert!(c.boundary(FeatureId::Vertex(0)).is_empty());
     let cob = c.coboundary(FeatureId::Vertex(a));
     assert_eq!(cob.len(), 6, "a cube vertex has 3 edges and 3 faces");
@@ -178,7 +192,11 @@ fn adjacency_queries() {
 #[test]
 fn feature_lookup_by_id_and_name() {
     let corner = fixture("corner.json");
-    for (name, n) in [("floor", Vector3::z()), ("wall_x", Vector3::x()), ("wall_y", Vector3::y())] {
+    for (name, n) in [
+        ("floor", Vector3::z()),
+        ("wall_x", Vector3::x()),
+        ("wall_y", Vector3::y()),
+    ] {
         let FeatureId::Face(f) = corner.feature(name).unwrap() else {
             panic!("{name} is not a face");
         };
@@ -194,7 +212,10 @@ fn feature_lookup_by_id_and_name() {
         assert!(matches!(e, ModelError::UnknownFeature { .. }), "{bad}: {e}");
     }
     let msg = corner.feature("ceiling").unwrap_err().to_string();
-    assert!(msg.contains("floor"), "message should list the names: {msg}");
+    assert!(
+        msg.contains("floor"),
+        "message should list the names: {msg}"
+    );
 }
 
 #[test]
@@ -254,8 +275,16 @@ fn l_block_has_one_concave_edge() {
     assert_eq!(counts(&l), (12, 18, 8));
     assert_eq!(convexity_counts(&l), (17, 1, 0));
     assert!(!l.is_convex());
-    let concave = l.edges().iter().find(|e| e.convexity() == Convexity::Concave).unwrap();
-    assert_relative_eq!(concave.dihedral_angle(), 1.5 * std::f64::consts::PI, epsilon = 1e-12);
+    let concave = l
+        .edges()
+        .iter()
+        .find(|e| e.convexity() == Convexity::Concave)
+        .unwrap();
+    assert_relative_eq!(
+        concave.dihedral_angle(),
+        1.5 * std::f64::consts::PI,
+        epsilon = 1e-12
+    );
     let faces = concave.faces().map(|f| l.faces()[f].name().unwrap());
     assert!(faces.contains(&"inner_px") && faces.contains(&"inner_py"));
     // Area of the L (0.2·0.05 + 0.05·0.15) times the height 0.1.
@@ -289,7 +318,10 @@ fn block_with_hole_topology() {
     assert_eq!(v, 16);
     assert_eq!(v as i64 - e as i64 + f as i64, 0);
     let up = m.faces().iter().filter(|f| f.normal().z > 0.5).count();
-    assert!((2..=8).contains(&up), "top annulus split into {up} simple faces");
+    assert!(
+        (2..=8).contains(&up),
+        "top annulus split into {up} simple faces"
+    );
 }
 
 #[test]
@@ -310,7 +342,11 @@ fn environment_and_object_fixtures() {
     assert_relative_eq!(prism.volume(), 0.005 * 0.1, epsilon = 1e-15);
     let peg = fixture("peg_square.json");
     assert_relative_eq!(peg.volume(), 0.05 * 0.05 * 0.15, epsilon = 1e-15);
-    assert_relative_eq!(peg.centroid(), Point3::new(0.0, 0.0, 0.075), epsilon = 1e-15);
+    assert_relative_eq!(
+        peg.centroid(),
+        Point3::new(0.0, 0.0, 0.075),
+        epsilon = 1e-15
+    );
     let table = fixture("table.json");
     let top = &table.faces()[table.face_by_name("top").unwrap()];
     assert_relative_eq!(top.offset(), 0.0, epsilon = 1e-15);
@@ -322,8 +358,13 @@ fn several_shells_form_one_environment() {
     let a = cube_data();
     let mut data = a.clone();
     let n = a.vertices.len();
-    data.vertices.extend(a.vertices.iter().map(|c| [c[0] + 1.0, c[1], c[2]]));
-    data.faces.extend(a.faces.iter().map(|f| f.iter().map(|i| i + n).collect::<Vec<_>>()));
+    data.vertices
+        .extend(a.vertices.iter().map(|c| [c[0] + 1.0, c[1], c[2]]));
+    data.faces.extend(
+        a.faces
+            .iter()
+            .map(|f| f.iter().map(|i| i + n).collect::<Vec<_>>()),
+    );
     let p = Polyhedron::new(data).unwrap();
     assert_eq!(p.shells().len(), 2);
     assert_eq!(counts(&p), (16, 24, 12));
@@ -340,7 +381,11 @@ fn merge_removes_straight_vertices_of_split_edges() {
     let (a, b) = (data.faces[0][0], data.faces[0][1]);
     let m = data.vertices.len();
     let (pa, pb) = (data.vertices[a], data.vertices[b]);
-    data.vertices.push([(pa[0] + pb[0]) / 2.0, (pa[1] + pb[1]) / 2.0, (pa[2] + pb[2]) / 2.0]);
+    data.vertices.push([
+        (pa[0] + pb[0]) / 2.0,
+        (pa[1] + pb[1]) / 2.0,
+        (pa[2] + pb[2]) / 2.0,
+    ]);
     for f in &mut data.faces {
         let k = f.len();
         for i in 0..k {
@@ -367,7 +412,11 @@ fn merge_keeps_a_straight_vertex_used_by_three_faces() {
     // still needed.
     let l = fixture("l_block.json").to_data();
     let p = import::from_mesh(&l, &ModelOptions::for_import()).unwrap();
-    assert_eq!(counts(&p), (12, 18, 8), "nothing to merge in an exact L-block");
+    assert_eq!(
+        counts(&p),
+        (12, 18, 8),
+        "nothing to merge in an exact L-block"
+    );
 }
 
 // ---- every validation error ----------------------------------------------------------
@@ -376,14 +425,20 @@ fn merge_keeps_a_straight_vertex_used_by_three_faces() {
 fn error_non_finite_coordinate() {
     let mut d = cube_data();
     d.vertices[3][1] = f64::NAN;
-    assert!(matches!(err(d), ModelError::NonFiniteCoordinate { vertex: 3, .. }));
+    assert!(matches!(
+        err(d),
+        ModelError::NonFiniteCoordinate { vertex: 3, .. }
+    ));
 }
 
 #[test]
 fn error_coordinate_too_large() {
     let mut d = cube_data();
     d.vertices[2][0] = 1e9;
-    assert!(matches!(err(d), ModelError::CoordinateTooLarge { vertex: 2, .. }));
+    assert!(matches!(
+        err(d),
+        ModelError::CoordinateTooLarge { vertex: 2, .. }
+    ));
 }
 
 #[test]
@@ -398,7 +453,14 @@ fn error_vertex_index_out_of_range() {
     let mut d = cube_data();
     d.faces[2][1] = 99;
     let e = err(d);
-    assert_eq!(e, ModelError::VertexIndexOutOfRange { face: 2, index: 99, vertex_count: 8 });
+    assert_eq!(
+        e,
+        ModelError::VertexIndexOutOfRange {
+            face: 2,
+            index: 99,
+            vertex_count: 8
+        }
+    );
     assert!(e.to_string().contains("V0..V7"));
 }
 
@@ -407,7 +469,10 @@ fn error_repeated_face_vertex() {
     let mut d = cube_data();
     let v = d.faces[1][0];
     d.faces[1][2] = v;
-    assert_eq!(err(d), ModelError::RepeatedFaceVertex { face: 1, vertex: v });
+    assert_eq!(
+        err(d),
+        ModelError::RepeatedFaceVertex { face: 1, vertex: v }
+    );
 }
 
 #[test]
@@ -436,21 +501,37 @@ fn error_non_planar_face() {
     assert!(matches!(e, ModelError::NonPlanarFace { .. }), "{e}");
     // A looser tolerance accepts it.
     let mut d = cube_data();
-    d.vertices[v][2] += 1e-9;
-    let options = ModelOptions { tolerances: Tolerances { planarity: 1e-6, ..Default::default() }, ..Default::default() };
+    d.vertices[v][2] += 1e-8;
+    let options = ModelOptions {
+        tolerances: Tolerances {
+            planarity: 1e-6,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     assert!(Polyhedron::from_data(d.clone(), &options).is_ok());
-    assert!(matches!(Polyhedron::new(d), Err(ModelError::NonPlanarFace { .. })));
+    assert!(matches!(
+        Polyhedron::new(d),
+        Err(ModelError::NonPlanarFace { .. })
+    ));
 }
 
 #[test]
 fn error_self_intersecting_face() {
     let d = PolyhedronData {
-        vertices: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0], [0.5, 0.2, 1.0]],
+        vertices: vec![
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.0],
+        ],
         faces: vec![vec![0, 1, 2, 3]],
         ..Default::default()
     };
-    let d = PolyhedronData { vertices: d.vertices[..4].to_vec(), ..d };
-    assert!(matches!(err(d), ModelError::SelfIntersectingFace { face: 0, .. }));
+    assert!(matches!(
+        err(d),
+        ModelError::SelfIntersectingFace { face: 0, .. }
+    ));
 }
 
 #[test]
@@ -468,7 +549,10 @@ fn error_non_manifold_edge() {
     d.vertices.push([0.0, -1.0, -1.0]);
     d.faces.push(vec![a, b, 8]);
     let e = err(d);
-    assert!(matches!(&e, ModelError::NonManifoldEdge { faces, .. } if faces.len() == 3), "{e}");
+    assert!(
+        matches!(&e, ModelError::NonManifoldEdge { faces, .. } if faces.len() == 3),
+        "{e}"
+    );
 }
 
 #[test]
@@ -476,7 +560,10 @@ fn error_inconsistent_orientation() {
     let mut d = cube_data();
     d.faces[3].reverse();
     let e = err(d);
-    assert!(matches!(&e, ModelError::InconsistentOrientation { faces, .. } if faces.contains(&3)), "{e}");
+    assert!(
+        matches!(&e, ModelError::InconsistentOrientation { faces, .. } if faces.contains(&3)),
+        "{e}"
+    );
 }
 
 #[test]
@@ -505,27 +592,30 @@ fn tetra(offset: [f64; 3]) -> PolyhedronData {
 
 #[test]
 fn error_non_manifold_vertex() {
-    // Two tetrahedra touching at one vertex (V0 of the first is V3 of the second... re-indexed).
+    // Two tetrahedra touching at one vertex: `a` in the positive octant, `b` its point
+    // reflection through the shared vertex V0 (faces reversed to stay outward).
     let a = tetra([0.0, 0.0, 0.0]);
     assert!(Polyhedron::new(a.clone()).is_ok());
-    let b = tetra([-1.0, -1.0, -1.0]); // its vertex 3 is (-1,-1,0)... shift so vertex 0 of `a` is shared
     let b = PolyhedronData {
-        vertices: b.vertices.iter().map(|c| [c[0] - 0.0, c[1] + 1.0, c[2] + 0.0]).collect(),
-        ..b
+        vertices: a.vertices.iter().map(|c| [-c[0], -c[1], -c[2]]).collect(),
+        faces: a
+            .faces
+            .iter()
+            .map(|f| f.iter().rev().copied().collect())
+            .collect(),
+        ..Default::default()
     };
-    // b's vertex 3 is now (-1, 0, 0): move it to the origin by translating b by +1 in x.
-    let b = PolyhedronData { vertices: b.vertices.iter().map(|c| [c[0] + 1.0, c[1] - 1.0, c[2] + 1.0]).collect(), ..b };
-    // b's vertex 0 is now at the origin (0, 0, 0) — shared with a's vertex 0; b spans x,y,z ≤ 1
-    // around it in the octant (+,+,+) too, so mirror b into the negative octant instead.
-    let b = PolyhedronData {
-        vertices: b.vertices.iter().map(|c| [-c[0], -c[1], -c[2]]).collect(),
-        faces: b.faces.iter().map(|f| f.iter().rev().copied().collect()).collect(),
-        ..b
-    };
-    assert!(Polyhedron::new(b.clone()).is_ok(), "the mirrored tetrahedron is valid");
+    assert!(
+        Polyhedron::new(b.clone()).is_ok(),
+        "the reflected tetrahedron is valid"
+    );
     let mut d = a;
     d.vertices.extend(b.vertices[1..].iter().copied());
-    d.faces.extend(b.faces.iter().map(|f| f.iter().map(|&i| if i == 0 { 0 } else { i + 3 }).collect::<Vec<_>>()));
+    d.faces.extend(b.faces.iter().map(|f| {
+        f.iter()
+            .map(|&i| if i == 0 { 0 } else { i + 3 })
+            .collect::<Vec<_>>()
+    }));
     assert_eq!(err(d), ModelError::NonManifoldVertex { vertex: 0, fans: 2 });
 }
 
@@ -535,7 +625,10 @@ fn error_inward_orientation() {
     for f in &mut d.faces {
         f.reverse();
     }
-    assert!(matches!(err(d), ModelError::InwardOrientation { shell: 0, .. }));
+    assert!(matches!(
+        err(d),
+        ModelError::InwardOrientation { shell: 0, .. }
+    ));
 }
 
 #[test]
@@ -543,7 +636,13 @@ fn error_zero_volume() {
     // A tetrahedron flattened to 1e-13 m: faces fine, (almost) no volume.
     let mut d = tetra([0.0, 0.0, 0.0]);
     d.vertices[3] = [0.3, 0.3, 1e-13];
-    let options = ModelOptions { tolerances: Tolerances { flat_angle: 0.0, ..Default::default() }, ..Default::default() };
+    let options = ModelOptions {
+        tolerances: Tolerances {
+            flat_angle: 0.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     let e = Polyhedron::from_data(d, &options).unwrap_err();
     assert!(matches!(e, ModelError::ZeroVolume { shell: 0, .. }), "{e}");
 }
@@ -551,24 +650,58 @@ fn error_zero_volume() {
 #[test]
 fn error_limits() {
     let small = ModelOptions {
-        limits: ModelLimits { max_vertices: 7, ..Default::default() },
+        limits: ModelLimits {
+            max_vertices: 7,
+            ..Default::default()
+        },
         ..Default::default()
     };
     assert_eq!(
         Polyhedron::from_data(cube_data(), &small).unwrap_err(),
         ModelError::TooManyVertices { count: 8, max: 7 }
     );
-    let small = ModelOptions { limits: ModelLimits { max_faces: 5, ..Default::default() }, ..Default::default() };
-    assert_eq!(Polyhedron::from_data(cube_data(), &small).unwrap_err(), ModelError::TooManyFaces { count: 6, max: 5 });
-    let small = ModelOptions { limits: ModelLimits { max_face_vertices: 3, ..Default::default() }, ..Default::default() };
+    let small = ModelOptions {
+        limits: ModelLimits {
+            max_faces: 5,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     assert_eq!(
         Polyhedron::from_data(cube_data(), &small).unwrap_err(),
-        ModelError::FaceTooLarge { face: 0, count: 4, max: 3 }
+        ModelError::TooManyFaces { count: 6, max: 5 }
     );
-    let small = ModelOptions { limits: ModelLimits { max_input_bytes: 10, ..Default::default() }, ..Default::default() };
+    let small = ModelOptions {
+        limits: ModelLimits {
+            max_face_vertices: 3,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    assert_eq!(
+        Polyhedron::from_data(cube_data(), &small).unwrap_err(),
+        ModelError::FaceTooLarge {
+            face: 0,
+            count: 4,
+            max: 3
+        }
+    );
+    let small = ModelOptions {
+        limits: ModelLimits {
+            max_input_bytes: 10,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     let json = serde_json::to_string(&cube_data()).unwrap();
-    assert!(matches!(Polyhedron::from_json_str_with(&json, &small), Err(ModelError::InputTooLarge { .. })));
-    assert!(matches!(import::load_with(&fixture_path("cube_0.25.stl"), &small), Err(ModelError::InputTooLarge { .. })));
+    assert!(matches!(
+        Polyhedron::from_json_str_with(&json, &small),
+        Err(ModelError::InputTooLarge { .. })
+    ));
+    assert!(matches!(
+        import::load_with(&fixture_path("cube_0.25.stl"), &small),
+        Err(ModelError::InputTooLarge { .. })
+    ));
     assert_eq!(err(PolyhedronData::default()), ModelError::Empty);
 }
 
@@ -576,7 +709,10 @@ fn error_limits() {
 fn error_face_names() {
     let mut d = cube_data();
     d.face_names.insert("lid".into(), 6);
-    assert!(matches!(err(d), ModelError::FaceNameOutOfRange { face: 6, .. }));
+    assert!(matches!(
+        err(d),
+        ModelError::FaceNameOutOfRange { face: 6, .. }
+    ));
     let mut d = cube_data();
     d.face_names.clear();
     d.face_names.insert("F3".into(), 0);
@@ -587,30 +723,70 @@ fn error_face_names() {
     assert!(matches!(err(d), ModelError::InvalidFaceName { .. }));
     let mut d = cube_data();
     d.face_names.insert("lid".into(), 1);
-    assert!(matches!(err(d), ModelError::DuplicateFaceName { face: 1, .. }));
+    assert!(matches!(
+        err(d),
+        ModelError::DuplicateFaceName { face: 1, .. }
+    ));
 }
 
 #[test]
 fn error_parse_and_files() {
-    assert!(matches!(Polyhedron::from_json_str("{"), Err(ModelError::Parse { format: "JSON", .. })));
+    assert!(matches!(
+        Polyhedron::from_json_str("{"),
+        Err(ModelError::Parse { format: "JSON", .. })
+    ));
     assert!(matches!(
         Polyhedron::from_json_str(r#"{"vertices": [], "faces": [], "face_name": {}}"#),
         Err(ModelError::Parse { .. })
     ));
-    assert!(matches!(Polyhedron::from_json_str(r#"{"vertices": [[0,0]], "faces": []}"#), Err(ModelError::Parse { .. })));
-    assert!(matches!(Polyhedron::from_json_str(r#"{"vertices": [], "faces": [[-1, 0, 1]]}"#), Err(ModelError::Parse { .. })));
+    assert!(matches!(
+        Polyhedron::from_json_str(r#"{"vertices": [[0,0]], "faces": []}"#),
+        Err(ModelError::Parse { .. })
+    ));
+    assert!(matches!(
+        Polyhedron::from_json_str(r#"{"vertices": [], "faces": [[-1, 0, 1]]}"#),
+        Err(ModelError::Parse { .. })
+    ));
     let o = ModelOptions::for_import();
-    for bad in ["", "OFX\n", "OFF\n3\n", "OFF\n3 1 0\n0 0 0\n1 0 0\n", "OFF\n1 0 0\n0 x 0\n", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n"] {
-        assert!(matches!(import::from_off_str(bad, &o), Err(ModelError::Parse { format: "OFF", .. })), "{bad:?}");
+    for bad in [
+        "",
+        "OFX\n",
+        "OFF\n3\n",
+        "OFF\n3 1 0\n0 0 0\n1 0 0\n",
+        "OFF\n1 0 0\n0 x 0\n",
+        "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4 0 1 2\n",
+    ] {
+        assert!(
+            matches!(
+                import::from_off_str(bad, &o),
+                Err(ModelError::Parse { format: "OFF", .. })
+            ),
+            "{bad:?}"
+        );
     }
-    assert!(matches!(import::from_off_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", &o), Err(ModelError::VertexIndexOutOfRange { .. })));
-    assert!(matches!(import::from_off_str("OFF\n99999999 1 0\n", &o), Err(ModelError::TooManyVertices { .. })));
-    assert!(matches!(import::from_stl_bytes(b"solid x\n facet normal oops", &o), Err(ModelError::Parse { format: "STL", .. })));
+    assert!(matches!(
+        import::from_off_str("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", &o),
+        Err(ModelError::VertexIndexOutOfRange { .. })
+    ));
+    assert!(matches!(
+        import::from_off_str("OFF\n99999999 1 0\n", &o),
+        Err(ModelError::TooManyVertices { .. })
+    ));
+    assert!(matches!(
+        import::from_stl_bytes(b"solid x\n facet normal oops", &o),
+        Err(ModelError::Parse { format: "STL", .. })
+    ));
     assert!(import::from_stl_bytes(&[0u8; 7], &o).is_err());
     assert!(import::from_obj_str("v 0 0 0\nv 1 0 0\nf 1 2 9\n", &o).is_err());
     assert!(import::from_obj_str("", &o).is_err());
-    assert!(matches!(Polyhedron::load("/nonexistent/x.json"), Err(ModelError::Io { .. })));
-    assert!(matches!(Polyhedron::load("model.ply"), Err(ModelError::UnknownFormat { .. })));
+    assert!(matches!(
+        Polyhedron::load("/nonexistent/x.json"),
+        Err(ModelError::Io { .. })
+    ));
+    assert!(matches!(
+        Polyhedron::load("model.ply"),
+        Err(ModelError::UnknownFormat { .. })
+    ));
 }
 
 #[test]
@@ -618,18 +794,27 @@ fn error_messages_name_the_element() {
     let mut d = cube_data();
     d.faces[3].reverse();
     let msg = err(d).to_string();
-    assert!(msg.contains("F3") && msg.contains("counter-clockwise"), "{msg}");
+    assert!(
+        msg.contains("F3") && msg.contains("counter-clockwise"),
+        "{msg}"
+    );
     let mut d = cube_data();
     d.face_names.clear();
     d.faces.pop();
     let msg = err(d).to_string();
-    assert!(msg.contains("open") && msg.contains('E') && msg.contains("F"), "{msg}");
+    assert!(
+        msg.contains("open") && msg.contains('E') && msg.contains("F"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn transformed_keeps_ids_and_moves_planes() {
     let c = fixture("cube_0.25.json");
-    let pose = Pose::from_parts(Translation3::new(1.0, 2.0, 3.0), UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3));
+    let pose = Pose::from_parts(
+        Translation3::new(1.0, 2.0, 3.0),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3),
+    );
     let t = c.transformed(&pose).unwrap();
     assert_eq!(counts(&t), counts(&c));
     assert_relative_eq!(t.centroid(), Point3::new(1.0, 2.0, 3.0), epsilon = 1e-12);
@@ -644,7 +829,10 @@ fn arb_pose() -> impl Strategy<Value = Pose> {
         prop::array::uniform3(-std::f64::consts::PI..std::f64::consts::PI),
     )
         .prop_map(|(t, r)| {
-            Pose::from_parts(Translation3::new(t[0], t[1], t[2]), UnitQuaternion::from_euler_angles(r[0], r[1], r[2]))
+            Pose::from_parts(
+                Translation3::new(t[0], t[1], t[2]),
+                UnitQuaternion::from_euler_angles(r[0], r[1], r[2]),
+            )
         })
 }
 
