@@ -313,3 +313,86 @@ pub fn remove_unused_vertices(data: &PolyhedronData) -> PolyhedronData {
         face_names: data.face_names.clone(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn data(faces: Vec<Vec<usize>>) -> PolyhedronData {
+        PolyhedronData {
+            vertices: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0], // V1: on the straight segment V0–V2
+                [2.0, 0.0, 0.0],
+                [2.0, 1.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [1.0, -1.0, 0.0],
+                [1.0, -2.0, 1.0],
+            ],
+            faces,
+            face_names: Default::default(),
+        }
+    }
+
+    #[test]
+    fn straight_vertex_of_two_faces_is_removed() {
+        let d = data(vec![vec![0, 1, 2, 3, 4], vec![2, 1, 0, 5]]);
+        let out = remove_straight_vertices(&d, 1e-9);
+        assert_eq!(out.faces, vec![vec![0, 2, 3, 4], vec![2, 0, 5]]);
+    }
+
+    #[test]
+    fn straight_vertex_used_by_a_third_face_is_kept() {
+        // A third face ends at V1 (a T-junction): removing V1 would open a crack.
+        let d = data(vec![vec![0, 1, 2, 3, 4], vec![2, 1, 0, 5], vec![1, 6, 5]]);
+        let out = remove_straight_vertices(&d, 1e-9);
+        assert_eq!(out.faces, d.faces);
+    }
+
+    #[test]
+    fn weld_joins_identical_points_and_drops_slivers() {
+        let d = PolyhedronData {
+            vertices: vec![
+                [0.0, 0.0, 0.0],
+                [1.0, 0.0, 0.0],
+                [-0.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+            ],
+            faces: vec![vec![0, 1, 3], vec![2, 1, 0]],
+            face_names: Default::default(),
+        };
+        let w = weld(&d);
+        assert_eq!(w.vertices.len(), 3);
+        assert_eq!(w.faces, vec![vec![0, 1, 2]]);
+    }
+
+    #[test]
+    fn annulus_is_not_merged_into_a_ring() {
+        // A square ring of 8 triangles in z = 0 (outer 0..3, inner 4..7).
+        let s = |h: f64| [[-h, -h, 0.0], [h, -h, 0.0], [h, h, 0.0], [-h, h, 0.0]];
+        let mut vertices = s(2.0).to_vec();
+        vertices.extend(s(1.0));
+        let mut faces = Vec::new();
+        for k in 0..4 {
+            let l = (k + 1) % 4;
+            faces.push(vec![k, l, 4 + l]);
+            faces.push(vec![k, 4 + l, 4 + k]);
+        }
+        let d = PolyhedronData {
+            vertices,
+            faces,
+            face_names: Default::default(),
+        };
+        let m = merge_coplanar(&d, 1e-9);
+        assert!(m.faces.len() >= 2, "a ring is not a simple loop");
+        let total: usize = m.faces.iter().map(|f| f.len()).sum();
+        // Each piece is a simple loop: no vertex repeated within a face.
+        for f in &m.faces {
+            let mut g = f.clone();
+            g.sort_unstable();
+            g.dedup();
+            assert_eq!(g.len(), f.len());
+        }
+        assert!(total >= 8);
+    }
+}

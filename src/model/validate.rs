@@ -168,7 +168,7 @@ pub(crate) fn face_geometry(
         } else {
             0.0
         };
-        if !(width > tol.degeneracy * size) {
+        if width.is_nan() || width <= tol.degeneracy * size {
             return Err(ModelError::DegenerateFace { face: f, area });
         }
         let normal = Unit::new_normalize(nv);

@@ -14,7 +14,6 @@ pub fn parse_obj(text: &str, options: &ModelOptions) -> Result<PolyhedronData, M
         single_index: false,
         ignore_points: true,
         ignore_lines: true,
-        ..Default::default()
     };
     let mut reader = std::io::BufReader::new(text.as_bytes());
     let (models, _) =
