@@ -17,9 +17,9 @@ use crate::se3::Pose;
 
 /// A closed, outward-oriented polyhedral solid (one or more disjoint shells) with its boundary
 /// representation. Only [`Polyhedron::from_data`] and the loaders make one, so every
-/// `Polyhedron` has passed every check in [`validate`](super::validate).
+/// `Polyhedron` has passed every check in [`validate`].
 ///
-/// Feature numbering (deterministic, see [`topology`](super::topology)): faces in input order,
+/// Feature numbering (deterministic, see [`topology`]): faces in input order,
 /// edges in order of first appearance walking the faces, vertices in input order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Polyhedron {
@@ -41,7 +41,7 @@ impl Polyhedron {
         Self::from_data(data, &ModelOptions::default())
     }
 
-    /// Validates `data` (see [`validate`](super::validate) for the checks, in order) and builds
+    /// Validates `data` (see [`validate`] for the checks, in order) and builds
     /// the polyhedron: face planes, edges with their faces and convexity, vertex incidences,
     /// shells, volume and centroid.
     pub fn from_data(
@@ -294,7 +294,7 @@ impl Polyhedron {
             .count()
     }
 
-    /// Whether the solid is a single convex shell with no flat edges' worth of concavity.
+    /// Whether the solid is convex: a single shell without concave edges.
     pub fn is_convex(&self) -> bool {
         self.shells.len() == 1 && self.count_edges(Convexity::Concave) == 0
     }

@@ -405,11 +405,8 @@ fn merge_removes_straight_vertices_of_split_edges() {
 }
 
 #[test]
-fn merge_keeps_a_straight_vertex_used_by_three_faces() {
-    // Two boxes side by side sharing a face would be non-manifold; instead use a block whose
-    // top is split by a crease-free line into two faces that the merge must re-join, and check
-    // that the vertices on the outer edges (used by 3 faces before merging) survive only if
-    // still needed.
+fn polygonal_mesh_imports_unchanged() {
+    // A mesh that already has polygonal faces (an OBJ with n-gons) has nothing to merge.
     let l = fixture("l_block.json").to_data();
     let p = import::from_mesh(&l, &ModelOptions::for_import()).unwrap();
     assert_eq!(

@@ -4,7 +4,7 @@
 //!    coordinates; every face has ≥ 3 vertices, indices in range, no vertex twice; every vertex
 //!    used.
 //! 2. **Names**: each name refers to an existing face, is not empty, does not parse as a
-//!    [`FeatureId`](super::FeatureId), and no face has two names.
+//!    [`FeatureId`], and no face has two names.
 //! 3. **Faces**: each face has a well-defined plane (not degenerate/collinear), all its vertices
 //!    lie on that plane within [`Tolerances::planarity`]`· size`, and its boundary is simple (does
 //!    not cross or touch itself).

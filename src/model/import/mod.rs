@@ -1,7 +1,7 @@
 //! Reading models from files: JSON (exact faces) and the mesh formats OBJ, STL and OFF.
 //!
 //! A JSON model ([`PolyhedronData`]) is taken as written: its faces are the faces. A mesh file
-//! is usually triangulated, so [`from_mesh`] cleans it up first (see [`merge`](super::merge)):
+//! is usually triangulated, so [`from_mesh`] cleans it up first (see [`merge`]):
 //! weld bit-identical vertices → merge coplanar adjacent faces into simple polygons → remove
 //! straight vertices shared by exactly two faces → drop unused vertices; then it validates the
 //! result with [`Tolerances::for_import`](super::Tolerances::for_import)-style tolerances (the
