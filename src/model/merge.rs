@@ -92,6 +92,10 @@ fn plane(points: &[Point3<f64>], lp: &[usize]) -> Option<(Unit<Vector3<f64>>, f6
     if lp.len() < 3 || lp.iter().any(|&i| i >= points.len()) {
         return None;
     }
+    let distinct: HashSet<usize> = lp.iter().copied().collect();
+    if distinct.len() != lp.len() {
+        return None; // a repeated vertex: leave the face for validation to report
+    }
     let pts: Vec<Point3<f64>> = lp.iter().map(|&i| points[i]).collect();
     let n = Unit::try_new(geometry::newell(&pts), 0.0)?;
     let d = n.dot(&pts[0].coords);
@@ -150,6 +154,7 @@ pub fn merge_coplanar(data: &PolyhedronData, coplanarity: f64) -> PolyhedronData
             next.insert(lp[i], lp[(i + 1) % lp.len()]);
         }
         let mut verts: HashSet<usize> = lp.iter().copied().collect();
+        let mut members = vec![seed];
         loop {
             let mut candidates: Vec<usize> = next
                 .iter()
@@ -162,6 +167,7 @@ pub fn merge_coplanar(data: &PolyhedronData, coplanarity: f64) -> PolyhedronData
             for g in candidates {
                 if !assigned[g] && try_add(&mut next, &mut verts, &faces[g]) {
                     assigned[g] = true;
+                    members.push(g);
                     changed = true;
                 }
             }
@@ -169,24 +175,33 @@ pub fn merge_coplanar(data: &PolyhedronData, coplanarity: f64) -> PolyhedronData
                 break;
             }
         }
-        let start = lp.iter().copied().find(|v| next.contains_key(v));
-        let Some(start) = start else {
-            out_faces.push(lp.clone());
-            continue;
-        };
-        let mut loop_ = vec![start];
-        let mut v = next[&start];
-        while v != start && loop_.len() <= next.len() {
-            loop_.push(v);
-            v = next[&v];
+        match boundary_loop(&next, lp) {
+            Some(loop_) => out_faces.push(loop_),
+            // Cannot happen for a disk; keep the pieces unmerged rather than guess.
+            None => out_faces.extend(members.iter().map(|&g| faces[g].clone())),
         }
-        out_faces.push(loop_);
     }
     PolyhedronData {
         vertices: data.vertices.clone(),
         faces: out_faces,
         face_names: Default::default(),
     }
+}
+
+/// Walks the region boundary from the first vertex of the seed loop that lies on it; `None`
+/// if the boundary is not one closed loop through every boundary vertex.
+fn boundary_loop(next: &HashMap<usize, usize>, seed: &[usize]) -> Option<Vec<usize>> {
+    let start = seed.iter().copied().find(|v| next.contains_key(v))?;
+    let mut out = vec![start];
+    let mut v = *next.get(&start)?;
+    while v != start {
+        if out.len() >= next.len() {
+            return None;
+        }
+        out.push(v);
+        v = *next.get(&v)?;
+    }
+    (out.len() == next.len()).then_some(out)
 }
 
 /// Adds face loop `f` to the disk-shaped region with boundary `next` (vertex → next boundary
