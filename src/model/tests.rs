@@ -859,3 +859,28 @@ proptest! {
         prop_assert_eq!(m.count_edges(Convexity::Concave), p.count_edges(Convexity::Concave));
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Malformed input is an error, never a panic.
+    #[test]
+    fn parsers_do_not_panic(text in "(OFF|v|f|solid|facet|vertex|[0-9 .\\-\\n])*", bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        let o = ModelOptions::for_import();
+        let _ = import::from_off_str(&text, &o);
+        let _ = import::from_obj_str(&text, &o);
+        let _ = import::from_stl_bytes(text.as_bytes(), &o);
+        let _ = import::from_stl_bytes(&bytes, &o);
+        let _ = Polyhedron::from_json_str(&text);
+    }
+
+    /// Random index soups over the cube's vertices are rejected or accepted, never a panic.
+    #[test]
+    fn random_faces_do_not_panic(faces in prop::collection::vec(prop::collection::vec(0usize..10, 0..6), 0..12)) {
+        let mut d = cube_data();
+        d.face_names.clear();
+        d.faces = faces;
+        let _ = Polyhedron::new(d.clone());
+        let _ = import::from_mesh(&d, &ModelOptions::for_import());
+    }
+}
