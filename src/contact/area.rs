@@ -834,6 +834,33 @@ mod tests {
         assert_eq!(a.ecs.len(), 8);
     }
 
+    /// The same offset-squares overlap in a tilted plane: 4 ECs on the plane, area 1.
+    #[test]
+    fn face_face_in_a_tilted_plane() {
+        let rot = nalgebra::UnitQuaternion::from_euler_angles(0.3, -0.7, 1.1);
+        let shift = Vector3::new(0.2, -0.4, 1.5);
+        let map = |f: Vec<Point3<f64>>| -> Vec<Point3<f64>> {
+            f.iter().map(|p| rot * p + shift).collect()
+        };
+        let n = Unit::new_normalize(rot * Vector3::z());
+        let a = face_face_area(
+            &map(rect_down(1.0, 1.0, 3.0, 3.0)),
+            &map(rect(0.0, 0.0, 2.0, 2.0)),
+            &n,
+            TOL,
+        )
+        .unwrap();
+        assert_eq!(a.ecs.len(), 4);
+        assert!((a.area() - 1.0).abs() < 1e-12);
+        let origin = rot * Point3::origin() + shift;
+        for ec in &a.ecs {
+            assert!((ec.point - origin).dot(&n).abs() < 1e-12);
+            assert!((ec.normal.into_inner() - n.into_inner()).norm() < 1e-12);
+        }
+        let expected = rot * Point3::new(2.0, 2.0, 0.0) + shift;
+        assert!(a.ecs.iter().any(|ec| (ec.point - expected).norm() < 1e-9));
+    }
+
     #[test]
     fn smaller_face_inside_bigger_face_gives_its_vertices() {
         let fixed = rect(0.0, 0.0, 4.0, 4.0);

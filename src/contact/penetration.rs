@@ -572,6 +572,24 @@ mod tests {
         assert!(!p.penetrates);
     }
 
+    #[test]
+    fn tilted_cube_resting_on_an_edge() {
+        // Rotated 30° about y, lifted so its lowest edge lies on the slab's top face.
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 30f64.to_radians());
+        let c = cube();
+        let lowest = c
+            .vertices()
+            .iter()
+            .map(|v| (rot * v).z)
+            .fold(f64::INFINITY, f64::min);
+        let pose = Pose::from_parts(Translation3::new(0.0, 0.0, -lowest), rot);
+        assert!(!penetration_depth(&c, &pose, &slab(), &id(), TOL).penetrates);
+        let sunk = Pose::from_parts(Translation3::new(0.0, 0.0, -lowest - 2e-3), rot);
+        let p = penetration_depth(&c, &sunk, &slab(), &id(), TOL);
+        assert!(p.penetrates);
+        assert!((p.depth - 2e-3).abs() < 1e-9, "{p:?}");
+    }
+
     /// Floor z ∈ [−1, 0] and two walls x ∈ [−1, 0], y ∈ [−1, 0] up to z = 1: a 2 m cube minus
     /// the octant x, y, z > 0, i.e. a concave corner at the origin.
     fn corner() -> PenetrationSolid {
