@@ -282,7 +282,9 @@ pub struct Penetration {
 /// Whether solids `a` at `pose_a` and `b` at `pose_b` (both relative to a common frame, the
 /// environment's) penetrate by more than `tol` (see the module docs for the method and the
 /// tolerance semantics). Touching — coplanar faces, an edge on a face, a vertex on a face —
-/// is not penetration. A non-finite pose or tolerance gives "no penetration" with depth 0.
+/// is not penetration. A non-finite pose or tolerance cannot be shown free of penetration, so
+/// it is reported as penetrating with infinite depth and no witness: a validity check built on
+/// this function rejects it instead of accepting a NaN pose.
 pub fn penetration_depth(
     a: &PenetrationSolid,
     pose_a: &Pose,
@@ -290,9 +292,9 @@ pub fn penetration_depth(
     pose_b: &Pose,
     tol: f64,
 ) -> Penetration {
-    let none = Penetration {
-        penetrates: false,
-        depth: 0.0,
+    let unknown = Penetration {
+        penetrates: true,
+        depth: f64::INFINITY,
         witness: None,
     };
     let finite = |p: &Pose| {
@@ -300,7 +302,7 @@ pub fn penetration_depth(
             && p.rotation.coords.iter().all(|x| x.is_finite())
     };
     if !(tol.is_finite() && finite(pose_a) && finite(pose_b)) {
-        return none;
+        return unknown;
     }
     let tol = tol.max(0.0);
     let a_in_b = pose_b.inverse() * pose_a;
@@ -713,9 +715,10 @@ mod tests {
             Err(SolidError::BadIndex { .. })
         ));
         assert!(PenetrationSolid::new(vec![], &[]).is_err());
-        // A NaN pose is not a panic.
+        // A NaN pose is not a panic, and it is never reported as free.
         let nan = at(f64::NAN, 0.0, 0.0);
-        assert!(!penetration_depth(&c, &nan, &slab(), &id(), TOL).penetrates);
+        let p = penetration_depth(&c, &nan, &slab(), &id(), TOL);
+        assert!(p.penetrates && p.depth.is_infinite());
     }
 
     #[test]
