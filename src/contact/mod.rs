@@ -2,7 +2,23 @@
 //!
 //! * [`ElementaryContact`]: a point contact with a normal, the lowest-level description of a
 //!   contact formation (Fig. 2), and the input of the Compliant Task Generator.
+//! * [`PrincipalContact`] and [`PcKind`]: which feature of the manipulated object touches which
+//!   feature of the environment (Fig. 1); [`ContactFormation`]: a canonical set of PCs.
+//! * [`Constraints`]: the equality constraints a CF puts on the pose, with analytic Jacobians;
+//!   [`project`] moves a pose onto a CF's manifold (Newton steps, as OMPL's ProjectedStateSpace).
 
+pub mod constraint;
 mod elementary;
+pub mod error;
+pub mod formation;
+pub mod principal;
+pub mod projection;
+#[cfg(test)]
+mod test_models;
 
+pub use constraint::{Constraints, perturb};
 pub use elementary::ElementaryContact;
+pub use error::{ContactError, Side};
+pub use formation::ContactFormation;
+pub use principal::{PcKind, PrincipalContact, PrincipalContactSpec};
+pub use projection::{Projection, ProjectionError, ProjectionOptions, project};

@@ -1,0 +1,176 @@
+//! Projection of a pose onto a contact formation's manifold by Newton steps (DESIGN §5).
+//!
+//! As in OMPL's `ProjectedStateSpace` (Kingston, Moll & Kavraki), a pose `X` is pulled onto
+//! the implicit manifold `r(X) = 0` of a CF's [`Constraints`] by Gauss–Newton steps with the
+//! Jacobian's pseudo-inverse:
+//!
+//! ```text
+//! repeat:  r = r(X);  if ‖r‖∞ < tol: done
+//!          δ = −J⁺ r   (minimum-norm least-squares step)
+//!          X ← X ⊕ δ   (crate::contact::perturb: p += δp, R ← exp(δθ) R)
+//! ```
+//!
+//! **Scaling.** "Minimum norm" needs a metric on `δ = [δp; δθ]`, and metres and radians do not
+//! compare. The step minimises `‖δp‖² + L²‖δθ‖²` with `L` the moving object's characteristic
+//! length ([`Constraints::length`], its bounding-box diagonal): a rotation is counted by the
+//! distance a point at distance `L` from the origin moves. Concretely `J_s = J·diag(1,1,1,1/L,
+//! 1/L,1/L)`, `δ_s = −J_s⁺ r`, `δ = diag(1,1,1,1/L,1/L,1/L)·δ_s`.
+//!
+//! **Pseudo-inverse.** `J` is often rank deficient (several PCs constraining the same
+//! direction, e.g. edge-face + face-face on one face), and nalgebra's SVD returns wrong factors
+//! then (issues #1072, #1172). So `J_s⁺ r = Σ_{σ_i > τσ_1} v_i (v_iᵀ J_sᵀ r)/σ_i²` is taken from
+//! the eigenvectors `v_i` and eigenvalues `σ_i²` of the 6×6 Gram matrix `J_sᵀ J_s`.
+//!
+//! **Step limit.** A step is shortened (as a whole, keeping its direction) so that `‖δp‖ ≤ L`
+//! and `‖δθ‖ ≤` [`ProjectionOptions::max_rotation_step`]; this keeps Newton from jumping to a
+//! far branch of the manifold when started far from it.
+//!
+//! **Result.** [`project`] returns the converged [`Projection`] (pose, `‖r‖∞`, iteration
+//! count; a pose already on the manifold converges in 0 iterations and is returned unchanged),
+//! or [`ProjectionError::NotConverged`] with the best residual reached. Face-face orientation
+//! (anti-parallel normals) and inequalities are not checked: see
+//! [`Constraints::wrong_side_face_faces`].
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::se3::{Pose, Vector6};
+
+use super::constraint::{Constraints, RANK_TOLERANCE, perturb, scaled_gram_svd};
+use super::error::ContactError;
+
+/// Tuning of [`project`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProjectionOptions {
+    /// Converged when `‖r‖∞ < relative_tolerance · L` (m; `L` = [`Constraints::length`]).
+    pub relative_tolerance: f64,
+    /// The most Newton steps taken.
+    pub max_iterations: usize,
+    /// Relative singular-value threshold of the pseudo-inverse.
+    pub rank_tolerance: f64,
+    /// The largest rotation of one step (rad).
+    pub max_rotation_step: f64,
+}
+
+impl Default for ProjectionOptions {
+    /// `1e-10` relative tolerance, 50 iterations, [`RANK_TOLERANCE`], 0.5 rad steps.
+    fn default() -> Self {
+        ProjectionOptions {
+            relative_tolerance: 1e-10,
+            max_iterations: 50,
+            rank_tolerance: RANK_TOLERANCE,
+            max_rotation_step: 0.5,
+        }
+    }
+}
+
+/// A pose on the manifold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Projection {
+    /// The projected pose.
+    pub pose: Pose,
+    /// `‖r‖∞` at [`pose`](Self::pose) (m), below the tolerance.
+    pub residual: f64,
+    /// The Newton steps taken (0 when the start was already on the manifold).
+    pub iterations: usize,
+}
+
+/// Why [`project`] gave no pose on the manifold.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProjectionError {
+    /// The iteration cap was reached, or the steps stalled, above the tolerance — typically a
+    /// geometrically impossible CF, or a start too far from the manifold.
+    #[error(
+        "projection did not converge: residual {residual:.3e} m after {iterations} iterations \
+         (tolerance {tolerance:.3e} m)"
+    )]
+    NotConverged {
+        /// The smallest `‖r‖∞` reached (m).
+        residual: f64,
+        /// The steps taken.
+        iterations: usize,
+        /// The tolerance asked for (m).
+        tolerance: f64,
+        /// The pose with the smallest residual.
+        best: Pose,
+    },
+    /// The constraints could not be evaluated (parallel edges of an edge-edge PC, a
+    /// non-finite pose).
+    #[error("projection failed: {0}")]
+    Constraint(#[from] ContactError),
+}
+
+/// Projects `start` onto the manifold of `constraints` by Newton steps with the scaled
+/// pseudo-inverse (see the module docs).
+pub fn project(
+    constraints: &Constraints,
+    start: &Pose,
+    options: &ProjectionOptions,
+) -> Result<Projection, ProjectionError> {
+    let length = constraints.length();
+    let tolerance = options.relative_tolerance * length;
+    let max_rot = if options.max_rotation_step > 0.0 {
+        options.max_rotation_step
+    } else {
+        0.5
+    };
+    let mut pose = *start;
+    let mut r = DVector::zeros(0);
+    let mut j = DMatrix::zeros(0, 6);
+    let mut best = (f64::INFINITY, pose);
+    let mut iterations = 0;
+    loop {
+        constraints.evaluate_into(&pose, &mut r, &mut j)?;
+        let norm = r.amax();
+        if !norm.is_finite() {
+            break;
+        }
+        if norm < best.0 {
+            best = (norm, pose);
+        }
+        if norm < tolerance {
+            return Ok(Projection {
+                pose,
+                residual: norm,
+                iterations,
+            });
+        }
+        if iterations >= options.max_iterations {
+            break;
+        }
+        // J_sᵀ r, with J_s = J S.
+        let (v, s) = scaled_gram_svd(&j, length);
+        let mut jtr = Vector6::zeros();
+        for c in 0..6 {
+            let sc = if c < 3 { 1.0 } else { 1.0 / length };
+            jtr[c] = sc * j.column(c).dot(&r);
+        }
+        let cut = options.rank_tolerance * s[0];
+        let mut step = Vector6::zeros();
+        for i in 0..6 {
+            if s[i] > cut && s[i] > 0.0 {
+                let vi = v.column(i);
+                step -= vi * (vi.dot(&jtr) / (s[i] * s[i]));
+            }
+        }
+        for c in 3..6 {
+            step[c] /= length;
+        }
+        let dp = step.fixed_rows::<3>(0).norm();
+        let dth = step.fixed_rows::<3>(3).norm();
+        let shrink = (length / dp).min(max_rot / dth).min(1.0);
+        if !shrink.is_finite()
+            || !step.iter().all(|x| x.is_finite())
+            || dp + dth * length <= f64::EPSILON * length
+        {
+            break; // no step: stalled (e.g. inconsistent equations at a least-squares point)
+        }
+        pose = perturb(&pose, &(step * shrink));
+        iterations += 1;
+    }
+    Err(ProjectionError::NotConverged {
+        residual: best.0,
+        iterations,
+        tolerance,
+        best: best.1,
+    })
+}
