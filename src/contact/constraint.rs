@@ -397,3 +397,197 @@ pub(crate) fn rank_of(s: &Vector6, rel_tol: f64) -> usize {
     let cut = rel_tol * s[0];
     s.iter().filter(|&&x| x > cut && x > 0.0).count()
 }
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::contact::test_models::{corner, cube};
+    use nalgebra::UnitQuaternion;
+    use proptest::prelude::*;
+
+    /// Half the cube's edge.
+    pub const H: f64 = 0.125;
+
+    fn cf(text: &str) -> ContactFormation {
+        ContactFormation::parse(text, &cube(), &corner()).unwrap()
+    }
+
+    fn pose(p: [f64; 3], rot: UnitQuaternion<f64>) -> Pose {
+        Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot)
+    }
+
+    /// The cube's bottom edges: (bottom ∩ side_px) and (bottom ∩ side_nx).
+    fn bottom_edges() -> (usize, usize) {
+        let a = cube();
+        (
+            a.edge_between_faces(0, 3).unwrap(),
+            a.edge_between_faces(0, 5).unwrap(),
+        )
+    }
+
+    /// Table 1 of the paper for the cube in the corner: (CF, a touching pose, dim T).
+    pub fn table_1() -> Vec<(ContactFormation, Pose, usize)> {
+        let (e_px, e_nx) = bottom_edges();
+        let t = 30f64.to_radians();
+        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), t);
+        let lift = H * (t.cos() + t.sin());
+        let id = UnitQuaternion::identity();
+        vec![
+            (
+                cf(
+                    "{face-face(bottom,floor), face-face(side_nx,wall_x), face-face(side_ny,wall_y)}",
+                ),
+                pose([H, H, H], id),
+                0,
+            ),
+            (
+                cf("{face-face(bottom,floor), face-face(side_nx,wall_x)}"),
+                pose([H, 0.5, H], id),
+                1,
+            ),
+            (
+                cf(&format!(
+                    "{{edge-face(E{e_px},floor), edge-face(E{e_nx},wall_x)}}"
+                )),
+                pose([lift, 0.5, lift], tilt),
+                2,
+            ),
+            (cf("{face-face(bottom,floor)}"), pose([0.5, 0.5, H], id), 3),
+            (
+                cf(&format!("{{edge-face(E{e_px},floor)}}")),
+                pose([0.5, 0.5, lift], tilt),
+                4,
+            ),
+        ]
+    }
+
+    #[test]
+    fn table_1_manifold_dimensions_at_touching_poses() {
+        let (a, b) = (cube(), corner());
+        for (cf, x, dim) in table_1() {
+            let c = Constraints::new(&cf, &a, &b).unwrap();
+            let r = c.residual(&x).unwrap();
+            assert!(r.amax() < 1e-12, "{cf}: not touching, residual {r}");
+            assert_eq!(c.manifold_dimension(&x).unwrap(), dim, "{cf}");
+            assert!(c.wrong_side_face_faces(&x).is_empty(), "{cf}");
+        }
+    }
+
+    #[test]
+    fn free_space_has_six_dimensions() {
+        let c = Constraints::new(&ContactFormation::free(), &cube(), &corner()).unwrap();
+        assert!(c.is_empty());
+        assert_eq!(c.manifold_dimension(&Pose::identity()).unwrap(), 6);
+    }
+
+    #[test]
+    fn face_face_triple_is_max_area_and_wrong_side_is_flagged() {
+        let a = cube();
+        // A square: any max-area triple is three of its corners; the first in loop order wins.
+        let t = max_area_triple(&a, 0);
+        assert_eq!(t, [3, 2, 1]);
+        let c = Constraints::new(&cf("{face-face(top,floor)}"), &a, &corner()).unwrap();
+        // Top face in the floor plane with the cube below the floor: equations hold, side wrong.
+        let below = pose([0.5, 0.5, -H], UnitQuaternion::identity());
+        assert!(c.residual(&below).unwrap().amax() < 1e-12);
+        assert_eq!(c.wrong_side_face_faces(&below).len(), 1);
+        let flipped = pose(
+            [0.5, 0.5, H],
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI),
+        );
+        assert!(c.residual(&flipped).unwrap().amax() < 1e-12);
+        assert!(c.wrong_side_face_faces(&flipped).is_empty());
+    }
+
+    #[test]
+    fn parallel_edges_and_bad_poses_are_errors_not_panics() {
+        let (a, b) = (cube(), corner());
+        // Cube edge E(bottom ∩ side_px) is along y; the corner's floor/wall_x edge is along y.
+        let (e_px, _) = bottom_edges();
+        let fixed_y = (0..b.edges().len())
+            .find(|&e| b.edge_direction(e).y.abs() > 1.0 - 1e-12)
+            .unwrap();
+        let c =
+            Constraints::new(&cf(&format!("{{edge-edge(E{e_px},E{fixed_y})}}")), &a, &b).unwrap();
+        let e = c.residual(&Pose::identity()).unwrap_err();
+        assert!(matches!(e, ContactError::ParallelEdges { .. }), "{e}");
+        let mut nan = Pose::identity();
+        nan.translation.vector.x = f64::NAN;
+        assert_eq!(c.jacobian(&nan).unwrap_err(), ContactError::NonFinitePose);
+    }
+
+    /// A PC of `kind` with features picked by the two indices (modulo the feature counts).
+    fn pc_of(kind: PcKind, i: usize, k: usize) -> PrincipalContact {
+        let (a, b) = (cube(), corner());
+        let pick = |m: &Polyhedron, dim: usize, i: usize| match dim {
+            2 => FeatureId::Face(i % m.faces().len()),
+            1 => FeatureId::Edge(i % m.edges().len()),
+            _ => FeatureId::Vertex(i % m.vertices().len()),
+        };
+        let (da, db) = kind.dimensions();
+        PrincipalContact::new(kind, pick(&a, da, i), pick(&b, db, k)).unwrap()
+    }
+
+    fn arb_pose() -> impl Strategy<Value = Pose> {
+        (
+            prop::array::uniform3(-1.0f64..1.0),
+            prop::array::uniform3(-2.0f64..2.0),
+        )
+            .prop_map(|(p, w)| {
+                Isometry3::from_parts(
+                    Translation3::new(p[0], p[1], p[2]),
+                    so3::exp(&Vector3::new(w[0], w[1], w[2])),
+                )
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// Analytic Jacobians match central differences of the residual under `perturb`,
+        /// for every kind, at random poses.
+        #[test]
+        fn jacobians_match_finite_differences(
+            kind in prop::sample::select(PcKind::ALL.to_vec()),
+            i in 0usize..64, k in 0usize..64, x in arb_pose(),
+        ) {
+            let pc = pc_of(kind, i, k);
+            let c = Constraints::new(&ContactFormation::new([pc]), &cube(), &corner()).unwrap();
+            let j = match c.jacobian(&x) {
+                Ok(j) => j,
+                Err(ContactError::ParallelEdges { .. }) => return Ok(()),
+                Err(e) => panic!("{e}"),
+            };
+            prop_assert_eq!(j.shape(), (kind.equations(), 6));
+            if let Row::LineLine { u, w, .. } = &c.rows[0] {
+                // Finite differences are inaccurate near the singular parallel configuration.
+                prop_assume!((x.rotation * u).cross(w).norm() > 0.05);
+            }
+            let h = 1e-6;
+            for col in 0..6 {
+                let mut d = Vector6::zeros();
+                d[col] = h;
+                let fd = (c.residual(&perturb(&x, &d)).unwrap()
+                    - c.residual(&perturb(&x, &-d)).unwrap()) / (2.0 * h);
+                for row in 0..j.nrows() {
+                    let err = (fd[row] - j[(row, col)]).abs();
+                    prop_assert!(err < 1e-6 * (1.0 + j[(row, col)].abs()),
+                        "{} row {} col {}: analytic {} fd {}", pc, row, col, j[(row, col)], fd[row]);
+                }
+            }
+        }
+
+        /// A single PC removes as many freedoms as it has equations at a generic pose.
+        #[test]
+        fn single_pc_rank_is_its_equation_count(
+            kind in prop::sample::select(PcKind::ALL.to_vec()),
+            i in 0usize..64, k in 0usize..64, x in arb_pose(),
+        ) {
+            let pc = pc_of(kind, i, k);
+            let c = Constraints::new(&ContactFormation::new([pc]), &cube(), &corner()).unwrap();
+            if let Ok(dim) = c.manifold_dimension(&x) {
+                prop_assert_eq!(dim, 6 - kind.equations(), "{}", pc);
+            }
+        }
+    }
+}
