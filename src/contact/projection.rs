@@ -174,3 +174,87 @@ pub fn project(
         best: best.1,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::ContactFormation;
+    use crate::contact::constraint::tests::table_1;
+    use crate::contact::test_models::{corner, cube};
+    use crate::se3::pose_distance;
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+    use proptest::prelude::*;
+
+    #[test]
+    fn compliant_poses_project_in_zero_iterations() {
+        let (a, b) = (cube(), corner());
+        for (cf, x, _) in table_1() {
+            let c = Constraints::new(&cf, &a, &b).unwrap();
+            let p = project(&c, &x, &ProjectionOptions::default()).unwrap();
+            assert_eq!(p.iterations, 0, "{cf}");
+            assert_eq!(p.pose, x, "{cf}");
+        }
+    }
+
+    #[test]
+    fn impossible_formation_reports_not_converged() {
+        let (a, b) = (cube(), corner());
+        let cf = ContactFormation::parse("{face-face(top,floor), face-face(bottom,floor)}", &a, &b)
+            .unwrap();
+        let c = Constraints::new(&cf, &a, &b).unwrap();
+        let start = Isometry3::from_parts(
+            Translation3::new(0.5, 0.5, 0.3),
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.2),
+        );
+        match project(&c, &start, &ProjectionOptions::default()) {
+            Err(ProjectionError::NotConverged { residual, .. }) => {
+                assert!(residual > 0.1, "residual {residual}");
+            }
+            other => panic!("expected NotConverged, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn non_finite_start_is_an_error() {
+        let (a, b) = (cube(), corner());
+        let cf = ContactFormation::parse("{face-face(bottom,floor)}", &a, &b).unwrap();
+        let c = Constraints::new(&cf, &a, &b).unwrap();
+        let mut x = Pose::identity();
+        x.translation.vector.z = f64::INFINITY;
+        assert!(matches!(
+            project(&c, &x, &ProjectionOptions::default()),
+            Err(ProjectionError::Constraint(ContactError::NonFinitePose))
+        ));
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// Poses a few cm and degrees off a Table 1 configuration project back onto its
+        /// manifold, close to where they started, with the cube on the right side of its faces.
+        #[test]
+        fn perturbed_poses_project_onto_every_table_1_manifold(
+            which in 0usize..5,
+            dp in prop::array::uniform3(-0.04f64..0.04),
+            dth in prop::array::uniform3(-6f64..6.0),
+        ) {
+            let (a, b) = (cube(), corner());
+            let (cf, x0, _) = table_1().swap_remove(which);
+            let c = Constraints::new(&cf, &a, &b).unwrap();
+            let d = Vector6::new(
+                dp[0], dp[1], dp[2],
+                dth[0].to_radians(), dth[1].to_radians(), dth[2].to_radians(),
+            );
+            let start = perturb(&x0, &d);
+            let opts = ProjectionOptions::default();
+            let p = project(&c, &start, &opts).unwrap();
+            let tol = opts.relative_tolerance * c.length();
+            prop_assert!(p.residual < tol);
+            prop_assert!(c.residual(&p.pose).unwrap().amax() < tol);
+            prop_assert!(p.iterations <= 10, "{} iterations", p.iterations);
+            prop_assert!(c.wrong_side_face_faces(&p.pose).is_empty());
+            let (dt, dr) = pose_distance(&start, &p.pose);
+            prop_assert!(dt < 0.15 && dr < 0.3, "moved {dt} m, {dr} rad");
+        }
+    }
+}
