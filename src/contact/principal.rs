@@ -495,7 +495,7 @@ mod tests {
 
     #[test]
     fn ordering_is_kind_then_features() {
-        let mut v = vec![
+        let mut v = [
             PrincipalContact::from_features(FeatureId::Edge(2), FeatureId::Face(1)).unwrap(),
             PrincipalContact::from_features(FeatureId::Face(3), FeatureId::Face(0)).unwrap(),
             PrincipalContact::from_features(FeatureId::Face(1), FeatureId::Face(0)).unwrap(),
