@@ -227,6 +227,24 @@ mod tests {
         ));
     }
 
+    #[test]
+    fn step_is_minimum_norm() {
+        // Off the floor by 1 cm and shifted sideways: the projection moves only along z (the
+        // free directions x, y and the yaw are left alone), in one step.
+        let (a, b) = (cube(), corner());
+        let cf = ContactFormation::parse("{face-face(bottom,floor)}", &a, &b).unwrap();
+        let c = Constraints::new(&cf, &a, &b).unwrap();
+        let start = Isometry3::from_parts(
+            Translation3::new(0.53, 0.48, 0.135),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.3),
+        );
+        let p = project(&c, &start, &ProjectionOptions::default()).unwrap();
+        assert_eq!(p.iterations, 1);
+        let t = p.pose.translation.vector;
+        assert!((t - Vector3::new(0.53, 0.48, 0.125)).amax() < 1e-12, "{t}");
+        assert!(p.pose.rotation.angle_to(&start.rotation) < 1e-12);
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
 
@@ -255,6 +273,37 @@ mod tests {
             prop_assert!(c.wrong_side_face_faces(&p.pose).is_empty());
             let (dt, dr) = pose_distance(&start, &p.pose);
             prop_assert!(dt < 0.15 && dr < 0.3, "moved {dt} m, {dr} rad");
+        }
+
+        /// A single PC of any kind is reached from random poses anywhere near the corner
+        /// (edge-edge may instead meet its parallel singularity, which is a typed error).
+        #[test]
+        fn single_pcs_project_from_random_poses(
+            kind in prop::sample::select(crate::contact::PcKind::ALL.to_vec()),
+            i in 0usize..64, k in 0usize..64,
+            p in prop::array::uniform3(-1.0f64..1.0),
+            w in prop::array::uniform3(-2.0f64..2.0),
+        ) {
+            let (a, b) = (cube(), corner());
+            let pick = |m: &crate::model::Polyhedron, dim: usize, i: usize| match dim {
+                2 => crate::model::FeatureId::Face(i % m.faces().len()),
+                1 => crate::model::FeatureId::Edge(i % m.edges().len()),
+                _ => crate::model::FeatureId::Vertex(i % m.vertices().len()),
+            };
+            let (da, db) = kind.dimensions();
+            let pc = crate::contact::PrincipalContact::new(kind, pick(&a, da, i), pick(&b, db, k))
+                .unwrap();
+            let c = Constraints::new(&ContactFormation::new([pc]), &a, &b).unwrap();
+            let start = Isometry3::from_parts(
+                Translation3::new(p[0], p[1], p[2]),
+                crate::se3::so3::exp(&Vector3::new(w[0], w[1], w[2])),
+            );
+            match project(&c, &start, &ProjectionOptions::default()) {
+                Ok(r) => prop_assert!(c.residual(&r.pose).unwrap().amax() < 1e-10 * c.length()),
+                Err(ProjectionError::Constraint(ContactError::ParallelEdges { .. }))
+                    if kind == crate::contact::PcKind::EdgeEdge => {}
+                Err(e) => prop_assert!(false, "{pc}: {e}"),
+            }
         }
     }
 }
