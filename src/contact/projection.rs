@@ -30,6 +30,29 @@
 //! or [`ProjectionError::NotConverged`] with the best residual reached. Face-face orientation
 //! (anti-parallel normals) and inequalities are not checked: see
 //! [`Constraints::wrong_side_face_faces`].
+//!
+//! ## Example
+//!
+//! ```
+//! use cfplan::contact::{Constraints, ContactFormation, ProjectionOptions, project};
+//! use cfplan::model::Polyhedron;
+//! use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+//!
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/models");
+//! let cube = Polyhedron::load(format!("{dir}/cube_0.25.json")).unwrap();
+//! let corner = Polyhedron::load(format!("{dir}/corner.json")).unwrap();
+//! let cf = ContactFormation::parse(
+//!     "{face-face(bottom,floor), face-face(side_nx,wall_x)}", &cube, &corner).unwrap();
+//! let c = Constraints::new(&cf, &cube, &corner).unwrap();
+//! // A pose a few cm and degrees off: projected onto the 1-dimensional manifold (slide along y).
+//! let start = Isometry3::from_parts(
+//!     Translation3::new(0.15, 0.5, 0.1),
+//!     UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 0.05),
+//! );
+//! let p = project(&c, &start, &ProjectionOptions::default()).unwrap();
+//! assert!(c.residual(&p.pose).unwrap().amax() < 1e-10);
+//! assert_eq!(c.manifold_dimension(&p.pose).unwrap(), 1);
+//! ```
 
 use nalgebra::{DMatrix, DVector};
 
