@@ -2,15 +2,31 @@
 //!
 //! * [`ElementaryContact`]: a point contact with a normal, the lowest-level description of a
 //!   contact formation (Fig. 2), and the input of the Compliant Task Generator.
+//! * [`PrincipalContact`] and [`PcKind`]: which feature of the manipulated object touches which
+//!   feature of the environment (Fig. 1); [`ContactFormation`]: a canonical set of PCs.
+//! * [`Constraints`]: the equality constraints a CF puts on the pose, with analytic Jacobians;
+//!   [`project`] moves a pose onto a CF's manifold (Newton steps, as OMPL's ProjectedStateSpace).
 //! * [`area`]: the contacting area of each principal contact and the ECs on its boundary.
 //! * [`penetration`]: whether two (possibly non-convex) polyhedra overlap by more than a
-//!   tolerance, touching excluded.
+//!   tolerance, touching excluded (the only user of parry, through `parry_adapter`).
 
 pub mod area;
+pub mod constraint;
 mod elementary;
+pub mod error;
+pub mod formation;
 mod parry_adapter;
 pub mod penetration;
+pub mod principal;
+pub mod projection;
+#[cfg(test)]
+mod test_models;
 
 pub use area::{AreaError, AreaShape, ContactArea};
+pub use constraint::{Constraints, perturb};
 pub use elementary::ElementaryContact;
+pub use error::{ContactError, Side};
+pub use formation::ContactFormation;
 pub use penetration::{Penetration, PenetrationSolid, SolidError, penetration_depth};
+pub use principal::{PcKind, PrincipalContact, PrincipalContactSpec};
+pub use projection::{Projection, ProjectionError, ProjectionOptions, project};
