@@ -11,6 +11,7 @@
 //! | poses, twists, wrenches; exp/log, adjoint | [`se3`] | §3.2, eqs 1–3, 13, 17 |
 //! | polyhedral models, topology, validation, import | [`model`] | §2.1 |
 //! | principal contacts, contact formations, elementary contacts | [`contact`] | §2.1, Figs 1–2 |
+//! | the contact state graph: generation by relaxation, witnesses, exports | [`graph`] | §2.2 |
 //! | norms, magnitudes and the Compliant Task Generator | [`task_generator`] | §4, eqs 4–30 |
 //! | the hybrid force/velocity controller | [`control`] | §5, eqs 31–41 |
 //! | the simulated Kuka 361 arm | [`sim`] | §7.1 |
@@ -24,6 +25,7 @@
 
 pub mod contact;
 pub mod control;
+pub mod graph;
 pub mod linalg;
 pub mod model;
 pub mod se3;

@@ -1,0 +1,25 @@
+//! The contact state graph (paper §2.2; Xiao & Ji, IJRR 20(7), 2001).
+//!
+//! Nodes are feasible contact formations, each with a *witness* pose that the contact model
+//! classifies as exactly that CF; arcs join adjacent CFs, each with *evidence*: a short
+//! compliant motion from one CF into the other through poses of those two CFs only.
+//!
+//! Generation ([`generate`]) starts from locally most constrained CFs (seeds: a pose, or a CF
+//! by name) and relaxes contact constraints ([`relaxation`]): a face-face contact becomes an
+//! edge-face or face-edge contact on a boundary edge, an edge contact a vertex or edge-edge
+//! contact, and any contact may be removed — several at once, since one motion can relax more
+//! than one PC. A candidate is a node only when a witness is found near the parent's witness
+//! ([`witness`]); the graph is stored with petgraph and exported as JSON or DOT ([`export`]).
+//!
+//! The geometry is behind [`ContactOracle`], implemented by the contact model.
+
+pub mod export;
+mod generate;
+mod oracle;
+pub mod relaxation;
+pub mod witness;
+
+pub use generate::{
+    CfArc, CfNode, ContactStateGraph, GraphError, GraphOptions, Progress, Seed, generate,
+};
+pub use oracle::ContactOracle;

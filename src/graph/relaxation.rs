@@ -1,0 +1,197 @@
+//! The relaxation lattice of principal contacts (DESIGN.md §11) and the candidate CFs of a
+//! node.
+//!
+//! One PC relaxes to a less constrained PC on a boundary element of one of its features, or is
+//! removed:
+//!
+//! | PC | relaxes to |
+//! |---|---|
+//! | face-face(f_A, f_B) | edge-face(e, f_B) for e an edge of f_A; face-edge(f_A, e) for e an edge of f_B |
+//! | edge-face(e_A, f_B) | vertex-face(v, f_B) for v an end of e_A; edge-edge(e_A, e) for e an edge of f_B |
+//! | face-edge(f_A, e_B) | face-vertex(f_A, v) for v an end of e_B; edge-edge(e, e_B) for e an edge of f_A |
+//! | vertex-face, face-vertex, edge-edge | nothing (the PC is removed) |
+//!
+//! Edges between two coplanar faces ([`Convexity::Flat`], where the model split a face with a
+//! hole into simple polygons) are not geometric edges and never appear in a relaxation.
+//!
+//! A single motion can relax several PCs at once (yawing the cube in the corner turns both wall
+//! face-face contacts into edge-face contacts together), so the candidates of a CF are all
+//! combinations of relaxing any non-empty subset of its PCs — up to a configurable subset size.
+
+use crate::contact::{ContactFormation, PcKind, PrincipalContact};
+use crate::model::{Convexity, FeatureId, Polyhedron};
+
+/// The less constrained replacements of `pc`, each `Some(pc')`, plus `None` for removal.
+pub fn relaxations(
+    pc: &PrincipalContact,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
+) -> Vec<Option<PrincipalContact>> {
+    let mut out = vec![None];
+    let edges_of_face = |model: &Polyhedron, f: usize| -> Vec<usize> {
+        model.faces()[f]
+            .edges()
+            .iter()
+            .copied()
+            .filter(|&e| model.edges()[e].convexity() != Convexity::Flat)
+            .collect()
+    };
+    let ends = |model: &Polyhedron, e: usize| model.edges()[e].vertices();
+    let mut push = |kind, a, b| {
+        if let Ok(p) = PrincipalContact::new(kind, a, b) {
+            out.push(Some(p));
+        }
+    };
+    use FeatureId::{Edge, Face, Vertex};
+    match (pc.kind(), pc.moving(), pc.fixed()) {
+        (PcKind::FaceFace, Face(fa), Face(fb)) => {
+            for e in edges_of_face(moving, fa) {
+                push(PcKind::EdgeFace, Edge(e), Face(fb));
+            }
+            for e in edges_of_face(fixed, fb) {
+                push(PcKind::FaceEdge, Face(fa), Edge(e));
+            }
+        }
+        (PcKind::EdgeFace, Edge(ea), Face(fb)) => {
+            for v in ends(moving, ea) {
+                push(PcKind::VertexFace, Vertex(v), Face(fb));
+            }
+            for e in edges_of_face(fixed, fb) {
+                push(PcKind::EdgeEdge, Edge(ea), Edge(e));
+            }
+        }
+        (PcKind::FaceEdge, Face(fa), Edge(eb)) => {
+            for v in ends(fixed, eb) {
+                push(PcKind::FaceVertex, Face(fa), Vertex(v));
+            }
+            for e in edges_of_face(moving, fa) {
+                push(PcKind::EdgeEdge, Edge(e), Edge(eb));
+            }
+        }
+        _ => {}
+    }
+    out
+}
+
+/// The candidate CFs one relaxing motion can reach from `cf`: every CF obtained by relaxing a
+/// non-empty subset of at most `max_subset` of its PCs, each in every way of [`relaxations`].
+/// In a deterministic order (by subset, then by choice), without duplicates and without `cf`.
+pub fn candidates(
+    cf: &ContactFormation,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
+    max_subset: usize,
+) -> Vec<ContactFormation> {
+    let pcs: Vec<PrincipalContact> = cf.iter().copied().collect();
+    let options: Vec<Vec<Option<PrincipalContact>>> = pcs
+        .iter()
+        .map(|pc| relaxations(pc, moving, fixed))
+        .collect();
+    let mut out = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
+    let n = pcs.len();
+    // Subsets by increasing size, so that single relaxations come first.
+    let mut masks: Vec<u32> = (1..(1u32 << n.min(20))).collect();
+    masks.sort_by_key(|m| (m.count_ones(), *m));
+    for mask in masks {
+        if mask.count_ones() as usize > max_subset {
+            break;
+        }
+        let chosen: Vec<usize> = (0..n).filter(|i| mask & (1 << i) != 0).collect();
+        // Odometer over the choices of the chosen PCs.
+        let mut idx = vec![0usize; chosen.len()];
+        loop {
+            let mut next: Vec<PrincipalContact> = (0..n)
+                .filter(|i| mask & (1 << i) == 0)
+                .map(|i| pcs[i])
+                .collect();
+            for (k, &i) in chosen.iter().enumerate() {
+                if let Some(p) = options[i][idx[k]] {
+                    next.push(p);
+                }
+            }
+            let candidate = ContactFormation::new(next);
+            if candidate != *cf && seen.insert(candidate.clone()) {
+                out.push(candidate);
+            }
+            // Advance the odometer.
+            let mut k = 0;
+            while k < idx.len() {
+                idx[k] += 1;
+                if idx[k] < options[chosen[k]].len() {
+                    break;
+                }
+                idx[k] = 0;
+                k += 1;
+            }
+            if k == idx.len() {
+                break;
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn models() -> (Polyhedron, Polyhedron) {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/models/");
+        (
+            Polyhedron::load(format!("{dir}cube_0.25.json")).unwrap(),
+            Polyhedron::load(format!("{dir}corner.json")).unwrap(),
+        )
+    }
+
+    #[test]
+    fn face_face_relaxes_to_eight_edge_contacts_or_removal() {
+        let (cube, corner) = models();
+        let bottom = cube.feature("bottom").unwrap();
+        let floor = corner.feature("floor").unwrap();
+        let ff = PrincipalContact::new(PcKind::FaceFace, bottom, floor).unwrap();
+        let r = relaxations(&ff, &cube, &corner);
+        // Removal, 4 edges of the cube's square face, and the floor's non-flat edges.
+        assert!(r[0].is_none());
+        let edge_face = r
+            .iter()
+            .flatten()
+            .filter(|p| p.kind() == PcKind::EdgeFace)
+            .count();
+        assert_eq!(edge_face, 4);
+        let face_edge = r
+            .iter()
+            .flatten()
+            .filter(|p| p.kind() == PcKind::FaceEdge)
+            .count();
+        assert_eq!(
+            face_edge,
+            corner.faces()[corner.face_by_name("floor").unwrap()]
+                .edges()
+                .len()
+        );
+    }
+
+    #[test]
+    fn candidates_include_simultaneous_relaxations() {
+        let (cube, corner) = models();
+        let pc = |m: &str, f: &str| {
+            PrincipalContact::new(
+                PcKind::FaceFace,
+                cube.feature(m).unwrap(),
+                corner.feature(f).unwrap(),
+            )
+            .unwrap()
+        };
+        let cf = ContactFormation::new([pc("bottom", "floor"), pc("side_nx", "wall_x")]);
+        let single = candidates(&cf, &cube, &corner, 1);
+        let double = candidates(&cf, &cube, &corner, 2);
+        assert!(double.len() > single.len());
+        // Removing both PCs reaches free space only with simultaneous relaxation.
+        assert!(!single.iter().any(|c| c.is_free()));
+        assert!(double.iter().any(|c| c.is_free()));
+        assert!(double.iter().all(|c| c != &cf));
+        // Deterministic.
+        assert_eq!(double, candidates(&cf, &cube, &corner, 2));
+    }
+}

@@ -1,0 +1,321 @@
+//! Witness poses and adjacency evidence.
+//!
+//! A CF is a node only with a *witness*: a pose that the oracle classifies as exactly that CF.
+//! An arc CF → CF' is kept only with *evidence*: a short motion from the witness of CF to a
+//! witness of CF' through poses classified as CF or CF' only (the paper's definition of
+//! adjacency, §2.2).
+//!
+//! [`relax_into`] looks for both at once. From a CF-compliant pose X, the less constrained CF'
+//! still holds at X (its equality constraints are implied by CF's), so the search moves along
+//! the tangent space of CF' — the null space of its constraint Jacobian — a small step, projects
+//! back onto CF' (Newton, [`crate::contact::project`]) and asks the oracle. The first direction
+//! tried opens all of CF's constraints that CF' does not imply at once (a least-squares
+//! solve in the tangent space); then seeded random tangent directions and two step sizes.
+//! [`find_witness`] finds a first pose of a CF named by the user, from scratch.
+
+use nalgebra::{DMatrix, DVector, Unit, UnitQuaternion, Vector3};
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+
+use super::ContactOracle;
+use crate::contact::constraint::scaled_gram_svd;
+use crate::contact::{Constraints, ContactFormation, PcKind, ProjectionOptions, perturb, project};
+use crate::model::FeatureId;
+use crate::se3::{Pose, Vector6};
+
+/// Relative threshold separating the constraint Jacobian's null space from its range.
+const NULL_TOLERANCE: f64 = 1e-6;
+
+/// A motion from one CF into another.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Transition {
+    /// The CF reached (the target, or another CF met on the way).
+    pub cf: ContactFormation,
+    /// The pose reached: a witness of `cf`.
+    pub witness: Pose,
+    /// The poses of the motion, from the start pose to `witness`; each is classified as the
+    /// start CF or `cf`.
+    pub evidence: Vec<Pose>,
+}
+
+/// Tuning of the witness search.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchOptions {
+    /// Random tangent directions tried after the least-squares one.
+    pub random_directions: usize,
+    /// Step lengths as fractions of the oracle's length (the translation of the step, or the
+    /// arc length `L·θ` of its rotation).
+    pub step_fractions: [f64; 2],
+    /// Poses of evidence per transition (besides its two ends).
+    pub evidence_steps: usize,
+}
+
+impl Default for SearchOptions {
+    fn default() -> Self {
+        Self {
+            random_directions: 6,
+            step_fractions: [0.004, 0.02],
+            evidence_steps: 3,
+        }
+    }
+}
+
+/// Looks for a motion from `start` (a pose of `from`) into `target`, a relaxation of `from`.
+///
+/// Returns the transition into `target` if one is found. Transitions into *other* CFs met on
+/// the way (a pose that is neither `from` nor `target` but a valid CF) are pushed onto `others`
+/// — they are real adjacencies too.
+pub fn relax_into(
+    oracle: &dyn ContactOracle,
+    from: &ContactFormation,
+    start: &Pose,
+    target: &ContactFormation,
+    rng: &mut ChaCha8Rng,
+    options: &SearchOptions,
+    others: &mut Vec<Transition>,
+) -> Option<Transition> {
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let length = oracle.length();
+    let child = Constraints::new(target, moving, fixed).ok()?;
+    let parent = Constraints::new(from, moving, fixed).ok()?;
+    let null = tangent_basis(&child, start, length)?;
+    if null.ncols() == 0 {
+        return None;
+    }
+    let mut directions = Vec::with_capacity(options.random_directions + 1);
+    if let Some(d) = opening_direction(&parent, start, &null) {
+        directions.push(d);
+    }
+    for _ in 0..options.random_directions {
+        let z = DVector::from_fn(null.ncols(), |_, _| rng.random_range(-1.0..1.0));
+        let d: DVector<f64> = &null * z;
+        if d.norm() > 1e-9 {
+            directions.push(d.normalize());
+        }
+    }
+    for d in &directions {
+        for &fraction in &options.step_fractions {
+            let step = length * fraction;
+            let delta = unscale(d, length) * step;
+            let Ok(p) = project(
+                &child,
+                &perturb(start, &delta),
+                &ProjectionOptions::default(),
+            ) else {
+                continue;
+            };
+            let Some(reached) = oracle.classify(&p.pose) else {
+                continue;
+            };
+            if &reached == from {
+                continue;
+            }
+            let constraints = if &reached == target {
+                None
+            } else {
+                Constraints::new(&reached, moving, fixed).ok()
+            };
+            let along = constraints.as_ref().unwrap_or(&child);
+            let Some(evidence) = evidence(
+                oracle,
+                from,
+                &reached,
+                start,
+                &delta,
+                along,
+                options.evidence_steps,
+            ) else {
+                continue;
+            };
+            let t = Transition {
+                cf: reached.clone(),
+                witness: p.pose,
+                evidence,
+            };
+            if &reached == target {
+                return Some(t);
+            }
+            if !others.iter().any(|o| o.cf == t.cf) {
+                others.push(t);
+            }
+        }
+    }
+    None
+}
+
+/// The poses `start ⊕ (k/n)·delta`, projected onto `along`, for k = 0..=n, if each is classified
+/// as `from` or `to` (and the last as `to`).
+fn evidence(
+    oracle: &dyn ContactOracle,
+    from: &ContactFormation,
+    to: &ContactFormation,
+    start: &Pose,
+    delta: &Vector6,
+    along: &Constraints,
+    steps: usize,
+) -> Option<Vec<Pose>> {
+    let n = steps + 1;
+    let mut poses = vec![*start];
+    for k in 1..=n {
+        let x = perturb(start, &(delta * (k as f64 / n as f64)));
+        let x = project(along, &x, &ProjectionOptions::default()).ok()?.pose;
+        let cf = oracle.classify(&x)?;
+        if &cf != from && &cf != to || (k == n && &cf != to) {
+            return None;
+        }
+        poses.push(x);
+    }
+    Some(poses)
+}
+
+/// An orthonormal basis (in scaled coordinates `[δp; L·δθ]`) of the tangent space of the
+/// manifold of `constraints` at `pose`; `None` when the constraints cannot be evaluated.
+fn tangent_basis(constraints: &Constraints, pose: &Pose, length: f64) -> Option<DMatrix<f64>> {
+    if constraints.is_empty() {
+        return Some(DMatrix::identity(6, 6));
+    }
+    let j = constraints.jacobian(pose).ok()?;
+    let (v, s) = scaled_gram_svd(&j, length);
+    let cut = NULL_TOLERANCE * s[0].max(f64::MIN_POSITIVE);
+    let cols: Vec<usize> = (0..6).filter(|&k| s[k] <= cut).collect();
+    Some(DMatrix::from_fn(6, cols.len(), |r, c| v[(r, cols[c])]))
+}
+
+/// The tangent direction that opens every constraint row of `parent` not already fixed by the
+/// tangent space: least squares of `G N z = 1` over the rows that move.
+fn opening_direction(
+    parent: &Constraints,
+    pose: &Pose,
+    null: &DMatrix<f64>,
+) -> Option<DVector<f64>> {
+    let g = parent.jacobian(pose).ok()?;
+    let length = parent.length();
+    // G in scaled coordinates: rotation columns times L.
+    let gs = DMatrix::from_fn(g.nrows(), 6, |r, c| {
+        g[(r, c)] * if c < 3 { 1.0 } else { length }
+    });
+    let a = &gs * null;
+    let rows: Vec<usize> = (0..a.nrows()).filter(|&r| a.row(r).norm() > 1e-9).collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let a = DMatrix::from_fn(rows.len(), a.ncols(), |r, c| a[(rows[r], c)]);
+    let b = DVector::from_element(rows.len(), 1.0);
+    // Minimum-norm least squares via the normal equations (a has ≤ 6 columns).
+    let ata = a.transpose() * &a;
+    let k = ata.nrows();
+    let mut m6 = crate::se3::Matrix6::zeros();
+    m6.view_mut((0, 0), (k, k)).copy_from(&ata);
+    let pinv = crate::linalg::pseudo_inverse(&m6, 1e-9);
+    let rhs = a.transpose() * b;
+    let z = DVector::from_fn(k, |r, _| (0..k).map(|c| pinv[(r, c)] * rhs[c]).sum::<f64>());
+    let d = null * z;
+    (d.norm() > 1e-12).then(|| d.normalize())
+}
+
+/// Scaled `[δp; L·δθ]` back to `[δp; δθ]`.
+fn unscale(d: &DVector<f64>, length: f64) -> Vector6 {
+    Vector6::new(
+        d[0],
+        d[1],
+        d[2],
+        d[3] / length,
+        d[4] / length,
+        d[5] / length,
+    )
+}
+
+/// Finds a pose classified as exactly `cf`, from scratch (for a CF named by the user without
+/// a pose). Starting poses put the first face-face (else any) PC's moving feature on its fixed
+/// feature with the faces' normals opposed, at several yaws, then random ones; each is projected
+/// onto `cf` and classified.
+pub fn find_witness(
+    oracle: &dyn ContactOracle,
+    cf: &ContactFormation,
+    hint: Option<&Pose>,
+    rng: &mut ChaCha8Rng,
+    tries: usize,
+) -> Option<Pose> {
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let constraints = Constraints::new(cf, moving, fixed).ok()?;
+    let check = |x: &Pose| -> Option<Pose> {
+        let p = project(&constraints, x, &ProjectionOptions::default()).ok()?;
+        (oracle.classify(&p.pose).as_ref() == Some(cf)).then_some(p.pose)
+    };
+    if let Some(h) = hint {
+        if let Some(x) = check(h) {
+            return Some(x);
+        }
+    }
+    let anchor = cf
+        .iter()
+        .find(|pc| pc.kind() == PcKind::FaceFace)
+        .or_else(|| cf.iter().next());
+    let point_of = |model: &crate::model::Polyhedron, f: FeatureId| match f {
+        FeatureId::Face(i) => model.faces()[i].centroid(),
+        FeatureId::Edge(e) => {
+            let [a, b] = model.edge_points(e);
+            nalgebra::center(&a, &b)
+        }
+        FeatureId::Vertex(v) => model.position(v),
+    };
+    for k in 0..tries {
+        let rotation = match anchor {
+            Some(pc) => match (pc.moving(), pc.fixed()) {
+                (FeatureId::Face(a), FeatureId::Face(b)) => {
+                    let na = moving.faces()[a].normal();
+                    let nb = fixed.faces()[b].normal();
+                    let align = UnitQuaternion::rotation_between(&na, &(-nb.into_inner()))
+                        .unwrap_or_else(|| {
+                            UnitQuaternion::from_axis_angle(
+                                &any_perpendicular(&na),
+                                std::f64::consts::PI,
+                            )
+                        });
+                    let yaw = if k < 8 {
+                        k as f64 * std::f64::consts::FRAC_PI_4
+                    } else {
+                        rng.random_range(0.0..std::f64::consts::TAU)
+                    };
+                    UnitQuaternion::from_axis_angle(&nb, yaw) * align
+                }
+                _ => random_rotation(rng),
+            },
+            None => random_rotation(rng),
+        };
+        let translation = match anchor {
+            Some(pc) => {
+                point_of(fixed, pc.fixed()).coords - rotation * point_of(moving, pc.moving()).coords
+            }
+            None => fixed.centroid().coords,
+        };
+        let x = Pose::from_parts(translation.into(), rotation);
+        if let Some(w) = check(&x) {
+            return Some(w);
+        }
+    }
+    None
+}
+
+fn any_perpendicular(n: &Unit<Vector3<f64>>) -> Unit<Vector3<f64>> {
+    let a = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    Unit::new_normalize(n.cross(&a))
+}
+
+fn random_rotation(rng: &mut ChaCha8Rng) -> UnitQuaternion<f64> {
+    let q = nalgebra::Quaternion::new(
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+    );
+    if q.norm() < 1e-6 {
+        UnitQuaternion::identity()
+    } else {
+        UnitQuaternion::from_quaternion(q)
+    }
+}
