@@ -160,7 +160,12 @@ fn evidence(
         let x = perturb(start, &(delta * (k as f64 / n as f64)));
         let x = project(along, &x, &ProjectionOptions::default()).ok()?.pose;
         let cf = oracle.classify(&x)?;
-        if &cf != from && &cf != to || (k == n && &cf != to) {
+        let allowed = if k == n {
+            &cf == to
+        } else {
+            &cf == from || &cf == to
+        };
+        if !allowed {
             return None;
         }
         poses.push(x);
