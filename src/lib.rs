@@ -12,6 +12,7 @@
 //! | polyhedral models, topology, validation, import | [`model`] | §2.1 |
 //! | principal contacts, contact formations, elementary contacts | [`contact`] | §2.1, Figs 1–2 |
 //! | the contact state graph: generation by relaxation, witnesses, exports | [`graph`] | §2.2 |
+//! | compliant path planning: CF sequence, manifold PRM, transitions | [`planner`] | §3.1, §6.2 |
 //! | norms, magnitudes and the Compliant Task Generator | [`task_generator`] | §4, eqs 4–30 |
 //! | the hybrid force/velocity controller | [`control`] | §5, eqs 31–41 |
 //! | the simulated Kuka 361 arm | [`sim`] | §7.1 |
@@ -28,6 +29,7 @@ pub mod control;
 pub mod graph;
 pub mod linalg;
 pub mod model;
+pub mod planner;
 pub mod se3;
 pub mod sim;
 pub mod task;
