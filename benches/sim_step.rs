@@ -3,35 +3,15 @@
 //!
 //! A counting global allocator checks first that the tick allocates nothing.
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use cfplan::se3::{Frame, Twist};
 use cfplan::sim::{Kuka361, SimulatedArm};
 use criterion::{Criterion, criterion_group, criterion_main};
+
+#[path = "support/alloc_counter.rs"]
+mod alloc_counter;
 use nalgebra::Vector3;
-
-/// The system allocator, counting allocations.
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator unchanged.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 fn sim_step(c: &mut Criterion) {
     let mut arm = SimulatedArm::default();
@@ -42,12 +22,12 @@ fn sim_step(c: &mut Criterion) {
         Frame::RobotBase,
         p0,
     );
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    for _ in 0..1000 {
-        black_box(arm.step_twist(&t, 1e-3).unwrap());
-        black_box((arm.flange_pose(), arm.flange_twist()));
-    }
-    let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+    let allocated = alloc_counter::allocations(|| {
+        for _ in 0..1000 {
+            black_box(arm.step_twist(&t, 1e-3).unwrap());
+            black_box((arm.flange_pose(), arm.flange_twist()));
+        }
+    });
     assert_eq!(allocated, 0, "the simulation tick allocated");
     println!("sim tick: 0 allocations in 1000 steps");
     c.bench_function("sim_step_twist", |b| {

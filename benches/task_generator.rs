@@ -6,12 +6,24 @@ use std::hint::black_box;
 use cfplan::task::ExplicitPathTask;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
+#[path = "support/alloc_counter.rs"]
+mod alloc_counter;
+
 const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
 
 fn bench(c: &mut Criterion) {
     let task = ExplicitPathTask::from_json(DEMO).unwrap();
     let ctg = task.generate().unwrap();
     let n = ctg.setpoint_count();
+    // Generating setpoints must not touch the heap (the iterator yields values).
+    let mut it = ctg.setpoints();
+    let allocated = alloc_counter::allocations(|| {
+        for sp in it.by_ref() {
+            black_box(sp);
+        }
+    });
+    assert_eq!(allocated, 0, "setpoint generation allocated");
+    println!("setpoint stream: 0 allocations for {n} setpoints");
 
     let mut g = c.benchmark_group("task_generator");
     g.throughput(Throughput::Elements(n));
