@@ -344,10 +344,15 @@ impl Polyhedron {
         }
     }
 
-    /// Resolves a feature id (`"F3"`, `"E7"`, `"V0"`) or a face name (`"floor"`) to a
-    /// [`FeatureId`] of this polyhedron; an unknown name or an out-of-range id is a
+    /// Resolves a feature id (`"F3"`, `"E7"`, `"V0"`), a face name (`"floor"`), or features
+    /// named by the faces that meet there — `"bottom/side_px"` for the edge between two faces,
+    /// `"bottom/side_px/side_py"` for the vertex common to three or more — to a [`FeatureId`]
+    /// of this polyhedron; an unknown name or an out-of-range id is a
     /// [`ModelError::UnknownFeature`] that lists what exists.
     pub fn feature(&self, query: &str) -> Result<FeatureId, ModelError> {
+        if query.contains('/') {
+            return self.feature_between_faces(query);
+        }
         if let Some(f) = self.face_by_name(query) {
             return Ok(FeatureId::Face(f));
         }
@@ -380,14 +385,72 @@ impl Polyhedron {
         }
     }
 
-    /// A feature's display name: the face name if it has one, else its id (`"floor"`, `"E3"`).
+    /// `"a/b"` (the edge between faces a and b) or `"a/b/c…"` (the vertex common to all the
+    /// faces) for [`feature`](Self::feature).
+    fn feature_between_faces(&self, query: &str) -> Result<FeatureId, ModelError> {
+        let unknown = |reason: String| ModelError::UnknownFeature {
+            query: query.to_string(),
+            reason,
+        };
+        let mut faces = Vec::new();
+        for part in query.split('/') {
+            match self.feature(part.trim())? {
+                FeatureId::Face(f) => faces.push(f),
+                other => {
+                    return Err(unknown(format!(
+                        "{part:?} is {other}, not a face; name an edge by its two faces and a \
+                         vertex by three or more"
+                    )));
+                }
+            }
+        }
+        match faces.len() {
+            2 => self
+                .edge_between_faces(faces[0], faces[1])
+                .map(FeatureId::Edge)
+                .ok_or_else(|| unknown("those two faces do not share an edge".into())),
+            n if n >= 3 => {
+                let common: Vec<usize> = self.faces[faces[0]]
+                    .vertices()
+                    .iter()
+                    .copied()
+                    .filter(|v| {
+                        faces[1..]
+                            .iter()
+                            .all(|&f| self.faces[f].vertices().contains(v))
+                    })
+                    .collect();
+                match common.as_slice() {
+                    [v] => Ok(FeatureId::Vertex(*v)),
+                    [] => Err(unknown("those faces have no common vertex".into())),
+                    _ => Err(unknown("those faces share more than one vertex".into())),
+                }
+            }
+            _ => Err(unknown("name at least two faces".into())),
+        }
+    }
+
+    /// A feature's display name: the face name if it has one; for an edge whose two faces are
+    /// named, `"a/b"`; for a vertex all of whose faces are named, `"a/b/c…"`; else its id
+    /// (`"floor"`, `"bottom/side_px"`, `"E3"`). Every label resolves back through
+    /// [`feature`](Self::feature).
     pub fn feature_label(&self, id: FeatureId) -> String {
-        match id {
-            FeatureId::Face(f) => self
-                .faces
-                .get(f)
-                .and_then(|face| face.name.clone())
-                .unwrap_or_else(|| id.to_string()),
+        let name = |f: usize| self.faces.get(f).and_then(|face| face.name.clone());
+        let joined = |faces: &[usize]| -> Option<String> {
+            let names: Option<Vec<String>> = faces.iter().map(|&f| name(f)).collect();
+            names.map(|n| n.join("/"))
+        };
+        let label = match id {
+            FeatureId::Face(f) => name(f),
+            FeatureId::Edge(e) => self.edges.get(e).and_then(|edge| joined(&edge.faces())),
+            FeatureId::Vertex(v) => self
+                .vertices
+                .get(v)
+                .filter(|vertex| vertex.faces().len() >= 3)
+                .and_then(|vertex| joined(vertex.faces())),
+        };
+        match label {
+            Some(l) if self.feature(&l) == Ok(id) => l,
             _ => id.to_string(),
         }
     }

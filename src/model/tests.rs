@@ -185,8 +185,54 @@ fn adjacency_queries() {
     assert!(!c.incident(FeatureId::Face(0), FeatureId::Face(1)));
     assert_eq!(c.features().count(), 26);
     assert_eq!(c.feature_label(FeatureId::Face(top)), "top");
-    assert_eq!(c.feature_label(FeatureId::Edge(3)), "E3");
     assert_eq!(c.edge_index().len(), 12);
+}
+
+#[test]
+fn edges_and_vertices_named_by_their_faces() {
+    let c = fixture("cube_0.25.json");
+    // Every edge and vertex of the fully named cube has a label of face names that
+    // resolves back to it.
+    for id in c.features() {
+        let label = c.feature_label(id);
+        assert!(
+            !label.starts_with('E') && !label.starts_with('V'),
+            "{id}: {label}"
+        );
+        assert_eq!(c.feature(&label), Ok(id), "{label}");
+    }
+    let FeatureId::Edge(e) = c.feature("bottom/side_px").unwrap() else {
+        panic!("an edge")
+    };
+    let [a, b] = c.edge_points(e);
+    assert_relative_eq!(a.x, 0.125);
+    assert_relative_eq!(b.z, -0.125);
+    assert_eq!(c.feature("side_px/bottom"), c.feature("bottom/side_px"));
+    let v = c.feature("bottom/side_px/side_py").unwrap();
+    assert_eq!(c.feature("side_py/side_px/bottom"), Ok(v));
+    // Clear errors: opposite faces, a face that does not exist, an edge among the parts.
+    for bad in [
+        "bottom/top",
+        "bottom/nope",
+        "bottom/E3",
+        "bottom/side_px/side_nx",
+    ] {
+        let err = c.feature(bad).unwrap_err().to_string();
+        assert!(
+            err.contains(bad.split('/').next().unwrap()) || err.contains("nope"),
+            "{err}"
+        );
+    }
+    // A model without names keeps ids.
+    let corner = fixture("corner.json");
+    let unnamed = corner.edges().iter().position(|e| {
+        e.faces()
+            .iter()
+            .any(|&f| corner.faces()[f].name().is_none())
+    });
+    if let Some(e) = unnamed {
+        assert_eq!(corner.feature_label(FeatureId::Edge(e)), format!("E{e}"));
+    }
 }
 
 #[test]
