@@ -9,24 +9,39 @@
 //! * [`area`]: the contacting area of each principal contact and the ECs on its boundary.
 //! * [`penetration`]: whether two (possibly non-convex) polyhedra overlap by more than a
 //!   tolerance, touching excluded (the only user of parry, through `parry_adapter`).
+//! * [`scene`]: a [`ContactScene`] — the two bodies prepared once, with the tolerances that
+//!   decide when a contact holds.
+//! * [`classify`](mod@classify): the CF at a pose (touching pairs reduced by the
+//!   boundary-element rule; degenerate contacts and penetration reported).
+//! * [`feasibility`]: the inequality checks that make a PC real, and CF compliance of a pose.
+//! * [`elementary_contacts`](mod@elementary_contacts): the ECs of a CF at a pose, from the real
+//!   geometry (Fig. 2), for the task generator.
 
 pub mod area;
+pub mod classify;
 pub mod constraint;
 mod elementary;
+pub mod elementary_contacts;
 pub mod error;
+pub mod feasibility;
 pub mod formation;
 mod parry_adapter;
 pub mod penetration;
 pub mod principal;
 pub mod projection;
+pub mod scene;
 #[cfg(test)]
 mod test_models;
 
 pub use area::{AreaError, AreaShape, ContactArea};
+pub use classify::{Classification, DegenerateContact, DegenerateKind, PcFailure, classify};
 pub use constraint::{Constraints, perturb};
 pub use elementary::ElementaryContact;
+pub use elementary_contacts::{contact_areas, elementary_contacts};
 pub use error::{ContactError, Side};
+pub use feasibility::{Violation, check_compliance, inequality_violations, is_compliant};
 pub use formation::ContactFormation;
 pub use penetration::{Penetration, PenetrationSolid, SolidError, penetration_depth};
 pub use principal::{PcKind, PrincipalContact, PrincipalContactSpec};
 pub use projection::{Projection, ProjectionError, ProjectionOptions, project};
+pub use scene::{ContactScene, SceneError, SceneTolerances};

@@ -1,0 +1,748 @@
+//! Classification: which contact formation holds at a pose (paper §2.1; DESIGN.md §3).
+//!
+//! [`classify`] answers "in which CF is the object at pose `X`?" in three steps.
+//!
+//! **1. Touching pairs.** Every pair (feature `a` of the object A, feature `b` of the
+//! environment B) is tested for touching *through the relative interiors* of both features:
+//! there must be contact points that are interior to `a` and interior to `b`. With the scene's
+//! distance tolerance `ε` and angle tolerance `α` ([`ContactScene`]):
+//!
+//! | pair            | test                                                                                   |
+//! |-----------------|----------------------------------------------------------------------------------------|
+//! | face-face       | normals anti-parallel within `α`, every vertex of `a` within `ε` of `b`'s plane, the two polygons overlap with positive area (pieces thinner than `ε` discarded) |
+//! | edge-face       | both end points within `ε` of the face's plane, a piece of the edge longer than `ε` lies inside the face, away (> `ε`) from its boundary |
+//! | vertex-face     | the vertex within `ε` of the plane, inside the polygon and farther than `ε` from its boundary |
+//! | edge-edge       | not parallel (`sin` of the angle > `α`), the lines within `ε`, the crossing farther than `ε` from all four end points |
+//! | face-edge, face-vertex | as edge-face, vertex-face with the roles swapped                                 |
+//! | vertex-vertex   | within `ε` (degenerate)                                                                |
+//! | vertex-edge, edge-vertex | within `ε` of the segment, farther than `ε` from its end points (degenerate)   |
+//! | parallel edges  | collinear within `ε`, overlapping over more than `ε` (degenerate: neither edge-edge nor one of the six kinds) |
+//!
+//! "Boundary" means the boundary made of *feature* edges: flat edges (between coplanar faces
+//! of a split face) are not features and a point on them is interior to both faces (see
+//! [`scene`](crate::contact::scene)).
+//!
+//! **2. Boundary-element rule.** A principal contact joins elements that are not boundary
+//! elements of other contacting elements (paper §2.1). When a cube's bottom face lies on the
+//! floor, the bottom's four edges and four vertices also touch the floor, and the floor's edges
+//! may touch the cube's edges; only face-face(bottom, floor) is a PC. Implemented as: with
+//! `cl(x)` the feature `x` together with its transitive boundary (a face's edges and vertices,
+//! an edge's end vertices), a touching pair `(a, b)` is **dropped** when there is another
+//! touching pair `(a', b') ≠ (a, b)` with `a ∈ cl(a')` and `b ∈ cl(b')`. So a vertex-face
+//! pair is dropped when an edge or face containing the vertex touches the same face (or a face
+//! whose closure contains it); an edge-edge crossing of two edges of a face-face contact is
+//! dropped; a face's edge lying on a face is an edge-face PC only when neither face next to the
+//! edge is in face contact with that face. The pairs are tested through interiors (step 1), so
+//! a vertex touching an edge's interior is a vertex-edge pair, never an edge-edge or
+//! vertex-face pair.
+//!
+//! **3. Degenerate contacts.** Surviving vertex-vertex, vertex-edge, edge-vertex and
+//! parallel-edge pairs are not principal contacts of the six supported kinds; they are listed in
+//! [`Classification::degenerate`] (never silently dropped or turned into something else), and
+//! [`Classification::regular`] turns them into an error.
+//!
+//! The penetration test of the scene is run as well ([`Classification::penetration`]): a pose
+//! with penetration has no CF in the paper's sense, but its touching set is still reported.
+
+use std::collections::HashMap;
+use std::fmt;
+
+use nalgebra::{Point3, Unit, Vector3};
+
+use crate::model::{FeatureId, Polyhedron};
+use crate::se3::Pose;
+
+use super::area::{edge_face_area, face_face_area};
+use super::formation::ContactFormation;
+use super::penetration::Penetration;
+use super::principal::{PcKind, PrincipalContact};
+use super::scene::{
+    ContactScene, Placed, SceneError, check_pose, closure, is_contact_edge, is_contact_vertex,
+};
+
+/// A degenerate kind of contact, outside the six supported principal-contact kinds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum DegenerateKind {
+    /// A vertex of the object on a vertex of the environment.
+    VertexVertex,
+    /// A vertex of the object on the interior of an environment edge.
+    VertexEdge,
+    /// An environment vertex on the interior of an object edge.
+    EdgeVertex,
+    /// Two parallel edges touching along a segment.
+    ParallelEdges,
+}
+
+impl DegenerateKind {
+    /// `"vertex-vertex"`, `"vertex-edge"`, `"edge-vertex"` or `"parallel edge-edge"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            DegenerateKind::VertexVertex => "vertex-vertex",
+            DegenerateKind::VertexEdge => "vertex-edge",
+            DegenerateKind::EdgeVertex => "edge-vertex",
+            DegenerateKind::ParallelEdges => "parallel edge-edge",
+        }
+    }
+}
+
+/// A degenerate contact found at a pose: its kind and the two features.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct DegenerateContact {
+    /// The kind.
+    pub kind: DegenerateKind,
+    /// The object's feature.
+    pub moving: FeatureId,
+    /// The environment's feature.
+    pub fixed: FeatureId,
+}
+
+impl fmt::Display for DegenerateContact {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}({},{})", self.kind.as_str(), self.moving, self.fixed)
+    }
+}
+
+/// Why a pair of features does not touch in the sense of a principal contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PcFailure {
+    /// A point that must lie on a plane is this far (m, signed) from it.
+    OffPlane {
+        /// The signed distance.
+        distance: f64,
+    },
+    /// The face normals are this far (rad) from anti-parallel.
+    NotAntiParallel {
+        /// The angle between one normal and the negated other.
+        angle: f64,
+    },
+    /// The vertex lies outside the face polygon.
+    OutsideFace,
+    /// The vertex lies on the face's boundary (a lower, degenerate or different contact).
+    OnFaceBoundary,
+    /// The edge or face does not overlap the face in a region of positive measure interior to
+    /// it.
+    NoOverlap,
+    /// The two edges are parallel (no crossing point).
+    ParallelEdges,
+    /// The lines of the two edges are this far apart (m).
+    EdgesApart {
+        /// The distance between the lines.
+        distance: f64,
+    },
+    /// The crossing of the two edges is not strictly inside both segments.
+    CrossingOutside,
+    /// A feature is a flat edge or a vertex with only flat edges (not a contact feature).
+    NotAFeature,
+}
+
+impl fmt::Display for PcFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PcFailure::OffPlane { distance } => {
+                write!(f, "a point is {distance:.3e} m off the plane")
+            }
+            PcFailure::NotAntiParallel { angle } => {
+                write!(f, "the face normals are {angle:.3e} rad from anti-parallel")
+            }
+            PcFailure::OutsideFace => f.write_str("the vertex is outside the face"),
+            PcFailure::OnFaceBoundary => f.write_str("the vertex is on the face's boundary"),
+            PcFailure::NoOverlap => f.write_str("no overlap of positive measure"),
+            PcFailure::ParallelEdges => f.write_str("the edges are parallel"),
+            PcFailure::EdgesApart { distance } => write!(f, "the edges are {distance:.3e} m apart"),
+            PcFailure::CrossingOutside => {
+                f.write_str("the edges' crossing is not strictly inside both edges")
+            }
+            PcFailure::NotAFeature => f.write_str("a flat edge is not a contact feature"),
+        }
+    }
+}
+
+/// The contact formation that holds at a pose, with the degenerate contacts and penetration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Classification {
+    /// The principal contacts that hold (after the boundary-element rule).
+    pub cf: ContactFormation,
+    /// Degenerate contacts that survived the boundary-element rule (empty for a regular pose).
+    pub degenerate: Vec<DegenerateContact>,
+    /// The penetration test at the pose.
+    pub penetration: Penetration,
+}
+
+impl Classification {
+    /// Whether some degenerate contact holds.
+    pub fn is_degenerate(&self) -> bool {
+        !self.degenerate.is_empty()
+    }
+
+    /// Whether the object penetrates the environment.
+    pub fn penetrates(&self) -> bool {
+        self.penetration.penetrates
+    }
+
+    /// Whether the pose is exactly in `cf`: the same PCs, no degenerate contact, no
+    /// penetration.
+    pub fn is_exactly(&self, cf: &ContactFormation) -> bool {
+        &self.cf == cf && !self.is_degenerate() && !self.penetrates()
+    }
+
+    /// The CF, or [`SceneError::Degenerate`] naming the degenerate contacts.
+    pub fn regular(&self) -> Result<&ContactFormation, SceneError> {
+        if self.degenerate.is_empty() {
+            Ok(&self.cf)
+        } else {
+            let list: Vec<String> = self.degenerate.iter().map(|d| d.to_string()).collect();
+            Err(SceneError::Degenerate(list.join(", ")))
+        }
+    }
+}
+
+/// The CF at `pose` (see the module docs). Fails only on a non-finite pose.
+pub fn classify(scene: &ContactScene, pose: &Pose) -> Result<Classification, SceneError> {
+    check_pose(pose)?;
+    let a = Placed::new(scene.moving(), pose);
+    let b = Placed::new(scene.fixed(), &Pose::identity());
+    let pairs = touching_pairs(&a, &b, scene.distance_tolerance(), scene.angle_tolerance());
+    let kept = reduce(scene.moving(), scene.fixed(), &pairs);
+    let mut pcs = Vec::new();
+    let mut degenerate = Vec::new();
+    for t in kept {
+        match t.class {
+            TouchClass::Pc(kind) => pcs.push(PrincipalContact::new(kind, t.moving, t.fixed)?),
+            TouchClass::Degenerate(kind) => degenerate.push(DegenerateContact {
+                kind,
+                moving: t.moving,
+                fixed: t.fixed,
+            }),
+        }
+    }
+    degenerate.sort();
+    Ok(Classification {
+        cf: ContactFormation::new(pcs),
+        degenerate,
+        penetration: scene.penetration(pose),
+    })
+}
+
+/// What a touching pair is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum TouchClass {
+    Pc(PcKind),
+    Degenerate(DegenerateKind),
+}
+
+/// A touching pair of features.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Touch {
+    pub moving: FeatureId,
+    pub fixed: FeatureId,
+    pub class: TouchClass,
+}
+
+/// All pairs touching through their interiors (step 1 of the module docs).
+pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Vec<Touch> {
+    let (ma, mb) = (a.model, b.model);
+    let mut out = Vec::new();
+    let mut push = |m: FeatureId, f: FeatureId, class: TouchClass| {
+        out.push(Touch {
+            moving: m,
+            fixed: f,
+            class,
+        })
+    };
+    let verts_a: Vec<usize> = (0..ma.vertices().len())
+        .filter(|&v| is_contact_vertex(ma, v))
+        .collect();
+    let verts_b: Vec<usize> = (0..mb.vertices().len())
+        .filter(|&v| is_contact_vertex(mb, v))
+        .collect();
+    let edges_a: Vec<usize> = (0..ma.edges().len())
+        .filter(|&e| is_contact_edge(ma, e))
+        .collect();
+    let edges_b: Vec<usize> = (0..mb.edges().len())
+        .filter(|&e| is_contact_edge(mb, e))
+        .collect();
+    use DegenerateKind as D;
+    use FeatureId::{Edge, Face, Vertex};
+    use TouchClass::{Degenerate, Pc};
+    for &v in &verts_a {
+        let p = a.pos[v];
+        for g in 0..mb.faces().len() {
+            if vertex_on_face(&p, b, g, tol).is_ok() {
+                push(Vertex(v), Face(g), Pc(PcKind::VertexFace));
+            }
+        }
+        for &e in &edges_b {
+            if vertex_on_edge(&p, b.edge_points(e), tol) {
+                push(Vertex(v), Edge(e), Degenerate(D::VertexEdge));
+            }
+        }
+        for &q in &verts_b {
+            if (p - b.pos[q]).norm() <= tol {
+                push(Vertex(v), Vertex(q), Degenerate(D::VertexVertex));
+            }
+        }
+    }
+    for &q in &verts_b {
+        let p = b.pos[q];
+        for f in 0..ma.faces().len() {
+            if vertex_on_face(&p, a, f, tol).is_ok() {
+                push(Face(f), Vertex(q), Pc(PcKind::FaceVertex));
+            }
+        }
+        for &e in &edges_a {
+            if vertex_on_edge(&p, a.edge_points(e), tol) {
+                push(Edge(e), Vertex(q), Degenerate(D::EdgeVertex));
+            }
+        }
+    }
+    for &ea in &edges_a {
+        let sa = a.edge_points(ea);
+        for g in 0..mb.faces().len() {
+            if edge_on_face(sa, b, g, tol).is_ok() {
+                push(Edge(ea), Face(g), Pc(PcKind::EdgeFace));
+            }
+        }
+        for &eb in &edges_b {
+            let sb = b.edge_points(eb);
+            match edge_edge(sa, sb, tol, angle) {
+                Ok(()) => push(Edge(ea), Edge(eb), Pc(PcKind::EdgeEdge)),
+                Err(PcFailure::ParallelEdges) if parallel_edges_touch(sa, sb, tol) => {
+                    push(Edge(ea), Edge(eb), Degenerate(D::ParallelEdges))
+                }
+                Err(_) => {}
+            }
+        }
+    }
+    for &eb in &edges_b {
+        let sb = b.edge_points(eb);
+        for f in 0..ma.faces().len() {
+            if edge_on_face(sb, a, f, tol).is_ok() {
+                push(Face(f), Edge(eb), Pc(PcKind::FaceEdge));
+            }
+        }
+    }
+    for f in 0..ma.faces().len() {
+        for g in 0..mb.faces().len() {
+            if face_on_face(a, f, b, g, tol, angle).is_ok() {
+                push(Face(f), Face(g), Pc(PcKind::FaceFace));
+            }
+        }
+    }
+    out
+}
+
+/// The boundary-element rule (step 2 of the module docs).
+pub(crate) fn reduce(ma: &Polyhedron, mb: &Polyhedron, pairs: &[Touch]) -> Vec<Touch> {
+    let mut cl_a: HashMap<FeatureId, Vec<FeatureId>> = HashMap::new();
+    let mut cl_b: HashMap<FeatureId, Vec<FeatureId>> = HashMap::new();
+    for t in pairs {
+        cl_a.entry(t.moving)
+            .or_insert_with(|| closure(ma, t.moving));
+        cl_b.entry(t.fixed).or_insert_with(|| closure(mb, t.fixed));
+    }
+    pairs
+        .iter()
+        .filter(|p| {
+            !pairs.iter().any(|q| {
+                (q.moving, q.fixed) != (p.moving, p.fixed)
+                    && cl_a[&q.moving].contains(&p.moving)
+                    && cl_b[&q.fixed].contains(&p.fixed)
+            })
+        })
+        .copied()
+        .collect()
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pair tests, shared with the feasibility checks.
+// ---------------------------------------------------------------------------------------------
+
+/// Where a point of a face's plane lies relative to the face.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Location {
+    Outside,
+    Boundary,
+    Interior,
+}
+
+fn basis(n: &Unit<Vector3<f64>>) -> (Vector3<f64>, Vector3<f64>) {
+    let a = if n.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let u = n.cross(&a).normalize();
+    let v = n.cross(&u);
+    (u, v)
+}
+
+fn segment_distance_2d(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 {
+        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (cx, cy) = (a.0 + t * dx - p.0, a.1 + t * dy - p.1);
+    (cx * cx + cy * cy).sqrt()
+}
+
+/// Where `p` (projected on the plane of face `f` of `body`) lies: outside the closed polygon,
+/// within `tol` of a *feature* boundary edge, or interior (flat edges are interior).
+pub(crate) fn face_location(p: &Point3<f64>, body: &Placed, f: usize, tol: f64) -> Location {
+    let n = body.normal[f];
+    let (u, v) = basis(&n);
+    let to2 = |q: &Point3<f64>| (q.coords.dot(&u), q.coords.dot(&v));
+    let pts: Vec<(f64, f64)> = body.face_points(f).iter().map(to2).collect();
+    let p2 = to2(p);
+    let k = pts.len();
+    let mut near = f64::INFINITY;
+    let mut inside = false;
+    for i in 0..k {
+        let (a, b) = (pts[i], pts[(i + 1) % k]);
+        near = near.min(segment_distance_2d(p2, a, b));
+        if (a.1 > p2.1) != (b.1 > p2.1) {
+            let x = a.0 + (p2.1 - a.1) / (b.1 - a.1) * (b.0 - a.0);
+            if x > p2.0 {
+                inside = !inside;
+            }
+        }
+    }
+    if !(inside || near <= tol) {
+        return Location::Outside;
+    }
+    let feature_near = body
+        .feature_boundary(f)
+        .iter()
+        .map(|(a, b)| segment_distance_2d(p2, to2(a), to2(b)))
+        .fold(f64::INFINITY, f64::min);
+    if feature_near <= tol {
+        Location::Boundary
+    } else {
+        Location::Interior
+    }
+}
+
+/// A vertex on the interior of a face: within `tol` of its plane and interior to its polygon.
+pub(crate) fn vertex_on_face(
+    p: &Point3<f64>,
+    body: &Placed,
+    f: usize,
+    tol: f64,
+) -> Result<(), PcFailure> {
+    let d = body.plane_distance(f, p);
+    if d.abs() > tol || d.is_nan() {
+        return Err(PcFailure::OffPlane { distance: d });
+    }
+    match face_location(p, body, f, tol) {
+        Location::Interior => Ok(()),
+        Location::Boundary => Err(PcFailure::OnFaceBoundary),
+        Location::Outside => Err(PcFailure::OutsideFace),
+    }
+}
+
+/// A vertex on the interior of a segment (farther than `tol` from its end points).
+fn vertex_on_edge(p: &Point3<f64>, (a, b): (Point3<f64>, Point3<f64>), tol: f64) -> bool {
+    let d = b - a;
+    let l = d.norm();
+    if l <= 2.0 * tol {
+        return false;
+    }
+    let u = d / l;
+    let t = (p - a).dot(&u);
+    t > tol && t < l - tol && (p - (a + u * t)).norm() <= tol
+}
+
+/// An edge on a face: both end points within `tol` of the plane and a piece longer than `tol`
+/// inside the face, interior to it.
+pub(crate) fn edge_on_face(
+    (a, b): (Point3<f64>, Point3<f64>),
+    body: &Placed,
+    f: usize,
+    tol: f64,
+) -> Result<(), PcFailure> {
+    for p in [a, b] {
+        let d = body.plane_distance(f, &p);
+        if d.abs() > tol || d.is_nan() {
+            return Err(PcFailure::OffPlane { distance: d });
+        }
+    }
+    let area = edge_face_area((a, b), &body.face_points(f), &body.normal[f], tol)
+        .map_err(|_| PcFailure::NoOverlap)?;
+    let pieces = match area.shape {
+        super::area::AreaShape::Segments(s) => s,
+        _ => return Err(PcFailure::NoOverlap),
+    };
+    for [p, q] in pieces {
+        if (q - p).norm() <= tol {
+            continue;
+        }
+        for s in [0.25, 0.5, 0.75] {
+            let m = p + (q - p) * s;
+            if face_location(&m, body, f, tol) == Location::Interior {
+                return Ok(());
+            }
+        }
+    }
+    Err(PcFailure::NoOverlap)
+}
+
+/// Face `fa` of `a` on face `fb` of `b`: anti-parallel within `angle`, coplanar within `tol`,
+/// overlapping with positive area.
+pub(crate) fn face_on_face(
+    a: &Placed,
+    fa: usize,
+    b: &Placed,
+    fb: usize,
+    tol: f64,
+    angle: f64,
+) -> Result<(), PcFailure> {
+    let c = -a.normal[fa].dot(&b.normal[fb]);
+    let dev = c.clamp(-1.0, 1.0).acos();
+    if dev.is_nan() || dev > angle {
+        return Err(PcFailure::NotAntiParallel { angle: dev });
+    }
+    let pts = a.face_points(fa);
+    for p in &pts {
+        let d = b.plane_distance(fb, p);
+        if d.abs() > tol || d.is_nan() {
+            return Err(PcFailure::OffPlane { distance: d });
+        }
+    }
+    match face_face_area(&pts, &b.face_points(fb), &b.normal[fb], tol) {
+        Ok(area) if !area.is_empty() && area.area() > 0.0 => Ok(()),
+        _ => Err(PcFailure::NoOverlap),
+    }
+}
+
+/// Two non-parallel edges crossing within `tol`, strictly inside both.
+pub(crate) fn edge_edge(
+    (a0, a1): (Point3<f64>, Point3<f64>),
+    (b0, b1): (Point3<f64>, Point3<f64>),
+    tol: f64,
+    angle: f64,
+) -> Result<(), PcFailure> {
+    let (d1, d2) = (a1 - a0, b1 - b0);
+    let (l1, l2) = (d1.norm(), d2.norm());
+    if l1 == 0.0 || l2 == 0.0 || !(l1.is_finite() && l2.is_finite()) {
+        return Err(PcFailure::NotAFeature);
+    }
+    let (u, w) = (d1 / l1, d2 / l2);
+    let cross = u.cross(&w);
+    let s = cross.norm();
+    if s <= angle.sin() {
+        return Err(PcFailure::ParallelEdges);
+    }
+    let r = a0 - b0;
+    let distance = (r.dot(&cross) / s).abs();
+    if distance > tol {
+        return Err(PcFailure::EdgesApart { distance });
+    }
+    let bb = u.dot(&w);
+    let (d, e) = (u.dot(&r), w.dot(&r));
+    let denom = 1.0 - bb * bb;
+    let sp = (bb * e - d) / denom;
+    let tp = (e - bb * d) / denom;
+    if sp > tol && sp < l1 - tol && tp > tol && tp < l2 - tol {
+        Ok(())
+    } else {
+        Err(PcFailure::CrossingOutside)
+    }
+}
+
+/// Two (parallel) edges collinear within `tol` and overlapping over more than `tol`.
+fn parallel_edges_touch(
+    (a0, a1): (Point3<f64>, Point3<f64>),
+    (b0, b1): (Point3<f64>, Point3<f64>),
+    tol: f64,
+) -> bool {
+    let d = a1 - a0;
+    let l = d.norm();
+    if l == 0.0 {
+        return false;
+    }
+    let u = d / l;
+    let along = |p: &Point3<f64>| (p - a0).dot(&u);
+    let off = |p: &Point3<f64>| (p - a0 - u * along(p)).norm();
+    if off(&b0) > tol || off(&b1) > tol {
+        return false;
+    }
+    let (t0, t1) = (along(&b0), along(&b1));
+    let (lo, hi) = (t0.min(t1).max(0.0), t0.max(t1).min(l));
+    hi - lo > tol
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::test_models::{corner, cube};
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
+    const H: f64 = 0.125;
+
+    fn pose(p: [f64; 3], rot: UnitQuaternion<f64>) -> Pose {
+        Isometry3::from_parts(Translation3::new(p[0], p[1], p[2]), rot)
+    }
+
+    fn scene() -> ContactScene {
+        ContactScene::new(cube(), corner()).unwrap()
+    }
+
+    fn cf(s: &ContactScene, text: &str) -> ContactFormation {
+        ContactFormation::parse(text, s.moving(), s.fixed()).unwrap()
+    }
+
+    #[test]
+    fn cube_resting_on_the_floor_is_one_face_face() {
+        let s = scene();
+        let c = classify(&s, &pose([0.5, 0.5, H], UnitQuaternion::identity())).unwrap();
+        assert!(c.is_exactly(&cf(&s, "{face-face(bottom,floor)}")), "{c:?}");
+    }
+
+    #[test]
+    fn cube_in_the_corner_is_three_face_faces() {
+        let s = scene();
+        let c = classify(&s, &pose([H, H, H], UnitQuaternion::identity())).unwrap();
+        let want = cf(
+            &s,
+            "{face-face(bottom,floor), face-face(side_nx,wall_x), face-face(side_ny,wall_y)}",
+        );
+        assert!(c.is_exactly(&want), "{}", c.cf);
+    }
+
+    #[test]
+    fn free_cube_is_free() {
+        let s = scene();
+        let c = classify(&s, &pose([0.5, 0.5, 0.5], UnitQuaternion::identity())).unwrap();
+        assert!(c.is_exactly(&ContactFormation::free()));
+    }
+
+    #[test]
+    fn tilted_cube_on_a_bottom_edge_is_one_edge_face() {
+        let s = scene();
+        let t = 30f64.to_radians();
+        let lift = H * (t.cos() + t.sin());
+        let x = pose(
+            [0.5, 0.5, lift],
+            UnitQuaternion::from_axis_angle(&Vector3::y_axis(), t),
+        );
+        let c = classify(&s, &x).unwrap();
+        let e = s.moving().edge_between_faces(0, 3).unwrap();
+        assert!(
+            c.is_exactly(&cf(&s, &format!("{{edge-face(E{e},floor)}}"))),
+            "{}",
+            c.cf
+        );
+    }
+
+    /// The cube balanced on its corner (−H, −H, −H), body diagonal vertical, that corner at
+    /// `at`: every other point of the cube is higher.
+    fn on_a_vertex(at: [f64; 3]) -> Pose {
+        let diag = Vector3::new(-1.0, -1.0, -1.0).normalize();
+        let rot = UnitQuaternion::rotation_between(&diag, &-Vector3::z()).unwrap();
+        pose([at[0], at[1], at[2] + H * 3f64.sqrt()], rot)
+    }
+
+    /// A moving cube over a fixed cube (top face z = H, its edges convex).
+    fn two_cubes() -> ContactScene {
+        ContactScene::new(cube(), cube()).unwrap()
+    }
+
+    #[test]
+    fn cube_on_a_vertex_is_one_vertex_face() {
+        let s = scene();
+        let c = classify(&s, &on_a_vertex([0.5, 0.5, 0.0])).unwrap();
+        assert_eq!(c.cf.len(), 1, "{}", c.cf);
+        let pc = *c.cf.iter().next().unwrap();
+        assert_eq!(pc.kind(), PcKind::VertexFace);
+        assert_eq!(pc.fixed(), s.fixed().feature("floor").unwrap());
+        assert!(!c.is_degenerate() && !c.penetrates());
+    }
+
+    #[test]
+    fn edge_edge_crossing() {
+        // The moving cube's lowest edge (its faces symmetric about the vertical) tilted by φ
+        // about y, crossing the fixed cube's convex top edge x = H, z = H at (H, 0, H).
+        let s = two_cubes();
+        let phi = 20f64.to_radians();
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), phi)
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians());
+        // Midpoint of the edge between bottom (−z) and side_ny (−y), object frame.
+        let mid = rot * Vector3::new(0.0, -H, -H);
+        let p = Vector3::new(H, 0.0, H) - mid;
+        let c = classify(&s, &pose([p.x, p.y, p.z], rot)).unwrap();
+        assert_eq!(c.cf.len(), 1, "{} {:?}", c.cf, c.degenerate);
+        let pc = *c.cf.iter().next().unwrap();
+        assert_eq!(pc.kind(), PcKind::EdgeEdge);
+        assert_eq!(
+            pc.moving(),
+            FeatureId::Edge(s.moving().edge_between_faces(0, 2).unwrap())
+        );
+        assert_eq!(
+            pc.fixed(),
+            FeatureId::Edge(s.fixed().edge_between_faces(1, 3).unwrap())
+        );
+        assert!(!c.penetrates() && !c.is_degenerate(), "{c:?}");
+    }
+
+    #[test]
+    fn degenerate_contacts_are_reported() {
+        let s = two_cubes();
+        // The balanced cube's lowest vertex on the interior of the fixed top edge x = H.
+        let c = classify(&s, &on_a_vertex([H, 0.0, H])).unwrap();
+        assert!(c.cf.is_free(), "{}", c.cf);
+        assert_eq!(c.degenerate.len(), 1, "{c:?}");
+        assert_eq!(c.degenerate[0].kind, DegenerateKind::VertexEdge);
+        assert!(!c.penetrates());
+        match c.regular() {
+            Err(SceneError::Degenerate(msg)) => assert!(msg.contains("vertex-edge"), "{msg}"),
+            other => panic!("{other:?}"),
+        }
+        // ... on the fixed top corner (H, H, H).
+        let c = classify(&s, &on_a_vertex([H, H, H])).unwrap();
+        assert_eq!(c.degenerate.len(), 1, "{c:?}");
+        assert_eq!(c.degenerate[0].kind, DegenerateKind::VertexVertex);
+        // A fixed cube's vertex on the interior of a moving edge: the moving cube, turned
+        // upside down in the same way, with its highest... instead: the moving cube resting
+        // its bottom edge across the fixed top corner is edge-vertex.
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians())
+            * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.0);
+        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians());
+        let rot = tilt * rot;
+        let mid = rot * Vector3::new(0.0, -H, -H);
+        let dir = rot * Vector3::x();
+        // Put a point of the edge, 0.05 from its midpoint, on the fixed corner (H, H, H).
+        let p = Vector3::new(H, H, H) - mid - dir * 0.05;
+        let c = classify(&s, &pose([p.x, p.y, p.z], rot)).unwrap();
+        assert!(
+            c.degenerate
+                .iter()
+                .any(|d| d.kind == DegenerateKind::EdgeVertex),
+            "{c:?}"
+        );
+        assert!(!c.penetrates());
+    }
+
+    #[test]
+    fn a_parallel_edge_on_a_ridge_is_degenerate() {
+        // The moving cube's lowest edge (faces symmetric, 45° each side) laid along the fixed
+        // cube's top edge x = H: two convex edges touching along a segment.
+        let s = two_cubes();
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 90f64.to_radians())
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians());
+        let mid = rot * Vector3::new(0.0, -H, -H);
+        let p = Vector3::new(H, 0.05, H) - mid;
+        let c = classify(&s, &pose([p.x, p.y, p.z], rot)).unwrap();
+        assert!(c.cf.is_free(), "{}", c.cf);
+        assert_eq!(c.degenerate.len(), 1, "{c:?}");
+        assert_eq!(c.degenerate[0].kind, DegenerateKind::ParallelEdges);
+    }
+
+    #[test]
+    fn non_finite_pose_is_an_error() {
+        let s = scene();
+        let x = pose([f64::NAN, 0.0, 0.0], UnitQuaternion::identity());
+        assert_eq!(classify(&s, &x), Err(SceneError::NonFinitePose));
+    }
+}
