@@ -703,13 +703,10 @@ mod tests {
         let c = classify(&s, &on_a_vertex([H, H, H])).unwrap();
         assert_eq!(c.degenerate.len(), 1, "{c:?}");
         assert_eq!(c.degenerate[0].kind, DegenerateKind::VertexVertex);
-        // A fixed cube's vertex on the interior of a moving edge: the moving cube, turned
-        // upside down in the same way, with its highest... instead: the moving cube resting
-        // its bottom edge across the fixed top corner is edge-vertex.
-        let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians())
-            * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.0);
-        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians());
-        let rot = tilt * rot;
+        // A fixed vertex on the interior of a moving edge: the moving cube's lowest edge (as in
+        // `edge_edge_crossing`) passing through the fixed top corner (H, H, H).
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians())
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians());
         let mid = rot * Vector3::new(0.0, -H, -H);
         let dir = rot * Vector3::x();
         // Put a point of the edge, 0.05 from its midpoint, on the fixed corner (H, H, H).
