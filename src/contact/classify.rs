@@ -28,13 +28,19 @@
 //! may touch the cube's edges; only face-face(bottom, floor) is a PC. Implemented as: with
 //! `cl(x)` the feature `x` together with its transitive boundary (a face's edges and vertices,
 //! an edge's end vertices), a touching pair `(a, b)` is **dropped** when there is another
-//! touching pair `(a', b') ≠ (a, b)` with `a ∈ cl(a')` and `b ∈ cl(b')`. So a vertex-face
-//! pair is dropped when an edge or face containing the vertex touches the same face (or a face
-//! whose closure contains it); an edge-edge crossing of two edges of a face-face contact is
-//! dropped; a face's edge lying on a face is an edge-face PC only when neither face next to the
-//! edge is in face contact with that face. The pairs are tested through interiors (step 1), so
-//! a vertex touching an edge's interior is a vertex-edge pair, never an edge-edge or
-//! vertex-face pair.
+//! touching pair `(a', b')` with `a ∈ cl(a')` and `b ∈ cl(b')` (such a pair has a larger
+//! `dim a' + dim b'`). So a vertex-face pair is dropped when an edge or face containing the
+//! vertex touches the same face; an edge-edge crossing of two edges of faces in face-face
+//! contact is dropped; a face's edge lying on a face is an edge-face PC only when neither face
+//! next to the edge is in face contact with that face. The pairs are tested through interiors
+//! (step 1), so a vertex touching an edge's interior is a vertex-edge pair, never an edge-edge
+//! or vertex-face pair.
+//!
+//! *Flat edges.* For a face, `cl` is taken over its whole planar region: the closures of all
+//! faces joined to it by chains of flat edges. So a peg's bottom edge lying exactly on the flat
+//! edge between two coplanar top pieces, while the bottom face rests on one of them, is
+//! absorbed by that face-face PC; but a face resting *across* two coplanar pieces keeps one
+//! face-face PC with each (same dimension: neither absorbs the other).
 //!
 //! **3. Degenerate contacts.** Surviving vertex-vertex, vertex-edge, edge-vertex and
 //! parallel-edge pairs are not principal contacts of the six supported kinds; they are listed in
@@ -57,7 +63,8 @@ use super::formation::ContactFormation;
 use super::penetration::Penetration;
 use super::principal::{PcKind, PrincipalContact};
 use super::scene::{
-    ContactScene, Placed, SceneError, check_pose, closure, is_contact_edge, is_contact_vertex,
+    ContactScene, Placed, SceneError, check_pose, is_contact_edge, is_contact_vertex,
+    region_closure,
 };
 
 /// A degenerate kind of contact, outside the six supported principal-contact kinds.
@@ -337,14 +344,16 @@ pub(crate) fn reduce(ma: &Polyhedron, mb: &Polyhedron, pairs: &[Touch]) -> Vec<T
     let mut cl_b: HashMap<FeatureId, Vec<FeatureId>> = HashMap::new();
     for t in pairs {
         cl_a.entry(t.moving)
-            .or_insert_with(|| closure(ma, t.moving));
-        cl_b.entry(t.fixed).or_insert_with(|| closure(mb, t.fixed));
+            .or_insert_with(|| region_closure(ma, t.moving));
+        cl_b.entry(t.fixed)
+            .or_insert_with(|| region_closure(mb, t.fixed));
     }
     pairs
         .iter()
         .filter(|p| {
             !pairs.iter().any(|q| {
-                (q.moving, q.fixed) != (p.moving, p.fixed)
+                q.moving.dimension() + q.fixed.dimension()
+                    > p.moving.dimension() + p.fixed.dimension()
                     && cl_a[&q.moving].contains(&p.moving)
                     && cl_b[&q.fixed].contains(&p.fixed)
             })

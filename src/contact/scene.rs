@@ -343,6 +343,39 @@ pub(crate) fn closure(m: &Polyhedron, id: FeatureId) -> Vec<FeatureId> {
     out
 }
 
+/// The closure of a feature *across flat edges*: for a face, the closures of all faces
+/// connected to it through chains of flat edges (the whole planar region it is a piece of);
+/// for an edge or vertex, its [`closure`].
+pub(crate) fn region_closure(m: &Polyhedron, id: FeatureId) -> Vec<FeatureId> {
+    let FeatureId::Face(f0) = id else {
+        return closure(m, id);
+    };
+    let mut faces = vec![f0];
+    let mut k = 0;
+    while k < faces.len() {
+        for &e in m.faces()[faces[k]].edges() {
+            if is_contact_edge(m, e) {
+                continue;
+            }
+            if let Some(g) = m.edges()[e].other_face(faces[k]) {
+                if !faces.contains(&g) {
+                    faces.push(g);
+                }
+            }
+        }
+        k += 1;
+    }
+    let mut out = Vec::new();
+    for f in faces {
+        for x in closure(m, FeatureId::Face(f)) {
+            if !out.contains(&x) {
+                out.push(x);
+            }
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -2,7 +2,7 @@
 //! test of issue 3 ("a random pose projected onto a feasible CF is classified as exactly that
 //! CF, with no penetration").
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use proptest::strategy::{Strategy, ValueTree};
 use proptest::test_runner::TestRunner;
 
@@ -384,6 +384,34 @@ fn flat_edges_are_not_contact_features() {
         cf(&s, "{face-face(bottom,top_px), face-face(bottom,top_py)}")
     );
     assert!(!c.is_degenerate() && !c.penetrates());
+    // The peg yawed 45° on top_px with its bottom/side_py edge lying exactly on that flat edge
+    // (the diagonal y = x): absorbed by face-face(bottom, top_px) — no edge-face with top_py.
+    let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 45f64.to_radians());
+    let r = 0.025 * 2f64.sqrt();
+    let x = pose([0.06 + r / 2.0, 0.06 - r / 2.0, 0.0], yaw);
+    let c = classify(&s, &x).unwrap();
+    assert!(
+        c.is_exactly(&cf(&s, "{face-face(bottom,top_px)}")),
+        "{}",
+        c.cf
+    );
+    // Tilted about that edge (bottom lifted), the edge alone on the flat edge touches both
+    // pieces: one edge-face PC with each, as a face across them has one face-face with each.
+    let e = s.moving().edge_between_faces(0, 4).unwrap();
+    let axis = Unit::new_normalize(yaw * Vector3::x());
+    let tilt = UnitQuaternion::from_axis_angle(&axis, -0.3) * yaw;
+    let on_edge = Vector3::new(0.06, 0.06, 0.0) - tilt * Vector3::new(0.0, 0.025, 0.0);
+    let c = classify(&s, &pose([on_edge.x, on_edge.y, on_edge.z], tilt)).unwrap();
+    assert!(
+        c.is_exactly(&cf(
+            &s,
+            &format!("{{edge-face(E{e},top_px), edge-face(E{e},top_py)}}")
+        )),
+        "{} {:?} {:?}",
+        c.cf,
+        c.degenerate,
+        c.penetration
+    );
     // A PC naming a flat edge never holds.
     let b = s.fixed();
     let flat = (0..b.edges().len())
@@ -442,4 +470,44 @@ fn bad_cf_is_an_error() {
         is_compliant(&s, &ContactFormation::free(), &nan),
         Err(SceneError::NonFinitePose)
     );
+}
+
+/// DESIGN §11's consistency check on every fixture case: 6 − rank of the constraint Jacobian
+/// (the manifold dimension) equals dim(T) from the elementary contacts.
+#[test]
+fn manifold_dimension_equals_twist_dimension_from_ecs() {
+    use crate::contact::elementary_contacts::elementary_contacts;
+    use crate::task_generator::{MagnitudeSpec, Subspaces};
+    let norms = MagnitudeSpec::paper_cube_corner().resolve().unwrap();
+    let pairs = [
+        ("cube_0.25", "corner"),
+        ("peg_square", "block_with_hole"),
+        ("l_block", "slot"),
+        ("prism", "table"),
+    ];
+    let mut checked = 0;
+    for (m, f) in pairs {
+        let s = scene(m, f);
+        let cases = match m {
+            "cube_0.25" => cube_corner_cases(&s),
+            "peg_square" => peg_hole_cases(&s),
+            "l_block" => l_block_slot_cases(&s),
+            _ => prism_table_cases(&s),
+        };
+        for case in cases {
+            let ecs = elementary_contacts(&s, &case.cf, &case.pose).unwrap();
+            let r = nalgebra::Point3::from(case.pose.translation.vector);
+            let sub = Subspaces::from_contacts(&ecs, r, &norms.compliance_cholesky, 1e-6);
+            let c = Constraints::new(&case.cf, s.moving(), s.fixed()).unwrap();
+            assert_eq!(
+                c.manifold_dimension(&case.pose).unwrap(),
+                sub.dim_twist(),
+                "{m}/{f} {}: {} ECs",
+                case.cf,
+                ecs.len()
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 6 + 4 + 3 + 4);
 }
