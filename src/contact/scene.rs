@@ -13,6 +13,26 @@
 //! * [`elementary_contacts`](crate::contact::elementary_contacts::elementary_contacts): the ECs
 //!   of a CF at `X`, for the task generator.
 //!
+//! ```
+//! use cfplan::contact::{ContactFormation, ContactScene, classify, elementary_contacts};
+//! use cfplan::model::Polyhedron;
+//! use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+//!
+//! let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/fixtures/models");
+//! let cube = Polyhedron::load(format!("{dir}/cube_0.25.json")).unwrap();
+//! let corner = Polyhedron::load(format!("{dir}/corner.json")).unwrap();
+//! let scene = ContactScene::new(cube, corner).unwrap();
+//! // The cube resting on the floor: its bottom's edges and vertices touch the floor too, but
+//! // the boundary-element rule leaves one face-face PC.
+//! let x = Isometry3::from_parts(Translation3::new(0.5, 0.5, 0.125), UnitQuaternion::identity());
+//! let c = classify(&scene, &x).unwrap();
+//! let want = ContactFormation::parse("{face-face(bottom,floor)}", scene.moving(), scene.fixed())
+//!     .unwrap();
+//! assert!(c.is_exactly(&want));
+//! // One EC per corner of the contact square.
+//! assert_eq!(elementary_contacts(&scene, &c.cf, &x).unwrap().len(), 4);
+//! ```
+//!
 //! # Tolerances
 //!
 //! Contact poses are computed by Newton projection to about `1e-10·L`, so the tests must
@@ -30,7 +50,7 @@
 //! # Flat edges
 //!
 //! A planar region with a hole is modelled as several coplanar faces joined by edges of
-//! [`Convexity::Flat`](crate::model::Convexity::Flat) (the block with a hole). Such an edge is
+//! [`Convexity::Flat`] (the block with a hole). Such an edge is
 //! not a geometric feature of the solid — the surface is smooth across it — so the contact model
 //! treats flat edges as **non-features**: they never take part in a principal contact, and a
 //! point on a flat edge counts as *interior* to both faces it separates. A vertex all of whose

@@ -511,3 +511,63 @@ fn manifold_dimension_equals_twist_dimension_from_ecs() {
     }
     assert_eq!(checked, 6 + 4 + 3 + 4);
 }
+
+/// The kinds not covered above: face-vertex (a cube face on the corner model's outer box
+/// corner), face-edge (a cube face on the prism's ridge) and edge-edge (a cube edge across a
+/// fixed cube's top edge).
+#[test]
+fn property_face_vertex_face_edge_edge_edge() {
+    // Face-vertex: the box corner (−0.1, −0.1, 1) of the corner model; the cube's bottom face
+    // faces it along −(−1, −1, 1).
+    let s = scene("cube_0.25", "corner");
+    let q = s
+        .fixed()
+        .vertices()
+        .iter()
+        .position(|v| (v.position().coords - Vector3::new(-0.1, -0.1, 1.0)).norm() < 1e-12)
+        .expect("outer box corner");
+    let out = Vector3::new(-1.0, -1.0, 1.0).normalize();
+    let rot = UnitQuaternion::rotation_between(&-Vector3::z(), &-out).unwrap();
+    let centre = Vector3::new(-0.1, -0.1, 1.0) + out * H;
+    let fv = Case {
+        cf: cf(&s, &format!("{{face-vertex(bottom,V{q})}}")),
+        pose: pose([centre.x, centre.y, centre.z], rot),
+        amp_p: 0.01,
+        amp_r: 0.05,
+    };
+    property(&s, &[fv]);
+
+    // Face-edge: the cube's bottom face lying on the prism's ridge (back ∩ slope).
+    let s = ContactScene::new(model("cube_0.25"), model("prism")).unwrap();
+    let p = s.fixed();
+    let ridge = p
+        .edge_between_faces(
+            p.face_by_name("back").unwrap(),
+            p.face_by_name("slope").unwrap(),
+        )
+        .unwrap();
+    let fe = Case {
+        cf: cf(&s, &format!("{{face-edge(bottom,E{ridge})}}")),
+        pose: pose([0.0, 0.0, 0.1 + H], id()),
+        amp_p: 0.01,
+        amp_r: 0.05,
+    };
+    property(&s, &[fe]);
+
+    // Edge-edge: as in the classification test.
+    let s = ContactScene::new(model("cube_0.25"), model("cube_0.25")).unwrap();
+    let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians())
+        * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians());
+    let t = Vector3::new(H, 0.0, H) - rot * Vector3::new(0.0, -H, -H);
+    let (ea, eb) = (
+        s.moving().edge_between_faces(0, 2).unwrap(),
+        s.fixed().edge_between_faces(1, 3).unwrap(),
+    );
+    let ee = Case {
+        cf: cf(&s, &format!("{{edge-edge(E{ea},E{eb})}}")),
+        pose: pose([t.x, t.y, t.z], rot),
+        amp_p: 0.01,
+        amp_r: 0.05,
+    };
+    property(&s, &[ee]);
+}
