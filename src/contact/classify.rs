@@ -197,8 +197,7 @@ impl Classification {
         if self.degenerate.is_empty() {
             Ok(&self.cf)
         } else {
-            let list: Vec<String> = self.degenerate.iter().map(|d| d.to_string()).collect();
-            Err(SceneError::Degenerate(list.join(", ")))
+            Err(SceneError::Degenerate(self.degenerate.clone()))
         }
     }
 }
@@ -705,7 +704,13 @@ mod tests {
         assert_eq!(c.degenerate[0].kind, DegenerateKind::VertexEdge);
         assert!(!c.penetrates());
         match c.regular() {
-            Err(SceneError::Degenerate(msg)) => assert!(msg.contains("vertex-edge"), "{msg}"),
+            Err(e @ SceneError::Degenerate(_)) => {
+                let msg = e.to_string();
+                assert!(
+                    msg.contains("degenerate contact at this pose: vertex-edge(V"),
+                    "{msg}"
+                );
+            }
             other => panic!("{other:?}"),
         }
         // ... on the fixed top corner (H, H, H).

@@ -20,7 +20,10 @@
 //!
 //! A PC whose area is empty at the pose (it does not hold there) is an error
 //! ([`SceneError::EmptyArea`]), not an empty list: an EC set missing a PC's contribution would
-//! silently give the task generator the wrong wrench space.
+//! silently give the task generator the wrong wrench space. Beyond that, the pose is *not*
+//! checked for compliance with the CF (anti-parallel faces, strict interiors, penetration,
+//! other contacts): do that with
+//! [`check_compliance`](crate::contact::feasibility::check_compliance) where it matters.
 
 use crate::se3::Pose;
 

@@ -65,6 +65,7 @@ use crate::model::{Convexity, FeatureId, Polyhedron};
 use crate::se3::Pose;
 
 use super::area::AreaError;
+use super::classify::DegenerateContact;
 use super::error::{ContactError, Side};
 use super::penetration::{PenetrationSolid, SolidError};
 use super::principal::PrincipalContact;
@@ -132,8 +133,15 @@ pub enum SceneError {
     },
     /// The pose has a degenerate contact (vertex-vertex, vertex-edge, edge-vertex, or two
     /// parallel edges touching along a segment), which the contact model does not support.
-    #[error("degenerate contact at this pose: {0}")]
-    Degenerate(String),
+    #[error("degenerate contact at this pose: {}", list(.0))]
+    Degenerate(Vec<DegenerateContact>),
+}
+
+fn list(d: &[DegenerateContact]) -> String {
+    d.iter()
+        .map(|d| d.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The moving object and the environment of a contact problem, prepared for pose queries.
