@@ -9,7 +9,7 @@
 //!
 //! | pair            | test                                                                                   |
 //! |-----------------|----------------------------------------------------------------------------------------|
-//! | face-face       | normals anti-parallel within `α`, every vertex of `a` within `ε` of `b`'s plane, the two polygons overlap with positive area (pieces thinner than `ε` discarded) |
+//! | face-face       | normals facing each other, every vertex of `a` within `ε` of `b`'s plane (so the normals are anti-parallel to within about `2ε / width`), the two polygons overlap with positive area (pieces thinner than `ε` discarded) |
 //! | edge-face       | both end points within `ε` of the face's plane, a piece of the edge longer than `ε` lies inside the face, away (> `ε`) from its boundary |
 //! | vertex-face     | the vertex within `ε` of the plane, inside the polygon and farther than `ε` from its boundary |
 //! | edge-edge       | not parallel (`sin` of the angle > `α`), the lines within `ε`, the crossing farther than `ε` from all four end points |
@@ -17,6 +17,11 @@
 //! | vertex-vertex   | within `ε` (degenerate)                                                                |
 //! | vertex-edge, edge-vertex | within `ε` of the segment, farther than `ε` from its end points (degenerate)   |
 //! | parallel edges  | collinear within `ε`, overlapping over more than `ε` (degenerate: neither edge-edge nor one of the six kinds) |
+//!
+//! The angle tolerance `α` only decides when two edges are parallel. It defaults to `1e-6` rad,
+//! matching the relative distance tolerance `1e-6·L`: nearly parallel edges (`sin ≤ α`) that
+//! touch are then within about `α·L ≈ ε` of each other along their overlap, so they are
+//! reported as a degenerate parallel contact rather than missed.
 //!
 //! "Boundary" means the boundary made of *feature* edges: flat edges (between coplanar faces
 //! of a split face) are not features and a point on them is interior to both faces (see
@@ -329,7 +334,7 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
     }
     for f in 0..ma.faces().len() {
         for g in 0..mb.faces().len() {
-            if face_on_face(a, f, b, g, tol, angle).is_ok() {
+            if face_on_face(a, f, b, g, tol).is_ok() {
                 push(Face(f), Face(g), Pc(PcKind::FaceFace));
             }
         }
@@ -496,19 +501,23 @@ pub(crate) fn edge_on_face(
     Err(PcFailure::NoOverlap)
 }
 
-/// Face `fa` of `a` on face `fb` of `b`: anti-parallel within `angle`, coplanar within `tol`,
-/// overlapping with positive area.
+/// Face `fa` of `a` on face `fb` of `b`: the normals face each other, every vertex of `fa` is
+/// within `tol` of `fb`'s plane (which makes the normals anti-parallel to within about
+/// `2·tol / width`), and the polygons overlap with positive area.
+///
+/// No separate angle tolerance is applied: it would have to be at least the angle the vertex
+/// test admits, or a face all of whose vertices touch the plane would fall apart into edge-face
+/// contacts of its edges.
 pub(crate) fn face_on_face(
     a: &Placed,
     fa: usize,
     b: &Placed,
     fb: usize,
     tol: f64,
-    angle: f64,
 ) -> Result<(), PcFailure> {
     let c = -a.normal[fa].dot(&b.normal[fb]);
     let dev = c.clamp(-1.0, 1.0).acos();
-    if dev.is_nan() || dev > angle {
+    if dev.is_nan() || c <= 0.0 {
         return Err(PcFailure::NotAntiParallel { angle: dev });
     }
     let pts = a.face_points(fa);
@@ -748,6 +757,27 @@ mod tests {
         assert!(c.cf.is_free(), "{}", c.cf);
         assert_eq!(c.degenerate.len(), 1, "{c:?}");
         assert_eq!(c.degenerate[0].kind, DegenerateKind::ParallelEdges);
+    }
+
+    #[test]
+    fn tolerances_decide_touching() {
+        let s = scene();
+        let eps = s.distance_tolerance();
+        let on_floor = cf(&s, "{face-face(bottom,floor)}");
+        let up = |dz: f64| pose([0.5, 0.5, H + dz], UnitQuaternion::identity());
+        assert!(classify(&s, &up(0.5 * eps)).unwrap().is_exactly(&on_floor));
+        assert!(classify(&s, &up(-0.5 * eps)).unwrap().is_exactly(&on_floor));
+        assert!(classify(&s, &up(2.0 * eps)).unwrap().cf.is_free());
+        // Tilted by more than the angle tolerance but with every vertex within ε of the floor:
+        // still one face-face, not four edge-faces.
+        let t = 1.5 * eps / H / 2.0;
+        assert!(t > s.angle_tolerance());
+        let x = pose(
+            [0.5, 0.5, H],
+            UnitQuaternion::from_axis_angle(&Vector3::x_axis(), t),
+        );
+        let c = classify(&s, &x).unwrap();
+        assert!(c.is_exactly(&on_floor), "{}", c.cf);
     }
 
     #[test]

@@ -5,8 +5,9 @@
 //! in the real sense only when, in addition (`ε`, `α` the scene's distance and angle
 //! tolerances, see [`crate::contact::scene`]):
 //!
-//! * **face-face**: the outward normals are anti-parallel within `α` (the equations alone also
-//!   hold with the object on the wrong side of the face), and the two polygons overlap with
+//! * **face-face**: the outward normals face each other (the equations alone also hold with
+//!   the object on the wrong side of the face; with every vertex on the plane within `ε`, facing
+//!   normals are anti-parallel to within about `2ε / width`), and the two polygons overlap with
 //!   positive area;
 //! * **edge-face / face-edge**: the edge overlaps the face in a segment longer than `ε`, away
 //!   from the face's boundary;
@@ -110,7 +111,7 @@ fn pc_inequality(
     }
     let (m, f) = (pc.moving().index(), pc.fixed().index());
     match pc.kind() {
-        PcKind::FaceFace => face_on_face(a, m, b, f, tol, angle),
+        PcKind::FaceFace => face_on_face(a, m, b, f, tol),
         PcKind::EdgeFace => edge_on_face(a.edge_points(m), b, f, tol),
         PcKind::FaceEdge => edge_on_face(b.edge_points(f), a, m, tol),
         PcKind::VertexFace => vertex_on_face(&a.pos[m], b, f, tol),
