@@ -41,7 +41,7 @@
 //! | tolerance    | default                 | meaning                                                |
 //! |--------------|-------------------------|--------------------------------------------------------|
 //! | distance     | `1e-6 · L`              | two points / a point and a plane closer than this touch |
-//! | angle        | `1e-6` rad              | face normals this close to anti-parallel are coplanar; edges closer to parallel than this are parallel |
+//! | angle        | `1e-6` rad              | edges closer to parallel than this are parallel (face-face coplanarity is decided by the distance tolerance on the face's vertices, see [`classify`](mod@crate::contact::classify)) |
 //! | penetration  | `1e-6 · L`              | a depth up to this is touching, not penetration        |
 //!
 //! with `L` the moving object's size ([`Polyhedron::size`], its bounding-box diagonal). They are
@@ -75,7 +75,7 @@ use super::principal::PrincipalContact;
 pub struct SceneTolerances {
     /// Distance tolerance as a fraction of `L` (default `1e-6`).
     pub relative_distance: f64,
-    /// Angle tolerance (rad) for coplanar faces and parallel edges (default `1e-6`).
+    /// Angle tolerance (rad) below which two edges count as parallel (default `1e-6`).
     pub angle: f64,
     /// Penetration depth still counted as touching, as a fraction of `L` (default `1e-6`).
     pub relative_penetration: f64,
