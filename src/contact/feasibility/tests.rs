@@ -571,3 +571,16 @@ fn property_face_vertex_face_edge_edge_edge() {
     };
     property(&s, &[ee]);
 }
+
+/// The property test can fail: perturbations of 1 cm on a peg with 1 mm clearance mostly
+/// project to penetrating poses, and the minimum feasible fraction catches it.
+#[test]
+#[should_panic(expected = "projected poses were feasible")]
+fn property_test_fails_when_few_poses_are_feasible() {
+    let s = scene("peg_square", "block_with_hole");
+    let mut cases = peg_hole_cases(&s);
+    cases.truncate(1);
+    cases[0].amp_p = 0.01;
+    cases[0].amp_r = 0.1;
+    property(&s, &cases);
+}
