@@ -33,8 +33,8 @@
 //! may touch the cube's edges; only face-face(bottom, floor) is a PC. Implemented as: with
 //! `cl(x)` the feature `x` together with its transitive boundary (a face's edges and vertices,
 //! an edge's end vertices), a touching pair `(a, b)` is **dropped** when there is another
-//! touching pair `(a', b')` with `a ∈ cl(a')` and `b ∈ cl(b')` (such a pair has a larger
-//! `dim a' + dim b'`). So a vertex-face pair is dropped when an edge or face containing the
+//! touching pair `(a', b')` with `a ∈ cl(a')`, `b ∈ cl(b')` and `dim a' + dim b' > dim a +
+//! dim b` (the last condition is automatic except across flat edges, below). So a vertex-face pair is dropped when an edge or face containing the
 //! vertex touches the same face; an edge-edge crossing of two edges of faces in face-face
 //! contact is dropped; a face's edge lying on a face is an edge-face PC only when neither face
 //! next to the edge is in face contact with that face. The pairs are tested through interiors
