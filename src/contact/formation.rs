@@ -147,7 +147,7 @@ impl ContactFormation {
             .try_for_each(|p| p.check_against(moving, fixed))
     }
 
-    /// The text form with face names: `{face-face(bottom,floor), edge-face(E2,wall_x)}`.
+    /// The text form with face names: `{face-face(bottom,floor), edge-face(bottom/side_ny,wall_x)}`.
     pub fn label(&self, moving: &Polyhedron, fixed: &Polyhedron) -> String {
         let parts: Vec<String> = self.pcs.iter().map(|p| p.label(moving, fixed)).collect();
         format!("{{{}}}", parts.join(", "))
@@ -201,7 +201,7 @@ mod tests {
         assert_eq!(cf.dim_constraints(), 5);
         assert_eq!(
             cf.label(&a, &b),
-            "{face-face(side_px,floor), edge-face(E2,wall_x)}"
+            "{face-face(side_px,floor), edge-face(bottom/side_ny,wall_x)}"
         );
         let json = serde_json::to_string(&cf).unwrap();
         assert_eq!(

@@ -233,12 +233,7 @@ pub fn generate(
 
     'explore: while let Some(n) = queue.pop_front() {
         let (cf, witness) = (g.graph[n].cf.clone(), g.graph[n].witness);
-        let list = candidates(
-            &cf,
-            oracle.moving(),
-            oracle.fixed(),
-            options.max_simultaneous_relaxations,
-        );
+        let list = candidates(&cf, oracle, &witness, options.max_simultaneous_relaxations);
         for (k, target) in list.iter().enumerate() {
             if g.graph.node_count() >= options.max_nodes
                 || started.elapsed() >= options.max_duration
@@ -249,11 +244,20 @@ pub fn generate(
             if target.is_free() && !options.include_free_space {
                 continue;
             }
-            if let Some(&m) = g.index.get(target) {
-                if g.graph.contains_edge(n, m) {
-                    continue;
-                }
+            // A CF that is already a node only needs evidence of this adjacency: the
+            // opening direction alone is tried. A new CF gets the full search.
+            let known = g.index.get(target).copied();
+            if known.is_some_and(|m| g.graph.contains_edge(n, m)) {
+                continue;
             }
+            let search = SearchOptions {
+                random_directions: if known.is_some() {
+                    0
+                } else {
+                    options.search.random_directions
+                },
+                ..options.search
+            };
             let mut rng = ChaCha8Rng::seed_from_u64(mix(options.seed, n.index() as u64, k as u64));
             let mut others: Vec<Transition> = Vec::new();
             let found = relax_into(
@@ -262,7 +266,7 @@ pub fn generate(
                 &witness,
                 target,
                 &mut rng,
-                &options.search,
+                &search,
                 &mut others,
             );
             for t in found.into_iter().chain(others) {

@@ -23,3 +23,5 @@ pub use generate::{
     CfArc, CfNode, ContactStateGraph, GraphError, GraphOptions, Progress, Seed, generate,
 };
 pub use oracle::ContactOracle;
+#[cfg(test)]
+mod tests;

@@ -1,6 +1,8 @@
 //! [`ContactOracle`]: what graph generation needs to know about the two bodies.
 
-use crate::contact::ContactFormation;
+use nalgebra::Point3;
+
+use crate::contact::{ContactFormation, PrincipalContact};
 use crate::model::Polyhedron;
 use crate::se3::Pose;
 
@@ -23,5 +25,45 @@ pub trait ContactOracle {
     /// A length that sets the scale of motions (m): the moving object's size by default.
     fn length(&self) -> f64 {
         self.moving().size()
+    }
+
+    /// The boundary points of the contacting area of each PC of `cf` at `pose` (the points of
+    /// its elementary contacts), environment frame; `None` when they cannot be computed.
+    /// Generation uses them to keep only relaxations whose features touch at the pose.
+    fn contact_points(
+        &self,
+        cf: &ContactFormation,
+        pose: &Pose,
+    ) -> Option<Vec<(PrincipalContact, Vec<Point3<f64>>)>>;
+}
+
+/// The contact model answers the oracle's questions: a pose's CF is its classification when
+/// the contact is regular and nothing penetrates.
+impl ContactOracle for crate::contact::ContactScene {
+    fn moving(&self) -> &Polyhedron {
+        crate::contact::ContactScene::moving(self)
+    }
+
+    fn fixed(&self) -> &Polyhedron {
+        crate::contact::ContactScene::fixed(self)
+    }
+
+    fn classify(&self, pose: &Pose) -> Option<ContactFormation> {
+        let c = crate::contact::classify(self, pose).ok()?;
+        (!c.is_degenerate() && !c.penetrates()).then_some(c.cf)
+    }
+
+    fn contact_points(
+        &self,
+        cf: &ContactFormation,
+        pose: &Pose,
+    ) -> Option<Vec<(PrincipalContact, Vec<Point3<f64>>)>> {
+        let areas = crate::contact::contact_areas(self, cf, pose).ok()?;
+        Some(
+            areas
+                .into_iter()
+                .map(|(pc, area)| (pc, area.ecs.iter().map(|ec| ec.point).collect()))
+                .collect(),
+        )
     }
 }

@@ -18,8 +18,12 @@
 //! face-face contacts into edge-face contacts together), so the candidates of a CF are all
 //! combinations of relaxing any non-empty subset of its PCs — up to a configurable subset size.
 
+use nalgebra::Point3;
+
+use super::ContactOracle;
 use crate::contact::{ContactFormation, PcKind, PrincipalContact};
 use crate::model::{Convexity, FeatureId, Polyhedron};
+use crate::se3::Pose;
 
 /// The less constrained replacements of `pc`, each `Some(pc')`, plus `None` for removal.
 pub fn relaxations(
@@ -73,19 +77,79 @@ pub fn relaxations(
     out
 }
 
-/// The candidate CFs one relaxing motion can reach from `cf`: every CF obtained by relaxing a
-/// non-empty subset of at most `max_subset` of its PCs, each in every way of [`relaxations`].
-/// In a deterministic order (by subset, then by choice), without duplicates and without `cf`.
-pub fn candidates(
-    cf: &ContactFormation,
+/// The relaxations of `pc` that a small motion from `pose` can reach: removal, and each
+/// replacement whose contacting area is already part of the boundary of `pc`'s contacting
+/// area at `pose` — at least one of `points` (the boundary points of `pc`'s area) on the new
+/// PC's vertex or edge, two for an edge lying on a face. (A face-face contact can relax to an
+/// edge-face contact only on an edge of the moving face that lies on the fixed face, to a
+/// face-edge contact only on an edge of the fixed face that runs under the moving face, …)
+pub fn local_relaxations(
+    pc: &PrincipalContact,
+    points: &[Point3<f64>],
     moving: &Polyhedron,
     fixed: &Polyhedron,
+    pose: &Pose,
+    tol: f64,
+) -> Vec<Option<PrincipalContact>> {
+    relaxations(pc, moving, fixed)
+        .into_iter()
+        .filter(|r| {
+            let Some(p) = r else { return true };
+            let on = |q: &Point3<f64>| {
+                on_feature(moving, pose, p.moving(), q, tol)
+                    && on_feature(fixed, &Pose::identity(), p.fixed(), q, tol)
+            };
+            let needed = match p.kind() {
+                PcKind::EdgeFace | PcKind::FaceEdge => 2,
+                _ => 1,
+            };
+            points.iter().filter(|q| on(q)).count() >= needed
+        })
+        .collect()
+}
+
+/// Whether `q` (environment frame) lies on vertex or edge `f` of `model` placed at `pose`.
+/// Faces always pass: a relaxation keeps the face of its parent PC, on which all the parent's
+/// contact points lie.
+fn on_feature(model: &Polyhedron, pose: &Pose, f: FeatureId, q: &Point3<f64>, tol: f64) -> bool {
+    match f {
+        FeatureId::Face(_) => true,
+        FeatureId::Vertex(v) => (pose * model.position(v) - q).norm() <= tol,
+        FeatureId::Edge(e) => {
+            let [a, b] = model.edge_points(e);
+            let (a, b) = (pose * a, pose * b);
+            let ab = b - a;
+            let s = ((q - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+            (a + ab * s - q).norm() <= tol
+        }
+    }
+}
+
+/// The candidate CFs one relaxing motion can reach from `cf` at `pose`: every CF obtained by
+/// relaxing a non-empty subset of at most `max_subset` of its PCs, each in every way of
+/// [`local_relaxations`]. In a deterministic order (by subset, then by choice), without
+/// duplicates and without `cf`.
+pub fn candidates(
+    cf: &ContactFormation,
+    oracle: &dyn ContactOracle,
+    pose: &Pose,
     max_subset: usize,
 ) -> Vec<ContactFormation> {
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
     let pcs: Vec<PrincipalContact> = cf.iter().copied().collect();
+    let points = oracle.contact_points(cf, pose);
+    let tol = 1e-5 * oracle.length();
     let options: Vec<Vec<Option<PrincipalContact>>> = pcs
         .iter()
-        .map(|pc| relaxations(pc, moving, fixed))
+        .map(|pc| {
+            match points
+                .as_ref()
+                .and_then(|all| all.iter().find(|(p, _)| p == pc))
+            {
+                Some((_, pts)) => local_relaxations(pc, pts, moving, fixed, pose, tol),
+                None => relaxations(pc, moving, fixed),
+            }
+        })
         .collect();
     let mut out = Vec::new();
     let mut seen = std::collections::BTreeSet::new();
@@ -184,14 +248,27 @@ mod tests {
             .unwrap()
         };
         let cf = ContactFormation::new([pc("bottom", "floor"), pc("side_nx", "wall_x")]);
-        let single = candidates(&cf, &cube, &corner, 1);
-        let double = candidates(&cf, &cube, &corner, 2);
+        let scene = crate::contact::ContactScene::new(cube.clone(), corner.clone()).unwrap();
+        let x = Pose::translation(0.125, 0.3, 0.125);
+        let single = candidates(&cf, &scene, &x, 1);
+        let double = candidates(&cf, &scene, &x, 2);
         assert!(double.len() > single.len());
         // Removing both PCs reaches free space only with simultaneous relaxation.
         assert!(!single.iter().any(|c| c.is_free()));
         assert!(double.iter().any(|c| c.is_free()));
         assert!(double.iter().all(|c| c != &cf));
+        // Only local relaxations: a face-edge candidate uses a fixed edge touched by the cube
+        // (the corner lines), never the floor's far rim 1 m away.
+        for c in &double {
+            for p in c.iter().filter(|p| p.kind() == PcKind::FaceEdge) {
+                let FeatureId::Edge(e) = p.fixed() else {
+                    panic!()
+                };
+                let [a, b] = corner.edge_points(e);
+                assert!(a.coords.norm().min(b.coords.norm()) < 1e-9, "{p}");
+            }
+        }
         // Deterministic.
-        assert_eq!(double, candidates(&cf, &cube, &corner, 2));
+        assert_eq!(double, candidates(&cf, &scene, &x, 2));
     }
 }

@@ -41,7 +41,8 @@ pub struct Transition {
 /// Tuning of the witness search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchOptions {
-    /// Random tangent directions tried after the least-squares one.
+    /// Random tangent directions tried after the least-squares one (at the first step length
+    /// only).
     pub random_directions: usize,
     /// Step lengths as fractions of the oracle's length (the translation of the step, or the
     /// arc length `L·θ` of its rotation).
@@ -53,7 +54,7 @@ pub struct SearchOptions {
 impl Default for SearchOptions {
     fn default() -> Self {
         Self {
-            random_directions: 6,
+            random_directions: 3,
             step_fractions: [0.004, 0.02],
             evidence_steps: 3,
         }
@@ -93,8 +94,15 @@ pub fn relax_into(
             directions.push(d.normalize());
         }
     }
-    for d in &directions {
-        for &fraction in &options.step_fractions {
+    let has_opening = directions.len() > options.random_directions;
+    for (i, d) in directions.iter().enumerate() {
+        // The opening direction is tried at both step lengths, random ones at the first only.
+        let fractions = if i == 0 && has_opening {
+            &options.step_fractions[..]
+        } else {
+            &options.step_fractions[..1]
+        };
+        for &fraction in fractions {
             let step = length * fraction;
             let delta = unscale(d, length) * step;
             let Ok(p) = project(
