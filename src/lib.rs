@@ -15,6 +15,7 @@
 //! | the hybrid force/velocity controller | [`control`] | §5, eqs 31–41 |
 //! | the simulated Kuka 361 arm | [`sim`] | §7.1 |
 //! | task descriptions (JSON) | [`task`] | §3.1, §8.2.1 |
+//! | the HTTP service (axum, OpenAPI, SQLite) | [`server`] | — |
 //!
 //! Every stage is a plain library module; the `cfplan` binary is a thin command-line layer on
 //! top. Conventions (fixed once, used everywhere): SI units and `f64`; twists `[v; ω]` and
@@ -27,6 +28,7 @@ pub mod control;
 pub mod linalg;
 pub mod model;
 pub mod se3;
+pub mod server;
 pub mod sim;
 pub mod task;
 pub mod task_generator;

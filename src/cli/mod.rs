@@ -2,6 +2,7 @@
 
 mod demo;
 mod plan;
+mod serve;
 mod summary;
 
 use std::path::PathBuf;
@@ -33,6 +34,11 @@ enum Command {
         #[arg(long)]
         setpoints: Option<PathBuf>,
     },
+    /// Serves the HTTP API (tasks, setpoint streams, models; OpenAPI at /openapi.json, docs at
+    /// /docs). `CFPLAN_TOKEN` set: mutating requests need `Authorization: Bearer <token>`.
+    Serve(serve::ServeArgs),
+    /// Prints the OpenAPI 3.1 document of the HTTP API (`cfplan openapi > openapi/openapi.json`).
+    Openapi,
 }
 
 /// Runs the parsed command.
@@ -40,5 +46,10 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
         Command::Demo { out } => demo::run(&out),
         Command::Plan { task, setpoints } => plan::run(&task, setpoints.as_deref()),
+        Command::Serve(args) => serve::run(args),
+        Command::Openapi => {
+            print!("{}", cfplan::server::openapi::spec_json());
+            Ok(())
+        }
     }
 }

@@ -57,6 +57,20 @@ pub enum TaskError {
         /// How many labels there are.
         count: usize,
     },
+    /// The task names models and start/goal contact formations: planning from models is not
+    /// implemented yet, only explicit paths are.
+    #[error(
+        "planning from models is not available yet: give an explicit path (`path` with a `pose`, `cf_index` and `contacts` per point, plus `magnitudes`)"
+    )]
+    PlanningUnavailable,
+    /// The JSON object is neither an explicit-path task nor a planning task.
+    #[error(
+        "the task has neither `path` (an explicit compliant path) nor `models`/`start`/`goal` (planning); found keys: {keys:?}"
+    )]
+    UnknownForm {
+        /// The top-level keys found.
+        keys: Vec<String>,
+    },
 }
 
 impl ExplicitPathTask {
@@ -65,8 +79,15 @@ impl ExplicitPathTask {
         Ok(serde_json::from_str(text)?)
     }
 
-    /// Checks the task and runs the Compliant Task Generator over its path.
-    pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+    /// Cheap checks done before any generation: every `cf_index` names a listed contact
+    /// formation and the magnitudes resolve into valid norms.
+    pub fn check(&self) -> Result<(), TaskError> {
+        self.check_cf_indices()?;
+        self.magnitudes.resolve()?;
+        Ok(())
+    }
+
+    fn check_cf_indices(&self) -> Result<(), TaskError> {
         if !self.contact_formations.is_empty() {
             let count = self.contact_formations.len();
             if let Some((pose, p)) = self
@@ -82,6 +103,12 @@ impl ExplicitPathTask {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Checks the task and runs the Compliant Task Generator over its path.
+    pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+        self.check_cf_indices()?;
         let norms = self.magnitudes.resolve()?;
         Ok(CompliantTask::new(&self.path, &norms, &self.generator)?)
     }

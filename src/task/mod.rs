@@ -6,5 +6,7 @@
 //! name models and start/via/goal contact formations join when the planner does.
 
 mod explicit_path;
+mod spec;
 
 pub use explicit_path::{ExplicitPathTask, TaskError};
+pub use spec::TaskSpec;

@@ -1,0 +1,86 @@
+//! `cfplan serve`: runs the HTTP service until Ctrl-C (or SIGTERM).
+
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use cfplan::server::{Server, ServerConfig};
+
+/// Options of `cfplan serve`.
+#[derive(Debug, clap::Args)]
+pub struct ServeArgs {
+    /// Address to listen on.
+    #[arg(long, default_value = "127.0.0.1:8080")]
+    addr: SocketAddr,
+    /// The database file (created when missing).
+    #[arg(long, default_value = "cfplan.db")]
+    db: PathBuf,
+    /// Tasks run concurrently.
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u16).range(1..))]
+    workers: u16,
+    /// Tasks that may wait for a worker before submissions get 429.
+    #[arg(long, default_value_t = 64)]
+    queue: usize,
+    /// Largest request body (bytes).
+    #[arg(long, default_value_t = 16 << 20)]
+    body_limit: usize,
+    /// Time budget of one task (seconds).
+    #[arg(long, default_value_t = 60.0)]
+    task_budget: f64,
+}
+
+/// Starts the server and serves until interrupted. `CFPLAN_TOKEN`, when set, is the bearer
+/// token mutating requests need; `RUST_LOG` sets the log filter (default `info`).
+pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env()
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .init();
+    if !(args.task_budget.is_finite() && args.task_budget > 0.0) {
+        return Err("--task-budget must be a positive number of seconds".into());
+    }
+    let config = ServerConfig {
+        addr: args.addr,
+        db: args.db,
+        workers: usize::from(args.workers),
+        queue: args.queue,
+        body_limit: args.body_limit,
+        task_budget: Duration::from_secs_f64(args.task_budget),
+        token: std::env::var("CFPLAN_TOKEN").ok().filter(|t| !t.is_empty()),
+        ..ServerConfig::default()
+    };
+    let runtime = tokio::runtime::Runtime::new()?;
+    runtime.block_on(async move {
+        let server = Server::bind(config).await?;
+        println!(
+            "cfplan serving on {} (docs at {}/docs)",
+            server.url(),
+            server.url()
+        );
+        server.run_until(shutdown_signal()).await?;
+        Ok(())
+    })
+}
+
+async fn shutdown_signal() {
+    let ctrl_c = async {
+        let _ = tokio::signal::ctrl_c().await;
+    };
+    #[cfg(unix)]
+    let term = async {
+        match tokio::signal::unix::signal(tokio::signal::unix::SignalKind::terminate()) {
+            Ok(mut s) => {
+                s.recv().await;
+            }
+            Err(_) => std::future::pending::<()>().await,
+        }
+    };
+    #[cfg(not(unix))]
+    let term = std::future::pending::<()>();
+    tokio::select! {
+        _ = ctrl_c => {},
+        _ = term => {},
+    }
+}

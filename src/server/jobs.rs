@@ -1,0 +1,232 @@
+//! The job system: a bounded queue, a fixed set of workers, cancellation and a time budget.
+//!
+//! Handlers only enqueue ids; `workers` tokio tasks pop them and run the library's
+//! [`TaskSpec::generate`] on the blocking pool (`spawn_blocking`), one task per worker, bounded
+//! by the per-task time budget. The database is the source of truth for a task's state: every
+//! change is a compare-and-set ([`Store::transition`](super::store::Store::transition)), so a
+//! cancel that lands while a worker is finishing wins, and a deleted task is simply skipped.
+//! A cancelled or timed-out generation cannot be interrupted inside the library; its result
+//! is discarded when it returns.
+
+use std::collections::{HashMap, VecDeque};
+use std::sync::{Arc, Mutex};
+
+use tokio::sync::Notify;
+use tokio::task::JoinHandle;
+
+use super::AppState;
+use super::problem::Problem;
+use super::store::TaskStatus;
+use super::views::{TaskSummary, problem_json};
+use crate::task::TaskSpec;
+
+/// The queue of task ids waiting for a worker, and the cancel signals of running tasks.
+#[derive(Debug)]
+pub struct Jobs {
+    queue: Mutex<VecDeque<String>>,
+    ready: Notify,
+    capacity: usize,
+    cancels: Mutex<HashMap<String, Arc<Notify>>>,
+}
+
+/// The queue is full.
+#[derive(Debug, Clone, Copy)]
+pub struct QueueFull {
+    /// The queue's capacity.
+    pub capacity: usize,
+}
+
+impl Jobs {
+    /// An empty queue holding at most `capacity` waiting tasks.
+    pub fn new(capacity: usize) -> Self {
+        Self {
+            queue: Mutex::new(VecDeque::new()),
+            ready: Notify::new(),
+            capacity,
+            cancels: Mutex::new(HashMap::new()),
+        }
+    }
+
+    fn lock_queue(&self) -> std::sync::MutexGuard<'_, VecDeque<String>> {
+        self.queue.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    fn lock_cancels(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<Notify>>> {
+        self.cancels.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Enqueues `id` unless the queue is full.
+    pub fn try_push(&self, id: String) -> Result<(), QueueFull> {
+        let mut q = self.lock_queue();
+        if q.len() >= self.capacity {
+            return Err(QueueFull {
+                capacity: self.capacity,
+            });
+        }
+        q.push_back(id);
+        drop(q);
+        self.ready.notify_one();
+        Ok(())
+    }
+
+    /// Enqueues `id` whatever the queue's length (restart recovery).
+    pub fn push_recovered(&self, id: String) {
+        self.lock_queue().push_back(id);
+        self.ready.notify_one();
+    }
+
+    /// Number of tasks waiting.
+    pub fn waiting(&self) -> usize {
+        self.lock_queue().len()
+    }
+
+    /// Whether the queue has room.
+    pub fn has_room(&self) -> bool {
+        self.waiting() < self.capacity
+    }
+
+    async fn pop(&self) -> String {
+        loop {
+            let (next, more) = {
+                let mut q = self.lock_queue();
+                let next = q.pop_front();
+                (next, !q.is_empty())
+            };
+            if let Some(id) = next {
+                if more {
+                    // Pass the wake-up on so that idle workers drain the rest.
+                    self.ready.notify_one();
+                }
+                return id;
+            }
+            self.ready.notified().await;
+        }
+    }
+
+    /// Signals the worker running `id`, if any, to stop waiting for it.
+    pub fn cancel(&self, id: &str) {
+        if let Some(n) = self.lock_cancels().get(id) {
+            n.notify_one();
+        }
+    }
+}
+
+/// Starts `n` workers.
+pub fn spawn_workers(state: &AppState, n: usize) -> Vec<JoinHandle<()>> {
+    (0..n)
+        .map(|_| {
+            let state = state.clone();
+            tokio::spawn(async move {
+                loop {
+                    let id = state.jobs.pop().await;
+                    run(&state, &id).await;
+                }
+            })
+        })
+        .collect()
+}
+
+/// Runs one task to its end state.
+async fn run(state: &AppState, id: &str) {
+    let store = &state.store;
+    match store.transition(
+        id,
+        &[TaskStatus::Queued],
+        TaskStatus::Running,
+        0.1,
+        None,
+        None,
+    ) {
+        Ok(true) => {}
+        Ok(false) => return, // cancelled or deleted while waiting
+        Err(e) => {
+            tracing::error!(task = id, error = %e, "database error starting a task");
+            return;
+        }
+    }
+    state.emit(id, TaskStatus::Running, 0.1);
+    tracing::info!(task = id, "task running");
+
+    let cancel = Arc::new(Notify::new());
+    state
+        .jobs
+        .lock_cancels()
+        .insert(id.to_owned(), cancel.clone());
+    let outcome = generate(state, id, &cancel).await;
+    state.jobs.lock_cancels().remove(id);
+
+    let (status, progress, error, summary) = match outcome {
+        Outcome::Done(spec, ctg) => {
+            let summary = TaskSummary::new(&spec, &ctg);
+            state.cache_put(id, Arc::new(ctg));
+            (
+                TaskStatus::Succeeded,
+                1.0,
+                None,
+                serde_json::to_string(&summary).ok(),
+            )
+        }
+        Outcome::Failed(p) => (TaskStatus::Failed, 1.0, Some(problem_json(&p)), None),
+        Outcome::Cancelled => {
+            // DELETE already wrote `cancelled`; nothing to do.
+            tracing::info!(task = id, "task cancelled while running");
+            return;
+        }
+    };
+    match store.transition(
+        id,
+        &[TaskStatus::Running],
+        status,
+        progress,
+        error.as_deref(),
+        summary.as_deref(),
+    ) {
+        Ok(true) => {
+            tracing::info!(task = id, status = status.as_str(), "task finished");
+            state.emit(id, status, progress);
+        }
+        Ok(false) => state.cache_remove(id), // cancelled meanwhile: discard the result
+        Err(e) => tracing::error!(task = id, error = %e, "database error finishing a task"),
+    }
+}
+
+enum Outcome {
+    Done(TaskSpec, crate::task_generator::CompliantTask),
+    Failed(Problem),
+    Cancelled,
+}
+
+async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
+    let spec_text = match state.store.task(id) {
+        Ok(Some(row)) => row.spec,
+        Ok(None) => return Outcome::Cancelled,
+        Err(e) => return Outcome::Failed(Problem::internal(format!("database error: {e}"))),
+    };
+    let budget = state.config.task_budget;
+    let work = tokio::task::spawn_blocking(move || {
+        let spec = TaskSpec::from_json(&spec_text).map_err(|e| (e, spec_text.clone()))?;
+        match spec.generate() {
+            Ok(ctg) => Ok((spec, ctg)),
+            Err(e) => Err((e, spec_text)),
+        }
+    });
+    tokio::select! {
+        r = tokio::time::timeout(budget, work) => match r {
+            Ok(Ok(Ok((spec, ctg)))) => Outcome::Done(spec, ctg),
+            Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),
+            Ok(Err(join)) => Outcome::Failed(Problem::internal(format!(
+                "the task generator stopped unexpectedly ({join}); please report it with the task"
+            ))),
+            Err(_) => Outcome::Failed(Problem::new(
+                axum::http::StatusCode::UNPROCESSABLE_ENTITY,
+                "time-budget-exceeded",
+                "The task took too long",
+                format!(
+                    "the task did not finish within its time budget of {:.1} s; shorten the path or start the server with a larger --task-budget",
+                    budget.as_secs_f64()
+                ),
+            )),
+        },
+        _ = cancel.notified() => Outcome::Cancelled,
+    }
+}

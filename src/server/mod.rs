@@ -1,0 +1,339 @@
+//! The HTTP service: a thin layer over the library (parsing, job control, mapping errors).
+//!
+//! - [`Server::bind`] opens the database, re-queues unfinished tasks, starts the workers and
+//!   serves the router on the configured address (port 0 picks a free one); it returns the
+//!   bound address and a handle to stop the server.
+//! - [`routes`] holds one file per resource (tasks, setpoints, events, models, health),
+//!   [`problem`] the RFC 9457 error shape, [`store`] the SQLite persistence, [`jobs`] the
+//!   bounded worker pool, [`openapi`] the OpenAPI 3.1 document.
+//!
+//! Restart recovery: tasks are persisted with their JSON spec and state. On start, every task
+//! left `running` is set back to `queued`, and every queued task is enqueued again (beyond the
+//! queue limit if need be); results are regenerated deterministically from the stored spec.
+
+pub mod jobs;
+pub mod openapi;
+pub mod problem;
+mod routes;
+pub mod store;
+pub mod views;
+
+use std::collections::HashMap;
+use std::net::SocketAddr;
+use std::ops::Deref;
+use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use axum::extract::{DefaultBodyLimit, Request, State};
+use axum::http::Method;
+use axum::middleware::{self, Next};
+use axum::response::{IntoResponse, Response};
+use tokio::net::TcpListener;
+use tokio::sync::{broadcast, oneshot};
+use tokio::task::JoinHandle;
+use tower_http::catch_panic::CatchPanicLayer;
+use tower_http::trace::TraceLayer;
+use utoipa_swagger_ui::SwaggerUi;
+
+use crate::model::ModelLimits;
+use crate::task_generator::CompliantTask;
+use jobs::Jobs;
+use problem::Problem;
+use store::{Store, StoreError, TaskStatus};
+use views::TaskEvent;
+
+/// How the server runs.
+#[derive(Debug, Clone)]
+pub struct ServerConfig {
+    /// Address to listen on (default `127.0.0.1:8080`; port 0 picks a free port).
+    pub addr: SocketAddr,
+    /// The database file (default `cfplan.db` in the working directory).
+    pub db: PathBuf,
+    /// Number of workers running tasks concurrently (default 2). 0 runs nothing (tests).
+    pub workers: usize,
+    /// Number of tasks that may wait for a worker before `POST /v1/tasks` answers 429.
+    pub queue: usize,
+    /// Largest accepted request body in bytes (default 16 MiB).
+    pub body_limit: usize,
+    /// Time budget of one task (default 60 s).
+    pub task_budget: Duration,
+    /// When set, mutating requests need `Authorization: Bearer <token>`.
+    pub token: Option<String>,
+    /// Size limits of posted models.
+    pub model_limits: ModelLimits,
+    /// Results kept in memory (older ones are regenerated from their spec when asked).
+    pub cache_entries: usize,
+}
+
+impl Default for ServerConfig {
+    fn default() -> Self {
+        Self {
+            addr: SocketAddr::from(([127, 0, 0, 1], 8080)),
+            db: PathBuf::from("cfplan.db"),
+            workers: 2,
+            queue: 64,
+            body_limit: 16 << 20,
+            task_budget: Duration::from_secs(60),
+            token: None,
+            model_limits: ModelLimits::default(),
+            cache_entries: 32,
+        }
+    }
+}
+
+/// Why the server could not start or stop cleanly.
+#[derive(Debug, thiserror::Error)]
+pub enum ServerError {
+    /// Binding or serving failed.
+    #[error("network: {0}")]
+    Io(#[from] std::io::Error),
+    /// The database could not be opened or read.
+    #[error("database: {0}")]
+    Store(#[from] StoreError),
+}
+
+/// The shared state of the handlers and workers.
+#[derive(Debug, Clone)]
+pub struct AppState(Arc<Inner>);
+
+/// What [`AppState`] holds.
+#[derive(Debug)]
+pub struct Inner {
+    store: Store,
+    jobs: Jobs,
+    config: ServerConfig,
+    events: broadcast::Sender<TaskEvent>,
+    cache: Mutex<HashMap<String, Arc<CompliantTask>>>,
+}
+
+impl Deref for AppState {
+    type Target = Inner;
+    fn deref(&self) -> &Inner {
+        &self.0
+    }
+}
+
+impl AppState {
+    fn new(store: Store, config: ServerConfig) -> Self {
+        let (events, _) = broadcast::channel(1024);
+        Self(Arc::new(Inner {
+            store,
+            jobs: Jobs::new(config.queue),
+            config,
+            events,
+            cache: Mutex::new(HashMap::new()),
+        }))
+    }
+
+    fn emit(&self, id: &str, status: TaskStatus, progress: f64) {
+        // No receiver is fine: nobody is watching.
+        let _ = self.events.send(TaskEvent {
+            id: id.to_owned(),
+            status,
+            progress,
+        });
+    }
+
+    fn lock_cache(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<CompliantTask>>> {
+        self.cache.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    fn cache_put(&self, id: &str, ctg: Arc<CompliantTask>) {
+        let mut cache = self.lock_cache();
+        if cache.len() >= self.config.cache_entries.max(1)
+            && let Some(k) = cache.keys().next().cloned()
+        {
+            cache.remove(&k);
+        }
+        cache.insert(id.to_owned(), ctg);
+    }
+
+    fn cache_remove(&self, id: &str) {
+        self.lock_cache().remove(id);
+    }
+
+    /// The generated task `id`: from the cache, or regenerated from its stored spec.
+    async fn result(&self, id: &str) -> Result<Arc<CompliantTask>, Problem> {
+        let row = self.task_row(id)?;
+        if row.status != TaskStatus::Succeeded {
+            return Err(Problem::conflict(format!(
+                "task {id} is {}; its setpoints exist once it has succeeded (poll GET /v1/tasks/{id} or watch /v1/tasks/{id}/events)",
+                row.status.as_str()
+            )));
+        }
+        if let Some(ctg) = self.lock_cache().get(id).cloned() {
+            return Ok(ctg);
+        }
+        let spec = row.spec;
+        let ctg = tokio::task::spawn_blocking(move || {
+            crate::task::TaskSpec::from_json(&spec).and_then(|s| s.generate())
+        })
+        .await
+        .map_err(|e| Problem::internal(format!("regenerating the task failed: {e}")))?
+        .map_err(|e| {
+            Problem::internal(format!(
+                "the stored task no longer generates ({e}); was it stored by another version?"
+            ))
+        })?;
+        let ctg = Arc::new(ctg);
+        self.cache_put(id, ctg.clone());
+        Ok(ctg)
+    }
+
+    fn task_row(&self, id: &str) -> Result<store::TaskRow, Problem> {
+        self.store
+            .task(id)
+            .map_err(db_problem)?
+            .ok_or_else(|| unknown_task(id))
+    }
+}
+
+fn unknown_task(id: &str) -> Problem {
+    Problem::not_found(format!(
+        "no task with id {id}; list tasks with GET /v1/tasks"
+    ))
+}
+
+fn db_problem(e: StoreError) -> Problem {
+    tracing::error!(error = %e, "database error");
+    Problem::internal(format!("database error: {e}"))
+}
+
+/// A running server.
+#[derive(Debug)]
+pub struct Server {
+    addr: SocketAddr,
+    shutdown: Option<oneshot::Sender<()>>,
+    serve: JoinHandle<std::io::Result<()>>,
+    workers: Vec<JoinHandle<()>>,
+}
+
+impl Server {
+    /// Opens the database, recovers unfinished tasks, starts the workers and listens.
+    pub async fn bind(config: ServerConfig) -> Result<Server, ServerError> {
+        let store = Store::open(&config.db)?;
+        let recovered = store.recover()?;
+        let state = AppState::new(store, config.clone());
+        for id in recovered {
+            state.jobs.push_recovered(id);
+        }
+        let workers = jobs::spawn_workers(&state, config.workers);
+        let app = app(state);
+        let listener = TcpListener::bind(config.addr).await?;
+        let addr = listener.local_addr()?;
+        let (tx, rx) = oneshot::channel::<()>();
+        let serve = tokio::spawn(async move {
+            axum::serve(listener, app)
+                .with_graceful_shutdown(async {
+                    let _ = rx.await;
+                })
+                .await
+        });
+        tracing::info!(%addr, db = %config.db.display(), workers = config.workers, "cfplan serving");
+        Ok(Server {
+            addr,
+            shutdown: Some(tx),
+            serve,
+            workers,
+        })
+    }
+
+    /// The address the server listens on.
+    pub fn addr(&self) -> SocketAddr {
+        self.addr
+    }
+
+    /// `http://<addr>`.
+    pub fn url(&self) -> String {
+        format!("http://{}", self.addr)
+    }
+
+    /// Stops accepting connections, waits up to 5 s for open ones (streams are cut after
+    /// that) and stops the workers. Tasks still running stay `running` in the database and
+    /// are re-queued by the next start.
+    pub async fn shutdown(mut self) -> Result<(), ServerError> {
+        if let Some(tx) = self.shutdown.take() {
+            let _ = tx.send(());
+        }
+        let result = match tokio::time::timeout(Duration::from_secs(5), &mut self.serve).await {
+            Ok(Ok(r)) => r.map_err(ServerError::from),
+            Ok(Err(_)) => Ok(()),
+            Err(_) => {
+                self.serve.abort();
+                Ok(())
+            }
+        };
+        for w in &self.workers {
+            w.abort();
+        }
+        for w in self.workers.drain(..) {
+            let _ = w.await;
+        }
+        result
+    }
+
+    /// Serves until `signal` completes, then shuts down.
+    pub async fn run_until(self, signal: impl Future<Output = ()>) -> Result<(), ServerError> {
+        signal.await;
+        tracing::info!("shutting down");
+        self.shutdown().await
+    }
+}
+
+/// The whole application: API routes, docs, fallbacks and the layers.
+fn app(state: AppState) -> axum::Router {
+    let (api, spec) = routes::api().split_for_parts();
+    let body_limit = state.config.body_limit;
+    api.merge(SwaggerUi::new("/docs").url("/openapi.json", spec))
+        .fallback(problem::not_found_fallback)
+        .method_not_allowed_fallback(problem::method_not_allowed_fallback)
+        .layer(middleware::from_fn_with_state(state.clone(), require_token))
+        .layer(DefaultBodyLimit::max(body_limit))
+        .layer(middleware::map_response(problem::ensure_problem))
+        .layer(CatchPanicLayer::custom(problem::panic_problem))
+        .layer(TraceLayer::new_for_http())
+        .with_state(state)
+}
+
+/// When a token is configured, mutating requests need `Authorization: Bearer <token>`.
+async fn require_token(State(state): State<AppState>, req: Request, next: Next) -> Response {
+    if let Some(token) = state.config.token.as_deref() {
+        let mutating = matches!(
+            *req.method(),
+            Method::POST | Method::PUT | Method::PATCH | Method::DELETE
+        );
+        if mutating {
+            let given = req
+                .headers()
+                .get(axum::http::header::AUTHORIZATION)
+                .and_then(|v| v.to_str().ok())
+                .and_then(|v| v.strip_prefix("Bearer "));
+            match given {
+                Some(g) if constant_time_eq(g.as_bytes(), token.as_bytes()) => {}
+                Some(_) => {
+                    return Problem::unauthorized(
+                        "the bearer token is wrong; use the value of CFPLAN_TOKEN the server was started with",
+                    )
+                    .into_response();
+                }
+                None => {
+                    return Problem::unauthorized(
+                        "this server requires a token for changes: send Authorization: Bearer <CFPLAN_TOKEN>",
+                    )
+                    .into_response();
+                }
+            }
+        }
+    }
+    next.run(req).await
+}
+
+fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).fold(0u8, |acc, (x, y)| acc | (x ^ y)) == 0
+}
+
+/// A fresh random id with a one-letter prefix (`t…` tasks, `m…` models).
+fn new_id(prefix: char) -> String {
+    format!("{prefix}{:016x}", rand::random::<u64>())
+}

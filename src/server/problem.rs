@@ -1,0 +1,432 @@
+//! RFC 9457 problem details (`application/problem+json`): the one error shape of the service.
+//!
+//! Every 4xx and 5xx answer is a [`Problem`]: the handlers return it for their own errors, the
+//! extractors ([`ApiJsonBody`], [`ApiQuery`]) turn axum's rejections into it, the fallbacks
+//! answer unknown routes and methods with it, and [`ensure_problem`] rewrites any other error
+//! response (from a layer, say) into one as a last resort.
+
+use std::fmt::Display;
+
+use axum::extract::{FromRequest, FromRequestParts, Query, Request};
+use axum::http::header::{CONTENT_TYPE, HeaderName, HeaderValue};
+use axum::http::request::Parts;
+use axum::http::{Method, StatusCode, Uri};
+use axum::response::{IntoResponse, Response};
+use bytes::Bytes;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+use utoipa::ToSchema;
+
+use crate::model::ModelError;
+use crate::task::TaskError;
+
+/// The media type of every error answer.
+pub const PROBLEM_JSON: &str = "application/problem+json";
+
+/// An RFC 9457 problem: what went wrong and what to do about it.
+#[derive(Debug, Clone, Serialize, ToSchema)]
+#[schema(example = json!({
+    "type": "urn:cfplan:problem:not-found",
+    "title": "Not found",
+    "status": 404,
+    "detail": "no task with id t0123456789abcdef: list tasks with GET /v1/tasks"
+}))]
+pub struct Problem {
+    /// A URI naming the kind of problem (`urn:cfplan:problem:<kind>`).
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// A short summary of the kind of problem.
+    pub title: String,
+    /// The HTTP status code.
+    pub status: u16,
+    /// What went wrong in this case and how to fix it.
+    pub detail: String,
+    /// Individual errors, when there are several or one can be located in the input.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[schema(nullable = false)]
+    pub errors: Vec<ProblemItem>,
+    /// Seconds to wait before retrying (429 and 503).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub retry_after: Option<u64>,
+    #[serde(skip)]
+    #[schema(ignore)]
+    headers: Vec<(HeaderName, HeaderValue)>,
+}
+
+/// One located error of a [`Problem`].
+#[derive(Debug, Clone, Serialize, ToSchema)]
+pub struct ProblemItem {
+    /// A JSON pointer (RFC 6901) into the request body, when known.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub pointer: Option<String>,
+    /// What is wrong there.
+    pub detail: String,
+}
+
+impl Problem {
+    /// A problem of kind `kind` (the last part of its type URI).
+    pub fn new(status: StatusCode, kind: &str, title: &str, detail: impl Display) -> Self {
+        Self {
+            kind: format!("urn:cfplan:problem:{kind}"),
+            title: title.to_owned(),
+            status: status.as_u16(),
+            detail: detail.to_string(),
+            errors: Vec::new(),
+            retry_after: None,
+            headers: Vec::new(),
+        }
+    }
+
+    /// Adds a located error.
+    pub fn with_item(mut self, pointer: Option<String>, detail: impl Display) -> Self {
+        self.errors.push(ProblemItem {
+            pointer,
+            detail: detail.to_string(),
+        });
+        self
+    }
+
+    /// Adds a response header.
+    pub fn with_header(mut self, name: HeaderName, value: &str) -> Self {
+        if let Ok(v) = HeaderValue::from_str(value) {
+            self.headers.push((name, v));
+        }
+        self
+    }
+
+    /// The status as a [`StatusCode`].
+    pub fn status_code(&self) -> StatusCode {
+        StatusCode::from_u16(self.status).unwrap_or(StatusCode::INTERNAL_SERVER_ERROR)
+    }
+
+    /// 404 for a resource that does not exist.
+    pub fn not_found(detail: impl Display) -> Self {
+        Self::new(StatusCode::NOT_FOUND, "not-found", "Not found", detail)
+    }
+
+    /// 400 for a request that cannot be understood.
+    pub fn bad_request(kind: &str, detail: impl Display) -> Self {
+        Self::new(StatusCode::BAD_REQUEST, kind, "Bad request", detail)
+    }
+
+    /// 409 for a resource not in the state the request needs.
+    pub fn conflict(detail: impl Display) -> Self {
+        Self::new(StatusCode::CONFLICT, "conflict", "Conflict", detail)
+    }
+
+    /// 500 for a fault of the server (never for bad input).
+    pub fn internal(detail: impl Display) -> Self {
+        Self::new(
+            StatusCode::INTERNAL_SERVER_ERROR,
+            "internal",
+            "Internal server error",
+            detail,
+        )
+    }
+
+    /// 429 when the job queue is full.
+    pub fn queue_full(capacity: usize, retry_after: u64) -> Self {
+        let mut p = Self::new(
+            StatusCode::TOO_MANY_REQUESTS,
+            "queue-full",
+            "Too many queued tasks",
+            format!(
+                "the task queue is full ({capacity} tasks waiting); retry after {retry_after} s or start the server with a larger --queue"
+            ),
+        )
+        .with_header(axum::http::header::RETRY_AFTER, &retry_after.to_string());
+        p.retry_after = Some(retry_after);
+        p
+    }
+
+    /// 401 for a mutating request without the right bearer token.
+    pub fn unauthorized(detail: impl Display) -> Self {
+        Self::new(
+            StatusCode::UNAUTHORIZED,
+            "unauthorized",
+            "Unauthorized",
+            detail,
+        )
+        .with_header(axum::http::header::WWW_AUTHENTICATE, "Bearer")
+    }
+
+    /// The problem for a task that cannot run.
+    pub fn from_task_error(e: &TaskError, body: &str) -> Self {
+        let unprocessable = StatusCode::UNPROCESSABLE_ENTITY;
+        match e {
+            TaskError::Parse(j) => match j.classify() {
+                serde_json::error::Category::Data => Self::new(
+                    unprocessable,
+                    "invalid-task",
+                    "The task is not of the expected form",
+                    format!("{j}; see fixtures/cube_corner_demonstration.json for the form"),
+                ),
+                _ => malformed_json(j, body),
+            },
+            TaskError::Norms(n) => Self::new(
+                unprocessable,
+                "invalid-magnitudes",
+                "Invalid magnitudes",
+                format!("magnitudes: {n}"),
+            )
+            .with_item(Some("/magnitudes".into()), n),
+            TaskError::Generator(g) => Self::new(
+                unprocessable,
+                "invalid-path",
+                "The path cannot be turned into setpoints",
+                format!("path: {g}"),
+            )
+            .with_item(Some("/path".into()), g),
+            TaskError::UnknownContactFormation { pose, .. } => Self::new(
+                unprocessable,
+                "invalid-path",
+                "The path names an unknown contact formation",
+                e,
+            )
+            .with_item(Some(format!("/path/{pose}/cf_index")), e),
+            TaskError::PlanningUnavailable => Self::new(
+                unprocessable,
+                "planning-unavailable",
+                "Planning from models is not available yet",
+                e,
+            ),
+            TaskError::UnknownForm { .. } => Self::new(
+                unprocessable,
+                "invalid-task",
+                "The task is not of a known form",
+                e,
+            ),
+        }
+    }
+
+    /// The problem for a model that cannot be stored.
+    pub fn from_model_error(e: &ModelError) -> Self {
+        match e {
+            ModelError::InputTooLarge { .. } => Self::new(
+                StatusCode::PAYLOAD_TOO_LARGE,
+                "model-too-large",
+                "The model is too large",
+                e,
+            ),
+            _ => Self::new(
+                StatusCode::UNPROCESSABLE_ENTITY,
+                "invalid-model",
+                "The model is not a valid polyhedron",
+                e,
+            ),
+        }
+    }
+}
+
+impl IntoResponse for Problem {
+    fn into_response(self) -> Response {
+        let status = self.status_code();
+        let body = serde_json::to_vec(&self).unwrap_or_else(|_| b"{}".to_vec());
+        let mut response = (status, [(CONTENT_TYPE, PROBLEM_JSON)], body).into_response();
+        for (name, value) in self.headers {
+            response.headers_mut().insert(name, value);
+        }
+        response
+    }
+}
+
+/// The problem for text that is not JSON. Non-finite numbers (`NaN`, `Infinity`, `1e999`) get
+/// 422: the request was well meant, the value is what is wrong.
+fn malformed_json(e: &serde_json::Error, body: &str) -> Problem {
+    let at = offset_of(body, e.line(), e.column());
+    let rest = body.get(at.saturating_sub(1)..).unwrap_or("");
+    let non_finite = e.to_string().contains("number out of range")
+        || ["NaN", "Infinity", "-Infinity", "inf"]
+            .iter()
+            .any(|t| rest.starts_with(t) || body.get(at..).unwrap_or("").starts_with(t));
+    if non_finite {
+        return Problem::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            "non-finite-number",
+            "A number is not finite",
+            format!(
+                "{e}: every number (magnitudes, poses, contacts, coordinates) must be finite; JSON has no NaN or Infinity"
+            ),
+        );
+    }
+    Problem::bad_request(
+        "malformed-json",
+        format!("the body is not valid JSON: {e}; check the syntax at that line and column"),
+    )
+}
+
+/// Byte offset of 1-based `line` and `column` in `text`.
+fn offset_of(text: &str, line: usize, column: usize) -> usize {
+    let mut offset = 0;
+    for (i, l) in text.split_inclusive('\n').enumerate() {
+        if i + 1 == line {
+            return offset + column.min(l.len());
+        }
+        offset += l.len();
+    }
+    offset
+}
+
+/// A JSON request body, checked for its content type and syntax, kept as text so that the
+/// library's parser can report line and column.
+#[derive(Debug)]
+pub struct ApiJsonBody(pub String);
+
+impl<S: Send + Sync> FromRequest<S> for ApiJsonBody {
+    type Rejection = Problem;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Problem> {
+        let content_type = req
+            .headers()
+            .get(CONTENT_TYPE)
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("")
+            .to_owned();
+        let essence = content_type
+            .split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
+        if essence != "application/json" && !essence.ends_with("+json") {
+            let got = if content_type.is_empty() {
+                "no Content-Type".to_owned()
+            } else {
+                format!("Content-Type {content_type:?}")
+            };
+            return Err(Problem::new(
+                StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                "unsupported-media-type",
+                "Unsupported media type",
+                format!(
+                    "the body must be JSON sent with Content-Type: application/json (got {got})"
+                ),
+            ));
+        }
+        let bytes = Bytes::from_request(req, state).await.map_err(|r| {
+            let status = r.status();
+            if status == StatusCode::PAYLOAD_TOO_LARGE {
+                Problem::new(
+                    status,
+                    "body-too-large",
+                    "The body is too large",
+                    format!(
+                        "{}; send a smaller body or start the server with a larger --body-limit",
+                        r.body_text()
+                    ),
+                )
+            } else {
+                Problem::new(status, "bad-body", "The body cannot be read", r.body_text())
+            }
+        })?;
+        let text = String::from_utf8(bytes.to_vec()).map_err(|e| {
+            Problem::bad_request(
+                "malformed-json",
+                format!("the body is not UTF-8: {e}; JSON must be sent as UTF-8"),
+            )
+        })?;
+        if let Err(e) = serde_json::from_str::<serde::de::IgnoredAny>(&text) {
+            return Err(malformed_json(&e, &text));
+        }
+        Ok(Self(text))
+    }
+}
+
+/// `Query<T>` whose rejection is a [`Problem`].
+#[derive(Debug)]
+pub struct ApiQuery<T>(pub T);
+
+impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for ApiQuery<T> {
+    type Rejection = Problem;
+
+    async fn from_request_parts(parts: &mut Parts, state: &S) -> Result<Self, Problem> {
+        Query::<T>::from_request_parts(parts, state)
+            .await
+            .map(|Query(q)| Self(q))
+            .map_err(|r| {
+                Problem::bad_request(
+                    "invalid-query",
+                    format!(
+                        "{}; query parameters are non-negative integers",
+                        r.body_text()
+                    ),
+                )
+            })
+    }
+}
+
+/// Fallback for unknown routes.
+pub async fn not_found_fallback(method: Method, uri: Uri) -> Problem {
+    Problem::not_found(format!(
+        "no route {method} {}; the API lives under /v1 (see /docs or /openapi.json)",
+        uri.path()
+    ))
+}
+
+/// Fallback for known routes asked with a method they do not have.
+pub async fn method_not_allowed_fallback(method: Method, uri: Uri) -> Problem {
+    Problem::new(
+        StatusCode::METHOD_NOT_ALLOWED,
+        "method-not-allowed",
+        "Method not allowed",
+        format!(
+            "{} does not accept {method}; see /docs for the methods of each route",
+            uri.path()
+        ),
+    )
+}
+
+/// Last resort: rewrites an error response that is not problem+json (from a layer, say) into
+/// one, keeping its status and headers.
+pub async fn ensure_problem(response: Response) -> Response {
+    let status = response.status();
+    if !(status.is_client_error() || status.is_server_error()) {
+        return response;
+    }
+    let is_problem = response
+        .headers()
+        .get(CONTENT_TYPE)
+        .is_some_and(|v| v.as_bytes().starts_with(PROBLEM_JSON.as_bytes()));
+    if is_problem {
+        return response;
+    }
+    let (parts, _) = response.into_parts();
+    let detail = match status {
+        StatusCode::PAYLOAD_TOO_LARGE => {
+            "the body is too large; send a smaller body or start the server with a larger --body-limit".to_owned()
+        }
+        _ => format!(
+            "{}",
+            status.canonical_reason().unwrap_or("the request failed")
+        ),
+    };
+    let mut new = Problem::new(
+        status,
+        "http",
+        status.canonical_reason().unwrap_or("Error"),
+        detail,
+    )
+    .into_response();
+    for (name, value) in parts.headers.iter() {
+        if name != CONTENT_TYPE && name != axum::http::header::CONTENT_LENGTH {
+            new.headers_mut().insert(name.clone(), value.clone());
+        }
+    }
+    new
+}
+
+/// Maps a panic caught by `tower_http::catch_panic` to a 500 problem.
+pub fn panic_problem(err: Box<dyn std::any::Any + Send + 'static>) -> Response {
+    let what = err
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| err.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+        .unwrap_or_else(|| "unknown panic".into());
+    tracing::error!(panic = %what, "handler panicked");
+    Problem::internal(format!(
+        "the server hit a bug while answering ({what}); please report it with the request"
+    ))
+    .into_response()
+}

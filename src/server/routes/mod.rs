@@ -1,0 +1,28 @@
+//! The routes, one file per resource, collected with their OpenAPI documentation.
+
+pub mod events;
+pub mod health;
+pub mod models;
+pub mod setpoints;
+pub mod tasks;
+
+use utoipa::OpenApi;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
+
+use super::AppState;
+use super::openapi::ApiDoc;
+
+/// Every documented route.
+pub fn api() -> OpenApiRouter<AppState> {
+    OpenApiRouter::with_openapi(ApiDoc::openapi())
+        .routes(routes!(tasks::create_task, tasks::list_tasks))
+        .routes(routes!(tasks::get_task, tasks::delete_task))
+        .routes(routes!(tasks::get_path))
+        .routes(routes!(tasks::get_graph))
+        .routes(routes!(setpoints::get_setpoints))
+        .routes(routes!(events::task_events))
+        .routes(routes!(models::create_model))
+        .routes(routes!(models::get_model))
+        .routes(routes!(health::healthz))
+}

@@ -1,0 +1,200 @@
+//! `/v1/tasks`: create, list, read, cancel/delete, path, graph.
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use axum::http::header::LOCATION;
+use axum::response::{IntoResponse, Response};
+use serde::Deserialize;
+use utoipa::IntoParams;
+
+use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
+use crate::server::store::TaskStatus;
+use crate::server::views::{Created, PathView, TaskBody, TaskPage, TaskView};
+use crate::server::{AppState, db_problem, new_id, unknown_task};
+use crate::task::TaskSpec;
+
+/// Paging of a list.
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
+pub struct PageQuery {
+    /// Index of the first item (default 0).
+    pub offset: Option<u64>,
+    /// Page size (default 50, at most 500).
+    pub limit: Option<u64>,
+}
+
+/// Submits a task. The body is checked (form, magnitudes, contact formation indices) at once;
+/// the generation runs in the worker pool. Watch the task with `GET /v1/tasks/{id}` or its
+/// events.
+#[utoipa::path(post, path = "/v1/tasks", tag = "tasks", operation_id = "create_task",
+    request_body(content = TaskBody, description = "A task: today an explicit path as in fixtures/cube_corner_demonstration.json", content_type = "application/json"),
+    responses(
+        (status = 202, description = "Accepted and queued; `Location` names the task", body = Created,
+            headers(("Location" = String, description = "URL of the new task"))),
+        (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "The body is too large", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "The body is not sent as application/json", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "The task is invalid (form, magnitudes, path) or needs planning, which is not available yet", body = Problem, content_type = "application/problem+json"),
+        (status = 429, description = "The queue is full; retry after `Retry-After` seconds", body = Problem, content_type = "application/problem+json",
+            headers(("Retry-After" = u64, description = "Seconds to wait"))),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn create_task(
+    State(state): State<AppState>,
+    ApiJsonBody(text): ApiJsonBody,
+) -> Result<Response, Problem> {
+    let spec = TaskSpec::from_json(&text).map_err(|e| Problem::from_task_error(&e, &text))?;
+    spec.check()
+        .map_err(|e| Problem::from_task_error(&e, &text))?;
+    if !state.jobs.has_room() {
+        return Err(Problem::queue_full(state.config.queue, 5));
+    }
+    let id = new_id('t');
+    state
+        .store
+        .insert_task(&id, spec.name(), &text)
+        .map_err(db_problem)?;
+    if let Err(full) = state.jobs.try_push(id.clone()) {
+        let _ = state.store.delete_task(&id);
+        return Err(Problem::queue_full(full.capacity, 5));
+    }
+    tracing::info!(task = %id, name = spec.name(), "task queued");
+    state.emit(&id, TaskStatus::Queued, 0.0);
+    let location = format!("/v1/tasks/{id}");
+    Ok((
+        StatusCode::ACCEPTED,
+        [(LOCATION, location)],
+        Json(Created { id }),
+    )
+        .into_response())
+}
+
+/// Lists tasks, oldest first.
+#[utoipa::path(get, path = "/v1/tasks", tag = "tasks", operation_id = "list_tasks",
+    params(PageQuery),
+    responses(
+        (status = 200, description = "A page of tasks", body = TaskPage),
+        (status = 400, description = "Bad paging parameters", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn list_tasks(
+    State(state): State<AppState>,
+    ApiQuery(q): ApiQuery<PageQuery>,
+) -> Result<Json<TaskPage>, Problem> {
+    let offset = q.offset.unwrap_or(0);
+    let limit = q.limit.unwrap_or(50).min(500);
+    let (rows, total) = state.store.tasks(offset, limit).map_err(db_problem)?;
+    Ok(Json(TaskPage {
+        items: rows.iter().map(TaskView::from_row).collect(),
+        offset,
+        limit,
+        total,
+    }))
+}
+
+/// A task's state; its summary when succeeded, its error when failed.
+#[utoipa::path(get, path = "/v1/tasks/{id}", tag = "tasks", operation_id = "get_task",
+    params(("id" = String, Path, description = "Task id")),
+    responses(
+        (status = 200, description = "The task", body = TaskView),
+        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn get_task(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<TaskView>, Problem> {
+    Ok(Json(TaskView::from_row(&state.task_row(&id)?)))
+}
+
+/// Cancels a queued or running task (200 with the cancelled task), or deletes a finished one
+/// (204).
+#[utoipa::path(delete, path = "/v1/tasks/{id}", tag = "tasks", operation_id = "delete_task",
+    params(("id" = String, Path, description = "Task id")),
+    responses(
+        (status = 200, description = "The task was queued or running and is now cancelled", body = TaskView),
+        (status = 204, description = "The finished task was deleted"),
+        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn delete_task(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, Problem> {
+    let row = state.task_row(&id)?;
+    if !row.status.is_terminal() {
+        let cancelled = state
+            .store
+            .transition(
+                &id,
+                &[TaskStatus::Queued, TaskStatus::Running],
+                TaskStatus::Cancelled,
+                row.progress,
+                None,
+                None,
+            )
+            .map_err(db_problem)?;
+        if cancelled {
+            state.jobs.cancel(&id);
+            state.emit(&id, TaskStatus::Cancelled, row.progress);
+            tracing::info!(task = %id, "task cancelled");
+            return Ok(Json(TaskView::from_row(&state.task_row(&id)?)).into_response());
+        }
+        // It finished meanwhile: fall through and delete it.
+    }
+    if !state.store.delete_task(&id).map_err(db_problem)? {
+        return Err(unknown_task(&id));
+    }
+    state.cache_remove(&id);
+    tracing::info!(task = %id, "task deleted");
+    Ok(StatusCode::NO_CONTENT.into_response())
+}
+
+/// The task's compliant path: poses with their contact formations and elementary contacts.
+#[utoipa::path(get, path = "/v1/tasks/{id}/path", tag = "tasks", operation_id = "get_path",
+    params(("id" = String, Path, description = "Task id")),
+    responses(
+        (status = 200, description = "The path", body = PathView),
+        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn get_path(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<PathView>, Problem> {
+    let row = state.task_row(&id)?;
+    let spec = TaskSpec::from_json(&row.spec)
+        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
+    match spec {
+        TaskSpec::ExplicitPath(t) => Ok(Json(PathView {
+            id,
+            contact_formations: t.contact_formations,
+            path: t.path,
+        })),
+    }
+}
+
+/// The task's contact state graph. Explicit-path tasks skip graph generation, so today this
+/// always answers 404 for an existing task.
+#[utoipa::path(get, path = "/v1/tasks/{id}/graph", tag = "tasks", operation_id = "get_graph",
+    params(("id" = String, Path, description = "Task id")),
+    responses(
+        (status = 200, description = "The contact state graph (not produced yet by any task form)", body = Object),
+        (status = 404, description = "No such task, or the task has no graph", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn get_graph(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<serde_json::Value>, Problem> {
+    state.task_row(&id)?;
+    Err(Problem::new(
+        StatusCode::NOT_FOUND,
+        "no-graph",
+        "No contact state graph",
+        format!("task {id} has no contact state graph (explicit-path tasks skip graph generation)"),
+    ))
+}

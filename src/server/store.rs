@@ -1,0 +1,305 @@
+//! The embedded database (SQLite through rusqlite, bundled): tasks and models.
+//!
+//! Schema (created on open, `PRAGMA user_version = 1`):
+//!
+//! ```sql
+//! tasks (id TEXT PRIMARY KEY, name TEXT, spec TEXT,      -- the task JSON as posted
+//!        status TEXT,                                     -- queued|running|succeeded|failed|cancelled
+//!        progress REAL, error TEXT,                       -- problem+json when failed
+//!        summary TEXT,                                    -- summary JSON when succeeded
+//!        created_at TEXT, updated_at TEXT)                -- RFC 3339, UTC
+//! models (id TEXT PRIMARY KEY, name TEXT, spec TEXT, created_at TEXT)
+//! ```
+//!
+//! Setpoints are not stored: they regenerate deterministically from `spec`. Every statement is
+//! short; the connection sits behind a mutex.
+
+use std::path::Path;
+use std::sync::Mutex;
+
+use rusqlite::{Connection, OptionalExtension, params};
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+/// A task's lifecycle state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum TaskStatus {
+    /// Waiting for a worker.
+    Queued,
+    /// A worker is on it.
+    Running,
+    /// Done; the summary and setpoints are available.
+    Succeeded,
+    /// Done with an error (see `error`).
+    Failed,
+    /// Cancelled by a client.
+    Cancelled,
+}
+
+impl TaskStatus {
+    /// The database and JSON spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Queued => "queued",
+            Self::Running => "running",
+            Self::Succeeded => "succeeded",
+            Self::Failed => "failed",
+            Self::Cancelled => "cancelled",
+        }
+    }
+
+    fn parse(s: &str) -> Self {
+        match s {
+            "queued" => Self::Queued,
+            "running" => Self::Running,
+            "succeeded" => Self::Succeeded,
+            "cancelled" => Self::Cancelled,
+            _ => Self::Failed,
+        }
+    }
+
+    /// Whether the task will not change any more.
+    pub fn is_terminal(self) -> bool {
+        matches!(self, Self::Succeeded | Self::Failed | Self::Cancelled)
+    }
+}
+
+/// One row of `tasks`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskRow {
+    /// Task id.
+    pub id: String,
+    /// The task's name.
+    pub name: String,
+    /// The task JSON as posted.
+    pub spec: String,
+    /// State.
+    pub status: TaskStatus,
+    /// 0..=1.
+    pub progress: f64,
+    /// The problem (JSON) when failed.
+    pub error: Option<String>,
+    /// The summary (JSON) when succeeded.
+    pub summary: Option<String>,
+    /// Creation time (RFC 3339).
+    pub created_at: String,
+    /// Last change (RFC 3339).
+    pub updated_at: String,
+}
+
+/// One row of `models`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelRow {
+    /// Model id.
+    pub id: String,
+    /// The model's name.
+    pub name: String,
+    /// The model JSON as posted.
+    pub spec: String,
+    /// Creation time (RFC 3339).
+    pub created_at: String,
+}
+
+/// The database.
+#[derive(Debug)]
+pub struct Store {
+    conn: Mutex<Connection>,
+}
+
+/// A database error.
+pub type StoreError = rusqlite::Error;
+
+const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
+
+impl Store {
+    /// Opens (creating when missing) the database file at `path`.
+    pub fn open(path: &Path) -> Result<Self, StoreError> {
+        let conn = Connection::open(path)?;
+        conn.busy_timeout(std::time::Duration::from_secs(5))?;
+        conn.execute_batch(
+            "PRAGMA journal_mode = WAL;
+             PRAGMA synchronous = NORMAL;
+             CREATE TABLE IF NOT EXISTS tasks (
+                 id TEXT PRIMARY KEY,
+                 name TEXT NOT NULL,
+                 spec TEXT NOT NULL,
+                 status TEXT NOT NULL,
+                 progress REAL NOT NULL DEFAULT 0,
+                 error TEXT,
+                 summary TEXT,
+                 created_at TEXT NOT NULL,
+                 updated_at TEXT NOT NULL);
+             CREATE INDEX IF NOT EXISTS tasks_status ON tasks(status);
+             CREATE TABLE IF NOT EXISTS models (
+                 id TEXT PRIMARY KEY,
+                 name TEXT NOT NULL,
+                 spec TEXT NOT NULL,
+                 created_at TEXT NOT NULL);
+             PRAGMA user_version = 1;",
+        )?;
+        Ok(Self {
+            conn: Mutex::new(conn),
+        })
+    }
+
+    fn conn(&self) -> std::sync::MutexGuard<'_, Connection> {
+        // A panic while holding the lock leaves the connection usable: SQLite is transactional.
+        self.conn.lock().unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// Inserts a new task with status `queued`.
+    pub fn insert_task(&self, id: &str, name: &str, spec: &str) -> Result<(), StoreError> {
+        self.conn().execute(
+            &format!(
+                "INSERT INTO tasks (id, name, spec, status, progress, created_at, updated_at)
+                 VALUES (?1, ?2, ?3, 'queued', 0, {NOW}, {NOW})"
+            ),
+            params![id, name, spec],
+        )?;
+        Ok(())
+    }
+
+    /// The task `id`, if any.
+    pub fn task(&self, id: &str) -> Result<Option<TaskRow>, StoreError> {
+        self.conn()
+            .query_row(
+                "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at
+                 FROM tasks WHERE id = ?1",
+                params![id],
+                task_row,
+            )
+            .optional()
+    }
+
+    /// A page of tasks in creation order, and the total count.
+    pub fn tasks(&self, offset: u64, limit: u64) -> Result<(Vec<TaskRow>, u64), StoreError> {
+        let conn = self.conn();
+        let total: i64 = conn.query_row("SELECT COUNT(*) FROM tasks", [], |r| r.get(0))?;
+        let mut stmt = conn.prepare(
+            "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at
+             FROM tasks ORDER BY rowid LIMIT ?1 OFFSET ?2",
+        )?;
+        let rows = stmt
+            .query_map(
+                params![
+                    i64::try_from(limit).unwrap_or(i64::MAX),
+                    i64::try_from(offset).unwrap_or(i64::MAX)
+                ],
+                task_row,
+            )?
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok((rows, u64::try_from(total).unwrap_or(0)))
+    }
+
+    /// Sets the state of task `id` to `to` if it is currently in one of `from`; returns whether
+    /// it did (the compare-and-set that keeps a cancel from being overwritten by a worker).
+    pub fn transition(
+        &self,
+        id: &str,
+        from: &[TaskStatus],
+        to: TaskStatus,
+        progress: f64,
+        error: Option<&str>,
+        summary: Option<&str>,
+    ) -> Result<bool, StoreError> {
+        let from: Vec<&str> = from.iter().map(|s| s.as_str()).collect();
+        let list = from
+            .iter()
+            .map(|s| format!("'{s}'"))
+            .collect::<Vec<_>>()
+            .join(",");
+        let n = self.conn().execute(
+            &format!(
+                "UPDATE tasks SET status = ?2, progress = ?3, error = ?4, summary = ?5,
+                 updated_at = {NOW} WHERE id = ?1 AND status IN ({list})"
+            ),
+            params![id, to.as_str(), progress, error, summary],
+        )?;
+        Ok(n == 1)
+    }
+
+    /// Sets the status of task `id` unconditionally (for tools and tests).
+    pub fn set_status(&self, id: &str, status: TaskStatus) -> Result<bool, StoreError> {
+        let n = self.conn().execute(
+            &format!("UPDATE tasks SET status = ?2, updated_at = {NOW} WHERE id = ?1"),
+            params![id, status.as_str()],
+        )?;
+        Ok(n == 1)
+    }
+
+    /// Deletes task `id`; returns whether it existed.
+    pub fn delete_task(&self, id: &str) -> Result<bool, StoreError> {
+        Ok(self
+            .conn()
+            .execute("DELETE FROM tasks WHERE id = ?1", params![id])?
+            == 1)
+    }
+
+    /// Restart recovery: every task left `running` goes back to `queued` (its work is lost but
+    /// deterministic, so it is simply done again); returns the ids of all queued tasks in
+    /// creation order, to be re-queued.
+    pub fn recover(&self) -> Result<Vec<String>, StoreError> {
+        let conn = self.conn();
+        let n = conn.execute(
+            &format!(
+                "UPDATE tasks SET status = 'queued', progress = 0, updated_at = {NOW}
+                 WHERE status = 'running'"
+            ),
+            [],
+        )?;
+        if n > 0 {
+            tracing::warn!(
+                count = n,
+                "re-queued tasks that were running when the server stopped"
+            );
+        }
+        let mut stmt =
+            conn.prepare("SELECT id FROM tasks WHERE status = 'queued' ORDER BY rowid")?;
+        let ids = stmt
+            .query_map([], |r| r.get(0))?
+            .collect::<Result<Vec<String>, _>>()?;
+        Ok(ids)
+    }
+
+    /// Inserts a model.
+    pub fn insert_model(&self, id: &str, name: &str, spec: &str) -> Result<(), StoreError> {
+        self.conn().execute(
+            &format!("INSERT INTO models (id, name, spec, created_at) VALUES (?1, ?2, ?3, {NOW})"),
+            params![id, name, spec],
+        )?;
+        Ok(())
+    }
+
+    /// The model `id`, if any.
+    pub fn model(&self, id: &str) -> Result<Option<ModelRow>, StoreError> {
+        self.conn()
+            .query_row(
+                "SELECT id, name, spec, created_at FROM models WHERE id = ?1",
+                params![id],
+                |r| {
+                    Ok(ModelRow {
+                        id: r.get(0)?,
+                        name: r.get(1)?,
+                        spec: r.get(2)?,
+                        created_at: r.get(3)?,
+                    })
+                },
+            )
+            .optional()
+    }
+}
+
+fn task_row(r: &rusqlite::Row<'_>) -> rusqlite::Result<TaskRow> {
+    Ok(TaskRow {
+        id: r.get(0)?,
+        name: r.get(1)?,
+        spec: r.get(2)?,
+        status: TaskStatus::parse(&r.get::<_, String>(3)?),
+        progress: r.get(4)?,
+        error: r.get(5)?,
+        summary: r.get(6)?,
+        created_at: r.get(7)?,
+        updated_at: r.get(8)?,
+    })
+}

@@ -1,0 +1,101 @@
+//! [`TaskSpec`]: every form a task can be posted in, recognised by its keys.
+
+use serde::Serialize;
+
+use super::{ExplicitPathTask, TaskError};
+use crate::task_generator::CompliantTask;
+
+/// A task in any of the accepted forms.
+///
+/// The form is recognised from the top-level keys of the JSON object:
+/// - `path` → [`ExplicitPathTask`] (poses + contact formations given; only the task generator
+///   runs);
+/// - `models` / `start` / `goal` → a planning task, answered with
+///   [`TaskError::PlanningUnavailable`] until the planner exists (replace that one branch of
+///   [`TaskSpec::from_json`] with a new variant then).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+#[non_exhaustive]
+pub enum TaskSpec {
+    /// A task with an explicit compliant path.
+    ExplicitPath(ExplicitPathTask),
+}
+
+impl TaskSpec {
+    /// Reads a task in any accepted form from JSON text.
+    pub fn from_json(text: &str) -> Result<Self, TaskError> {
+        let value: serde_json::Value = serde_json::from_str(text)?;
+        let Some(object) = value.as_object() else {
+            return Err(TaskError::UnknownForm { keys: Vec::new() });
+        };
+        if object.contains_key("path") {
+            // Parse the text again (not the value) so that errors carry line and column.
+            return Ok(Self::ExplicitPath(ExplicitPathTask::from_json(text)?));
+        }
+        if ["models", "start", "goal"]
+            .iter()
+            .any(|k| object.contains_key(*k))
+        {
+            return Err(TaskError::PlanningUnavailable);
+        }
+        Err(TaskError::UnknownForm {
+            keys: object.keys().cloned().collect(),
+        })
+    }
+
+    /// The task's name.
+    pub fn name(&self) -> &str {
+        match self {
+            Self::ExplicitPath(t) => &t.name,
+        }
+    }
+
+    /// Cheap validation before any work is queued (see [`ExplicitPathTask::check`]).
+    pub fn check(&self) -> Result<(), TaskError> {
+        match self {
+            Self::ExplicitPath(t) => t.check(),
+        }
+    }
+
+    /// Runs the pipeline stages the task needs and returns the setpoint generator.
+    pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+        match self {
+            Self::ExplicitPath(t) => t.generate(),
+        }
+    }
+
+    /// The label of contact formation `cf_index`.
+    pub fn cf_label(&self, cf_index: usize) -> String {
+        match self {
+            Self::ExplicitPath(t) => t.cf_label(cf_index),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const DEMO: &str = include_str!("../../fixtures/cube_corner_demonstration.json");
+
+    #[test]
+    fn forms_are_recognised_by_their_keys() {
+        assert!(matches!(
+            TaskSpec::from_json(DEMO),
+            Ok(TaskSpec::ExplicitPath(_))
+        ));
+        assert!(matches!(
+            TaskSpec::from_json(r#"{"models": {}, "start": "a", "goal": "b"}"#),
+            Err(TaskError::PlanningUnavailable)
+        ));
+        assert!(matches!(
+            TaskSpec::from_json(r#"{"foo": 1}"#),
+            Err(TaskError::UnknownForm { .. })
+        ));
+        assert!(matches!(
+            TaskSpec::from_json("[1]"),
+            Err(TaskError::UnknownForm { .. })
+        ));
+        assert!(matches!(TaskSpec::from_json("{"), Err(TaskError::Parse(_))));
+    }
+}
