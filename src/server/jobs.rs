@@ -158,7 +158,7 @@ async fn run(state: &AppState, id: &str) {
     let (status, progress, error, summary) = match outcome {
         Outcome::Done(spec, ctg) => {
             let summary = TaskSummary::new(&spec, &ctg);
-            state.cache_put(id, Arc::new(ctg));
+            state.cache_put(id, Arc::new(*ctg));
             (
                 TaskStatus::Succeeded,
                 1.0,
@@ -191,7 +191,7 @@ async fn run(state: &AppState, id: &str) {
 }
 
 enum Outcome {
-    Done(TaskSpec, crate::task_generator::CompliantTask),
+    Done(TaskSpec, Box<crate::task_generator::CompliantTask>),
     Failed(Problem),
     Cancelled,
 }
@@ -210,23 +210,31 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
             Err(e) => Err((e, spec_text)),
         }
     });
+    let started = std::time::Instant::now();
     tokio::select! {
         r = tokio::time::timeout(budget, work) => match r {
-            Ok(Ok(Ok((spec, ctg)))) => Outcome::Done(spec, ctg),
+            // The timer has millisecond granularity: a result that comes back after the
+            // budget is over budget too.
+            Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
+            Ok(Ok(Ok((spec, ctg)))) => Outcome::Done(spec, Box::new(ctg)),
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),
             Ok(Err(join)) => Outcome::Failed(Problem::internal(format!(
                 "the task generator stopped unexpectedly ({join}); please report it with the task"
             ))),
-            Err(_) => Outcome::Failed(Problem::new(
-                axum::http::StatusCode::UNPROCESSABLE_ENTITY,
-                "time-budget-exceeded",
-                "The task took too long",
-                format!(
-                    "the task did not finish within its time budget of {:.1} s; shorten the path or start the server with a larger --task-budget",
-                    budget.as_secs_f64()
-                ),
-            )),
+            Err(_) => Outcome::Failed(over_budget(budget)),
         },
         _ = cancel.notified() => Outcome::Cancelled,
     }
+}
+
+fn over_budget(budget: std::time::Duration) -> Problem {
+    Problem::new(
+        axum::http::StatusCode::UNPROCESSABLE_ENTITY,
+        "time-budget-exceeded",
+        "The task took too long",
+        format!(
+            "the task did not finish within its time budget of {} s; shorten the path or start the server with a larger --task-budget",
+            budget.as_secs_f64()
+        ),
+    )
 }

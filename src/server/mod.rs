@@ -11,6 +11,10 @@
 //! left `running` is set back to `queued`, and every queued task is enqueued again (beyond the
 //! queue limit if need be); results are regenerated deterministically from the stored spec.
 
+// Handlers return `Result<_, Problem>`; a problem is ~150 bytes and only built on the error
+// path, so boxing it would buy nothing.
+#![allow(clippy::result_large_err)]
+
 pub mod jobs;
 pub mod openapi;
 pub mod problem;

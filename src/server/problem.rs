@@ -397,10 +397,10 @@ pub async fn ensure_problem(response: Response) -> Response {
         StatusCode::PAYLOAD_TOO_LARGE => {
             "the body is too large; send a smaller body or start the server with a larger --body-limit".to_owned()
         }
-        _ => format!(
-            "{}",
-            status.canonical_reason().unwrap_or("the request failed")
-        ),
+        _ => status
+            .canonical_reason()
+            .unwrap_or("the request failed")
+            .to_owned(),
     };
     let mut new = Problem::new(
         status,

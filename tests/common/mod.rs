@@ -1,0 +1,155 @@
+//! Shared helpers of the server integration tests: start a real server on an ephemeral port
+//! with a temporary database, talk to it over HTTP.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Duration;
+
+use cfplan::server::{Server, ServerConfig};
+use serde_json::Value;
+
+/// The demonstration task (explicit path).
+pub const FIXTURE: &str = include_str!("../../fixtures/cube_corner_demonstration.json");
+/// A valid model.
+pub const CUBE: &str = include_str!("../../fixtures/models/cube_0.25.json");
+
+/// A fresh temporary folder (removed by [`TempDir`]'s drop).
+pub struct TempDir(pub PathBuf);
+
+impl TempDir {
+    pub fn new() -> Self {
+        static N: AtomicUsize = AtomicUsize::new(0);
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.subsec_nanos())
+            .unwrap_or(0);
+        let dir = std::env::temp_dir().join(format!(
+            "cfplan-test-{}-{}-{nanos}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::SeqCst)
+        ));
+        std::fs::create_dir_all(&dir).expect("temp dir");
+        Self(dir)
+    }
+
+    pub fn db(&self) -> PathBuf {
+        self.0.join("cfplan.db")
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A config on 127.0.0.1:0 with the database at `db`.
+pub fn config(db: PathBuf) -> ServerConfig {
+    ServerConfig {
+        addr: "127.0.0.1:0".parse().unwrap(),
+        db,
+        workers: 2,
+        queue: 16,
+        ..ServerConfig::default()
+    }
+}
+
+/// A running server and a client for it.
+pub struct TestServer {
+    pub server: Server,
+    pub url: String,
+    pub http: reqwest::Client,
+}
+
+impl TestServer {
+    pub async fn start(config: ServerConfig) -> Self {
+        let server = Server::bind(config).await.expect("server starts");
+        let url = server.url();
+        Self {
+            server,
+            url,
+            http: reqwest::Client::new(),
+        }
+    }
+
+    pub async fn stop(self) {
+        self.server.shutdown().await.expect("clean shutdown");
+    }
+
+    pub fn at(&self, path: &str) -> String {
+        format!("{}{path}", self.url)
+    }
+
+    pub async fn get(&self, path: &str) -> reqwest::Response {
+        self.http.get(self.at(path)).send().await.expect("GET")
+    }
+
+    pub async fn post_json(&self, path: &str, body: &str) -> reqwest::Response {
+        self.http
+            .post(self.at(path))
+            .header("content-type", "application/json")
+            .body(body.to_owned())
+            .send()
+            .await
+            .expect("POST")
+    }
+
+    /// Posts a task, expects 202, returns its id.
+    pub async fn submit(&self, body: &str) -> String {
+        let r = self.post_json("/v1/tasks", body).await;
+        assert_eq!(r.status(), 202, "{}", r.text().await.unwrap_or_default());
+        let location = r.headers()["location"].to_str().unwrap().to_owned();
+        let v: Value = r.json().await.unwrap();
+        let id = v["id"].as_str().unwrap().to_owned();
+        assert_eq!(location, format!("/v1/tasks/{id}"));
+        id
+    }
+
+    /// Polls the task until it reaches a final state (10 s at most).
+    pub async fn wait_final(&self, id: &str) -> Value {
+        for _ in 0..1000 {
+            let v: Value = self
+                .get(&format!("/v1/tasks/{id}"))
+                .await
+                .json()
+                .await
+                .unwrap();
+            if matches!(
+                v["status"].as_str(),
+                Some("succeeded" | "failed" | "cancelled")
+            ) {
+                return v;
+            }
+            tokio::time::sleep(Duration::from_millis(10)).await;
+        }
+        panic!("task {id} did not finish");
+    }
+}
+
+/// Asserts that `r` is a problem+json with `status`, returns the problem.
+pub async fn problem(r: reqwest::Response, status: u16) -> Value {
+    assert_eq!(r.status().as_u16(), status, "status of {}", r.url());
+    let ct = r
+        .headers()
+        .get("content-type")
+        .map(|v| v.to_str().unwrap().to_owned())
+        .unwrap_or_default();
+    assert_eq!(
+        ct,
+        "application/problem+json",
+        "content type of {}",
+        r.url()
+    );
+    let v: Value = r.json().await.expect("problem JSON");
+    assert_eq!(v["status"], status);
+    for field in ["type", "title", "detail"] {
+        assert!(v[field].is_string(), "problem lacks {field}: {v}");
+    }
+    v
+}

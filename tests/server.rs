@@ -1,0 +1,480 @@
+//! The HTTP service against a real server on an ephemeral port over real HTTP: the happy path
+//! for the fixture, every error kind, limits, auth, cancellation, restart persistence.
+
+mod common;
+
+use std::time::Duration;
+
+use cfplan::server::store::{Store, TaskStatus};
+use common::{CUBE, FIXTURE, TempDir, TestServer, config, problem};
+use futures_util::StreamExt;
+use serde_json::Value;
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn fixture_task_runs_and_streams_its_setpoints() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+
+    let health: Value = s.get("/healthz").await.json().await.unwrap();
+    assert_eq!(health["status"], "ok");
+
+    let id = s.submit(FIXTURE).await;
+    let task = s.wait_final(&id).await;
+    assert_eq!(task["status"], "succeeded", "{task}");
+    assert_eq!(task["progress"], 1.0);
+    let summary = &task["summary"];
+    let dims: Vec<u64> = summary["contact_formations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["dim_wrench"].as_u64().unwrap())
+        .collect();
+    assert_eq!(dims, vec![6, 5, 3, 2, 3]);
+    let twist_dims: Vec<u64> = summary["contact_formations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["dim_twist"].as_u64().unwrap())
+        .collect();
+    assert_eq!(twist_dims, vec![0, 1, 3, 4, 3]);
+    assert_eq!(
+        summary["contact_formations"][3]["label"],
+        "edge-face with floor"
+    );
+    let norms = &summary["norms"];
+    for k in [
+        "kinetic_energy",
+        "potential_energy",
+        "twist_length",
+        "wrench_length",
+    ] {
+        assert!(norms[k].as_f64().unwrap() > 0.0, "{k}");
+    }
+    assert_eq!(norms["inertia"].as_array().unwrap().len(), 6);
+    assert_eq!(norms["compliance"][5].as_array().unwrap().len(), 6);
+    let count = summary["setpoint_count"].as_u64().unwrap();
+    assert!(count > 100);
+    assert!(summary["duration"].as_f64().unwrap() > 0.0);
+
+    // NDJSON, read as a stream.
+    let r = s.get(&format!("/v1/tasks/{id}/setpoints")).await;
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.headers()["content-type"], "application/x-ndjson");
+    assert_eq!(r.headers()["x-setpoint-count"], count.to_string().as_str());
+    let mut body = Vec::new();
+    let mut chunks = r.bytes_stream();
+    while let Some(chunk) = chunks.next().await {
+        body.extend_from_slice(&chunk.unwrap());
+    }
+    let text = String::from_utf8(body).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len() as u64, count);
+    for (i, line) in lines.iter().enumerate().step_by(97) {
+        let sp: Value = serde_json::from_str(line).unwrap();
+        assert_eq!(sp["seq"], i as u64);
+        assert!(sp["t"].is_number());
+    }
+
+    // Resume: the tail, identical to the full stream's.
+    let from = count - 10;
+    let tail = s
+        .get(&format!("/v1/tasks/{id}/setpoints?from={from}"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    let tail: Vec<&str> = tail.lines().collect();
+    assert_eq!(tail, lines[from as usize..].to_vec());
+    let past = s
+        .get(&format!("/v1/tasks/{id}/setpoints?from={}", count + 5))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert!(past.is_empty());
+
+    // Paged JSON: by offset/limit and by Accept.
+    let page: Value = s
+        .get(&format!("/v1/tasks/{id}/setpoints?offset=5&limit=3"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(page["total"], count);
+    assert_eq!(page["offset"], 5);
+    let seqs: Vec<u64> = page["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["seq"].as_u64().unwrap())
+        .collect();
+    assert_eq!(seqs, vec![5, 6, 7]);
+    assert_eq!(
+        serde_json::to_string(&page["items"][0]).unwrap(),
+        serde_json::to_string(&serde_json::from_str::<Value>(lines[5]).unwrap()).unwrap()
+    );
+    let r = s
+        .http
+        .get(s.at(&format!("/v1/tasks/{id}/setpoints")))
+        .header("accept", "application/json")
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.headers()["content-type"], "application/json");
+    let page: Value = r.json().await.unwrap();
+    assert_eq!(
+        page["items"].as_array().unwrap().len() as u64,
+        count.min(1000)
+    );
+
+    // Path, graph, list, events, docs.
+    let path: Value = s
+        .get(&format!("/v1/tasks/{id}/path"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let fixture: Value = serde_json::from_str(FIXTURE).unwrap();
+    assert_eq!(
+        path["path"].as_array().unwrap().len(),
+        fixture["path"].as_array().unwrap().len()
+    );
+    assert_eq!(path["contact_formations"], fixture["contact_formations"]);
+    let p = problem(s.get(&format!("/v1/tasks/{id}/graph")).await, 404).await;
+    assert!(
+        p["detail"]
+            .as_str()
+            .unwrap()
+            .contains("explicit-path tasks skip graph generation")
+    );
+    let list: Value = s
+        .get("/v1/tasks?offset=0&limit=10")
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(list["total"], 1);
+    assert_eq!(list["items"][0]["id"], id.as_str());
+    let r = s.get(&format!("/v1/tasks/{id}/events")).await;
+    assert_eq!(r.headers()["content-type"], "text/event-stream");
+    let events = r.text().await.unwrap(); // ends: the task is final
+    assert!(events.contains("event: status"), "{events}");
+    assert!(events.contains("\"succeeded\""), "{events}");
+    let spec: Value = s.get("/openapi.json").await.json().await.unwrap();
+    assert_eq!(spec["openapi"], "3.1.0");
+    assert_eq!(s.get("/docs/").await.status(), 200);
+
+    // Delete a finished task.
+    let r = s
+        .http
+        .delete(s.at(&format!("/v1/tasks/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 204);
+    problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_error_is_an_actionable_problem() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.body_limit = 64 << 10;
+    let s = TestServer::start(cfg).await;
+
+    // Not JSON / wrong media type / too large.
+    let p = problem(s.post_json("/v1/tasks", "{\"name\": ").await, 400).await;
+    assert!(p["detail"].as_str().unwrap().contains("line 1"), "{p}");
+    let r = s
+        .http
+        .post(s.at("/v1/tasks"))
+        .header("content-type", "text/plain")
+        .body(FIXTURE)
+        .send()
+        .await
+        .unwrap();
+    let p = problem(r, 415).await;
+    assert!(p["detail"].as_str().unwrap().contains("application/json"));
+    let r = s
+        .http
+        .post(s.at("/v1/tasks"))
+        .body(FIXTURE)
+        .send()
+        .await
+        .unwrap();
+    problem(r, 415).await;
+    let big = format!("{{\"pad\": \"{}\"}}", "x".repeat(100 << 10));
+    let p = problem(s.post_json("/v1/tasks", &big).await, 413).await;
+    assert!(
+        p["detail"].as_str().unwrap().contains("--body-limit"),
+        "{p}"
+    );
+
+    // The library's typed errors: 422 with details.
+    let nan = FIXTURE.replacen("\"force\": 25.0", "\"force\": NaN", 1);
+    let p = problem(s.post_json("/v1/tasks", &nan).await, 422).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:non-finite-number");
+    let huge = FIXTURE.replacen("\"force\": 25.0", "\"force\": 1e999", 1);
+    problem(s.post_json("/v1/tasks", &huge).await, 422).await;
+    let negative = FIXTURE.replacen("\"force\": 25.0", "\"force\": -1.0", 1);
+    let p = problem(s.post_json("/v1/tasks", &negative).await, 422).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:invalid-magnitudes");
+    assert_eq!(p["errors"][0]["pointer"], "/magnitudes");
+    let mut bad_cf: Value = serde_json::from_str(FIXTURE).unwrap();
+    bad_cf["path"][3]["cf_index"] = 99.into();
+    let p = problem(s.post_json("/v1/tasks", &bad_cf.to_string()).await, 422).await;
+    assert_eq!(p["errors"][0]["pointer"], "/path/3/cf_index");
+    let mut unknown_field: Value = serde_json::from_str(FIXTURE).unwrap();
+    unknown_field["colour"] = "red".into();
+    let p = problem(
+        s.post_json("/v1/tasks", &unknown_field.to_string()).await,
+        422,
+    )
+    .await;
+    assert!(p["detail"].as_str().unwrap().contains("colour"), "{p}");
+    let p = problem(
+        s.post_json(
+            "/v1/tasks",
+            r#"{"models": {"a": "m1"}, "start": "CF1", "goal": "CF2"}"#,
+        )
+        .await,
+        422,
+    )
+    .await;
+    assert!(
+        p["detail"]
+            .as_str()
+            .unwrap()
+            .contains("planning from models is not available yet")
+    );
+    problem(s.post_json("/v1/tasks", r#"{"hello": 1}"#).await, 422).await;
+    problem(s.post_json("/v1/tasks", "[]").await, 422).await;
+
+    // A path the generator rejects fails the task, with the problem recorded.
+    let mut one_pose: Value = serde_json::from_str(FIXTURE).unwrap();
+    one_pose["path"] = Value::Array(vec![one_pose["path"][0].clone()]);
+    let r = s.post_json("/v1/tasks", &one_pose.to_string()).await;
+    if r.status() == 202 {
+        let id = r.json::<Value>().await.unwrap()["id"]
+            .as_str()
+            .unwrap()
+            .to_owned();
+        let t = s.wait_final(&id).await;
+        assert_eq!(t["status"], "failed", "{t}");
+        assert_eq!(t["error"]["status"], 422);
+        problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+    } else {
+        problem(r, 422).await;
+    }
+
+    // Models: invalid ones name the element; valid ones round-trip.
+    let broken = CUBE.replacen("[3, 2, 1, 0]", "[3, 2, 1, 99]", 1);
+    let p = problem(s.post_json("/v1/models", &broken).await, 422).await;
+    let detail = p["detail"].as_str().unwrap();
+    assert!(detail.contains("F0") || detail.contains("99"), "{detail}");
+    let r = s.post_json("/v1/models?name=cube", CUBE).await;
+    assert_eq!(r.status(), 201);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let m: Value = s
+        .get(&format!("/v1/models/{id}"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(m["faces"], 6);
+    assert_eq!(m["edges"], 12);
+    assert_eq!(m["vertices"], 8);
+    assert_eq!(m["name"], "cube");
+    problem(s.get("/v1/models/m404").await, 404).await;
+    problem(s.post_json("/v1/models", "{\"vertices\": [").await, 400).await;
+
+    // Unknown ids, routes, methods, bad queries.
+    for path in [
+        "/v1/tasks/t404",
+        "/v1/tasks/t404/setpoints",
+        "/v1/tasks/t404/events",
+        "/v1/tasks/t404/path",
+        "/v1/tasks/t404/graph",
+        "/nowhere",
+    ] {
+        problem(s.get(path).await, 404).await;
+    }
+    problem(
+        s.http.delete(s.at("/v1/tasks/t404")).send().await.unwrap(),
+        404,
+    )
+    .await;
+    problem(s.http.put(s.at("/v1/tasks")).send().await.unwrap(), 405).await;
+    problem(s.get("/v1/tasks?limit=many").await, 400).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_token_guards_mutating_routes() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.token = Some("s3cret".into());
+    let s = TestServer::start(cfg).await;
+    let r = s.post_json("/v1/tasks", FIXTURE).await;
+    assert_eq!(r.headers()["www-authenticate"], "Bearer");
+    problem(r, 401).await;
+    let r = s
+        .http
+        .post(s.at("/v1/tasks"))
+        .header("content-type", "application/json")
+        .header("authorization", "Bearer wrong")
+        .body(FIXTURE)
+        .send()
+        .await
+        .unwrap();
+    problem(r, 401).await;
+    problem(
+        s.http.delete(s.at("/v1/tasks/t1")).send().await.unwrap(),
+        401,
+    )
+    .await;
+    let r = s
+        .http
+        .post(s.at("/v1/tasks"))
+        .header("content-type", "application/json")
+        .header("authorization", "Bearer s3cret")
+        .body(FIXTURE)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 202);
+    assert_eq!(s.get("/v1/tasks").await.status(), 200); // reading needs no token
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.workers = 0; // nothing runs: tasks stay queued
+    cfg.queue = 1;
+    let s = TestServer::start(cfg).await;
+    let id = s.submit(FIXTURE).await;
+    let r = s.post_json("/v1/tasks", FIXTURE).await;
+    assert_eq!(r.headers()["retry-after"], "5");
+    let p = problem(r, 429).await;
+    assert!(p["detail"].as_str().unwrap().contains("--queue"));
+    let queued: Value = s
+        .get(&format!("/v1/tasks/{id}"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(queued["status"], "queued");
+    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+
+    let r = s
+        .http
+        .delete(s.at(&format!("/v1/tasks/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let cancelled: Value = r.json().await.unwrap();
+    assert_eq!(cancelled["status"], "cancelled");
+    let events = s
+        .get(&format!("/v1/tasks/{id}/events"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert!(events.contains("\"cancelled\""), "{events}");
+    // Deleting a cancelled (final) task removes it.
+    let r = s
+        .http
+        .delete(s.at(&format!("/v1/tasks/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 204);
+    problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_time_budget_fails_a_task_that_takes_too_long() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.task_budget = Duration::from_nanos(1);
+    let s = TestServer::start(cfg).await;
+    let id = s.submit(FIXTURE).await;
+    let t = s.wait_final(&id).await;
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(
+        t["error"]["type"],
+        "urn:cfplan:problem:time-budget-exceeded"
+    );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_restart_loses_nothing_and_leaves_nothing_running() {
+    let dir = TempDir::new();
+
+    // A task that succeeded, and one left queued by a server without workers.
+    let s = TestServer::start(config(dir.db())).await;
+    let done = s.submit(FIXTURE).await;
+    let before = s.wait_final(&done).await;
+    assert_eq!(before["status"], "succeeded");
+    let full = s
+        .get(&format!("/v1/tasks/{done}/setpoints"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    s.stop().await;
+    let mut idle = config(dir.db());
+    idle.workers = 0;
+    let s = TestServer::start(idle).await;
+    let waiting = s.submit(FIXTURE).await;
+    s.stop().await;
+
+    // A task the database says is running, as after a crash.
+    let crashed = {
+        let store = Store::open(&dir.db()).unwrap();
+        store.insert_task("tcrashed", "crashed", FIXTURE).unwrap();
+        assert!(store.set_status("tcrashed", TaskStatus::Running).unwrap());
+        "tcrashed".to_owned()
+    };
+
+    let s = TestServer::start(config(dir.db())).await;
+    let after: Value = s
+        .get(&format!("/v1/tasks/{done}"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(after["status"], "succeeded");
+    assert_eq!(after["summary"], before["summary"]);
+    // Regenerated from the stored spec: the same stream.
+    let again = s
+        .get(&format!("/v1/tasks/{done}/setpoints"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(again, full);
+    for id in [&waiting, &crashed] {
+        let t = s.wait_final(id).await;
+        assert_eq!(t["status"], "succeeded", "{id}: {t}");
+    }
+    let list: Value = s.get("/v1/tasks").await.json().await.unwrap();
+    assert_eq!(list["total"], 3);
+    assert!(
+        list["items"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|t| t["status"] != "running" && t["status"] != "queued")
+    );
+    s.stop().await;
+}
