@@ -372,6 +372,11 @@ async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
     assert_eq!(queued["status"], "queued");
     problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
 
+    // Watch the events live while the task is cancelled.
+    let watch = s.get(&format!("/v1/tasks/{id}/events")).await;
+    let mut events = watch.bytes_stream();
+    let first = String::from_utf8(events.next().await.unwrap().unwrap().to_vec()).unwrap();
+    assert!(first.contains("\"queued\""), "{first}");
     let r = s
         .http
         .delete(s.at(&format!("/v1/tasks/{id}")))
@@ -379,6 +384,11 @@ async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
         .await
         .unwrap();
     assert_eq!(r.status(), 200);
+    let mut rest = String::new();
+    while let Some(chunk) = events.next().await {
+        rest.push_str(&String::from_utf8(chunk.unwrap().to_vec()).unwrap());
+    }
+    assert!(rest.contains("\"cancelled\""), "{rest}");
     let cancelled: Value = r.json().await.unwrap();
     assert_eq!(cancelled["status"], "cancelled");
     let events = s
@@ -397,6 +407,23 @@ async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
         .unwrap();
     assert_eq!(r.status(), 204);
     problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
+
+    // A running task (marked so in the database: the fixture runs too fast to catch) cancels.
+    let store = Store::open(&dir.db()).unwrap();
+    store.insert_task("trunning", "running", FIXTURE).unwrap();
+    store.set_status("trunning", TaskStatus::Running).unwrap();
+    let r = s
+        .http
+        .delete(s.at("/v1/tasks/trunning"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
+    assert_eq!(
+        store.task("trunning").unwrap().unwrap().status,
+        TaskStatus::Cancelled
+    );
     s.stop().await;
 }
 
@@ -476,5 +503,16 @@ async fn a_restart_loses_nothing_and_leaves_nothing_running() {
             .iter()
             .all(|t| t["status"] != "running" && t["status"] != "queued")
     );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn model_limits_apply_to_posted_models() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.model_limits.max_faces = 4;
+    let s = TestServer::start(cfg).await;
+    let p = problem(s.post_json("/v1/models", CUBE).await, 422).await;
+    assert!(p["detail"].as_str().unwrap().contains("max_faces"), "{p}");
     s.stop().await;
 }
