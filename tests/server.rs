@@ -272,7 +272,7 @@ async fn every_error_is_an_actionable_problem() {
     let broken = CUBE.replacen("[3, 2, 1, 0]", "[3, 2, 1, 99]", 1);
     let p = problem(s.post_json("/v1/models", &broken).await, 422).await;
     let detail = p["detail"].as_str().unwrap();
-    assert!(detail.contains("F0") || detail.contains("99"), "{detail}");
+    assert!(detail.contains("F0") && detail.contains("99"), "{detail}");
     let r = s.post_json("/v1/models?name=cube", CUBE).await;
     assert_eq!(r.status(), 201);
     let id = r.json::<Value>().await.unwrap()["id"]

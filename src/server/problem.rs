@@ -430,3 +430,45 @@ pub fn panic_problem(err: Box<dyn std::any::Any + Send + 'static>) -> Response {
     ))
     .into_response()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[tokio::test]
+    async fn a_panic_becomes_a_500_problem() {
+        let r = panic_problem(Box::new("boom"));
+        assert_eq!(r.status(), StatusCode::INTERNAL_SERVER_ERROR);
+        assert_eq!(r.headers()[CONTENT_TYPE], PROBLEM_JSON);
+        let body = axum::body::to_bytes(r.into_body(), 1 << 16).await.unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&body).unwrap();
+        assert!(v["detail"].as_str().unwrap().contains("boom"));
+    }
+
+    #[tokio::test]
+    async fn plain_error_responses_are_rewritten_as_problems() {
+        let plain = (StatusCode::PAYLOAD_TOO_LARGE, [("x-kept", "1")], "too big").into_response();
+        let r = ensure_problem(plain).await;
+        assert_eq!(r.status(), StatusCode::PAYLOAD_TOO_LARGE);
+        assert_eq!(r.headers()[CONTENT_TYPE], PROBLEM_JSON);
+        assert_eq!(r.headers()["x-kept"], "1");
+        let ok = ensure_problem(StatusCode::OK.into_response()).await;
+        assert_eq!(ok.status(), StatusCode::OK);
+        assert!(ok.headers().get(CONTENT_TYPE).is_none());
+    }
+
+    #[test]
+    fn non_finite_numbers_are_told_apart_from_syntax_errors() {
+        for (text, kind) in [
+            ("{\n \"a\": NaN}", "non-finite-number"),
+            ("{\"a\": -Infinity}", "non-finite-number"),
+            ("{\"a\": 1e999}", "non-finite-number"),
+            ("{\"a\": }", "malformed-json"),
+            ("{\"a\": 1", "malformed-json"),
+        ] {
+            let e = serde_json::from_str::<serde_json::Value>(text).unwrap_err();
+            let p = malformed_json(&e, text);
+            assert_eq!(p.kind, format!("urn:cfplan:problem:{kind}"), "{text}");
+        }
+    }
+}

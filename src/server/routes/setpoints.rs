@@ -98,27 +98,34 @@ pub async fn get_setpoints(
     Ok(r)
 }
 
-/// The NDJSON body from `from` on, [`CHUNK`] setpoints per item.
+/// The NDJSON body from `from` on, [`CHUNK`] setpoints per item. Each chunk is serialised on
+/// the blocking pool while the previous one is being sent (one chunk ahead, no more), so the
+/// serialisation overlaps the transfer and never runs on the async workers, and no thread is
+/// held while a slow client reads.
 fn ndjson(
     ctg: Arc<CompliantTask>,
     from: u64,
 ) -> impl futures_util::Stream<Item = Result<Bytes, Infallible>> + Send + 'static {
     let total = ctg.setpoint_count();
-    futures_util::stream::unfold(from, move |next| {
-        let ctg = ctg.clone();
-        async move {
-            if next >= total {
-                return None;
+    let first = (from < total).then(|| spawn_chunk(ctg.clone(), from));
+    futures_util::stream::unfold((first, ctg), move |(pending, ctg)| async move {
+        let (bytes, end) = pending?.await.ok()?;
+        let next = (end < total).then(|| spawn_chunk(ctg.clone(), end));
+        Some((Ok(bytes), (next, ctg)))
+    })
+}
+
+/// Serialises the setpoints `start..start + CHUNK` (fewer at the end) as NDJSON.
+fn spawn_chunk(ctg: Arc<CompliantTask>, start: u64) -> tokio::task::JoinHandle<(Bytes, u64)> {
+    tokio::task::spawn_blocking(move || {
+        let end = (start + CHUNK).min(ctg.setpoint_count());
+        let mut buf = Vec::with_capacity(1024 * CHUNK as usize);
+        for sp in ctg.setpoints_from(start).take((end - start) as usize) {
+            if serde_json::to_writer(&mut buf, &sp).is_err() {
+                break;
             }
-            let end = (next + CHUNK).min(total);
-            let mut buf = Vec::with_capacity(1024 * CHUNK as usize);
-            for sp in ctg.setpoints_from(next).take((end - next) as usize) {
-                if serde_json::to_writer(&mut buf, &sp).is_err() {
-                    break;
-                }
-                buf.push(b'\n');
-            }
-            Some((Ok(Bytes::from(buf)), end))
+            buf.push(b'\n');
         }
+        (Bytes::from(buf), end)
     })
 }
