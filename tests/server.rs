@@ -386,7 +386,7 @@ async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
     assert_eq!(r.status(), 200);
     let mut rest = String::new();
     while let Some(chunk) = events.next().await {
-        rest.push_str(&String::from_utf8(chunk.unwrap().to_vec()).unwrap());
+        rest.push_str(std::str::from_utf8(&chunk.unwrap()).unwrap());
     }
     assert!(rest.contains("\"cancelled\""), "{rest}");
     let cancelled: Value = r.json().await.unwrap();
