@@ -3,7 +3,7 @@
 //! - [`Server::bind`] opens the database, re-queues unfinished tasks, starts the workers and
 //!   serves the router on the configured address (port 0 picks a free one); it returns the
 //!   bound address and a handle to stop the server.
-//! - [`routes`] holds one file per resource (tasks, setpoints, events, models, health),
+//! - `routes/` holds one file per resource (tasks, setpoints, events, models, health),
 //!   [`problem`] the RFC 9457 error shape, [`store`] the SQLite persistence, [`jobs`] the
 //!   bounded worker pool, [`openapi`] the OpenAPI 3.1 document.
 //!
