@@ -391,6 +391,15 @@ async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
     assert!(rest.contains("\"cancelled\""), "{rest}");
     let cancelled: Value = r.json().await.unwrap();
     assert_eq!(cancelled["status"], "cancelled");
+    // Its place in the queue is free again.
+    let next = s.submit(FIXTURE).await;
+    let r = s
+        .http
+        .delete(s.at(&format!("/v1/tasks/{next}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
     let events = s
         .get(&format!("/v1/tasks/{id}/events"))
         .await

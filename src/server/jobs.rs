@@ -103,8 +103,10 @@ impl Jobs {
         }
     }
 
-    /// Signals the worker running `id`, if any, to stop waiting for it.
+    /// Drops `id` from the queue (it was cancelled before a worker took it), so that it no
+    /// longer takes a place, and signals the worker running it, if any, to stop waiting for it.
     pub fn cancel(&self, id: &str) {
+        self.lock_queue().retain(|q| q != id);
         if let Some(n) = self.lock_cancels().get(id) {
             n.notify_one();
         }
