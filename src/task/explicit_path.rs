@@ -57,6 +57,37 @@ pub enum TaskError {
         /// How many labels there are.
         count: usize,
     },
+    /// The models or the named contact formations of a planning task are invalid.
+    #[error("{0}")]
+    Resolve(#[from] super::ResolveError),
+    /// The contact model cannot be built from the two models.
+    #[error("contact model: {0}")]
+    Scene(#[from] crate::contact::SceneError),
+    /// A start or goal pose is not a pose.
+    #[error("pose: {0}")]
+    Pose(#[from] crate::se3::PoseJsonError),
+    /// The contact state graph cannot be generated (e.g. a named CF is infeasible).
+    #[error("contact state graph: {0}")]
+    Graph(#[from] crate::graph::GraphError),
+    /// No compliant path (e.g. the goal is unreachable).
+    #[error("planner: {0}")]
+    Plan(#[from] crate::planner::PlanError),
+    /// The elementary contacts of a planned pose cannot be computed.
+    #[error("elementary contacts of pose {pose}: {source}")]
+    Contacts {
+        /// Index of the pose in the path.
+        pose: usize,
+        /// Why.
+        source: crate::contact::SceneError,
+    },
+    /// The JSON object is neither an explicit-path task nor a planning task.
+    #[error(
+        "the task has neither `path` (an explicit compliant path) nor `models`/`start`/`goal` (planning); found keys: {keys:?}"
+    )]
+    UnknownForm {
+        /// The top-level keys found.
+        keys: Vec<String>,
+    },
 }
 
 impl ExplicitPathTask {
@@ -65,8 +96,15 @@ impl ExplicitPathTask {
         Ok(serde_json::from_str(text)?)
     }
 
-    /// Checks the task and runs the Compliant Task Generator over its path.
-    pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+    /// Cheap checks done before any generation: every `cf_index` names a listed contact
+    /// formation and the magnitudes resolve into valid norms.
+    pub fn check(&self) -> Result<(), TaskError> {
+        self.check_cf_indices()?;
+        self.magnitudes.resolve()?;
+        Ok(())
+    }
+
+    fn check_cf_indices(&self) -> Result<(), TaskError> {
         if !self.contact_formations.is_empty() {
             let count = self.contact_formations.len();
             if let Some((pose, p)) = self
@@ -82,6 +120,12 @@ impl ExplicitPathTask {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Checks the task and runs the Compliant Task Generator over its path.
+    pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+        self.check_cf_indices()?;
         let norms = self.magnitudes.resolve()?;
         Ok(CompliantTask::new(&self.path, &norms, &self.generator)?)
     }

@@ -8,9 +8,13 @@
 //!   (paper §8.2.1) — so that only the Compliant Task Generator runs.
 
 mod explicit_path;
+mod pipeline;
 mod planning;
+mod spec;
 
 pub use explicit_path::{ExplicitPathTask, TaskError};
+pub use pipeline::{PlanOutcome, run_planning};
 pub use planning::{
     BUILTIN_MODELS, GraphSpec, ModelPair, ModelRef, PlannerSpec, PlanningTask, ResolveError,
 };
+pub use spec::TaskSpec;

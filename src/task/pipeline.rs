@@ -1,0 +1,183 @@
+//! The whole pipeline for a [`PlanningTask`]: models → contact state graph → compliant path →
+//! elementary contacts per pose → Compliant Task Generator.
+
+use std::time::Duration;
+
+use super::{PlanningTask, TaskError};
+use crate::contact::{ContactScene, elementary_contacts};
+use crate::graph::{ContactStateGraph, GraphOptions, Seed, generate};
+use crate::model::PolyhedronData;
+use crate::planner::{CompliantPath, PlannerOptions, plan};
+use crate::task_generator::{CompliantTask, PathPoint};
+
+/// Everything a planning task produced.
+#[derive(Debug)]
+pub struct PlanOutcome {
+    /// The two models with their contact model.
+    pub scene: ContactScene,
+    /// The contact state graph.
+    pub graph: ContactStateGraph,
+    /// The planned path.
+    pub path: CompliantPath,
+    /// The generator's input: poses with their CF index and elementary contacts.
+    pub points: Vec<PathPoint>,
+    /// The label of each CF of the path's sequence.
+    pub labels: Vec<String>,
+    /// The setpoint generator.
+    pub compliant: CompliantTask,
+}
+
+/// Runs the pipeline; `lookup` resolves model ids before the built-in models (e.g. the
+/// server's store); `progress` hears each stage's name and a fraction of the whole.
+pub fn run_planning(
+    task: &PlanningTask,
+    lookup: &dyn Fn(&str) -> Option<PolyhedronData>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<PlanOutcome, TaskError> {
+    progress("models", 0.0);
+    let norms = task.magnitudes.resolve()?;
+    let (moving, fixed) = task.resolve_models(lookup)?;
+    let scene = ContactScene::new(moving, fixed)?;
+    let (start, vias, goal) = task.resolve_formations(scene.moving(), scene.fixed())?;
+    let start_pose = task.start_pose.map(|p| p.to_pose()).transpose()?;
+    let goal_pose = task.goal_pose.map(|p| p.to_pose()).transpose()?;
+
+    // Every named CF seeds the graph, so that each is a node if it is feasible at all.
+    let mut seeds = vec![Seed::Formation(start.clone(), start_pose)];
+    seeds.extend(vias.iter().map(|v| Seed::Formation(v.clone(), None)));
+    seeds.push(Seed::Formation(goal.clone(), goal_pose));
+    let options = GraphOptions {
+        seed: task.graph.seed,
+        max_nodes: task.graph.max_nodes,
+        max_duration: Duration::from_secs_f64(task.graph.max_duration_s.max(0.0)),
+        max_simultaneous_relaxations: task.graph.max_simultaneous_relaxations,
+        ..GraphOptions::default()
+    };
+    progress("graph", 0.05);
+    let graph = generate(&scene, &seeds, &options, &mut |p| {
+        progress(
+            "graph",
+            0.05 + 0.6 * (p.nodes as f64 / (p.nodes + p.queued).max(1) as f64),
+        );
+    })?;
+
+    progress("plan", 0.7);
+    let planner = PlannerOptions {
+        steps: task.planner.steps,
+        seed: task.planner.seed,
+        time_budget: Duration::from_secs_f64(task.planner.time_budget_s.max(0.0)),
+        prm_samples: task.planner.prm_samples,
+    };
+    let path = plan(
+        &scene,
+        &graph,
+        &start,
+        &vias,
+        &goal,
+        start_pose.as_ref(),
+        goal_pose.as_ref(),
+        &planner,
+    )?;
+
+    progress("task generator", 0.9);
+    let points = path
+        .poses
+        .iter()
+        .zip(&path.cf_of_pose)
+        .enumerate()
+        .map(|(i, (pose, &j))| {
+            let contacts = elementary_contacts(&scene, &path.sequence[j], pose)
+                .map_err(|source| TaskError::Contacts { pose: i, source })?;
+            Ok(PathPoint {
+                pose: *pose,
+                cf_index: j,
+                contacts,
+            })
+        })
+        .collect::<Result<Vec<_>, TaskError>>()?;
+    let compliant = CompliantTask::new(&points, &norms, &task.generator)?;
+    let labels = path
+        .sequence
+        .iter()
+        .map(|cf| cf.label(scene.moving(), scene.fixed()))
+        .collect();
+    progress("done", 1.0);
+    Ok(PlanOutcome {
+        scene,
+        graph,
+        path,
+        points,
+        labels,
+        compliant,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::se3::pose_distance;
+
+    fn run(text: &str) -> PlanOutcome {
+        let task: PlanningTask = serde_json::from_str(text).unwrap();
+        run_planning(&task, &|_| None, &mut |_, _| {}).unwrap()
+    }
+
+    /// Every pose classifies as its CF with no penetration, consecutive poses keep to the
+    /// step limits, consecutive CFs are adjacent in the graph.
+    fn check_path(o: &PlanOutcome, task: &PlanningTask) {
+        let g = o.graph.graph();
+        for (i, (x, &j)) in o.path.poses.iter().zip(&o.path.cf_of_pose).enumerate() {
+            let c = crate::contact::classify(&o.scene, x).unwrap();
+            assert!(c.is_exactly(&o.path.sequence[j]), "pose {i}: {:?}", c.cf);
+        }
+        for (i, pair) in o.path.poses.windows(2).enumerate() {
+            let (dp, dr) = pose_distance(&pair[0], &pair[1]);
+            assert!(
+                dp <= task.planner.steps.translation + 1e-9,
+                "step {i}: {dp} m"
+            );
+            assert!(
+                dr <= task.planner.steps.rotation + 1e-9,
+                "step {i}: {dr} rad"
+            );
+        }
+        for pair in o.path.nodes.windows(2) {
+            assert!(g.contains_edge(pair[0], pair[1]));
+        }
+    }
+
+    #[test]
+    fn cube_corner_table_1_plans_with_the_table_1_dimensions() {
+        let text = include_str!("../../fixtures/cube_corner_table1.json");
+        let task: PlanningTask = serde_json::from_str(text).unwrap();
+        let o = run(text);
+        let dims: Vec<(usize, usize)> = o
+            .path
+            .nodes
+            .iter()
+            .map(|&n| {
+                let node = &o.graph.graph()[n];
+                (node.dim_wrench(), node.dim_twist)
+            })
+            .collect();
+        assert_eq!(
+            dims,
+            vec![
+                (6, 0),
+                (5, 1),
+                (4, 2),
+                (2, 4),
+                (3, 3),
+                (2, 4),
+                (4, 2),
+                (2, 4),
+                (3, 3)
+            ]
+        );
+        // The generator's subspaces agree with the graph's (elementary contacts vs Jacobian).
+        let spans = o.compliant.cf_spans();
+        let gen_dims: Vec<usize> = spans.iter().map(|s| s.dim_wrench).collect();
+        assert_eq!(gen_dims, vec![6, 5, 4, 2, 3, 2, 4, 2, 3]);
+        check_path(&o, &task);
+    }
+}
