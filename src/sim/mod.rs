@@ -38,13 +38,36 @@
 //! [`Twist::expressed_in`](crate::se3::Twist::expressed_in) and the base's pose in the
 //! environment first; passing it unconverted is a [`ResolveError::FrameMismatch`], not a
 //! silently wrong motion. Nothing in a step allocates: all matrices are fixed-size `6×6`.
+//!
+//! # Contact and sensing
+//!
+//! Four more layers turn the arm into the plant the executor controls (issue 7, item 3):
+//!
+//! 4. [`mount`] — the flexible mounting part: a 6-DOF spring `K_c` (eq 56) between the flange
+//!    and the object, [`Mount`].
+//! 5. [`contact`] — [`QuasiStaticContact`]: each tick the object pose minimises the mount's
+//!    spring energy subject to non-penetration with the rigid environment (a small projected
+//!    Gauss–Seidel QP over vertex–face, face–vertex and edge–edge contact points).
+//! 6. [`sensor`] — [`WrenchSensor`]: the 30 Hz low-pass and optional seeded noise on the wrench
+//!    (**environment on object**) and on the differentiated-pose twist.
+//! 7. [`world`] — [`SimWorld`]: all of it stepped together from an object twist command.
 
 pub mod arm;
+pub mod contact;
 pub mod kuka361;
+pub mod mount;
+pub mod sensor;
 pub mod velocity_resolution;
+pub mod world;
 
 pub use arm::SimulatedArm;
+pub use contact::{
+    ActiveContact, ContactKind, ContactSolution, ContactSolverConfig, QuasiStaticContact,
+};
 pub use kuka361::{ChainState, JOINTS, Kuka361, Kuka361Params};
+pub use mount::{Mount, MountError};
+pub use sensor::{SensorConfig, WrenchSensor, low_pass_alpha};
 pub use velocity_resolution::{
     DlsParams, Resolution, ResolveError, VelocityResolver, scale_to_limits, twist_of,
 };
+pub use world::{SimConfig, SimError, SimOutput, SimWorld};

@@ -1,0 +1,736 @@
+//! [`QuasiStaticContact`]: where the object ends up when its mount pushes it against a rigid
+//! environment.
+//!
+//! # The model
+//!
+//! The robot drives the flange; the object hangs on a stiff spring (the [`Mount`](super::Mount))
+//! and the environment is rigid. With the mount's stiffness of eq 56 the spring–object system
+//! has its natural frequencies far above the 30 Hz the sensor passes, so cfplan treats the
+//! object as *massless and in equilibrium at every tick* (DESIGN.md §11, last paragraph):
+//!
+//! ```text
+//!   X = N·exp(δ),   δ = argmin ½ (δ − δ_free)ᵀ H (δ − δ_free)   s.t.  g_i(X) ≥ 0  for all i
+//! ```
+//!
+//! with `N = F·G` the nominal (unloaded) object pose, `δ` the mount deflection in object body
+//! coordinates, `H = K_c + D/Δt` (stiffness plus the implicit damping term; `H = K_c` and
+//! `δ_free = 0` without damping) and `g_i` the gap functions of the candidate contacts below.
+//! The Lagrange multiplier `λ_i ≥ 0` of constraint `i` is the normal force (N) the environment
+//! puts on the object there, so the **true contact wrench** is `Σ λ_i [u_i; c_i × u_i]` (body
+//! coordinates), which equals minus the mount's wrench at equilibrium.
+//!
+//! # Candidate contacts and gaps
+//!
+//! A contact is a point `c` of the object (object coordinates) with a unit normal `u` (object
+//! coordinates) along which the environment pushes, and a gap `g` (m, positive when apart):
+//!
+//! * **vertex–face**: an object vertex `a` over an environment face `n·x = d`:
+//!   `g = n·(X a) − d`, `c = a`, `u = Rᵀ n`; only if `X a` projects inside the face polygon;
+//! * **face–vertex**: an environment vertex `q` under an object face `n_A·x = d_A`:
+//!   `g = n_A·(X⁻¹ q) − d_A`, `c = X⁻¹ q`, `u = −n_A`; only if `X⁻¹ q` projects inside the face;
+//! * **edge–edge**: two *convex* edges whose closest points lie strictly inside both segments,
+//!   `g = m·(P_A − P_B)` with `m ∥ e_A × e_B` chosen so that `m` lies in the environment edge's
+//!   normal cone and `−m` in the object edge's; `c = X⁻¹ P_A`, `u = Rᵀ m`.
+//!
+//! Faces against faces and edges against faces need no own type: they are the sets of the
+//! vertex contacts at their corners. Only pairs with `|g|` below the [margin]
+//! (ContactSolverConfig::margin) are candidates, so a vertex far behind a face of a non-convex
+//! environment is not mistaken for a contact.
+//!
+//! For a body perturbation `ε` (`X → X exp(ε)`) every gap changes by `[u; c × u]·ε` to first
+//! order — the wrench of a unit force `u` at `c`. With `ε = J_r(δ_k)(δ − δ_k)` the constraint is
+//! linear in `δ` around the current iterate `δ_k`.
+//!
+//! # The solver
+//!
+//! Each call linearises the gaps at the start pose (last tick's object pose, feasible), solves
+//! the small QP by projected Gauss–Seidel on its dual (one multiplier per candidate, updated in
+//! turn and clamped at zero, the primal kept as `δ = δ_free + H⁻¹ Σ λ_i a_i`), and re-linearises
+//! at the result, [`relinearisations`](ContactSolverConfig::relinearisations) times. It is
+//! deterministic (fixed iteration order) and allocation-free after the buffers have grown to the
+//! largest candidate set (they are kept between calls).
+//!
+//! # Limits
+//!
+//! No dynamics: no inertia, no impacts, no bouncing — the object is where the spring's energy is
+//! smallest. No friction: contact forces are normal, so a tangential mount deflection slides the
+//! object freely (sticking is not modelled). Contacts are found only within the margin of the
+//! start pose, so a single tick must not move the flange more than about the margin. Edges that
+//! are concave or flat never make edge–edge contacts (their faces' vertex contacts do).
+
+use nalgebra::{Matrix3, Point3, Vector3};
+
+use super::mount::body_to_environment;
+use crate::model::topology::Convexity;
+use crate::model::{FeatureId, Polyhedron};
+use crate::se3::{Matrix6, Pose, Vector6, Wrench, exp, right_jacobian};
+
+/// Tuning of [`QuasiStaticContact`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSolverConfig {
+    /// Pairs whose gap is within `±margin` (m) of the linearisation pose are candidates.
+    pub margin: f64,
+    /// How many times the gaps are linearised and the QP solved per call (≥ 1).
+    pub relinearisations: usize,
+    /// Maximum Gauss–Seidel sweeps per QP.
+    pub max_sweeps: usize,
+    /// A QP is solved when no sweep changes any constraint value by more than this (m).
+    pub tolerance: f64,
+    /// A point within this distance (m) of a face polygon counts as inside it, an edge–edge
+    /// closest point this far inside a segment counts as inside it.
+    pub boundary_tolerance: f64,
+    /// A candidate at the solution with a gap at most this (m) is reported as active.
+    pub contact_tolerance: f64,
+}
+
+impl Default for ContactSolverConfig {
+    fn default() -> Self {
+        Self {
+            margin: 5e-3,
+            relinearisations: 3,
+            max_sweeps: 500,
+            tolerance: 1e-12,
+            boundary_tolerance: 1e-9,
+            contact_tolerance: 1e-6,
+        }
+    }
+}
+
+/// The kind of a contact point: which body gives the point and which the plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactKind {
+    /// An object vertex on an environment face.
+    VertexFace,
+    /// An environment vertex on an object face.
+    FaceVertex,
+    /// An object edge crossing an environment edge.
+    EdgeEdge,
+}
+
+/// One contact point of the solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ActiveContact {
+    /// Vertex–face, face–vertex or edge–edge.
+    pub kind: ContactKind,
+    /// The object's feature (a vertex, face or edge of the object model).
+    pub object: FeatureId,
+    /// The environment's feature.
+    pub environment: FeatureId,
+    /// The contact point, environment frame.
+    pub point: Point3<f64>,
+    /// The unit normal along which the environment pushes the object, environment frame.
+    pub normal: Vector3<f64>,
+    /// The gap (m) at the solution: ≥ 0 apart from solver tolerance.
+    pub gap: f64,
+    /// The normal force (N) the environment exerts here, `≥ 0`.
+    pub force: f64,
+}
+
+/// The result of [`QuasiStaticContact::solve`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactSolution {
+    /// The object pose `X = N exp(δ)` (environment frame).
+    pub pose: Pose,
+    /// The mount deflection `δ` (object body coordinates, object origin).
+    pub deflection: Vector6,
+    /// The deepest penetration (m, ≥ 0): minus the smallest gap among the candidates at `pose`.
+    pub penetration: f64,
+    /// The wrench the **environment exerts on the object**, from the contact forces:
+    /// [`Frame::Environment`](crate::se3::Frame::Environment), reduced to the object origin.
+    pub contact_wrench: Wrench,
+    /// Gauss–Seidel sweeps used in total.
+    pub sweeps: usize,
+}
+
+/// A face, precomputed for gap and inside tests.
+#[derive(Debug, Clone)]
+struct FaceGeom {
+    normal: Vector3<f64>,
+    offset: f64,
+    origin: Point3<f64>,
+    e1: Vector3<f64>,
+    e2: Vector3<f64>,
+    polygon: Vec<[f64; 2]>,
+}
+
+impl FaceGeom {
+    /// Whether the projection of `p` onto the plane lies in the polygon or within `tol` of it.
+    fn contains_projection(&self, p: &Point3<f64>, tol: f64) -> bool {
+        let d = p - self.origin;
+        let (x, y) = (d.dot(&self.e1), d.dot(&self.e2));
+        let n = self.polygon.len();
+        let mut inside = false;
+        let mut near = f64::INFINITY;
+        for i in 0..n {
+            let [x0, y0] = self.polygon[i];
+            let [x1, y1] = self.polygon[(i + 1) % n];
+            if (y0 > y) != (y1 > y) && x < x0 + (y - y0) * (x1 - x0) / (y1 - y0) {
+                inside = !inside;
+            }
+            let (ex, ey) = (x1 - x0, y1 - y0);
+            let len2 = ex * ex + ey * ey;
+            let t = if len2 > 0.0 {
+                (((x - x0) * ex + (y - y0) * ey) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (dx, dy) = (x - x0 - t * ex, y - y0 - t * ey);
+            near = near.min((dx * dx + dy * dy).sqrt());
+        }
+        inside || near <= tol
+    }
+}
+
+/// A convex edge with its two face normals.
+#[derive(Debug, Clone, Copy)]
+struct EdgeGeom {
+    index: usize,
+    a: Point3<f64>,
+    b: Point3<f64>,
+    n0: Vector3<f64>,
+    n1: Vector3<f64>,
+}
+
+/// Whether `m` (perpendicular to the edge) lies in the cone spanned by the edge's face normals.
+fn in_normal_cone(m: &Vector3<f64>, n0: &Vector3<f64>, n1: &Vector3<f64>) -> bool {
+    let c = n0.dot(n1);
+    let s = 1.0 - c * c;
+    if s <= 1e-12 {
+        return false;
+    }
+    let (m0, m1) = (m.dot(n0), m.dot(n1));
+    let alpha = (m0 - c * m1) / s;
+    let beta = (m1 - c * m0) / s;
+    alpha >= -1e-9 && beta >= -1e-9
+}
+
+/// A polyhedron's vertices, faces and convex edges in the form the solver needs.
+#[derive(Debug, Clone)]
+struct Geometry {
+    vertices: Vec<Point3<f64>>,
+    faces: Vec<FaceGeom>,
+    edges: Vec<EdgeGeom>,
+}
+
+impl Geometry {
+    fn new(p: &Polyhedron) -> Self {
+        let vertices: Vec<_> = (0..p.vertices().len()).map(|v| p.position(v)).collect();
+        let faces = p
+            .faces()
+            .iter()
+            .map(|f| {
+                let normal = f.normal().into_inner();
+                let origin = vertices[f.vertices()[0]];
+                let seed = if normal.x.abs() < 0.9 {
+                    Vector3::x()
+                } else {
+                    Vector3::y()
+                };
+                let e1 = normal.cross(&seed).normalize();
+                let e2 = normal.cross(&e1);
+                let polygon = f
+                    .vertices()
+                    .iter()
+                    .map(|&v| {
+                        let d = vertices[v] - origin;
+                        [d.dot(&e1), d.dot(&e2)]
+                    })
+                    .collect();
+                FaceGeom {
+                    normal,
+                    offset: f.offset(),
+                    origin,
+                    e1,
+                    e2,
+                    polygon,
+                }
+            })
+            .collect();
+        let edges = p
+            .edges()
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.convexity() == Convexity::Convex)
+            .map(|(index, e)| {
+                let [v0, v1] = e.vertices();
+                let [f0, f1] = e.faces();
+                EdgeGeom {
+                    index,
+                    a: vertices[v0],
+                    b: vertices[v1],
+                    n0: p.faces()[f0].normal().into_inner(),
+                    n1: p.faces()[f1].normal().into_inner(),
+                }
+            })
+            .collect();
+        Self {
+            vertices,
+            faces,
+            edges,
+        }
+    }
+}
+
+/// One linearised candidate contact.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    kind: ContactKind,
+    object: FeatureId,
+    environment: FeatureId,
+    /// Contact point, object coordinates.
+    c: Vector3<f64>,
+    /// Normal (environment pushes object along it), object coordinates.
+    u: Vector3<f64>,
+    gap: f64,
+}
+
+/// `[u; c × u]`: the body wrench of a unit force along the candidate's normal at its point,
+/// which is also the gradient of its gap for a body perturbation.
+fn unit_wrench(c: &Candidate) -> Vector6 {
+    let m = c.c.cross(&c.u);
+    Vector6::new(c.u.x, c.u.y, c.u.z, m.x, m.y, m.z)
+}
+
+/// Per-candidate QP data.
+#[derive(Debug, Clone, Copy)]
+struct Row {
+    candidate: usize,
+    a: Vector6,
+    hinv_a: Vector6,
+    diag: f64,
+    b: f64,
+    lambda: f64,
+}
+
+/// The quasi-static contact solver for one object against one rigid environment. See the
+/// [module docs](self) for the model.
+#[derive(Debug, Clone)]
+pub struct QuasiStaticContact {
+    object: Geometry,
+    environment: Geometry,
+    config: ContactSolverConfig,
+    candidates: Vec<Candidate>,
+    rows: Vec<Row>,
+    forces: Vec<(ContactKind, FeatureId, FeatureId, f64)>,
+    active: Vec<ActiveContact>,
+}
+
+impl QuasiStaticContact {
+    /// A solver for `object` (coordinates in its own frame) against `environment` (coordinates
+    /// in the environment frame, which is also the frame of every pose here).
+    pub fn new(object: &Polyhedron, environment: &Polyhedron, config: ContactSolverConfig) -> Self {
+        Self {
+            object: Geometry::new(object),
+            environment: Geometry::new(environment),
+            config,
+            candidates: Vec::new(),
+            rows: Vec::new(),
+            forces: Vec::new(),
+            active: Vec::new(),
+        }
+    }
+
+    /// The tuning.
+    pub fn config(&self) -> &ContactSolverConfig {
+        &self.config
+    }
+
+    /// The contacts of the last [`solve`](Self::solve): every candidate with gap at most
+    /// [`contact_tolerance`](ContactSolverConfig::contact_tolerance) at the solution, with its
+    /// force (zero for a contact that touches without load).
+    pub fn active_contacts(&self) -> &[ActiveContact] {
+        &self.active
+    }
+
+    /// The smallest gap (m) over all candidates within the margin at `pose`, or `+∞` when there
+    /// are none. Negative means penetration.
+    pub fn min_gap(&mut self, pose: &Pose) -> f64 {
+        self.collect(pose);
+        self.candidates
+            .iter()
+            .map(|c| c.gap)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Solves for the object pose: minimises `½ (δ − δ_free)ᵀ H (δ − δ_free)` over the
+    /// deflection `δ` (object pose `N exp(δ)`, `nominal` = `N`) subject to non-penetration,
+    /// starting from the feasible pose `start` (normally the previous tick's pose). `hessian`
+    /// must be SPD (the mount's `K_c`, plus `D/Δt` with damping); if it is not, the unconstrained
+    /// part falls back to the identity metric.
+    pub fn solve(
+        &mut self,
+        nominal: &Pose,
+        start: &Pose,
+        hessian: &Matrix6,
+        delta_free: &Vector6,
+    ) -> ContactSolution {
+        let hinv = hessian
+            .cholesky()
+            .map(|c| c.inverse())
+            .unwrap_or_else(Matrix6::identity);
+        let mut delta = crate::se3::log(&(nominal.inverse() * start));
+        let mut sweeps = 0;
+        let mut body_wrench = Vector6::zeros();
+        self.rows.clear();
+        for _ in 0..self.config.relinearisations.max(1) {
+            let x = nominal * exp(&delta);
+            self.collect(&x);
+            let jr = right_jacobian(&delta);
+            self.rows.clear();
+            for (i, c) in self.candidates.iter().enumerate() {
+                let a = jr.transpose() * unit_wrench(c);
+                let hinv_a = hinv * a;
+                let diag = a.dot(&hinv_a);
+                if diag <= 1e-300 {
+                    continue;
+                }
+                self.rows.push(Row {
+                    candidate: i,
+                    a,
+                    hinv_a,
+                    diag,
+                    b: a.dot(&delta) - c.gap,
+                    lambda: 0.0,
+                });
+            }
+            let mut d = *delta_free;
+            for _ in 0..self.config.max_sweeps {
+                sweeps += 1;
+                let mut change: f64 = 0.0;
+                for r in self.rows.iter_mut() {
+                    let residual = r.b - r.a.dot(&d);
+                    let new = (r.lambda + residual / r.diag).max(0.0);
+                    let step = new - r.lambda;
+                    if step != 0.0 {
+                        d += r.hinv_a * step;
+                        r.lambda = new;
+                        change = change.max((step * r.diag).abs());
+                    }
+                }
+                if change <= self.config.tolerance {
+                    break;
+                }
+            }
+            let converged = (d - delta).norm() <= 1e-14;
+            delta = d;
+            // The contact force's body wrench with the unit-force wrenches of this linearisation.
+            body_wrench = Vector6::zeros();
+            for r in &self.rows {
+                body_wrench += unit_wrench(&self.candidates[r.candidate]) * r.lambda;
+            }
+            if converged {
+                break;
+            }
+        }
+        let pose = nominal * exp(&delta);
+        self.report(&pose);
+        let penetration = self.candidates.iter().map(|c| -c.gap).fold(0.0, f64::max);
+        ContactSolution {
+            pose,
+            deflection: delta,
+            penetration,
+            contact_wrench: body_to_environment(&pose, &body_wrench),
+            sweeps,
+        }
+    }
+
+    /// Re-collects the candidates at the final pose and fills the active contact list, with the
+    /// forces of the last QP matched by feature pair.
+    fn report(&mut self, pose: &Pose) {
+        self.forces.clear();
+        for r in &self.rows {
+            let c = &self.candidates[r.candidate];
+            self.forces
+                .push((c.kind, c.object, c.environment, r.lambda));
+        }
+        self.active.clear();
+        self.collect(pose);
+        let r = pose.rotation;
+        for c in &self.candidates {
+            if c.gap > self.config.contact_tolerance {
+                continue;
+            }
+            let force = self
+                .forces
+                .iter()
+                .find(|f| f.0 == c.kind && f.1 == c.object && f.2 == c.environment)
+                .map_or(0.0, |f| f.3);
+            self.active.push(ActiveContact {
+                kind: c.kind,
+                object: c.object,
+                environment: c.environment,
+                point: pose * Point3::from(c.c),
+                normal: r * c.u,
+                gap: c.gap,
+                force,
+            });
+        }
+    }
+
+    /// Fills `candidates` with every pair within the margin at object pose `x`.
+    fn collect(&mut self, x: &Pose) {
+        let margin = self.config.margin;
+        let tol = self.config.boundary_tolerance;
+        let r = x.rotation;
+        let rt: Matrix3<f64> = r.to_rotation_matrix().into_inner().transpose();
+        let xinv = x.inverse();
+        self.candidates.clear();
+        // Object vertices on environment faces.
+        for (vi, a) in self.object.vertices.iter().enumerate() {
+            let p = x * a;
+            for (fi, f) in self.environment.faces.iter().enumerate() {
+                let g = f.normal.dot(&p.coords) - f.offset;
+                if g.abs() < margin && f.contains_projection(&p, tol) {
+                    self.candidates.push(Candidate {
+                        kind: ContactKind::VertexFace,
+                        object: FeatureId::Vertex(vi),
+                        environment: FeatureId::Face(fi),
+                        c: a.coords,
+                        u: rt * f.normal,
+                        gap: g,
+                    });
+                }
+            }
+        }
+        // Environment vertices on object faces.
+        for (vi, q) in self.environment.vertices.iter().enumerate() {
+            let aq = xinv * q;
+            for (fi, f) in self.object.faces.iter().enumerate() {
+                let g = f.normal.dot(&aq.coords) - f.offset;
+                if g.abs() < margin && f.contains_projection(&aq, tol) {
+                    self.candidates.push(Candidate {
+                        kind: ContactKind::FaceVertex,
+                        object: FeatureId::Face(fi),
+                        environment: FeatureId::Vertex(vi),
+                        c: aq.coords,
+                        u: -f.normal,
+                        gap: g,
+                    });
+                }
+            }
+        }
+        // Convex edges against convex edges.
+        for ea in &self.object.edges {
+            let a0 = x * ea.a;
+            let ua = r * (ea.b - ea.a);
+            let (na0, na1) = (r * ea.n0, r * ea.n1);
+            for eb in &self.environment.edges {
+                let wb = eb.b - eb.a;
+                let m = ua.cross(&wb);
+                let mn = m.norm();
+                if mn <= 1e-9 * ua.norm() * wb.norm() {
+                    continue;
+                }
+                let rr = a0 - eb.a;
+                let (aa, bb, ee) = (ua.dot(&ua), ua.dot(&wb), wb.dot(&wb));
+                let (cc, ff) = (ua.dot(&rr), wb.dot(&rr));
+                let den = aa * ee - bb * bb;
+                let s = (bb * ff - cc * ee) / den;
+                let t = (aa * ff - bb * cc) / den;
+                let (sa, tb) = (tol / aa.sqrt(), tol / ee.sqrt());
+                if !(s > sa && s < 1.0 - sa && t > tb && t < 1.0 - tb) {
+                    continue;
+                }
+                let mut m = m / mn;
+                if !(in_normal_cone(&m, &eb.n0, &eb.n1) && in_normal_cone(&(-m), &na0, &na1)) {
+                    m = -m;
+                    if !(in_normal_cone(&m, &eb.n0, &eb.n1) && in_normal_cone(&(-m), &na0, &na1)) {
+                        continue;
+                    }
+                }
+                let pa = a0 + ua * s;
+                let pb = eb.a + wb * t;
+                let g = m.dot(&(pa - pb));
+                if g.abs() < margin {
+                    self.candidates.push(Candidate {
+                        kind: ContactKind::EdgeEdge,
+                        object: FeatureId::Edge(ea.index),
+                        environment: FeatureId::Edge(eb.index),
+                        c: (xinv * pa).coords,
+                        u: rt * m,
+                        gap: g,
+                    });
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{PenetrationSolid, penetration_depth};
+    use crate::control::ControllerGains;
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    pub(crate) fn model(name: &str) -> Polyhedron {
+        Polyhedron::load(format!(
+            "{}/fixtures/models/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    }
+
+    fn solid(p: &Polyhedron) -> PenetrationSolid {
+        let faces: Vec<Vec<usize>> = p.faces().iter().map(|f| f.vertices().to_vec()).collect();
+        PenetrationSolid::new(
+            (0..p.vertices().len()).map(|v| p.position(v)).collect(),
+            &faces,
+        )
+        .unwrap()
+    }
+
+    fn k() -> Matrix6 {
+        ControllerGains::default().mount_stiffness
+    }
+
+    fn at(x: f64, y: f64, z: f64) -> Pose {
+        Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
+    }
+
+    /// Solves from a start pose `lift` above the nominal one (a feasible start).
+    fn solve(env: &str, nominal: Pose, start: Pose) -> (ContactSolution, Vec<ActiveContact>) {
+        let cube = model("cube_0.25");
+        let e = model(env);
+        let mut s = QuasiStaticContact::new(&cube, &e, ContactSolverConfig::default());
+        let sol = s.solve(&nominal, &start, &k(), &Vector6::zeros());
+        let pen = penetration_depth(
+            &solid(&cube),
+            &sol.pose,
+            &solid(&e),
+            &Pose::identity(),
+            1e-7,
+        );
+        assert!(!pen.penetrates, "parry finds penetration {}", pen.depth);
+        (sol, s.active_contacts().to_vec())
+    }
+
+    #[test]
+    fn cube_pressed_1mm_into_the_table_rests_on_it_with_50_newton() {
+        let (sol, active) = solve("table", at(0.0, 0.0, 0.124), at(0.0, 0.0, 0.126));
+        assert!(sol.penetration < 1e-9, "{}", sol.penetration);
+        assert!((sol.pose.translation.z - 0.125).abs() < 1e-9);
+        let w = sol.contact_wrench;
+        assert!(
+            (w.force - Vector3::new(0.0, 0.0, 50.0)).norm() < 1e-6,
+            "{:?}",
+            w.force
+        );
+        assert!(w.torque.norm() < 1e-6);
+        assert_eq!(w.ref_point, Point3::from(sol.pose.translation.vector));
+        // The four bottom vertices on the top face, sharing the load.
+        assert_eq!(active.len(), 4);
+        assert!(active.iter().all(|c| c.kind == ContactKind::VertexFace));
+        let total: f64 = active.iter().map(|c| c.force).sum();
+        assert!((total - 50.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn released_cube_has_no_contact_force() {
+        let (sol, active) = solve("table", at(0.0, 0.0, 0.126), at(0.0, 0.0, 0.1252));
+        assert!(sol.contact_wrench.to_vector().norm() < 1e-12);
+        assert!(sol.deflection.norm() < 1e-12);
+        assert!(active.is_empty());
+    }
+
+    #[test]
+    fn tilted_cube_on_its_edge_gets_the_edge_force_and_torque() {
+        let theta: f64 = 0.1;
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), theta);
+        let h = 0.125 * (theta.sin() + theta.cos());
+        let nominal = Pose::from_parts(Translation3::new(0.0, 0.0, h - 1e-3), rot);
+        let start = Pose::from_parts(Translation3::new(0.0, 0.0, h + 1e-3), rot);
+        let (sol, active) = solve("table", nominal, start);
+        assert!(sol.penetration < 1e-9);
+        // Linear prediction: f (1/k_t + r_y²/k_r) = 1 mm with the lever r_y of the edge.
+        let r_y = -0.125 * (theta.cos() - theta.sin());
+        let f = 1e-3 / (1.0 / 50e3 + r_y * r_y / 1e3);
+        let w = sol.contact_wrench;
+        assert!((w.force.z / f - 1.0).abs() < 0.02, "{} vs {f}", w.force.z);
+        assert!(w.force.xy().norm() < 1e-6);
+        // Torque about the object origin of a vertical force on the edge line.
+        let lever = active[0].point - Point3::from(sol.pose.translation.vector);
+        assert!((w.torque.x - lever.y * w.force.z).abs() < 1e-6 * f);
+        assert!(w.torque.x < 0.0);
+        assert_eq!(active.len(), 2);
+        assert!(active.iter().all(|c| (c.point.z).abs() < 1e-9));
+    }
+
+    #[test]
+    fn cube_pushed_into_the_corner_touches_three_faces_without_penetration() {
+        let c = 0.125;
+        let (sol, active) = solve(
+            "corner",
+            at(c - 1e-3, c - 1e-3, c - 1e-3),
+            at(c + 1e-3, c + 1e-3, c + 1e-3),
+        );
+        assert!(sol.penetration < 1e-9, "{}", sol.penetration);
+        let p = sol.pose.translation.vector;
+        assert!((p - Vector3::new(c, c, c)).norm() < 1e-9, "{p:?}");
+        let w = sol.contact_wrench;
+        assert!(
+            (w.force - Vector3::new(50.0, 50.0, 50.0)).norm() < 1e-6,
+            "{:?}",
+            w.force
+        );
+        assert!(w.torque.norm() < 1e-6);
+        let mut faces: Vec<FeatureId> = active
+            .iter()
+            .filter(|a| a.kind == ContactKind::VertexFace)
+            .map(|a| a.environment)
+            .collect();
+        faces.sort();
+        faces.dedup();
+        assert_eq!(
+            faces,
+            vec![FeatureId::Face(0), FeatureId::Face(1), FeatureId::Face(2)]
+        );
+    }
+
+    #[test]
+    fn cube_edge_across_the_table_edge_makes_an_edge_edge_contact() {
+        // Cube on one edge (45° about x), that edge along x, hanging over the table's +x side.
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_4);
+        let h = 0.125 * std::f64::consts::SQRT_2;
+        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.05);
+        let nominal = Pose::from_parts(Translation3::new(0.52, 0.0, h - 1e-3), tilt * rot);
+        let start = Pose::from_parts(Translation3::new(0.52, 0.0, h + 0.02), tilt * rot);
+        let cube = model("cube_0.25");
+        let e = model("table");
+        let mut s = QuasiStaticContact::new(&cube, &e, ContactSolverConfig::default());
+        // Walk down in 0.5 mm steps so each solve starts within the margin.
+        let mut pose = start;
+        let mut sol = s.solve(&start, &start, &k(), &Vector6::zeros());
+        for i in 1..=60 {
+            let z = (h + 0.02 - i as f64 * 5e-4).max(h - 1e-3);
+            let n = Pose::from_parts(Translation3::new(0.52, 0.0, z), tilt * rot);
+            sol = s.solve(&n, &pose, &k(), &Vector6::zeros());
+            pose = sol.pose;
+        }
+        let _ = nominal;
+        assert!(sol.penetration < 1e-8, "{}", sol.penetration);
+        let kinds: Vec<ContactKind> = s.active_contacts().iter().map(|c| c.kind).collect();
+        assert!(
+            kinds.contains(&ContactKind::EdgeEdge),
+            "{:?}",
+            s.active_contacts()
+        );
+        let pen = penetration_depth(
+            &solid(&cube),
+            &sol.pose,
+            &solid(&e),
+            &Pose::identity(),
+            1e-7,
+        );
+        assert!(!pen.penetrates, "{}", pen.depth);
+        assert!(sol.contact_wrench.force.z > 1.0);
+    }
+
+    #[test]
+    fn solve_is_deterministic() {
+        let a = solve("corner", at(0.12, 0.12, 0.12), at(0.127, 0.127, 0.127)).0;
+        let b = solve("corner", at(0.12, 0.12, 0.12), at(0.127, 0.127, 0.127)).0;
+        assert_eq!(a, b);
+    }
+}

@@ -1,0 +1,206 @@
+//! [`Mount`]: the flexible mounting part between the robot's flange and the manipulated object.
+//!
+//! The paper's set-up (§7.1) puts a compliant part between the flange and the object, so that
+//! a position error of the velocity-controlled robot turns into a moderate contact force
+//! instead of a crash. cfplan models it as a **6-DOF linear spring** of stiffness `K_c`
+//! (6×6, symmetric positive definite; the default is eq 56,
+//! `diag(50·10³ N/m ×3, 10³ N·m/rad ×3)`, [`ControllerGains::mount_stiffness`]).
+//!
+//! # Geometry
+//!
+//! * `F` — the flange pose in the environment frame.
+//! * `G` — the *nominal offset*: the object's pose relative to the flange when the spring is
+//!   unloaded. The unloaded ("nominal") object pose is `N = F·G`.
+//! * `X` — the actual object pose (environment frame). The spring's **deflection** is the body
+//!   twist `δ = log(N⁻¹ X) = [δp; δθ]`, in the object's own frame at the object's reference
+//!   point (its origin). It is small (about a millimetre or a milliradian per 50 N or 1 N·m).
+//!
+//! # Wrench and sign
+//!
+//! The spring stores `E = ½ δᵀ K_c δ`; `K_c` acts on `δ` in object body coordinates at the
+//! object's origin (with the isotropic default the frame does not matter, the point does). The
+//! wrench that **the mount (flange side) exerts on the object** is `w_s = −K_c δ − D δ̇`
+//! (body coordinates, object origin; `D` is an optional damping, zero by default), which
+//! [`Mount::spring_wrench`] re-expresses in the environment frame, still reduced to the object
+//! origin. If the object is pushed up by 1 mm from its nominal pose, `δp = +1 mm ẑ` and the
+//! mount pulls it down with 50 N. By Newton's third law the object pushes the flange with
+//! `−w_s`. (For deflections this small, `K_c δ` is the energy's gradient to within
+//! `O(|δ|)` relative; the right Jacobian of `log` is taken as the identity here.)
+
+use nalgebra::linalg::Cholesky;
+use nalgebra::{Point3, Vector3};
+
+use crate::control::ControllerGains;
+use crate::se3::{Frame, Matrix6, Pose, Vector6, Wrench, log};
+
+/// Why a [`Mount`] was rejected.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum MountError {
+    /// The stiffness is not finite, not symmetric or not positive definite.
+    #[error("mount stiffness must be a finite symmetric positive definite 6×6 matrix")]
+    BadStiffness,
+    /// The damping is not finite, not symmetric or not positive semi-definite.
+    #[error("mount damping must be a finite symmetric positive semi-definite 6×6 matrix")]
+    BadDamping,
+    /// The nominal offset has a non-finite coordinate.
+    #[error("mount offset is not finite")]
+    BadOffset,
+}
+
+/// A 6-DOF spring (with optional damping) joining the flange to the object. See the
+/// [module docs](self) for the frames and the sign.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mount {
+    stiffness: Matrix6,
+    damping: Matrix6,
+    offset: Pose,
+}
+
+fn symmetric_finite(m: &Matrix6) -> bool {
+    m.iter().all(|x| x.is_finite()) && (m - m.transpose()).amax() <= 1e-9 * (1.0 + m.amax())
+}
+
+impl Mount {
+    /// A mount of stiffness `stiffness` (`K_c`, SPD, body coordinates at the object origin),
+    /// no damping, and nominal offset `offset` (`G`, the object pose in the flange frame when
+    /// unloaded).
+    pub fn new(stiffness: Matrix6, offset: Pose) -> Result<Self, MountError> {
+        if !symmetric_finite(&stiffness) || Cholesky::new(stiffness).is_none() {
+            return Err(MountError::BadStiffness);
+        }
+        let finite = offset.translation.vector.iter().all(|x| x.is_finite())
+            && offset.rotation.coords.iter().all(|x| x.is_finite());
+        if !finite {
+            return Err(MountError::BadOffset);
+        }
+        Ok(Self {
+            stiffness,
+            damping: Matrix6::zeros(),
+            offset,
+        })
+    }
+
+    /// A mount with the stiffness of `gains` ([`ControllerGains::mount_stiffness`], eq 56).
+    pub fn from_gains(gains: &ControllerGains, offset: Pose) -> Result<Self, MountError> {
+        Self::new(gains.mount_stiffness, offset)
+    }
+
+    /// The same mount with viscous damping `damping` (`D`, symmetric positive semi-definite,
+    /// N·s/m and N·m·s/rad, body coordinates at the object origin).
+    pub fn with_damping(mut self, damping: Matrix6) -> Result<Self, MountError> {
+        let psd = Cholesky::new(damping + Matrix6::identity() * 1e-12 * (1.0 + damping.amax()));
+        if !symmetric_finite(&damping) || psd.is_none() {
+            return Err(MountError::BadDamping);
+        }
+        self.damping = damping;
+        Ok(self)
+    }
+
+    /// `K_c`.
+    pub fn stiffness(&self) -> &Matrix6 {
+        &self.stiffness
+    }
+
+    /// `D` (zero unless set with [`with_damping`](Self::with_damping)).
+    pub fn damping(&self) -> &Matrix6 {
+        &self.damping
+    }
+
+    /// `G`: the object's pose in the flange frame when the spring is unloaded.
+    pub fn offset(&self) -> &Pose {
+        &self.offset
+    }
+
+    /// `N = F·G`: where the object would be, for flange pose `flange` (environment frame), with
+    /// an unloaded spring.
+    pub fn nominal_pose(&self, flange: &Pose) -> Pose {
+        flange * self.offset
+    }
+
+    /// `δ = log((F·G)⁻¹ X)`: the deflection of object pose `object` from the nominal pose for
+    /// flange pose `flange` (body coordinates of the object, at its origin).
+    pub fn deflection(&self, flange: &Pose, object: &Pose) -> Vector6 {
+        log(&(self.nominal_pose(flange).inverse() * object))
+    }
+
+    /// `½ δᵀ K_c δ` (J) for a deflection `delta`.
+    pub fn energy(&self, delta: &Vector6) -> f64 {
+        0.5 * delta.dot(&(self.stiffness * delta))
+    }
+
+    /// `−K_c δ − D δ̇` in body coordinates at the object origin: the wrench the mount exerts on
+    /// the object, for deflection `delta` and deflection rate `delta_rate` (1/s units of δ).
+    pub fn body_wrench(&self, delta: &Vector6, delta_rate: &Vector6) -> Vector6 {
+        -(self.stiffness * delta) - self.damping * delta_rate
+    }
+
+    /// The wrench the mount exerts **on the object** at pose `object`, for flange pose `flange`
+    /// and deflection rate `delta_rate`: expressed in [`Frame::Environment`], reduced to the
+    /// object origin.
+    pub fn spring_wrench(&self, flange: &Pose, object: &Pose, delta_rate: &Vector6) -> Wrench {
+        let delta = self.deflection(flange, object);
+        body_to_environment(object, &self.body_wrench(&delta, delta_rate))
+    }
+}
+
+/// Re-expresses a wrench `[f; τ]` given in the body coordinates of `pose` at its origin in the
+/// environment frame, reduced to the same point (the pose's origin).
+pub(crate) fn body_to_environment(pose: &Pose, w: &Vector6) -> Wrench {
+    let r = pose.rotation;
+    Wrench::new(
+        r * Vector3::new(w[0], w[1], w[2]),
+        r * Vector3::new(w[3], w[4], w[5]),
+        Frame::Environment,
+        Point3::from(pose.translation.vector),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::se3::exp;
+    use nalgebra::{Translation3, UnitQuaternion};
+
+    #[test]
+    fn pushing_the_object_up_makes_the_mount_pull_it_down() {
+        let g = Pose::from_parts(Translation3::new(0.0, 0.0, 0.2), UnitQuaternion::identity());
+        let m = Mount::from_gains(&ControllerGains::default(), g).unwrap();
+        let f = Pose::from_parts(
+            Translation3::new(0.3, 0.1, 0.5),
+            UnitQuaternion::from_euler_angles(3.0, 0.2, -0.4),
+        );
+        let n = m.nominal_pose(&f);
+        // 1 mm along +z of the environment.
+        let x = Pose::from_parts(
+            Translation3::new(0.0, 0.0, 1e-3),
+            UnitQuaternion::identity(),
+        ) * n;
+        let w = m.spring_wrench(&f, &x, &Vector6::zeros());
+        assert!((w.force - Vector3::new(0.0, 0.0, -50.0)).norm() < 1e-9);
+        assert!(w.torque.norm() < 1e-9);
+        assert_eq!(w.ref_point, Point3::from(x.translation.vector));
+        assert!((m.energy(&m.deflection(&f, &x)) - 0.025).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_small_rotation_gives_the_restoring_torque() {
+        let m = Mount::from_gains(&ControllerGains::default(), Pose::identity()).unwrap();
+        let d = Vector6::new(0.0, 0.0, 0.0, 2e-3, 0.0, 0.0);
+        let x = exp(&d);
+        let w = m.spring_wrench(&Pose::identity(), &x, &Vector6::zeros());
+        assert!((w.torque - Vector3::new(-2.0, 0.0, 0.0)).norm() < 1e-9);
+    }
+
+    #[test]
+    fn bad_matrices_are_rejected() {
+        let mut k = ControllerGains::default().mount_stiffness;
+        k[(0, 0)] = -1.0;
+        assert_eq!(
+            Mount::new(k, Pose::identity()),
+            Err(MountError::BadStiffness)
+        );
+        let m = Mount::new(Matrix6::identity(), Pose::identity()).unwrap();
+        assert!(m.with_damping(-Matrix6::identity()).is_err());
+        assert!(m.with_damping(Matrix6::identity()).is_ok());
+    }
+}
