@@ -290,3 +290,253 @@ impl SimWorld {
         self.time
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::ElementaryContact;
+    use crate::control::HybridController;
+    use crate::task_generator::{Setpoint, Subspaces};
+    use nalgebra::UnitQuaternion;
+
+    fn model(name: &str) -> Polyhedron {
+        Polyhedron::load(format!(
+            "{}/fixtures/models/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    }
+
+    fn at(x: f64, y: f64, z: f64) -> Pose {
+        Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
+    }
+
+    fn twist(v: Vector3<f64>) -> Twist {
+        Twist::new(v, Vector3::zeros(), Frame::Environment, Point3::origin())
+    }
+
+    /// Runs `ticks` ticks of `command` at 1 kHz and returns the last output.
+    fn run(world: &mut SimWorld, command: &Twist, ticks: usize) -> SimOutput {
+        let mut out = None;
+        for _ in 0..ticks {
+            out = Some(world.step(command, 1e-3).unwrap());
+        }
+        out.unwrap()
+    }
+
+    #[test]
+    fn the_start_pose_is_where_it_was_asked_and_the_base_is_upright() {
+        let x0 = at(0.3, 0.2, 0.4);
+        let w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("corner"),
+            x0,
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let n = w.nominal_pose();
+        assert!((n.translation.vector - x0.translation.vector).norm() < 1e-12);
+        assert!(n.rotation.angle_to(&x0.rotation) < 1e-12);
+        assert!(w.base_pose().rotation.angle() < 1e-12);
+    }
+
+    #[test]
+    fn cube_lowered_onto_the_table_rests_with_50_newton_up_then_releases() {
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("table"),
+            at(0.0, 0.0, 0.126),
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
+            let o = w.step(&twist(-Vector3::z() * 0.01), 1e-3).unwrap();
+            worst = worst.max(o.penetration);
+        }
+        let o = run(&mut w, &twist(Vector3::zeros()), 200);
+        worst = worst.max(o.penetration);
+        assert!(worst < 1e-9, "penetration {worst}");
+        assert!((o.measured_pose.translation.z - 0.125).abs() < 1e-8);
+        // 1 mm into the mount (the arm tracks the command to ~1e-6 relative).
+        let f = o.measured_wrench.force;
+        assert!((f.z - 50.0).abs() < 0.1, "{f:?}");
+        assert!(f.xy().norm() < 0.05);
+        assert!((o.true_wrench.force.z - f.z).abs() < 1e-3);
+        assert_eq!(o.contact_count, 4);
+        assert!(o.measured_twist.linear.norm() < 1e-6);
+        // Raise by 2 mm: free again, the spring unloads.
+        run(&mut w, &twist(Vector3::z() * 0.01), 200);
+        let o = run(&mut w, &twist(Vector3::zeros()), 200);
+        assert!(o.true_wrench.to_vector().norm() < 1e-12);
+        assert!(o.measured_wrench.to_vector().norm() < 1e-6);
+        assert_eq!(o.contact_count, 0);
+    }
+
+    #[test]
+    fn cube_pushed_into_the_corner_gets_three_face_contacts() {
+        let c = 0.125;
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("corner"),
+            at(c + 1e-3, c + 1e-3, c + 1e-3),
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
+            let o = w.step(&twist(-Vector3::repeat(0.01)), 1e-3).unwrap();
+            worst = worst.max(o.penetration);
+        }
+        let o = run(&mut w, &twist(Vector3::zeros()), 300);
+        assert!(worst.max(o.penetration) < 1e-9, "{worst}");
+        let f = o.measured_wrench.force;
+        assert!((f - Vector3::repeat(50.0)).norm() < 0.2, "{f:?}");
+        assert!(o.measured_wrench.torque.norm() < 0.05);
+        let mut faces: Vec<_> = w
+            .active_contacts()
+            .iter()
+            .filter(|a| a.force > 1.0)
+            .map(|a| a.environment)
+            .collect();
+        faces.sort();
+        faces.dedup();
+        use crate::model::FeatureId::Face;
+        assert!(faces.contains(&Face(0)) && faces.contains(&Face(1)) && faces.contains(&Face(2)));
+    }
+
+    #[test]
+    fn noisy_runs_are_deterministic_for_a_seed() {
+        let config = SimConfig {
+            sensor: SensorConfig {
+                force_noise: 0.3,
+                torque_noise: 0.01,
+                linear_noise: 1e-4,
+                angular_noise: 1e-4,
+                seed: 42,
+                ..SensorConfig::default()
+            },
+            ..SimConfig::default()
+        };
+        let go = |seed: u64| {
+            let mut cfg = config;
+            cfg.sensor.seed = seed;
+            let mut w = SimWorld::with_object_at(
+                &model("cube_0.25"),
+                &model("table"),
+                at(0.0, 0.0, 0.1255),
+                &cfg,
+            )
+            .unwrap();
+            (0..300)
+                .map(|_| w.step(&twist(-Vector3::z() * 0.01), 1e-3).unwrap())
+                .collect::<Vec<_>>()
+        };
+        let a = go(42);
+        assert_eq!(a, go(42));
+        assert_ne!(a, go(43));
+    }
+
+    #[test]
+    fn bad_inputs_are_refused_and_leave_the_world_unchanged() {
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("table"),
+            at(0.0, 0.0, 0.2),
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let before = *w.object_pose();
+        assert!(matches!(
+            w.step(&twist(Vector3::zeros()), 0.0),
+            Err(SimError::BadTimeStep(_))
+        ));
+        let mut t = twist(Vector3::zeros());
+        t.frame = Frame::RobotBase;
+        assert!(matches!(w.step(&t, 1e-3), Err(SimError::Frame(_))));
+        assert!(matches!(
+            w.step(&twist(Vector3::new(f64::NAN, 0.0, 0.0)), 1e-3),
+            Err(SimError::NonFiniteCommand)
+        ));
+        assert_eq!(*w.object_pose(), before);
+        assert_eq!(w.time(), 0.0);
+    }
+
+    /// DESIGN.md §12: the cube pressed onto a floor through the mount converges to the desired
+    /// normal force with the paper's controller and does not run away from the floor.
+    #[test]
+    fn closed_loop_hybrid_control_presses_the_cube_with_the_desired_force() {
+        closed_loop(1e-3);
+        closed_loop(1e-2);
+    }
+
+    fn closed_loop(dt: f64) {
+        let gains = ControllerGains::default();
+        let mut ctrl = HybridController::new(gains).unwrap();
+        let l = gains.compliance_weight().cholesky().unwrap().l();
+        let centre = Point3::new(0.0, 0.0, 0.125);
+        let contacts: Vec<ElementaryContact> = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+            .iter()
+            .map(|&(sx, sy)| {
+                ElementaryContact::new(Point3::new(0.125 * sx, 0.125 * sy, 0.0), Vector3::z())
+                    .unwrap()
+            })
+            .collect();
+        let subspaces = Subspaces::from_contacts(&contacts, centre, &l, 1e-6);
+        assert_eq!(subspaces.dim_wrench, 3);
+        let desired = 30.0;
+        let setpoint = Setpoint {
+            seq: 0,
+            time: 0.0,
+            segment: 0,
+            cf_index: 0,
+            pose: at(0.0, 0.0, 0.125),
+            twist: Twist::zero(Frame::Environment, centre),
+            wrench: Wrench::new(
+                Vector3::z() * desired,
+                Vector3::zeros(),
+                Frame::Environment,
+                centre,
+            ),
+            subspaces,
+        };
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("table"),
+            at(0.0, 0.0, 0.1255),
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let mut out = w
+            .step(&Twist::zero(Frame::Environment, centre), dt)
+            .unwrap();
+        let mut worst: f64 = 0.0;
+        let mut min_late = f64::INFINITY;
+        let ticks = (4.0 / dt).round() as usize;
+        let mut first_contact = None;
+        for k in 0..ticks {
+            let c = ctrl
+                .step(&setpoint, &out.measured_pose, &out.measured_wrench)
+                .unwrap();
+            out = w.step(&c.twist, dt).unwrap();
+            worst = worst.max(out.penetration);
+            if first_contact.is_none() && out.contact_count > 0 {
+                first_contact = Some(out.time);
+            }
+            if k >= ticks * 3 / 4 {
+                min_late = min_late.min(out.measured_wrench.force.z);
+            }
+        }
+        let f = out.measured_wrench.force;
+        eprintln!(
+            "closed loop dt={dt}: contact at {:?} s, f={f:?}, min over last s {min_late}, penetration {worst:e}",
+            first_contact
+        );
+        assert!((f.z - desired).abs() < 0.3, "{f:?}");
+        assert!(f.xy().norm() < 0.1, "{f:?}");
+        assert!(min_late > desired - 1.0, "force dropped to {min_late}");
+        assert!(worst < 1e-9);
+        let p = out.measured_pose.translation.vector;
+        assert!(p.xy().norm() < 1e-4 && (p.z - 0.125).abs() < 1e-8, "{p:?}");
+    }
+}
