@@ -33,9 +33,9 @@
 //!   normal cone and `−m` in the object edge's; `c = X⁻¹ P_A`, `u = Rᵀ m`.
 //!
 //! Faces against faces and edges against faces need no own type: they are the sets of the
-//! vertex contacts at their corners. Only pairs with `|g|` below the [margin]
-//! (ContactSolverConfig::margin) are candidates, so a vertex far behind a face of a non-convex
-//! environment is not mistaken for a contact.
+//! vertex contacts at their corners. Only pairs with `|g|` below the
+//! [margin](ContactSolverConfig::margin) are candidates, so a vertex far behind a face of a
+//! non-convex environment is not mistaken for a contact.
 //!
 //! For a body perturbation `ε` (`X → X exp(ε)`) every gap changes by `[u; c × u]·ε` to first
 //! order — the wrench of a unit force `u` at `c`. With `ε = J_r(δ_k)(δ − δ_k)` the constraint is
