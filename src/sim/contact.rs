@@ -53,8 +53,11 @@
 //! # Limits
 //!
 //! No dynamics: no inertia, no impacts, no bouncing — the object is where the spring's energy is
-//! smallest. No friction: contact forces are normal, so a tangential mount deflection slides the
-//! object freely (sticking is not modelled). Contacts are found only within the margin of the
+//! smallest. Friction is off by default: contact forces are then normal, so a tangential mount
+//! deflection slides the object freely (sticking is ignored). With
+//! [`friction`](ContactSolverConfig::friction) `μ > 0` each contact gets two tangential rows
+//! whose multipliers are clamped to `±μ λ_n` (box-friction Gauss–Seidel: a pyramid, not the
+//! exact cone, and static friction re-anchored every tick at the start pose). Contacts are found only within the margin of the
 //! start pose, so a single tick must not move the flange more than about the margin. Edges that
 //! are concave or flat never make edge–edge contacts (their faces' vertex contacts do).
 
@@ -81,6 +84,11 @@ pub struct ContactSolverConfig {
     pub boundary_tolerance: f64,
     /// A candidate at the solution with a gap at most this (m) is reported as active.
     pub contact_tolerance: f64,
+    /// Coulomb friction coefficient `μ` (0 = frictionless, the default). With `μ > 0` every
+    /// contact also resists the slip of the object's material point since the start pose with a
+    /// tangential force bounded by `μ` times its normal force: it sticks while the mount's
+    /// tangential pull is inside the friction cone and slides to the cone's boundary otherwise.
+    pub friction: f64,
 }
 
 impl Default for ContactSolverConfig {
@@ -92,6 +100,7 @@ impl Default for ContactSolverConfig {
             tolerance: 1e-12,
             boundary_tolerance: 1e-9,
             contact_tolerance: 1e-6,
+            friction: 0.0,
         }
     }
 }
@@ -125,6 +134,9 @@ pub struct ActiveContact {
     pub gap: f64,
     /// The normal force (N) the environment exerts here, `≥ 0`.
     pub force: f64,
+    /// The friction force (N, environment frame, perpendicular to `normal`) the environment
+    /// exerts here; zero unless [`ContactSolverConfig::friction`] is set.
+    pub friction: Vector3<f64>,
 }
 
 /// The result of [`QuasiStaticContact::solve`].
@@ -285,17 +297,32 @@ struct Candidate {
     gap: f64,
 }
 
-/// `[u; c × u]`: the body wrench of a unit force along the candidate's normal at its point,
-/// which is also the gradient of its gap for a body perturbation.
-fn unit_wrench(c: &Candidate) -> Vector6 {
-    let m = c.c.cross(&c.u);
-    Vector6::new(c.u.x, c.u.y, c.u.z, m.x, m.y, m.z)
+/// `[u; c × u]`: the body wrench of a unit force along `u` at the point `c`, which is also the
+/// gradient of a gap (or slip) along `u` at `c` for a body perturbation.
+fn unit_wrench(c: &Vector3<f64>, u: &Vector3<f64>) -> Vector6 {
+    let m = c.cross(u);
+    Vector6::new(u.x, u.y, u.z, m.x, m.y, m.z)
+}
+
+/// Two unit tangents completing the unit normal `u` to a right-handed orthonormal basis.
+fn tangents(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let seed = if u.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let t1 = u.cross(&seed).normalize();
+    (t1, u.cross(&t1))
 }
 
 /// Per-candidate QP data.
 #[derive(Debug, Clone, Copy)]
 struct Row {
     candidate: usize,
+    /// The force direction of this row in object coordinates: the normal, or a tangent.
+    direction: Vector3<f64>,
+    /// For a friction row, the index of its contact's normal row.
+    friction_of: Option<usize>,
     a: Vector6,
     hinv_a: Vector6,
     diag: f64,
@@ -312,7 +339,8 @@ pub struct QuasiStaticContact {
     config: ContactSolverConfig,
     candidates: Vec<Candidate>,
     rows: Vec<Row>,
-    forces: Vec<(ContactKind, FeatureId, FeatureId, f64)>,
+    /// The last QP's forces by feature pair: normal (N) and friction (object coordinates).
+    forces: Vec<(ContactKind, FeatureId, FeatureId, f64, Vector3<f64>)>,
     active: Vec<ActiveContact>,
 }
 
@@ -373,13 +401,16 @@ impl QuasiStaticContact {
         let mut sweeps = 0;
         let mut body_wrench = Vector6::zeros();
         self.rows.clear();
+        let mu = self.config.friction.max(0.0);
         for _ in 0..self.config.relinearisations.max(1) {
             let x = nominal * exp(&delta);
             self.collect(&x);
             let jr = right_jacobian(&delta);
+            let rot = x.rotation;
             self.rows.clear();
             for (i, c) in self.candidates.iter().enumerate() {
-                let a = jr.transpose() * unit_wrench(c);
+                let normal_row = self.rows.len();
+                let a = jr.transpose() * unit_wrench(&c.c, &c.u);
                 let hinv_a = hinv * a;
                 let diag = a.dot(&hinv_a);
                 if diag <= 1e-300 {
@@ -387,20 +418,50 @@ impl QuasiStaticContact {
                 }
                 self.rows.push(Row {
                     candidate: i,
+                    direction: c.u,
+                    friction_of: None,
                     a,
                     hinv_a,
                     diag,
                     b: a.dot(&delta) - c.gap,
                     lambda: 0.0,
                 });
+                if mu > 0.0 {
+                    // Slip of the object's material point at the contact since the start pose.
+                    let slip = x * Point3::from(c.c) - start * Point3::from(c.c);
+                    let (t1, t2) = tangents(&c.u);
+                    for t in [t1, t2] {
+                        let a = jr.transpose() * unit_wrench(&c.c, &t);
+                        let hinv_a = hinv * a;
+                        let diag = a.dot(&hinv_a);
+                        self.rows.push(Row {
+                            candidate: i,
+                            direction: t,
+                            friction_of: Some(normal_row),
+                            a,
+                            hinv_a,
+                            diag,
+                            b: a.dot(&delta) - (rot * t).dot(&slip),
+                            lambda: 0.0,
+                        });
+                    }
+                }
             }
             let mut d = *delta_free;
             for _ in 0..self.config.max_sweeps {
                 sweeps += 1;
                 let mut change: f64 = 0.0;
-                for r in self.rows.iter_mut() {
+                for k in 0..self.rows.len() {
+                    let (lo, hi) = match self.rows[k].friction_of {
+                        None => (0.0, f64::INFINITY),
+                        Some(n) => {
+                            let bound = mu * self.rows[n].lambda;
+                            (-bound, bound)
+                        }
+                    };
+                    let r = &mut self.rows[k];
                     let residual = r.b - r.a.dot(&d);
-                    let new = (r.lambda + residual / r.diag).max(0.0);
+                    let new = (r.lambda + residual / r.diag).clamp(lo, hi);
                     let step = new - r.lambda;
                     if step != 0.0 {
                         d += r.hinv_a * step;
@@ -417,7 +478,8 @@ impl QuasiStaticContact {
             // The contact force's body wrench with the unit-force wrenches of this linearisation.
             body_wrench = Vector6::zeros();
             for r in &self.rows {
-                body_wrench += unit_wrench(&self.candidates[r.candidate]) * r.lambda;
+                body_wrench +=
+                    unit_wrench(&self.candidates[r.candidate].c, &r.direction) * r.lambda;
             }
             if converged {
                 break;
@@ -441,8 +503,16 @@ impl QuasiStaticContact {
         self.forces.clear();
         for r in &self.rows {
             let c = &self.candidates[r.candidate];
-            self.forces
-                .push((c.kind, c.object, c.environment, r.lambda));
+            let (normal, tangential) = match r.friction_of {
+                None => (r.lambda, Vector3::zeros()),
+                Some(_) => (0.0, r.direction * r.lambda),
+            };
+            match self.forces.last_mut() {
+                Some(f) if r.friction_of.is_some() => f.4 += tangential,
+                _ => self
+                    .forces
+                    .push((c.kind, c.object, c.environment, normal, tangential)),
+            }
         }
         self.active.clear();
         self.collect(pose);
@@ -451,11 +521,11 @@ impl QuasiStaticContact {
             if c.gap > self.config.contact_tolerance {
                 continue;
             }
-            let force = self
+            let (force, friction) = self
                 .forces
                 .iter()
                 .find(|f| f.0 == c.kind && f.1 == c.object && f.2 == c.environment)
-                .map_or(0.0, |f| f.3);
+                .map_or((0.0, Vector3::zeros()), |f| (f.3, r * f.4));
             self.active.push(ActiveContact {
                 kind: c.kind,
                 object: c.object,
@@ -464,6 +534,7 @@ impl QuasiStaticContact {
                 normal: r * c.u,
                 gap: c.gap,
                 force,
+                friction,
             });
         }
     }
@@ -725,6 +796,57 @@ mod tests {
         );
         assert!(!pen.penetrates, "{}", pen.depth);
         assert!(sol.contact_wrench.force.z > 1.0);
+    }
+
+    #[test]
+    fn coulomb_friction_sticks_inside_the_cone_and_slides_on_its_boundary() {
+        let cube = model("cube_0.25");
+        let table = model("table");
+        let config = ContactSolverConfig {
+            friction: 0.5,
+            ..ContactSolverConfig::default()
+        };
+        let mut s = QuasiStaticContact::new(&cube, &table, config);
+        let rest = s.solve(
+            &at(0.0, 0.0, 0.124),
+            &at(0.0, 0.0, 0.126),
+            &k(),
+            &Vector6::zeros(),
+        );
+        assert!((rest.contact_wrench.force.z - 50.0).abs() < 1e-6);
+        // Flange 0.1 mm to the side: 5 N of pull < μN = 25 N, the cube sticks.
+        let stick = s.solve(&at(1e-4, 0.0, 0.124), &rest.pose, &k(), &Vector6::zeros());
+        assert!(
+            stick.pose.translation.x.abs() < 1e-9,
+            "{}",
+            stick.pose.translation.x
+        );
+        let w = stick.contact_wrench;
+        assert!((w.force.x + 5.0).abs() < 1e-3, "{:?}", w.force);
+        assert!((w.force.z - 50.0).abs() < 1e-3);
+        let friction: Vector3<f64> = s.active_contacts().iter().map(|c| c.friction).sum();
+        assert!((friction.x + 5.0).abs() < 1e-3);
+        // Flange 1 mm to the side: 50 N of pull > 25 N, the cube slides until the pull is μN.
+        let slide = s.solve(&at(1e-3, 0.0, 0.124), &stick.pose, &k(), &Vector6::zeros());
+        let w = slide.contact_wrench;
+        assert!((w.force.x + 25.0).abs() < 0.05, "{:?}", w.force);
+        assert!(
+            (slide.pose.translation.x - 0.5e-3).abs() < 2e-6,
+            "{}",
+            slide.pose.translation.x
+        );
+        assert!(slide.penetration < 1e-9);
+        // Without friction the cube follows the flange with no tangential force.
+        let mut free = QuasiStaticContact::new(&cube, &table, ContactSolverConfig::default());
+        let rest = free.solve(
+            &at(0.0, 0.0, 0.124),
+            &at(0.0, 0.0, 0.126),
+            &k(),
+            &Vector6::zeros(),
+        );
+        let moved = free.solve(&at(1e-3, 0.0, 0.124), &rest.pose, &k(), &Vector6::zeros());
+        assert!((moved.pose.translation.x - 1e-3).abs() < 1e-9);
+        assert!(moved.contact_wrench.force.x.abs() < 1e-9);
     }
 
     #[test]
