@@ -19,19 +19,21 @@
 //!
 //! The spring stores `E = ½ δᵀ K_c δ`; `K_c` acts on `δ` in object body coordinates at the
 //! object's origin (with the isotropic default the frame does not matter, the point does). The
-//! wrench that **the mount (flange side) exerts on the object** is `w_s = −K_c δ − D δ̇`
-//! (body coordinates, object origin; `D` is an optional damping, zero by default), which
+//! wrench that **the mount (flange side) exerts on the object** is minus the energy's gradient
+//! for a body perturbation `X → X exp(ε)` of the object,
+//! `w_s = −J_r(δ)⁻ᵀ (K_c δ + D δ̇)` (body coordinates, object origin; `J_r` the SE(3) right
+//! Jacobian, `≈ I` for these small deflections; `D` an optional damping, zero by default), which
 //! [`Mount::spring_wrench`] re-expresses in the environment frame, still reduced to the object
 //! origin. If the object is pushed up by 1 mm from its nominal pose, `δp = +1 mm ẑ` and the
 //! mount pulls it down with 50 N. By Newton's third law the object pushes the flange with
-//! `−w_s`. (For deflections this small, `K_c δ` is the energy's gradient to within
-//! `O(|δ|)` relative; the right Jacobian of `log` is taken as the identity here.)
+//! `−w_s`. Using the exact gradient makes the mount wrench equal minus the contact wrench of
+//! the [quasi-static solve](super::contact) to solver precision, not only to `O(|δ|)`.
 
 use nalgebra::linalg::Cholesky;
 use nalgebra::{Point3, Vector3};
 
 use crate::control::ControllerGains;
-use crate::se3::{Frame, Matrix6, Pose, Vector6, Wrench, log};
+use crate::se3::{Frame, Matrix6, Pose, Vector6, Wrench, log, right_jacobian};
 
 /// Why a [`Mount`] was rejected.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -128,10 +130,15 @@ impl Mount {
         0.5 * delta.dot(&(self.stiffness * delta))
     }
 
-    /// `−K_c δ − D δ̇` in body coordinates at the object origin: the wrench the mount exerts on
-    /// the object, for deflection `delta` and deflection rate `delta_rate` (1/s units of δ).
+    /// `−J_r(δ)⁻ᵀ (K_c δ + D δ̇)` in body coordinates at the object origin: the wrench the mount
+    /// exerts on the object, for deflection `delta` and deflection rate `delta_rate` (units of δ
+    /// per second).
     pub fn body_wrench(&self, delta: &Vector6, delta_rate: &Vector6) -> Vector6 {
-        -(self.stiffness * delta) - self.damping * delta_rate
+        let g = self.stiffness * delta + self.damping * delta_rate;
+        match right_jacobian(delta).transpose().try_inverse() {
+            Some(m) => -(m * g),
+            None => -g,
+        }
     }
 
     /// The wrench the mount exerts **on the object** at pose `object`, for flange pose `flange`
@@ -188,6 +195,8 @@ mod tests {
         let d = Vector6::new(0.0, 0.0, 0.0, 2e-3, 0.0, 0.0);
         let x = exp(&d);
         let w = m.spring_wrench(&Pose::identity(), &x, &Vector6::zeros());
+        // J_r⁻ᵀ only couples rotation into rotation here (no translation), and ω is its own
+        // eigenvector, so the torque is exactly −K_r δθ.
         assert!((w.torque - Vector3::new(-2.0, 0.0, 0.0)).norm() < 1e-9);
     }
 

@@ -362,7 +362,8 @@ mod tests {
         let f = o.measured_wrench.force;
         assert!((f.z - 50.0).abs() < 0.1, "{f:?}");
         assert!(f.xy().norm() < 0.05);
-        assert!((o.true_wrench.force.z - f.z).abs() < 1e-3);
+        // At equilibrium the sensor (mount) and the contact forces agree to solver precision.
+        assert!((o.true_wrench.to_vector() - o.measured_wrench.to_vector()).norm() < 1e-6);
         assert_eq!(o.contact_count, 4);
         assert!(o.measured_twist.linear.norm() < 1e-6);
         // Raise by 2 mm: free again, the spring unloads.
@@ -403,6 +404,43 @@ mod tests {
         faces.dedup();
         use crate::model::FeatureId::Face;
         assert!(faces.contains(&Face(0)) && faces.contains(&Face(1)) && faces.contains(&Face(2)));
+    }
+
+    #[test]
+    fn lowering_a_tilted_cube_loads_its_lowest_edge() {
+        let theta: f64 = 0.1;
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), theta);
+        let h = 0.125 * (theta.sin() + theta.cos());
+        let x0 = Pose::from_parts(Translation3::new(0.0, 0.0, h + 1e-3), rot);
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("table"),
+            x0,
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let mut worst: f64 = 0.0;
+        for _ in 0..200 {
+            worst = worst.max(
+                w.step(&twist(-Vector3::z() * 0.01), 1e-3)
+                    .unwrap()
+                    .penetration,
+            );
+        }
+        let o = run(&mut w, &twist(Vector3::zeros()), 300);
+        assert!(worst.max(o.penetration) < 1e-9);
+        // The lowest edge's lever arm and the linear prediction f (1/k_t + r_y²/k_r) = 1 mm.
+        let r_y = -0.125 * (theta.cos() - theta.sin());
+        let f = 1e-3 / (1.0 / 50e3 + r_y * r_y / 1e3);
+        let m = o.measured_wrench;
+        assert!((m.force.z / f - 1.0).abs() < 0.02, "{} vs {f}", m.force.z);
+        assert!(
+            (m.torque.x - r_y * m.force.z).abs() < 0.02 * f * r_y.abs(),
+            "{:?}",
+            m.torque
+        );
+        assert_eq!(o.contact_count, 2);
+        assert!(w.active_contacts().iter().all(|c| c.point.z.abs() < 1e-9));
     }
 
     #[test]
