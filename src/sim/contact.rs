@@ -44,11 +44,26 @@
 //! # The solver
 //!
 //! Each call linearises the gaps at the start pose (last tick's object pose, feasible), solves
-//! the small QP by projected Gauss–Seidel on its dual (one multiplier per candidate, updated in
-//! turn and clamped at zero, the primal kept as `δ = δ_free + H⁻¹ Σ λ_i a_i`), and re-linearises
-//! at the result, [`relinearisations`](ContactSolverConfig::relinearisations) times. It is
-//! deterministic (fixed iteration order) and allocation-free after the buffers have grown to the
-//! largest candidate set (they are kept between calls).
+//! the small QP, and re-linearises at the result until the deflection stops changing (at most
+//! [`relinearisations`](ContactSolverConfig::relinearisations) times; a sequential-QP
+//! iteration, two or three linearisations on an ordinary tick).
+//!
+//! * **Frictionless** (the default): with `H = L Lᵀ` and `δ = δ_free + L⁻ᵀ y` the QP becomes
+//!   `min ½|y|²` subject to `c_i·y ≥ r_i` — the projection of the origin onto a polyhedron in
+//!   ℝ⁶ — solved *exactly* by the Goldfarb–Idnani dual active-set method: start from the
+//!   unconstrained minimum, add the most violated constraint, drop active constraints whose
+//!   multiplier would turn negative. The active normals stay linearly independent (at most six),
+//!   so the heavily redundant contact sets of face contacts (a cube flat in a corner has about
+//!   fifteen candidate points for three constraints) cost nothing extra and the result does not
+//!   depend on convergence tolerances. Among equivalent force distributions it picks one with at
+//!   most six loaded points; the total wrench is unique.
+//! * **With friction**: projected Gauss–Seidel on the dual (one multiplier per row, updated in
+//!   turn, normal rows clamped at zero, friction rows at `±μ λ_n`, the primal kept as
+//!   `δ = δ_free + H⁻¹ Σ λ_i a_i`), at most [`max_sweeps`](ContactSolverConfig::max_sweeps)
+//!   sweeps. It converges linearly, slowly for badly conditioned redundant contact sets.
+//!
+//! Both are deterministic (fixed iteration order) and allocation-free after the buffers have
+//! grown to the largest candidate set (they are kept between calls).
 //!
 //! # Limits
 //!
@@ -73,9 +88,12 @@ use crate::se3::{Matrix6, Pose, Vector6, Wrench, exp, right_jacobian};
 pub struct ContactSolverConfig {
     /// Pairs whose gap is within `±margin` (m) of the linearisation pose are candidates.
     pub margin: f64,
-    /// How many times the gaps are linearised and the QP solved per call (≥ 1).
+    /// At most how many times the gaps are linearised and the QP solved per call (≥ 1); a call
+    /// stops earlier once an iteration moves the deflection by less than 10⁻¹² (m, rad).
+    /// Ordinary ticks take two or three; large jumps of the nominal pose take more.
     pub relinearisations: usize,
-    /// Maximum Gauss–Seidel sweeps per QP.
+    /// Maximum steps of the active-set method (frictionless) or Gauss–Seidel sweeps (with
+    /// friction) per QP.
     pub max_sweeps: usize,
     /// A QP is solved when no sweep changes any constraint value by more than this (m).
     pub tolerance: f64,
@@ -95,7 +113,7 @@ impl Default for ContactSolverConfig {
     fn default() -> Self {
         Self {
             margin: 5e-3,
-            relinearisations: 3,
+            relinearisations: 8,
             max_sweeps: 500,
             tolerance: 1e-12,
             boundary_tolerance: 1e-9,
@@ -151,8 +169,10 @@ pub struct ContactSolution {
     /// The wrench the **environment exerts on the object**, from the contact forces:
     /// [`Frame::Environment`](crate::se3::Frame::Environment), reduced to the object origin.
     pub contact_wrench: Wrench,
-    /// Gauss–Seidel sweeps used in total.
+    /// Active-set steps (frictionless) or Gauss–Seidel sweeps (friction) used in total.
     pub sweeps: usize,
+    /// Linearisations used (≤ [`ContactSolverConfig::relinearisations`]).
+    pub linearisations: usize,
 }
 
 /// A face, precomputed for gap and inside tests.
@@ -323,11 +343,138 @@ struct Row {
     direction: Vector3<f64>,
     /// For a friction row, the index of its contact's normal row.
     friction_of: Option<usize>,
+    /// The constraint `a·δ ≥ b` (or `=` for a friction row).
     a: Vector6,
     hinv_a: Vector6,
     diag: f64,
     b: f64,
+    /// The same constraint whitened, `c·y ≥ r` with `δ = δ_free + L⁻ᵀ y`, `H = L Lᵀ`.
+    c: Vector6,
+    r: f64,
     lambda: f64,
+}
+
+/// The Goldfarb–Idnani dual active-set method for `min ½|y|²` subject to `c_i·y ≥ r_i` (the
+/// whitened QP). It starts at the unconstrained minimum `y = 0` and adds the most violated
+/// constraint, dropping active ones whose multiplier would turn negative, so the active
+/// normals stay linearly independent (at most six) however redundant the contact set is.
+/// Exact up to rounding; stops after `max_steps` steps. Writes the multipliers into the rows
+/// and returns `y` and the number of steps.
+fn active_set(rows: &mut [Row], tol: f64, max_steps: usize) -> (Vector6, usize) {
+    let mut y = Vector6::zeros();
+    let mut act = [0usize; 6];
+    let mut lam = [0.0f64; 6];
+    let mut n = 0;
+    let mut q = [Vector6::zeros(); 6];
+    let mut rr = Matrix6::zeros();
+    let mut steps = 0;
+    'outer: loop {
+        let mut p = usize::MAX;
+        let mut worst = -tol;
+        for (i, r) in rows.iter().enumerate() {
+            let s = r.c.dot(&y) - r.r;
+            if s < worst && !act[..n].contains(&i) {
+                worst = s;
+                p = i;
+            }
+        }
+        if p == usize::MAX {
+            break;
+        }
+        let cp = rows[p].c;
+        let mut lp = 0.0;
+        loop {
+            steps += 1;
+            if steps > max_steps {
+                break 'outer;
+            }
+            // Primal direction z (c_p off the active span) and dual direction d (R d = Qᵀ c_p).
+            let mut qc = [0.0; 6];
+            let mut z = cp;
+            for j in 0..n {
+                qc[j] = q[j].dot(&cp);
+                z -= q[j] * qc[j];
+            }
+            let mut d = [0.0; 6];
+            for j in (0..n).rev() {
+                let mut s = qc[j];
+                for k in j + 1..n {
+                    s -= rr[(j, k)] * d[k];
+                }
+                d[j] = s / rr[(j, j)];
+            }
+            let mut t1 = f64::INFINITY;
+            let mut block = usize::MAX;
+            for j in 0..n {
+                if d[j] > 1e-14 {
+                    let t = lam[j] / d[j];
+                    if t < t1 {
+                        t1 = t;
+                        block = j;
+                    }
+                }
+            }
+            let independent = n < 6 && z.norm() > 1e-9 * cp.norm();
+            let t2 = if independent {
+                -(cp.dot(&y) - rows[p].r) / z.dot(&cp)
+            } else {
+                f64::INFINITY
+            };
+            if !t1.is_finite() && !t2.is_finite() {
+                break 'outer; // infeasible: the constraints contradict each other
+            }
+            let t = t1.min(t2);
+            if t2.is_finite() {
+                y += z * t;
+            }
+            for j in 0..n {
+                lam[j] -= t * d[j];
+            }
+            lp += t;
+            if t2 <= t1 {
+                act[n] = p;
+                lam[n] = lp;
+                n += 1;
+                factor(rows, &act[..n], &mut q, &mut rr);
+                continue 'outer;
+            }
+            for j in block..n - 1 {
+                act[j] = act[j + 1];
+                lam[j] = lam[j + 1];
+            }
+            n -= 1;
+            factor(rows, &act[..n], &mut q, &mut rr);
+        }
+    }
+    for r in rows.iter_mut() {
+        r.lambda = 0.0;
+    }
+    for j in 0..n {
+        rows[act[j]].lambda = lam[j].max(0.0);
+    }
+    (y, steps)
+}
+
+/// Gram–Schmidt `N = Q R` of the active normals (columns `c_i`, `i ∈ act`).
+fn factor(rows: &[Row], act: &[usize], q: &mut [Vector6; 6], rr: &mut Matrix6) {
+    *rr = Matrix6::zeros();
+    for (j, &i) in act.iter().enumerate() {
+        let mut v = rows[i].c;
+        for k in 0..j {
+            // Twice, for orthogonality to rounding (classical Gram–Schmidt with reorthogonalisation).
+            let h = q[k].dot(&v);
+            v -= q[k] * h;
+            rr[(k, j)] = h;
+        }
+        for k in 0..j {
+            let h = q[k].dot(&v);
+            v -= q[k] * h;
+            rr[(k, j)] += h;
+        }
+        let norm = v.norm();
+        rr[(j, j)] = norm;
+        q[j] = if norm > 0.0 { v / norm } else { v };
+    }
 }
 
 /// The quasi-static contact solver for one object against one rigid environment. See the
@@ -393,16 +540,21 @@ impl QuasiStaticContact {
         hessian: &Matrix6,
         delta_free: &Vector6,
     ) -> ContactSolution {
-        let hinv = hessian
-            .cholesky()
-            .map(|c| c.inverse())
-            .unwrap_or_else(Matrix6::identity);
+        let (hinv, linv) = match hessian.cholesky() {
+            Some(c) => (
+                c.inverse(),
+                c.l().try_inverse().unwrap_or_else(Matrix6::identity),
+            ),
+            None => (Matrix6::identity(), Matrix6::identity()),
+        };
         let mut delta = crate::se3::log(&(nominal.inverse() * start));
         let mut sweeps = 0;
+        let mut linearisations = 0;
         let mut body_wrench = Vector6::zeros();
         self.rows.clear();
         let mu = self.config.friction.max(0.0);
         for _ in 0..self.config.relinearisations.max(1) {
+            linearisations += 1;
             let x = nominal * exp(&delta);
             self.collect(&x);
             let jr = right_jacobian(&delta);
@@ -424,6 +576,8 @@ impl QuasiStaticContact {
                     hinv_a,
                     diag,
                     b: a.dot(&delta) - c.gap,
+                    c: Vector6::zeros(),
+                    r: 0.0,
                     lambda: 0.0,
                 });
                 if mu > 0.0 {
@@ -442,38 +596,31 @@ impl QuasiStaticContact {
                             hinv_a,
                             diag,
                             b: a.dot(&delta) - (rot * t).dot(&slip),
+                            c: Vector6::zeros(),
+                            r: 0.0,
                             lambda: 0.0,
                         });
                     }
                 }
             }
-            let mut d = *delta_free;
-            for _ in 0..self.config.max_sweeps {
-                sweeps += 1;
-                let mut change: f64 = 0.0;
-                for k in 0..self.rows.len() {
-                    let (lo, hi) = match self.rows[k].friction_of {
-                        None => (0.0, f64::INFINITY),
-                        Some(n) => {
-                            let bound = mu * self.rows[n].lambda;
-                            (-bound, bound)
-                        }
-                    };
-                    let r = &mut self.rows[k];
-                    let residual = r.b - r.a.dot(&d);
-                    let new = (r.lambda + residual / r.diag).clamp(lo, hi);
-                    let step = new - r.lambda;
-                    if step != 0.0 {
-                        d += r.hinv_a * step;
-                        r.lambda = new;
-                        change = change.max((step * r.diag).abs());
-                    }
+            let d = if mu > 0.0 {
+                let (d, n) = self.gauss_seidel(delta_free, mu);
+                sweeps += n;
+                d
+            } else {
+                for r in self.rows.iter_mut() {
+                    r.c = linv * r.a;
+                    r.r = r.b - r.a.dot(delta_free);
                 }
-                if change <= self.config.tolerance {
-                    break;
-                }
-            }
-            let converged = (d - delta).norm() <= 1e-14;
+                let (y, n) = active_set(
+                    &mut self.rows,
+                    self.config.tolerance,
+                    self.config.max_sweeps,
+                );
+                sweeps += n;
+                delta_free + linv.transpose() * y
+            };
+            let converged = (d - delta).norm() <= 1e-12;
             delta = d;
             // The contact force's body wrench with the unit-force wrenches of this linearisation.
             body_wrench = Vector6::zeros();
@@ -494,7 +641,44 @@ impl QuasiStaticContact {
             penetration,
             contact_wrench: body_to_environment(&pose, &body_wrench),
             sweeps,
+            linearisations,
         }
+    }
+
+    /// Projected Gauss–Seidel on the dual, with the friction rows boxed by `±μ λ_n`. Returns the
+    /// deflection and the sweeps used.
+    fn gauss_seidel(&mut self, delta_free: &Vector6, mu: f64) -> (Vector6, usize) {
+        let mut d = *delta_free;
+        let mut sweeps = 0;
+        for r in self.rows.iter_mut() {
+            r.lambda = 0.0;
+        }
+        for _ in 0..self.config.max_sweeps {
+            sweeps += 1;
+            let mut change: f64 = 0.0;
+            for k in 0..self.rows.len() {
+                let (lo, hi) = match self.rows[k].friction_of {
+                    None => (0.0, f64::INFINITY),
+                    Some(n) => {
+                        let bound = mu * self.rows[n].lambda;
+                        (-bound, bound)
+                    }
+                };
+                let r = &mut self.rows[k];
+                let residual = r.b - r.a.dot(&d);
+                let new = (r.lambda + residual / r.diag).clamp(lo, hi);
+                let step = new - r.lambda;
+                if step != 0.0 {
+                    d += r.hinv_a * step;
+                    r.lambda = new;
+                    change = change.max((step * r.diag).abs());
+                }
+            }
+            if change <= self.config.tolerance {
+                break;
+            }
+        }
+        (d, sweeps)
     }
 
     /// Re-collects the candidates at the final pose and fills the active contact list, with the
@@ -847,6 +1031,75 @@ mod tests {
         let moved = free.solve(&at(1e-3, 0.0, 0.124), &rest.pose, &k(), &Vector6::zeros());
         assert!((moved.pose.translation.x - 1e-3).abs() < 1e-9);
         assert!(moved.contact_wrench.force.x.abs() < 1e-9);
+    }
+
+    /// A random walk of the nominal pose around the corner (up to 3 mm into the walls, tilts up
+    /// to ~0.1 rad): every solution is free of penetration (ours and parry's check) and in
+    /// equilibrium with the mount.
+    #[test]
+    fn random_walk_in_the_corner_never_penetrates_and_balances_the_mount() {
+        use crate::sim::Mount;
+        use rand::{Rng, SeedableRng};
+        let cube = model("cube_0.25");
+        let corner = model("corner");
+        let (cs, es) = (solid(&cube), solid(&corner));
+        let mut s = QuasiStaticContact::new(&cube, &corner, ContactSolverConfig::default());
+        let mount = Mount::new(k(), Pose::identity()).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let base = Vector3::repeat(0.125);
+        let mut pose = at(0.13, 0.13, 0.13);
+        let mut worst: f64 = 0.0;
+        let mut max_contacts = 0;
+        let mut max_lin = 0;
+        let mut kinds = std::collections::BTreeSet::new();
+        for i in 0..400 {
+            let phase = i as f64 * 0.05;
+            let offset = Vector3::new(phase.sin(), (1.3 * phase).cos(), (0.7 * phase).sin()) * 2e-3
+                - Vector3::repeat(1e-3);
+            let axis = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let rot = UnitQuaternion::from_scaled_axis(axis * 0.06 * (0.3 * phase).sin());
+            let nominal = Pose::from_parts(Translation3::from(base + offset), rot);
+            let sol = s.solve(&nominal, &pose, &k(), &Vector6::zeros());
+            worst = worst.max(sol.penetration);
+            let p = penetration_depth(&cs, &sol.pose, &es, &Pose::identity(), 1e-7);
+            assert!(
+                !p.penetrates,
+                "step {i}: parry depth {} witness {:?}, ours {}, sweeps {} lin {}, contacts {:?}, pose {:?}",
+                p.depth,
+                p.witness,
+                sol.penetration,
+                sol.sweeps,
+                sol.linearisations,
+                s.active_contacts().len(),
+                sol.pose
+            );
+            let spring = mount.spring_wrench(&nominal, &sol.pose, &Vector6::zeros());
+            let balance = sol.contact_wrench.to_vector() + spring.to_vector();
+            assert!(
+                balance.norm() < 1e-6 * (1.0 + spring.to_vector().norm()),
+                "step {i}: {balance:?}"
+            );
+            max_contacts = max_contacts.max(s.active_contacts().len());
+            kinds.extend(s.active_contacts().iter().map(|c| format!("{:?}", c.kind)));
+            max_lin = max_lin.max(sol.linearisations);
+            pose = sol.pose;
+        }
+        assert!(worst < 1e-8, "penetration {worst}");
+        assert!(max_contacts >= 3, "{max_contacts}");
+        eprintln!(
+            "random walk: worst penetration {worst:e}, up to {max_contacts} contacts, kinds {kinds:?}"
+        );
+    }
+
+    #[test]
+    fn an_initially_penetrating_start_is_pushed_out() {
+        let (sol, _) = solve("table", at(0.0, 0.0, 0.124), at(0.0, 0.0, 0.123));
+        assert!(sol.penetration < 1e-9);
+        assert!((sol.pose.translation.z - 0.125).abs() < 1e-9);
     }
 
     #[test]

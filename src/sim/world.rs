@@ -394,16 +394,23 @@ mod tests {
         let f = o.measured_wrench.force;
         assert!((f - Vector3::repeat(50.0)).norm() < 0.2, "{f:?}");
         assert!(o.measured_wrench.torque.norm() < 0.05);
+        // Geometrically: cube vertices on the floor (F0) and both walls (F1, F2).
         let mut faces: Vec<_> = w
             .active_contacts()
             .iter()
-            .filter(|a| a.force > 1.0)
+            .filter(|a| a.kind == crate::sim::ContactKind::VertexFace)
             .map(|a| a.environment)
             .collect();
         faces.sort();
         faces.dedup();
         use crate::model::FeatureId::Face;
-        assert!(faces.contains(&Face(0)) && faces.contains(&Face(1)) && faces.contains(&Face(2)));
+        assert_eq!(faces, vec![Face(0), Face(1), Face(2)]);
+        // The redundant contact set shares the load in some way; per normal it is 50 N.
+        let per_normal: Vector3<f64> = w.active_contacts().iter().map(|a| a.normal * a.force).sum();
+        assert!(
+            (per_normal - Vector3::repeat(50.0)).norm() < 0.2,
+            "{per_normal:?}"
+        );
     }
 
     #[test]
