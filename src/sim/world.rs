@@ -451,6 +451,48 @@ mod tests {
     }
 
     #[test]
+    fn mount_damping_adds_d_times_the_compression_rate() {
+        let k = ControllerGains::default().mount_stiffness;
+        let config = SimConfig {
+            mount_damping: k * 5e-3, // 5 ms damping time constant
+            ..SimConfig::default()
+        };
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("table"),
+            at(0.0, 0.0, 0.126),
+            &config,
+        )
+        .unwrap();
+        let o = run(&mut w, &twist(-Vector3::z() * 0.01), 200);
+        // 1 mm compressed at 1 cm/s: K·1 mm + D·v = 50 N + 2.5 N.
+        assert!(
+            (o.true_wrench.force.z - 52.5).abs() < 0.05,
+            "{:?}",
+            o.true_wrench.force
+        );
+        let o = run(&mut w, &twist(Vector3::zeros()), 1);
+        assert!(
+            (o.true_wrench.force.z - 50.0).abs() < 0.05,
+            "{:?}",
+            o.true_wrench.force
+        );
+        // Lifted off quickly, the free (massless) object's compression relaxes with τ = D/K
+        // (the spring and damper cancel): δ_k = δ_{k−1} (D/Δt) / (K + D/Δt) = δ_{k−1}·5/6.
+        let o = run(&mut w, &twist(Vector3::z() * 0.1), 20);
+        assert_eq!(o.contact_count, 0);
+        let ahead = o.measured_pose.translation.z - o.nominal_pose.translation.z;
+        assert!(
+            ahead > 1e-3 * (5.0f64 / 6.0).powi(20) && ahead < 1e-3 * (5.0f64 / 6.0).powi(15),
+            "{ahead}"
+        );
+        assert!(o.true_wrench.to_vector().norm() < 1e-12);
+        let o = run(&mut w, &twist(Vector3::zeros()), 100);
+        let lag = o.nominal_pose.translation.z - o.measured_pose.translation.z;
+        assert!(lag.abs() < 1e-9, "{lag}");
+    }
+
+    #[test]
     fn noisy_runs_are_deterministic_for_a_seed() {
         let config = SimConfig {
             sensor: SensorConfig {
