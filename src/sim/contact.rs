@@ -506,6 +506,15 @@ impl QuasiStaticContact {
         }
     }
 
+    /// The largest distance (m) of an object vertex from the object origin.
+    pub fn object_radius(&self) -> f64 {
+        self.object
+            .vertices
+            .iter()
+            .map(|v| v.coords.norm())
+            .fold(0.0, f64::max)
+    }
+
     /// The tuning.
     pub fn config(&self) -> &ContactSolverConfig {
         &self.config

@@ -19,7 +19,11 @@
 //!    flange. The mount's deflection is deliberately *not* compensated: a real controller can
 //!    only move the flange, and the deflection is what the wrench loop works through.
 //! 2. The arm integrates its ideal joint velocity loops for `dt` ([`SimulatedArm::step_twist`]).
-//! 3. The object pose is solved for the new flange pose, starting from the previous pose.
+//! 3. The object pose is solved for the new flange pose, starting from the previous pose. If
+//!    the nominal pose moved by more than half the solver's candidate margin (translation plus
+//!    rotation times the object's radius), the tick is split into up to [`MAX_SUBSTEPS`]
+//!    sub-steps along the screw between the old and new nominal poses, so a fast motion cannot
+//!    jump over a contact.
 //! 4. The sensor low-passes the mount's wrench (read as environment on object) and the
 //!    differentiated object pose.
 //!
@@ -58,7 +62,7 @@ use super::sensor::{SensorConfig, WrenchSensor};
 use super::velocity_resolution::ResolveError;
 use crate::control::ControllerGains;
 use crate::model::Polyhedron;
-use crate::se3::{Frame, FrameChange, FrameError, Matrix6, Pose, Twist, Vector6, Wrench};
+use crate::se3::{Frame, FrameChange, FrameError, Matrix6, Pose, Twist, Vector6, Wrench, exp, log};
 
 /// Why a tick or a construction was refused. A refused tick leaves the world unchanged.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -141,8 +145,12 @@ pub struct SimWorld {
     sensor: WrenchSensor,
     object_pose: Pose,
     deflection: Vector6,
+    last_nominal: Pose,
     time: f64,
 }
+
+/// The most sub-steps [`SimWorld::step`] splits one tick into.
+pub const MAX_SUBSTEPS: usize = 64;
 
 impl SimWorld {
     /// A world from its parts: `arm` (at its current configuration), the robot base pose `base`
@@ -167,6 +175,7 @@ impl SimWorld {
             sensor: WrenchSensor::new(sensor),
             object_pose,
             deflection: Vector6::zeros(),
+            last_nominal: object_pose,
             time: 0.0,
         }
     }
@@ -202,6 +211,7 @@ impl SimWorld {
             config.solver,
         );
         world.object_pose = x0;
+        world.last_nominal = x0;
         Ok(world)
     }
 
@@ -220,16 +230,45 @@ impl SimWorld {
         self.time += dt;
 
         let nominal = self.nominal_pose();
+        // A tick that moves the nominal pose by more than half the candidate margin is split
+        // into sub-steps along the screw between the two nominal poses, so no contact is jumped.
+        let xi = log(&(self.last_nominal.inverse() * nominal));
+        let travel = xi.fixed_rows::<3>(0).norm()
+            + xi.fixed_rows::<3>(3).norm() * self.contact.object_radius();
+        let half_margin = 0.5 * self.contact.config().margin;
+        let substeps = if half_margin > 0.0 {
+            ((travel / half_margin).ceil() as usize).clamp(1, MAX_SUBSTEPS)
+        } else {
+            1
+        };
+        let h_dt = dt / substeps as f64;
         let k = *self.mount.stiffness();
-        let d_dt = self.mount.damping() / dt;
+        let d_dt = self.mount.damping() / h_dt;
         let h = k + d_dt;
-        let delta_free = h
-            .cholesky()
-            .map_or(Vector6::zeros(), |c| c.solve(&(d_dt * self.deflection)));
-        let sol = self
-            .contact
-            .solve(&nominal, &self.object_pose, &h, &delta_free);
-        let rate = (sol.deflection - self.deflection) / dt;
+        let chol = h.cholesky();
+        let start_deflection = self.deflection;
+        let mut pose = self.object_pose;
+        let mut deflection = self.deflection;
+        let mut sol = None;
+        for i in 1..=substeps {
+            let n_i = if i == substeps {
+                nominal
+            } else {
+                self.last_nominal * exp(&(xi * (i as f64 / substeps as f64)))
+            };
+            let delta_free = chol
+                .as_ref()
+                .map_or(Vector6::zeros(), |c| c.solve(&(d_dt * deflection)));
+            let s = self.contact.solve(&n_i, &pose, &h, &delta_free);
+            pose = s.pose;
+            deflection = s.deflection;
+            sol = Some(s);
+        }
+        let Some(sol) = sol else {
+            return Err(SimError::BadTimeStep(dt));
+        };
+        self.last_nominal = nominal;
+        let rate = (sol.deflection - start_deflection) / dt;
         let on_object = self.mount.body_wrench(&sol.deflection, &rate);
         self.object_pose = sol.pose;
         self.deflection = sol.deflection;
@@ -490,6 +529,28 @@ mod tests {
         let o = run(&mut w, &twist(Vector3::zeros()), 100);
         let lag = o.nominal_pose.translation.z - o.measured_pose.translation.z;
         assert!(lag.abs() < 1e-9, "{lag}");
+    }
+
+    #[test]
+    fn a_fast_tick_is_sub_stepped_and_does_not_jump_the_contact() {
+        // 8 mm above the table (beyond the 5 mm candidate margin), then one 40 Hz tick fast
+        // enough to end below the table top.
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("table"),
+            at(0.0, 0.0, 0.133),
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let o = w.step(&twist(-Vector3::z() * 1.0), 2.5e-2).unwrap();
+        let below = 0.125 - o.nominal_pose.translation.z;
+        assert!(
+            below > 5e-4,
+            "the arm only went {below} m below the table top"
+        );
+        assert!(o.penetration < 1e-9, "{}", o.penetration);
+        assert!((o.measured_pose.translation.z - 0.125).abs() < 1e-9);
+        assert!((o.true_wrench.force.z - 50e3 * below).abs() < 1e-3 * 50e3 * below);
     }
 
     #[test]
