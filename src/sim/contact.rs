@@ -72,9 +72,15 @@
 //! deflection slides the object freely (sticking is ignored). With
 //! [`friction`](ContactSolverConfig::friction) `μ > 0` each contact gets two tangential rows
 //! whose multipliers are clamped to `±μ λ_n` (box-friction Gauss–Seidel: a pyramid, not the
-//! exact cone, and static friction re-anchored every tick at the start pose). Contacts are found only within the margin of the
-//! start pose, so a single tick must not move the flange more than about the margin. Edges that
-//! are concave or flat never make edge–edge contacts (their faces' vertex contacts do).
+//! exact cone, and static friction re-anchored every tick at the start pose).
+//!
+//! Contacts are found only within the margin of the start pose, so one call must not move the
+//! nominal pose by more than about the margin ([`SimWorld`](super::SimWorld) sub-steps faster
+//! ticks). Edges that are concave or flat never make edge–edge contacts (their faces' vertex
+//! contacts do). Candidate search is brute force over all feature pairs (fine for models of
+//! tens of features; a broad phase would be needed for large meshes). The constraints are the
+//! *linearised* gaps, re-linearised to convergence, so the final penetration is at rounding
+//! level (≈10⁻¹³ m in the tests) unless the linearisation budget runs out.
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
