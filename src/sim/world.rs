@@ -554,6 +554,33 @@ mod tests {
     }
 
     #[test]
+    fn the_measured_twist_follows_a_free_motion() {
+        let mut w = SimWorld::with_object_at(
+            &model("cube_0.25"),
+            &model("corner"),
+            at(0.3, 0.3, 0.3),
+            &SimConfig::default(),
+        )
+        .unwrap();
+        let c = Twist::new(
+            Vector3::new(0.01, -0.005, 0.002),
+            Vector3::new(0.0, 0.0, 0.05),
+            Frame::Environment,
+            Point3::new(0.3, 0.3, 0.3),
+        );
+        let o = run(&mut w, &c, 100);
+        let expected = c.reduced_to(Point3::from(o.measured_pose.translation.vector));
+        assert!((o.measured_twist.angular - expected.angular).norm() < 1e-5);
+        // ~τ·|ω×v| of filter lag at a moving reference point, plus the arm's tracking.
+        assert!(
+            (o.measured_twist.linear - expected.linear).norm() < 1e-5,
+            "{:?}",
+            o.measured_twist
+        );
+        assert_eq!(o.contact_count, 0);
+    }
+
+    #[test]
     fn noisy_runs_are_deterministic_for_a_seed() {
         let config = SimConfig {
             sensor: SensorConfig {
