@@ -1,6 +1,7 @@
 //! Subcommands of the `cfplan` binary. Each parses its arguments, calls the library and prints.
 
 mod demo;
+mod graph;
 mod plan;
 mod serve;
 mod summary;
@@ -26,7 +27,19 @@ enum Command {
         #[arg(long, default_value = "cfplan-out")]
         out: PathBuf,
     },
-    /// Turns a task file with an explicit compliant path into setpoints and prints a summary.
+    /// Generates the contact state graph of a planning task and writes it (JSON or DOT).
+    Graph {
+        /// The task (JSON; see fixtures/cube_corner.json).
+        task: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = graph::Format::Json)]
+        format: graph::Format,
+        /// Write to this file instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Plans a task (graph → path → setpoints; or only setpoints for an explicit path) and
+    /// prints a Table 1-like summary.
     Plan {
         /// The task (JSON; see fixtures/cube_corner_demonstration.json).
         task: PathBuf,
@@ -46,10 +59,23 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
         Command::Demo { out } => demo::run(&out),
         Command::Plan { task, setpoints } => plan::run(&task, setpoints.as_deref()),
+        Command::Graph { task, format, out } => graph::run(&task, format, out.as_deref()),
         Command::Serve(args) => serve::run(args),
         Command::Openapi => {
             print!("{}", cfplan::server::openapi::spec_json());
             Ok(())
+        }
+    }
+}
+
+/// A progress callback that prints each pipeline stage once, with the elapsed time.
+pub fn progress_printer() -> impl FnMut(&str, f64) {
+    let started = std::time::Instant::now();
+    let mut last = String::new();
+    move |stage: &str, _fraction: f64| {
+        if stage != last {
+            eprintln!("  [{:>6.2} s] {stage}", started.elapsed().as_secs_f64());
+            last = stage.to_string();
         }
     }
 }

@@ -7,8 +7,17 @@ use std::path::Path;
 use cfplan::task::ExplicitPathTask;
 use cfplan::task_generator::CompliantTask;
 
-/// The summary table: one row per contact formation of the path, in path order.
+/// The summary table of an explicit-path task.
 pub fn table(task: &ExplicitPathTask, ctg: &CompliantTask) -> String {
+    let labels: Vec<String> = (0..task.contact_formations.len().max(1))
+        .map(|i| task.cf_label(i))
+        .collect();
+    table_with_labels(&labels, ctg)
+}
+
+/// The summary table: one row per contact formation of the path, in path order; `labels`
+/// are indexed by CF index.
+pub fn table_with_labels(labels: &[String], ctg: &CompliantTask) -> String {
     let mut s = String::new();
     let n = ctg.norms();
     let _ = writeln!(
@@ -21,7 +30,10 @@ pub fn table(task: &ExplicitPathTask, ctg: &CompliantTask) -> String {
             s,
             "{:<4} {:<66} {:>6} {:>6} {:>9} {:>9.2}",
             format!("CF{}", span.cf_index + 1),
-            task.cf_label(span.cf_index),
+            labels
+                .get(span.cf_index)
+                .cloned()
+                .unwrap_or_else(|| format!("CF{}", span.cf_index + 1)),
             span.dim_wrench,
             6 - span.dim_wrench,
             span.segment_count,

@@ -385,10 +385,10 @@ pub(crate) fn region_closure(m: &Polyhedron, id: FeatureId) -> Vec<FeatureId> {
             if is_contact_edge(m, e) {
                 continue;
             }
-            if let Some(g) = m.edges()[e].other_face(faces[k]) {
-                if !faces.contains(&g) {
-                    faces.push(g);
-                }
+            if let Some(g) = m.edges()[e].other_face(faces[k])
+                && !faces.contains(&g)
+            {
+                faces.push(g);
             }
         }
         k += 1;

@@ -198,27 +198,38 @@ pub fn generate(
         elapsed: Duration::ZERO,
     };
     let mut queue = VecDeque::new();
+    // A seed CF without a findable pose is skipped (it may still be reached by relaxation from
+    // another seed); generation fails only when no seed gives a node.
+    let mut first_error = None;
     for (index, seed) in seeds.iter().enumerate() {
         let mut rng = ChaCha8Rng::seed_from_u64(mix(options.seed, index as u64, u64::MAX));
-        let (cf, witness) = match seed {
-            Seed::Pose(x) => {
-                let cf = oracle
-                    .classify(x)
-                    .ok_or(GraphError::SeedPoseInvalid { index })?;
-                (cf, *x)
-            }
+        let found = match seed {
+            Seed::Pose(x) => oracle
+                .classify(x)
+                .map(|cf| (cf, *x))
+                .ok_or(GraphError::SeedPoseInvalid { index }),
             Seed::Formation(cf, hint) => {
-                let w = find_witness(oracle, cf, hint.as_ref(), &mut rng, options.seed_tries)
+                find_witness(oracle, cf, hint.as_ref(), &mut rng, options.seed_tries)
+                    .map(|w| (cf.clone(), w))
                     .ok_or_else(|| GraphError::SeedInfeasible {
                         index,
                         cf: cf.label(oracle.moving(), oracle.fixed()),
-                    })?;
-                (cf.clone(), w)
+                    })
             }
         };
-        if let (n, true) = add_node(&mut g, oracle, cf, witness) {
-            queue.push_back(n);
+        match found {
+            Ok((cf, witness)) => {
+                if let (n, true) = add_node(&mut g, oracle, cf, witness) {
+                    queue.push_back(n);
+                }
+            }
+            Err(e) => {
+                first_error.get_or_insert(e);
+            }
         }
+    }
+    if g.graph.node_count() == 0 {
+        return Err(first_error.unwrap_or(GraphError::NoSeeds));
     }
 
     let mut report = |g: &ContactStateGraph, queued: usize| {

@@ -1,10 +1,12 @@
-//! Graph generation on the fixtures.
+//! Graph generation on the fixtures: witnesses, evidence, Table 1 kinds, symmetry, peg-in-hole.
+
+use std::sync::LazyLock;
 
 use nalgebra::{Translation3, UnitQuaternion};
 
 use super::*;
-use crate::contact::{ContactScene, PcKind};
-use crate::model::Polyhedron;
+use crate::contact::{ContactFormation, ContactScene, PcKind};
+use crate::model::{FeatureId, Polyhedron};
 use crate::se3::Pose;
 
 fn model(name: &str) -> Polyhedron {
@@ -15,129 +17,246 @@ fn model(name: &str) -> Polyhedron {
     .unwrap()
 }
 
-pub(crate) fn cube_corner_scene() -> ContactScene {
-    ContactScene::new(model("cube_0.25"), model("corner")).unwrap()
+struct Fixture {
+    scene: ContactScene,
+    graph: ContactStateGraph,
 }
 
-pub(crate) fn in_corner() -> Pose {
-    Pose::from_parts(
+/// The cube in the corner, generated from CF1 (generated once for all tests).
+static CUBE_CORNER: LazyLock<Fixture> = LazyLock::new(|| {
+    let scene = ContactScene::new(model("cube_0.25"), model("corner")).unwrap();
+    let x = Pose::from_parts(
         Translation3::new(0.125, 0.125, 0.125),
         UnitQuaternion::identity(),
-    )
-}
-
-#[test]
-fn cube_corner_graph_stats() {
-    let scene = cube_corner_scene();
-    let mut opts = GraphOptions::default();
-    if let Ok(r) = std::env::var("RD") {
-        opts.search.random_directions = r.parse().unwrap();
-    }
-    if let Ok(r) = std::env::var("ONESTEP") {
-        opts.search.step_fractions = [r.parse().unwrap(), r.parse().unwrap()];
-    }
-    let started = std::time::Instant::now();
-    let g = generate(&scene, &[Seed::Pose(in_corner())], &opts, &mut |_| {}).unwrap();
-    eprintln!(
-        "nodes {} arcs {} partial {} in {:?}",
-        g.node_count(),
-        g.arc_count(),
-        g.is_partial(),
-        started.elapsed()
     );
-    let mut sig = std::collections::BTreeMap::new();
-    for (_, n) in g.nodes() {
-        let mut kinds: Vec<&str> = n.cf.iter().map(|p| p.kind().as_str()).collect();
-        kinds.sort();
-        *sig.entry(kinds.join("+")).or_insert(0) += 1;
-    }
-    eprintln!("{sig:#?}");
-    let _ = PcKind::FaceFace;
-}
-
-struct Counting<'a>(
-    &'a ContactScene,
-    std::cell::Cell<usize>,
-    std::cell::Cell<f64>,
-);
-impl ContactOracle for Counting<'_> {
-    fn moving(&self) -> &Polyhedron {
-        self.0.moving()
-    }
-    fn fixed(&self) -> &Polyhedron {
-        self.0.fixed()
-    }
-    fn classify(&self, pose: &Pose) -> Option<crate::contact::ContactFormation> {
-        self.1.set(self.1.get() + 1);
-        let t = std::time::Instant::now();
-        let r = ContactOracle::classify(self.0, pose);
-        self.2.set(self.2.get() + t.elapsed().as_secs_f64());
-        r
-    }
-    fn contact_points(
-        &self,
-        cf: &crate::contact::ContactFormation,
-        pose: &Pose,
-    ) -> Option<Vec<(crate::contact::PrincipalContact, Vec<nalgebra::Point3<f64>>)>> {
-        self.0.contact_points(cf, pose)
-    }
-}
-
-#[test]
-fn count_calls() {
-    let scene = cube_corner_scene();
-    let c = Counting(&scene, Default::default(), Default::default());
-    let started = std::time::Instant::now();
-    let g = generate(
-        &c,
-        &[Seed::Pose(in_corner())],
+    let graph = generate(
+        &scene,
+        &[Seed::Pose(x)],
         &GraphOptions::default(),
         &mut |_| {},
     )
     .unwrap();
-    eprintln!(
-        "nodes {} classify calls {} classify time {:.3} total {:?}",
-        g.node_count(),
-        c.1.get(),
-        c.2.get(),
-        started.elapsed()
-    );
+    Fixture { scene, graph }
+});
+
+/// The peg inserted in the hole against two walls (1 mm clearance per side).
+static PEG_IN_HOLE: LazyLock<Fixture> = LazyLock::new(|| {
+    let scene = ContactScene::new(model("peg_square"), model("block_with_hole")).unwrap();
+    let x = Pose::translation(-0.001, -0.001, -0.05);
+    let graph = generate(
+        &scene,
+        &[Seed::Pose(x)],
+        &GraphOptions::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    Fixture { scene, graph }
+});
+
+/// The prism on the table and the L-block lying across the slot's groove.
+fn small_fixture(moving: &str, fixed: &str, x: Pose) -> Fixture {
+    let scene = ContactScene::new(model(moving), model(fixed)).unwrap();
+    let options = GraphOptions {
+        max_nodes: 300,
+        ..GraphOptions::default()
+    };
+    let graph = generate(&scene, &[Seed::Pose(x)], &options, &mut |_| {}).unwrap();
+    Fixture { scene, graph }
 }
 
-/// The corner's three-fold symmetry: the rotation taking x → y → z → x maps the corner onto
-/// itself (floor → wall_x → wall_y → floor), so it maps every CF-compliant pose to one.
-fn corner_symmetry() -> Pose {
-    let p = nalgebra::Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
-    let r = nalgebra::Rotation3::from_matrix_unchecked(p);
-    Pose::from_parts(
-        Translation3::identity(),
-        UnitQuaternion::from_rotation_matrix(&r),
-    )
+fn signature(cf: &ContactFormation) -> String {
+    let mut kinds: Vec<&str> = cf.iter().map(|p| p.kind().as_str()).collect();
+    kinds.sort();
+    kinds.join("+")
+}
+
+/// Every node's witness is classified as exactly its CF; every arc's evidence starts at one
+/// end's CF, ends at the other's and passes only through those two.
+fn check_witnesses_and_evidence(f: &Fixture) {
+    let g = f.graph.graph();
+    assert!(f.graph.node_count() > 1);
+    for (_, n) in f.graph.nodes() {
+        assert_eq!(
+            ContactOracle::classify(&f.scene, &n.witness).as_ref(),
+            Some(&n.cf)
+        );
+    }
+    for e in g.edge_indices() {
+        let (a, b) = g.edge_endpoints(e).unwrap();
+        let (ca, cb) = (&g[a].cf, &g[b].cf);
+        let poses: Vec<Pose> = g[e].evidence.iter().map(|p| p.to_pose().unwrap()).collect();
+        let classes: Vec<ContactFormation> = poses
+            .iter()
+            .map(|x| ContactOracle::classify(&f.scene, x).expect("evidence pose is valid"))
+            .collect();
+        assert!(classes.iter().all(|c| c == ca || c == cb));
+        let (first, last) = (&classes[0], classes.last().unwrap());
+        assert!((first == ca && last == cb) || (first == cb && last == ca));
+    }
 }
 
 #[test]
-fn symmetry_images() {
-    let scene = cube_corner_scene();
-    let mut opts = GraphOptions::default();
-    if let Ok(r) = std::env::var("RD") {
-        opts.search.random_directions = r.parse().unwrap();
+fn cube_corner_graph_holds_every_table_1_kind() {
+    let f = &*CUBE_CORNER;
+    let kinds: std::collections::BTreeSet<String> =
+        f.graph.nodes().map(|(_, n)| signature(&n.cf)).collect();
+    for k in [
+        "face-face+face-face+face-face",
+        "face-face+face-face",
+        "edge-face+edge-face",
+        "edge-face",
+        "face-face",
+    ] {
+        assert!(kinds.contains(k), "no {k} node");
     }
-    let t = std::time::Instant::now();
-    let g = generate(&scene, &[Seed::Pose(in_corner())], &opts, &mut |_| {}).unwrap();
-    eprintln!("time {:?}", t.elapsed());
-    let s = corner_symmetry();
-    let mut missing = 0;
-    for (_, n) in g.nodes() {
-        let image = ContactOracle::classify(&scene, &(s * n.witness * s.inverse()))
-            .expect("image is a valid pose");
-        if g.node(&image).is_none() {
-            missing += 1;
-            eprintln!(
-                "missing image of {} : {}",
-                n.cf.label(scene.moving(), scene.fixed()),
-                image.label(scene.moving(), scene.fixed())
-            );
+    assert!(!f.graph.is_partial());
+    // dim(W)/dim(T) per kind, from the constraint Jacobian at the witness.
+    for (_, n) in f.graph.nodes() {
+        let expect = match signature(&n.cf).as_str() {
+            "face-face+face-face+face-face" => Some(0),
+            "face-face+face-face" => Some(1),
+            "edge-face+edge-face" => Some(2),
+            "edge-face" => Some(4),
+            "face-face" => Some(3),
+            _ => None,
+        };
+        if let Some(t) = expect {
+            assert_eq!(n.dim_twist, t, "{}", n.cf);
         }
     }
-    eprintln!("missing {missing} of {}", g.node_count());
+}
+
+#[test]
+fn cube_corner_witnesses_and_evidence_check_out() {
+    check_witnesses_and_evidence(&CUBE_CORNER);
+}
+
+/// The corner's three-fold symmetry (x → y → z → x, with the cube's faces relabelled the same
+/// way) maps every CF of the graph to a CF; the images must be nodes too, and the node counts
+/// per PC signature are multiples of three except for the CFs the symmetry fixes.
+#[test]
+fn cube_corner_graph_is_symmetric_under_the_corners_three_fold_symmetry() {
+    let f = &*CUBE_CORNER;
+    let p = nalgebra::Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+    let s = Pose::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(p)),
+    );
+    let mut missing = Vec::new();
+    let mut fixed_points = 0;
+    for (_, n) in f.graph.nodes() {
+        let image = ContactOracle::classify(&f.scene, &(s * n.witness * s.inverse()))
+            .expect("the image of a valid pose is valid");
+        if image == n.cf {
+            fixed_points += 1;
+        }
+        if f.graph.node(&image).is_none() {
+            missing.push(format!(
+                "{} → {}",
+                n.cf.label(f.scene.moving(), f.scene.fixed()),
+                image.label(f.scene.moving(), f.scene.fixed())
+            ));
+        }
+    }
+    // Sampling-based witness search: a few images (< 5 %) can be missed; see the note on
+    // completeness in `generate`.
+    assert!(
+        missing.len() * 20 <= f.graph.node_count(),
+        "{} of {} images missing: {missing:#?}",
+        missing.len(),
+        f.graph.node_count()
+    );
+    assert!(
+        fixed_points >= 2,
+        "free space and CF1 are fixed by the symmetry"
+    );
+}
+
+#[test]
+fn generation_is_deterministic_for_a_seed() {
+    let f = &*CUBE_CORNER;
+    let again = generate(
+        &f.scene,
+        &[Seed::Pose(
+            f.graph.graph()[petgraph::graph::NodeIndex::new(0)].witness,
+        )],
+        &GraphOptions::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let a: Vec<_> = f.graph.nodes().map(|(_, n)| n.cf.clone()).collect();
+    let b: Vec<_> = again.nodes().map(|(_, n)| n.cf.clone()).collect();
+    assert_eq!(a, b);
+    assert_eq!(f.graph.arc_count(), again.arc_count());
+}
+
+#[test]
+fn limits_stop_generation_with_a_partial_flag() {
+    let f = &*CUBE_CORNER;
+    let options = GraphOptions {
+        max_nodes: 10,
+        ..GraphOptions::default()
+    };
+    let mut calls = 0;
+    let g = generate(
+        &f.scene,
+        &[Seed::Pose(
+            f.graph.graph()[petgraph::graph::NodeIndex::new(0)].witness,
+        )],
+        &options,
+        &mut |_| calls += 1,
+    )
+    .unwrap();
+    assert!(g.is_partial());
+    assert!(g.node_count() <= 10);
+    assert!(calls > 0, "progress was reported");
+}
+
+#[test]
+fn peg_in_hole_connects_the_inserted_cf_to_single_rim_contacts() {
+    let f = &*PEG_IN_HOLE;
+    check_witnesses_and_evidence(f);
+    let hole = f.scene.fixed();
+    let is_rim_edge = |id: FeatureId| match id {
+        FeatureId::Edge(e) => {
+            let names: Vec<&str> = hole.edges()[e]
+                .faces()
+                .iter()
+                .filter_map(|&fc| hole.faces()[fc].name())
+                .collect();
+            names.iter().any(|n| n.starts_with("hole_"))
+                && names.iter().any(|n| n.starts_with("top_"))
+        }
+        _ => false,
+    };
+    let start = f
+        .graph
+        .node(&f.graph.graph()[petgraph::graph::NodeIndex::new(0)].cf)
+        .unwrap();
+    let rim: Vec<_> = f
+        .graph
+        .nodes()
+        .filter(|(_, n)| n.cf.len() == 1 && n.cf.iter().all(|pc| is_rim_edge(pc.fixed())))
+        .map(|(i, _)| i)
+        .collect();
+    assert!(!rim.is_empty(), "no single-contact CF at the rim");
+    assert!(
+        rim.iter()
+            .any(|&r| petgraph::algo::has_path_connecting(f.graph.graph(), start, r, None)),
+        "the inserted CF does not reach a rim contact"
+    );
+    assert!(
+        f.graph
+            .nodes()
+            .any(|(_, n)| n.cf.iter().any(|p| p.kind() == PcKind::FaceEdge))
+    );
+}
+
+#[test]
+fn prism_and_l_block_fixtures_produce_graphs() {
+    let prism = small_fixture("prism", "table", Pose::translation(0.0, 0.0, 0.0));
+    check_witnesses_and_evidence(&prism);
+    // The L-block lying across the groove, its bottom on both top faces.
+    let l = small_fixture("l_block", "slot", Pose::translation(-0.1, -0.05, 0.0));
+    check_witnesses_and_evidence(&l);
 }

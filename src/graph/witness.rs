@@ -255,10 +255,8 @@ pub fn find_witness(
         let p = project(&constraints, x, &ProjectionOptions::default()).ok()?;
         (oracle.classify(&p.pose).as_ref() == Some(cf)).then_some(p.pose)
     };
-    if let Some(h) = hint {
-        if let Some(x) = check(h) {
-            return Some(x);
-        }
+    if let Some(x) = hint.and_then(&check) {
+        return Some(x);
     }
     let anchor = cf
         .iter()

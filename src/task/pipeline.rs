@@ -181,3 +181,54 @@ mod tests {
         check_path(&o, &task);
     }
 }
+
+#[cfg(test)]
+mod fixture_tests {
+    use super::*;
+
+    fn run(text: &str) -> PlanOutcome {
+        let task: PlanningTask = serde_json::from_str(text).unwrap();
+        run_planning(&task, &|_| None, &mut |_, _| {}).unwrap()
+    }
+
+    #[test]
+    fn cube_corner_passes_through_cf1_cf4_cf7_cf9_in_order() {
+        let text = include_str!("../../fixtures/cube_corner.json");
+        let task: PlanningTask = serde_json::from_str(text).unwrap();
+        let o = run(text);
+        let (moving, fixed) = (o.scene.moving(), o.scene.fixed());
+        let (start, vias, goal) = task.resolve_formations(moving, fixed).unwrap();
+        let named = [&start, &vias[0], &vias[1], &goal];
+        // The named CFs appear in the sequence in order, with planner-chosen CFs between.
+        let mut at = 0;
+        for cf in named {
+            at += o.path.sequence[at..]
+                .iter()
+                .position(|c| c == cf)
+                .unwrap_or_else(|| panic!("{} missing after {at}", cf.label(moving, fixed)));
+        }
+        assert_eq!(o.path.sequence.first(), Some(&start));
+        assert_eq!(o.path.sequence.last(), Some(&goal));
+        assert!(o.path.sequence.len() > 4);
+        // Transitions into more constrained CFs report their robustness bound (§6.2).
+        assert!(!o.path.bounds.is_empty());
+        assert!(o.path.bounds.iter().all(|b| b.translation < 0.03));
+    }
+
+    #[test]
+    fn peg_in_hole_reaches_the_inserted_cf() {
+        let text = include_str!("../../fixtures/peg_in_hole.json");
+        let task: PlanningTask = serde_json::from_str(text).unwrap();
+        let o = run(text);
+        let (_, _, goal) = task
+            .resolve_formations(o.scene.moving(), o.scene.fixed())
+            .unwrap();
+        assert_eq!(o.path.sequence.last(), Some(&goal));
+        let last = o.path.poses.last().unwrap();
+        assert!(
+            crate::contact::classify(&o.scene, last)
+                .unwrap()
+                .is_exactly(&goal)
+        );
+    }
+}
