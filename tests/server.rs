@@ -233,6 +233,7 @@ async fn every_error_is_an_actionable_problem() {
     )
     .await;
     assert!(p["detail"].as_str().unwrap().contains("colour"), "{p}");
+    // Planning tasks: malformed, an unknown model id, an unknown feature name.
     let p = problem(
         s.post_json(
             "/v1/tasks",
@@ -242,12 +243,28 @@ async fn every_error_is_an_actionable_problem() {
         422,
     )
     .await;
+    assert!(p["detail"].as_str().unwrap().contains("moving"), "{p}");
+    let planning: Value =
+        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
+    let mut unknown_model = planning.clone();
+    unknown_model["models"]["fixed"] = "no_such_model".into();
+    let p = problem(
+        s.post_json("/v1/tasks", &unknown_model.to_string()).await,
+        422,
+    )
+    .await;
     assert!(
-        p["detail"]
-            .as_str()
-            .unwrap()
-            .contains("planning from models is not available yet")
+        p["detail"].as_str().unwrap().contains("no_such_model"),
+        "{p}"
     );
+    let mut unknown_feature = planning;
+    unknown_feature["goal"][0]["fixed"] = "ceiling".into();
+    let p = problem(
+        s.post_json("/v1/tasks", &unknown_feature.to_string()).await,
+        422,
+    )
+    .await;
+    assert!(p["detail"].as_str().unwrap().contains("ceiling"), "{p}");
     problem(s.post_json("/v1/tasks", r#"{"hello": 1}"#).await, 422).await;
     problem(s.post_json("/v1/tasks", "[]").await, 422).await;
 

@@ -161,7 +161,9 @@ impl Problem {
                     unprocessable,
                     "invalid-task",
                     "The task is not of the expected form",
-                    format!("{j}; see fixtures/cube_corner_demonstration.json for the form"),
+                    format!(
+                        "{j}; see fixtures/cube_corner.json (planning) or fixtures/cube_corner_demonstration.json (explicit path) for the forms"
+                    ),
                 ),
                 _ => malformed_json(j, body),
             },
