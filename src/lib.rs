@@ -27,6 +27,7 @@
 
 pub mod contact;
 pub mod control;
+pub mod executor;
 pub mod graph;
 pub mod linalg;
 pub mod model;

@@ -1,33 +1,64 @@
-//! `cfplan demo`: the built-in example, runnable on a fresh machine with no arguments.
-//!
-//! Today it runs the part of the pipeline that exists: the Compliant Task Generator over the
-//! embedded cube-corner demonstration path (fixtures/cube_corner_demonstration.json), and
-//! writes the setpoint stream. Planning from models and the executor join as they land.
+//! `cfplan demo`: the built-in example end to end, runnable on a fresh machine with no
+//! arguments. Starts an in-process server on 127.0.0.1:0 with a temporary database, submits
+//! the embedded cube-corner planning task (fixtures/cube_corner.json), waits for it, runs the
+//! executor against it in-process, prints a Table 1-like summary and writes SVG plots like the
+//! paper's Figs 10–12 into the output folder.
 
 use std::path::Path;
+use std::time::{Duration, Instant};
 
-use cfplan::task::ExplicitPathTask;
+use cfplan::contact::ContactScene;
+use cfplan::executor::client::FollowConfig;
+use cfplan::executor::{Client, ExecutorConfig, execute};
+use cfplan::server::{Server, ServerConfig};
 
-use super::summary;
+use super::execute::{load_model, write_outputs};
 
 /// The embedded default task.
-const DEMO_TASK: &str = include_str!("../../fixtures/cube_corner_demonstration.json");
+const DEMO_TASK: &str = include_str!("../../fixtures/cube_corner.json");
 
 pub fn run(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
-    let task = ExplicitPathTask::from_json(DEMO_TASK)?;
-    println!("cfplan demo: {}", task.name);
-    println!("{}\n", task.description);
-    let started = std::time::Instant::now();
-    let ctg = task.generate()?;
-    print!("{}", summary::table(&task, &ctg));
-    std::fs::create_dir_all(out)
-        .map_err(|e| format!("cannot create output folder {}: {e}", out.display()))?;
-    let path = out.join("setpoints.ndjson");
-    let n = summary::write_ndjson(&ctg, &path)?;
-    println!(
-        "\nwrote {n} setpoints to {} in {:.1} ms",
-        path.display(),
-        started.elapsed().as_secs_f64() * 1e3
-    );
-    Ok(())
+    let started = Instant::now();
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    let db = std::env::temp_dir().join(format!("cfplan-demo-{}.db", std::process::id()));
+    let _ = std::fs::remove_file(&db);
+    let server = rt.block_on(Server::bind(ServerConfig {
+        addr: ([127, 0, 0, 1], 0).into(),
+        db: db.clone(),
+        ..ServerConfig::default()
+    }))?;
+    let url = server.url();
+    println!("cfplan demo: server on {url} (database {})", db.display());
+
+    let result = (|| -> Result<(), Box<dyn std::error::Error>> {
+        let client = Client::new(&url)?;
+        let task = client.submit(DEMO_TASK)?;
+        let status = client.wait_task(&task, Duration::from_secs(60))?;
+        if status != "succeeded" {
+            return Err(format!("task {task} {status}").into());
+        }
+        println!("task {task} planned in {:.1} s", started.elapsed().as_secs_f64());
+        let scene = ContactScene::new(load_model("cube_0.25")?, load_model("corner")?)?;
+        let (execution, summary, records) = execute(
+            &url,
+            &task,
+            &scene,
+            &ExecutorConfig::default(),
+            FollowConfig::default(),
+        )?;
+        println!("execution {execution}:");
+        print!("{}", summary.table());
+        write_outputs(out, &summary, &records)?;
+        if !summary.all_reached {
+            println!("note: not every planned CF was reached (see the table above)");
+        }
+        Ok(())
+    })();
+    rt.block_on(server.shutdown())?;
+    let _ = std::fs::remove_file(&db);
+    println!("demo finished in {:.1} s", started.elapsed().as_secs_f64());
+    result
 }

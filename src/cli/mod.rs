@@ -1,6 +1,7 @@
 //! Subcommands of the `cfplan` binary. Each parses its arguments, calls the library and prints.
 
 mod demo;
+mod execute;
 mod plan;
 mod serve;
 mod summary;
@@ -20,9 +21,10 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 enum Command {
-    /// Runs the built-in cube-corner example end to end and prints a Table 1-like summary.
+    /// Runs the built-in cube-corner example end to end (in-process server, planning, executor
+    /// against the simulated Kuka 361) and prints a Table 1-like summary.
     Demo {
-        /// Folder for the outputs (setpoints as NDJSON, summary as JSON).
+        /// Folder for the outputs (summary JSON, telemetry NDJSON, SVG plots).
         #[arg(long, default_value = "cfplan-out")]
         out: PathBuf,
     },
@@ -37,6 +39,9 @@ enum Command {
     /// Serves the HTTP API (tasks, setpoint streams, models; OpenAPI at /openapi.json, docs at
     /// /docs). `CFPLAN_TOKEN` set: mutating requests need `Authorization: Bearer <token>`.
     Serve(serve::ServeArgs),
+    /// Executes a server's task: follows its setpoint stream, runs the hybrid controller against
+    /// the simulated arm and contact, reports telemetry to the server.
+    Execute(execute::ExecuteArgs),
     /// Prints the OpenAPI 3.1 document of the HTTP API (`cfplan openapi > openapi/openapi.json`).
     Openapi,
 }
@@ -47,6 +52,7 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         Command::Demo { out } => demo::run(&out),
         Command::Plan { task, setpoints } => plan::run(&task, setpoints.as_deref()),
         Command::Serve(args) => serve::run(args),
+        Command::Execute(args) => execute::run(args),
         Command::Openapi => {
             print!("{}", cfplan::server::openapi::spec_json());
             Ok(())

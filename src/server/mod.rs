@@ -22,6 +22,8 @@ mod routes;
 pub mod store;
 pub mod views;
 
+pub use routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
+
 use std::collections::HashMap;
 use std::net::SocketAddr;
 use std::ops::Deref;

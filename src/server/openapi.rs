@@ -6,6 +6,7 @@
 
 use utoipa::OpenApi;
 
+use super::routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
 use super::problem::{Problem, ProblemItem};
 use super::store::TaskStatus;
 use super::views::{
@@ -24,13 +25,14 @@ use super::views::{
     tags(
         (name = "tasks", description = "Submit tasks and follow them"),
         (name = "setpoints", description = "The setpoint stream of a succeeded task"),
+        (name = "executions", description = "Runs of the executor and their telemetry"),
         (name = "models", description = "Validated polyhedral models"),
         (name = "health", description = "Liveness"),
     ),
     components(schemas(
         Problem, ProblemItem, TaskStatus, TaskBody, PathPointBody, Created, TaskView, TaskSummary,
         CfSummary, NormsView, TaskPage, SetpointDoc, SetpointPage, PathView, ModelView, TaskEvent,
-        Health
+        Health, ExecutionView, ExecutionFinish, TelemetryAccepted
     ))
 )]
 pub struct ApiDoc;

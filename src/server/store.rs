@@ -9,6 +9,12 @@
 //!        summary TEXT,                                    -- summary JSON when succeeded
 //!        created_at TEXT, updated_at TEXT)                -- RFC 3339, UTC
 //! models (id TEXT PRIMARY KEY, name TEXT, spec TEXT, created_at TEXT)
+//! executions (id TEXT PRIMARY KEY, task_id TEXT,          -- a run of the executor on a task
+//!        status TEXT,                                     -- running|succeeded|failed
+//!        error TEXT, summary TEXT,                        -- set when the executor finishes
+//!        created_at TEXT, updated_at TEXT)
+//! telemetry (execution_id TEXT, tick INTEGER, record TEXT, -- one JSON record per control tick
+//!        PRIMARY KEY (execution_id, tick))
 //! ```
 //!
 //! Setpoints are not stored: they regenerate deterministically from `spec`. Every statement is
@@ -137,6 +143,21 @@ impl Store {
                  spec TEXT NOT NULL,
                  created_at TEXT NOT NULL);
              PRAGMA user_version = 1;",
+        )?;
+        conn.execute_batch(
+            "CREATE TABLE IF NOT EXISTS executions (
+                 id TEXT PRIMARY KEY,
+                 task_id TEXT NOT NULL,
+                 status TEXT NOT NULL,
+                 error TEXT,
+                 summary TEXT,
+                 created_at TEXT NOT NULL,
+                 updated_at TEXT NOT NULL);
+             CREATE TABLE IF NOT EXISTS telemetry (
+                 execution_id TEXT NOT NULL,
+                 tick INTEGER NOT NULL,
+                 record TEXT NOT NULL,
+                 PRIMARY KEY (execution_id, tick));",
         )?;
         Ok(Self {
             conn: Mutex::new(conn),
@@ -287,6 +308,108 @@ impl Store {
                 },
             )
             .optional()
+    }
+}
+
+/// One row of `executions`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExecutionRow {
+    /// Execution id.
+    pub id: String,
+    /// The task executed.
+    pub task_id: String,
+    /// `running`, `succeeded` or `failed`.
+    pub status: String,
+    /// Why it failed (text), if it did.
+    pub error: Option<String>,
+    /// The run summary (JSON), once finished.
+    pub summary: Option<String>,
+    /// RFC 3339, UTC.
+    pub created_at: String,
+    /// RFC 3339, UTC.
+    pub updated_at: String,
+}
+
+impl Store {
+    /// Inserts a new execution of `task_id` with status `running`.
+    pub fn insert_execution(&self, id: &str, task_id: &str) -> Result<(), StoreError> {
+        self.conn().execute(
+            &format!(
+                "INSERT INTO executions (id, task_id, status, created_at, updated_at)
+                 VALUES (?1, ?2, 'running', {NOW}, {NOW})"
+            ),
+            params![id, task_id],
+        )?;
+        Ok(())
+    }
+
+    /// The execution `id`, if any.
+    pub fn execution(&self, id: &str) -> Result<Option<ExecutionRow>, StoreError> {
+        self.conn()
+            .query_row(
+                "SELECT id, task_id, status, error, summary, created_at, updated_at
+                 FROM executions WHERE id = ?1",
+                params![id],
+                |r| {
+                    Ok(ExecutionRow {
+                        id: r.get(0)?,
+                        task_id: r.get(1)?,
+                        status: r.get(2)?,
+                        error: r.get(3)?,
+                        summary: r.get(4)?,
+                        created_at: r.get(5)?,
+                        updated_at: r.get(6)?,
+                    })
+                },
+            )
+            .optional()
+    }
+
+    /// Finishes execution `id` with `status` and its summary or error; returns whether it existed.
+    pub fn finish_execution(
+        &self,
+        id: &str,
+        status: &str,
+        error: Option<&str>,
+        summary: Option<&str>,
+    ) -> Result<bool, StoreError> {
+        let n = self.conn().execute(
+            &format!(
+                "UPDATE executions SET status = ?2, error = ?3, summary = ?4, updated_at = {NOW}
+                 WHERE id = ?1"
+            ),
+            params![id, status, error, summary],
+        )?;
+        Ok(n == 1)
+    }
+
+    /// Appends telemetry records `(tick, JSON)` to execution `id` in one transaction (a tick
+    /// sent twice replaces the earlier record, so a resent batch is harmless).
+    pub fn insert_telemetry(&self, id: &str, records: &[(u64, String)]) -> Result<(), StoreError> {
+        let mut conn = self.conn();
+        let tx = conn.transaction()?;
+        {
+            let mut stmt = tx.prepare_cached(
+                "INSERT OR REPLACE INTO telemetry (execution_id, tick, record) VALUES (?1, ?2, ?3)",
+            )?;
+            for (tick, record) in records {
+                stmt.execute(params![id, i64::try_from(*tick).unwrap_or(i64::MAX), record])?;
+            }
+        }
+        tx.commit()?;
+        Ok(())
+    }
+
+    /// The telemetry records of execution `id` in tick order.
+    pub fn telemetry(&self, id: &str) -> Result<Vec<String>, StoreError> {
+        let conn = self.conn();
+        let mut stmt = conn.prepare(
+            "SELECT record FROM telemetry WHERE execution_id = ?1 ORDER BY tick",
+        )?;
+        let rows = stmt
+            .query_map(params![id], |r| r.get(0))?
+            .collect::<Result<Vec<String>, _>>()?;
+        Ok(rows)
     }
 }
 

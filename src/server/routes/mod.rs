@@ -1,6 +1,7 @@
 //! The routes, one file per resource, collected with their OpenAPI documentation.
 
 pub mod events;
+pub mod executions;
 pub mod health;
 pub mod models;
 pub mod setpoints;
@@ -24,5 +25,9 @@ pub fn api() -> OpenApiRouter<AppState> {
         .routes(routes!(events::task_events))
         .routes(routes!(models::create_model))
         .routes(routes!(models::get_model))
+        .routes(routes!(executions::create_execution))
+        .routes(routes!(executions::get_execution))
+        .routes(routes!(executions::finish_execution))
+        .routes(routes!(executions::post_telemetry, executions::get_telemetry))
         .routes(routes!(health::healthz))
 }

@@ -1,0 +1,443 @@
+//! The HTTP side of the executor: the setpoint stream follower (NDJSON, resumed with
+//! `?from=SEQ` after a dropped connection, a bounded number of reconnect attempts), the
+//! execution record and the telemetry batches.
+//!
+//! Each network part runs on its own thread with a current-thread tokio runtime, so the
+//! control loop never waits on the network: the follower feeds a bounded channel (back
+//! pressure on the stream), the telemetry sender drains one.
+
+use std::sync::mpsc::{self, Receiver, SyncSender};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use futures_util::StreamExt;
+use serde::Deserialize;
+
+use super::report::RunSummary;
+use super::run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
+use super::telemetry::TelemetryRecord;
+use crate::contact::ContactScene;
+use crate::task_generator::Setpoint;
+
+/// Why talking to the server failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ClientError {
+    /// A request failed.
+    #[error("HTTP: {0}")]
+    Http(#[from] reqwest::Error),
+    /// The server answered with an error.
+    #[error("server answered {status}: {body}")]
+    Status {
+        /// HTTP status.
+        status: u16,
+        /// The body (problem+json).
+        body: String,
+    },
+    /// The runtime could not start.
+    #[error("runtime: {0}")]
+    Io(#[from] std::io::Error),
+    /// The task is not usable.
+    #[error("task: {0}")]
+    Task(String),
+    /// The run was aborted (the execution is recorded as failed).
+    #[error("execution {execution} failed: {source}")]
+    Run {
+        /// The execution id.
+        execution: String,
+        /// Why.
+        source: ExecError,
+    },
+}
+
+/// Stream follower settings.
+#[derive(Debug, Clone, Copy)]
+pub struct FollowConfig {
+    /// Consecutive failed (re)connections before giving up.
+    pub max_reconnects: u32,
+    /// Delay before the first reconnect; grows linearly with the attempt.
+    pub reconnect_delay: Duration,
+    /// Setpoints buffered ahead of the control loop.
+    pub buffer: usize,
+}
+
+impl Default for FollowConfig {
+    fn default() -> Self {
+        Self {
+            max_reconnects: 10,
+            reconnect_delay: Duration::from_millis(100),
+            buffer: 1024,
+        }
+    }
+}
+
+/// A blocking client of the cfplan server.
+#[derive(Debug)]
+pub struct Client {
+    base: String,
+    http: reqwest::Client,
+    rt: tokio::runtime::Runtime,
+}
+
+#[derive(Deserialize)]
+struct CreatedBody {
+    id: String,
+}
+
+#[derive(Deserialize)]
+struct TaskBody {
+    status: String,
+    summary: Option<SummaryBody>,
+}
+
+#[derive(Deserialize)]
+struct SummaryBody {
+    contact_formations: Vec<CfBody>,
+    rate_hz: f64,
+}
+
+#[derive(Deserialize)]
+struct CfBody {
+    cf_index: usize,
+    label: String,
+    dim_wrench: usize,
+    dim_twist: usize,
+}
+
+async fn check(r: reqwest::Response) -> Result<reqwest::Response, ClientError> {
+    if r.status().is_success() {
+        Ok(r)
+    } else {
+        let status = r.status().as_u16();
+        let body = r.text().await.unwrap_or_default();
+        Err(ClientError::Status { status, body })
+    }
+}
+
+impl Client {
+    /// A client of the server at `base` (e.g. `http://127.0.0.1:8080`). Must not be called
+    /// from inside a tokio runtime (it owns one).
+    pub fn new(base: &str) -> Result<Self, ClientError> {
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()?;
+        Ok(Self {
+            base: base.trim_end_matches('/').to_owned(),
+            http: reqwest::Client::new(),
+            rt,
+        })
+    }
+
+    /// The planned CFs of a succeeded task and its rate, from `GET /v1/tasks/{id}`.
+    pub fn planned(
+        &self,
+        task: &str,
+        scene: &ContactScene,
+    ) -> Result<(Vec<PlannedCf>, f64), ClientError> {
+        let t: TaskBody = self.rt.block_on(async {
+            let r = self.http.get(format!("{}/v1/tasks/{task}", self.base)).send().await?;
+            Ok::<_, ClientError>(check(r).await?.json().await?)
+        })?;
+        let s = t
+            .summary
+            .filter(|_| t.status == "succeeded")
+            .ok_or_else(|| ClientError::Task(format!("task {task} is {}, not succeeded", t.status)))?;
+        let mut cfs = s.contact_formations;
+        cfs.sort_by_key(|c| c.cf_index);
+        let planned = cfs
+            .iter()
+            .map(|c| PlannedCf::new(&c.label, c.dim_wrench, c.dim_twist, scene))
+            .collect();
+        Ok((planned, s.rate_hz))
+    }
+
+    /// Waits until task `task` is finished (polling); returns its status.
+    pub fn wait_task(&self, task: &str, timeout: Duration) -> Result<String, ClientError> {
+        let start = std::time::Instant::now();
+        loop {
+            let t: TaskBody = self.rt.block_on(async {
+                let r = self.http.get(format!("{}/v1/tasks/{task}", self.base)).send().await?;
+                Ok::<_, ClientError>(check(r).await?.json().await?)
+            })?;
+            if !matches!(t.status.as_str(), "queued" | "running") || start.elapsed() > timeout {
+                return Ok(t.status);
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// `POST /v1/tasks` with a task's JSON; returns its id.
+    pub fn submit(&self, task_json: &str) -> Result<String, ClientError> {
+        let c: CreatedBody = self.rt.block_on(async {
+            let r = self
+                .http
+                .post(format!("{}/v1/tasks", self.base))
+                .header("content-type", "application/json")
+                .body(task_json.to_owned())
+                .send()
+                .await?;
+            Ok::<_, ClientError>(check(r).await?.json().await?)
+        })?;
+        Ok(c.id)
+    }
+
+    /// `POST /v1/tasks/{id}/executions`; returns the execution id.
+    pub fn create_execution(&self, task: &str) -> Result<String, ClientError> {
+        let c: CreatedBody = self.rt.block_on(async {
+            let r = self
+                .http
+                .post(format!("{}/v1/tasks/{task}/executions", self.base))
+                .send()
+                .await?;
+            Ok::<_, ClientError>(check(r).await?.json().await?)
+        })?;
+        Ok(c.id)
+    }
+
+    /// `POST /v1/executions/{id}/finish`.
+    pub fn finish(
+        &self,
+        execution: &str,
+        error: Option<&str>,
+        summary: Option<&RunSummary>,
+    ) -> Result<(), ClientError> {
+        let body = serde_json::json!({
+            "status": if error.is_some() { "failed" } else { "succeeded" },
+            "error": error,
+            "summary": summary,
+        });
+        self.rt.block_on(async {
+            let r = self
+                .http
+                .post(format!("{}/v1/executions/{execution}/finish", self.base))
+                .json(&body)
+                .send()
+                .await?;
+            check(r).await.map(|_| ())
+        })
+    }
+
+    /// `GET /v1/executions/{id}/telemetry`, parsed.
+    pub fn telemetry(&self, execution: &str) -> Result<Vec<TelemetryRecord>, ClientError> {
+        let text = self.rt.block_on(async {
+            let r = self
+                .http
+                .get(format!("{}/v1/executions/{execution}/telemetry", self.base))
+                .send()
+                .await?;
+            Ok::<_, ClientError>(check(r).await?.text().await?)
+        })?;
+        text.lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| serde_json::from_str(l).map_err(|e| ClientError::Task(e.to_string())))
+            .collect()
+    }
+}
+
+/// Follows `GET {base}/v1/tasks/{task}/setpoints?from=SEQ` on a thread of its own and sends
+/// each setpoint, in order and once, to the returned channel. A dropped connection (or a
+/// stream that ends before `X-Setpoint-Count` setpoints) sends
+/// [`StreamEvent::Disconnected`] and is resumed from the next sequence number; after
+/// `max_reconnects` consecutive failures it sends [`StreamEvent::Failed`].
+pub fn follow(base: &str, task: &str, config: FollowConfig) -> (Receiver<StreamEvent>, JoinHandle<()>) {
+    let (tx, rx) = mpsc::sync_channel(config.buffer.max(1));
+    let url = format!("{}/v1/tasks/{task}/setpoints", base.trim_end_matches('/'));
+    let h = std::thread::spawn(move || {
+        let rt = match tokio::runtime::Builder::new_current_thread().enable_all().build() {
+            Ok(rt) => rt,
+            Err(e) => {
+                let _ = tx.send(StreamEvent::Failed(format!("runtime: {e}")));
+                return;
+            }
+        };
+        rt.block_on(follow_async(url, tx, config));
+    });
+    (rx, h)
+}
+
+async fn follow_async(url: String, tx: SyncSender<StreamEvent>, config: FollowConfig) {
+    let http = reqwest::Client::new();
+    let mut next: u64 = 0;
+    let mut total: Option<u64> = None;
+    let mut failures: u32 = 0;
+    let mut lost = false;
+    loop {
+        let why = match http
+            .get(format!("{url}?from={next}"))
+            .header("accept", "application/x-ndjson")
+            .send()
+            .await
+        {
+            Ok(r) if r.status().is_success() => {
+                if let Some(n) = r
+                    .headers()
+                    .get("x-setpoint-count")
+                    .and_then(|v| v.to_str().ok())
+                    .and_then(|v| v.parse().ok())
+                {
+                    total = Some(n);
+                }
+                if lost {
+                    lost = false;
+                    if tx.send(StreamEvent::Reconnected).is_err() {
+                        return;
+                    }
+                }
+                let mut body = r.bytes_stream();
+                let mut buf: Vec<u8> = Vec::new();
+                let mut why = String::from("the stream ended early");
+                while let Some(chunk) = body.next().await {
+                    let chunk = match chunk {
+                        Ok(c) => c,
+                        Err(e) => {
+                            why = e.to_string();
+                            break;
+                        }
+                    };
+                    buf.extend_from_slice(&chunk);
+                    while let Some(nl) = buf.iter().position(|b| *b == b'\n') {
+                        let line: Vec<u8> = buf.drain(..=nl).collect();
+                        if line.iter().all(|b| b.is_ascii_whitespace()) {
+                            continue;
+                        }
+                        match serde_json::from_slice::<Setpoint>(&line) {
+                            Ok(sp) if sp.seq == next => {
+                                next += 1;
+                                failures = 0;
+                                if tx.send(StreamEvent::Setpoint(Box::new(sp))).is_err() {
+                                    return;
+                                }
+                            }
+                            Ok(_) => {}
+                            Err(e) => {
+                                let _ = tx.send(StreamEvent::Failed(format!(
+                                    "setpoint {next} is not valid: {e}"
+                                )));
+                                return;
+                            }
+                        }
+                    }
+                }
+                if total.is_some_and(|t| next >= t) {
+                    let _ = tx.send(StreamEvent::End);
+                    return;
+                }
+                why
+            }
+            Ok(r) if r.status().is_client_error() => {
+                let status = r.status();
+                let body = r.text().await.unwrap_or_default();
+                let _ = tx.send(StreamEvent::Failed(format!("server answered {status}: {body}")));
+                return;
+            }
+            Ok(r) => format!("server answered {}", r.status()),
+            Err(e) => e.to_string(),
+        };
+        failures += 1;
+        if failures > config.max_reconnects {
+            let _ = tx.send(StreamEvent::Failed(format!(
+                "gave up after {} reconnect attempts at setpoint {next}: {why}",
+                config.max_reconnects
+            )));
+            return;
+        }
+        if !lost {
+            lost = true;
+            if tx.send(StreamEvent::Disconnected(why)).is_err() {
+                return;
+            }
+        }
+        tokio::time::sleep(config.reconnect_delay * failures).await;
+    }
+}
+
+/// Sends telemetry batches on a thread of its own; returns the sender and the thread (which
+/// returns the first error, if any, once the sender is dropped).
+fn telemetry_sender(
+    base: &str,
+    execution: &str,
+) -> (mpsc::Sender<Vec<TelemetryRecord>>, JoinHandle<Result<(), String>>) {
+    let (tx, rx) = mpsc::channel::<Vec<TelemetryRecord>>();
+    let url = format!("{}/v1/executions/{execution}/telemetry", base.trim_end_matches('/'));
+    let h = std::thread::spawn(move || {
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .map_err(|e| e.to_string())?;
+        let http = reqwest::Client::new();
+        let mut first_error = None;
+        for batch in rx {
+            let mut body = Vec::with_capacity(batch.len() * 900);
+            for r in &batch {
+                if serde_json::to_writer(&mut body, r).is_ok() {
+                    body.push(b'\n');
+                }
+            }
+            let res = rt.block_on(async {
+                let r = http
+                    .post(&url)
+                    .header("content-type", "application/x-ndjson")
+                    .body(body)
+                    .send()
+                    .await
+                    .map_err(|e| e.to_string())?;
+                check(r).await.map(|_| ()).map_err(|e| e.to_string())
+            });
+            if let Err(e) = res {
+                tracing::warn!(error = %e, "telemetry batch not stored");
+                first_error.get_or_insert(e);
+            }
+        }
+        first_error.map_or(Ok(()), Err)
+    });
+    (tx, h)
+}
+
+/// Records per telemetry batch.
+const BATCH: usize = 500;
+
+/// The whole executor: creates an execution of `task` on the server at `base`, follows the
+/// setpoint stream, runs the loop ([`run_loop`]) against a simulated world built from `scene`,
+/// sends telemetry in batches, and finishes the execution with its summary (or its error).
+/// Returns the execution id, the summary and every telemetry record.
+pub fn execute(
+    base: &str,
+    task: &str,
+    scene: &ContactScene,
+    config: &ExecutorConfig,
+    follow_config: FollowConfig,
+) -> Result<(String, RunSummary, Vec<TelemetryRecord>), ClientError> {
+    let client = Client::new(base)?;
+    let (planned, _rate) = client.planned(task, scene)?;
+    let execution = client.create_execution(task)?;
+    let (events, follower) = follow(base, task, follow_config);
+    let (tel, sender) = telemetry_sender(base, &execution);
+    let mut all = Vec::new();
+    let mut batch = Vec::with_capacity(BATCH);
+    let result = run_loop(&events, scene, &planned, config, &mut |r| {
+        batch.push(r.clone());
+        all.push(r);
+        if batch.len() >= BATCH {
+            let _ = tel.send(std::mem::take(&mut batch));
+        }
+    });
+    if !batch.is_empty() {
+        let _ = tel.send(batch);
+    }
+    drop(tel);
+    drop(events);
+    let tel_result = sender.join().unwrap_or_else(|_| Err("telemetry thread panicked".into()));
+    let _ = follower.join();
+    match result {
+        Ok(summary) => {
+            if let Err(e) = tel_result {
+                tracing::warn!(error = %e, "some telemetry was not stored");
+            }
+            client.finish(&execution, None, Some(&summary))?;
+            Ok((execution, summary, all))
+        }
+        Err(source) => {
+            let _ = client.finish(&execution, Some(&source.to_string()), None);
+            Err(ClientError::Run { execution, source })
+        }
+    }
+}

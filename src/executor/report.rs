@@ -1,0 +1,278 @@
+//! The run summary: per planned CF, the time spent in it, the CFs achieved, the RMS wrench
+//! tracking error projected in `W`, the deepest penetration; and the Table 1-like text form.
+
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+use serde::{Deserialize, Serialize};
+
+use super::run::PlannedCf;
+use super::telemetry::TelemetryRecord;
+
+/// One planned CF of a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CfReport {
+    /// Index of the planned CF.
+    pub cf_index: usize,
+    /// Its label.
+    pub label: String,
+    /// `dim W`.
+    pub dim_wrench: usize,
+    /// `dim T`.
+    pub dim_twist: usize,
+    /// Simulated time the executor spent on its setpoints (s), holds included.
+    pub time_in_cf: f64,
+    /// Each CF recognised during it, with the fraction of recognitions.
+    pub achieved: Vec<(String, f64)>,
+    /// Whether the planned CF was recognised at some tick.
+    pub reached: bool,
+    /// Fraction of recognitions that matched the planned CF.
+    pub match_fraction: f64,
+    /// RMS of the force part of `P_W (w_d − w_m)` over the whole CF (N).
+    pub rms_force_error_w: f64,
+    /// RMS of the torque part (N·m).
+    pub rms_torque_error_w: f64,
+    /// The same after settling (ticks later than `settle_time` after the CF was entered).
+    pub rms_force_error_w_settled: f64,
+    /// Torque part after settling (N·m).
+    pub rms_torque_error_w_settled: f64,
+    /// Deepest penetration (m).
+    pub max_penetration: f64,
+    /// Simulated time a guarded transition held its setpoint (s), if it did.
+    pub guard_hold: Option<f64>,
+    /// Whether the guard gave up (timeout) before the CF was recognised.
+    pub guard_timed_out: bool,
+}
+
+/// The whole run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Per planned CF, in path order (only CFs the stream reached).
+    pub cfs: Vec<CfReport>,
+    /// Control ticks run.
+    pub ticks: u64,
+    /// Simulated time (s).
+    pub sim_time: f64,
+    /// Wall-clock time of the loop (s).
+    pub wall_time: f64,
+    /// Ticks with the arm stopped (watchdog or lost connection).
+    pub stopped_ticks: u64,
+    /// Ticks with a guarded hold.
+    pub guarded_ticks: u64,
+    /// The sequence of distinct CFs recognised (consecutive repeats merged).
+    pub achieved_sequence: Vec<String>,
+    /// Deepest penetration over the run (m).
+    pub max_penetration: f64,
+    /// Largest measured force (N).
+    pub max_force: f64,
+    /// Whether every planned CF was reached.
+    pub all_reached: bool,
+}
+
+#[derive(Debug, Default)]
+struct Acc {
+    time: f64,
+    entered: Option<f64>,
+    achieved: BTreeMap<String, u64>,
+    recognitions: u64,
+    matches: u64,
+    sf: f64,
+    st: f64,
+    n: u64,
+    sf_s: f64,
+    st_s: f64,
+    n_s: u64,
+    pen: f64,
+    guard_hold: Option<f64>,
+    guard_timed_out: bool,
+}
+
+/// Accumulates the records of a run.
+#[derive(Debug)]
+pub(crate) struct ReportBuilder {
+    planned: Vec<PlannedCf>,
+    settle: f64,
+    order: Vec<usize>,
+    acc: BTreeMap<usize, Acc>,
+    ticks: u64,
+    sim_time: f64,
+    stopped: u64,
+    guarded: u64,
+    sequence: Vec<String>,
+    max_pen: f64,
+    max_force: f64,
+}
+
+impl ReportBuilder {
+    pub(crate) fn new(planned: &[PlannedCf], settle: f64) -> Self {
+        Self {
+            planned: planned.to_vec(),
+            settle,
+            order: Vec::new(),
+            acc: BTreeMap::new(),
+            ticks: 0,
+            sim_time: 0.0,
+            stopped: 0,
+            guarded: 0,
+            sequence: Vec::new(),
+            max_pen: 0.0,
+            max_force: 0.0,
+        }
+    }
+
+    fn acc(&mut self, cf: usize) -> &mut Acc {
+        if !self.acc.contains_key(&cf) {
+            self.order.push(cf);
+        }
+        self.acc.entry(cf).or_default()
+    }
+
+    pub(crate) fn record(&mut self, r: &TelemetryRecord, dt: f64) {
+        self.ticks += 1;
+        self.sim_time = r.t;
+        self.stopped += u64::from(r.stopped);
+        self.guarded += u64::from(r.guarded);
+        self.max_pen = self.max_pen.max(r.penetration);
+        let f = r.wrench[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
+        self.max_force = self.max_force.max(f);
+        if let Some(a) = &r.achieved_cf
+            && self.sequence.last() != Some(a)
+        {
+            self.sequence.push(a.clone());
+        }
+        let settle = self.settle;
+        let acc = self.acc(r.planned_cf);
+        acc.time += dt;
+        let entered = *acc.entered.get_or_insert(r.t);
+        let ef: f64 = r.wrench_error_in_w[..3].iter().map(|x| x * x).sum();
+        let et: f64 = r.wrench_error_in_w[3..].iter().map(|x| x * x).sum();
+        acc.sf += ef;
+        acc.st += et;
+        acc.n += 1;
+        if r.t - entered >= settle {
+            acc.sf_s += ef;
+            acc.st_s += et;
+            acc.n_s += 1;
+        }
+        acc.pen = acc.pen.max(r.penetration);
+        if let Some(a) = &r.achieved_cf {
+            *acc.achieved.entry(a.clone()).or_default() += 1;
+            acc.recognitions += 1;
+            acc.matches += u64::from(r.achieved_matches == Some(true));
+        }
+    }
+
+    pub(crate) fn guard_held(&mut self, cf: usize, hold: f64) {
+        self.acc(cf).guard_hold = Some(hold);
+    }
+
+    pub(crate) fn guard_timeout(&mut self, cf: usize, hold: f64) {
+        let a = self.acc(cf);
+        a.guard_hold = Some(hold);
+        a.guard_timed_out = true;
+    }
+
+    pub(crate) fn finish(self, wall_time: f64) -> RunSummary {
+        let rms = |s: f64, n: u64| if n == 0 { f64::NAN } else { (s / n as f64).sqrt() };
+        let cfs: Vec<CfReport> = self
+            .order
+            .iter()
+            .map(|&i| {
+                let a = &self.acc[&i];
+                let p = self.planned.get(i);
+                let total = a.recognitions.max(1) as f64;
+                CfReport {
+                    cf_index: i,
+                    label: p.map_or_else(|| format!("CF{}", i + 1), |p| p.label.clone()),
+                    dim_wrench: p.map_or(0, |p| p.dim_wrench),
+                    dim_twist: p.map_or(0, |p| p.dim_twist),
+                    time_in_cf: a.time,
+                    achieved: a
+                        .achieved
+                        .iter()
+                        .map(|(k, v)| (k.clone(), *v as f64 / total))
+                        .collect(),
+                    reached: a.matches > 0,
+                    match_fraction: a.matches as f64 / total,
+                    rms_force_error_w: rms(a.sf, a.n),
+                    rms_torque_error_w: rms(a.st, a.n),
+                    rms_force_error_w_settled: rms(a.sf_s, a.n_s),
+                    rms_torque_error_w_settled: rms(a.st_s, a.n_s),
+                    max_penetration: a.pen,
+                    guard_hold: a.guard_hold,
+                    guard_timed_out: a.guard_timed_out,
+                }
+            })
+            .collect();
+        let all_reached = cfs.iter().all(|c| c.reached) && cfs.len() == self.planned.len();
+        RunSummary {
+            cfs,
+            ticks: self.ticks,
+            sim_time: self.sim_time,
+            wall_time,
+            stopped_ticks: self.stopped,
+            guarded_ticks: self.guarded,
+            achieved_sequence: self.sequence,
+            max_penetration: self.max_pen,
+            max_force: self.max_force,
+            all_reached,
+        }
+    }
+}
+
+impl RunSummary {
+    /// The Table 1-like text: CF, PCs, dim(W), dim(T), planned vs achieved, time in CF, RMS
+    /// wrench error in W (all and settled).
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "{:<4} {:>5} {:>5} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8}  PCs (planned) -> achieved",
+            "CF", "dimW", "dimT", "time[s]", "match%", "rmsF[N]", "rmsT[Nm]", "rmsF_s", "rmsT_s", "pen[mm]"
+        );
+        for c in &self.cfs {
+            let achieved: Vec<String> = c
+                .achieved
+                .iter()
+                .filter(|(_, f)| *f >= 0.05)
+                .map(|(l, f)| format!("{l} {:.0}%", f * 100.0))
+                .collect();
+            let guard = match (c.guard_hold, c.guard_timed_out) {
+                (Some(h), true) => format!(" [guard timed out after {h:.2} s]"),
+                (Some(h), false) => format!(" [guard held {h:.2} s]"),
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                s,
+                "{:<4} {:>5} {:>5} {:>8.2} {:>7.0} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>8.3}  {} -> {}{}{}",
+                format!("CF{}", c.cf_index + 1),
+                c.dim_wrench,
+                c.dim_twist,
+                c.time_in_cf,
+                c.match_fraction * 100.0,
+                c.rms_force_error_w,
+                c.rms_torque_error_w,
+                c.rms_force_error_w_settled,
+                c.rms_torque_error_w_settled,
+                c.max_penetration * 1e3,
+                c.label,
+                achieved.join(", "),
+                if c.reached { "" } else { "  ** NOT REACHED **" },
+                guard,
+            );
+        }
+        let _ = writeln!(
+            s,
+            "{} ticks, {:.2} s simulated in {:.2} s; max penetration {:.3} mm, max force {:.1} N; stopped ticks {}, guarded ticks {}; every planned CF reached: {}",
+            self.ticks,
+            self.sim_time,
+            self.wall_time,
+            self.max_penetration * 1e3,
+            self.max_force,
+            self.stopped_ticks,
+            self.guarded_ticks,
+            self.all_reached
+        );
+        s
+    }
+}

@@ -1,0 +1,250 @@
+//! `/v1/tasks/{id}/executions` and `/v1/executions/{id}`: runs of the executor on a task, and
+//! their telemetry (one JSON record per control tick, stored as sent).
+
+use axum::Json;
+use axum::body::Body;
+use axum::extract::{Path, State};
+use axum::http::StatusCode;
+use axum::http::header::{CONTENT_TYPE, LOCATION};
+use axum::http::HeaderValue;
+use axum::response::{IntoResponse, Response};
+use bytes::Bytes;
+use serde::{Deserialize, Serialize};
+use utoipa::ToSchema;
+
+use crate::server::problem::Problem;
+use crate::server::store::ExecutionRow;
+use crate::server::views::Created;
+use crate::server::{AppState, db_problem, new_id};
+
+/// An execution: a run of the executor on a task.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct ExecutionView {
+    /// Execution id.
+    pub id: String,
+    /// The task executed.
+    pub task_id: String,
+    /// `running`, `succeeded` or `failed`.
+    pub status: String,
+    /// Why the run failed (e.g. the wrench limit), if it did.
+    pub error: Option<String>,
+    /// The run summary the executor reported (per planned CF: time, achieved CFs, RMS wrench
+    /// error in W, max penetration), once finished.
+    #[schema(value_type = Option<Object>)]
+    pub summary: Option<serde_json::Value>,
+    /// RFC 3339, UTC.
+    pub created_at: String,
+    /// RFC 3339, UTC.
+    pub updated_at: String,
+}
+
+impl ExecutionView {
+    fn from_row(r: ExecutionRow) -> Self {
+        Self {
+            id: r.id,
+            task_id: r.task_id,
+            status: r.status,
+            error: r.error,
+            summary: r.summary.and_then(|s| serde_json::from_str(&s).ok()),
+            created_at: r.created_at,
+            updated_at: r.updated_at,
+        }
+    }
+}
+
+/// How an execution ended, posted by the executor.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct ExecutionFinish {
+    /// `succeeded` or `failed`.
+    pub status: String,
+    /// Why it failed.
+    pub error: Option<String>,
+    /// The run summary.
+    #[schema(value_type = Option<Object>)]
+    pub summary: Option<serde_json::Value>,
+}
+
+/// How many telemetry records were stored.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct TelemetryAccepted {
+    /// Records in the batch.
+    pub accepted: u64,
+}
+
+fn unknown_execution(id: &str) -> Problem {
+    Problem::not_found(format!("no execution with id {id}"))
+}
+
+/// Starts an execution of a succeeded task (the executor calls this before it follows the
+/// setpoint stream).
+#[utoipa::path(post, path = "/v1/tasks/{id}/executions", tag = "executions", operation_id = "create_execution",
+    params(("id" = String, Path, description = "Task id")),
+    responses(
+        (status = 201, description = "Created; `Location` names the execution", body = Created,
+            headers(("Location" = String, description = "URL of the new execution"))),
+        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "The task has not succeeded", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn create_execution(
+    State(state): State<AppState>,
+    Path(task): Path<String>,
+) -> Result<Response, Problem> {
+    let row = state.task_row(&task)?;
+    if row.status != crate::server::store::TaskStatus::Succeeded {
+        return Err(Problem::conflict(format!(
+            "task {task} is {}; only a succeeded task can be executed",
+            row.status.as_str()
+        )));
+    }
+    let id = new_id('e');
+    state
+        .store
+        .insert_execution(&id, &task)
+        .map_err(db_problem)?;
+    let mut r = (StatusCode::CREATED, Json(Created { id: id.clone() })).into_response();
+    if let Ok(v) = HeaderValue::from_str(&format!("/v1/executions/{id}")) {
+        r.headers_mut().insert(LOCATION, v);
+    }
+    Ok(r)
+}
+
+/// An execution's state and, once finished, its summary.
+#[utoipa::path(get, path = "/v1/executions/{id}", tag = "executions", operation_id = "get_execution",
+    params(("id" = String, Path, description = "Execution id")),
+    responses(
+        (status = 200, description = "The execution", body = ExecutionView),
+        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn get_execution(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<ExecutionView>, Problem> {
+    let row = state
+        .store
+        .execution(&id)
+        .map_err(db_problem)?
+        .ok_or_else(|| unknown_execution(&id))?;
+    Ok(Json(ExecutionView::from_row(row)))
+}
+
+/// Ends an execution with its status and summary (the executor's last call).
+#[utoipa::path(post, path = "/v1/executions/{id}/finish", tag = "executions", operation_id = "finish_execution",
+    params(("id" = String, Path, description = "Execution id")),
+    request_body = ExecutionFinish,
+    responses(
+        (status = 200, description = "The finished execution", body = ExecutionView),
+        (status = 400, description = "The body is not an ExecutionFinish", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn finish_execution(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    body: Bytes,
+) -> Result<Json<ExecutionView>, Problem> {
+    let f: ExecutionFinish = serde_json::from_slice(&body)
+        .map_err(|e| Problem::bad_request("invalid-body", format!("not an ExecutionFinish: {e}")))?;
+    if f.status != "succeeded" && f.status != "failed" {
+        return Err(Problem::bad_request(
+            "invalid-body",
+            format!("status must be succeeded or failed, not {:?}", f.status),
+        ));
+    }
+    let summary = f.summary.as_ref().map(|s| s.to_string());
+    let found = state
+        .store
+        .finish_execution(&id, &f.status, f.error.as_deref(), summary.as_deref())
+        .map_err(db_problem)?;
+    if !found {
+        return Err(unknown_execution(&id));
+    }
+    get_execution(State(state), Path(id)).await
+}
+
+/// Appends a batch of telemetry records: NDJSON (one object per line) or a JSON array. Each
+/// record is an object with at least an integer `tick` (unique per execution; a resent tick
+/// replaces the earlier record) — the executor sends `seq`, `t`, measured pose, twist and
+/// wrench, the recognised and the planned CF and the tracking errors.
+#[utoipa::path(post, path = "/v1/executions/{id}/telemetry", tag = "executions", operation_id = "post_telemetry",
+    params(("id" = String, Path, description = "Execution id")),
+    request_body(content = String, description = "Telemetry records as NDJSON or a JSON array", content_type = "application/x-ndjson"),
+    responses(
+        (status = 200, description = "Stored", body = TelemetryAccepted),
+        (status = 400, description = "A record is not a JSON object with an integer `tick`", body = Problem, content_type = "application/problem+json"),
+        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
+        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn post_telemetry(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+    body: Bytes,
+) -> Result<Json<TelemetryAccepted>, Problem> {
+    if state.store.execution(&id).map_err(db_problem)?.is_none() {
+        return Err(unknown_execution(&id));
+    }
+    let values: Vec<serde_json::Value> = if body.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'[') {
+        serde_json::from_slice(&body)
+            .map_err(|e| Problem::bad_request("invalid-body", format!("not a JSON array: {e}")))?
+    } else {
+        body.split(|b| *b == b'\n')
+            .enumerate()
+            .filter(|(_, l)| l.iter().any(|b| !b.is_ascii_whitespace()))
+            .map(|(i, l)| {
+                serde_json::from_slice(l).map_err(|e| {
+                    Problem::bad_request("invalid-body", format!("line {}: {e}", i + 1))
+                })
+            })
+            .collect::<Result<_, _>>()?
+    };
+    let mut rows = Vec::with_capacity(values.len());
+    for (i, v) in values.iter().enumerate() {
+        let tick = v.get("tick").and_then(|t| t.as_u64()).ok_or_else(|| {
+            Problem::bad_request(
+                "invalid-body",
+                format!("record {i} is not an object with an integer `tick`"),
+            )
+        })?;
+        rows.push((tick, v.to_string()));
+    }
+    let n = rows.len() as u64;
+    let store_state = state.clone();
+    tokio::task::spawn_blocking(move || store_state.store.insert_telemetry(&id, &rows))
+        .await
+        .map_err(|e| Problem::internal(format!("storing telemetry stopped: {e}")))?
+        .map_err(db_problem)?;
+    Ok(Json(TelemetryAccepted { accepted: n }))
+}
+
+/// An execution's telemetry as NDJSON, one record per tick in tick order.
+#[utoipa::path(get, path = "/v1/executions/{id}/telemetry", tag = "executions", operation_id = "get_telemetry",
+    params(("id" = String, Path, description = "Execution id")),
+    responses(
+        (status = 200, description = "The records, one JSON object per line", content_type = "application/x-ndjson", body = String),
+        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn get_telemetry(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Response, Problem> {
+    if state.store.execution(&id).map_err(db_problem)?.is_none() {
+        return Err(unknown_execution(&id));
+    }
+    let records = state.store.telemetry(&id).map_err(db_problem)?;
+    let mut text = String::with_capacity(records.iter().map(|r| r.len() + 1).sum());
+    for r in records {
+        text.push_str(&r);
+        text.push('\n');
+    }
+    let mut r = Response::new(Body::from(text));
+    r.headers_mut().insert(
+        CONTENT_TYPE,
+        HeaderValue::from_static("application/x-ndjson"),
+    );
+    Ok(r)
+}
