@@ -40,7 +40,10 @@ pub fn run(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
         if status != "succeeded" {
             return Err(format!("task {task} {status}").into());
         }
-        println!("task {task} planned in {:.1} s", started.elapsed().as_secs_f64());
+        println!(
+            "task {task} planned in {:.1} s",
+            started.elapsed().as_secs_f64()
+        );
         let scene = ContactScene::new(load_model("cube_0.25")?, load_model("corner")?)?;
         let (execution, summary, records) = execute(
             &url,

@@ -56,7 +56,10 @@ pub fn write_outputs(
     records: &[cfplan::executor::TelemetryRecord],
 ) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(out)?;
-    std::fs::write(out.join("summary.json"), serde_json::to_string_pretty(summary)?)?;
+    std::fs::write(
+        out.join("summary.json"),
+        serde_json::to_string_pretty(summary)?,
+    )?;
     let mut text = String::new();
     for r in records {
         text.push_str(&serde_json::to_string(r)?);
@@ -77,8 +80,13 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         wrench_limit: args.wrench_limit,
         ..ExecutorConfig::default()
     };
-    let (execution, summary, records) =
-        execute(&args.server, &args.task, &scene, &config, FollowConfig::default())?;
+    let (execution, summary, records) = execute(
+        &args.server,
+        &args.task,
+        &scene,
+        &config,
+        FollowConfig::default(),
+    )?;
     println!("execution {execution} of task {}", args.task);
     print!("{}", summary.table());
     if let Some(out) = &args.out {

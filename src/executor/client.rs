@@ -134,18 +134,45 @@ impl Client {
         scene: &ContactScene,
     ) -> Result<(Vec<PlannedCf>, f64), ClientError> {
         let t: TaskBody = self.rt.block_on(async {
-            let r = self.http.get(format!("{}/v1/tasks/{task}", self.base)).send().await?;
+            let r = self
+                .http
+                .get(format!("{}/v1/tasks/{task}", self.base))
+                .send()
+                .await?;
             Ok::<_, ClientError>(check(r).await?.json().await?)
         })?;
         let s = t
             .summary
             .filter(|_| t.status == "succeeded")
-            .ok_or_else(|| ClientError::Task(format!("task {task} is {}, not succeeded", t.status)))?;
+            .ok_or_else(|| {
+                ClientError::Task(format!("task {task} is {}, not succeeded", t.status))
+            })?;
+        // The path view names each CF by its PCs (`{kind(a,b), …}`), which the summary's labels
+        // of planned tasks (`CFk`) do not.
+        #[derive(Deserialize)]
+        struct PathBody {
+            contact_formations: Vec<String>,
+        }
+        let path: Option<PathBody> = self.rt.block_on(async {
+            let r = self
+                .http
+                .get(format!("{}/v1/tasks/{task}/path", self.base))
+                .send()
+                .await
+                .ok()?;
+            check(r).await.ok()?.json().await.ok()
+        });
         let mut cfs = s.contact_formations;
         cfs.sort_by_key(|c| c.cf_index);
         let planned = cfs
             .iter()
-            .map(|c| PlannedCf::new(&c.label, c.dim_wrench, c.dim_twist, scene))
+            .map(|c| {
+                let named = path
+                    .as_ref()
+                    .and_then(|p| p.contact_formations.get(c.cf_index))
+                    .filter(|l| l.starts_with('{'));
+                PlannedCf::new(named.unwrap_or(&c.label), c.dim_wrench, c.dim_twist, scene)
+            })
             .collect();
         Ok((planned, s.rate_hz))
     }
@@ -155,7 +182,11 @@ impl Client {
         let start = std::time::Instant::now();
         loop {
             let t: TaskBody = self.rt.block_on(async {
-                let r = self.http.get(format!("{}/v1/tasks/{task}", self.base)).send().await?;
+                let r = self
+                    .http
+                    .get(format!("{}/v1/tasks/{task}", self.base))
+                    .send()
+                    .await?;
                 Ok::<_, ClientError>(check(r).await?.json().await?)
             })?;
             if !matches!(t.status.as_str(), "queued" | "running") || start.elapsed() > timeout {
@@ -238,11 +269,18 @@ impl Client {
 /// stream that ends before `X-Setpoint-Count` setpoints) sends
 /// [`StreamEvent::Disconnected`] and is resumed from the next sequence number; after
 /// `max_reconnects` consecutive failures it sends [`StreamEvent::Failed`].
-pub fn follow(base: &str, task: &str, config: FollowConfig) -> (Receiver<StreamEvent>, JoinHandle<()>) {
+pub fn follow(
+    base: &str,
+    task: &str,
+    config: FollowConfig,
+) -> (Receiver<StreamEvent>, JoinHandle<()>) {
     let (tx, rx) = mpsc::sync_channel(config.buffer.max(1));
     let url = format!("{}/v1/tasks/{task}/setpoints", base.trim_end_matches('/'));
     let h = std::thread::spawn(move || {
-        let rt = match tokio::runtime::Builder::new_current_thread().enable_all().build() {
+        let rt = match tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+        {
             Ok(rt) => rt,
             Err(e) => {
                 let _ = tx.send(StreamEvent::Failed(format!("runtime: {e}")));
@@ -326,7 +364,9 @@ async fn follow_async(url: String, tx: SyncSender<StreamEvent>, config: FollowCo
             Ok(r) if r.status().is_client_error() => {
                 let status = r.status();
                 let body = r.text().await.unwrap_or_default();
-                let _ = tx.send(StreamEvent::Failed(format!("server answered {status}: {body}")));
+                let _ = tx.send(StreamEvent::Failed(format!(
+                    "server answered {status}: {body}"
+                )));
                 return;
             }
             Ok(r) => format!("server answered {}", r.status()),
@@ -355,9 +395,15 @@ async fn follow_async(url: String, tx: SyncSender<StreamEvent>, config: FollowCo
 fn telemetry_sender(
     base: &str,
     execution: &str,
-) -> (mpsc::Sender<Vec<TelemetryRecord>>, JoinHandle<Result<(), String>>) {
+) -> (
+    mpsc::Sender<Vec<TelemetryRecord>>,
+    JoinHandle<Result<(), String>>,
+) {
     let (tx, rx) = mpsc::channel::<Vec<TelemetryRecord>>();
-    let url = format!("{}/v1/executions/{execution}/telemetry", base.trim_end_matches('/'));
+    let url = format!(
+        "{}/v1/executions/{execution}/telemetry",
+        base.trim_end_matches('/')
+    );
     let h = std::thread::spawn(move || {
         let rt = tokio::runtime::Builder::new_current_thread()
             .enable_all()
@@ -425,7 +471,9 @@ pub fn execute(
     }
     drop(tel);
     drop(events);
-    let tel_result = sender.join().unwrap_or_else(|_| Err("telemetry thread panicked".into()));
+    let tel_result = sender
+        .join()
+        .unwrap_or_else(|_| Err("telemetry thread panicked".into()));
     let _ = follower.join();
     match result {
         Ok(summary) => {

@@ -30,7 +30,10 @@ fn plot(
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for r in records {
-        for v in series(r).into_iter().chain(overlay.map(|o| o(r)).into_iter().flatten()) {
+        for v in series(r)
+            .into_iter()
+            .chain(overlay.map(|o| o(r)).into_iter().flatten())
+        {
             lo = lo.min(v);
             hi = hi.max(v);
         }
@@ -48,7 +51,13 @@ fn plot(
     // Axes: zero line and frame.
     chart.draw_series(LineSeries::new([(t0, 0.0), (t1, 0.0)], BLACK.mix(0.4)))?;
     chart.draw_series(LineSeries::new(
-        [(t0, lo - pad), (t1, lo - pad), (t1, hi + pad), (t0, hi + pad), (t0, lo - pad)],
+        [
+            (t0, lo - pad),
+            (t1, lo - pad),
+            (t1, hi + pad),
+            (t0, hi + pad),
+            (t0, lo - pad),
+        ],
         BLACK,
     ))?;
     // Dotted lines at planned CF changes.

@@ -173,7 +173,13 @@ impl ReportBuilder {
     }
 
     pub(crate) fn finish(self, wall_time: f64) -> RunSummary {
-        let rms = |s: f64, n: u64| if n == 0 { f64::NAN } else { (s / n as f64).sqrt() };
+        let rms = |s: f64, n: u64| {
+            if n == 0 {
+                f64::NAN
+            } else {
+                (s / n as f64).sqrt()
+            }
+        };
         let cfs: Vec<CfReport> = self
             .order
             .iter()
@@ -204,7 +210,9 @@ impl ReportBuilder {
                 }
             })
             .collect();
-        let all_reached = cfs.iter().all(|c| c.reached) && cfs.len() == self.planned.len();
+        // The start CF (the first setpoint, which places the object) may have no tick of its own.
+        let all_reached = cfs.iter().all(|c| c.reached)
+            && (0..self.planned.len()).all(|i| i == 0 || cfs.iter().any(|c| c.cf_index == i));
         RunSummary {
             cfs,
             ticks: self.ticks,
@@ -228,7 +236,16 @@ impl RunSummary {
         let _ = writeln!(
             s,
             "{:<4} {:>5} {:>5} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8}  PCs (planned) -> achieved",
-            "CF", "dimW", "dimT", "time[s]", "match%", "rmsF[N]", "rmsT[Nm]", "rmsF_s", "rmsT_s", "pen[mm]"
+            "CF",
+            "dimW",
+            "dimT",
+            "time[s]",
+            "match%",
+            "rmsF[N]",
+            "rmsT[Nm]",
+            "rmsF_s",
+            "rmsT_s",
+            "pen[mm]"
         );
         for c in &self.cfs {
             let achieved: Vec<String> = c

@@ -29,10 +29,10 @@ use crate::se3::{Frame, Twist};
 use crate::sim::{SimConfig, SimWorld};
 use crate::task_generator::Setpoint;
 
+use super::RunSummary;
 use super::report::ReportBuilder;
 use super::telemetry::{TelemetryRecord, arr};
 use super::watchdog::Watchdog;
-use super::RunSummary;
 
 /// How the executor runs.
 #[derive(Debug, Clone)]
@@ -201,8 +201,12 @@ pub fn run_loop(
             Err(_) => return Err(ExecError::Stream("no first setpoint".into())),
         }
     };
-    let mut world = SimWorld::with_object_at(scene.moving(), scene.fixed(), current.pose, &config.sim)?;
-    let mut meas = world.step(&Twist::zero(Frame::Environment, nalgebra::Point3::origin()), dt)?;
+    let mut world =
+        SimWorld::with_object_at(scene.moving(), scene.fixed(), current.pose, &config.sim)?;
+    let mut meas = world.step(
+        &Twist::zero(Frame::Environment, nalgebra::Point3::origin()),
+        dt,
+    )?;
 
     let mut report = ReportBuilder::new(planned, config.settle_time);
     let mut watchdog = Watchdog::new(config.watchdog_ticks);

@@ -6,8 +6,8 @@
 
 use utoipa::OpenApi;
 
-use super::routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
 use super::problem::{Problem, ProblemItem};
+use super::routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
 use super::store::TaskStatus;
 use super::views::{
     CfSummary, Created, Health, ModelView, NormsView, PathPointBody, PathView, SetpointDoc,

@@ -393,7 +393,11 @@ impl Store {
                 "INSERT OR REPLACE INTO telemetry (execution_id, tick, record) VALUES (?1, ?2, ?3)",
             )?;
             for (tick, record) in records {
-                stmt.execute(params![id, i64::try_from(*tick).unwrap_or(i64::MAX), record])?;
+                stmt.execute(params![
+                    id,
+                    i64::try_from(*tick).unwrap_or(i64::MAX),
+                    record
+                ])?;
             }
         }
         tx.commit()?;
@@ -403,9 +407,8 @@ impl Store {
     /// The telemetry records of execution `id` in tick order.
     pub fn telemetry(&self, id: &str) -> Result<Vec<String>, StoreError> {
         let conn = self.conn();
-        let mut stmt = conn.prepare(
-            "SELECT record FROM telemetry WHERE execution_id = ?1 ORDER BY tick",
-        )?;
+        let mut stmt =
+            conn.prepare("SELECT record FROM telemetry WHERE execution_id = ?1 ORDER BY tick")?;
         let rows = stmt
             .query_map(params![id], |r| r.get(0))?
             .collect::<Result<Vec<String>, _>>()?;

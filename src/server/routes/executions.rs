@@ -4,9 +4,9 @@
 use axum::Json;
 use axum::body::Body;
 use axum::extract::{Path, State};
+use axum::http::HeaderValue;
 use axum::http::StatusCode;
 use axum::http::header::{CONTENT_TYPE, LOCATION};
-use axum::http::HeaderValue;
 use axum::response::{IntoResponse, Response};
 use bytes::Bytes;
 use serde::{Deserialize, Serialize};
@@ -146,8 +146,9 @@ pub async fn finish_execution(
     Path(id): Path<String>,
     body: Bytes,
 ) -> Result<Json<ExecutionView>, Problem> {
-    let f: ExecutionFinish = serde_json::from_slice(&body)
-        .map_err(|e| Problem::bad_request("invalid-body", format!("not an ExecutionFinish: {e}")))?;
+    let f: ExecutionFinish = serde_json::from_slice(&body).map_err(|e| {
+        Problem::bad_request("invalid-body", format!("not an ExecutionFinish: {e}"))
+    })?;
     if f.status != "succeeded" && f.status != "failed" {
         return Err(Problem::bad_request(
             "invalid-body",
@@ -187,7 +188,9 @@ pub async fn post_telemetry(
     if state.store.execution(&id).map_err(db_problem)?.is_none() {
         return Err(unknown_execution(&id));
     }
-    let values: Vec<serde_json::Value> = if body.iter().find(|b| !b.is_ascii_whitespace()) == Some(&b'[') {
+    let values: Vec<serde_json::Value> = if body.iter().find(|b| !b.is_ascii_whitespace())
+        == Some(&b'[')
+    {
         serde_json::from_slice(&body)
             .map_err(|e| Problem::bad_request("invalid-body", format!("not a JSON array: {e}")))?
     } else {

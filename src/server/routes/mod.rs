@@ -28,6 +28,9 @@ pub fn api() -> OpenApiRouter<AppState> {
         .routes(routes!(executions::create_execution))
         .routes(routes!(executions::get_execution))
         .routes(routes!(executions::finish_execution))
-        .routes(routes!(executions::post_telemetry, executions::get_telemetry))
+        .routes(routes!(
+            executions::post_telemetry,
+            executions::get_telemetry
+        ))
         .routes(routes!(health::healthz))
 }

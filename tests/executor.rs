@@ -1,0 +1,220 @@
+//! The executor: watchdog on a stalling stream, the wrench limit, resume after a dropped
+//! connection, and an end-to-end run of the demonstration fixture against the real server.
+
+use std::sync::mpsc;
+use std::time::Duration;
+
+use cfplan::contact::ContactScene;
+use cfplan::executor::client::FollowConfig;
+use cfplan::executor::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, execute, run_loop};
+use cfplan::model::{Polyhedron, PolyhedronData};
+use cfplan::server::{Server, ServerConfig};
+use cfplan::task::{BUILTIN_MODELS, TaskSpec};
+use cfplan::task_generator::Setpoint;
+
+const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
+
+fn model(name: &str) -> Polyhedron {
+    let text = BUILTIN_MODELS.iter().find(|(n, _)| *n == name).unwrap().1;
+    Polyhedron::new(serde_json::from_str::<PolyhedronData>(text).unwrap()).unwrap()
+}
+
+fn scene() -> ContactScene {
+    ContactScene::new(model("cube_0.25"), model("corner")).unwrap()
+}
+
+fn setpoints() -> Vec<Setpoint> {
+    TaskSpec::from_json(DEMO)
+        .unwrap()
+        .generate()
+        .unwrap()
+        .setpoints()
+        .collect()
+}
+
+#[test]
+fn watchdog_stops_the_arm_when_the_stream_stalls() {
+    let sps = setpoints();
+    let (tx, rx) = mpsc::sync_channel(4096);
+    let feed = sps[..50].to_vec();
+    let rest = sps[50..120].to_vec();
+    std::thread::spawn(move || {
+        for sp in feed {
+            tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
+        }
+        std::thread::sleep(Duration::from_millis(150));
+        for sp in rest {
+            tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
+        }
+        tx.send(StreamEvent::End).unwrap();
+    });
+    let mut records = Vec::new();
+    let config = ExecutorConfig {
+        fast_wait: Duration::from_millis(10),
+        ..ExecutorConfig::default()
+    };
+    let s = run_loop(&rx, &scene(), &[], &config, &mut |r| records.push(r)).unwrap();
+    assert!(s.stopped_ticks >= 5, "stopped ticks {}", s.stopped_ticks);
+    // The first two late ticks reuse the last setpoint; from the third on the command is zero.
+    let first_stop = records.iter().position(|r| r.stopped).unwrap();
+    assert!(records[first_stop].command.iter().all(|c| *c == 0.0));
+    let late: Vec<_> = records
+        .iter()
+        .filter(|r| r.seq == records[first_stop].seq)
+        .collect();
+    assert!(late.len() >= 3 + 2, "{}", late.len());
+    assert!(!late[1].stopped && !late[2].stopped && late[3].stopped);
+    assert!(!records.last().unwrap().stopped);
+}
+
+#[test]
+fn wrench_limit_aborts_the_run() {
+    let sps = setpoints();
+    let (tx, rx) = mpsc::sync_channel(8192);
+    for sp in sps.iter().take(300) {
+        tx.send(StreamEvent::Setpoint(Box::new(*sp))).unwrap();
+    }
+    tx.send(StreamEvent::End).unwrap();
+    let config = ExecutorConfig {
+        wrench_limit: 5.0,
+        ..ExecutorConfig::default()
+    };
+    let err = run_loop(&rx, &scene(), &[], &config, &mut |_| {}).unwrap_err();
+    assert!(matches!(err, ExecError::WrenchLimit { .. }), "{err}");
+    assert!(err.to_string().contains("wrench limit"), "{err}");
+}
+
+/// A server that serves the first `cut` setpoints and then drops the connection; the resumed
+/// request (`?from=cut`) gets the rest.
+#[test]
+fn stream_resumes_after_a_dropped_connection() {
+    use axum::extract::Query;
+    use axum::response::IntoResponse;
+    use std::collections::HashMap;
+    use std::sync::{Arc, Mutex};
+
+    let sps = setpoints();
+    let total = sps.len() as u64;
+    let lines: Arc<Vec<String>> = Arc::new(
+        sps.iter()
+            .map(|s| serde_json::to_string(s).unwrap() + "\n")
+            .collect(),
+    );
+    let froms = Arc::new(Mutex::new(Vec::<u64>::new()));
+    let cut = 200usize;
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(1)
+        .enable_all()
+        .build()
+        .unwrap();
+    let (l2, f2) = (lines.clone(), froms.clone());
+    let app = axum::Router::new().route(
+        "/v1/tasks/{id}/setpoints",
+        axum::routing::get(move |Query(q): Query<HashMap<String, u64>>| {
+            let lines = l2.clone();
+            let froms = f2.clone();
+            async move {
+                let from = q.get("from").copied().unwrap_or(0) as usize;
+                froms.lock().unwrap().push(from as u64);
+                let end = if from < cut { cut } else { lines.len() };
+                let chunks: Vec<Result<bytes::Bytes, std::io::Error>> = lines[from..end]
+                    .iter()
+                    .map(|l| Ok(bytes::Bytes::from(l.clone())))
+                    .chain(
+                        std::iter::once(Err(std::io::Error::other("dropped")))
+                            .filter(|_| end < lines.len()),
+                    )
+                    .collect();
+                let mut r = axum::body::Body::from_stream(futures_util::stream::iter(chunks))
+                    .into_response();
+                r.headers_mut().insert("x-setpoint-count", total.into());
+                r
+            }
+        }),
+    );
+    let listener = rt
+        .block_on(tokio::net::TcpListener::bind("127.0.0.1:0"))
+        .unwrap();
+    let addr = listener.local_addr().unwrap();
+    rt.spawn(async move { axum::serve(listener, app).await });
+
+    let (rx, h) = cfplan::executor::client::follow(
+        &format!("http://{addr}"),
+        "t1",
+        FollowConfig {
+            reconnect_delay: Duration::from_millis(20),
+            ..FollowConfig::default()
+        },
+    );
+    let mut records = Vec::new();
+    let s = run_loop(&rx, &scene(), &[], &ExecutorConfig::default(), &mut |r| {
+        records.push(r)
+    })
+    .unwrap();
+    h.join().unwrap();
+    let froms = froms.lock().unwrap().clone();
+    assert_eq!(
+        froms,
+        vec![0, cut as u64],
+        "resumed from the last sequence number + 1"
+    );
+    // Every setpoint was used once, in order.
+    let mut seqs: Vec<u64> = records.iter().map(|r| r.seq).collect();
+    seqs.dedup();
+    assert_eq!(seqs, (1..total).collect::<Vec<_>>());
+    assert!(s.ticks >= total - 1);
+    rt.shutdown_background();
+}
+
+#[test]
+fn demonstration_fixture_end_to_end_against_the_server() {
+    let dir = std::env::temp_dir().join(format!("cfplan-exec-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .unwrap();
+    let server = rt
+        .block_on(Server::bind(ServerConfig {
+            addr: ([127, 0, 0, 1], 0).into(),
+            db: dir.join("t.db"),
+            ..ServerConfig::default()
+        }))
+        .unwrap();
+    let url = server.url();
+    let client = cfplan::executor::Client::new(&url).unwrap();
+    let task = client.submit(DEMO).unwrap();
+    assert_eq!(
+        client.wait_task(&task, Duration::from_secs(30)).unwrap(),
+        "succeeded"
+    );
+    let scene = scene();
+    let (execution, summary, records) = execute(
+        &url,
+        &task,
+        &scene,
+        &ExecutorConfig::default(),
+        FollowConfig::default(),
+    )
+    .unwrap();
+    // PC counts of the planned CFs: 3, 2, 1, 1 (edge-face), 1.
+    let planned: Vec<PlannedCf> = client.planned(&task, &scene).unwrap().0;
+    assert_eq!(
+        planned.iter().map(|p| p.pc_count).collect::<Vec<_>>(),
+        vec![3, 2, 1, 1, 1]
+    );
+    eprintln!("{}", summary.table());
+    eprintln!("achieved: {:?}", summary.achieved_sequence);
+    assert!(summary.cfs.iter().all(|c| c.reached), "{}", summary.table());
+    assert!(
+        summary.max_penetration < 2e-3,
+        "penetration {}",
+        summary.max_penetration
+    );
+    // The server stored the run.
+    let stored = client.telemetry(&execution).unwrap();
+    assert_eq!(stored.len(), records.len());
+    rt.block_on(server.shutdown()).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+}
