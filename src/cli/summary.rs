@@ -4,16 +4,7 @@ use std::fmt::Write as _;
 use std::io::Write;
 use std::path::Path;
 
-use cfplan::task::ExplicitPathTask;
 use cfplan::task_generator::CompliantTask;
-
-/// The summary table of an explicit-path task.
-pub fn table(task: &ExplicitPathTask, ctg: &CompliantTask) -> String {
-    let labels: Vec<String> = (0..task.contact_formations.len().max(1))
-        .map(|i| task.cf_label(i))
-        .collect();
-    table_with_labels(&labels, ctg)
-}
 
 /// The summary table: one row per contact formation of the path, in path order; `labels`
 /// are indexed by CF index.
