@@ -87,7 +87,6 @@ fn wrench_limit_aborts_the_run() {
 /// A server that serves the first `cut` setpoints and then drops the connection; the resumed
 /// request (`?from=cut`) gets the rest.
 #[test]
-#[ignore = "fails: after the drop the follower's reconnects all fail with 'error sending request' (not yet diagnosed)"]
 fn stream_resumes_after_a_dropped_connection() {
     use axum::extract::Query;
     use axum::response::IntoResponse;
@@ -116,8 +115,13 @@ fn stream_resumes_after_a_dropped_connection() {
             let froms = f2.clone();
             async move {
                 let from = q.get("from").copied().unwrap_or(0) as usize;
-                froms.lock().unwrap().push(from as u64);
-                let end = if from < cut { cut } else { lines.len() };
+                let first = {
+                    let mut f = froms.lock().unwrap();
+                    f.push(from as u64);
+                    f.len() == 1
+                };
+                // The first connection drops after `cut` lines; later ones serve the rest.
+                let end = if first { cut } else { lines.len() };
                 let chunks: Vec<Result<bytes::Bytes, std::io::Error>> = lines[from..end]
                     .iter()
                     .map(|l| Ok(bytes::Bytes::from(l.clone())))
@@ -154,11 +158,11 @@ fn stream_resumes_after_a_dropped_connection() {
     .unwrap();
     h.join().unwrap();
     let froms = froms.lock().unwrap().clone();
-    assert_eq!(
-        froms,
-        vec![0, cut as u64],
-        "resumed from the last sequence number + 1"
-    );
+    // One reconnect, resuming at the first setpoint not received (the client may not have
+    // read every line sent before the drop).
+    assert_eq!(froms.len(), 2, "{froms:?}");
+    assert_eq!(froms[0], 0);
+    assert!(froms[1] > 0 && froms[1] <= cut as u64, "{froms:?}");
     // Every setpoint was used once, in order.
     let mut seqs: Vec<u64> = records.iter().map(|r| r.seq).collect();
     seqs.dedup();

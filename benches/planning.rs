@@ -1,0 +1,82 @@
+//! Contact state graph generation and planning per fixture (issues 4 and 5): the cube in the
+//! corner from CF1, the peg in the hole, and the whole Table 1 task (graph → plan → setpoints).
+
+use std::hint::black_box;
+
+use cfplan::contact::ContactScene;
+use cfplan::graph::{GraphOptions, Seed, generate};
+use cfplan::model::Polyhedron;
+use cfplan::se3::Pose;
+use cfplan::task::{PlanningTask, run_planning};
+use criterion::{Criterion, criterion_group, criterion_main};
+
+fn model(name: &str) -> Polyhedron {
+    let text = cfplan::task::BUILTIN_MODELS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .unwrap()
+        .1;
+    Polyhedron::from_json_str(text).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("graph");
+    g.sample_size(10);
+    let cube = ContactScene::new(model("cube_0.25"), model("corner")).unwrap();
+    let in_corner = Pose::translation(0.125, 0.125, 0.125);
+    g.bench_function("cube_corner", |b| {
+        b.iter(|| {
+            let graph = generate(
+                &cube,
+                &[Seed::Pose(in_corner)],
+                &GraphOptions::default(),
+                &mut |_| {},
+            )
+            .unwrap();
+            black_box(graph.node_count())
+        })
+    });
+    let peg = ContactScene::new(model("peg_square"), model("block_with_hole")).unwrap();
+    let inserted = Pose::translation(-0.001, -0.001, -0.05);
+    g.bench_function("peg_in_hole", |b| {
+        b.iter(|| {
+            let graph = generate(
+                &peg,
+                &[Seed::Pose(inserted)],
+                &GraphOptions::default(),
+                &mut |_| {},
+            )
+            .unwrap();
+            black_box(graph.node_count())
+        })
+    });
+    g.finish();
+
+    let mut p = c.benchmark_group("plan");
+    p.sample_size(10);
+    for (name, text) in [
+        ("cube_corner", include_str!("../fixtures/cube_corner.json")),
+        (
+            "cube_corner_table1",
+            include_str!("../fixtures/cube_corner_table1.json"),
+        ),
+        ("peg_in_hole", include_str!("../fixtures/peg_in_hole.json")),
+    ] {
+        let task: PlanningTask = serde_json::from_str(text).unwrap();
+        p.bench_function(name, |b| {
+            b.iter(|| {
+                black_box(
+                    run_planning(&task, &|_| None, &mut |_, _| {})
+                        .unwrap()
+                        .path
+                        .poses
+                        .len(),
+                )
+            })
+        });
+    }
+    p.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
