@@ -61,6 +61,16 @@ pub struct ExecutorConfig {
     pub gains: ControllerGains,
     /// Time after a CF is entered that is left out of its "settled" RMS figures (s). Default 1.
     pub settle_time: f64,
+    /// Hold the last setpoint of each contact formation (s of simulated time, at most) until
+    /// the wrench error in W has settled before moving on to the next CF; 0 disables it.
+    /// Default 0 (follow the stream's timing). Known problem: holding an edge-face CF of the
+    /// cube-corner plan lets the contact force grow without bound (≈ 300 N/s) while face-face
+    /// CFs settle (to 0.1 % within 2 s); the wrench loop in edge contacts needs work before
+    /// the demo can use this.
+    pub cf_end_hold: f64,
+    /// The wrench error (N, force part projected in W) below which a CF counts as settled.
+    /// Default 1 N.
+    pub settle_tolerance: f64,
 }
 
 impl Default for ExecutorConfig {
@@ -77,6 +87,8 @@ impl Default for ExecutorConfig {
             sim: SimConfig::default(),
             gains: ControllerGains::default(),
             settle_time: 1.0,
+            cf_end_hold: 0.0,
+            settle_tolerance: 1.0,
         }
     }
 }
@@ -219,6 +231,9 @@ pub fn run_loop(
     let mut guard_since: Option<f64> = None;
     let mut recognised_current = false;
     let mut prev_dim = current.dim_wrench();
+    // The end-of-CF hold: when it started, and the last tick's force error in W.
+    let mut end_hold_since: Option<f64> = None;
+    let mut last_force_error = f64::INFINITY;
     let mut tick: u64 = 0;
     let mut fresh_first = true;
 
@@ -306,6 +321,24 @@ pub fn run_loop(
             guard_since = None;
         }
 
+        // 2b. End-of-CF hold: before the stream moves into another CF (or ends), hold the
+        // last setpoint until the wrench error in W is below the tolerance, at most
+        // `cf_end_hold` of simulated time.
+        let at_cf_end = match &lookahead {
+            Some(next) => next.cf_index != current.cf_index,
+            None => ended,
+        };
+        if !guarded && at_cf_end && config.cf_end_hold > 0.0 {
+            let since = *end_hold_since.get_or_insert(meas.time);
+            let settled = last_force_error < config.settle_tolerance && meas.time - since > 0.05;
+            if !settled && meas.time - since < config.cf_end_hold {
+                guarded = true;
+            }
+        }
+        if !guarded {
+            end_hold_since = None;
+        }
+
         // 3. Advance the stream unless held.
         let mut fresh = false;
         if !guarded && let Some(next) = lookahead.take() {
@@ -363,6 +396,7 @@ pub fn run_loop(
         let r = current.subspaces.ref_point;
         let w_d = current.wrench.reduced_to(r).to_vector();
         let e_w = out.wrench_error_in_w.reduced_to(r).to_vector();
+        last_force_error = e_w.fixed_rows::<3>(0).norm();
         let rec = TelemetryRecord {
             tick,
             seq: current.seq,
