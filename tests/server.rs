@@ -542,3 +542,63 @@ async fn model_limits_apply_to_posted_models() {
     assert!(p["detail"].as_str().unwrap().contains("max_faces"), "{p}");
     s.stop().await;
 }
+
+/// A planning task whose moving model is a model stored with `POST /v1/models`: the pipeline
+/// runs on the server (graph → plan → setpoints), and the path and the graph (JSON and DOT)
+/// are served.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let r = s.post_json("/v1/models?name=cube", CUBE).await;
+    assert_eq!(r.status(), 201);
+    let model: Value = r.json().await.unwrap();
+    let model_id = model["id"].as_str().unwrap().to_owned();
+
+    let mut task: Value =
+        serde_json::from_str(include_str!("../fixtures/cube_corner_table1.json")).unwrap();
+    task["models"]["moving"] = model_id.clone().into();
+    let id = s.submit(&task.to_string()).await;
+    let done = s.wait_final(&id).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let dims: Vec<u64> = done["summary"]["contact_formations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["dim_wrench"].as_u64().unwrap())
+        .collect();
+    assert_eq!(dims, vec![6, 5, 4, 2, 3, 2, 4, 2, 3]);
+
+    let path: Value = s
+        .get(&format!("/v1/tasks/{id}/path"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(path["contact_formations"].as_array().unwrap().len(), 9);
+    assert!(path["path"].as_array().unwrap().len() > 9);
+    let graph: Value = s
+        .get(&format!("/v1/tasks/{id}/graph"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert!(
+        graph["nodes"].as_array().unwrap().len() > 100,
+        "{}",
+        graph["nodes"]
+    );
+    let dot = s
+        .get(&format!("/v1/tasks/{id}/graph?format=dot"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert!(dot.starts_with("graph contact_states {"), "{dot}");
+
+    // An unknown stored-model id is still a clear 422.
+    task["models"]["moving"] = "m_no_such".into();
+    let p = problem(s.post_json("/v1/tasks", &task.to_string()).await, 422).await;
+    assert!(p["detail"].as_str().unwrap().contains("m_no_such"), "{p}");
+    s.stop().await;
+}

@@ -205,9 +205,10 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
         Err(e) => return Outcome::Failed(Problem::internal(format!("database error: {e}"))),
     };
     let budget = state.config.task_budget;
+    let st = state.clone();
     let work = tokio::task::spawn_blocking(move || {
         let spec = TaskSpec::from_json(&spec_text).map_err(|e| (e, spec_text.clone()))?;
-        match spec.generate() {
+        match spec.generate_with(&|id| st.stored_model(id)) {
             Ok(ctg) => Ok((spec, ctg)),
             Err(e) => Err((e, spec_text)),
         }

@@ -113,6 +113,15 @@ pub struct Inner {
     cache: Mutex<HashMap<String, Arc<CompliantTask>>>,
 }
 
+impl AppState {
+    /// A stored model by id, for tasks that name models by id (`None`: not stored, or not
+    /// readable — the built-in models are tried next).
+    pub fn stored_model(&self, id: &str) -> Option<crate::model::PolyhedronData> {
+        let row = self.store.model(id).ok().flatten()?;
+        serde_json::from_str(&row.spec).ok()
+    }
+}
+
 impl Deref for AppState {
     type Target = Inner;
     fn deref(&self) -> &Inner {
@@ -172,8 +181,10 @@ impl AppState {
             return Ok(ctg);
         }
         let spec = row.spec;
+        let state = self.clone();
         let ctg = tokio::task::spawn_blocking(move || {
-            crate::task::TaskSpec::from_json(&spec).and_then(|s| s.generate())
+            crate::task::TaskSpec::from_json(&spec)
+                .and_then(|s| s.generate_with(&|id| state.stored_model(id)))
         })
         .await
         .map_err(|e| Problem::internal(format!("regenerating the task failed: {e}")))?

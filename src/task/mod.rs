@@ -17,4 +17,4 @@ pub use pipeline::{PlanOutcome, run_planning};
 pub use planning::{
     BUILTIN_MODELS, GraphSpec, ModelPair, ModelRef, PlannerSpec, PlanningTask, ResolveError,
 };
-pub use spec::TaskSpec;
+pub use spec::{ModelLookup, TaskSpec};

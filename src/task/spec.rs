@@ -5,6 +5,10 @@ use serde::Serialize;
 use super::{ExplicitPathTask, PlanningTask, TaskError, run_planning};
 use crate::task_generator::CompliantTask;
 
+/// Resolves a model id to a model (e.g. the server's stored models); `None` falls back to the
+/// built-in models.
+pub type ModelLookup<'a> = dyn Fn(&str) -> Option<crate::model::PolyhedronData> + 'a;
+
 /// A task in any of the accepted forms.
 ///
 /// The form is recognised from the top-level keys of the JSON object:
@@ -53,11 +57,16 @@ impl TaskSpec {
 
     /// Cheap validation before any work is queued (see [`ExplicitPathTask::check`]).
     pub fn check(&self) -> Result<(), TaskError> {
+        self.check_with(&|_| None)
+    }
+
+    /// [`check`](Self::check), resolving model ids through `lookup` before the built-in models.
+    pub fn check_with(&self, lookup: &ModelLookup<'_>) -> Result<(), TaskError> {
         match self {
             Self::ExplicitPath(t) => t.check(),
             Self::Planning(t) => {
                 t.magnitudes.resolve()?;
-                let (moving, fixed) = t.resolve_models(&|_| None)?;
+                let (moving, fixed) = t.resolve_models(lookup)?;
                 t.resolve_formations(&moving, &fixed)?;
                 Ok(())
             }
@@ -66,9 +75,15 @@ impl TaskSpec {
 
     /// Runs the pipeline stages the task needs and returns the setpoint generator.
     pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+        self.generate_with(&|_| None)
+    }
+
+    /// [`generate`](Self::generate), resolving model ids through `lookup` (e.g. the server's
+    /// stored models) before the built-in models.
+    pub fn generate_with(&self, lookup: &ModelLookup<'_>) -> Result<CompliantTask, TaskError> {
         match self {
             Self::ExplicitPath(t) => t.generate(),
-            Self::Planning(t) => Ok(run_planning(t, &|_| None, &mut |_, _| {})?.compliant),
+            Self::Planning(t) => Ok(run_planning(t, lookup, &mut |_, _| {})?.compliant),
         }
     }
 

@@ -46,7 +46,7 @@ pub async fn create_task(
     ApiJsonBody(text): ApiJsonBody,
 ) -> Result<Response, Problem> {
     let spec = TaskSpec::from_json(&text).map_err(|e| Problem::from_task_error(&e, &text))?;
-    spec.check()
+    spec.check_with(&|id| state.stored_model(id))
         .map_err(|e| Problem::from_task_error(&e, &text))?;
     if !state.jobs.has_room() {
         return Err(Problem::queue_full(state.config.queue, 5));
@@ -176,7 +176,7 @@ pub async fn get_path(
         })),
         // Planning is deterministic: the path is re-derived from the stored task.
         TaskSpec::Planning(t) => {
-            let outcome = replan(*t).await?;
+            let outcome = replan(&state, *t).await?;
             Ok(Json(PathView {
                 id,
                 contact_formations: outcome.labels,
@@ -187,11 +187,17 @@ pub async fn get_path(
 }
 
 /// Re-runs a planning task off the async runtime (the result is deterministic).
-async fn replan(t: crate::task::PlanningTask) -> Result<crate::task::PlanOutcome, Problem> {
-    tokio::task::spawn_blocking(move || crate::task::run_planning(&t, &|_| None, &mut |_, _| {}))
-        .await
-        .map_err(|e| Problem::internal(format!("planning worker failed: {e}")))?
-        .map_err(|e| Problem::from_task_error(&e, ""))
+async fn replan(
+    state: &AppState,
+    t: crate::task::PlanningTask,
+) -> Result<crate::task::PlanOutcome, Problem> {
+    let state = state.clone();
+    tokio::task::spawn_blocking(move || {
+        crate::task::run_planning(&t, &|id| state.stored_model(id), &mut |_, _| {})
+    })
+    .await
+    .map_err(|e| Problem::internal(format!("planning worker failed: {e}")))?
+    .map_err(|e| Problem::from_task_error(&e, ""))
 }
 
 /// `?format=json|dot` of the graph route.
@@ -222,7 +228,7 @@ pub async fn get_graph(
     let spec = TaskSpec::from_json(&row.spec)
         .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
     if let TaskSpec::Planning(t) = spec {
-        let outcome = replan(*t).await?;
+        let outcome = replan(&state, *t).await?;
         return Ok(match q.format.as_deref() {
             Some("dot") => (
                 [(axum::http::header::CONTENT_TYPE, "text/vnd.graphviz")],
