@@ -4,9 +4,7 @@
 //!
 //! A counting global allocator checks first that a warmed-up tick allocates nothing.
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::hint::black_box;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use cfplan::model::Polyhedron;
 use cfplan::se3::{Frame, Pose, Twist};
@@ -14,26 +12,8 @@ use cfplan::sim::{SimConfig, SimWorld};
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 
-/// The system allocator, counting allocations.
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator unchanged.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
+#[path = "support/alloc_counter.rs"]
+mod alloc_counter;
 
 fn model(name: &str) -> Polyhedron {
     Polyhedron::load(format!(
@@ -80,11 +60,11 @@ fn sim_contact(c: &mut Criterion) {
     ];
     for (name, env, x0, dir) in cases {
         let mut w = pressed(env, x0, dir);
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        for _ in 0..1000 {
-            black_box(w.step(&still, 1e-3).unwrap());
-        }
-        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let allocated = alloc_counter::allocations(|| {
+            for _ in 0..1000 {
+                black_box(w.step(&still, 1e-3).unwrap());
+            }
+        });
         assert_eq!(allocated, 0, "{name}: the world tick allocated");
         let out = w.step(&still, 1e-3).unwrap();
         println!(
