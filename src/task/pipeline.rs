@@ -124,7 +124,7 @@ mod tests {
 
     /// Every pose classifies as its CF with no penetration, consecutive poses keep to the
     /// step limits, consecutive CFs are adjacent in the graph.
-    fn check_path(o: &PlanOutcome, task: &PlanningTask) {
+    pub(super) fn check_path(o: &PlanOutcome, task: &PlanningTask) {
         let g = o.graph.graph();
         for (i, (x, &j)) in o.path.poses.iter().zip(&o.path.cf_of_pose).enumerate() {
             let c = crate::contact::classify(&o.scene, x).unwrap();
@@ -184,6 +184,7 @@ mod tests {
 
 #[cfg(test)]
 mod fixture_tests {
+    use super::tests::check_path;
     use super::*;
 
     fn run(text: &str) -> PlanOutcome {
@@ -213,6 +214,7 @@ mod fixture_tests {
         // Transitions into more constrained CFs report their robustness bound (§6.2).
         assert!(!o.path.bounds.is_empty());
         assert!(o.path.bounds.iter().all(|b| b.translation < 0.03));
+        check_path(&o, &task);
     }
 
     #[test]
