@@ -568,6 +568,11 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         .map(|c| c["dim_wrench"].as_u64().unwrap())
         .collect();
     assert_eq!(dims, vec![6, 5, 4, 2, 3, 2, 4, 2, 3]);
+    // CFs are labelled by their principal contacts with face names.
+    let first = done["summary"]["contact_formations"][0]["label"]
+        .as_str()
+        .unwrap();
+    assert!(first.contains("face-face(bottom,floor)"), "{first}");
 
     let path: Value = s
         .get(&format!("/v1/tasks/{id}/path"))

@@ -158,8 +158,8 @@ async fn run(state: &AppState, id: &str) {
     state.jobs.lock_cancels().remove(id);
 
     let (status, progress, error, summary) = match outcome {
-        Outcome::Done(spec, ctg) => {
-            let summary = TaskSummary::new(&spec, &ctg);
+        Outcome::Done(labels, ctg) => {
+            let summary = TaskSummary::new(&labels, &ctg);
             state.cache_put(id, Arc::new(*ctg));
             (
                 TaskStatus::Succeeded,
@@ -193,7 +193,7 @@ async fn run(state: &AppState, id: &str) {
 }
 
 enum Outcome {
-    Done(TaskSpec, Box<crate::task_generator::CompliantTask>),
+    Done(Vec<String>, Box<crate::task_generator::CompliantTask>),
     Failed(Problem),
     Cancelled,
 }
@@ -208,8 +208,8 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
     let st = state.clone();
     let work = tokio::task::spawn_blocking(move || {
         let spec = TaskSpec::from_json(&spec_text).map_err(|e| (e, spec_text.clone()))?;
-        match spec.generate_with(&|id| st.stored_model(id)) {
-            Ok(ctg) => Ok((spec, ctg)),
+        match spec.run_with(&|id| st.stored_model(id)) {
+            Ok((ctg, labels)) => Ok((labels, ctg)),
             Err(e) => Err((e, spec_text)),
         }
     });
@@ -219,7 +219,7 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
             // The timer has millisecond granularity: a result that comes back after the
             // budget is over budget too.
             Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
-            Ok(Ok(Ok((spec, ctg)))) => Outcome::Done(spec, Box::new(ctg)),
+            Ok(Ok(Ok((labels, ctg)))) => Outcome::Done(labels, Box::new(ctg)),
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),
             Ok(Err(join)) => Outcome::Failed(Problem::internal(format!(
                 "the task generator stopped unexpectedly ({join}); please report it with the task"

@@ -5,7 +5,6 @@ use utoipa::ToSchema;
 
 use super::problem::Problem;
 use super::store::{TaskRow, TaskStatus};
-use crate::task::TaskSpec;
 use crate::task_generator::{CompliantTask, Norms, Setpoint};
 
 /// A task as posted (documentation of the request body). Today the explicit-path form:
@@ -178,15 +177,18 @@ impl NormsView {
 }
 
 impl TaskSummary {
-    /// The summary of a generated task.
-    pub fn new(spec: &TaskSpec, ctg: &CompliantTask) -> Self {
+    /// The summary of a generated task; `labels` name the CFs by index.
+    pub fn new(labels: &[String], ctg: &CompliantTask) -> Self {
         Self {
             contact_formations: ctg
                 .cf_spans()
                 .iter()
                 .map(|s| CfSummary {
                     cf_index: s.cf_index as u64,
-                    label: spec.cf_label(s.cf_index),
+                    label: labels
+                        .get(s.cf_index)
+                        .cloned()
+                        .unwrap_or_else(|| format!("CF{}", s.cf_index + 1)),
                     dim_wrench: s.dim_wrench as u64,
                     dim_twist: 6 - s.dim_wrench.min(6) as u64,
                     segment_count: s.segment_count as u64,

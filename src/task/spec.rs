@@ -81,17 +81,27 @@ impl TaskSpec {
     /// [`generate`](Self::generate), resolving model ids through `lookup` (e.g. the server's
     /// stored models) before the built-in models.
     pub fn generate_with(&self, lookup: &ModelLookup<'_>) -> Result<CompliantTask, TaskError> {
-        match self {
-            Self::ExplicitPath(t) => t.generate(),
-            Self::Planning(t) => Ok(run_planning(t, lookup, &mut |_, _| {})?.compliant),
-        }
+        Ok(self.run_with(lookup)?.0)
     }
 
-    /// The label of contact formation `cf_index`.
-    pub fn cf_label(&self, cf_index: usize) -> String {
+    /// Runs the task like [`generate_with`](Self::generate_with) and also returns a label per
+    /// contact formation index: the labels the task gives for an explicit path, the planned
+    /// CFs' principal contacts (with face names) for a planning task.
+    pub fn run_with(
+        &self,
+        lookup: &ModelLookup<'_>,
+    ) -> Result<(CompliantTask, Vec<String>), TaskError> {
         match self {
-            Self::ExplicitPath(t) => t.cf_label(cf_index),
-            Self::Planning(_) => format!("CF{}", cf_index + 1),
+            Self::ExplicitPath(t) => {
+                let labels = (0..t.contact_formations.len().max(1))
+                    .map(|i| t.cf_label(i))
+                    .collect();
+                Ok((t.generate()?, labels))
+            }
+            Self::Planning(t) => {
+                let o = run_planning(t, lookup, &mut |_, _| {})?;
+                Ok((o.compliant, o.labels))
+            }
         }
     }
 }
