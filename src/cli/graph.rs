@@ -3,8 +3,8 @@
 use std::path::Path;
 
 use cfplan::contact::ContactScene;
-use cfplan::graph::{GraphOptions, Seed, export, generate};
-use cfplan::task::{PlanningTask, TaskSpec};
+use cfplan::graph::{export, generate};
+use cfplan::task::{PlanningTask, TaskSpec, graph_seeds};
 
 /// Output format of the graph.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -29,16 +29,8 @@ pub fn run(
     let (moving, fixed) = task.resolve_models(&|_| None)?;
     let scene = ContactScene::new(moving, fixed)?;
     let (start, vias, goal) = task.resolve_formations(scene.moving(), scene.fixed())?;
-    let mut seeds = vec![Seed::Formation(start, None)];
-    seeds.extend(vias.into_iter().map(|v| Seed::Formation(v, None)));
-    seeds.push(Seed::Formation(goal, None));
-    let options = GraphOptions {
-        seed: task.graph.seed,
-        max_nodes: task.graph.max_nodes,
-        max_duration: std::time::Duration::from_secs_f64(task.graph.max_duration_s.max(0.0)),
-        max_simultaneous_relaxations: task.graph.max_simultaneous_relaxations,
-        ..GraphOptions::default()
-    };
+    let seeds = graph_seeds(&start, &vias, &goal, None, None);
+    let options = task.graph.options();
     let mut last = 0;
     let g = generate(&scene, &seeds, &options, &mut |p| {
         if p.nodes >= last + 25 {

@@ -13,7 +13,7 @@ mod planning;
 mod spec;
 
 pub use explicit_path::{ExplicitPathTask, TaskError};
-pub use pipeline::{PlanOutcome, run_planning};
+pub use pipeline::{PlanOutcome, graph_seeds, run_planning};
 pub use planning::{
     BUILTIN_MODELS, GraphSpec, ModelPair, ModelRef, PlannerSpec, PlanningTask, ResolveError,
 };

@@ -4,10 +4,11 @@
 use std::time::Duration;
 
 use super::{PlanningTask, TaskError};
-use crate::contact::{ContactScene, elementary_contacts};
-use crate::graph::{ContactStateGraph, GraphOptions, Seed, generate};
+use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
+use crate::graph::{ContactStateGraph, Seed, generate};
 use crate::model::PolyhedronData;
 use crate::planner::{CompliantPath, PlannerOptions, plan};
+use crate::se3::Pose;
 use crate::task_generator::{CompliantTask, PathPoint};
 
 /// Everything a planning task produced.
@@ -27,6 +28,21 @@ pub struct PlanOutcome {
     pub compliant: CompliantTask,
 }
 
+/// The seeds of a task's contact state graph: every named CF (with the start and goal poses
+/// as hints), so that each is a node if it is feasible at all.
+pub fn graph_seeds(
+    start: &ContactFormation,
+    vias: &[ContactFormation],
+    goal: &ContactFormation,
+    start_pose: Option<Pose>,
+    goal_pose: Option<Pose>,
+) -> Vec<Seed> {
+    let mut seeds = vec![Seed::Formation(start.clone(), start_pose)];
+    seeds.extend(vias.iter().map(|v| Seed::Formation(v.clone(), None)));
+    seeds.push(Seed::Formation(goal.clone(), goal_pose));
+    seeds
+}
+
 /// Runs the pipeline; `lookup` resolves model ids before the built-in models (e.g. the
 /// server's store); `progress` hears each stage's name and a fraction of the whole.
 pub fn run_planning(
@@ -42,17 +58,8 @@ pub fn run_planning(
     let start_pose = task.start_pose.map(|p| p.to_pose()).transpose()?;
     let goal_pose = task.goal_pose.map(|p| p.to_pose()).transpose()?;
 
-    // Every named CF seeds the graph, so that each is a node if it is feasible at all.
-    let mut seeds = vec![Seed::Formation(start.clone(), start_pose)];
-    seeds.extend(vias.iter().map(|v| Seed::Formation(v.clone(), None)));
-    seeds.push(Seed::Formation(goal.clone(), goal_pose));
-    let options = GraphOptions {
-        seed: task.graph.seed,
-        max_nodes: task.graph.max_nodes,
-        max_duration: Duration::from_secs_f64(task.graph.max_duration_s.max(0.0)),
-        max_simultaneous_relaxations: task.graph.max_simultaneous_relaxations,
-        ..GraphOptions::default()
-    };
+    let seeds = graph_seeds(&start, &vias, &goal, start_pose, goal_pose);
+    let options = task.graph.options();
     progress("graph", 0.05);
     let graph = generate(&scene, &seeds, &options, &mut |p| {
         progress(

@@ -114,6 +114,19 @@ pub struct GraphSpec {
     pub max_simultaneous_relaxations: usize,
 }
 
+impl GraphSpec {
+    /// The generation options these settings stand for (the rest at their defaults).
+    pub fn options(&self) -> crate::graph::GraphOptions {
+        crate::graph::GraphOptions {
+            seed: self.seed,
+            max_nodes: self.max_nodes,
+            max_duration: std::time::Duration::from_secs_f64(self.max_duration_s.max(0.0)),
+            max_simultaneous_relaxations: self.max_simultaneous_relaxations,
+            ..crate::graph::GraphOptions::default()
+        }
+    }
+}
+
 impl Default for GraphSpec {
     fn default() -> Self {
         Self {
