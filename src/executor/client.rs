@@ -127,52 +127,57 @@ impl Client {
         })
     }
 
-    /// The planned CFs of a succeeded task and its rate, from `GET /v1/tasks/{id}`.
+    /// `GET {path}`, the answer parsed as JSON.
+    fn get_json<T: serde::de::DeserializeOwned>(&self, path: &str) -> Result<T, ClientError> {
+        self.rt.block_on(async {
+            let r = self.http.get(format!("{}{path}", self.base)).send().await?;
+            Ok(check(r).await?.json().await?)
+        })
+    }
+
+    /// `POST {path}` with a JSON body (none when `body` is `None`), the answer parsed as JSON
+    /// (`()` ignores it).
+    fn post_json<T: serde::de::DeserializeOwned>(
+        &self,
+        path: &str,
+        body: Option<String>,
+    ) -> Result<Option<T>, ClientError> {
+        self.rt.block_on(async {
+            let mut req = self.http.post(format!("{}{path}", self.base));
+            if let Some(b) = body {
+                req = req.header("content-type", "application/json").body(b);
+            }
+            let r = check(req.send().await?).await?;
+            let text = r.text().await?;
+            if text.trim().is_empty() {
+                return Ok(None);
+            }
+            serde_json::from_str(&text)
+                .map(Some)
+                .map_err(|e| ClientError::Task(format!("unexpected answer from {path}: {e}")))
+        })
+    }
+
+    /// The planned CFs of a succeeded task and its rate, from `GET /v1/tasks/{id}`. The
+    /// summary labels each CF by its principal contacts (planning tasks) or by the label the
+    /// task gives (explicit paths).
     pub fn planned(
         &self,
         task: &str,
         scene: &ContactScene,
     ) -> Result<(Vec<PlannedCf>, f64), ClientError> {
-        let t: TaskBody = self.rt.block_on(async {
-            let r = self
-                .http
-                .get(format!("{}/v1/tasks/{task}", self.base))
-                .send()
-                .await?;
-            Ok::<_, ClientError>(check(r).await?.json().await?)
-        })?;
+        let t: TaskBody = self.get_json(&format!("/v1/tasks/{task}"))?;
         let s = t
             .summary
             .filter(|_| t.status == "succeeded")
             .ok_or_else(|| {
                 ClientError::Task(format!("task {task} is {}, not succeeded", t.status))
             })?;
-        // The path view names each CF by its PCs (`{kind(a,b), …}`), which the summary's labels
-        // of planned tasks (`CFk`) do not.
-        #[derive(Deserialize)]
-        struct PathBody {
-            contact_formations: Vec<String>,
-        }
-        let path: Option<PathBody> = self.rt.block_on(async {
-            let r = self
-                .http
-                .get(format!("{}/v1/tasks/{task}/path", self.base))
-                .send()
-                .await
-                .ok()?;
-            check(r).await.ok()?.json().await.ok()
-        });
         let mut cfs = s.contact_formations;
         cfs.sort_by_key(|c| c.cf_index);
         let planned = cfs
             .iter()
-            .map(|c| {
-                let named = path
-                    .as_ref()
-                    .and_then(|p| p.contact_formations.get(c.cf_index))
-                    .filter(|l| l.starts_with('{'));
-                PlannedCf::new(named.unwrap_or(&c.label), c.dim_wrench, c.dim_twist, scene)
-            })
+            .map(|c| PlannedCf::new(&c.label, c.dim_wrench, c.dim_twist, scene))
             .collect();
         Ok((planned, s.rate_hz))
     }
@@ -181,14 +186,7 @@ impl Client {
     pub fn wait_task(&self, task: &str, timeout: Duration) -> Result<String, ClientError> {
         let start = std::time::Instant::now();
         loop {
-            let t: TaskBody = self.rt.block_on(async {
-                let r = self
-                    .http
-                    .get(format!("{}/v1/tasks/{task}", self.base))
-                    .send()
-                    .await?;
-                Ok::<_, ClientError>(check(r).await?.json().await?)
-            })?;
+            let t: TaskBody = self.get_json(&format!("/v1/tasks/{task}"))?;
             if !matches!(t.status.as_str(), "queued" | "running") || start.elapsed() > timeout {
                 return Ok(t.status);
             }
@@ -198,30 +196,17 @@ impl Client {
 
     /// `POST /v1/tasks` with a task's JSON; returns its id.
     pub fn submit(&self, task_json: &str) -> Result<String, ClientError> {
-        let c: CreatedBody = self.rt.block_on(async {
-            let r = self
-                .http
-                .post(format!("{}/v1/tasks", self.base))
-                .header("content-type", "application/json")
-                .body(task_json.to_owned())
-                .send()
-                .await?;
-            Ok::<_, ClientError>(check(r).await?.json().await?)
-        })?;
-        Ok(c.id)
+        let c: Option<CreatedBody> = self.post_json("/v1/tasks", Some(task_json.to_owned()))?;
+        c.map(|c| c.id)
+            .ok_or_else(|| ClientError::Task("POST /v1/tasks answered no id".into()))
     }
 
     /// `POST /v1/tasks/{id}/executions`; returns the execution id.
     pub fn create_execution(&self, task: &str) -> Result<String, ClientError> {
-        let c: CreatedBody = self.rt.block_on(async {
-            let r = self
-                .http
-                .post(format!("{}/v1/tasks/{task}/executions", self.base))
-                .send()
-                .await?;
-            Ok::<_, ClientError>(check(r).await?.json().await?)
-        })?;
-        Ok(c.id)
+        let c: Option<CreatedBody> =
+            self.post_json(&format!("/v1/tasks/{task}/executions"), None)?;
+        c.map(|c| c.id)
+            .ok_or_else(|| ClientError::Task("POST …/executions answered no id".into()))
     }
 
     /// `POST /v1/executions/{id}/finish`.
@@ -236,15 +221,11 @@ impl Client {
             "error": error,
             "summary": summary,
         });
-        self.rt.block_on(async {
-            let r = self
-                .http
-                .post(format!("{}/v1/executions/{execution}/finish", self.base))
-                .json(&body)
-                .send()
-                .await?;
-            check(r).await.map(|_| ())
-        })
+        self.post_json::<serde_json::Value>(
+            &format!("/v1/executions/{execution}/finish"),
+            Some(body.to_string()),
+        )
+        .map(|_| ())
     }
 
     /// `GET /v1/executions/{id}/telemetry`, parsed.
