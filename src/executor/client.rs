@@ -16,6 +16,7 @@ use serde::Deserialize;
 use super::report::RunSummary;
 use super::run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 use super::telemetry::TelemetryRecord;
+use super::workspace::workspace_centre;
 use crate::contact::ContactScene;
 use crate::task_generator::Setpoint;
 
@@ -81,6 +82,11 @@ pub struct Client {
 #[derive(Deserialize)]
 struct CreatedBody {
     id: String,
+}
+
+#[derive(Deserialize)]
+struct PathBody {
+    path: Vec<crate::task_generator::PathPoint>,
 }
 
 #[derive(Deserialize)]
@@ -180,6 +186,12 @@ impl Client {
             .map(|c| PlannedCf::new(&c.label, c.dim_wrench, c.dim_twist, scene))
             .collect();
         Ok((planned, s.rate_hz))
+    }
+
+    /// The poses of task `task`'s path (`GET /v1/tasks/{id}/path`).
+    pub fn path_poses(&self, task: &str) -> Result<Vec<crate::se3::Pose>, ClientError> {
+        let p: PathBody = self.get_json(&format!("/v1/tasks/{task}/path"))?;
+        Ok(p.path.into_iter().map(|p| p.pose).collect())
     }
 
     /// Waits until task `task` is finished (polling); returns its status.
@@ -435,6 +447,12 @@ pub fn execute(
 ) -> Result<(String, RunSummary, Vec<TelemetryRecord>), ClientError> {
     let client = Client::new(base)?;
     let (planned, _rate) = client.planned(task, scene)?;
+    // Stand the simulated robot in the middle of the planned motion (unless told where).
+    let mut config = config.clone();
+    if config.sim.workspace_centre.is_none() {
+        config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
+    }
+    let config = &config;
     let execution = client.create_execution(task)?;
     let (events, follower) = follow(base, task, follow_config);
     let (tel, sender) = telemetry_sender(base, &execution);

@@ -8,7 +8,8 @@
 //! - [`run`]: the control loop, with the [`watchdog`], the wrench limit and guarded
 //!   transitions;
 //! - [`telemetry`]: the per-tick record; [`report`]: the run summary (Table 1-like);
-//!   [`plots`]: SVG plots like the paper's Figs 10–12.
+//!   [`plots`]: SVG plots like the paper's Figs 10–12;
+//! - [`workspace`]: where the simulated robot stands (centred on the planned path).
 
 pub mod client;
 pub mod plots;
@@ -16,9 +17,11 @@ pub mod report;
 pub mod run;
 pub mod telemetry;
 pub mod watchdog;
+pub mod workspace;
 
 pub use client::{Client, ClientError, execute};
 pub use report::{CfReport, RunSummary};
 pub use run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 pub use telemetry::TelemetryRecord;
 pub use watchdog::Watchdog;
+pub use workspace::workspace_centre;

@@ -35,7 +35,7 @@ use super::kuka361::{JOINTS, Kuka361};
 use super::velocity_resolution::{
     Resolution, ResolveError, VelocityResolver, scale_to_limits, twist_of,
 };
-use crate::se3::{Pose, Twist};
+use crate::se3::{Frame, Pose, Twist, log};
 
 /// A simulated velocity-controlled Kuka 361: joint positions driven by ideal velocity loops.
 #[derive(Debug, Clone, PartialEq)]
@@ -145,6 +145,50 @@ impl SimulatedArm {
     pub fn flange_origin(&self) -> Point3<f64> {
         self.model.chain(&self.q).flange_origin
     }
+
+    /// The smallest singular value of `J(q)` at the current configuration: how far the arm is
+    /// from a singularity (0 at one). Units mix m and rad, so compare it with the resolver's
+    /// [`sigma_threshold`](super::velocity_resolution::DlsParams::sigma_threshold).
+    pub fn sigma_min(&self) -> f64 {
+        let j = self.model.jacobian(&self.q);
+        crate::linalg::left_singular_vectors(&(j * j.transpose())).1[5]
+    }
+
+    /// Inverse kinematics by Newton steps on the flange error: moves the configuration (not
+    /// the joint velocities) until the flange pose is `target` (robot base frame).
+    ///
+    /// Each iteration turns the body error `ξ = log(F⁻¹ T)` into a base-frame twist at the
+    /// flange origin and resolves it with the damped least-squares resolver for a unit time
+    /// step, so a path through a singularity is damped rather than divergent, and the velocity
+    /// limits (1 rad/s) bound each step to 1 rad. Stops when `|ξ_v| + |ξ_ω|` is below
+    /// `tolerance` or after `max_iterations`; returns the final error. The configuration keeps
+    /// its branch (elbow, wrist) because it starts from the current one.
+    pub fn move_to(
+        &mut self,
+        target: &Pose,
+        tolerance: f64,
+        max_iterations: usize,
+    ) -> Result<f64, ResolveError> {
+        let mut error = f64::INFINITY;
+        for _ in 0..=max_iterations {
+            let f = self.flange_pose();
+            let xi = log(&(f.inverse() * target));
+            let v = f.rotation * xi.fixed_rows::<3>(0).into_owned();
+            let w = f.rotation * xi.fixed_rows::<3>(3).into_owned();
+            error = v.norm() + w.norm();
+            if error <= tolerance {
+                break;
+            }
+            let t = Twist::new(v, w, Frame::RobotBase, f.translation.vector.into());
+            let r = self.resolver.resolve_at(&self.model, &self.q, &t)?;
+            let (step, _) = scale_to_limits(&r.qdot, &self.model.params.qdot_max);
+            for (q, d) in self.q.iter_mut().zip(&step) {
+                *q += d;
+            }
+        }
+        self.qdot = [0.0; JOINTS];
+        Ok(error)
+    }
 }
 
 #[cfg(test)]
@@ -228,5 +272,25 @@ mod tests {
             Err(ResolveError::FrameMismatch { .. })
         ));
         assert_eq!(arm.q(), &q0);
+    }
+
+    #[test]
+    fn move_to_reaches_a_nearby_flange_pose_and_keeps_the_branch() {
+        let mut arm = SimulatedArm::default();
+        let start = arm.flange_pose();
+        let xi = Vector6::new(0.1, -0.15, 0.05, 0.2, -0.1, 0.3);
+        let target = start * exp(&xi);
+        let error = arm.move_to(&target, 1e-12, 100).unwrap();
+        assert!(error < 1e-12, "error {error}");
+        let reached = arm.flange_pose();
+        assert!(log(&(reached.inverse() * target)).norm() < 1e-11);
+        assert_eq!(arm.qdot(), &[0.0; JOINTS]);
+        // The same elbow and wrist branch: no joint moved by more than a radian.
+        let q0 = Kuka361::start_configuration();
+        assert!(arm.q().iter().zip(&q0).all(|(a, b)| (a - b).abs() < 1.0));
+        assert!(arm.sigma_min() > 0.05);
+        // Out of reach: the error stays large.
+        let far = Pose::translation(3.0, 0.0, 0.0) * start;
+        assert!(arm.move_to(&far, 1e-12, 50).unwrap() > 0.1);
     }
 }

@@ -82,6 +82,17 @@ pub enum SimError {
     /// The command has a NaN or infinite coordinate.
     #[error("command twist is not finite")]
     NonFiniteCommand,
+    /// The start pose is out of the arm's reach from a base centred on the workspace centre.
+    #[error(
+        "the start pose is {distance:.3} m from the workspace centre and the arm cannot reach it \
+         (flange error {error:.2e} after inverse kinematics); move the workspace centre closer"
+    )]
+    Unreachable {
+        /// Distance (m) between the start position and the workspace centre.
+        distance: f64,
+        /// The remaining flange error (m + rad).
+        error: f64,
+    },
 }
 
 /// Everything [`SimWorld::with_object_at`] needs besides the geometry.
@@ -97,6 +108,10 @@ pub struct SimConfig {
     pub sensor: SensorConfig,
     /// The contact solver.
     pub solver: ContactSolverConfig,
+    /// Where to centre the robot's workspace (environment frame), e.g. the centroid of the
+    /// planned path's positions. `None`: the object's start position. See
+    /// [`SimWorld::with_object_at`].
+    pub workspace_centre: Option<Point3<f64>>,
 }
 
 impl Default for SimConfig {
@@ -107,6 +122,7 @@ impl Default for SimConfig {
             mount_length: 0.15,
             sensor: SensorConfig::default(),
             solver: ContactSolverConfig::default(),
+            workspace_centre: None,
         }
     }
 }
@@ -180,27 +196,47 @@ impl SimWorld {
         }
     }
 
-    /// A world with the default Kuka 361 at its start configuration, placed so that the object
-    /// starts, unloaded, at `x0` (environment frame). The base is upright (its rotation is the
-    /// identity: `z` up like the environment's) and translated; the mount offset `G` puts the
-    /// object `config.mount_length` along the flange's `z` axis, with the orientation that
-    /// makes `F·G = x0`.
+    /// A world with the default Kuka 361, placed so that the object starts, unloaded, at `x0`
+    /// (environment frame).
+    ///
+    /// The base is upright (its rotation is the identity: `z` up like the environment's) and
+    /// translated so that the usual start configuration holds the object at the workspace
+    /// centre ([`SimConfig::workspace_centre`], with `x0`'s orientation; `x0` itself when
+    /// unset). The arm then moves to `x0` by inverse kinematics. Centring the base on the
+    /// planned motion rather than on its first pose keeps the arm away from the stretched-elbow
+    /// singularity at the far end of a long path: the paper leaves singular configurations out
+    /// of scope (footnote 5), so the simulated robot is placed like a real cell would be. The
+    /// mount offset `G` puts the object `config.mount_length` along the flange's `z` axis, with
+    /// the orientation that makes `F·G = x0` at the start configuration.
     pub fn with_object_at(
         object: &Polyhedron,
         environment: &Polyhedron,
         x0: Pose,
         config: &SimConfig,
     ) -> Result<Self, SimError> {
-        let arm = SimulatedArm::default();
+        let mut arm = SimulatedArm::default();
         let fb = arm.flange_pose();
         let g = Pose::from_parts(
             Translation3::from(Vector3::z() * config.mount_length),
             fb.rotation.inverse() * x0.rotation,
         );
         let mount = Mount::new(config.mount_stiffness, g)?.with_damping(config.mount_damping)?;
-        // B·F_b·G = x0, with B's rotation the identity by the choice of G's rotation.
-        let b = x0 * g.inverse() * fb.inverse();
+        let centre = config.workspace_centre.map_or(x0, |c| {
+            Pose::from_parts(Translation3::from(c.coords), x0.rotation)
+        });
+        // B·F_b·G = centre, with B's rotation the identity by the choice of G's rotation.
+        let b = centre * g.inverse() * fb.inverse();
         let base = Pose::from_parts(b.translation, nalgebra::UnitQuaternion::identity());
+        if config.workspace_centre.is_some() {
+            let target = base.inverse() * x0 * g.inverse();
+            let error = arm.move_to(&target, 1e-12, 200)?;
+            if error > 1e-9 {
+                return Err(SimError::Unreachable {
+                    distance: (centre.translation.vector - x0.translation.vector).norm(),
+                    error,
+                });
+            }
+        }
         let mut world = Self::new(
             arm,
             base,
@@ -377,6 +413,44 @@ mod tests {
         assert!((n.translation.vector - x0.translation.vector).norm() < 1e-12);
         assert!(n.rotation.angle_to(&x0.rotation) < 1e-12);
         assert!(w.base_pose().rotation.angle() < 1e-12);
+    }
+
+    #[test]
+    fn a_workspace_centre_places_the_base_for_it_and_the_arm_reaches_the_start_pose() {
+        let x0 = Pose::from_parts(
+            Translation3::new(0.3, 0.2, 0.4),
+            UnitQuaternion::from_euler_angles(0.2, -0.1, 0.3),
+        );
+        let centre = Point3::new(0.5, 0.45, 0.3);
+        let config = SimConfig {
+            workspace_centre: Some(centre),
+            ..SimConfig::default()
+        };
+        let w =
+            SimWorld::with_object_at(&model("cube_0.25"), &model("corner"), x0, &config).unwrap();
+        // The object is where it was asked, unloaded …
+        let n = w.nominal_pose();
+        assert!((n.translation.vector - x0.translation.vector).norm() < 1e-9);
+        assert!(n.rotation.angle_to(&x0.rotation) < 1e-9);
+        assert!(w.base_pose().rotation.angle() < 1e-12);
+        // … and the arm is not where the start configuration would hold it: the start
+        // configuration holds the object at the centre.
+        let mut at_start = w.arm().clone();
+        at_start.set_q(crate::sim::Kuka361::start_configuration());
+        let c = w
+            .mount()
+            .nominal_pose(&(w.base_pose() * at_start.flange_pose()));
+        assert!((c.translation.vector - centre.coords).norm() < 1e-12);
+        assert!(w.arm().q() != &crate::sim::Kuka361::start_configuration());
+        // A centre far out of reach is a clear error.
+        let far = SimConfig {
+            workspace_centre: Some(Point3::new(5.0, 0.0, 0.0)),
+            ..SimConfig::default()
+        };
+        assert!(matches!(
+            SimWorld::with_object_at(&model("cube_0.25"), &model("corner"), x0, &far),
+            Err(SimError::Unreachable { .. })
+        ));
     }
 
     #[test]
