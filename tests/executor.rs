@@ -212,6 +212,14 @@ fn demonstration_fixture_end_to_end_against_the_server() {
     eprintln!("{}", summary.table());
     eprintln!("achieved: {:?}", summary.achieved_sequence);
     assert!(summary.cfs.iter().all(|c| c.reached), "{}", summary.table());
+    // Held setpoints (guards, end-of-CF settling) feed no twist forward.
+    assert!(records.iter().any(|r| r.guarded));
+    assert!(
+        records
+            .iter()
+            .filter(|r| r.guarded)
+            .all(|r| r.desired_twist == [0.0; 6])
+    );
     assert!(
         summary.max_penetration < 2e-3,
         "penetration {}",
@@ -222,4 +230,49 @@ fn demonstration_fixture_end_to_end_against_the_server() {
     assert_eq!(stored.len(), records.len());
     rt.block_on(server.shutdown()).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The whole Table 1 task (nine CFs, ≈ 100 s of motion, a 0.37 m slide): planned, generated
+/// and executed without the server. Every planned CF is reached, the wrench in W tracks the
+/// desired one after settling, and the contact force stays bounded. This failed when the
+/// simulated robot was placed for the start pose only: the slide stretched its elbow into the
+/// singularity and the force ran away.
+#[test]
+fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
+    let spec = TaskSpec::from_json(include_str!("../fixtures/cube_corner_table1.json")).unwrap();
+    let (task, labels) = spec.run_with(&|_| None).unwrap();
+    let scene = scene();
+    let planned: Vec<PlannedCf> = task
+        .cf_spans()
+        .iter()
+        .map(|s| PlannedCf::new(&labels[s.cf_index], s.dim_wrench, 6 - s.dim_wrench, &scene))
+        .collect();
+    assert_eq!(planned.len(), 9);
+    let sps: Vec<Setpoint> = task.setpoints().collect();
+    let poses: Vec<_> = sps.iter().map(|s| s.pose).collect();
+    let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
+    for sp in sps {
+        tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
+    }
+    tx.send(StreamEvent::End).unwrap();
+    let mut config = ExecutorConfig::default();
+    config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
+    let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {}).unwrap();
+    eprintln!("{}", s.table());
+    assert!(s.all_reached, "{}", s.table());
+    for c in &s.cfs {
+        assert!(
+            c.rms_force_error_w_settled < 5.0,
+            "CF{}: settled force error {} N\n{}",
+            c.cf_index + 1,
+            c.rms_force_error_w_settled,
+            s.table()
+        );
+    }
+    assert!(s.max_force < 200.0, "max force {} N", s.max_force);
+    assert!(
+        s.max_penetration < 1e-3,
+        "penetration {}",
+        s.max_penetration
+    );
 }

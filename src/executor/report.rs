@@ -73,6 +73,8 @@ pub struct RunSummary {
 struct Acc {
     time: f64,
     entered: Option<f64>,
+    /// First tick with the force error in W below the tolerance.
+    settled_at: Option<f64>,
     achieved: BTreeMap<String, u64>,
     recognitions: u64,
     matches: u64,
@@ -92,6 +94,7 @@ struct Acc {
 pub(crate) struct ReportBuilder {
     planned: Vec<PlannedCf>,
     settle: f64,
+    tolerance: f64,
     order: Vec<usize>,
     acc: BTreeMap<usize, Acc>,
     ticks: u64,
@@ -104,10 +107,13 @@ pub(crate) struct ReportBuilder {
 }
 
 impl ReportBuilder {
-    pub(crate) fn new(planned: &[PlannedCf], settle: f64) -> Self {
+    /// A report for `planned`; a CF's transient ends `settle` s after it is entered, or at the
+    /// first tick whose force error in W is below `tolerance` (N), whichever comes first.
+    pub(crate) fn new(planned: &[PlannedCf], settle: f64, tolerance: f64) -> Self {
         Self {
             planned: planned.to_vec(),
             settle,
+            tolerance,
             order: Vec::new(),
             acc: BTreeMap::new(),
             ticks: 0,
@@ -140,7 +146,7 @@ impl ReportBuilder {
         {
             self.sequence.push(a.clone());
         }
-        let settle = self.settle;
+        let (settle, tolerance) = (self.settle, self.tolerance);
         let acc = self.acc(r.planned_cf);
         acc.time += dt;
         let entered = *acc.entered.get_or_insert(r.t);
@@ -149,7 +155,10 @@ impl ReportBuilder {
         acc.sf += ef;
         acc.st += et;
         acc.n += 1;
-        if r.t - entered >= settle {
+        if ef.sqrt() < tolerance {
+            acc.settled_at.get_or_insert(r.t);
+        }
+        if r.t - entered >= settle || acc.settled_at.is_some() {
             acc.sf_s += ef;
             acc.st_s += et;
             acc.n_s += 1;

@@ -13,7 +13,8 @@
 //! **Guarded transitions** (DESIGN §12): when the stream enters a CF with more wrench
 //! directions than the previous one (`dim W` grows: a contact is added), the approach is under
 //! force control and may be slower than the time-based stream. At the end of the first segment
-//! of that CF the loop holds the last setpoint (the stream's time does not advance) until the
+//! of that CF the loop holds the last setpoint ([`Setpoint::held`]: its pose and wrench, zero
+//! desired twist; the stream's time does not advance) until the
 //! planned CF is recognised at the simulated pose, or [`ExecutorConfig::guard_timeout`] of
 //! simulated time has passed (then it goes on and the summary reports the timeout).
 //!
@@ -33,6 +34,10 @@ use super::RunSummary;
 use super::report::ReportBuilder;
 use super::telemetry::{TelemetryRecord, arr};
 use super::watchdog::Watchdog;
+
+/// How long (s) the force error in W must stay below the settle tolerance for a CF's end hold
+/// to let go.
+pub const SETTLED_DWELL: f64 = 0.25;
 
 /// How the executor runs.
 #[derive(Debug, Clone)]
@@ -61,12 +66,11 @@ pub struct ExecutorConfig {
     pub gains: ControllerGains,
     /// Time after a CF is entered that is left out of its "settled" RMS figures (s). Default 1.
     pub settle_time: f64,
-    /// Hold the last setpoint of each contact formation (s of simulated time, at most) until
-    /// the wrench error in W has settled before moving on to the next CF; 0 disables it.
-    /// Default 0 (follow the stream's timing). Known problem: holding an edge-face CF of the
-    /// cube-corner plan lets the contact force grow without bound (≈ 300 N/s) while face-face
-    /// CFs settle (to 0.1 % within 2 s); the wrench loop in edge contacts needs work before
-    /// the demo can use this.
+    /// Hold the last setpoint of each contact formation ([`Setpoint::held`]) until the wrench
+    /// error in W has settled below [`settle_tolerance`](Self::settle_tolerance), for at most
+    /// this long (s of simulated time), before moving on to the next CF; 0 disables it.
+    /// Default 2: with the paper's `K_w = 3 s⁻¹` the wrench loop needs about a second to
+    /// settle, and a planner may cross a CF in a few ticks.
     pub cf_end_hold: f64,
     /// The wrench error (N, force part projected in W) below which a CF counts as settled.
     /// Default 1 N.
@@ -87,7 +91,7 @@ impl Default for ExecutorConfig {
             sim: SimConfig::default(),
             gains: ControllerGains::default(),
             settle_time: 1.0,
-            cf_end_hold: 0.0,
+            cf_end_hold: 2.0,
             settle_tolerance: 1.0,
         }
     }
@@ -220,7 +224,7 @@ pub fn run_loop(
         dt,
     )?;
 
-    let mut report = ReportBuilder::new(planned, config.settle_time);
+    let mut report = ReportBuilder::new(planned, config.settle_time, config.settle_tolerance);
     let mut watchdog = Watchdog::new(config.watchdog_ticks);
     let mut lookahead: Option<Setpoint> = None;
     let mut connected = true;
@@ -231,9 +235,10 @@ pub fn run_loop(
     let mut guard_since: Option<f64> = None;
     let mut recognised_current = false;
     let mut prev_dim = current.dim_wrench();
-    // The end-of-CF hold: when it started, and the last tick's force error in W.
+    // The end-of-CF hold: when it started.
     let mut end_hold_since: Option<f64> = None;
-    let mut last_force_error = f64::INFINITY;
+    // Since when the force error in W has stayed below the settle tolerance.
+    let mut settled_since: Option<f64> = None;
     let mut tick: u64 = 0;
     let mut fresh_first = true;
 
@@ -330,7 +335,7 @@ pub fn run_loop(
         };
         if !guarded && at_cf_end && config.cf_end_hold > 0.0 {
             let since = *end_hold_since.get_or_insert(meas.time);
-            let settled = last_force_error < config.settle_tolerance && meas.time - since > 0.05;
+            let settled = settled_since.is_some_and(|s| meas.time - s >= SETTLED_DWELL);
             if !settled && meas.time - since < config.cf_end_hold {
                 guarded = true;
             }
@@ -360,7 +365,15 @@ pub fn run_loop(
         let stopped = watchdog.tick(fresh || guarded) || !connected;
 
         // 4. Control on the last measurement, then one simulation step.
-        let out = controller.step(&current, &meas.measured_pose, &meas.measured_wrench)?;
+        // A held setpoint keeps its pose and wrench but not its feed-forward twist.
+        let held;
+        let setpoint = if guarded {
+            held = current.held();
+            &held
+        } else {
+            &current
+        };
+        let out = controller.step(setpoint, &meas.measured_pose, &meas.measured_wrench)?;
         let command = if stopped {
             Twist::zero(Frame::Environment, out.twist.ref_point)
         } else {
@@ -396,7 +409,11 @@ pub fn run_loop(
         let r = current.subspaces.ref_point;
         let w_d = current.wrench.reduced_to(r).to_vector();
         let e_w = out.wrench_error_in_w.reduced_to(r).to_vector();
-        last_force_error = e_w.fixed_rows::<3>(0).norm();
+        if e_w.fixed_rows::<3>(0).norm() < config.settle_tolerance {
+            settled_since.get_or_insert(meas.time);
+        } else {
+            settled_since = None;
+        }
         let rec = TelemetryRecord {
             tick,
             seq: current.seq,
@@ -411,7 +428,7 @@ pub fn run_loop(
             desired_wrench: arr(&w_d),
             wrench_in_w: arr(&(w_d - e_w)),
             wrench_error_in_w: arr(&e_w),
-            desired_twist: arr(&current.twist.reduced_to(r).to_vector()),
+            desired_twist: arr(&setpoint.twist.reduced_to(r).to_vector()),
             pose_error: arr(&out.pose_error.to_vector()),
             command: arr(&command.to_vector()),
             penetration: meas.penetration,

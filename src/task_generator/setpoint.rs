@@ -41,4 +41,51 @@ impl Setpoint {
     pub fn dim_wrench(&self) -> usize {
         self.subspaces.dim_wrench
     }
+
+    /// The same setpoint held still: pose `X_d`, wrench `w_d` and subspaces unchanged, desired
+    /// twist `t_d` zero (same frame and reference point). An executor that holds a setpoint
+    /// beyond its time (a guarded transition waiting for a contact, a wait for the wrench to
+    /// settle) must use this: repeating the setpoint as it is would keep feeding its `t_d`
+    /// forward (eq 31) while `X_d` stands still, and drive the object on past the planned pose.
+    pub fn held(&self) -> Self {
+        Self {
+            twist: Twist::zero(self.twist.frame, self.twist.ref_point),
+            ..*self
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::se3::Frame;
+    use nalgebra::{Point3, Vector3};
+
+    #[test]
+    fn a_held_setpoint_keeps_everything_but_the_twist() {
+        let r = Point3::new(0.1, 0.2, 0.3);
+        let sp = Setpoint {
+            seq: 7,
+            time: 0.07,
+            segment: 2,
+            cf_index: 1,
+            pose: Pose::translation(0.1, 0.2, 0.3),
+            twist: Twist::new(Vector3::x(), Vector3::y(), Frame::Environment, r),
+            wrench: Wrench::new(Vector3::z(), Vector3::x(), Frame::Environment, r),
+            subspaces: Subspaces::free(Frame::Environment, r),
+        };
+        let held = sp.held();
+        assert_eq!(held.twist.to_vector(), crate::se3::Vector6::zeros());
+        assert_eq!(
+            (held.twist.frame, held.twist.ref_point),
+            (sp.twist.frame, r)
+        );
+        assert_eq!(
+            Setpoint {
+                twist: sp.twist,
+                ..held
+            },
+            sp
+        );
+    }
 }
