@@ -189,6 +189,50 @@ pub enum ExecError {
     Config(String),
 }
 
+/// The state of the stream connection, as the follower's events report it.
+struct Link {
+    connected: bool,
+    ended: bool,
+    disconnected_at: Option<Instant>,
+}
+
+/// Receives events until a setpoint newer than `after` lands in `lookahead`, the stream ends
+/// or `until` passes (at once when `until` is now: only what is already queued is read).
+fn receive(
+    events: &Receiver<StreamEvent>,
+    until: Instant,
+    after: u64,
+    lookahead: &mut Option<Setpoint>,
+    link: &mut Link,
+) -> Result<(), ExecError> {
+    loop {
+        let timeout = until.saturating_duration_since(Instant::now());
+        match events.recv_timeout(timeout) {
+            Ok(StreamEvent::Setpoint(sp)) => {
+                if sp.seq > after {
+                    *lookahead = Some(*sp);
+                    return Ok(());
+                }
+            }
+            Ok(StreamEvent::Disconnected(e)) => {
+                tracing::warn!(error = %e, seq = after, "setpoint stream lost; arm stopped");
+                link.connected = false;
+                link.disconnected_at.get_or_insert_with(Instant::now);
+            }
+            Ok(StreamEvent::Reconnected) => {
+                link.connected = true;
+                link.disconnected_at = None;
+            }
+            Ok(StreamEvent::End) | Err(RecvTimeoutError::Disconnected) => {
+                link.ended = true;
+                return Ok(());
+            }
+            Ok(StreamEvent::Failed(e)) => return Err(ExecError::Stream(e)),
+            Err(RecvTimeoutError::Timeout) => return Ok(()),
+        }
+    }
+}
+
 /// Runs the loop over `events` until the stream ends; `sink` receives each tick's record.
 /// Returns the run summary, or the reason the run was aborted (the arm is stopped then).
 pub fn run_loop(
@@ -227,9 +271,12 @@ pub fn run_loop(
     let mut report = ReportBuilder::new(planned, config.settle_time, config.settle_tolerance);
     let mut watchdog = Watchdog::new(config.watchdog_ticks);
     let mut lookahead: Option<Setpoint> = None;
-    let mut connected = true;
+    let mut link = Link {
+        connected: true,
+        ended: false,
+        disconnected_at: None,
+    };
     let mut ended = false;
-    let mut disconnected_at: Option<Instant> = None;
     // The CF whose first segment ends in a guarded hold, and the hold's start time.
     let mut pending_guard: Option<usize> = None;
     let mut guard_since: Option<f64> = None;
@@ -240,52 +287,33 @@ pub fn run_loop(
     // Since when the force error in W has stayed below the settle tolerance.
     let mut settled_since: Option<f64> = None;
     let mut tick: u64 = 0;
-    let mut fresh_first = true;
+    // The stream clock: the setpoint time the controller is at. It advances by `dt` per tick
+    // except while a setpoint is held; setpoints are taken when the clock reaches their time.
+    let mut clock = current.time;
+    // The time between the last two setpoints (the stream's period; `dt` until known).
+    let mut sp_period = dt;
+    let eps = 1e-6 * dt;
 
     loop {
         let deadline = started + period.mul_f64(tick as f64 + 1.0);
-        // 1. Next setpoint into the lookahead (unless already there or the stream ended).
+        // The stream time this tick would reach, and whether `current` has run out by then
+        // (its successor is due).
+        let target = clock + dt;
+        let expired = target + eps >= current.time + sp_period;
+        // 1. Keep one setpoint in the lookahead. Wait for it (until the tick's deadline, or
+        // `fast_wait` in fast mode) only when it is due this tick; otherwise just look.
         if lookahead.is_none() && !ended {
-            let wait_until = if config.realtime {
+            let wait_until = if !expired {
+                Instant::now()
+            } else if config.realtime {
                 deadline
             } else {
                 Instant::now() + config.fast_wait
             };
-            loop {
-                let now = Instant::now();
-                let timeout = wait_until.saturating_duration_since(now);
-                match events.recv_timeout(timeout) {
-                    Ok(StreamEvent::Setpoint(sp)) => {
-                        if sp.seq > current.seq || fresh_first {
-                            lookahead = Some(*sp);
-                            break;
-                        }
-                    }
-                    Ok(StreamEvent::Disconnected(e)) => {
-                        tracing::warn!(error = %e, seq = current.seq, "setpoint stream lost; arm stopped");
-                        connected = false;
-                        disconnected_at.get_or_insert_with(Instant::now);
-                    }
-                    Ok(StreamEvent::Reconnected) => {
-                        connected = true;
-                        disconnected_at = None;
-                    }
-                    Ok(StreamEvent::End) => {
-                        ended = true;
-                        break;
-                    }
-                    Ok(StreamEvent::Failed(e)) => {
-                        return Err(ExecError::Stream(e));
-                    }
-                    Err(RecvTimeoutError::Timeout) => break,
-                    Err(RecvTimeoutError::Disconnected) => {
-                        ended = true;
-                        break;
-                    }
-                }
-            }
+            receive(events, wait_until, current.seq, &mut lookahead, &mut link)?;
+            ended = link.ended;
         }
-        if let Some(at) = disconnected_at
+        if let Some(at) = link.disconnected_at
             && at.elapsed() > config.stream_timeout
         {
             return Err(ExecError::Stream(format!(
@@ -293,17 +321,20 @@ pub fn run_loop(
                 config.stream_timeout
             )));
         }
-        // The first setpoint was consumed to place the object; treat it as fresh.
-        if fresh_first {
-            fresh_first = false;
-        }
+
+        // Does this tick cross into the lookahead (or past the end of the stream)?
+        let crossing = match &lookahead {
+            Some(next) => next.time <= target + eps,
+            None => ended && expired,
+        };
 
         // 2. Guard: hold `current` at the end of a guarded CF's first segment until the CF is
         // recognised (or the timeout).
-        let at_segment_end = match &lookahead {
-            Some(next) => next.segment != current.segment,
-            None => ended,
-        };
+        let at_segment_end = crossing
+            && match &lookahead {
+                Some(next) => next.segment != current.segment,
+                None => true,
+            };
         let mut guarded = false;
         if let Some(cf) = pending_guard
             && at_segment_end
@@ -329,10 +360,11 @@ pub fn run_loop(
         // 2b. End-of-CF hold: before the stream moves into another CF (or ends), hold the
         // last setpoint until the wrench error in W is below the tolerance, at most
         // `cf_end_hold` of simulated time.
-        let at_cf_end = match &lookahead {
-            Some(next) => next.cf_index != current.cf_index,
-            None => ended,
-        };
+        let at_cf_end = crossing
+            && match &lookahead {
+                Some(next) => next.cf_index != current.cf_index,
+                None => true,
+            };
         if !guarded && at_cf_end && config.cf_end_hold > 0.0 {
             let since = *end_hold_since.get_or_insert(meas.time);
             let settled = settled_since.is_some_and(|s| meas.time - s >= SETTLED_DWELL);
@@ -344,34 +376,68 @@ pub fn run_loop(
             end_hold_since = None;
         }
 
-        // 3. Advance the stream unless held.
+        // 3. Advance the stream clock and take every setpoint now due, unless held. A
+        // setpoint that starts another segment is taken only as the first of a tick, so the
+        // guards above see every segment boundary.
         let mut fresh = false;
-        if !guarded && let Some(next) = lookahead.take() {
-            if next.cf_index != current.cf_index {
-                recognised_current = false;
-                if next.dim_wrench() > prev_dim {
-                    pending_guard = Some(next.cf_index);
-                } else {
-                    pending_guard = None;
+        let mut took = 0;
+        if !guarded {
+            while let Some(next) = lookahead
+                .take_if(|n| n.time <= target + eps && (took == 0 || n.segment == current.segment))
+            {
+                if next.cf_index != current.cf_index {
+                    recognised_current = false;
+                    if next.dim_wrench() > prev_dim {
+                        pending_guard = Some(next.cf_index);
+                    } else {
+                        pending_guard = None;
+                    }
+                    prev_dim = next.dim_wrench();
                 }
-                prev_dim = next.dim_wrench();
+                if next.time > current.time {
+                    sp_period = next.time - current.time;
+                }
+                current = next;
+                took += 1;
+                fresh = true;
+                if !ended {
+                    receive(
+                        events,
+                        Instant::now(),
+                        current.seq,
+                        &mut lookahead,
+                        &mut link,
+                    )?;
+                    ended = link.ended;
+                }
             }
-            current = next;
-            fresh = true;
+            // Within its period the current setpoint is still valid; past it (no successor
+            // arrived) the clock stalls one tick short of the successor's time, so that the
+            // stream resumes where it stopped, and the watchdog counts the tick as late.
+            fresh |= target + eps < current.time + sp_period;
+            clock = if fresh {
+                target
+            } else {
+                clock.max(current.time + sp_period - dt)
+            };
         }
-        if ended && lookahead.is_none() && !guarded {
+        // The stream is over once its last setpoint has had its time (and any hold).
+        if ended && lookahead.is_none() && !guarded && took == 0 && expired {
             break;
         }
+        let connected = link.connected;
         let stopped = watchdog.tick(fresh || guarded) || !connected;
 
-        // 4. Control on the last measurement, then one simulation step.
-        // A held setpoint keeps its pose and wrench but not its feed-forward twist.
+        // 4. Control on the last measurement, then one simulation step. The setpoint is
+        // carried to the stream clock by eq 17 (the control rate may be higher than the
+        // stream's); a held one keeps its pose and wrench but not its feed-forward twist.
+        let now = current.at(clock.min(current.time + sp_period));
         let held;
         let setpoint = if guarded {
-            held = current.held();
+            held = now.held();
             &held
         } else {
-            &current
+            &now
         };
         let out = controller.step(setpoint, &meas.measured_pose, &meas.measured_wrench)?;
         let command = if stopped {
@@ -418,7 +484,7 @@ pub fn run_loop(
             tick,
             seq: current.seq,
             t: meas.time,
-            setpoint_t: current.time,
+            setpoint_t: setpoint.time,
             planned_cf: current.cf_index,
             achieved_cf: achieved,
             achieved_matches: matches,

@@ -42,6 +42,27 @@ impl Setpoint {
         self.subspaces.dim_wrench
     }
 
+    /// The setpoint carried forward to time `t` along its own twist (eq 17,
+    /// `X_d(t) = X_i · exp(t_d (t − t_i))`, written here with `t_d` in the task frame:
+    /// `X_d(t) = exp(t_d⁰ (t − t_i)) · X_i`, `t_d⁰` being `t_d` reduced to the frame's origin).
+    /// Wrench and subspaces are unchanged. For an executor running faster than the stream.
+    pub fn at(&self, t: f64) -> Self {
+        let dt = t - self.time;
+        if dt == 0.0 {
+            return *self;
+        }
+        let xi = self
+            .twist
+            .reduced_to(nalgebra::Point3::origin())
+            .to_vector()
+            * dt;
+        Self {
+            time: t,
+            pose: crate::se3::exp(&xi) * self.pose,
+            ..*self
+        }
+    }
+
     /// The same setpoint held still: pose `X_d`, wrench `w_d` and subspaces unchanged, desired
     /// twist `t_d` zero (same frame and reference point). An executor that holds a setpoint
     /// beyond its time (a guarded transition waiting for a contact, a wait for the wrench to

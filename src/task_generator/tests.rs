@@ -312,3 +312,26 @@ fn setpoint_json_round_trip() {
     assert!(dp < 1e-15 && dr < 1e-7);
     assert!((back.subspaces.wrench_basis - sp.subspaces.wrench_basis).norm() < 1e-12);
 }
+
+#[test]
+fn a_setpoint_carried_forward_lands_on_the_next_setpoint_of_its_segment() {
+    // Eq 17 from one setpoint to the next within a segment is exact, so `Setpoint::at` must
+    // reproduce the generator's own next pose (what an executor running faster than the
+    // stream relies on).
+    let task = CompliantTask::new(&sample_path(), &norms(), &GeneratorConfig::default()).unwrap();
+    let sps: Vec<_> = task.setpoints().collect();
+    let mut checked = 0;
+    for w in sps.windows(2) {
+        // (The last setpoint is the path's end pose, at rest: not on the segment's screw.)
+        let last = w[1].seq + 1 == task.setpoint_count();
+        if w[0].segment != w[1].segment || w[0].twist.to_vector().norm() == 0.0 || last {
+            continue;
+        }
+        let carried = w[0].at(w[1].time);
+        assert!((carried.time - w[1].time).abs() < 1e-15);
+        let d = crate::se3::log(&(carried.pose.inverse() * w[1].pose));
+        assert!(d.norm() < 1e-9, "seq {}: {d}", w[0].seq);
+        checked += 1;
+    }
+    assert!(checked > 10, "{checked}");
+}
