@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::ContactOracle;
 use super::relaxation::candidates;
 use super::witness::{SearchOptions, Transition, find_witness, relax_into};
-use crate::contact::{Constraints, ContactFormation};
+use crate::contact::{Constraints, ContactFormation, ElementaryContact};
 use crate::se3::Pose;
 
 /// Where generation starts: a locally most constrained CF, given by a pose or by name.
@@ -244,7 +244,19 @@ pub fn generate(
 
     'explore: while let Some(n) = queue.pop_front() {
         let (cf, witness) = (g.graph[n].cf.clone(), g.graph[n].witness);
-        let list = candidates(&cf, oracle, &witness, options.max_simultaneous_relaxations);
+        let by_pc = oracle.elementary_contacts(&cf, &witness);
+        let list = candidates(
+            &cf,
+            oracle,
+            &witness,
+            by_pc.as_deref(),
+            options.max_simultaneous_relaxations,
+        );
+        let ecs: Vec<ElementaryContact> = by_pc
+            .iter()
+            .flatten()
+            .flat_map(|(_, list)| list.iter().copied())
+            .collect();
         for (k, target) in list.iter().enumerate() {
             if g.graph.node_count() >= options.max_nodes
                 || started.elapsed() >= options.max_duration
@@ -275,6 +287,7 @@ pub fn generate(
                 oracle,
                 &cf,
                 &witness,
+                &ecs,
                 target,
                 &mut rng,
                 &search,

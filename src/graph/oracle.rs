@@ -1,8 +1,6 @@
 //! [`ContactOracle`]: what graph generation needs to know about the two bodies.
 
-use nalgebra::Point3;
-
-use crate::contact::{ContactFormation, PrincipalContact};
+use crate::contact::{ContactFormation, ElementaryContact, PrincipalContact};
 use crate::model::Polyhedron;
 use crate::se3::Pose;
 
@@ -27,14 +25,16 @@ pub trait ContactOracle {
         self.moving().size()
     }
 
-    /// The boundary points of the contacting area of each PC of `cf` at `pose` (the points of
-    /// its elementary contacts), environment frame; `None` when they cannot be computed.
-    /// Generation uses them to keep only relaxations whose features touch at the pose.
-    fn contact_points(
+    /// The elementary contacts of each PC of `cf` at `pose` (one per boundary point of its
+    /// contacting area, with the normal from the environment towards the object), environment
+    /// frame; `None` when they cannot be computed. Generation uses the points to keep only
+    /// relaxations whose features touch at the pose, and the points with their normals to find
+    /// the motions that open a chosen set of contacts (first-order separation `n·v(c) > 0`).
+    fn elementary_contacts(
         &self,
         cf: &ContactFormation,
         pose: &Pose,
-    ) -> Option<Vec<(PrincipalContact, Vec<Point3<f64>>)>>;
+    ) -> Option<Vec<(PrincipalContact, Vec<ElementaryContact>)>>;
 }
 
 /// The contact model answers the oracle's questions: a pose's CF is its classification when
@@ -53,17 +53,12 @@ impl ContactOracle for crate::contact::ContactScene {
         (!c.is_degenerate() && !c.penetrates()).then_some(c.cf)
     }
 
-    fn contact_points(
+    fn elementary_contacts(
         &self,
         cf: &ContactFormation,
         pose: &Pose,
-    ) -> Option<Vec<(PrincipalContact, Vec<Point3<f64>>)>> {
+    ) -> Option<Vec<(PrincipalContact, Vec<ElementaryContact>)>> {
         let areas = crate::contact::contact_areas(self, cf, pose).ok()?;
-        Some(
-            areas
-                .into_iter()
-                .map(|(pc, area)| (pc, area.ecs.iter().map(|ec| ec.point).collect()))
-                .collect(),
-        )
+        Some(areas.into_iter().map(|(pc, area)| (pc, area.ecs)).collect())
     }
 }

@@ -21,7 +21,7 @@
 use nalgebra::Point3;
 
 use super::ContactOracle;
-use crate::contact::{ContactFormation, PcKind, PrincipalContact};
+use crate::contact::{ContactFormation, ElementaryContact, PcKind, PrincipalContact};
 use crate::model::{Convexity, FeatureId, Polyhedron};
 use crate::se3::Pose;
 
@@ -129,27 +129,30 @@ fn on_feature(model: &Polyhedron, pose: &Pose, f: FeatureId, q: &Point3<f64>, to
 /// relaxing a non-empty subset of at most `max_subset` of its PCs, each in every way of
 /// [`local_relaxations`]. In a deterministic order (by subset, then by choice), without
 /// duplicates and without `cf`.
+///
+/// `ecs` are the elementary contacts of `cf` at `pose` ([`ContactOracle::elementary_contacts`]);
+/// without them every relaxation of the lattice is a candidate.
 pub fn candidates(
     cf: &ContactFormation,
     oracle: &dyn ContactOracle,
     pose: &Pose,
+    ecs: Option<&[(PrincipalContact, Vec<ElementaryContact>)]>,
     max_subset: usize,
 ) -> Vec<ContactFormation> {
     let (moving, fixed) = (oracle.moving(), oracle.fixed());
     let pcs: Vec<PrincipalContact> = cf.iter().copied().collect();
-    let points = oracle.contact_points(cf, pose);
     let tol = 1e-5 * oracle.length();
     let options: Vec<Vec<Option<PrincipalContact>>> = pcs
         .iter()
-        .map(|pc| {
-            match points
-                .as_ref()
-                .and_then(|all| all.iter().find(|(p, _)| p == pc))
-            {
-                Some((_, pts)) => local_relaxations(pc, pts, moving, fixed, pose, tol),
+        .map(
+            |pc| match ecs.and_then(|all| all.iter().find(|(p, _)| p == pc)) {
+                Some((_, list)) => {
+                    let pts: Vec<Point3<f64>> = list.iter().map(|ec| ec.point).collect();
+                    local_relaxations(pc, &pts, moving, fixed, pose, tol)
+                }
                 None => relaxations(pc, moving, fixed),
-            }
-        })
+            },
+        )
         .collect();
     let mut out = Vec::new();
     let mut seen = std::collections::BTreeSet::new();
@@ -250,8 +253,9 @@ mod tests {
         let cf = ContactFormation::new([pc("bottom", "floor"), pc("side_nx", "wall_x")]);
         let scene = crate::contact::ContactScene::new(cube.clone(), corner.clone()).unwrap();
         let x = Pose::translation(0.125, 0.3, 0.125);
-        let single = candidates(&cf, &scene, &x, 1);
-        let double = candidates(&cf, &scene, &x, 2);
+        let ecs = scene.elementary_contacts(&cf, &x);
+        let single = candidates(&cf, &scene, &x, ecs.as_deref(), 1);
+        let double = candidates(&cf, &scene, &x, ecs.as_deref(), 2);
         assert!(double.len() > single.len());
         // Removing both PCs reaches free space only with simultaneous relaxation.
         assert!(!single.iter().any(|c| c.is_free()));
@@ -269,6 +273,6 @@ mod tests {
             }
         }
         // Deterministic.
-        assert_eq!(double, candidates(&cf, &scene, &x, 2));
+        assert_eq!(double, candidates(&cf, &scene, &x, ecs.as_deref(), 2));
     }
 }

@@ -143,12 +143,15 @@ fn cube_corner_graph_is_symmetric_under_the_corners_three_fold_symmetry() {
         UnitQuaternion::from_rotation_matrix(&nalgebra::Rotation3::from_matrix_unchecked(p)),
     );
     let mut missing = Vec::new();
-    let mut fixed_points = 0;
+    // Per PC signature: (nodes, nodes fixed by the symmetry).
+    let mut counts: std::collections::BTreeMap<String, (usize, usize)> = Default::default();
     for (_, n) in f.graph.nodes() {
         let image = ContactOracle::classify(&f.scene, &(s * n.witness * s.inverse()))
             .expect("the image of a valid pose is valid");
+        let entry = counts.entry(signature(&n.cf)).or_default();
+        entry.0 += 1;
         if image == n.cf {
-            fixed_points += 1;
+            entry.1 += 1;
         }
         if f.graph.node(&image).is_none() {
             missing.push(format!(
@@ -158,18 +161,34 @@ fn cube_corner_graph_is_symmetric_under_the_corners_three_fold_symmetry() {
             ));
         }
     }
-    // Sampling-based witness search: a few images (< 5 %) can be missed; see the note on
-    // completeness in `generate`.
     assert!(
-        missing.len() * 20 <= f.graph.node_count(),
+        missing.is_empty(),
         "{} of {} images missing: {missing:#?}",
         missing.len(),
         f.graph.node_count()
     );
+    // The symmetry has order three, so its orbits have one or three CFs.
+    for (sig, (nodes, fixed)) in &counts {
+        assert_eq!(
+            (nodes - fixed) % 3,
+            0,
+            "{sig}: {nodes} nodes, {fixed} fixed"
+        );
+    }
+    let fixed_points: usize = counts.values().map(|c| c.1).sum();
     assert!(
         fixed_points >= 2,
         "free space and CF1 are fixed by the symmetry"
     );
+    // The symmetry fixes no face or edge of the cube, so a fixed CF has a multiple of three PCs.
+    for (sig, (_, fixed)) in &counts {
+        if *fixed > 0 {
+            assert!(
+                sig.is_empty() || (sig.matches('+').count() + 1) % 3 == 0,
+                "{sig} fixed"
+            );
+        }
+    }
 }
 
 #[test]

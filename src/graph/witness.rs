@@ -8,9 +8,12 @@
 //! [`relax_into`] looks for both at once. From a CF-compliant pose X, the less constrained CF'
 //! still holds at X (its equality constraints are implied by CF's), so the search moves along
 //! the tangent space of CF' — the null space of its constraint Jacobian — a small step, projects
-//! back onto CF' (Newton, [`crate::contact::project`]) and asks the oracle. The first direction
-//! tried opens all of CF's constraints that CF' does not imply at once (a least-squares
-//! solve in the tangent space); then seeded random tangent directions and two step sizes.
+//! back onto CF' (Newton, [`crate::contact::project`]) and asks the oracle. The directions are
+//! systematic first, each at every step length: the shortest tangent motion that separates, to
+//! first order, every elementary contact of CF that CF' does not keep closed (a small QP on the
+//! ECs' gap rates — it depends on the contact geometry only, so symmetric situations get
+//! symmetric motions), then the least-squares opening of CF's constraint rows; then seeded
+//! random tangent directions at the first step length.
 //! [`find_witness`] finds a first pose of a CF named by the user, from scratch.
 
 use nalgebra::{DMatrix, DVector, Unit, UnitQuaternion, Vector3};
@@ -19,7 +22,9 @@ use rand_chacha::ChaCha8Rng;
 
 use super::ContactOracle;
 use crate::contact::constraint::scaled_gram_svd;
-use crate::contact::{Constraints, ContactFormation, PcKind, ProjectionOptions, perturb, project};
+use crate::contact::{
+    Constraints, ContactFormation, ElementaryContact, PcKind, ProjectionOptions, perturb, project,
+};
 use crate::model::FeatureId;
 use crate::se3::{Pose, Vector6};
 
@@ -62,6 +67,8 @@ impl Default for SearchOptions {
 }
 
 /// Looks for a motion from `start` (a pose of `from`) into `target`, a relaxation of `from`.
+/// `ecs` are the elementary contacts of `from` at `start` (they decide which motions open
+/// which contacts; may be empty).
 ///
 /// Returns the transition into `target` if one is found. Transitions into *other* CFs met on
 /// the way (a pose that is neither `from` nor `target` but a valid CF) are pushed onto `others`
@@ -70,6 +77,7 @@ pub fn relax_into(
     oracle: &dyn ContactOracle,
     from: &ContactFormation,
     start: &Pose,
+    ecs: &[ElementaryContact],
     target: &ContactFormation,
     rng: &mut ChaCha8Rng,
     options: &SearchOptions,
@@ -83,9 +91,22 @@ pub fn relax_into(
     if null.ncols() == 0 {
         return None;
     }
-    let mut directions = Vec::with_capacity(options.random_directions + 1);
-    if let Some(d) = opening_direction(&parent, start, &null) {
-        directions.push(d);
+    // Systematic directions first, each at every step length: the shortest tangent motion that
+    // separates every elementary contact of `from` not kept by `target` (a small QP on the
+    // first-order gaps), then the least-squares opening of `from`'s constraint rows.
+    let mut directions: Vec<DVector<f64>> = Vec::with_capacity(options.random_directions + 2);
+    let mut systematic = 0;
+    for d in [
+        separating_direction(ecs, start, &null, length),
+        opening_direction(&parent, start, &null),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        if directions.iter().all(|e| e.dot(&d) < 1.0 - 1e-9) {
+            directions.push(d);
+            systematic += 1;
+        }
     }
     for _ in 0..options.random_directions {
         let z = DVector::from_fn(null.ncols(), |_, _| rng.random_range(-1.0..1.0));
@@ -94,10 +115,9 @@ pub fn relax_into(
             directions.push(d.normalize());
         }
     }
-    let has_opening = directions.len() > options.random_directions;
     for (i, d) in directions.iter().enumerate() {
-        // The opening direction is tried at both step lengths, random ones at the first only.
-        let fractions = if i == 0 && has_opening {
+        // Systematic directions are tried at every step length, random ones at the first only.
+        let fractions = if i < systematic {
             &options.step_fractions[..]
         } else {
             &options.step_fractions[..1]
@@ -222,6 +242,64 @@ fn opening_direction(
     let pinv = crate::linalg::pseudo_inverse(&m6, 1e-9);
     let rhs = a.transpose() * b;
     let z = DVector::from_fn(k, |r, _| (0..k).map(|c| pinv[(r, c)] * rhs[c]).sum::<f64>());
+    let d = null * z;
+    (d.norm() > 1e-12).then(|| d.normalize())
+}
+
+/// The shortest tangent direction (scaled coordinates) that separates, to first order, every
+/// elementary contact whose gap the tangent space of the target can change: with the EC's
+/// first-order gap rate `g_k(δ) = n_k·(δp + δθ × (c_k − p))` (the unit wrench of eq 19 reduced
+/// to the object's origin `p`, paired with the perturbation of [`perturb`]) and `a_k` its row
+/// in the tangent basis `N`, the minimum-norm `z` with `a_k·z ≥ 1` for every EC with `a_k ≠ 0`
+/// (the ECs with `a_k = 0` are kept closed by the target's constraints). Solved by Hildreth's
+/// dual coordinate ascent; `None` when no EC moves or no tangent motion separates them all (to
+/// first order).
+///
+/// Unlike [`opening_direction`] this depends only on the geometry of the contacts, not on which
+/// vertices a constraint row happens to use, so symmetric contact situations get symmetric
+/// directions.
+fn separating_direction(
+    ecs: &[ElementaryContact],
+    pose: &Pose,
+    null: &DMatrix<f64>,
+    length: f64,
+) -> Option<DVector<f64>> {
+    let p = pose.translation.vector;
+    let k = null.ncols();
+    let mut rows: Vec<DVector<f64>> = Vec::with_capacity(ecs.len());
+    for ec in ecs {
+        let n = ec.normal.into_inner();
+        let m = (ec.point.coords - p).cross(&n) / length;
+        let r = [n.x, n.y, n.z, m.x, m.y, m.z];
+        let a = DVector::from_fn(k, |c, _| (0..6).map(|i| r[i] * null[(i, c)]).sum::<f64>());
+        let scale = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if a.norm() > 1e-6 * scale {
+            rows.push(a);
+        }
+    }
+    if rows.is_empty() {
+        return None;
+    }
+    let norms: Vec<f64> = rows.iter().map(|a| a.norm_squared()).collect();
+    let mut lambda = vec![0.0; rows.len()];
+    let mut z = DVector::zeros(k);
+    for _ in 0..400 {
+        let mut change: f64 = 0.0;
+        for (i, a) in rows.iter().enumerate() {
+            let step = ((1.0 - a.dot(&z)) / norms[i]).max(-lambda[i]);
+            if step != 0.0 {
+                lambda[i] += step;
+                z.axpy(step, a, 1.0);
+                change = change.max(step.abs() * norms[i].sqrt());
+            }
+        }
+        if change < 1e-12 * (1.0 + z.norm()) {
+            break;
+        }
+    }
+    if rows.iter().any(|a| a.dot(&z) < 0.5) {
+        return None;
+    }
     let d = null * z;
     (d.norm() > 1e-12).then(|| d.normalize())
 }
