@@ -209,6 +209,22 @@ impl Classification {
 
 /// The CF at `pose` (see the module docs). Fails only on a non-finite pose.
 pub fn classify(scene: &ContactScene, pose: &Pose) -> Result<Classification, SceneError> {
+    let (cf, degenerate) = touching_formation(scene, pose)?;
+    Ok(Classification {
+        cf,
+        degenerate,
+        penetration: scene.penetration(pose),
+    })
+}
+
+/// Steps 1–3 of [`classify`] without the penetration test (which costs about as much as the
+/// rest): the PCs that hold at `pose` and the degenerate contacts (sorted). For callers that
+/// only need the penetration test when the CF is one they want. Fails only on a non-finite
+/// pose.
+pub fn touching_formation(
+    scene: &ContactScene,
+    pose: &Pose,
+) -> Result<(ContactFormation, Vec<DegenerateContact>), SceneError> {
     check_pose(pose)?;
     let a = Placed::new(scene.moving(), pose);
     let b = Placed::new(scene.fixed(), &Pose::identity());
@@ -227,11 +243,7 @@ pub fn classify(scene: &ContactScene, pose: &Pose) -> Result<Classification, Sce
         }
     }
     degenerate.sort();
-    Ok(Classification {
-        cf: ContactFormation::new(pcs),
-        degenerate,
-        penetration: scene.penetration(pose),
-    })
+    Ok((ContactFormation::new(pcs), degenerate))
 }
 
 /// What a touching pair is.
@@ -249,9 +261,102 @@ pub(crate) struct Touch {
     pub class: TouchClass,
 }
 
+/// An axis-aligned box, for the broad phase of [`touching_pairs`].
+#[derive(Debug, Clone, Copy)]
+struct Aabb {
+    lo: Point3<f64>,
+    hi: Point3<f64>,
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb {
+        lo: Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+        hi: Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+    };
+
+    fn of(points: impl IntoIterator<Item = Point3<f64>>) -> Aabb {
+        points.into_iter().fold(Aabb::EMPTY, |b, p| Aabb {
+            lo: b.lo.inf(&p),
+            hi: b.hi.sup(&p),
+        })
+    }
+
+    /// Whether the boxes, each grown by `margin`, meet (a NaN coordinate meets everything, so
+    /// that the exact tests decide).
+    fn near(&self, o: &Aabb, margin: f64) -> bool {
+        (0..3).all(|k| {
+            !(self.lo[k] - margin > o.hi[k] + margin || o.lo[k] - margin > self.hi[k] + margin)
+        })
+    }
+}
+
+/// The bounding boxes of a placed body's contact vertices, contact edges and faces (`None` for
+/// the non-features, which are never tested), and of the whole body.
+struct FeatureBoxes {
+    vertices: Vec<Option<Aabb>>,
+    edges: Vec<Option<Aabb>>,
+    faces: Vec<Aabb>,
+    all: Aabb,
+}
+
+impl FeatureBoxes {
+    fn new(p: &Placed) -> Self {
+        let m = p.model;
+        let vertices: Vec<Option<Aabb>> = (0..m.vertices().len())
+            .map(|v| is_contact_vertex(m, v).then(|| Aabb::of([p.pos[v]])))
+            .collect();
+        let edges = (0..m.edges().len())
+            .map(|e| {
+                is_contact_edge(m, e).then(|| {
+                    let (a, b) = p.edge_points(e);
+                    Aabb::of([a, b])
+                })
+            })
+            .collect();
+        let faces = m
+            .faces()
+            .iter()
+            .map(|f| Aabb::of(f.vertices().iter().map(|&v| p.pos[v])))
+            .collect();
+        let all = Aabb::of(p.pos.iter().copied());
+        FeatureBoxes {
+            vertices,
+            edges,
+            faces,
+            all,
+        }
+    }
+
+    /// The features whose boxes come within `margin` of `other` (indices; non-features left
+    /// out).
+    fn near(&self, other: &Aabb, margin: f64) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+        let pick = |boxes: &[Option<Aabb>]| -> Vec<usize> {
+            boxes
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b.is_some_and(|b| b.near(other, margin)))
+                .map(|(i, _)| i)
+                .collect()
+        };
+        let faces = self
+            .faces
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.near(other, margin))
+            .map(|(i, _)| i)
+            .collect();
+        (pick(&self.vertices), pick(&self.edges), faces)
+    }
+}
+
 /// All pairs touching through their interiors (step 1 of the module docs).
+///
+/// **Broad phase.** Every touching relation puts a point of one feature within `tol` of the
+/// other feature (a vertex within `tol` of a plane and inside the face's polygon or within
+/// `tol` of its boundary, an edge piece inside a face, two segments within `tol`, …), so the two
+/// features' bounding boxes, each grown by `2·tol`, meet. Only such pairs reach the exact tests;
+/// the others cannot touch, so the answer is the same as testing every pair.
 pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Vec<Touch> {
-    let (ma, mb) = (a.model, b.model);
     let mut out = Vec::new();
     let mut push = |m: FeatureId, f: FeatureId, class: TouchClass| {
         out.push(Touch {
@@ -260,30 +365,26 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
             class,
         })
     };
-    let verts_a: Vec<usize> = (0..ma.vertices().len())
-        .filter(|&v| is_contact_vertex(ma, v))
-        .collect();
-    let verts_b: Vec<usize> = (0..mb.vertices().len())
-        .filter(|&v| is_contact_vertex(mb, v))
-        .collect();
-    let edges_a: Vec<usize> = (0..ma.edges().len())
-        .filter(|&e| is_contact_edge(ma, e))
-        .collect();
-    let edges_b: Vec<usize> = (0..mb.edges().len())
-        .filter(|&e| is_contact_edge(mb, e))
-        .collect();
+    let margin = 2.0 * tol;
+    let (boxes_a, boxes_b) = (FeatureBoxes::new(a), FeatureBoxes::new(b));
+    // Features of each body near the other body at all.
+    let (verts_a, edges_a, faces_a) = boxes_a.near(&boxes_b.all, margin);
+    let (verts_b, edges_b, faces_b) = boxes_b.near(&boxes_a.all, margin);
+    let vb = |v: usize, bx: &FeatureBoxes| bx.vertices[v].unwrap_or(Aabb::EMPTY);
+    let eb = |e: usize, bx: &FeatureBoxes| bx.edges[e].unwrap_or(Aabb::EMPTY);
     use DegenerateKind as D;
     use FeatureId::{Edge, Face, Vertex};
     use TouchClass::{Degenerate, Pc};
     for &v in &verts_a {
         let p = a.pos[v];
-        for g in 0..mb.faces().len() {
-            if vertex_on_face(&p, b, g, tol).is_ok() {
+        let bv = vb(v, &boxes_a);
+        for &g in &faces_b {
+            if bv.near(&boxes_b.faces[g], margin) && vertex_on_face(&p, b, g, tol).is_ok() {
                 push(Vertex(v), Face(g), Pc(PcKind::VertexFace));
             }
         }
         for &e in &edges_b {
-            if vertex_on_edge(&p, b.edge_points(e), tol) {
+            if bv.near(&eb(e, &boxes_b), margin) && vertex_on_edge(&p, b.edge_points(e), tol) {
                 push(Vertex(v), Edge(e), Degenerate(D::VertexEdge));
             }
         }
@@ -295,46 +396,54 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
     }
     for &q in &verts_b {
         let p = b.pos[q];
-        for f in 0..ma.faces().len() {
-            if vertex_on_face(&p, a, f, tol).is_ok() {
+        let bq = vb(q, &boxes_b);
+        for &f in &faces_a {
+            if bq.near(&boxes_a.faces[f], margin) && vertex_on_face(&p, a, f, tol).is_ok() {
                 push(Face(f), Vertex(q), Pc(PcKind::FaceVertex));
             }
         }
         for &e in &edges_a {
-            if vertex_on_edge(&p, a.edge_points(e), tol) {
+            if bq.near(&eb(e, &boxes_a), margin) && vertex_on_edge(&p, a.edge_points(e), tol) {
                 push(Edge(e), Vertex(q), Degenerate(D::EdgeVertex));
             }
         }
     }
     for &ea in &edges_a {
         let sa = a.edge_points(ea);
-        for g in 0..mb.faces().len() {
-            if edge_on_face(sa, b, g, tol).is_ok() {
+        let ba = eb(ea, &boxes_a);
+        for &g in &faces_b {
+            if ba.near(&boxes_b.faces[g], margin) && edge_on_face(sa, b, g, tol).is_ok() {
                 push(Edge(ea), Face(g), Pc(PcKind::EdgeFace));
             }
         }
-        for &eb in &edges_b {
-            let sb = b.edge_points(eb);
+        for &e in &edges_b {
+            if !ba.near(&eb(e, &boxes_b), margin) {
+                continue;
+            }
+            let sb = b.edge_points(e);
             match edge_edge(sa, sb, tol, angle) {
-                Ok(()) => push(Edge(ea), Edge(eb), Pc(PcKind::EdgeEdge)),
+                Ok(()) => push(Edge(ea), Edge(e), Pc(PcKind::EdgeEdge)),
                 Err(PcFailure::ParallelEdges) if parallel_edges_touch(sa, sb, tol) => {
-                    push(Edge(ea), Edge(eb), Degenerate(D::ParallelEdges))
+                    push(Edge(ea), Edge(e), Degenerate(D::ParallelEdges))
                 }
                 Err(_) => {}
             }
         }
     }
-    for &eb in &edges_b {
-        let sb = b.edge_points(eb);
-        for f in 0..ma.faces().len() {
-            if edge_on_face(sb, a, f, tol).is_ok() {
-                push(Face(f), Edge(eb), Pc(PcKind::FaceEdge));
+    for &e in &edges_b {
+        let sb = b.edge_points(e);
+        let be = eb(e, &boxes_b);
+        for &f in &faces_a {
+            if be.near(&boxes_a.faces[f], margin) && edge_on_face(sb, a, f, tol).is_ok() {
+                push(Face(f), Edge(e), Pc(PcKind::FaceEdge));
             }
         }
     }
-    for f in 0..ma.faces().len() {
-        for g in 0..mb.faces().len() {
-            if face_on_face(a, f, b, g, tol).is_ok() {
+    for &f in &faces_a {
+        for &g in &faces_b {
+            if boxes_a.faces[f].near(&boxes_b.faces[g], margin)
+                && face_on_face(a, f, b, g, tol).is_ok()
+            {
                 push(Face(f), Face(g), Pc(PcKind::FaceFace));
             }
         }

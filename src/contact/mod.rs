@@ -34,7 +34,9 @@ pub mod scene;
 mod test_models;
 
 pub use area::{AreaError, AreaShape, ContactArea};
-pub use classify::{Classification, DegenerateContact, DegenerateKind, PcFailure, classify};
+pub use classify::{
+    Classification, DegenerateContact, DegenerateKind, PcFailure, classify, touching_formation,
+};
 pub use constraint::{Constraints, perturb};
 pub use elementary::ElementaryContact;
 pub use elementary_contacts::{contact_areas, elementary_contacts};

@@ -291,6 +291,7 @@ pub fn generate(
                 target,
                 &mut rng,
                 &search,
+                &|c| g.index.get(c).is_some_and(|&m| g.graph.contains_edge(n, m)),
                 &mut others,
             );
             for t in found.into_iter().chain(others) {

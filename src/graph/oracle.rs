@@ -20,6 +20,17 @@ pub trait ContactOracle {
     /// degenerate (vertex-vertex, vertex-edge, edge-vertex), i.e. the pose is no CF's.
     fn classify(&self, pose: &Pose) -> Option<ContactFormation>;
 
+    /// [`classify`](Self::classify), when the CF is one that `wanted` accepts; `None` otherwise.
+    /// An oracle may skip its costly checks (the penetration test) for an unwanted CF; the
+    /// answer is the same as filtering [`classify`](Self::classify).
+    fn classify_where(
+        &self,
+        pose: &Pose,
+        wanted: &dyn Fn(&ContactFormation) -> bool,
+    ) -> Option<ContactFormation> {
+        self.classify(pose).filter(|cf| wanted(cf))
+    }
+
     /// A length that sets the scale of motions (m): the moving object's size by default.
     fn length(&self) -> f64 {
         self.moving().size()
@@ -51,6 +62,16 @@ impl ContactOracle for crate::contact::ContactScene {
     fn classify(&self, pose: &Pose) -> Option<ContactFormation> {
         let c = crate::contact::classify(self, pose).ok()?;
         (!c.is_degenerate() && !c.penetrates()).then_some(c.cf)
+    }
+
+    /// The touching CF first; the penetration test only for a wanted, regular one.
+    fn classify_where(
+        &self,
+        pose: &Pose,
+        wanted: &dyn Fn(&ContactFormation) -> bool,
+    ) -> Option<ContactFormation> {
+        let (cf, degenerate) = crate::contact::touching_formation(self, pose).ok()?;
+        (degenerate.is_empty() && wanted(&cf) && !self.penetration(pose).penetrates).then_some(cf)
     }
 
     fn elementary_contacts(

@@ -72,7 +72,9 @@ impl Default for SearchOptions {
 ///
 /// Returns the transition into `target` if one is found. Transitions into *other* CFs met on
 /// the way (a pose that is neither `from` nor `target` but a valid CF) are pushed onto `others`
-/// — they are real adjacencies too.
+/// — they are real adjacencies too — unless `known` says that adjacency is already established
+/// (such a landing is then not followed up: no penetration test, no evidence).
+#[allow(clippy::too_many_arguments)]
 pub fn relax_into(
     oracle: &dyn ContactOracle,
     from: &ContactFormation,
@@ -81,6 +83,7 @@ pub fn relax_into(
     target: &ContactFormation,
     rng: &mut ChaCha8Rng,
     options: &SearchOptions,
+    known: &dyn Fn(&ContactFormation) -> bool,
     others: &mut Vec<Transition>,
 ) -> Option<Transition> {
     let (moving, fixed) = (oracle.moving(), oracle.fixed());
@@ -132,18 +135,19 @@ pub fn relax_into(
             ) else {
                 continue;
             };
-            let Some(reached) = oracle.classify(&p.pose) else {
+            let wanted = |c: &ContactFormation| {
+                c == target || (c != from && !known(c) && !others.iter().any(|o| &o.cf == c))
+            };
+            let Some(reached) = oracle.classify_where(&p.pose, &wanted) else {
                 continue;
             };
-            if &reached == from {
-                continue;
-            }
             let constraints = if &reached == target {
                 None
             } else {
                 Constraints::new(&reached, moving, fixed).ok()
             };
             let along = constraints.as_ref().unwrap_or(&child);
+            let end = constraints.is_none().then_some(p.pose);
             let Some(evidence) = evidence(
                 oracle,
                 from,
@@ -151,6 +155,7 @@ pub fn relax_into(
                 start,
                 &delta,
                 along,
+                end,
                 options.evidence_steps,
             ) else {
                 continue;
@@ -163,16 +168,16 @@ pub fn relax_into(
             if &reached == target {
                 return Some(t);
             }
-            if !others.iter().any(|o| o.cf == t.cf) {
-                others.push(t);
-            }
+            others.push(t);
         }
     }
     None
 }
 
 /// The poses `start ⊕ (k/n)·delta`, projected onto `along`, for k = 0..=n, if each is classified
-/// as `from` or `to` (and the last as `to`).
+/// as `from` or `to` (and the last as `to`). `end`, when given, is the last pose, already
+/// known to be `to`'s (the projection of `start ⊕ delta` onto `along`).
+#[allow(clippy::too_many_arguments)]
 fn evidence(
     oracle: &dyn ContactOracle,
     from: &ContactFormation,
@@ -180,22 +185,21 @@ fn evidence(
     start: &Pose,
     delta: &Vector6,
     along: &Constraints,
+    end: Option<Pose>,
     steps: usize,
 ) -> Option<Vec<Pose>> {
     let n = steps + 1;
     let mut poses = vec![*start];
     for k in 1..=n {
+        if k == n
+            && let Some(x) = end
+        {
+            poses.push(x);
+            break;
+        }
         let x = perturb(start, &(delta * (k as f64 / n as f64)));
         let x = project(along, &x, &ProjectionOptions::default()).ok()?.pose;
-        let cf = oracle.classify(&x)?;
-        let allowed = if k == n {
-            &cf == to
-        } else {
-            &cf == from || &cf == to
-        };
-        if !allowed {
-            return None;
-        }
+        oracle.classify_where(&x, &|cf| cf == to || (k < n && cf == from))?;
         poses.push(x);
     }
     Some(poses)
@@ -331,7 +335,7 @@ pub fn find_witness(
     let constraints = Constraints::new(cf, moving, fixed).ok()?;
     let check = |x: &Pose| -> Option<Pose> {
         let p = project(&constraints, x, &ProjectionOptions::default()).ok()?;
-        (oracle.classify(&p.pose).as_ref() == Some(cf)).then_some(p.pose)
+        oracle.classify_where(&p.pose, &|c| c == cf).map(|_| p.pose)
     };
     if let Some(x) = hint.and_then(&check) {
         return Some(x);
