@@ -1,5 +1,6 @@
 //! Contact state graph generation and planning per fixture (issues 4 and 5): the cube in the
-//! corner from CF1, the peg in the hole, and the whole Table 1 task (graph → plan → setpoints).
+//! corner from CF1, the peg in the hole, the L-block on the slot and the prism on the table, and
+//! the whole Table 1 task (graph → plan → setpoints).
 
 use std::hint::black_box;
 
@@ -50,6 +51,33 @@ fn bench(c: &mut Criterion) {
             black_box(graph.node_count())
         })
     });
+    // The small fixtures, seeded as the graph tests seed them (`small_fixture`).
+    let small = GraphOptions {
+        max_nodes: 300,
+        ..GraphOptions::default()
+    };
+    for (name, moving, fixed, seed) in [
+        (
+            "l_block_slot",
+            "l_block",
+            "slot",
+            Pose::translation(-0.1, -0.05, 0.0),
+        ),
+        (
+            "prism_table",
+            "prism",
+            "table",
+            Pose::translation(0.0, 0.0, 0.0),
+        ),
+    ] {
+        let scene = ContactScene::new(model(moving), model(fixed)).unwrap();
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let graph = generate(&scene, &[Seed::Pose(seed)], &small, &mut |_| {}).unwrap();
+                black_box(graph.node_count())
+            })
+        });
+    }
     g.finish();
 
     let mut p = c.benchmark_group("plan");
