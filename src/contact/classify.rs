@@ -55,12 +55,11 @@
 //! The penetration test of the scene is run as well ([`Classification::penetration`]): a pose
 //! with penetration has no CF in the paper's sense, but its touching set is still reported.
 
-use std::collections::HashMap;
 use std::fmt;
 
 use nalgebra::{Point3, Unit, Vector3};
 
-use crate::model::{FeatureId, Polyhedron};
+use crate::model::FeatureId;
 use crate::se3::Pose;
 
 use super::area::{edge_face_area, face_face_area};
@@ -68,8 +67,7 @@ use super::formation::ContactFormation;
 use super::penetration::Penetration;
 use super::principal::{PcKind, PrincipalContact};
 use super::scene::{
-    ContactScene, Placed, SceneError, check_pose, is_contact_edge, is_contact_vertex,
-    region_closure,
+    Closures, ContactScene, Placed, SceneError, check_pose, is_contact_edge, is_contact_vertex,
 };
 
 /// A degenerate kind of contact, outside the six supported principal-contact kinds.
@@ -229,7 +227,8 @@ pub fn touching_formation(
     let a = Placed::new(scene.moving(), pose);
     let b = Placed::new(scene.fixed(), &Pose::identity());
     let pairs = touching_pairs(&a, &b, scene.distance_tolerance(), scene.angle_tolerance());
-    let kept = reduce(scene.moving(), scene.fixed(), &pairs);
+    let (cl_a, cl_b) = scene.closures();
+    let kept = reduce(cl_a, cl_b, &pairs);
     let mut pcs = Vec::new();
     let mut degenerate = Vec::new();
     for t in kept {
@@ -451,24 +450,17 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
     out
 }
 
-/// The boundary-element rule (step 2 of the module docs).
-pub(crate) fn reduce(ma: &Polyhedron, mb: &Polyhedron, pairs: &[Touch]) -> Vec<Touch> {
-    let mut cl_a: HashMap<FeatureId, Vec<FeatureId>> = HashMap::new();
-    let mut cl_b: HashMap<FeatureId, Vec<FeatureId>> = HashMap::new();
-    for t in pairs {
-        cl_a.entry(t.moving)
-            .or_insert_with(|| region_closure(ma, t.moving));
-        cl_b.entry(t.fixed)
-            .or_insert_with(|| region_closure(mb, t.fixed));
-    }
+/// The boundary-element rule (step 2 of the module docs), with the scene's precomputed region
+/// closures of each body's features.
+pub(crate) fn reduce(cl_a: &Closures, cl_b: &Closures, pairs: &[Touch]) -> Vec<Touch> {
     pairs
         .iter()
         .filter(|p| {
             !pairs.iter().any(|q| {
                 q.moving.dimension() + q.fixed.dimension()
                     > p.moving.dimension() + p.fixed.dimension()
-                    && cl_a[&q.moving].contains(&p.moving)
-                    && cl_b[&q.fixed].contains(&p.fixed)
+                    && cl_a.of(q.moving).contains(&p.moving)
+                    && cl_b.of(q.fixed).contains(&p.fixed)
             })
         })
         .copied()
@@ -516,13 +508,13 @@ pub(crate) fn face_location(p: &Point3<f64>, body: &Placed, f: usize, tol: f64) 
     let n = body.normal[f];
     let (u, v) = basis(&n);
     let to2 = |q: &Point3<f64>| (q.coords.dot(&u), q.coords.dot(&v));
-    let pts: Vec<(f64, f64)> = body.face_points(f).iter().map(to2).collect();
+    let loop_ = body.model.faces()[f].vertices();
     let p2 = to2(p);
-    let k = pts.len();
+    let k = loop_.len();
     let mut near = f64::INFINITY;
     let mut inside = false;
     for i in 0..k {
-        let (a, b) = (pts[i], pts[(i + 1) % k]);
+        let (a, b) = (to2(&body.pos[loop_[i]]), to2(&body.pos[loop_[(i + 1) % k]]));
         near = near.min(segment_distance_2d(p2, a, b));
         if (a.1 > p2.1) != (b.1 > p2.1) {
             let x = a.0 + (p2.1 - a.1) / (b.1 - a.1) * (b.0 - a.0);
@@ -534,10 +526,14 @@ pub(crate) fn face_location(p: &Point3<f64>, body: &Placed, f: usize, tol: f64) 
     if !(inside || near <= tol) {
         return Location::Outside;
     }
-    let feature_near = body
-        .feature_boundary(f)
+    let feature_near = body.model.faces()[f]
+        .edges()
         .iter()
-        .map(|(a, b)| segment_distance_2d(p2, to2(a), to2(b)))
+        .filter(|&&e| is_contact_edge(body.model, e))
+        .map(|&e| {
+            let (a, b) = body.edge_points(e);
+            segment_distance_2d(p2, to2(&a), to2(&b))
+        })
         .fold(f64::INFINITY, f64::min);
     if feature_near <= tol {
         Location::Boundary

@@ -144,11 +144,44 @@ fn list(d: &[DegenerateContact]) -> String {
         .join(", ")
 }
 
+/// The [`region_closure`] of every feature of a model, computed once (the boundary-element
+/// rule asks for them at every classification).
+#[derive(Debug, Clone)]
+pub(crate) struct Closures {
+    faces: Vec<Vec<FeatureId>>,
+    edges: Vec<Vec<FeatureId>>,
+    vertices: Vec<Vec<FeatureId>>,
+}
+
+impl Closures {
+    fn new(m: &Polyhedron) -> Self {
+        let all = |n: usize, id: fn(usize) -> FeatureId| -> Vec<Vec<FeatureId>> {
+            (0..n).map(|i| region_closure(m, id(i))).collect()
+        };
+        Closures {
+            faces: all(m.faces().len(), FeatureId::Face),
+            edges: all(m.edges().len(), FeatureId::Edge),
+            vertices: all(m.vertices().len(), FeatureId::Vertex),
+        }
+    }
+
+    /// The region closure of `id` (empty for an id outside the model).
+    pub(crate) fn of(&self, id: FeatureId) -> &[FeatureId] {
+        let list = match id {
+            FeatureId::Face(i) => self.faces.get(i),
+            FeatureId::Edge(i) => self.edges.get(i),
+            FeatureId::Vertex(i) => self.vertices.get(i),
+        };
+        list.map_or(&[], |l| l.as_slice())
+    }
+}
+
 /// The moving object and the environment of a contact problem, prepared for pose queries.
 #[derive(Debug, Clone)]
 pub struct ContactScene {
     moving: Polyhedron,
     fixed: Polyhedron,
+    closures: (Closures, Closures),
     moving_solid: PenetrationSolid,
     fixed_solid: PenetrationSolid,
     tolerances: SceneTolerances,
@@ -198,6 +231,7 @@ impl ContactScene {
             1.0
         };
         Ok(ContactScene {
+            closures: (Closures::new(&moving), Closures::new(&fixed)),
             distance: tolerances.relative_distance * size,
             penetration: tolerances.relative_penetration * size,
             moving,
@@ -216,6 +250,11 @@ impl ContactScene {
     /// The environment B (environment frame).
     pub fn fixed(&self) -> &Polyhedron {
         &self.fixed
+    }
+
+    /// The region closures of the moving object's and the environment's features.
+    pub(crate) fn closures(&self) -> (&Closures, &Closures) {
+        (&self.closures.0, &self.closures.1)
     }
 
     /// The moving object's penetration solid.
@@ -323,16 +362,6 @@ impl<'a> Placed<'a> {
     /// Signed distance of `p` from face `f`'s plane (positive outside).
     pub fn plane_distance(&self, f: usize, p: &Point3<f64>) -> f64 {
         self.normal[f].dot(&p.coords) - self.offset[f]
-    }
-
-    /// The end points of the face's non-flat boundary edges.
-    pub fn feature_boundary(&self, f: usize) -> Vec<(Point3<f64>, Point3<f64>)> {
-        self.model.faces()[f]
-            .edges()
-            .iter()
-            .filter(|&&e| is_contact_edge(self.model, e))
-            .map(|&e| self.edge_points(e))
-            .collect()
     }
 
     /// Sum of the outward normals of the edge's two faces.
