@@ -175,8 +175,11 @@ impl ContactStateGraph {
 /// **What the graph is complete for.** Starting from the seeds' CFs, every CF reachable by a
 /// chain of relaxing motions — each relaxing up to `max_simultaneous_relaxations` PCs of the
 /// current CF at once, per the relaxation lattice of [`super::relaxation`] — is a node *if* the
-/// witness search finds a pose of it near the parent's witness. The search is sampling-based
-/// (seeded), so a CF whose set of poses near the parent witness is very small can be missed;
+/// witness search finds a pose of it near the parent's witness. The search tries systematic
+/// directions first (the shortest motion separating the parent's elementary contacts that the
+/// candidate does not keep, then the least-squares opening of its constraints), then seeded
+/// random tangent directions, so a CF whose set of poses near the parent witness is very small
+/// can still be missed;
 /// CFs not reachable from the seeds by relaxation (e.g. contacts on the far side of the
 /// environment) are not generated — give more seeds for them. CFs met on the way during a
 /// search (a motion that lands in a CF other than the one aimed at) are added with their
