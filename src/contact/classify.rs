@@ -356,6 +356,12 @@ impl FeatureBoxes {
 /// features' bounding boxes, each grown by `2·tol`, meet. Only such pairs reach the exact tests;
 /// the others cannot touch, so the answer is the same as testing every pair.
 pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Vec<Touch> {
+    touching_pairs_within(a, b, tol, angle, 2.0 * tol)
+}
+
+/// [`touching_pairs`] with the broad phase's box margin given (`f64::INFINITY` tests every
+/// pair).
+fn touching_pairs_within(a: &Placed, b: &Placed, tol: f64, angle: f64, margin: f64) -> Vec<Touch> {
     let mut out = Vec::new();
     let mut push = |m: FeatureId, f: FeatureId, class: TouchClass| {
         out.push(Touch {
@@ -364,7 +370,6 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
             class,
         })
     };
-    let margin = 2.0 * tol;
     let (boxes_a, boxes_b) = (FeatureBoxes::new(a), FeatureBoxes::new(b));
     // Features of each body near the other body at all.
     let (verts_a, edges_a, faces_a) = boxes_a.near(&boxes_b.all, margin);
@@ -883,6 +888,58 @@ mod tests {
         );
         let c = classify(&s, &x).unwrap();
         assert!(c.is_exactly(&on_floor), "{}", c.cf);
+    }
+
+    /// The broad phase only skips pairs that cannot touch: at poses with every kind of
+    /// contact (and random ones near the corner) the pairs are those of testing every pair.
+    #[test]
+    fn broad_phase_keeps_every_touching_pair() {
+        use rand::{Rng, SeedableRng};
+        let (s, cubes) = (scene(), two_cubes());
+        let t = 30f64.to_radians();
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians())
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians());
+        let mid = rot * Vector3::new(0.0, -H, -H);
+        let ee = Vector3::new(H, 0.0, H) - mid;
+        let mut poses: Vec<(&ContactScene, Pose)> = vec![
+            (&s, pose([H, H, H], UnitQuaternion::identity())),
+            (&s, pose([0.5, 0.5, H], UnitQuaternion::identity())),
+            (
+                &s,
+                pose(
+                    [0.5, 0.5, H * (t.cos() + t.sin())],
+                    UnitQuaternion::from_axis_angle(&Vector3::y_axis(), t),
+                ),
+            ),
+            (&s, on_a_vertex([0.5, 0.5, 0.0])),
+            (&cubes, pose([ee.x, ee.y, ee.z], rot)),
+            (&cubes, on_a_vertex([H, 0.0, H])),
+            (&cubes, on_a_vertex([H, H, H])),
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..200 {
+            let p: [f64; 3] = std::array::from_fn(|_| rng.random_range(0.1..0.3));
+            let axis = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let r = UnitQuaternion::from_scaled_axis(axis * 0.05);
+            poses.push((&s, pose(p, r)));
+        }
+        let mut touching = 0;
+        for (sc, x) in poses {
+            let a = Placed::new(sc.moving(), &x);
+            let b = Placed::new(sc.fixed(), &Pose::identity());
+            let (tol, angle) = (sc.distance_tolerance(), sc.angle_tolerance());
+            let fast = touching_pairs(&a, &b, tol, angle);
+            assert_eq!(
+                fast,
+                touching_pairs_within(&a, &b, tol, angle, f64::INFINITY)
+            );
+            touching += usize::from(!fast.is_empty());
+        }
+        assert!(touching >= 7, "the hand-made poses touch");
     }
 
     #[test]
