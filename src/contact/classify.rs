@@ -55,12 +55,11 @@
 //! The penetration test of the scene is run as well ([`Classification::penetration`]): a pose
 //! with penetration has no CF in the paper's sense, but its touching set is still reported.
 
-use std::collections::HashMap;
 use std::fmt;
 
 use nalgebra::{Point3, Unit, Vector3};
 
-use crate::model::{FeatureId, Polyhedron};
+use crate::model::FeatureId;
 use crate::se3::Pose;
 
 use super::area::{edge_face_area, face_face_area};
@@ -68,8 +67,7 @@ use super::formation::ContactFormation;
 use super::penetration::Penetration;
 use super::principal::{PcKind, PrincipalContact};
 use super::scene::{
-    ContactScene, Placed, SceneError, check_pose, is_contact_edge, is_contact_vertex,
-    region_closure,
+    Closures, ContactScene, Placed, SceneError, check_pose, is_contact_edge, is_contact_vertex,
 };
 
 /// A degenerate kind of contact, outside the six supported principal-contact kinds.
@@ -209,11 +207,28 @@ impl Classification {
 
 /// The CF at `pose` (see the module docs). Fails only on a non-finite pose.
 pub fn classify(scene: &ContactScene, pose: &Pose) -> Result<Classification, SceneError> {
+    let (cf, degenerate) = touching_formation(scene, pose)?;
+    Ok(Classification {
+        cf,
+        degenerate,
+        penetration: scene.penetration(pose),
+    })
+}
+
+/// Steps 1–3 of [`classify`] without the penetration test (which costs about as much as the
+/// rest): the PCs that hold at `pose` and the degenerate contacts (sorted). For callers that
+/// only need the penetration test when the CF is one they want. Fails only on a non-finite
+/// pose.
+pub fn touching_formation(
+    scene: &ContactScene,
+    pose: &Pose,
+) -> Result<(ContactFormation, Vec<DegenerateContact>), SceneError> {
     check_pose(pose)?;
     let a = Placed::new(scene.moving(), pose);
     let b = Placed::new(scene.fixed(), &Pose::identity());
     let pairs = touching_pairs(&a, &b, scene.distance_tolerance(), scene.angle_tolerance());
-    let kept = reduce(scene.moving(), scene.fixed(), &pairs);
+    let (cl_a, cl_b) = scene.closures();
+    let kept = reduce(cl_a, cl_b, &pairs);
     let mut pcs = Vec::new();
     let mut degenerate = Vec::new();
     for t in kept {
@@ -227,11 +242,7 @@ pub fn classify(scene: &ContactScene, pose: &Pose) -> Result<Classification, Sce
         }
     }
     degenerate.sort();
-    Ok(Classification {
-        cf: ContactFormation::new(pcs),
-        degenerate,
-        penetration: scene.penetration(pose),
-    })
+    Ok((ContactFormation::new(pcs), degenerate))
 }
 
 /// What a touching pair is.
@@ -249,9 +260,108 @@ pub(crate) struct Touch {
     pub class: TouchClass,
 }
 
+/// An axis-aligned box, for the broad phase of [`touching_pairs`].
+#[derive(Debug, Clone, Copy)]
+struct Aabb {
+    lo: Point3<f64>,
+    hi: Point3<f64>,
+}
+
+impl Aabb {
+    const EMPTY: Aabb = Aabb {
+        lo: Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+        hi: Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+    };
+
+    fn of(points: impl IntoIterator<Item = Point3<f64>>) -> Aabb {
+        points.into_iter().fold(Aabb::EMPTY, |b, p| Aabb {
+            lo: b.lo.inf(&p),
+            hi: b.hi.sup(&p),
+        })
+    }
+
+    /// Whether the boxes, each grown by `margin`, meet (a NaN coordinate meets everything, so
+    /// that the exact tests decide).
+    fn near(&self, o: &Aabb, margin: f64) -> bool {
+        (0..3).all(|k| {
+            !(self.lo[k] - margin > o.hi[k] + margin || o.lo[k] - margin > self.hi[k] + margin)
+        })
+    }
+}
+
+/// The bounding boxes of a placed body's contact vertices, contact edges and faces (`None` for
+/// the non-features, which are never tested), and of the whole body.
+struct FeatureBoxes {
+    vertices: Vec<Option<Aabb>>,
+    edges: Vec<Option<Aabb>>,
+    faces: Vec<Aabb>,
+    all: Aabb,
+}
+
+impl FeatureBoxes {
+    fn new(p: &Placed) -> Self {
+        let m = p.model;
+        let vertices: Vec<Option<Aabb>> = (0..m.vertices().len())
+            .map(|v| is_contact_vertex(m, v).then(|| Aabb::of([p.pos[v]])))
+            .collect();
+        let edges = (0..m.edges().len())
+            .map(|e| {
+                is_contact_edge(m, e).then(|| {
+                    let (a, b) = p.edge_points(e);
+                    Aabb::of([a, b])
+                })
+            })
+            .collect();
+        let faces = m
+            .faces()
+            .iter()
+            .map(|f| Aabb::of(f.vertices().iter().map(|&v| p.pos[v])))
+            .collect();
+        let all = Aabb::of(p.pos.iter().copied());
+        FeatureBoxes {
+            vertices,
+            edges,
+            faces,
+            all,
+        }
+    }
+
+    /// The features whose boxes come within `margin` of `other` (indices; non-features left
+    /// out).
+    fn near(&self, other: &Aabb, margin: f64) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
+        let pick = |boxes: &[Option<Aabb>]| -> Vec<usize> {
+            boxes
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| b.is_some_and(|b| b.near(other, margin)))
+                .map(|(i, _)| i)
+                .collect()
+        };
+        let faces = self
+            .faces
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.near(other, margin))
+            .map(|(i, _)| i)
+            .collect();
+        (pick(&self.vertices), pick(&self.edges), faces)
+    }
+}
+
 /// All pairs touching through their interiors (step 1 of the module docs).
+///
+/// **Broad phase.** Every touching relation puts a point of one feature within `tol` of the
+/// other feature (a vertex within `tol` of a plane and inside the face's polygon or within
+/// `tol` of its boundary, an edge piece inside a face, two segments within `tol`, …), so the two
+/// features' bounding boxes, each grown by `2·tol`, meet. Only such pairs reach the exact tests;
+/// the others cannot touch, so the answer is the same as testing every pair.
 pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Vec<Touch> {
-    let (ma, mb) = (a.model, b.model);
+    touching_pairs_within(a, b, tol, angle, 2.0 * tol)
+}
+
+/// [`touching_pairs`] with the broad phase's box margin given (`f64::INFINITY` tests every
+/// pair).
+fn touching_pairs_within(a: &Placed, b: &Placed, tol: f64, angle: f64, margin: f64) -> Vec<Touch> {
     let mut out = Vec::new();
     let mut push = |m: FeatureId, f: FeatureId, class: TouchClass| {
         out.push(Touch {
@@ -260,30 +370,25 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
             class,
         })
     };
-    let verts_a: Vec<usize> = (0..ma.vertices().len())
-        .filter(|&v| is_contact_vertex(ma, v))
-        .collect();
-    let verts_b: Vec<usize> = (0..mb.vertices().len())
-        .filter(|&v| is_contact_vertex(mb, v))
-        .collect();
-    let edges_a: Vec<usize> = (0..ma.edges().len())
-        .filter(|&e| is_contact_edge(ma, e))
-        .collect();
-    let edges_b: Vec<usize> = (0..mb.edges().len())
-        .filter(|&e| is_contact_edge(mb, e))
-        .collect();
+    let (boxes_a, boxes_b) = (FeatureBoxes::new(a), FeatureBoxes::new(b));
+    // Features of each body near the other body at all.
+    let (verts_a, edges_a, faces_a) = boxes_a.near(&boxes_b.all, margin);
+    let (verts_b, edges_b, faces_b) = boxes_b.near(&boxes_a.all, margin);
+    let vb = |v: usize, bx: &FeatureBoxes| bx.vertices[v].unwrap_or(Aabb::EMPTY);
+    let eb = |e: usize, bx: &FeatureBoxes| bx.edges[e].unwrap_or(Aabb::EMPTY);
     use DegenerateKind as D;
     use FeatureId::{Edge, Face, Vertex};
     use TouchClass::{Degenerate, Pc};
     for &v in &verts_a {
         let p = a.pos[v];
-        for g in 0..mb.faces().len() {
-            if vertex_on_face(&p, b, g, tol).is_ok() {
+        let bv = vb(v, &boxes_a);
+        for &g in &faces_b {
+            if bv.near(&boxes_b.faces[g], margin) && vertex_on_face(&p, b, g, tol).is_ok() {
                 push(Vertex(v), Face(g), Pc(PcKind::VertexFace));
             }
         }
         for &e in &edges_b {
-            if vertex_on_edge(&p, b.edge_points(e), tol) {
+            if bv.near(&eb(e, &boxes_b), margin) && vertex_on_edge(&p, b.edge_points(e), tol) {
                 push(Vertex(v), Edge(e), Degenerate(D::VertexEdge));
             }
         }
@@ -295,46 +400,54 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
     }
     for &q in &verts_b {
         let p = b.pos[q];
-        for f in 0..ma.faces().len() {
-            if vertex_on_face(&p, a, f, tol).is_ok() {
+        let bq = vb(q, &boxes_b);
+        for &f in &faces_a {
+            if bq.near(&boxes_a.faces[f], margin) && vertex_on_face(&p, a, f, tol).is_ok() {
                 push(Face(f), Vertex(q), Pc(PcKind::FaceVertex));
             }
         }
         for &e in &edges_a {
-            if vertex_on_edge(&p, a.edge_points(e), tol) {
+            if bq.near(&eb(e, &boxes_a), margin) && vertex_on_edge(&p, a.edge_points(e), tol) {
                 push(Edge(e), Vertex(q), Degenerate(D::EdgeVertex));
             }
         }
     }
     for &ea in &edges_a {
         let sa = a.edge_points(ea);
-        for g in 0..mb.faces().len() {
-            if edge_on_face(sa, b, g, tol).is_ok() {
+        let ba = eb(ea, &boxes_a);
+        for &g in &faces_b {
+            if ba.near(&boxes_b.faces[g], margin) && edge_on_face(sa, b, g, tol).is_ok() {
                 push(Edge(ea), Face(g), Pc(PcKind::EdgeFace));
             }
         }
-        for &eb in &edges_b {
-            let sb = b.edge_points(eb);
+        for &e in &edges_b {
+            if !ba.near(&eb(e, &boxes_b), margin) {
+                continue;
+            }
+            let sb = b.edge_points(e);
             match edge_edge(sa, sb, tol, angle) {
-                Ok(()) => push(Edge(ea), Edge(eb), Pc(PcKind::EdgeEdge)),
+                Ok(()) => push(Edge(ea), Edge(e), Pc(PcKind::EdgeEdge)),
                 Err(PcFailure::ParallelEdges) if parallel_edges_touch(sa, sb, tol) => {
-                    push(Edge(ea), Edge(eb), Degenerate(D::ParallelEdges))
+                    push(Edge(ea), Edge(e), Degenerate(D::ParallelEdges))
                 }
                 Err(_) => {}
             }
         }
     }
-    for &eb in &edges_b {
-        let sb = b.edge_points(eb);
-        for f in 0..ma.faces().len() {
-            if edge_on_face(sb, a, f, tol).is_ok() {
-                push(Face(f), Edge(eb), Pc(PcKind::FaceEdge));
+    for &e in &edges_b {
+        let sb = b.edge_points(e);
+        let be = eb(e, &boxes_b);
+        for &f in &faces_a {
+            if be.near(&boxes_a.faces[f], margin) && edge_on_face(sb, a, f, tol).is_ok() {
+                push(Face(f), Edge(e), Pc(PcKind::FaceEdge));
             }
         }
     }
-    for f in 0..ma.faces().len() {
-        for g in 0..mb.faces().len() {
-            if face_on_face(a, f, b, g, tol).is_ok() {
+    for &f in &faces_a {
+        for &g in &faces_b {
+            if boxes_a.faces[f].near(&boxes_b.faces[g], margin)
+                && face_on_face(a, f, b, g, tol).is_ok()
+            {
                 push(Face(f), Face(g), Pc(PcKind::FaceFace));
             }
         }
@@ -342,24 +455,17 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
     out
 }
 
-/// The boundary-element rule (step 2 of the module docs).
-pub(crate) fn reduce(ma: &Polyhedron, mb: &Polyhedron, pairs: &[Touch]) -> Vec<Touch> {
-    let mut cl_a: HashMap<FeatureId, Vec<FeatureId>> = HashMap::new();
-    let mut cl_b: HashMap<FeatureId, Vec<FeatureId>> = HashMap::new();
-    for t in pairs {
-        cl_a.entry(t.moving)
-            .or_insert_with(|| region_closure(ma, t.moving));
-        cl_b.entry(t.fixed)
-            .or_insert_with(|| region_closure(mb, t.fixed));
-    }
+/// The boundary-element rule (step 2 of the module docs), with the scene's precomputed region
+/// closures of each body's features.
+pub(crate) fn reduce(cl_a: &Closures, cl_b: &Closures, pairs: &[Touch]) -> Vec<Touch> {
     pairs
         .iter()
         .filter(|p| {
             !pairs.iter().any(|q| {
                 q.moving.dimension() + q.fixed.dimension()
                     > p.moving.dimension() + p.fixed.dimension()
-                    && cl_a[&q.moving].contains(&p.moving)
-                    && cl_b[&q.fixed].contains(&p.fixed)
+                    && cl_a.of(q.moving).contains(&p.moving)
+                    && cl_b.of(q.fixed).contains(&p.fixed)
             })
         })
         .copied()
@@ -407,13 +513,13 @@ pub(crate) fn face_location(p: &Point3<f64>, body: &Placed, f: usize, tol: f64) 
     let n = body.normal[f];
     let (u, v) = basis(&n);
     let to2 = |q: &Point3<f64>| (q.coords.dot(&u), q.coords.dot(&v));
-    let pts: Vec<(f64, f64)> = body.face_points(f).iter().map(to2).collect();
+    let loop_ = body.model.faces()[f].vertices();
     let p2 = to2(p);
-    let k = pts.len();
+    let k = loop_.len();
     let mut near = f64::INFINITY;
     let mut inside = false;
     for i in 0..k {
-        let (a, b) = (pts[i], pts[(i + 1) % k]);
+        let (a, b) = (to2(&body.pos[loop_[i]]), to2(&body.pos[loop_[(i + 1) % k]]));
         near = near.min(segment_distance_2d(p2, a, b));
         if (a.1 > p2.1) != (b.1 > p2.1) {
             let x = a.0 + (p2.1 - a.1) / (b.1 - a.1) * (b.0 - a.0);
@@ -425,10 +531,14 @@ pub(crate) fn face_location(p: &Point3<f64>, body: &Placed, f: usize, tol: f64) 
     if !(inside || near <= tol) {
         return Location::Outside;
     }
-    let feature_near = body
-        .feature_boundary(f)
+    let feature_near = body.model.faces()[f]
+        .edges()
         .iter()
-        .map(|(a, b)| segment_distance_2d(p2, to2(a), to2(b)))
+        .filter(|&&e| is_contact_edge(body.model, e))
+        .map(|&e| {
+            let (a, b) = body.edge_points(e);
+            segment_distance_2d(p2, to2(&a), to2(&b))
+        })
         .fold(f64::INFINITY, f64::min);
     if feature_near <= tol {
         Location::Boundary
@@ -778,6 +888,58 @@ mod tests {
         );
         let c = classify(&s, &x).unwrap();
         assert!(c.is_exactly(&on_floor), "{}", c.cf);
+    }
+
+    /// The broad phase only skips pairs that cannot touch: at poses with every kind of
+    /// contact (and random ones near the corner) the pairs are those of testing every pair.
+    #[test]
+    fn broad_phase_keeps_every_touching_pair() {
+        use rand::{Rng, SeedableRng};
+        let (s, cubes) = (scene(), two_cubes());
+        let t = 30f64.to_radians();
+        let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians())
+            * UnitQuaternion::from_axis_angle(&Vector3::x_axis(), 45f64.to_radians());
+        let mid = rot * Vector3::new(0.0, -H, -H);
+        let ee = Vector3::new(H, 0.0, H) - mid;
+        let mut poses: Vec<(&ContactScene, Pose)> = vec![
+            (&s, pose([H, H, H], UnitQuaternion::identity())),
+            (&s, pose([0.5, 0.5, H], UnitQuaternion::identity())),
+            (
+                &s,
+                pose(
+                    [0.5, 0.5, H * (t.cos() + t.sin())],
+                    UnitQuaternion::from_axis_angle(&Vector3::y_axis(), t),
+                ),
+            ),
+            (&s, on_a_vertex([0.5, 0.5, 0.0])),
+            (&cubes, pose([ee.x, ee.y, ee.z], rot)),
+            (&cubes, on_a_vertex([H, 0.0, H])),
+            (&cubes, on_a_vertex([H, H, H])),
+        ];
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for _ in 0..200 {
+            let p: [f64; 3] = std::array::from_fn(|_| rng.random_range(0.1..0.3));
+            let axis = Vector3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let r = UnitQuaternion::from_scaled_axis(axis * 0.05);
+            poses.push((&s, pose(p, r)));
+        }
+        let mut touching = 0;
+        for (sc, x) in poses {
+            let a = Placed::new(sc.moving(), &x);
+            let b = Placed::new(sc.fixed(), &Pose::identity());
+            let (tol, angle) = (sc.distance_tolerance(), sc.angle_tolerance());
+            let fast = touching_pairs(&a, &b, tol, angle);
+            assert_eq!(
+                fast,
+                touching_pairs_within(&a, &b, tol, angle, f64::INFINITY)
+            );
+            touching += usize::from(!fast.is_empty());
+        }
+        assert!(touching >= 7, "the hand-made poses touch");
     }
 
     #[test]

@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::ContactOracle;
 use super::relaxation::candidates;
 use super::witness::{SearchOptions, Transition, find_witness, relax_into};
-use crate::contact::{Constraints, ContactFormation};
+use crate::contact::{Constraints, ContactFormation, ElementaryContact};
 use crate::se3::Pose;
 
 /// Where generation starts: a locally most constrained CF, given by a pose or by name.
@@ -175,8 +175,11 @@ impl ContactStateGraph {
 /// **What the graph is complete for.** Starting from the seeds' CFs, every CF reachable by a
 /// chain of relaxing motions — each relaxing up to `max_simultaneous_relaxations` PCs of the
 /// current CF at once, per the relaxation lattice of [`super::relaxation`] — is a node *if* the
-/// witness search finds a pose of it near the parent's witness. The search is sampling-based
-/// (seeded), so a CF whose set of poses near the parent witness is very small can be missed;
+/// witness search finds a pose of it near the parent's witness. The search tries systematic
+/// directions first (the shortest motion separating the parent's elementary contacts that the
+/// candidate does not keep, then the least-squares opening of its constraints), then seeded
+/// random tangent directions, so a CF whose set of poses near the parent witness is very small
+/// can still be missed;
 /// CFs not reachable from the seeds by relaxation (e.g. contacts on the far side of the
 /// environment) are not generated — give more seeds for them. CFs met on the way during a
 /// search (a motion that lands in a CF other than the one aimed at) are added with their
@@ -244,7 +247,19 @@ pub fn generate(
 
     'explore: while let Some(n) = queue.pop_front() {
         let (cf, witness) = (g.graph[n].cf.clone(), g.graph[n].witness);
-        let list = candidates(&cf, oracle, &witness, options.max_simultaneous_relaxations);
+        let by_pc = oracle.elementary_contacts(&cf, &witness);
+        let list = candidates(
+            &cf,
+            oracle,
+            &witness,
+            by_pc.as_deref(),
+            options.max_simultaneous_relaxations,
+        );
+        let ecs: Vec<ElementaryContact> = by_pc
+            .iter()
+            .flatten()
+            .flat_map(|(_, list)| list.iter().copied())
+            .collect();
         for (k, target) in list.iter().enumerate() {
             if g.graph.node_count() >= options.max_nodes
                 || started.elapsed() >= options.max_duration
@@ -275,9 +290,11 @@ pub fn generate(
                 oracle,
                 &cf,
                 &witness,
+                &ecs,
                 target,
                 &mut rng,
                 &search,
+                &|c| g.index.get(c).is_some_and(|&m| g.graph.contains_edge(n, m)),
                 &mut others,
             );
             for t in found.into_iter().chain(others) {

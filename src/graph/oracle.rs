@@ -1,8 +1,6 @@
 //! [`ContactOracle`]: what graph generation needs to know about the two bodies.
 
-use nalgebra::Point3;
-
-use crate::contact::{ContactFormation, PrincipalContact};
+use crate::contact::{ContactFormation, ElementaryContact, PrincipalContact};
 use crate::model::Polyhedron;
 use crate::se3::Pose;
 
@@ -22,19 +20,32 @@ pub trait ContactOracle {
     /// degenerate (vertex-vertex, vertex-edge, edge-vertex), i.e. the pose is no CF's.
     fn classify(&self, pose: &Pose) -> Option<ContactFormation>;
 
+    /// [`classify`](Self::classify), when the CF is one that `wanted` accepts; `None` otherwise.
+    /// An oracle may skip its costly checks (the penetration test) for an unwanted CF; the
+    /// answer is the same as filtering [`classify`](Self::classify).
+    fn classify_where(
+        &self,
+        pose: &Pose,
+        wanted: &dyn Fn(&ContactFormation) -> bool,
+    ) -> Option<ContactFormation> {
+        self.classify(pose).filter(|cf| wanted(cf))
+    }
+
     /// A length that sets the scale of motions (m): the moving object's size by default.
     fn length(&self) -> f64 {
         self.moving().size()
     }
 
-    /// The boundary points of the contacting area of each PC of `cf` at `pose` (the points of
-    /// its elementary contacts), environment frame; `None` when they cannot be computed.
-    /// Generation uses them to keep only relaxations whose features touch at the pose.
-    fn contact_points(
+    /// The elementary contacts of each PC of `cf` at `pose` (one per boundary point of its
+    /// contacting area, with the normal from the environment towards the object), environment
+    /// frame; `None` when they cannot be computed. Generation uses the points to keep only
+    /// relaxations whose features touch at the pose, and the points with their normals to find
+    /// the motions that open a chosen set of contacts (first-order separation `n·v(c) > 0`).
+    fn elementary_contacts(
         &self,
         cf: &ContactFormation,
         pose: &Pose,
-    ) -> Option<Vec<(PrincipalContact, Vec<Point3<f64>>)>>;
+    ) -> Option<Vec<(PrincipalContact, Vec<ElementaryContact>)>>;
 }
 
 /// The contact model answers the oracle's questions: a pose's CF is its classification when
@@ -53,17 +64,22 @@ impl ContactOracle for crate::contact::ContactScene {
         (!c.is_degenerate() && !c.penetrates()).then_some(c.cf)
     }
 
-    fn contact_points(
+    /// The touching CF first; the penetration test only for a wanted, regular one.
+    fn classify_where(
+        &self,
+        pose: &Pose,
+        wanted: &dyn Fn(&ContactFormation) -> bool,
+    ) -> Option<ContactFormation> {
+        let (cf, degenerate) = crate::contact::touching_formation(self, pose).ok()?;
+        (degenerate.is_empty() && wanted(&cf) && !self.penetration(pose).penetrates).then_some(cf)
+    }
+
+    fn elementary_contacts(
         &self,
         cf: &ContactFormation,
         pose: &Pose,
-    ) -> Option<Vec<(PrincipalContact, Vec<Point3<f64>>)>> {
+    ) -> Option<Vec<(PrincipalContact, Vec<ElementaryContact>)>> {
         let areas = crate::contact::contact_areas(self, cf, pose).ok()?;
-        Some(
-            areas
-                .into_iter()
-                .map(|(pc, area)| (pc, area.ecs.iter().map(|ec| ec.point).collect()))
-                .collect(),
-        )
+        Some(areas.into_iter().map(|(pc, area)| (pc, area.ecs)).collect())
     }
 }
