@@ -7,7 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::manifold::{StepLimits, plan_in_cf};
+use super::manifold::{EndDirections, InCfFailure, StepLimits, plan_in_cf, shortcut};
 use super::sequence::cf_sequence;
 use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
@@ -24,6 +24,13 @@ pub struct PlannerOptions {
     pub time_budget: Duration,
     /// Samples of the PRM within one CF when the straight connection fails.
     pub prm_samples: usize,
+    /// Shortcut attempts per motion within a CF ([`shortcut`]); 0 turns shortcutting off.
+    pub shortcut_iterations: usize,
+    /// Distance (m; translation + object size · rotation) between the last pose before a
+    /// new contact and the first pose with it: the §6.2 robustness bound of the transition,
+    /// and the gap the executor closes under force control (DESIGN §12). Capped by the step
+    /// limits; the graph's evidence spacing when smaller.
+    pub approach_gap: f64,
 }
 
 impl Default for PlannerOptions {
@@ -33,6 +40,8 @@ impl Default for PlannerOptions {
             seed: 0,
             time_budget: Duration::from_secs(30),
             prm_samples: 200,
+            shortcut_iterations: 100,
+            approach_gap: 0.003,
         }
     }
 }
@@ -77,15 +86,49 @@ pub enum PlanError {
         /// To.
         to: String,
     },
-    /// No compliant motion within a CF was found in the budget.
+    /// The PRM used all its samples without a compliant motion within a CF.
     #[error(
-        "no compliant motion found within contact formation {cf} in the time budget; raise \
-         the budget or the PRM sample count"
+        "no compliant motion found within contact formation {cf} with {samples} PRM samples; \
+         raise the PRM sample count"
     )]
     NoMotionInCf {
         /// The CF's label.
         cf: String,
+        /// The PRM's sample count.
+        samples: usize,
     },
+    /// The time budget ran out before the path was complete.
+    #[error(
+        "no compliant path found within the time budget of {budget_s} s (stopped while \
+         planning the motion within contact formation {cf}, {done} of {total} CFs done); \
+         raise the time budget"
+    )]
+    OutOfTime {
+        /// The budget (s).
+        budget_s: f64,
+        /// The label of the CF being planned.
+        cf: String,
+        /// CFs of the sequence whose motion was complete.
+        done: usize,
+        /// CFs in the sequence.
+        total: usize,
+    },
+    /// A CF's constraint equations cannot be built.
+    #[error("the constraints of contact formation {cf} cannot be built")]
+    BadConstraints {
+        /// The CF's label.
+        cf: String,
+    },
+}
+
+/// Progress of [`plan`]: reported once the CF sequence is known (`done = 0`) and after the
+/// motion within each CF of it is planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlanProgress {
+    /// CFs of the sequence whose motion is planned.
+    pub done: usize,
+    /// CFs in the sequence.
+    pub total: usize,
 }
 
 /// The §6.2 robustness bound of a transition: the distance between the last pose of the less
@@ -126,10 +169,18 @@ impl CompliantPath {
 
 /// Plans a compliant path from `start` through `vias` (in order) to `goal` over `graph`.
 ///
-/// Starts at `start_pose` (checked to be in `start`) or the start CF's witness; ends at
-/// `goal_pose` if given, else at the first pose reached in the goal CF. Transitions between
-/// consecutive CFs follow the adjacency evidence of the graph's arcs; motions within a CF come
-/// from [`plan_in_cf`].
+/// The CF sequence comes from [`cf_sequence`] (cheapest under the one-new-contact-at-a-time
+/// transition cost). The path starts at `start_pose` (checked to be in `start`) or the start
+/// CF's witness and ends at `goal_pose` if given, else at the first pose reached in the goal
+/// CF. Transitions between consecutive CFs follow the adjacency evidence of the graph's arcs;
+/// motions within a CF come from [`plan_in_cf`] and are then shortened by [`shortcut`]
+/// (`options.shortcut_iterations`). A transition into a more constrained CF is entered from
+/// a pose `options.approach_gap` away from the first pose of the new CF (§6.2: the
+/// geometric uncertainty the execution tolerates is that distance; DESIGN §12: the new contact
+/// is approached under force control, so the gap should be a few millimetres).
+///
+/// `progress` hears a [`PlanProgress`] once the sequence is known and after each CF's motion.
+/// The whole call keeps to `options.time_budget` ([`PlanError::OutOfTime`]).
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     oracle: &dyn ContactOracle,
@@ -140,6 +191,7 @@ pub fn plan(
     start_pose: Option<&Pose>,
     goal_pose: Option<&Pose>,
     options: &PlannerOptions,
+    progress: &mut dyn FnMut(PlanProgress),
 ) -> Result<CompliantPath, PlanError> {
     let deadline = Instant::now() + options.time_budget;
     let label = |cf: &ContactFormation| cf.label(oracle.moving(), oracle.fixed());
@@ -156,7 +208,15 @@ pub fn plan(
         .map(|(i, v)| lookup(format!("via {}", i + 1), v))
         .collect::<Result<Vec<_>, _>>()?;
     let g_node = lookup("goal".into(), goal)?;
-    let nodes = cf_sequence(graph, s, &via_nodes, g_node).map_err(|leg| {
+    let nodes = cf_sequence(
+        graph,
+        oracle.moving(),
+        oracle.fixed(),
+        s,
+        &via_nodes,
+        g_node,
+    )
+    .map_err(|leg| {
         let stops: Vec<&ContactFormation> = std::iter::once(start)
             .chain(vias.iter())
             .chain(std::iter::once(goal))
@@ -168,6 +228,8 @@ pub fn plan(
     })?;
     let g = graph.graph();
     let sequence: Vec<ContactFormation> = nodes.iter().map(|&n| g[n].cf.clone()).collect();
+    let total = sequence.len();
+    progress(PlanProgress { done: 0, total });
 
     let check_pose = |role: &'static str, x: &Pose, cf: &ContactFormation| {
         let found = oracle.classify(x);
@@ -193,8 +255,65 @@ pub fn plan(
     }
 
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+    // A separate stream for shortcutting, so turning it off leaves the PRM's samples alone.
+    let mut shortcut_rng = ChaCha8Rng::seed_from_u64(options.seed);
+    shortcut_rng.set_stream(1);
+    let out_of_time = |j: usize| PlanError::OutOfTime {
+        budget_s: options.time_budget.as_secs_f64(),
+        cf: label(&sequence[j]),
+        done: j,
+        total,
+    };
+    let in_cf = |j: usize, e: InCfFailure| match e {
+        InCfFailure::Deadline => out_of_time(j),
+        InCfFailure::Exhausted => PlanError::NoMotionInCf {
+            cf: label(&sequence[j]),
+            samples: options.prm_samples,
+        },
+        InCfFailure::Constraints => PlanError::BadConstraints {
+            cf: label(&sequence[j]),
+        },
+    };
     let mut poses = vec![current];
     let mut cf_of_pose = vec![0];
+    // The departure direction at `current`: continuing the transition that entered the CF.
+    let mut leave: Option<crate::se3::Vector6> = None;
+    let mut motion_within = |j: usize,
+                             from: &Pose,
+                             to: &Pose,
+                             ends: &EndDirections,
+                             rng: &mut ChaCha8Rng,
+                             shortcut_rng: &mut ChaCha8Rng|
+     -> Result<Vec<Pose>, PlanError> {
+        if Instant::now() >= deadline {
+            return Err(out_of_time(j));
+        }
+        let within = plan_in_cf(
+            oracle,
+            &sequence[j],
+            from,
+            to,
+            ends,
+            &options.steps,
+            options.prm_samples,
+            rng,
+            deadline,
+        )
+        .map_err(|e| in_cf(j, e))?;
+        let mut with_start = vec![*from];
+        with_start.extend(within);
+        let short = shortcut(
+            oracle,
+            &sequence[j],
+            with_start,
+            &options.steps,
+            options.shortcut_iterations,
+            shortcut_rng,
+            deadline,
+        );
+        progress(PlanProgress { done: j + 1, total });
+        Ok(short[1..].to_vec())
+    };
     for j in 0..nodes.len() - 1 {
         let (a, b) = (nodes[j], nodes[j + 1]);
         let edge = g.find_edge(a, b).ok_or_else(|| PlanError::NoTransition {
@@ -207,30 +326,44 @@ pub fn plan(
             .iter()
             .filter_map(|p| p.to_pose().ok())
             .collect();
+        if evidence.is_empty() {
+            return Err(PlanError::NoTransition {
+                from: label(&sequence[j]),
+                to: label(&sequence[j + 1]),
+            });
+        }
         if oracle.classify(&evidence[0]).as_ref() != Some(&sequence[j]) {
             evidence.reverse();
         }
-        let entry = evidence[0];
-        let within = plan_in_cf(
-            oracle,
-            &sequence[j],
-            &current,
-            &entry,
-            &options.steps,
-            options.prm_samples,
-            &mut rng,
-            deadline,
-        )
-        .ok_or_else(|| PlanError::NoMotionInCf {
-            cf: label(&sequence[j]),
-        })?;
+        // `k`: the first evidence pose in CF_{j+1}.
+        let k = evidence
+            .iter()
+            .position(|x| oracle.classify(x).as_ref() == Some(&sequence[j + 1]))
+            .unwrap_or(evidence.len())
+            .max(1);
+        let more_constrained = g[b].dim_twist < g[a].dim_twist;
+        let mut transition: Vec<Pose> = evidence.clone();
+        if more_constrained
+            && k < evidence.len()
+            && let Some(x) = approach_pose(oracle, &sequence[j], &evidence, k, options)
+        {
+            transition = std::iter::once(x)
+                .chain(evidence[k..].iter().copied())
+                .collect();
+        }
+        let entry = transition[0];
+        let retreat = transition
+            .get(1)
+            .and_then(|next| EndDirections::twist(next, &entry));
+        let ends = EndDirections { leave, retreat };
+        let within = motion_within(j, &current, &entry, &ends, &mut rng, &mut shortcut_rng)?;
         for x in within {
             if pose_distance(&x, poses.last().unwrap()) != (0.0, 0.0) {
                 poses.push(x);
                 cf_of_pose.push(j);
             }
         }
-        for x in &evidence[1..] {
+        for x in &transition[1..] {
             let class = if oracle.classify(x).as_ref() == Some(&sequence[j]) {
                 j
             } else {
@@ -239,25 +372,24 @@ pub fn plan(
             poses.push(*x);
             cf_of_pose.push(class);
         }
-        current = *evidence.last().unwrap();
+        current = *transition.last().unwrap();
+        leave = (transition.len() >= 2)
+            .then(|| EndDirections::twist(&transition[transition.len() - 2], &current))
+            .flatten();
     }
+    let last = sequence.len() - 1;
     if let Some(goal_x) = goal_pose {
-        let last = sequence.len() - 1;
-        let within = plan_in_cf(
-            oracle,
-            goal,
-            &current,
-            goal_x,
-            &options.steps,
-            options.prm_samples,
-            &mut rng,
-            deadline,
-        )
-        .ok_or_else(|| PlanError::NoMotionInCf { cf: label(goal) })?;
+        let ends = EndDirections {
+            leave,
+            retreat: None,
+        };
+        let within = motion_within(last, &current, goal_x, &ends, &mut rng, &mut shortcut_rng)?;
         for x in within {
             poses.push(x);
             cf_of_pose.push(last);
         }
+    } else {
+        progress(PlanProgress { done: total, total });
     }
 
     let mut bounds = Vec::new();
@@ -280,4 +412,51 @@ pub fn plan(
         cf_of_pose,
         bounds,
     })
+}
+
+/// The last pose in the less constrained CF `cf` before the transition evidence enters the
+/// more constrained one at `evidence[k]`: the evidence's separating motion
+/// `evidence[k] → evidence[k − 1]` continued (and projected onto `cf`) until the pose is
+/// `options.approach_gap` (translation + size · rotation) from `evidence[k]`, or as far
+/// as it stays in `cf` and one step (Δtrans, Δrot) from `evidence[k]`. `None` when not even
+/// `evidence[k − 1]` qualifies.
+fn approach_pose(
+    oracle: &dyn ContactOracle,
+    cf: &ContactFormation,
+    evidence: &[Pose],
+    k: usize,
+    options: &PlannerOptions,
+) -> Option<Pose> {
+    let contact = evidence[k];
+    let dir = EndDirections::twist(&contact, &evidence[k - 1])?;
+    let constraints = crate::contact::Constraints::new(cf, oracle.moving(), oracle.fixed()).ok()?;
+    let length = oracle.length();
+    let metric = |x: &Pose| {
+        let (dp, dr) = pose_distance(x, &contact);
+        dp + length * dr
+    };
+    let unit = metric(&evidence[k - 1]);
+    if unit <= 0.0 {
+        return None;
+    }
+    let ok =
+        |x: &Pose| options.steps.admits(x, &contact) && oracle.classify(x).as_ref() == Some(cf);
+    // Shrink the gap until the pose is valid; fall back to the evidence pose itself.
+    let mut s = (options.approach_gap / unit).max(1.0);
+    while s > 1.0 {
+        let raw = contact * crate::se3::exp(&(dir * s));
+        if let Ok(p) = crate::contact::project(
+            &constraints,
+            &raw,
+            &crate::contact::ProjectionOptions::default(),
+        ) && ok(&p.pose)
+        {
+            return Some(p.pose);
+        }
+        s = (s * 0.7).max(1.0);
+        if s == 1.0 {
+            break;
+        }
+    }
+    ok(&evidence[k - 1]).then_some(evidence[k - 1])
 }

@@ -95,23 +95,117 @@ pub fn connect(
     None
 }
 
+/// Why [`plan_in_cf`] found no motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InCfFailure {
+    /// The deadline passed first.
+    Deadline,
+    /// All PRM samples were used without joining the two poses.
+    Exhausted,
+    /// The CF's constraints cannot be built (e.g. parallel edges of an edge-edge PC).
+    Constraints,
+}
+
+/// How the motion within a CF continues the transitions at its ends: the body twist (per
+/// unit, in the frame of the pose) that carries `a` further away from the CF it was entered
+/// from, and the one that carries `b` away from the CF the motion leaves to. Either may be
+/// `None` (the path's start or goal pose).
+///
+/// In free space these are the directions in which the graph's transition evidence separated
+/// the bodies; following them first gives the roadmap poses with clearance, which is what
+/// makes a narrow passage at either end (an arm of the L-block in its 1 mm-clearance groove)
+/// reachable: the PRM's samples around the geodesic almost never land inside it.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EndDirections {
+    /// Departure direction at `a`.
+    pub leave: Option<Vector6>,
+    /// Retreat direction at `b` (the reverse of the final approach).
+    pub retreat: Option<Vector6>,
+}
+
+impl EndDirections {
+    /// The body twist from `from` to `to` (`log(from⁻¹ to)`), or `None` when they coincide.
+    pub fn twist(from: &Pose, to: &Pose) -> Option<Vector6> {
+        let xi = se3::log(&(from.inverse() * to));
+        (xi.norm() > 1e-12).then_some(xi)
+    }
+}
+
+/// The poses reached from `from` by repeating the body twist `dir` (scaled to a step within
+/// the limits), each projected onto the CF and classified as it, until one is not or the
+/// travelled distance (translation + `length` · rotation) reaches `max_travel`.
+#[allow(clippy::too_many_arguments)]
+fn extend(
+    oracle: &dyn ContactOracle,
+    constraints: &Constraints,
+    cf: &ContactFormation,
+    from: &Pose,
+    dir: &Vector6,
+    limits: &StepLimits,
+    length: f64,
+    max_travel: f64,
+) -> Vec<Pose> {
+    let (v, w) = (dir.fixed_rows::<3>(0).norm(), dir.fixed_rows::<3>(3).norm());
+    let scale = 0.9
+        * (if v > 1e-12 {
+            limits.translation / v
+        } else {
+            f64::INFINITY
+        })
+        .min(if w > 1e-12 {
+            limits.rotation / w
+        } else {
+            f64::INFINITY
+        });
+    if !scale.is_finite() {
+        return Vec::new();
+    }
+    let step = se3::exp(&(dir * scale));
+    let mut out = Vec::new();
+    let mut x = *from;
+    let mut travelled = 0.0;
+    while travelled < max_travel {
+        let Ok(p) = project(constraints, &(x * step), &ProjectionOptions::default()) else {
+            break;
+        };
+        if !limits.admits(&x, &p.pose) || oracle.classify(&p.pose).as_ref() != Some(cf) {
+            break;
+        }
+        let (dp, dr) = pose_distance(&x, &p.pose);
+        if dp + length * dr < 1e-9 {
+            break;
+        }
+        travelled += dp + length * dr;
+        x = p.pose;
+        out.push(x);
+    }
+    out
+}
+
 /// A CF-compliant motion from `a` to `b` (poses after `a`, up to and including `b`): the
 /// straight connection if it works, else a PRM on the manifold with up to `samples` samples,
 /// stopping at `deadline`.
+///
+/// The roadmap starts with two chains: `a` followed along `ends.leave` and `b` along
+/// `ends.retreat` (each up to the object's size, [`ContactOracle::length`]), joined pairwise
+/// where the local planner can; then samples around the geodesic from `a` to `b`, each
+/// joined to its nearest roadmap poses, until A* finds a route from `a` to `b`.
 #[allow(clippy::too_many_arguments)]
 pub fn plan_in_cf(
     oracle: &dyn ContactOracle,
     cf: &ContactFormation,
     a: &Pose,
     b: &Pose,
+    ends: &EndDirections,
     limits: &StepLimits,
     samples: usize,
     rng: &mut ChaCha8Rng,
     deadline: Instant,
-) -> Option<Vec<Pose>> {
-    let constraints = Constraints::new(cf, oracle.moving(), oracle.fixed()).ok()?;
+) -> Result<Vec<Pose>, InCfFailure> {
+    let constraints = Constraints::new(cf, oracle.moving(), oracle.fixed())
+        .map_err(|_| InCfFailure::Constraints)?;
     if let Some(p) = connect(oracle, &constraints, cf, a, b, limits) {
-        return Some(p);
+        return Ok(p);
     }
     let length = oracle.length();
     let metric = |x: &Pose, y: &Pose| {
@@ -122,11 +216,75 @@ pub fn plan_in_cf(
     let mut roadmap: UnGraph<Pose, f64> = UnGraph::default();
     let na = roadmap.add_node(*a);
     let nb = roadmap.add_node(*b);
+    // The chains: consecutive poses are single valid steps.
+    let chain = |start: NodeIndex, dir: Option<Vector6>, roadmap: &mut UnGraph<Pose, f64>| {
+        let mut nodes = vec![start];
+        if let Some(dir) = dir {
+            let from = roadmap[start];
+            for x in extend(
+                oracle,
+                &constraints,
+                cf,
+                &from,
+                &dir,
+                limits,
+                length,
+                length,
+            ) {
+                let prev = *nodes.last().unwrap();
+                let n = roadmap.add_node(x);
+                let d = metric(&roadmap[prev], &x);
+                roadmap.add_edge(prev, n, d);
+                nodes.push(n);
+            }
+        }
+        nodes
+    };
+    let chain_a = chain(na, ends.leave, &mut roadmap);
+    let chain_b = chain(nb, ends.retreat, &mut roadmap);
+    // Join the chains at a few points (quarters and tips), nearest pairs first.
+    let picks = |c: &[NodeIndex]| -> Vec<NodeIndex> {
+        let mut v: Vec<NodeIndex> = (1..=4).map(|q| c[(c.len() - 1) * q / 4]).collect();
+        v.dedup();
+        v
+    };
+    let mut pairs: Vec<(f64, NodeIndex, NodeIndex)> = Vec::new();
+    if chain_a.len() > 1 || chain_b.len() > 1 {
+        for &i in &picks(&chain_a) {
+            for &j in &picks(&chain_b) {
+                pairs.push((metric(&roadmap[i], &roadmap[j]), i, j));
+            }
+        }
+    }
+    pairs.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let route = |roadmap: &UnGraph<Pose, f64>| {
+        astar(
+            roadmap,
+            na,
+            |x| x == nb,
+            |e| *e.weight(),
+            |x| metric(&roadmap[x], b),
+        )
+        .map(|(_, r)| r)
+    };
+    let mut found = None;
+    for (d, i, j) in pairs {
+        if Instant::now() >= deadline {
+            return Err(InCfFailure::Deadline);
+        }
+        if connect(oracle, &constraints, cf, &roadmap[i], &roadmap[j], limits).is_some() {
+            roadmap.add_edge(i, j, d);
+            found = route(&roadmap);
+            break;
+        }
+    }
     let xi = se3::log(&(a.inverse() * b));
     let k_nearest = 8;
-    for _ in 0..samples {
+    let mut left = samples;
+    while found.is_none() && left > 0 {
+        left -= 1;
         if Instant::now() >= deadline {
-            return None;
+            return Err(InCfFailure::Deadline);
         }
         // A point along the geodesic, perturbed by up to the a–b distance.
         let s: f64 = rng.random_range(-0.25..1.25);
@@ -156,33 +314,94 @@ pub fn plan_in_cf(
             .map(|m| (metric(&roadmap[m], &p.pose), m))
             .collect();
         near.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut joined = false;
         for &(d, m) in near.iter().take(k_nearest) {
             if connect(oracle, &constraints, cf, &roadmap[m], &p.pose, limits).is_some() {
                 roadmap.add_edge(m, n, d);
+                joined = true;
             }
         }
-        if let Some((_, route)) = astar(
-            &roadmap,
-            na,
-            |x| x == nb,
-            |e| *e.weight(),
-            |x| metric(&roadmap[x], b),
-        ) {
-            // Re-create the fine motion along the route.
-            let mut out = Vec::new();
-            for pair in route.windows(2) {
-                let seg = connect(
-                    oracle,
-                    &constraints,
-                    cf,
-                    &roadmap[pair[0]],
-                    &roadmap[pair[1]],
-                    limits,
-                )?;
-                out.extend(seg);
-            }
-            return Some(out);
+        if joined {
+            found = route(&roadmap);
         }
     }
-    None
+    let route = found.ok_or(InCfFailure::Exhausted)?;
+    // Re-create the fine motion along the route.
+    let mut out = Vec::new();
+    for pair in route.windows(2) {
+        let seg = connect(
+            oracle,
+            &constraints,
+            cf,
+            &roadmap[pair[0]],
+            &roadmap[pair[1]],
+            limits,
+        )
+        .ok_or(InCfFailure::Exhausted)?;
+        out.extend(seg);
+    }
+    Ok(out)
+}
+
+/// Shortens a CF-compliant motion `poses` (first and last fixed) by random shortcuts: pick
+/// two poses, and if the local planner joins them by a motion shorter (translation +
+/// `length` · rotation) than the stretch between them, splice it in. Every pose of the result
+/// comes from [`connect`] or the input, so it stays in the CF and within the step limits; the
+/// result is never longer than the input. Deterministic for a given `rng` state; stops at
+/// `deadline`.
+#[allow(clippy::too_many_arguments)]
+pub fn shortcut(
+    oracle: &dyn ContactOracle,
+    cf: &ContactFormation,
+    poses: Vec<Pose>,
+    limits: &StepLimits,
+    iterations: usize,
+    rng: &mut ChaCha8Rng,
+    deadline: Instant,
+) -> Vec<Pose> {
+    let Ok(constraints) = Constraints::new(cf, oracle.moving(), oracle.fixed()) else {
+        return poses;
+    };
+    let length = oracle.length();
+    let metric = |x: &Pose, y: &Pose| {
+        let (dp, dr) = pose_distance(x, y);
+        dp + length * dr
+    };
+    let mut poses = poses;
+    for _ in 0..iterations {
+        if poses.len() < 3 || Instant::now() >= deadline {
+            break;
+        }
+        let i = rng.random_range(0..poses.len() - 2);
+        let j = rng.random_range(i + 2..poses.len());
+        let old: f64 = poses[i..=j].windows(2).map(|w| metric(&w[0], &w[1])).sum();
+        if old <= metric(&poses[i], &poses[j]) * (1.0 + 1e-9) {
+            continue; // already straight
+        }
+        let Some(seg) = connect(oracle, &constraints, cf, &poses[i], &poses[j], limits) else {
+            continue;
+        };
+        let new: f64 = std::iter::once(&poses[i])
+            .chain(&seg)
+            .collect::<Vec<_>>()
+            .windows(2)
+            .map(|w| metric(w[0], w[1]))
+            .sum();
+        if new < old * (1.0 - 1e-9) {
+            poses.splice(i + 1..=j, seg);
+        }
+    }
+    poses
+}
+
+/// Total length of a pose sequence: Σ translation + `length` · rotation between consecutive
+/// poses (the metric [`plan_in_cf`] and [`shortcut`] minimise).
+pub fn path_length(poses: &[Pose], length: f64) -> f64 {
+    poses
+        .windows(2)
+        .map(|w| {
+            let (dp, dr) = pose_distance(&w[0], &w[1]);
+            dp + length * dr
+        })
+        .sum()
 }

@@ -2,11 +2,11 @@
 //! contact state graph for the CF sequence through the CFs the user names, then, within each
 //! CF, a sampling-based planner on the CF's contact manifold for the poses `X_1..X_n`.
 //!
-//! * [`sequence`]: start → via CFs (in order) → goal over the graph's arcs (breadth-first,
-//!   fewest transitions).
+//! * [`sequence`]: start → via CFs (in order) → goal over the graph's arcs (Dijkstra, with
+//!   a cost that penalises transitions creating more than one contact at once).
 //! * [`manifold`]: the local planner (geodesic interpolation projected onto the manifold,
 //!   checked at steps of at most Δtrans and Δrot, eqs 43–44) and a PRM on the manifold when
-//!   the straight connection fails.
+//!   the straight connection fails, and shortcutting within a CF.
 //! * [`compliant_path`]: the whole path, with the transition motions taken from the graph's
 //!   adjacency evidence, and the §6.2 robustness bound of every transition into a more
 //!   constrained CF.
@@ -15,5 +15,7 @@ pub mod compliant_path;
 pub mod manifold;
 pub mod sequence;
 
-pub use compliant_path::{CompliantPath, PlanError, PlannerOptions, TransitionBound, plan};
-pub use manifold::StepLimits;
+pub use compliant_path::{
+    CompliantPath, PlanError, PlanProgress, PlannerOptions, TransitionBound, plan,
+};
+pub use manifold::{EndDirections, InCfFailure, StepLimits, path_length, shortcut};

@@ -1,15 +1,81 @@
 //! The high-level search: the CF sequence from the start CF through the via CFs to the goal.
+//!
+//! A weighted shortest path over the contact state graph (petgraph's A* with a zero
+//! heuristic, i.e. Dijkstra). The cost of an arc depends on its direction, through the
+//! principal contacts the transition *creates*: under the hybrid controller a new contact is
+//! approached in a force-controlled direction (paper §4.3, DESIGN §12 "approach under force
+//! control"), and two or three contacts that must be made at the same instant are fragile —
+//! the first one that touches stops the motion the others still need. The paper's Table 1
+//! sequence changes one principal contact per transition. So
+//!
+//! `cost(CF_a → CF_b) = 1 + MULTI_CONTACT_PENALTY · max(0, n_new − 1)`
+//!
+//! where `n_new` counts the PCs of `CF_b` that are neither a PC of `CF_a` nor a relaxation of
+//! one (a PC whose features are the same as, or on the boundary of, the features of a PC of
+//! `CF_a`: face-face → edge-face → vertex-face, face-face → face-edge → face-vertex, …; see the
+//! relaxation lattice in the graph module). A new PC and an upgrade (edge-face → face-face)
+//! both count. Relaxing (or removing) any number of PCs at once costs nothing extra: one
+//! motion away from the environment releases several contacts safely, and some CFs are only
+//! reachable that way.
 
-use std::collections::VecDeque;
-
+use petgraph::algo::astar;
 use petgraph::graph::NodeIndex;
+use petgraph::visit::EdgeRef;
 
+use crate::contact::{ContactFormation, PrincipalContact};
 use crate::graph::ContactStateGraph;
+use crate::model::{FeatureId, Polyhedron};
 
-/// The shortest (fewest arcs) node sequence `start → vias… → goal`, or the index of the leg
-/// (0 = start to the first via or the goal) that has no path.
+/// Extra cost of each principal contact a transition creates beyond the first: a transition
+/// that makes two contacts at once costs as much as five single-contact transitions.
+pub const MULTI_CONTACT_PENALTY: f64 = 4.0;
+
+/// Whether feature `sub` is `sup` or on its boundary.
+fn within(poly: &Polyhedron, sup: FeatureId, sub: FeatureId) -> bool {
+    sup == sub || poly.boundary(sup).contains(&sub)
+}
+
+/// Whether `pc` is `of` or a relaxation of it (both features equal to or on the boundary of
+/// `of`'s).
+fn relaxes(
+    pc: &PrincipalContact,
+    of: &PrincipalContact,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
+) -> bool {
+    within(moving, of.moving(), pc.moving()) && within(fixed, of.fixed(), pc.fixed())
+}
+
+/// The number of principal contacts the transition `from → to` creates: PCs of `to` that are
+/// neither in `from` nor a relaxation of one of `from`'s.
+pub fn new_contacts(
+    from: &ContactFormation,
+    to: &ContactFormation,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
+) -> usize {
+    to.iter()
+        .filter(|pc| !from.iter().any(|q| relaxes(pc, q, moving, fixed)))
+        .count()
+}
+
+/// The cost of the arc `from → to` (module docs).
+pub fn transition_cost(
+    from: &ContactFormation,
+    to: &ContactFormation,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
+) -> f64 {
+    let n = new_contacts(from, to, moving, fixed);
+    1.0 + MULTI_CONTACT_PENALTY * n.saturating_sub(1) as f64
+}
+
+/// The cheapest node sequence `start → vias… → goal` under [`transition_cost`], or the index
+/// of the leg (0 = start to the first via or the goal) that has no path.
 pub fn cf_sequence(
     graph: &ContactStateGraph,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
     start: NodeIndex,
     vias: &[NodeIndex],
     goal: NodeIndex,
@@ -19,40 +85,68 @@ pub fn cf_sequence(
     stops.push(goal);
     let mut seq = vec![start];
     for (leg, pair) in stops.windows(2).enumerate() {
-        let path = shortest(graph, pair[0], pair[1]).ok_or(leg)?;
+        let path = cheapest(graph, moving, fixed, pair[0], pair[1]).ok_or(leg)?;
         seq.extend_from_slice(&path[1..]);
     }
     Ok(seq)
 }
 
-/// Breadth-first shortest path in the undirected graph (deterministic: neighbours in index
-/// order).
-fn shortest(graph: &ContactStateGraph, a: NodeIndex, b: NodeIndex) -> Option<Vec<NodeIndex>> {
+/// Dijkstra (A* with a zero heuristic) from `a` to `b`; for an undirected petgraph graph
+/// `edges(n)` reports `n` as each edge's source, so the cost sees the arc's direction.
+fn cheapest(
+    graph: &ContactStateGraph,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
+    a: NodeIndex,
+    b: NodeIndex,
+) -> Option<Vec<NodeIndex>> {
     let g = graph.graph();
-    let mut prev = vec![None; g.node_count()];
-    let mut seen = vec![false; g.node_count()];
-    let mut queue = VecDeque::from([a]);
-    seen[a.index()] = true;
-    while let Some(n) = queue.pop_front() {
-        if n == b {
-            let mut path = vec![b];
-            let mut cur = b;
-            while let Some(p) = prev[cur.index()] {
-                path.push(p);
-                cur = p;
-            }
-            path.reverse();
-            return Some(path);
-        }
-        let mut next: Vec<NodeIndex> = g.neighbors(n).collect();
-        next.sort();
-        for m in next {
-            if !seen[m.index()] {
-                seen[m.index()] = true;
-                prev[m.index()] = Some(n);
-                queue.push_back(m);
-            }
-        }
+    astar(
+        g,
+        a,
+        |n| n == b,
+        |e| transition_cost(&g[e.source()].cf, &g[e.target()].cf, moving, fixed),
+        |_| 0.0,
+    )
+    .map(|(_, path)| path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::task::BUILTIN_MODELS;
+
+    fn model(name: &str) -> Polyhedron {
+        let text = BUILTIN_MODELS.iter().find(|(n, _)| *n == name).unwrap().1;
+        Polyhedron::from_json_str(text).unwrap()
     }
-    None
+
+    fn cf(specs: &[&str], moving: &Polyhedron, fixed: &Polyhedron) -> ContactFormation {
+        ContactFormation::parse(&specs.join(", "), moving, fixed).unwrap()
+    }
+
+    #[test]
+    fn new_contacts_count_additions_and_upgrades_not_relaxations() {
+        let (cube, corner) = (model("cube_0.25"), model("corner"));
+        let ff = cf(&["face-face(bottom,floor)"], &cube, &corner);
+        let ef = cf(&["edge-face(bottom/side_nx,floor)"], &cube, &corner);
+        let two = cf(
+            &["face-face(bottom,floor)", "face-face(side_nx,wall_x)"],
+            &cube,
+            &corner,
+        );
+        // Relaxation: nothing new.
+        assert_eq!(new_contacts(&ff, &ef, &cube, &corner), 0);
+        assert_eq!(new_contacts(&two, &ef, &cube, &corner), 0);
+        // Upgrade: one.
+        assert_eq!(new_contacts(&ef, &ff, &cube, &corner), 1);
+        // Upgrade and a new contact at once: two, and it costs more than two single steps.
+        assert_eq!(new_contacts(&ef, &two, &cube, &corner), 2);
+        assert!(transition_cost(&ef, &two, &cube, &corner) > 2.0);
+        assert_eq!(transition_cost(&two, &ef, &cube, &corner), 1.0);
+        assert_eq!(
+            new_contacts(&ContactFormation::free(), &two, &cube, &corner),
+            2
+        );
+    }
 }

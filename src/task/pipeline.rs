@@ -74,6 +74,8 @@ pub fn run_planning(
         seed: task.planner.seed,
         time_budget: Duration::from_secs_f64(task.planner.time_budget_s.max(0.0)),
         prm_samples: task.planner.prm_samples,
+        shortcut_iterations: task.planner.shortcut_iterations,
+        approach_gap: task.planner.approach_gap,
     };
     let path = plan(
         &scene,
@@ -84,6 +86,7 @@ pub fn run_planning(
         start_pose.as_ref(),
         goal_pose.as_ref(),
         &planner,
+        &mut |p| progress("plan", 0.7 + 0.2 * p.done as f64 / p.total.max(1) as f64),
     )?;
 
     progress("task generator", 0.9);
@@ -238,6 +241,144 @@ mod fixture_tests {
             crate::contact::classify(&o.scene, last)
                 .unwrap()
                 .is_exactly(&goal)
+        );
+        check_path(&o, &task);
+        at_most_one_new_contact_per_transition(&o);
+    }
+
+    /// Every transition of the sequence creates at most one principal contact (the sequence
+    /// search's cost, `planner::sequence`).
+    fn at_most_one_new_contact_per_transition(o: &PlanOutcome) {
+        let (moving, fixed) = (o.scene.moving(), o.scene.fixed());
+        for (i, pair) in o.path.sequence.windows(2).enumerate() {
+            let n = crate::planner::sequence::new_contacts(&pair[0], &pair[1], moving, fixed);
+            assert!(
+                n <= 1,
+                "CF{} → CF{} creates {n} contacts: {} → {}",
+                i + 1,
+                i + 2,
+                pair[0].label(moving, fixed),
+                pair[1].label(moving, fixed)
+            );
+        }
+    }
+
+    #[test]
+    fn cube_corner_sequences_create_one_contact_at_a_time() {
+        for text in [
+            include_str!("../../fixtures/cube_corner.json"),
+            include_str!("../../fixtures/cube_corner_table1.json"),
+        ] {
+            at_most_one_new_contact_per_transition(&run(text));
+        }
+    }
+
+    const L_BLOCK: &str = include_str!("../../fixtures/l_block_slot.json");
+
+    /// The free-space leg has to lower one arm into the groove with 1 mm clearance per side:
+    /// the roadmap reaches it by continuing the transition evidence's separating motion.
+    #[test]
+    fn l_block_reaches_its_slot() {
+        let task: PlanningTask = serde_json::from_str(L_BLOCK).unwrap();
+        let o = run(L_BLOCK);
+        let (start, _, goal) = task
+            .resolve_formations(o.scene.moving(), o.scene.fixed())
+            .unwrap();
+        assert_eq!(o.path.sequence.first(), Some(&start));
+        assert_eq!(o.path.sequence.last(), Some(&goal));
+        let last = o.path.poses.last().unwrap();
+        assert!(
+            crate::contact::classify(&o.scene, last)
+                .unwrap()
+                .is_exactly(&goal)
+        );
+        check_path(&o, &task);
+        at_most_one_new_contact_per_transition(&o);
+        // The new contact is approached from the planner's approach gap (§6.2 bound).
+        let gap = task.planner.approach_gap;
+        for b in &o.path.bounds {
+            assert!(b.translation <= gap + 1e-9, "{b:?}");
+        }
+        // Seeded: the same task plans the same path.
+        assert_eq!(run(L_BLOCK).path.poses, o.path.poses);
+    }
+
+    #[test]
+    fn shortcutting_never_lengthens_and_keeps_every_pose_compliant() {
+        let mut total_on = 0.0;
+        let mut total_off = 0.0;
+        for text in [L_BLOCK, include_str!("../../fixtures/cube_corner.json")] {
+            let mut task: PlanningTask = serde_json::from_str(text).unwrap();
+            let on = run_planning(&task, &|_| None, &mut |_, _| {}).unwrap();
+            task.planner.shortcut_iterations = 0;
+            let off = run_planning(&task, &|_| None, &mut |_, _| {}).unwrap();
+            // Same CF sequence; compare the length of the motion within each CF.
+            assert_eq!(on.path.sequence, off.path.sequence);
+            let length = on.scene.moving().size();
+            let per_cf = |o: &PlanOutcome, j: usize| {
+                let poses: Vec<Pose> = o
+                    .path
+                    .poses
+                    .iter()
+                    .zip(&o.path.cf_of_pose)
+                    .filter(|(_, c)| **c == j)
+                    .map(|(x, _)| *x)
+                    .collect();
+                crate::planner::path_length(&poses, length)
+            };
+            for j in 0..on.path.sequence.len() {
+                let (a, b) = (per_cf(&on, j), per_cf(&off, j));
+                assert!(a <= b + 1e-9, "CF{}: {a} > {b}", j + 1);
+                total_on += a;
+                total_off += b;
+            }
+            check_path(&on, &task);
+        }
+        // And it does shorten something.
+        assert!(total_on < total_off, "{total_on} vs {total_off}");
+    }
+
+    #[test]
+    fn an_exhausted_time_budget_is_a_clear_error() {
+        let mut task: PlanningTask = serde_json::from_str(L_BLOCK).unwrap();
+        task.planner.time_budget_s = 0.0;
+        let e = run_planning(&task, &|_| None, &mut |_, _| {}).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                TaskError::Plan(crate::planner::PlanError::OutOfTime {
+                    done: 0,
+                    total: 3,
+                    ..
+                })
+            ),
+            "{e}"
+        );
+        assert!(e.to_string().contains("time budget"), "{e}");
+    }
+
+    #[test]
+    fn planning_reports_progress_per_cf() {
+        let task: PlanningTask = serde_json::from_str(L_BLOCK).unwrap();
+        let mut heard = Vec::new();
+        run_planning(&task, &|_| None, &mut |stage, f| {
+            heard.push((stage.to_string(), f))
+        })
+        .unwrap();
+        let plan: Vec<f64> = heard
+            .iter()
+            .filter(|(s, _)| s == "plan")
+            .map(|(_, f)| *f)
+            .collect();
+        // Once before, once at the sequence, once per CF: 3 CFs.
+        assert_eq!(plan.len(), 5, "{heard:?}");
+        assert!(plan.windows(2).all(|w| w[0] <= w[1]), "{plan:?}");
+        assert!(plan.iter().any(|&f| f > 0.7 && f < 0.9), "{plan:?}");
+        // From planning on, the fraction only grows (the graph's estimate may dip).
+        let from_plan = heard.iter().position(|(s, _)| s == "plan").unwrap();
+        assert!(
+            heard[from_plan..].windows(2).all(|w| w[0].1 <= w[1].1),
+            "{heard:?}"
         );
     }
 }

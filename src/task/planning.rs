@@ -87,6 +87,10 @@ pub struct PlannerSpec {
     pub time_budget_s: f64,
     /// PRM samples within one CF.
     pub prm_samples: usize,
+    /// Shortcut attempts per motion within a CF (0: no shortcutting).
+    pub shortcut_iterations: usize,
+    /// Gap (m) between the last pose before a new contact and the first with it (§6.2).
+    pub approach_gap: f64,
 }
 
 impl Default for PlannerSpec {
@@ -96,6 +100,8 @@ impl Default for PlannerSpec {
             seed: 0,
             time_budget_s: 30.0,
             prm_samples: 200,
+            shortcut_iterations: 100,
+            approach_gap: 0.003,
         }
     }
 }
