@@ -343,7 +343,17 @@ pub fn plan(
             .max(1);
         let more_constrained = g[b].dim_twist < g[a].dim_twist;
         let mut transition: Vec<Pose> = evidence.clone();
-        if more_constrained
+        if let Some(local) = local_transition(
+            oracle,
+            (&sequence[j], &sequence[j + 1]),
+            &current,
+            &evidence,
+            k,
+            more_constrained,
+            options,
+        ) {
+            transition = local;
+        } else if more_constrained
             && k < evidence.len()
             && let Some(x) = approach_pose(oracle, &sequence[j], &evidence, k, options)
         {
@@ -412,6 +422,153 @@ pub fn plan(
         cf_of_pose,
         bounds,
     })
+}
+
+/// A transition from CF_j (`cfs.0`) to CF_{j+1} (`cfs.1`) made near `current` instead of at
+/// the graph's evidence (which sits wherever graph generation found the arc, often far from
+/// where the path is, so the motion within CF_j would cross it witness to witness):
+///
+/// * into a more constrained CF: `current` projected onto CF_{j+1}'s constraints (the new
+///   contact made by the shortest motion), entered from the pose `options.approach_gap`
+///   from it on the line back through `current` (halved down to `current` itself when that
+///   pose is not in CF_j), which `current` must reach by a straight compliant motion;
+/// * into a less constrained CF: the evidence's relaxing step `evidence[k−1] → evidence[k]`
+///   (body frame) applied at `current`, scaled up to the approach gap (halved down to the
+///   evidence's own step), projected onto CF_{j+1}; else a [`separating_step`].
+///
+/// Each pose is checked to classify as its CF and the steps to keep to the limits; `None`
+/// when no candidate passes (the caller then uses the evidence).
+#[allow(clippy::too_many_arguments)]
+fn local_transition(
+    oracle: &dyn ContactOracle,
+    cfs: (&ContactFormation, &ContactFormation),
+    current: &Pose,
+    evidence: &[Pose],
+    k: usize,
+    more_constrained: bool,
+    options: &PlannerOptions,
+) -> Option<Vec<Pose>> {
+    use crate::contact::{Constraints, ProjectionOptions, project};
+    let (here, next) = cfs;
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let next_c = Constraints::new(next, moving, fixed).ok()?;
+    let proj = ProjectionOptions::default();
+    let in_cf = |x: &Pose, cf: &ContactFormation| oracle.classify(x).as_ref() == Some(cf);
+    if more_constrained {
+        let y = project(&next_c, current, &proj).ok()?.pose;
+        if !in_cf(&y, next) {
+            return None;
+        }
+        let length = oracle.length();
+        let (dp, dr) = pose_distance(&y, current);
+        let unit = dp + length * dr;
+        if unit <= 0.0 {
+            return None;
+        }
+        let here_c = Constraints::new(here, moving, fixed).ok()?;
+        let dir = crate::se3::log(&(y.inverse() * current));
+        // s > 1 continues past `current`, away from the contact, when it is nearer than the
+        // gap; then halve towards `current` (s = 1), or below it when the gap is shorter.
+        let first = options.approach_gap / unit;
+        let mut tries = vec![first];
+        let mut s = first;
+        for _ in 0..3 {
+            s *= 0.5;
+            if first > 1.0 && s <= 1.0 {
+                break;
+            }
+            tries.push(s);
+        }
+        if first > 1.0 {
+            tries.push(1.0);
+        }
+        tries.into_iter().find_map(|s| {
+            let x = if s == 1.0 {
+                *current
+            } else {
+                project(&here_c, &(y * crate::se3::exp(&(dir * s))), &proj)
+                    .ok()?
+                    .pose
+            };
+            (in_cf(&x, here)
+                && options.steps.admits(&x, &y)
+                && super::manifold::connect(oracle, &here_c, here, current, &x, &options.steps)
+                    .is_some())
+            .then(|| vec![x, y])
+        })
+    } else {
+        if k == 0 || k >= evidence.len() {
+            return None;
+        }
+        let delta = crate::se3::log(&(evidence[k - 1].inverse() * evidence[k]));
+        // Aim for a release of about the approach gap (a step that barely clears the contact
+        // may not release it under the mount's compliance, DESIGN §12), then smaller.
+        let (dp, dr) = pose_distance(&evidence[k - 1], &evidence[k]);
+        let unit = dp + oracle.length() * dr;
+        let first = if unit > 0.0 {
+            (options.approach_gap / unit).max(1.0)
+        } else {
+            1.0
+        };
+        let from_evidence = [first, first / 2.0, first / 4.0, 1.0]
+            .into_iter()
+            .filter(|&s| s >= 1.0)
+            .find_map(|s| {
+                let raw = current * crate::se3::exp(&(delta * s));
+                let y = project(&next_c, &raw, &proj).ok()?.pose;
+                (in_cf(&y, next) && options.steps.admits(current, &y)).then(|| vec![*current, y])
+            });
+        from_evidence.or_else(|| separating_step(oracle, here, next, current, options))
+    }
+}
+
+/// A relaxing step from `current` (in `here`) into the less constrained `next`: the
+/// least-squares motion `δ = J⁺ e` (J: the constraint Jacobian of `here`, `[δp; δθ]` as
+/// in [`crate::contact::perturb`]) that keeps the rows of PCs `here` and `next` share at first
+/// order and moves the rows of the released PCs by `e = ±1` (the residual is a signed
+/// distance, positive when separated, for all kinds but edge-edge, hence both signs),
+/// scaled to `options.approach_gap` (and a third and twice it), projected onto `next`.
+fn separating_step(
+    oracle: &dyn ContactOracle,
+    here: &ContactFormation,
+    next: &ContactFormation,
+    current: &Pose,
+    options: &PlannerOptions,
+) -> Option<Vec<Pose>> {
+    use crate::contact::{Constraints, ProjectionOptions, perturb, project};
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let here_c = Constraints::new(here, moving, fixed).ok()?;
+    let next_c = Constraints::new(next, moving, fixed).ok()?;
+    let jac = here_c.jacobian(current).ok()?;
+    let mut e = nalgebra::DVector::zeros(here_c.len());
+    for pc in here.iter().filter(|pc| !next.contains(pc)) {
+        for r in here_c.rows_of(pc)? {
+            e[r] = 1.0;
+        }
+    }
+    let pinv = jac.clone().pseudo_inverse(1e-9).ok()?;
+    let d = pinv * e;
+    let length = oracle.length();
+    let size = d.rows(0, 3).norm() + length * d.rows(3, 3).norm();
+    if size <= 1e-12 {
+        return None;
+    }
+    let unit = crate::se3::Vector6::from_iterator(d.iter().map(|x| x / size));
+    let proj = ProjectionOptions::default();
+    for sign in [1.0, -1.0] {
+        for scale in [1.0, 1.0 / 3.0, 2.0] {
+            let step = unit * (sign * scale * options.approach_gap);
+            let Ok(y) = project(&next_c, &perturb(current, &step), &proj) else {
+                continue;
+            };
+            if oracle.classify(&y.pose).as_ref() == Some(next)
+                && options.steps.admits(current, &y.pose)
+            {
+                return Some(vec![*current, y.pose]);
+            }
+        }
+    }
+    None
 }
 
 /// The last pose in the less constrained CF `cf` before the transition evidence enters the
