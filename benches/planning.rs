@@ -1,5 +1,6 @@
 //! Contact state graph generation and planning per fixture (issues 4 and 5): the cube in the
-//! corner from CF1, the peg in the hole, and the whole Table 1 task (graph → plan → setpoints).
+//! corner from CF1, the peg in the hole, and the whole Table 1 task (graph → plan → setpoints);
+//! planning also for the L-block into its slot.
 
 use std::hint::black_box;
 
@@ -61,6 +62,10 @@ fn bench(c: &mut Criterion) {
             include_str!("../fixtures/cube_corner_table1.json"),
         ),
         ("peg_in_hole", include_str!("../fixtures/peg_in_hole.json")),
+        (
+            "l_block_slot",
+            include_str!("../fixtures/l_block_slot.json"),
+        ),
     ] {
         let task: PlanningTask = serde_json::from_str(text).unwrap();
         p.bench_function(name, |b| {

@@ -31,6 +31,11 @@ pub struct PlannerOptions {
     /// and the gap the executor closes under force control (DESIGN §12). Capped by the step
     /// limits; the graph's evidence spacing when smaller.
     pub approach_gap: f64,
+    /// Length (m; translation + object size · rotation) of the step that releases contacts
+    /// at a transition into a less constrained CF: long enough for the motion to carry the
+    /// object away from the released contact although the mount stays compressed towards it
+    /// (paper §7.3, DESIGN §12). Capped by the step limits.
+    pub release_step: f64,
 }
 
 impl Default for PlannerOptions {
@@ -42,6 +47,7 @@ impl Default for PlannerOptions {
             prm_samples: 200,
             shortcut_iterations: 100,
             approach_gap: 0.003,
+            release_step: 0.01,
         }
     }
 }
@@ -433,7 +439,7 @@ pub fn plan(
 ///   from it on the line back through `current` (halved down to `current` itself when that
 ///   pose is not in CF_j), which `current` must reach by a straight compliant motion;
 /// * into a less constrained CF: the evidence's relaxing step `evidence[k−1] → evidence[k]`
-///   (body frame) applied at `current`, scaled up to the approach gap (halved down to the
+///   (body frame) applied at `current`, scaled up to `options.release_step` (halved down to the
 ///   evidence's own step), projected onto CF_{j+1}; else a [`separating_step`].
 ///
 /// Each pose is checked to classify as its CF and the steps to keep to the limits; `None`
@@ -501,12 +507,12 @@ fn local_transition(
             return None;
         }
         let delta = crate::se3::log(&(evidence[k - 1].inverse() * evidence[k]));
-        // Aim for a release of about the approach gap (a step that barely clears the contact
-        // may not release it under the mount's compliance, DESIGN §12), then smaller.
+        // Aim for a release of `release_step` (a step that barely clears the contact may not
+        // release it under the mount's compliance, DESIGN §12), then smaller.
         let (dp, dr) = pose_distance(&evidence[k - 1], &evidence[k]);
         let unit = dp + oracle.length() * dr;
         let first = if unit > 0.0 {
-            (options.approach_gap / unit).max(1.0)
+            (options.release_step / unit).max(1.0)
         } else {
             1.0
         };
@@ -527,7 +533,7 @@ fn local_transition(
 /// in [`crate::contact::perturb`]) that keeps the rows of PCs `here` and `next` share at first
 /// order and moves the rows of the released PCs by `e = ±1` (the residual is a signed
 /// distance, positive when separated, for all kinds but edge-edge, hence both signs),
-/// scaled to `options.approach_gap` (and a third and twice it), projected onto `next`.
+/// scaled to `options.release_step` (and a third and a tenth of it), projected onto `next`.
 fn separating_step(
     oracle: &dyn ContactOracle,
     here: &ContactFormation,
@@ -556,8 +562,8 @@ fn separating_step(
     let unit = crate::se3::Vector6::from_iterator(d.iter().map(|x| x / size));
     let proj = ProjectionOptions::default();
     for sign in [1.0, -1.0] {
-        for scale in [1.0, 1.0 / 3.0, 2.0] {
-            let step = unit * (sign * scale * options.approach_gap);
+        for scale in [1.0, 1.0 / 3.0, 0.1] {
+            let step = unit * (sign * scale * options.release_step);
             let Ok(y) = project(&next_c, &perturb(current, &step), &proj) else {
                 continue;
             };

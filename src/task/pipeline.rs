@@ -76,6 +76,7 @@ pub fn run_planning(
         prm_samples: task.planner.prm_samples,
         shortcut_iterations: task.planner.shortcut_iterations,
         approach_gap: task.planner.approach_gap,
+        release_step: task.planner.release_step,
     };
     let path = plan(
         &scene,

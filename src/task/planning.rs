@@ -91,6 +91,8 @@ pub struct PlannerSpec {
     pub shortcut_iterations: usize,
     /// Gap (m) between the last pose before a new contact and the first with it (§6.2).
     pub approach_gap: f64,
+    /// Length (m) of the step that releases contacts (transition to a less constrained CF).
+    pub release_step: f64,
 }
 
 impl Default for PlannerSpec {
@@ -102,6 +104,7 @@ impl Default for PlannerSpec {
             prm_samples: 200,
             shortcut_iterations: 100,
             approach_gap: 0.003,
+            release_step: 0.01,
         }
     }
 }
