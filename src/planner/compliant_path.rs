@@ -28,8 +28,9 @@ pub struct PlannerOptions {
     pub shortcut_iterations: usize,
     /// Distance (m; translation + object size · rotation) between the last pose before a
     /// new contact and the first pose with it: the §6.2 robustness bound of the transition,
-    /// and the gap the executor closes under force control (DESIGN §12). Capped by the step
-    /// limits; the graph's evidence spacing when smaller.
+    /// and the gap the executor closes under force control (DESIGN §12). Shorter where the
+    /// geometry does not leave that much room in the less constrained CF, and capped by
+    /// the step limits.
     pub approach_gap: f64,
     /// Length (m; translation + object size · rotation) of the step that releases contacts
     /// at a transition into a less constrained CF: long enough for the motion to carry the
@@ -178,7 +179,9 @@ impl CompliantPath {
 /// The CF sequence comes from [`cf_sequence`] (cheapest under the one-new-contact-at-a-time
 /// transition cost). The path starts at `start_pose` (checked to be in `start`) or the start
 /// CF's witness and ends at `goal_pose` if given, else at the first pose reached in the goal
-/// CF. Transitions between consecutive CFs follow the adjacency evidence of the graph's arcs;
+/// CF. Transitions between consecutive CFs are made near the current pose where possible
+/// (`local_transition`: a projection onto the new contact, or a relaxing step of
+/// `options.release_step`), else they follow the adjacency evidence of the graph's arc;
 /// motions within a CF come from [`plan_in_cf`] and are then shortened by [`shortcut`]
 /// (`options.shortcut_iterations`). A transition into a more constrained CF is entered from
 /// a pose `options.approach_gap` away from the first pose of the new CF (§6.2: the

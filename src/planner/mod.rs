@@ -7,9 +7,10 @@
 //! * [`manifold`]: the local planner (geodesic interpolation projected onto the manifold,
 //!   checked at steps of at most Δtrans and Δrot, eqs 43–44) and a PRM on the manifold when
 //!   the straight connection fails, and shortcutting within a CF.
-//! * [`compliant_path`]: the whole path, with the transition motions taken from the graph's
-//!   adjacency evidence, and the §6.2 robustness bound of every transition into a more
-//!   constrained CF.
+//! * [`compliant_path`]: the whole path. Each transition is made near the current pose
+//!   (a new contact approached from `approach_gap`, contacts released by a `release_step`
+//!   step), falling back to the graph's adjacency evidence; reports the §6.2 robustness
+//!   bound of every transition into a more constrained CF and a [`PlanProgress`] per CF.
 
 pub mod compliant_path;
 pub mod manifold;
