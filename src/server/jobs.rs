@@ -206,9 +206,20 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
     };
     let budget = state.config.task_budget;
     let st = state.clone();
+    let task_id = id.to_owned();
     let work = tokio::task::spawn_blocking(move || {
         let spec = TaskSpec::from_json(&spec_text).map_err(|e| (e, spec_text.clone()))?;
-        match spec.run_with(&|id| st.stored_model(id)) {
+        // Running tasks report 0.1 → 1 as the pipeline (graph, then each planned CF) goes,
+        // at most once per percent.
+        let mut last = 0.1;
+        let mut progress = |_: &str, f: f64| {
+            let p = 0.1 + 0.9 * f.clamp(0.0, 1.0);
+            if p >= last + 0.01 {
+                last = p;
+                st.emit(&task_id, TaskStatus::Running, p);
+            }
+        };
+        match spec.run_with_progress(&|id| st.stored_model(id), &mut progress) {
             Ok((ctg, labels)) => Ok((labels, ctg)),
             Err(e) => Err((e, spec_text)),
         }
