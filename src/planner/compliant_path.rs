@@ -7,7 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::manifold::{StepLimits, plan_in_cf};
+use super::manifold::{EndDirections, InCfFailure, StepLimits, plan_in_cf, shortcut};
 use super::sequence::cf_sequence;
 use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
@@ -24,6 +24,19 @@ pub struct PlannerOptions {
     pub time_budget: Duration,
     /// Samples of the PRM within one CF when the straight connection fails.
     pub prm_samples: usize,
+    /// Shortcut attempts per motion within a CF ([`shortcut`]); 0 turns shortcutting off.
+    pub shortcut_iterations: usize,
+    /// Distance (m; translation + object size · rotation) between the last pose before a
+    /// new contact and the first pose with it: the §6.2 robustness bound of the transition,
+    /// and the gap the executor closes under force control (DESIGN §12). Shorter where the
+    /// geometry does not leave that much room in the less constrained CF, and capped by
+    /// the step limits.
+    pub approach_gap: f64,
+    /// Length (m; translation + object size · rotation) of the step that releases contacts
+    /// at a transition into a less constrained CF: long enough for the motion to carry the
+    /// object away from the released contact although the mount stays compressed towards it
+    /// (paper §7.3, DESIGN §12). Capped by the step limits.
+    pub release_step: f64,
 }
 
 impl Default for PlannerOptions {
@@ -33,6 +46,9 @@ impl Default for PlannerOptions {
             seed: 0,
             time_budget: Duration::from_secs(30),
             prm_samples: 200,
+            shortcut_iterations: 100,
+            approach_gap: 0.003,
+            release_step: 0.01,
         }
     }
 }
@@ -77,15 +93,49 @@ pub enum PlanError {
         /// To.
         to: String,
     },
-    /// No compliant motion within a CF was found in the budget.
+    /// The PRM used all its samples without a compliant motion within a CF.
     #[error(
-        "no compliant motion found within contact formation {cf} in the time budget; raise \
-         the budget or the PRM sample count"
+        "no compliant motion found within contact formation {cf} with {samples} PRM samples; \
+         raise the PRM sample count"
     )]
     NoMotionInCf {
         /// The CF's label.
         cf: String,
+        /// The PRM's sample count.
+        samples: usize,
     },
+    /// The time budget ran out before the path was complete.
+    #[error(
+        "no compliant path found within the time budget of {budget_s} s (stopped while \
+         planning the motion within contact formation {cf}, {done} of {total} CFs done); \
+         raise the time budget"
+    )]
+    OutOfTime {
+        /// The budget (s).
+        budget_s: f64,
+        /// The label of the CF being planned.
+        cf: String,
+        /// CFs of the sequence whose motion was complete.
+        done: usize,
+        /// CFs in the sequence.
+        total: usize,
+    },
+    /// A CF's constraint equations cannot be built.
+    #[error("the constraints of contact formation {cf} cannot be built")]
+    BadConstraints {
+        /// The CF's label.
+        cf: String,
+    },
+}
+
+/// Progress of [`plan`]: reported once the CF sequence is known (`done = 0`) and after the
+/// motion within each CF of it is planned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlanProgress {
+    /// CFs of the sequence whose motion is planned.
+    pub done: usize,
+    /// CFs in the sequence.
+    pub total: usize,
 }
 
 /// The §6.2 robustness bound of a transition: the distance between the last pose of the less
@@ -126,10 +176,20 @@ impl CompliantPath {
 
 /// Plans a compliant path from `start` through `vias` (in order) to `goal` over `graph`.
 ///
-/// Starts at `start_pose` (checked to be in `start`) or the start CF's witness; ends at
-/// `goal_pose` if given, else at the first pose reached in the goal CF. Transitions between
-/// consecutive CFs follow the adjacency evidence of the graph's arcs; motions within a CF come
-/// from [`plan_in_cf`].
+/// The CF sequence comes from [`cf_sequence`] (cheapest under the one-new-contact-at-a-time
+/// transition cost). The path starts at `start_pose` (checked to be in `start`) or the start
+/// CF's witness and ends at `goal_pose` if given, else at the first pose reached in the goal
+/// CF. Transitions between consecutive CFs are made near the current pose where possible
+/// (`local_transition`: a projection onto the new contact, or a relaxing step of
+/// `options.release_step`), else they follow the adjacency evidence of the graph's arc;
+/// motions within a CF come from [`plan_in_cf`] and are then shortened by [`shortcut`]
+/// (`options.shortcut_iterations`). A transition into a more constrained CF is entered from
+/// a pose `options.approach_gap` away from the first pose of the new CF (§6.2: the
+/// geometric uncertainty the execution tolerates is that distance; DESIGN §12: the new contact
+/// is approached under force control, so the gap should be a few millimetres).
+///
+/// `progress` hears a [`PlanProgress`] once the sequence is known and after each CF's motion.
+/// The whole call keeps to `options.time_budget` ([`PlanError::OutOfTime`]).
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     oracle: &dyn ContactOracle,
@@ -140,6 +200,7 @@ pub fn plan(
     start_pose: Option<&Pose>,
     goal_pose: Option<&Pose>,
     options: &PlannerOptions,
+    progress: &mut dyn FnMut(PlanProgress),
 ) -> Result<CompliantPath, PlanError> {
     let deadline = Instant::now() + options.time_budget;
     let label = |cf: &ContactFormation| cf.label(oracle.moving(), oracle.fixed());
@@ -156,7 +217,15 @@ pub fn plan(
         .map(|(i, v)| lookup(format!("via {}", i + 1), v))
         .collect::<Result<Vec<_>, _>>()?;
     let g_node = lookup("goal".into(), goal)?;
-    let nodes = cf_sequence(graph, s, &via_nodes, g_node).map_err(|leg| {
+    let nodes = cf_sequence(
+        graph,
+        oracle.moving(),
+        oracle.fixed(),
+        s,
+        &via_nodes,
+        g_node,
+    )
+    .map_err(|leg| {
         let stops: Vec<&ContactFormation> = std::iter::once(start)
             .chain(vias.iter())
             .chain(std::iter::once(goal))
@@ -168,6 +237,8 @@ pub fn plan(
     })?;
     let g = graph.graph();
     let sequence: Vec<ContactFormation> = nodes.iter().map(|&n| g[n].cf.clone()).collect();
+    let total = sequence.len();
+    progress(PlanProgress { done: 0, total });
 
     let check_pose = |role: &'static str, x: &Pose, cf: &ContactFormation| {
         let found = oracle.classify(x);
@@ -193,8 +264,65 @@ pub fn plan(
     }
 
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+    // A separate stream for shortcutting, so turning it off leaves the PRM's samples alone.
+    let mut shortcut_rng = ChaCha8Rng::seed_from_u64(options.seed);
+    shortcut_rng.set_stream(1);
+    let out_of_time = |j: usize| PlanError::OutOfTime {
+        budget_s: options.time_budget.as_secs_f64(),
+        cf: label(&sequence[j]),
+        done: j,
+        total,
+    };
+    let in_cf = |j: usize, e: InCfFailure| match e {
+        InCfFailure::Deadline => out_of_time(j),
+        InCfFailure::Exhausted => PlanError::NoMotionInCf {
+            cf: label(&sequence[j]),
+            samples: options.prm_samples,
+        },
+        InCfFailure::Constraints => PlanError::BadConstraints {
+            cf: label(&sequence[j]),
+        },
+    };
     let mut poses = vec![current];
     let mut cf_of_pose = vec![0];
+    // The departure direction at `current`: continuing the transition that entered the CF.
+    let mut leave: Option<crate::se3::Vector6> = None;
+    let mut motion_within = |j: usize,
+                             from: &Pose,
+                             to: &Pose,
+                             ends: &EndDirections,
+                             rng: &mut ChaCha8Rng,
+                             shortcut_rng: &mut ChaCha8Rng|
+     -> Result<Vec<Pose>, PlanError> {
+        if Instant::now() >= deadline {
+            return Err(out_of_time(j));
+        }
+        let within = plan_in_cf(
+            oracle,
+            &sequence[j],
+            from,
+            to,
+            ends,
+            &options.steps,
+            options.prm_samples,
+            rng,
+            deadline,
+        )
+        .map_err(|e| in_cf(j, e))?;
+        let mut with_start = vec![*from];
+        with_start.extend(within);
+        let short = shortcut(
+            oracle,
+            &sequence[j],
+            with_start,
+            &options.steps,
+            options.shortcut_iterations,
+            shortcut_rng,
+            deadline,
+        );
+        progress(PlanProgress { done: j + 1, total });
+        Ok(short[1..].to_vec())
+    };
     for j in 0..nodes.len() - 1 {
         let (a, b) = (nodes[j], nodes[j + 1]);
         let edge = g.find_edge(a, b).ok_or_else(|| PlanError::NoTransition {
@@ -207,30 +335,54 @@ pub fn plan(
             .iter()
             .filter_map(|p| p.to_pose().ok())
             .collect();
+        if evidence.is_empty() {
+            return Err(PlanError::NoTransition {
+                from: label(&sequence[j]),
+                to: label(&sequence[j + 1]),
+            });
+        }
         if oracle.classify(&evidence[0]).as_ref() != Some(&sequence[j]) {
             evidence.reverse();
         }
-        let entry = evidence[0];
-        let within = plan_in_cf(
+        // `k`: the first evidence pose in CF_{j+1}.
+        let k = evidence
+            .iter()
+            .position(|x| oracle.classify(x).as_ref() == Some(&sequence[j + 1]))
+            .unwrap_or(evidence.len())
+            .max(1);
+        let more_constrained = g[b].dim_twist < g[a].dim_twist;
+        let mut transition: Vec<Pose> = evidence.clone();
+        if let Some(local) = local_transition(
             oracle,
-            &sequence[j],
+            (&sequence[j], &sequence[j + 1]),
             &current,
-            &entry,
-            &options.steps,
-            options.prm_samples,
-            &mut rng,
-            deadline,
-        )
-        .ok_or_else(|| PlanError::NoMotionInCf {
-            cf: label(&sequence[j]),
-        })?;
+            &evidence,
+            k,
+            more_constrained,
+            options,
+        ) {
+            transition = local;
+        } else if more_constrained
+            && k < evidence.len()
+            && let Some(x) = approach_pose(oracle, &sequence[j], &evidence, k, options)
+        {
+            transition = std::iter::once(x)
+                .chain(evidence[k..].iter().copied())
+                .collect();
+        }
+        let entry = transition[0];
+        let retreat = transition
+            .get(1)
+            .and_then(|next| EndDirections::twist(next, &entry));
+        let ends = EndDirections { leave, retreat };
+        let within = motion_within(j, &current, &entry, &ends, &mut rng, &mut shortcut_rng)?;
         for x in within {
             if pose_distance(&x, poses.last().unwrap()) != (0.0, 0.0) {
                 poses.push(x);
                 cf_of_pose.push(j);
             }
         }
-        for x in &evidence[1..] {
+        for x in &transition[1..] {
             let class = if oracle.classify(x).as_ref() == Some(&sequence[j]) {
                 j
             } else {
@@ -239,25 +391,24 @@ pub fn plan(
             poses.push(*x);
             cf_of_pose.push(class);
         }
-        current = *evidence.last().unwrap();
+        current = *transition.last().unwrap();
+        leave = (transition.len() >= 2)
+            .then(|| EndDirections::twist(&transition[transition.len() - 2], &current))
+            .flatten();
     }
+    let last = sequence.len() - 1;
     if let Some(goal_x) = goal_pose {
-        let last = sequence.len() - 1;
-        let within = plan_in_cf(
-            oracle,
-            goal,
-            &current,
-            goal_x,
-            &options.steps,
-            options.prm_samples,
-            &mut rng,
-            deadline,
-        )
-        .ok_or_else(|| PlanError::NoMotionInCf { cf: label(goal) })?;
+        let ends = EndDirections {
+            leave,
+            retreat: None,
+        };
+        let within = motion_within(last, &current, goal_x, &ends, &mut rng, &mut shortcut_rng)?;
         for x in within {
             poses.push(x);
             cf_of_pose.push(last);
         }
+    } else {
+        progress(PlanProgress { done: total, total });
     }
 
     let mut bounds = Vec::new();
@@ -280,4 +431,198 @@ pub fn plan(
         cf_of_pose,
         bounds,
     })
+}
+
+/// A transition from CF_j (`cfs.0`) to CF_{j+1} (`cfs.1`) made near `current` instead of at
+/// the graph's evidence (which sits wherever graph generation found the arc, often far from
+/// where the path is, so the motion within CF_j would cross it witness to witness):
+///
+/// * into a more constrained CF: `current` projected onto CF_{j+1}'s constraints (the new
+///   contact made by the shortest motion), entered from the pose `options.approach_gap`
+///   from it on the line back through `current` (halved down to `current` itself when that
+///   pose is not in CF_j), which `current` must reach by a straight compliant motion;
+/// * into a less constrained CF: the evidence's relaxing step `evidence[k−1] → evidence[k]`
+///   (body frame) applied at `current`, scaled up to `options.release_step` (halved down to the
+///   evidence's own step), projected onto CF_{j+1}; else a [`separating_step`].
+///
+/// Each pose is checked to classify as its CF and the steps to keep to the limits; `None`
+/// when no candidate passes (the caller then uses the evidence).
+#[allow(clippy::too_many_arguments)]
+fn local_transition(
+    oracle: &dyn ContactOracle,
+    cfs: (&ContactFormation, &ContactFormation),
+    current: &Pose,
+    evidence: &[Pose],
+    k: usize,
+    more_constrained: bool,
+    options: &PlannerOptions,
+) -> Option<Vec<Pose>> {
+    use crate::contact::{Constraints, ProjectionOptions, project};
+    let (here, next) = cfs;
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let next_c = Constraints::new(next, moving, fixed).ok()?;
+    let proj = ProjectionOptions::default();
+    let in_cf = |x: &Pose, cf: &ContactFormation| oracle.classify(x).as_ref() == Some(cf);
+    if more_constrained {
+        let y = project(&next_c, current, &proj).ok()?.pose;
+        if !in_cf(&y, next) {
+            return None;
+        }
+        let length = oracle.length();
+        let (dp, dr) = pose_distance(&y, current);
+        let unit = dp + length * dr;
+        if unit <= 0.0 {
+            return None;
+        }
+        let here_c = Constraints::new(here, moving, fixed).ok()?;
+        let dir = crate::se3::log(&(y.inverse() * current));
+        // s > 1 continues past `current`, away from the contact, when it is nearer than the
+        // gap; then halve towards `current` (s = 1), or below it when the gap is shorter.
+        let first = options.approach_gap / unit;
+        let mut tries = vec![first];
+        let mut s = first;
+        for _ in 0..3 {
+            s *= 0.5;
+            if first > 1.0 && s <= 1.0 {
+                break;
+            }
+            tries.push(s);
+        }
+        if first > 1.0 {
+            tries.push(1.0);
+        }
+        tries.into_iter().find_map(|s| {
+            let x = if s == 1.0 {
+                *current
+            } else {
+                project(&here_c, &(y * crate::se3::exp(&(dir * s))), &proj)
+                    .ok()?
+                    .pose
+            };
+            (in_cf(&x, here)
+                && options.steps.admits(&x, &y)
+                && super::manifold::connect(oracle, &here_c, here, current, &x, &options.steps)
+                    .is_some())
+            .then(|| vec![x, y])
+        })
+    } else {
+        if k == 0 || k >= evidence.len() {
+            return None;
+        }
+        let delta = crate::se3::log(&(evidence[k - 1].inverse() * evidence[k]));
+        // Aim for a release of `release_step` (a step that barely clears the contact may not
+        // release it under the mount's compliance, DESIGN §12), then smaller.
+        let (dp, dr) = pose_distance(&evidence[k - 1], &evidence[k]);
+        let unit = dp + oracle.length() * dr;
+        let first = if unit > 0.0 {
+            (options.release_step / unit).max(1.0)
+        } else {
+            1.0
+        };
+        let from_evidence = [first, first / 2.0, first / 4.0, 1.0]
+            .into_iter()
+            .filter(|&s| s >= 1.0)
+            .find_map(|s| {
+                let raw = current * crate::se3::exp(&(delta * s));
+                let y = project(&next_c, &raw, &proj).ok()?.pose;
+                (in_cf(&y, next) && options.steps.admits(current, &y)).then(|| vec![*current, y])
+            });
+        from_evidence.or_else(|| separating_step(oracle, here, next, current, options))
+    }
+}
+
+/// A relaxing step from `current` (in `here`) into the less constrained `next`: the
+/// least-squares motion `δ = J⁺ e` (J: the constraint Jacobian of `here`, `[δp; δθ]` as
+/// in [`crate::contact::perturb`]) that keeps the rows of PCs `here` and `next` share at first
+/// order and moves the rows of the released PCs by `e = ±1` (the residual is a signed
+/// distance, positive when separated, for all kinds but edge-edge, hence both signs),
+/// scaled to `options.release_step` (and a third and a tenth of it), projected onto `next`.
+fn separating_step(
+    oracle: &dyn ContactOracle,
+    here: &ContactFormation,
+    next: &ContactFormation,
+    current: &Pose,
+    options: &PlannerOptions,
+) -> Option<Vec<Pose>> {
+    use crate::contact::{Constraints, ProjectionOptions, perturb, project};
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let here_c = Constraints::new(here, moving, fixed).ok()?;
+    let next_c = Constraints::new(next, moving, fixed).ok()?;
+    let jac = here_c.jacobian(current).ok()?;
+    let mut e = nalgebra::DVector::zeros(here_c.len());
+    for pc in here.iter().filter(|pc| !next.contains(pc)) {
+        for r in here_c.rows_of(pc)? {
+            e[r] = 1.0;
+        }
+    }
+    let pinv = jac.clone().pseudo_inverse(1e-9).ok()?;
+    let d = pinv * e;
+    let length = oracle.length();
+    let size = d.rows(0, 3).norm() + length * d.rows(3, 3).norm();
+    if size <= 1e-12 {
+        return None;
+    }
+    let unit = crate::se3::Vector6::from_iterator(d.iter().map(|x| x / size));
+    let proj = ProjectionOptions::default();
+    for sign in [1.0, -1.0] {
+        for scale in [1.0, 1.0 / 3.0, 0.1] {
+            let step = unit * (sign * scale * options.release_step);
+            let Ok(y) = project(&next_c, &perturb(current, &step), &proj) else {
+                continue;
+            };
+            if oracle.classify(&y.pose).as_ref() == Some(next)
+                && options.steps.admits(current, &y.pose)
+            {
+                return Some(vec![*current, y.pose]);
+            }
+        }
+    }
+    None
+}
+
+/// The last pose in the less constrained CF `cf` before the transition evidence enters the
+/// more constrained one at `evidence[k]`: the evidence's separating motion
+/// `evidence[k] → evidence[k − 1]` continued (and projected onto `cf`) until the pose is
+/// `options.approach_gap` (translation + size · rotation) from `evidence[k]`, or as far
+/// as it stays in `cf` and one step (Δtrans, Δrot) from `evidence[k]`. `None` when not even
+/// `evidence[k − 1]` qualifies.
+fn approach_pose(
+    oracle: &dyn ContactOracle,
+    cf: &ContactFormation,
+    evidence: &[Pose],
+    k: usize,
+    options: &PlannerOptions,
+) -> Option<Pose> {
+    let contact = evidence[k];
+    let dir = EndDirections::twist(&contact, &evidence[k - 1])?;
+    let constraints = crate::contact::Constraints::new(cf, oracle.moving(), oracle.fixed()).ok()?;
+    let length = oracle.length();
+    let metric = |x: &Pose| {
+        let (dp, dr) = pose_distance(x, &contact);
+        dp + length * dr
+    };
+    let unit = metric(&evidence[k - 1]);
+    if unit <= 0.0 {
+        return None;
+    }
+    let ok =
+        |x: &Pose| options.steps.admits(x, &contact) && oracle.classify(x).as_ref() == Some(cf);
+    // Shrink the gap until the pose is valid; fall back to the evidence pose itself.
+    let mut s = (options.approach_gap / unit).max(1.0);
+    while s > 1.0 {
+        let raw = contact * crate::se3::exp(&(dir * s));
+        if let Ok(p) = crate::contact::project(
+            &constraints,
+            &raw,
+            &crate::contact::ProjectionOptions::default(),
+        ) && ok(&p.pose)
+        {
+            return Some(p.pose);
+        }
+        s = (s * 0.7).max(1.0);
+        if s == 1.0 {
+            break;
+        }
+    }
+    ok(&evidence[k - 1]).then_some(evidence[k - 1])
 }
