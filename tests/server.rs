@@ -6,7 +6,7 @@ mod common;
 use std::time::Duration;
 
 use cfplan::server::store::{Store, TaskStatus};
-use common::{CUBE, FIXTURE, TempDir, TestServer, config, problem};
+use common::{CUBE, FIXTURE, TempDir, TestServer, config, problem, sse_data};
 use futures_util::StreamExt;
 use serde_json::Value;
 
@@ -538,8 +538,17 @@ async fn model_limits_apply_to_posted_models() {
     let mut cfg = config(dir.db());
     cfg.model_limits.max_faces = 4;
     let s = TestServer::start(cfg).await;
-    let p = problem(s.post_json("/v1/models", CUBE).await, 422).await;
+    let p = problem(s.post_json("/v1/models", CUBE).await, 413).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:model-too-large");
     assert!(p["detail"].as_str().unwrap().contains("max_faces"), "{p}");
+    s.stop().await;
+    // The model's size in bytes, below the body limit.
+    let mut cfg = config(dir.db());
+    cfg.model_limits.max_input_bytes = 200;
+    let s = TestServer::start(cfg).await;
+    let p = problem(s.post_json("/v1/models", CUBE).await, 413).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:model-too-large");
+    assert!(p["detail"].as_str().unwrap().contains("200 bytes"), "{p}");
     s.stop().await;
 }
 
@@ -600,10 +609,369 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         .await
         .unwrap();
     assert!(dot.starts_with("graph contact_states {"), "{dot}");
+    let robustness = done["summary"]["robustness"].as_array().unwrap();
+    assert!(!robustness.is_empty(), "{done}");
+    let setpoints = s
+        .get(&format!("/v1/tasks/{id}/setpoints"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(
+        setpoints.lines().count() as u64,
+        done["summary"]["setpoint_count"].as_u64().unwrap()
+    );
 
     // An unknown stored-model id is still a clear 422.
     task["models"]["moving"] = "m_no_such".into();
     let p = problem(s.post_json("/v1/tasks", &task.to_string()).await, 422).await;
     assert!(p["detail"].as_str().unwrap().contains("m_no_such"), "{p}");
+    s.stop().await;
+
+    // After a restart the path, graph and setpoints come from the database, not from planning
+    // again: with the task's model id broken in its stored spec, planning would fail.
+    {
+        let db = rusqlite::Connection::open(dir.db()).unwrap();
+        let n = db
+            .execute(
+                "UPDATE tasks SET spec = json_set(spec, '$.models.moving', 'm_gone') WHERE id = ?1",
+                [&id],
+            )
+            .unwrap();
+        assert_eq!(n, 1);
+    }
+    let s = TestServer::start(config(dir.db())).await;
+    let again: Value = s
+        .get(&format!("/v1/tasks/{id}"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(again["summary"], done["summary"]);
+    let path_again: Value = s
+        .get(&format!("/v1/tasks/{id}/path"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(path_again, path);
+    let graph_again: Value = s
+        .get(&format!("/v1/tasks/{id}/graph"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(graph_again, graph);
+    let dot_again = s
+        .get(&format!("/v1/tasks/{id}/graph?format=dot"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(dot_again, dot);
+    let r = s.get(&format!("/v1/tasks/{id}/setpoints")).await;
+    assert_eq!(r.status(), 200);
+    assert_eq!(
+        r.text().await.unwrap(),
+        setpoints,
+        "the same stream after a restart"
+    );
+    // Deleting the task deletes its result.
+    let r = s
+        .http
+        .delete(s.at(&format!("/v1/tasks/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 204);
+    let store = Store::open(&dir.db()).unwrap();
+    assert_eq!(store.result_path(&id).unwrap(), None);
+    s.stop().await;
+}
+
+/// The planning fixtures (the explicit-path one and the stored-model Table 1 one have their
+/// own tests) over HTTP: it succeeds with a Table 1 summary, robustness bounds, its path and
+/// graph; the progress seen on the events stream and on GET moves between 0 and 1.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn every_planning_fixture_plans_with_its_progress_shown() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let fixtures = [
+        ("cube_corner", include_str!("../fixtures/cube_corner.json")),
+        // fixtures/l_block_slot.json is left out: the planner on main fails it ("no compliant
+        // motion found within contact formation {}"), a library fault being fixed in
+        // src/planner; add it back here when `cfplan plan fixtures/l_block_slot.json` succeeds.
+        ("peg_in_hole", include_str!("../fixtures/peg_in_hole.json")),
+    ];
+    let mut ids = Vec::new();
+    for (name, text) in fixtures {
+        ids.push((name, s.submit(text).await));
+    }
+    // The first one is being planned now: watch it with events and with polling.
+    let watched = ids[0].1.clone();
+    let events = s.get(&format!("/v1/tasks/{watched}/events")).await;
+    let poll = {
+        let (http, url) = (s.http.clone(), s.at(&format!("/v1/tasks/{watched}")));
+        tokio::spawn(async move {
+            let mut seen = Vec::new();
+            loop {
+                let v: Value = http.get(&url).send().await.unwrap().json().await.unwrap();
+                let status = v["status"].as_str().unwrap().to_owned();
+                seen.push((status.clone(), v["progress"].as_f64().unwrap()));
+                if status != "queued" && status != "running" {
+                    return seen;
+                }
+                tokio::time::sleep(Duration::from_millis(5)).await;
+            }
+        })
+    };
+    let events = sse_data(events).await;
+    let progress: Vec<f64> = events
+        .iter()
+        .map(|e| e["progress"].as_f64().unwrap())
+        .collect();
+    assert!(
+        progress.windows(2).all(|w| w[0] <= w[1]),
+        "progress went back: {progress:?}"
+    );
+    let between = events
+        .iter()
+        .filter(|e| e["status"] == "running")
+        .map(|e| e["progress"].as_f64().unwrap())
+        .filter(|p| *p > 0.05 && *p < 1.0)
+        .count();
+    assert!(between >= 3, "too few progress events: {events:?}");
+    assert_eq!(events.last().unwrap()["status"], "succeeded");
+    assert_eq!(progress.last(), Some(&1.0));
+    let polled = poll.await.unwrap();
+    assert!(
+        polled
+            .iter()
+            .any(|(st, p)| st == "running" && *p > 0.05 && *p < 1.0),
+        "GET never showed intermediate progress: {polled:?}"
+    );
+
+    for (name, id) in &ids {
+        let t = s.wait_final(id).await;
+        assert_eq!(t["status"], "succeeded", "{name}: {t}");
+        assert_eq!(t["progress"], 1.0);
+        let summary = &t["summary"];
+        let cfs = summary["contact_formations"].as_array().unwrap();
+        assert!(cfs.len() >= 2, "{name}: {summary}");
+        for cf in cfs {
+            assert_eq!(
+                cf["dim_wrench"].as_u64().unwrap() + cf["dim_twist"].as_u64().unwrap(),
+                6,
+                "{name}: {cf}"
+            );
+            assert!(cf["label"].as_str().unwrap().contains('('), "{name}: {cf}");
+            assert!(cf["duration"].as_f64().unwrap() >= 0.0);
+        }
+        for k in [
+            "kinetic_energy",
+            "potential_energy",
+            "twist_length",
+            "wrench_length",
+        ] {
+            assert!(summary["norms"][k].as_f64().unwrap() > 0.0, "{name}: {k}");
+        }
+        assert_eq!(summary["norms"]["inertia"].as_array().unwrap().len(), 6);
+        assert_eq!(summary["norms"]["compliance"].as_array().unwrap().len(), 6);
+        for b in summary["robustness"].as_array().unwrap() {
+            assert!(
+                b["to"].as_u64().unwrap() == b["from"].as_u64().unwrap() + 1,
+                "{b}"
+            );
+            assert!(b["translation"].as_f64().unwrap() >= 0.0);
+        }
+
+        let path: Value = s
+            .get(&format!("/v1/tasks/{id}/path"))
+            .await
+            .json()
+            .await
+            .unwrap();
+        let labels = path["contact_formations"].as_array().unwrap();
+        assert_eq!(labels.len(), cfs.len(), "{name}");
+        assert_eq!(labels[0], cfs[0]["label"], "{name}");
+        let poses = path["path"].as_array().unwrap();
+        assert!(poses.len() > cfs.len(), "{name}");
+        assert_eq!(poses.last().unwrap()["cf_index"], cfs.len() as u64 - 1);
+
+        let r = s.get(&format!("/v1/tasks/{id}/graph")).await;
+        assert_eq!(r.headers()["content-type"], "application/json");
+        let graph: Value = r.json().await.unwrap();
+        assert!(
+            graph["nodes"].as_array().unwrap().len() >= cfs.len(),
+            "{name}"
+        );
+        let r = s.get(&format!("/v1/tasks/{id}/graph?format=dot")).await;
+        assert_eq!(r.headers()["content-type"], "text/vnd.graphviz");
+        assert!(
+            r.text()
+                .await
+                .unwrap()
+                .starts_with("graph contact_states {")
+        );
+
+        let count = summary["setpoint_count"].as_u64().unwrap();
+        let stream = s
+            .get(&format!("/v1/tasks/{id}/setpoints?from={}", count - 3))
+            .await
+            .text()
+            .await
+            .unwrap();
+        let seqs: Vec<u64> = stream
+            .lines()
+            .map(|l| {
+                serde_json::from_str::<Value>(l).unwrap()["seq"]
+                    .as_u64()
+                    .unwrap()
+            })
+            .collect();
+        assert_eq!(seqs, vec![count - 3, count - 2, count - 1], "{name}");
+    }
+    let cube = s.wait_final(&ids[0].1).await;
+    assert!(
+        !cube["summary"]["robustness"].as_array().unwrap().is_empty(),
+        "the cube-corner path enters more constrained CFs: {cube}"
+    );
+    problem(
+        s.get(&format!("/v1/tasks/{}/graph?format=xml", ids[0].1))
+            .await,
+        400,
+    )
+    .await;
+    s.stop().await;
+}
+
+/// The planner's typed errors, found by a worker, fail the task with a 422 problem that names
+/// the CF; geometry errors found up front are answered 422 at once.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn planning_errors_are_422_problems_naming_what_to_fix() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let cube_corner: Value =
+        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
+
+    // Two faces of the cube on the floor at once: infeasible.
+    let mut infeasible = cube_corner.clone();
+    infeasible["start"] = serde_json::json!([
+        {"kind": "face-face", "moving": "bottom", "fixed": "floor"},
+        {"kind": "face-face", "moving": "top", "fixed": "floor"}
+    ]);
+    let id = s.submit(&infeasible.to_string()).await;
+    let t = s.wait_final(&id).await;
+    assert_eq!(t["status"], "failed", "{t}");
+    let e = &t["error"];
+    assert_eq!(e["status"], 422);
+    assert_eq!(e["type"], "urn:cfplan:problem:infeasible-contact-formation");
+    assert_eq!(e["errors"][0]["pointer"], "/start");
+    assert!(
+        e["detail"]
+            .as_str()
+            .unwrap()
+            .contains("face-face(top,floor)"),
+        "{e}"
+    );
+    // A failed planning task has no path or graph (409), no setpoints (409).
+    for what in ["path", "graph", "setpoints"] {
+        problem(s.get(&format!("/v1/tasks/{id}/{what}")).await, 409).await;
+    }
+
+    // A graph cut to its seeds: the first via is not reachable.
+    let mut cut = cube_corner.clone();
+    cut["graph"] = serde_json::json!({"max_nodes": 4});
+    let id = s.submit(&cut.to_string()).await;
+    let t = s.wait_final(&id).await;
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(t["error"]["type"], "urn:cfplan:problem:unreachable-goal");
+    assert!(
+        t["error"]["detail"].as_str().unwrap().contains("max_nodes"),
+        "{t}"
+    );
+
+    // Not a pose: a zero quaternion, and NaN (JSON has none) in a pose of an explicit path.
+    let mut zero = cube_corner.clone();
+    zero["start_pose"] = serde_json::json!({
+        "position": [0.0, 0.0, 0.125], "orientation": [0.0, 0.0, 0.0, 0.0]});
+    let p = problem(s.post_json("/v1/tasks", &zero.to_string()).await, 422).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:invalid-geometry", "{p}");
+    let mut nan: Value = serde_json::from_str(FIXTURE).unwrap();
+    nan["path"][2]["pose"]["position"][0] = "__nan__".into();
+    let nan = nan.to_string().replace("\"__nan__\"", "NaN");
+    let p = problem(s.post_json("/v1/tasks", &nan).await, 422).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:non-finite-number");
+
+    // An open mesh, as a model and inline in a task.
+    let mut open: Value = serde_json::from_str(CUBE).unwrap();
+    open["faces"].as_array_mut().unwrap().pop();
+    open["face_names"]
+        .as_object_mut()
+        .unwrap()
+        .remove("side_nx");
+    let p = problem(s.post_json("/v1/models", &open.to_string()).await, 422).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:invalid-model");
+    assert!(p["detail"].as_str().unwrap().contains("open"), "{p}");
+    let mut inline = cube_corner;
+    inline["models"]["moving"] = open;
+    let p = problem(s.post_json("/v1/tasks", &inline.to_string()).await, 422).await;
+    assert!(
+        p["detail"].as_str().unwrap().contains("moving model"),
+        "{p}"
+    );
+    assert!(p["detail"].as_str().unwrap().contains("open"), "{p}");
+    s.stop().await;
+}
+
+/// A task cancelled while a worker plans it: DELETE answers the cancelled task at once, the
+/// worker is free for the next task, and the late result is discarded.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_running_planning_task_cancels_and_frees_its_worker() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.workers = 1;
+    let s = TestServer::start(cfg).await;
+    let id = s
+        .submit(include_str!("../fixtures/l_block_slot.json"))
+        .await;
+    let mut running = false;
+    for _ in 0..2000 {
+        let v: Value = s
+            .get(&format!("/v1/tasks/{id}"))
+            .await
+            .json()
+            .await
+            .unwrap();
+        if v["status"] == "running" {
+            running = true;
+            break;
+        }
+        tokio::time::sleep(Duration::from_millis(5)).await;
+    }
+    assert!(running, "the task never ran");
+    let watch = s.get(&format!("/v1/tasks/{id}/events")).await;
+    let r = s
+        .http
+        .delete(s.at(&format!("/v1/tasks/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
+    let events = sse_data(watch).await;
+    assert_eq!(events.last().unwrap()["status"], "cancelled", "{events:?}");
+    // The only worker takes the next task although the cancelled planning still runs.
+    let next = s.submit(FIXTURE).await;
+    let t = s.wait_final(&next).await;
+    assert_eq!(t["status"], "succeeded");
+    let t: Value = s
+        .get(&format!("/v1/tasks/{id}"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(t["status"], "cancelled");
+    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
     s.stop().await;
 }

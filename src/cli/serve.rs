@@ -4,6 +4,7 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
 
+use cfplan::model::ModelLimits;
 use cfplan::server::{Server, ServerConfig};
 
 /// Options of `cfplan serve`.
@@ -27,6 +28,12 @@ pub struct ServeArgs {
     /// Time budget of one task (seconds).
     #[arg(long, default_value_t = 60.0)]
     task_budget: f64,
+    /// Most vertices of a posted model.
+    #[arg(long, default_value_t = ModelLimits::default().max_vertices)]
+    max_model_vertices: usize,
+    /// Most faces of a posted model.
+    #[arg(long, default_value_t = ModelLimits::default().max_faces)]
+    max_model_faces: usize,
 }
 
 /// Starts the server and serves until interrupted. `CFPLAN_TOKEN`, when set, is the bearer
@@ -49,6 +56,11 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
         body_limit: args.body_limit,
         task_budget: Duration::from_secs_f64(args.task_budget),
         token: std::env::var("CFPLAN_TOKEN").ok().filter(|t| !t.is_empty()),
+        model_limits: ModelLimits {
+            max_vertices: args.max_model_vertices,
+            max_faces: args.max_model_faces,
+            ..ModelLimits::default()
+        },
         ..ServerConfig::default()
     };
     let runtime = tokio::runtime::Runtime::new()?;

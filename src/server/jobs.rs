@@ -1,8 +1,9 @@
 //! The job system: a bounded queue, a fixed set of workers, cancellation and a time budget.
 //!
-//! Handlers only enqueue ids; `workers` tokio tasks pop them and run the library's
-//! [`TaskSpec::generate`] on the blocking pool (`spawn_blocking`), one task per worker, bounded
-//! by the per-task time budget. The database is the source of truth for a task's state: every
+//! Handlers only enqueue ids; `workers` tokio tasks pop them and run the library (the task
+//! generator, or the whole planning pipeline with its progress reported) on the blocking pool
+//! (`spawn_blocking`), one task per worker, bounded by the per-task time budget. A planning
+//! task's path and graph are stored with its success. The database is the source of truth for a task's state: every
 //! change is a compare-and-set ([`Store::transition`](super::store::Store::transition)), so a
 //! cancel that lands while a worker is finishing wins, and a deleted task is simply skipped.
 //! A cancelled or timed-out generation cannot be interrupted inside the library; its result
@@ -16,9 +17,10 @@ use tokio::task::JoinHandle;
 
 use super::AppState;
 use super::problem::Problem;
-use super::store::TaskStatus;
-use super::views::{TaskSummary, problem_json};
-use crate::task::TaskSpec;
+use super::store::{TaskResult, TaskStatus};
+use super::views::{PathDoc, TaskSummary, problem_json};
+use crate::task::{ExplicitPathTask, PlanningTask, TaskError, TaskSpec, run_planning};
+use crate::task_generator::CompliantTask;
 
 /// The queue of task ids waiting for a worker, and the cancel signals of running tasks.
 #[derive(Debug)]
@@ -135,7 +137,7 @@ async fn run(state: &AppState, id: &str) {
         id,
         &[TaskStatus::Queued],
         TaskStatus::Running,
-        0.1,
+        0.0,
         None,
         None,
     ) {
@@ -146,7 +148,7 @@ async fn run(state: &AppState, id: &str) {
             return;
         }
     }
-    state.emit(id, TaskStatus::Running, 0.1);
+    state.emit(id, TaskStatus::Running, 0.0);
     tracing::info!(task = id, "task running");
 
     let cancel = Arc::new(Notify::new());
@@ -157,45 +159,134 @@ async fn run(state: &AppState, id: &str) {
     let outcome = generate(state, id, &cancel).await;
     state.jobs.lock_cancels().remove(id);
 
-    let (status, progress, error, summary) = match outcome {
-        Outcome::Done(labels, ctg) => {
-            let summary = TaskSummary::new(&labels, &ctg);
-            state.cache_put(id, Arc::new(*ctg));
-            (
-                TaskStatus::Succeeded,
-                1.0,
-                None,
-                serde_json::to_string(&summary).ok(),
-            )
+    let finished = match outcome {
+        Outcome::Done(done) => {
+            let summary = serde_json::to_string(&done.summary).unwrap_or_default();
+            state.cache_put(id, Arc::new(done.ctg));
+            store
+                .finish_succeeded(id, &summary, done.result.as_ref())
+                .map(|ok| (ok, TaskStatus::Succeeded))
         }
-        Outcome::Failed(p) => (TaskStatus::Failed, 1.0, Some(problem_json(&p)), None),
+        Outcome::Failed(p) => store
+            .transition(
+                id,
+                &[TaskStatus::Running],
+                TaskStatus::Failed,
+                1.0,
+                Some(&problem_json(&p)),
+                None,
+            )
+            .map(|ok| (ok, TaskStatus::Failed)),
         Outcome::Cancelled => {
             // DELETE already wrote `cancelled`; nothing to do.
             tracing::info!(task = id, "task cancelled while running");
             return;
         }
     };
-    match store.transition(
-        id,
-        &[TaskStatus::Running],
-        status,
-        progress,
-        error.as_deref(),
-        summary.as_deref(),
-    ) {
-        Ok(true) => {
+    match finished {
+        Ok((true, status)) => {
             tracing::info!(task = id, status = status.as_str(), "task finished");
-            state.emit(id, status, progress);
+            state.emit(id, status, 1.0);
         }
-        Ok(false) => state.cache_remove(id), // cancelled meanwhile: discard the result
+        Ok((false, _)) => state.cache_remove(id), // cancelled meanwhile: discard the result
         Err(e) => tracing::error!(task = id, error = %e, "database error finishing a task"),
     }
 }
 
+/// What a succeeded task produced.
+struct Done {
+    summary: TaskSummary,
+    ctg: CompliantTask,
+    /// The stored result (planning tasks).
+    result: Option<TaskResult>,
+}
+
 enum Outcome {
-    Done(Vec<String>, Box<crate::task_generator::CompliantTask>),
+    Done(Box<Done>),
     Failed(Problem),
     Cancelled,
+}
+
+/// Reports a running task's progress: raises it in the database and sends an event, at most
+/// every 2 % (the graph generator calls back once per node).
+struct Reporter {
+    state: AppState,
+    id: String,
+    last: f64,
+}
+
+impl Reporter {
+    fn report(&mut self, progress: f64) {
+        // Never past 0.99: 1 is the final state's, written with it.
+        let p = progress.clamp(0.0, 0.99);
+        if p < self.last + 0.02 {
+            return;
+        }
+        self.last = p;
+        match self.state.store.set_progress(&self.id, p) {
+            Ok(true) => self.state.emit(&self.id, TaskStatus::Running, p),
+            Ok(false) => {} // no longer running (cancelled): stay quiet
+            Err(e) => tracing::warn!(task = %self.id, error = %e, "database error saving progress"),
+        }
+    }
+}
+
+/// Runs the library on the task (blocking): the task generator for an explicit path, the whole
+/// pipeline for a planning task, whose setpoints are then built from the path as stored so
+/// that the stream served after a restart (rebuilt from the stored path) is the same.
+fn execute(state: &AppState, id: &str, text: &str) -> Result<Done, TaskError> {
+    let spec = TaskSpec::from_json(text)?;
+    match spec {
+        TaskSpec::ExplicitPath(t) => {
+            let (ctg, labels) = TaskSpec::ExplicitPath(t).run_with(&|_| None)?;
+            Ok(Done {
+                summary: TaskSummary::new(&labels, &ctg, &[]),
+                ctg,
+                result: None,
+            })
+        }
+        TaskSpec::Planning(t) => {
+            let mut reporter = Reporter {
+                state: state.clone(),
+                id: id.to_owned(),
+                last: 0.0,
+            };
+            let o = run_planning(&t, &|m| state.stored_model(m), &mut |_, p| {
+                reporter.report(p)
+            })?;
+            let path = serde_json::to_string(&PathDoc {
+                contact_formations: o.labels.clone(),
+                path: o.points,
+            })?;
+            let ctg = compliant_from_path(&t, &path)?;
+            let graph = serde_json::to_string(&crate::graph::export::to_json(&o.graph, &o.scene))?;
+            let graph_dot = crate::graph::export::to_dot(&o.graph, &o.scene);
+            Ok(Done {
+                summary: TaskSummary::new(&o.labels, &ctg, &o.path.bounds),
+                ctg,
+                result: Some(TaskResult {
+                    path,
+                    graph,
+                    graph_dot,
+                }),
+            })
+        }
+    }
+}
+
+/// The setpoint generator of a planning task from its stored path (`PathDoc` JSON): the
+/// explicit-path task with the planned path and the task's magnitudes and rate.
+pub fn compliant_from_path(t: &PlanningTask, path: &str) -> Result<CompliantTask, TaskError> {
+    let doc: PathDoc = serde_json::from_str(path)?;
+    ExplicitPathTask {
+        name: t.name.clone(),
+        description: String::new(),
+        magnitudes: t.magnitudes.clone(),
+        generator: t.generator,
+        contact_formations: doc.contact_formations,
+        path: doc.path,
+    }
+    .generate()
 }
 
 async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
@@ -206,12 +297,9 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
     };
     let budget = state.config.task_budget;
     let st = state.clone();
+    let task_id = id.to_owned();
     let work = tokio::task::spawn_blocking(move || {
-        let spec = TaskSpec::from_json(&spec_text).map_err(|e| (e, spec_text.clone()))?;
-        match spec.run_with(&|id| st.stored_model(id)) {
-            Ok((ctg, labels)) => Ok((labels, ctg)),
-            Err(e) => Err((e, spec_text)),
-        }
+        execute(&st, &task_id, &spec_text).map_err(|e| (e, spec_text))
     });
     let started = std::time::Instant::now();
     tokio::select! {
@@ -219,7 +307,7 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
             // The timer has millisecond granularity: a result that comes back after the
             // budget is over budget too.
             Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
-            Ok(Ok(Ok((labels, ctg)))) => Outcome::Done(labels, Box::new(ctg)),
+            Ok(Ok(Ok(done))) => Outcome::Done(Box::new(done)),
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),
             Ok(Err(join)) => Outcome::Failed(Problem::internal(format!(
                 "the task generator stopped unexpectedly ({join}); please report it with the task"

@@ -9,7 +9,9 @@
 //!
 //! Restart recovery: tasks are persisted with their JSON spec and state. On start, every task
 //! left `running` is set back to `queued`, and every queued task is enqueued again (beyond the
-//! queue limit if need be); results are regenerated deterministically from the stored spec.
+//! queue limit if need be). A succeeded planning task's path and graph are stored with it;
+//! setpoints are rebuilt on demand from the stored spec (explicit path) or the stored path
+//! (planning), never by planning again.
 
 // Handlers return `Result<_, Problem>`; a problem is ~150 bytes and only built on the error
 // path, so boxing it would buy nothing.
@@ -68,7 +70,7 @@ pub struct ServerConfig {
     pub token: Option<String>,
     /// Size limits of posted models.
     pub model_limits: ModelLimits,
-    /// Results kept in memory (older ones are regenerated from their spec when asked).
+    /// Results kept in memory (older ones are rebuilt from the database when asked).
     pub cache_entries: usize,
 }
 
@@ -180,22 +182,40 @@ impl AppState {
         if let Some(ctg) = self.lock_cache().get(id).cloned() {
             return Ok(ctg);
         }
+        let path = match crate::task::TaskSpec::from_json(&row.spec) {
+            Ok(crate::task::TaskSpec::Planning(_)) => Some(self.stored_path(id)?),
+            _ => None,
+        };
         let spec = row.spec;
-        let state = self.clone();
-        let ctg = tokio::task::spawn_blocking(move || {
-            crate::task::TaskSpec::from_json(&spec)
-                .and_then(|s| s.generate_with(&|id| state.stored_model(id)))
-        })
-        .await
-        .map_err(|e| Problem::internal(format!("regenerating the task failed: {e}")))?
-        .map_err(|e| {
-            Problem::internal(format!(
-                "the stored task no longer generates ({e}); was it stored by another version?"
-            ))
-        })?;
+        let ctg =
+            tokio::task::spawn_blocking(move || match crate::task::TaskSpec::from_json(&spec)? {
+                crate::task::TaskSpec::Planning(t) => {
+                    jobs::compliant_from_path(&t, path.as_deref().unwrap_or_default())
+                }
+                other => other.generate(),
+            })
+            .await
+            .map_err(|e| Problem::internal(format!("regenerating the setpoints failed: {e}")))?
+            .map_err(|e| {
+                Problem::internal(format!(
+                    "the stored task no longer generates ({e}); was it stored by another version?"
+                ))
+            })?;
         let ctg = Arc::new(ctg);
         self.cache_put(id, ctg.clone());
         Ok(ctg)
+    }
+
+    /// The stored path (`PathDoc` JSON) of the succeeded planning task `id`.
+    fn stored_path(&self, id: &str) -> Result<String, Problem> {
+        self.store
+            .result_path(id)
+            .map_err(db_problem)?
+            .ok_or_else(|| {
+                Problem::internal(format!(
+                    "task {id} succeeded but its planned path is not in the database; submit the task again"
+                ))
+            })
     }
 
     fn task_row(&self, id: &str) -> Result<store::TaskRow, Problem> {

@@ -8,10 +8,11 @@ use utoipa::OpenApi;
 
 use super::problem::{Problem, ProblemItem};
 use super::routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
+use super::routes::tasks::GraphFormat;
 use super::store::TaskStatus;
 use super::views::{
-    CfSummary, Created, Health, ModelView, NormsView, PathPointBody, PathView, SetpointDoc,
-    SetpointPage, TaskBody, TaskEvent, TaskPage, TaskSummary, TaskView,
+    CfSummary, Created, Health, ModelView, NormsView, PathPointBody, PathView, RobustnessView,
+    SetpointDoc, SetpointPage, TaskBody, TaskEvent, TaskPage, TaskSummary, TaskView,
 };
 
 /// The document's static part; the paths are added by the router (`routes::api`).
@@ -32,7 +33,7 @@ use super::views::{
     components(schemas(
         Problem, ProblemItem, TaskStatus, TaskBody, PathPointBody, Created, TaskView, TaskSummary,
         CfSummary, NormsView, TaskPage, SetpointDoc, SetpointPage, PathView, ModelView, TaskEvent,
-        Health, ExecutionView, ExecutionFinish, TelemetryAccepted
+        Health, ExecutionView, ExecutionFinish, TelemetryAccepted, RobustnessView, GraphFormat
     ))
 )]
 pub struct ApiDoc;

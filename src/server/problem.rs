@@ -18,6 +18,7 @@ use serde::de::DeserializeOwned;
 use utoipa::ToSchema;
 
 use crate::model::ModelError;
+use crate::planner::PlanError;
 use crate::task::TaskError;
 
 /// The media type of every error answer.
@@ -204,14 +205,10 @@ impl Problem {
                 unprocessable,
                 "infeasible-contact-formation",
                 "A contact formation of the task is infeasible",
-                g,
-            ),
-            TaskError::Plan(p) => Self::new(
-                unprocessable,
-                "unreachable-goal",
-                "No compliant path through the task's contact formations",
-                p,
-            ),
+                e,
+            )
+            .with_item(None, g),
+            TaskError::Plan(p) => plan_problem(p, e),
             TaskError::UnknownForm { .. } => Self::new(
                 unprocessable,
                 "invalid-task",
@@ -224,11 +221,16 @@ impl Problem {
     /// The problem for a model that cannot be stored.
     pub fn from_model_error(e: &ModelError) -> Self {
         match e {
-            ModelError::InputTooLarge { .. } => Self::new(
+            ModelError::InputTooLarge { .. }
+            | ModelError::TooManyVertices { .. }
+            | ModelError::TooManyFaces { .. }
+            | ModelError::FaceTooLarge { .. } => Self::new(
                 StatusCode::PAYLOAD_TOO_LARGE,
                 "model-too-large",
                 "The model is too large",
-                e,
+                format!(
+                    "{e}; simplify the model, or start the server with larger --max-model-vertices / --max-model-faces"
+                ),
             ),
             _ => Self::new(
                 StatusCode::UNPROCESSABLE_ENTITY,
@@ -249,6 +251,50 @@ impl IntoResponse for Problem {
             response.headers_mut().insert(name, value);
         }
         response
+    }
+}
+
+/// The problem for a planner error: a named CF missing from the graph is infeasible (or
+/// unreachable by relaxation), located at its place in the task; the rest mean that no
+/// compliant path was found.
+fn plan_problem(p: &PlanError, e: &TaskError) -> Problem {
+    let unprocessable = StatusCode::UNPROCESSABLE_ENTITY;
+    match p {
+        PlanError::NotInGraph { role, .. } => Problem::new(
+            unprocessable,
+            "infeasible-contact-formation",
+            "A contact formation of the task is infeasible",
+            format!(
+                "{e}; check that its principal contacts can hold together (e.g. two faces of the object on one plane cannot), or give a pose in it"
+            ),
+        )
+        .with_item(Some(role_pointer(role)), p),
+        PlanError::PoseNotInCf { role, .. } => Problem::new(
+            unprocessable,
+            "pose-not-in-contact-formation",
+            "A pose is not in its contact formation",
+            e,
+        )
+        .with_item(Some(format!("/{role}_pose")), p),
+        _ => Problem::new(
+            unprocessable,
+            "unreachable-goal",
+            "No compliant path through the task's contact formations",
+            format!(
+                "{e}; try other via contact formations, or raise the graph's max_nodes / max_duration_s or the planner's time_budget_s"
+            ),
+        ),
+    }
+}
+
+/// The JSON pointer of a CF named by the planner's role: "start", "via 2", "goal".
+fn role_pointer(role: &str) -> String {
+    match role
+        .strip_prefix("via ")
+        .and_then(|k| k.parse::<usize>().ok())
+    {
+        Some(k) => format!("/vias/{}", k.saturating_sub(1)),
+        None => format!("/{role}"),
     }
 }
 
@@ -369,7 +415,7 @@ impl<T: DeserializeOwned, S: Send + Sync> FromRequestParts<S> for ApiQuery<T> {
                 Problem::bad_request(
                     "invalid-query",
                     format!(
-                        "{}; query parameters are non-negative integers",
+                        "{}; paging parameters (offset, limit, from) are non-negative integers, see /docs for each route's parameters",
                         r.body_text()
                     ),
                 )

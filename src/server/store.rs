@@ -15,10 +15,14 @@
 //!        created_at TEXT, updated_at TEXT)
 //! telemetry (execution_id TEXT, tick INTEGER, record TEXT, -- one JSON record per control tick
 //!        PRIMARY KEY (execution_id, tick))
+//! task_results (task_id TEXT PRIMARY KEY,                 -- what a succeeded planning task produced
+//!        path TEXT,                                       -- {"contact_formations", "path"} JSON
+//!        graph TEXT, graph_dot TEXT)                      -- the contact state graph, JSON and DOT
 //! ```
 //!
-//! Setpoints are not stored: they regenerate deterministically from `spec`. Every statement is
-//! short; the connection sits behind a mutex.
+//! Setpoints are not stored: they regenerate deterministically from `spec` (explicit-path
+//! tasks) or from the stored path (planning tasks), never by planning again. Every statement
+//! is short; the connection sits behind a mutex.
 
 use std::path::Path;
 use std::sync::Mutex;
@@ -94,6 +98,18 @@ pub struct TaskRow {
     pub updated_at: String,
 }
 
+/// What a succeeded planning task produced, as stored in `task_results`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskResult {
+    /// The planned path: `{"contact_formations": [labels], "path": [points]}`, the form of an
+    /// explicit-path task's `contact_formations` and `path`.
+    pub path: String,
+    /// The contact state graph as JSON.
+    pub graph: String,
+    /// The contact state graph as Graphviz DOT.
+    pub graph_dot: String,
+}
+
 /// One row of `models`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelRow {
@@ -157,7 +173,12 @@ impl Store {
                  execution_id TEXT NOT NULL,
                  tick INTEGER NOT NULL,
                  record TEXT NOT NULL,
-                 PRIMARY KEY (execution_id, tick));",
+                 PRIMARY KEY (execution_id, tick));
+             CREATE TABLE IF NOT EXISTS task_results (
+                 task_id TEXT PRIMARY KEY,
+                 path TEXT NOT NULL,
+                 graph TEXT NOT NULL,
+                 graph_dot TEXT NOT NULL);",
         )?;
         Ok(Self {
             conn: Mutex::new(conn),
@@ -249,12 +270,83 @@ impl Store {
         Ok(n == 1)
     }
 
-    /// Deletes task `id`; returns whether it existed.
+    /// Raises the progress of task `id` to `progress` while it is `running` (progress never
+    /// goes back); returns whether it changed.
+    pub fn set_progress(&self, id: &str, progress: f64) -> Result<bool, StoreError> {
+        let n = self.conn().execute(
+            &format!(
+                "UPDATE tasks SET progress = ?2, updated_at = {NOW}
+                 WHERE id = ?1 AND status = 'running' AND progress < ?2"
+            ),
+            params![id, progress],
+        )?;
+        Ok(n == 1)
+    }
+
+    /// Marks the running task `id` succeeded with its summary and, for a planning task, stores
+    /// what it produced — in one transaction, so that a succeeded planning task always has its
+    /// result. Returns whether the task was still running (else nothing is written: it was
+    /// cancelled or deleted meanwhile).
+    pub fn finish_succeeded(
+        &self,
+        id: &str,
+        summary: &str,
+        result: Option<&TaskResult>,
+    ) -> Result<bool, StoreError> {
+        let mut conn = self.conn();
+        let tx = conn.transaction()?;
+        let n = tx.execute(
+            &format!(
+                "UPDATE tasks SET status = 'succeeded', progress = 1, error = NULL, summary = ?2,
+                 updated_at = {NOW} WHERE id = ?1 AND status = 'running'"
+            ),
+            params![id, summary],
+        )?;
+        if n != 1 {
+            return Ok(false); // the transaction rolls back on drop
+        }
+        if let Some(r) = result {
+            tx.execute(
+                "INSERT OR REPLACE INTO task_results (task_id, path, graph, graph_dot)
+                 VALUES (?1, ?2, ?3, ?4)",
+                params![id, r.path, r.graph, r.graph_dot],
+            )?;
+        }
+        tx.commit()?;
+        Ok(true)
+    }
+
+    /// The stored path of task `id` (JSON), if it has a result.
+    pub fn result_path(&self, id: &str) -> Result<Option<String>, StoreError> {
+        self.conn()
+            .query_row(
+                "SELECT path FROM task_results WHERE task_id = ?1",
+                params![id],
+                |r| r.get(0),
+            )
+            .optional()
+    }
+
+    /// The stored contact state graph of task `id`, as JSON or (`dot`) Graphviz DOT.
+    pub fn result_graph(&self, id: &str, dot: bool) -> Result<Option<String>, StoreError> {
+        let column = if dot { "graph_dot" } else { "graph" };
+        self.conn()
+            .query_row(
+                &format!("SELECT {column} FROM task_results WHERE task_id = ?1"),
+                params![id],
+                |r| r.get(0),
+            )
+            .optional()
+    }
+
+    /// Deletes task `id` and its result; returns whether it existed.
     pub fn delete_task(&self, id: &str) -> Result<bool, StoreError> {
-        Ok(self
-            .conn()
-            .execute("DELETE FROM tasks WHERE id = ?1", params![id])?
-            == 1)
+        let mut conn = self.conn();
+        let tx = conn.transaction()?;
+        tx.execute("DELETE FROM task_results WHERE task_id = ?1", params![id])?;
+        let n = tx.execute("DELETE FROM tasks WHERE id = ?1", params![id])?;
+        tx.commit()?;
+        Ok(n == 1)
     }
 
     /// Restart recovery: every task left `running` goes back to `queued` (its work is lost but

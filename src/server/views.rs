@@ -5,12 +5,19 @@ use utoipa::ToSchema;
 
 use super::problem::Problem;
 use super::store::{TaskRow, TaskStatus};
-use crate::task_generator::{CompliantTask, Norms, Setpoint};
+use crate::planner::TransitionBound;
+use crate::task_generator::{CompliantTask, Norms, PathPoint, Setpoint};
 
-/// A task as posted (documentation of the request body). Today the explicit-path form:
-/// poses with their contact formation and elementary contacts, magnitudes and the rate, exactly
-/// as `fixtures/cube_corner_demonstration.json`. A body with `models`/`start`/`goal` (planning)
-/// is answered 422 until the planner exists.
+/// A task as posted (documentation of the request body), in one of two forms recognised by
+/// their keys:
+/// - planning (`models`, `start`, `vias`, `goal`, `start_pose`, `goal_pose`, `planner`,
+///   `graph`, `magnitudes`, `generator`), exactly as `fixtures/cube_corner.json`: models inline
+///   or by id (built-in or stored with `POST /v1/models`), CFs as lists of principal contacts;
+/// - explicit path (`path`, `contact_formations`, `magnitudes`, `generator`), exactly as
+///   `fixtures/cube_corner_demonstration.json`.
+///
+/// The schema below documents the explicit-path form's fields; the planning form is accepted
+/// as documented in `fixtures/README.md`.
 #[derive(Debug, Deserialize, Serialize, ToSchema)]
 pub struct TaskBody {
     /// A name for people.
@@ -107,12 +114,41 @@ pub struct TaskSummary {
     pub contact_formations: Vec<CfSummary>,
     /// The norms of §4.1.
     pub norms: NormsView,
+    /// The §6.2 robustness bound of every transition into a more constrained CF (planning
+    /// tasks; empty for an explicit path).
+    #[serde(default)]
+    pub robustness: Vec<RobustnessView>,
     /// Number of setpoints of the stream.
     pub setpoint_count: u64,
     /// Duration of the task (s).
     pub duration: f64,
     /// Setpoint rate (Hz).
     pub rate_hz: f64,
+}
+
+/// The robustness bound of one transition: how far apart the last pose of the less constrained
+/// CF and the first pose of the more constrained one are.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct RobustnessView {
+    /// `cf_index` of the CF left.
+    pub from: u64,
+    /// `cf_index` of the CF entered.
+    pub to: u64,
+    /// Translational distance (m).
+    pub translation: f64,
+    /// Rotational distance (rad).
+    pub rotation: f64,
+}
+
+impl From<&TransitionBound> for RobustnessView {
+    fn from(b: &TransitionBound) -> Self {
+        Self {
+            from: b.from as u64,
+            to: b.to as u64,
+            translation: b.translation,
+            rotation: b.rotation,
+        }
+    }
 }
 
 /// One contact formation of the path.
@@ -177,8 +213,9 @@ impl NormsView {
 }
 
 impl TaskSummary {
-    /// The summary of a generated task; `labels` name the CFs by index.
-    pub fn new(labels: &[String], ctg: &CompliantTask) -> Self {
+    /// The summary of a generated task; `labels` name the CFs by index, `bounds` are the
+    /// planned path's robustness bounds (none for an explicit path).
+    pub fn new(labels: &[String], ctg: &CompliantTask, bounds: &[TransitionBound]) -> Self {
         Self {
             contact_formations: ctg
                 .cf_spans()
@@ -197,6 +234,7 @@ impl TaskSummary {
                 })
                 .collect(),
             norms: NormsView::new(ctg.norms()),
+            robustness: bounds.iter().map(RobustnessView::from).collect(),
             setpoint_count: ctg.setpoint_count(),
             duration: ctg.duration(),
             rate_hz: ctg.config().rate_hz,
@@ -266,7 +304,17 @@ pub struct PathView {
     pub contact_formations: Vec<String>,
     /// The poses in path order.
     #[schema(value_type = Vec<PathPointBody>)]
-    pub path: Vec<crate::task_generator::PathPoint>,
+    pub path: Vec<PathPoint>,
+}
+
+/// A planned path as stored with a succeeded planning task: a label per CF and the poses, the
+/// `contact_formations` and `path` of the equivalent explicit-path task.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PathDoc {
+    /// Labels of the contact formations, indexed by `cf_index`.
+    pub contact_formations: Vec<String>,
+    /// The poses in path order.
+    pub path: Vec<PathPoint>,
 }
 
 /// A stored model.

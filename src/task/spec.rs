@@ -68,6 +68,9 @@ impl TaskSpec {
                 t.magnitudes.resolve()?;
                 let (moving, fixed) = t.resolve_models(lookup)?;
                 t.resolve_formations(&moving, &fixed)?;
+                for pose in [&t.start_pose, &t.goal_pose].into_iter().flatten() {
+                    pose.to_pose()?;
+                }
                 Ok(())
             }
         }

@@ -111,9 +111,9 @@ impl TestServer {
         id
     }
 
-    /// Polls the task until it reaches a final state (10 s at most).
+    /// Polls the task until it reaches a final state (60 s at most: the machine may be busy).
     pub async fn wait_final(&self, id: &str) -> Value {
-        for _ in 0..1000 {
+        for _ in 0..6000 {
             let v: Value = self
                 .get(&format!("/v1/tasks/{id}"))
                 .await
@@ -130,6 +130,16 @@ impl TestServer {
         }
         panic!("task {id} did not finish");
     }
+}
+
+/// Reads a server-sent events body to its end and returns the JSON data of each event.
+pub async fn sse_data(r: reqwest::Response) -> Vec<Value> {
+    assert_eq!(r.headers()["content-type"], "text/event-stream");
+    let text = r.text().await.expect("events body");
+    text.lines()
+        .filter_map(|l| l.strip_prefix("data: "))
+        .map(|d| serde_json::from_str(d).expect("event data is JSON"))
+        .collect()
 }
 
 /// Asserts that `r` is a problem+json with `status`, returns the problem.

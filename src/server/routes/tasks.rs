@@ -1,16 +1,17 @@
-//! `/v1/tasks`: create, list, read, cancel/delete, path, graph.
+//! `/v1/tasks`: create, list, read, cancel/delete, path, graph (served from the stored result,
+//! never re-planned).
 
 use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
-use axum::http::header::LOCATION;
+use axum::http::header::{CONTENT_TYPE, LOCATION};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use utoipa::IntoParams;
 
 use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
-use crate::server::store::TaskStatus;
-use crate::server::views::{Created, PathView, TaskBody, TaskPage, TaskView};
+use crate::server::store::{TaskRow, TaskStatus};
+use crate::server::views::{Created, PathDoc, PathView, TaskBody, TaskPage, TaskView};
 use crate::server::{AppState, db_problem, new_id, unknown_task};
 use crate::task::TaskSpec;
 
@@ -28,7 +29,7 @@ pub struct PageQuery {
 /// the generation runs in the worker pool. Watch the task with `GET /v1/tasks/{id}` or its
 /// events.
 #[utoipa::path(post, path = "/v1/tasks", tag = "tasks", operation_id = "create_task",
-    request_body(content = TaskBody, description = "A task: today an explicit path as in fixtures/cube_corner_demonstration.json", content_type = "application/json"),
+    request_body(content = TaskBody, description = "A task: a planning task as in fixtures/cube_corner.json, or an explicit path as in fixtures/cube_corner_demonstration.json", content_type = "application/json"),
     responses(
         (status = 202, description = "Accepted and queued; `Location` names the task", body = Created,
             headers(("Location" = String, description = "URL of the new task"))),
@@ -36,7 +37,7 @@ pub struct PageQuery {
         (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
         (status = 413, description = "The body is too large", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "The body is not sent as application/json", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "The task is invalid (form, magnitudes, path) or needs planning, which is not available yet", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "The task is invalid (form, magnitudes, models, features, path); the problem names what and where", body = Problem, content_type = "application/problem+json"),
         (status = 429, description = "The queue is full; retry after `Retry-After` seconds", body = Problem, content_type = "application/problem+json",
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
         (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
@@ -154,11 +155,14 @@ pub async fn delete_task(
 }
 
 /// The task's compliant path: poses with their contact formations and elementary contacts.
+/// For an explicit-path task, the path as posted; for a planning task, the planned path, once
+/// the task has succeeded.
 #[utoipa::path(get, path = "/v1/tasks/{id}/path", tag = "tasks", operation_id = "get_path",
     params(("id" = String, Path, description = "Task id")),
     responses(
         (status = 200, description = "The path", body = PathView),
         (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "A planning task that has not succeeded (yet): it has no path", body = Problem, content_type = "application/problem+json"),
         (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
     ))]
 pub async fn get_path(
@@ -174,78 +178,97 @@ pub async fn get_path(
             contact_formations: t.contact_formations,
             path: t.path,
         })),
-        // Planning is deterministic: the path is re-derived from the stored task.
-        TaskSpec::Planning(t) => {
-            let outcome = replan(&state, *t).await?;
+        TaskSpec::Planning(_) => {
+            require_succeeded(&row, "path")?;
+            let text = state.stored_path(&id)?;
+            let doc: PathDoc = serde_json::from_str(&text).map_err(|e| {
+                Problem::internal(format!("the stored path no longer parses ({e})"))
+            })?;
             Ok(Json(PathView {
                 id,
-                contact_formations: outcome.labels,
-                path: outcome.points,
+                contact_formations: doc.contact_formations,
+                path: doc.path,
             }))
         }
     }
 }
 
-/// Re-runs a planning task off the async runtime (the result is deterministic).
-async fn replan(
-    state: &AppState,
-    t: crate::task::PlanningTask,
-) -> Result<crate::task::PlanOutcome, Problem> {
-    let state = state.clone();
-    tokio::task::spawn_blocking(move || {
-        crate::task::run_planning(&t, &|id| state.stored_model(id), &mut |_, _| {})
-    })
-    .await
-    .map_err(|e| Problem::internal(format!("planning worker failed: {e}")))?
-    .map_err(|e| Problem::from_task_error(&e, ""))
+/// 409 unless the planning task `row` has succeeded (it has no `what` before).
+fn require_succeeded(row: &TaskRow, what: &str) -> Result<(), Problem> {
+    if row.status == TaskStatus::Succeeded {
+        return Ok(());
+    }
+    let id = &row.id;
+    Err(Problem::conflict(format!(
+        "task {id} is {}; its {what} exists once it has succeeded (poll GET /v1/tasks/{id} or watch /v1/tasks/{id}/events)",
+        row.status.as_str()
+    )))
 }
 
 /// `?format=json|dot` of the graph route.
-#[derive(Debug, serde::Deserialize)]
+#[derive(Debug, Deserialize, IntoParams)]
+#[into_params(parameter_in = Query)]
 pub struct GraphQuery {
-    /// `json` (default) or `dot`.
-    #[serde(default)]
-    pub format: Option<String>,
+    /// `json` (default) or `dot` (Graphviz).
+    pub format: Option<GraphFormat>,
 }
 
-/// The task's contact state graph (planning tasks; explicit-path tasks skip graph generation
-/// and answer 404). `?format=dot` gives Graphviz DOT.
+/// The forms of a contact state graph.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, utoipa::ToSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum GraphFormat {
+    /// JSON: nodes and arcs.
+    Json,
+    /// Graphviz DOT.
+    Dot,
+}
+
+/// The task's contact state graph, as generated when the task ran (planning tasks;
+/// explicit-path tasks skip graph generation and answer 404). `?format=dot` gives Graphviz
+/// DOT.
 #[utoipa::path(get, path = "/v1/tasks/{id}/graph", tag = "tasks", operation_id = "get_graph",
-    params(("id" = String, Path, description = "Task id"),
-           ("format" = Option<String>, Query, description = "json (default) or dot")),
+    params(("id" = String, Path, description = "Task id"), GraphQuery),
     responses(
-        (status = 200, description = "The contact state graph: nodes (CF, dim W/T, witness) and arcs (evidence)", body = Object),
+        (status = 200, description = "The contact state graph: nodes (CF, dim W/T, witness) and arcs (evidence) as JSON, or Graphviz DOT with ?format=dot",
+            content((Object = "application/json"), (String = "text/vnd.graphviz"))),
+        (status = 400, description = "Unknown format", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such task, or the task has no graph", body = Problem, content_type = "application/problem+json"),
+        (status = 409, description = "The planning task has not succeeded (yet)", body = Problem, content_type = "application/problem+json"),
         (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
     ))]
 pub async fn get_graph(
     State(state): State<AppState>,
     Path(id): Path<String>,
-    axum::extract::Query(q): axum::extract::Query<GraphQuery>,
-) -> Result<axum::response::Response, Problem> {
-    use axum::response::IntoResponse;
+    ApiQuery(q): ApiQuery<GraphQuery>,
+) -> Result<Response, Problem> {
     let row = state.task_row(&id)?;
     let spec = TaskSpec::from_json(&row.spec)
         .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
-    if let TaskSpec::Planning(t) = spec {
-        let outcome = replan(&state, *t).await?;
-        return Ok(match q.format.as_deref() {
-            Some("dot") => (
-                [(axum::http::header::CONTENT_TYPE, "text/vnd.graphviz")],
-                crate::graph::export::to_dot(&outcome.graph, &outcome.scene),
-            )
-                .into_response(),
-            _ => Json(crate::graph::export::to_json(
-                &outcome.graph,
-                &outcome.scene,
-            ))
-            .into_response(),
-        });
+    if !matches!(spec, TaskSpec::Planning(_)) {
+        return Err(Problem::new(
+            StatusCode::NOT_FOUND,
+            "no-graph",
+            "No contact state graph",
+            format!(
+                "task {id} has no contact state graph (explicit-path tasks skip graph generation)"
+            ),
+        ));
     }
-    Err(Problem::new(
-        StatusCode::NOT_FOUND,
-        "no-graph",
-        "No contact state graph",
-        format!("task {id} has no contact state graph (explicit-path tasks skip graph generation)"),
-    ))
+    require_succeeded(&row, "graph")?;
+    let dot = q.format == Some(GraphFormat::Dot);
+    let text = state
+        .store
+        .result_graph(&id, dot)
+        .map_err(db_problem)?
+        .ok_or_else(|| {
+            Problem::internal(format!(
+                "task {id} succeeded but its graph is not in the database; submit the task again"
+            ))
+        })?;
+    let content_type = if dot {
+        "text/vnd.graphviz"
+    } else {
+        "application/json"
+    };
+    Ok(([(CONTENT_TYPE, content_type)], text).into_response())
 }
