@@ -975,3 +975,79 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
     problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
     s.stop().await;
 }
+
+/// `cfplan serve` itself: with only a free port asked for, in an empty working directory, it
+/// creates its database there, listens on loopback, and takes its token from `CFPLAN_TOKEN`.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_serve_command_runs_with_its_defaults() {
+    use std::io::BufRead;
+    // The defaults themselves: loopback, port 8080, a database file in the working directory.
+    let defaults = cfplan::server::ServerConfig::default();
+    assert_eq!(defaults.addr.to_string(), "127.0.0.1:8080");
+    assert_eq!(defaults.db, std::path::PathBuf::from("cfplan.db"));
+    let help = std::process::Command::new(env!("CARGO_BIN_EXE_cfplan"))
+        .args(["serve", "--help"])
+        .output()
+        .unwrap();
+    let help = String::from_utf8_lossy(&help.stdout);
+    assert!(help.contains("[default: 127.0.0.1:8080]"), "{help}");
+    assert!(help.contains("[default: cfplan.db]"), "{help}");
+
+    let dir = TempDir::new();
+    /// Stops the server however the test ends.
+    struct Kill(std::process::Child);
+    impl Drop for Kill {
+        fn drop(&mut self) {
+            let _ = self.0.kill();
+            let _ = self.0.wait();
+        }
+    }
+    let mut child = Kill(
+        std::process::Command::new(env!("CARGO_BIN_EXE_cfplan"))
+            .args(["serve", "--addr", "127.0.0.1:0"])
+            .current_dir(dir.path())
+            .env("CFPLAN_TOKEN", "t0ken")
+            .env("RUST_LOG", "warn")
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("cfplan serve starts"),
+    );
+    let mut line = String::new();
+    std::io::BufReader::new(child.0.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    let url = line
+        .split_whitespace()
+        .find(|w| w.starts_with("http://"))
+        .unwrap_or_else(|| panic!("no URL in {line:?}"))
+        .to_owned();
+    let result = async {
+        assert!(url.starts_with("http://127.0.0.1:"), "{url}");
+        let http = reqwest::Client::new();
+        let health = http.get(format!("{url}/healthz")).send().await.unwrap();
+        assert_eq!(health.status(), 200);
+        let r = http
+            .post(format!("{url}/v1/tasks"))
+            .header("content-type", "application/json")
+            .body(FIXTURE)
+            .send()
+            .await
+            .unwrap();
+        problem(r, 401).await;
+        let r = http
+            .post(format!("{url}/v1/tasks"))
+            .header("content-type", "application/json")
+            .header("authorization", "Bearer t0ken")
+            .body(FIXTURE)
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 202);
+        assert!(dir.path().join("cfplan.db").exists());
+    };
+    tokio::time::timeout(Duration::from_secs(30), result)
+        .await
+        .expect("the server answered in time");
+    drop(child);
+}
