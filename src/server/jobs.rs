@@ -6,10 +6,13 @@
 //! task's path and graph are stored with its success. The database is the source of truth for a task's state: every
 //! change is a compare-and-set ([`Store::transition`](super::store::Store::transition)), so a
 //! cancel that lands while a worker is finishing wins, and a deleted task is simply skipped.
-//! A cancelled or timed-out generation cannot be interrupted inside the library; its result
-//! is discarded when it returns.
+//! A cancelled or timed-out planning task is abandoned at the pipeline's next progress report
+//! (the graph generator reports once per node) (it unwinds out of the library, which owns no shared state); the planner and
+//! task-generator stages cannot be interrupted, and their late result is discarded.
 
 use std::collections::{HashMap, VecDeque};
+use std::panic::AssertUnwindSafe;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use tokio::sync::Notify;
@@ -28,8 +31,27 @@ pub struct Jobs {
     queue: Mutex<VecDeque<String>>,
     ready: Notify,
     capacity: usize,
-    cancels: Mutex<HashMap<String, Arc<Notify>>>,
+    cancels: Mutex<HashMap<String, Arc<CancelSignal>>>,
 }
+
+/// How a running task is told to stop: the worker waits on `notify`; the library's progress
+/// callback checks `stop` and abandons the work (the graph generation) when it is set.
+#[derive(Debug, Default)]
+struct CancelSignal {
+    notify: Notify,
+    stop: AtomicBool,
+}
+
+impl CancelSignal {
+    fn raise(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+        self.notify.notify_one();
+    }
+}
+
+/// The unwinding payload that abandons a cancelled or over-budget task from inside the
+/// library's progress callback.
+struct Abandoned;
 
 /// The queue is full.
 #[derive(Debug, Clone, Copy)]
@@ -53,7 +75,7 @@ impl Jobs {
         self.queue.lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    fn lock_cancels(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<Notify>>> {
+    fn lock_cancels(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<CancelSignal>>> {
         self.cancels.lock().unwrap_or_else(|p| p.into_inner())
     }
 
@@ -109,8 +131,8 @@ impl Jobs {
     /// longer takes a place, and signals the worker running it, if any, to stop waiting for it.
     pub fn cancel(&self, id: &str) {
         self.lock_queue().retain(|q| q != id);
-        if let Some(n) = self.lock_cancels().get(id) {
-            n.notify_one();
+        if let Some(c) = self.lock_cancels().get(id) {
+            c.raise();
         }
     }
 }
@@ -151,7 +173,7 @@ async fn run(state: &AppState, id: &str) {
     state.emit(id, TaskStatus::Running, 0.0);
     tracing::info!(task = id, "task running");
 
-    let cancel = Arc::new(Notify::new());
+    let cancel = Arc::new(CancelSignal::default());
     state
         .jobs
         .lock_cancels()
@@ -213,10 +235,16 @@ struct Reporter {
     state: AppState,
     id: String,
     last: f64,
+    cancel: Arc<CancelSignal>,
 }
 
 impl Reporter {
+    /// Called by the library; unwinds with [`Abandoned`] when the task was cancelled or ran
+    /// out of time, so that its work stops instead of running on unobserved.
     fn report(&mut self, progress: f64) {
+        if self.cancel.stop.load(Ordering::Relaxed) {
+            std::panic::resume_unwind(Box::new(Abandoned));
+        }
         // Never past 0.99: 1 is the final state's, written with it.
         let p = progress.clamp(0.0, 0.99);
         if p < self.last + 0.02 {
@@ -234,26 +262,40 @@ impl Reporter {
 /// Runs the library on the task (blocking): the task generator for an explicit path, the whole
 /// pipeline for a planning task, whose setpoints are then built from the path as stored so
 /// that the stream served after a restart (rebuilt from the stored path) is the same.
-fn execute(state: &AppState, id: &str, text: &str) -> Result<Done, TaskError> {
+/// `None`: abandoned (cancelled or over budget) through the progress callback.
+fn execute(
+    state: &AppState,
+    id: &str,
+    text: &str,
+    cancel: Arc<CancelSignal>,
+) -> Result<Option<Done>, TaskError> {
     let spec = TaskSpec::from_json(text)?;
     match spec {
         TaskSpec::ExplicitPath(t) => {
             let (ctg, labels) = TaskSpec::ExplicitPath(t).run_with(&|_| None)?;
-            Ok(Done {
+            Ok(Some(Done {
                 summary: TaskSummary::new(&labels, &ctg, &[]),
                 ctg,
                 result: None,
-            })
+            }))
         }
         TaskSpec::Planning(t) => {
             let mut reporter = Reporter {
                 state: state.clone(),
                 id: id.to_owned(),
                 last: 0.0,
+                cancel,
             };
-            let o = run_planning(&t, &|m| state.stored_model(m), &mut |_, p| {
-                reporter.report(p)
-            })?;
+            let planned = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                run_planning(&t, &|m| state.stored_model(m), &mut |_, p| {
+                    reporter.report(p)
+                })
+            }));
+            let o = match planned {
+                Ok(o) => o?,
+                Err(payload) if payload.is::<Abandoned>() => return Ok(None),
+                Err(payload) => std::panic::resume_unwind(payload),
+            };
             let path = serde_json::to_string(&PathDoc {
                 contact_formations: o.labels.clone(),
                 path: o.points,
@@ -261,7 +303,7 @@ fn execute(state: &AppState, id: &str, text: &str) -> Result<Done, TaskError> {
             let ctg = compliant_from_path(&t, &path)?;
             let graph = serde_json::to_string(&crate::graph::export::to_json(&o.graph, &o.scene))?;
             let graph_dot = crate::graph::export::to_dot(&o.graph, &o.scene);
-            Ok(Done {
+            Ok(Some(Done {
                 summary: TaskSummary::new(&o.labels, &ctg, &o.path.bounds),
                 ctg,
                 result: Some(TaskResult {
@@ -269,7 +311,7 @@ fn execute(state: &AppState, id: &str, text: &str) -> Result<Done, TaskError> {
                     graph,
                     graph_dot,
                 }),
-            })
+            }))
         }
     }
 }
@@ -289,7 +331,7 @@ pub fn compliant_from_path(t: &PlanningTask, path: &str) -> Result<CompliantTask
     .generate()
 }
 
-async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
+async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Outcome {
     let spec_text = match state.store.task(id) {
         Ok(Some(row)) => row.spec,
         Ok(None) => return Outcome::Cancelled,
@@ -298,8 +340,9 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
     let budget = state.config.task_budget;
     let st = state.clone();
     let task_id = id.to_owned();
+    let signal = cancel.clone();
     let work = tokio::task::spawn_blocking(move || {
-        execute(&st, &task_id, &spec_text).map_err(|e| (e, spec_text))
+        execute(&st, &task_id, &spec_text, signal).map_err(|e| (e, spec_text))
     });
     let started = std::time::Instant::now();
     tokio::select! {
@@ -307,14 +350,19 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
             // The timer has millisecond granularity: a result that comes back after the
             // budget is over budget too.
             Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
-            Ok(Ok(Ok(done))) => Outcome::Done(Box::new(done)),
+            Ok(Ok(Ok(Some(done)))) => Outcome::Done(Box::new(done)),
+            // Abandoned: only after a cancel (a timeout is handled below).
+            Ok(Ok(Ok(None))) => Outcome::Cancelled,
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),
             Ok(Err(join)) => Outcome::Failed(Problem::internal(format!(
                 "the task generator stopped unexpectedly ({join}); please report it with the task"
             ))),
-            Err(_) => Outcome::Failed(over_budget(budget)),
+            Err(_) => {
+                cancel.raise(); // stop the work that runs on
+                Outcome::Failed(over_budget(budget))
+            }
         },
-        _ = cancel.notified() => Outcome::Cancelled,
+        _ = cancel.notify.notified() => Outcome::Cancelled,
     }
 }
 
@@ -328,4 +376,30 @@ fn over_budget(budget: std::time::Duration) -> Problem {
             budget.as_secs_f64()
         ),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::server::ServerConfig;
+    use crate::server::store::Store;
+
+    /// A raised signal abandons a planning task at the pipeline's next progress report (the
+    /// graph generator reports once per node) instead of planning on unobserved.
+    #[test]
+    fn a_raised_cancel_signal_abandons_the_planning() {
+        let db = std::env::temp_dir().join(format!("cfplan-jobs-{}.db", std::process::id()));
+        let state = AppState::new(Store::open(&db).unwrap(), ServerConfig::default());
+        let signal = Arc::new(CancelSignal::default());
+        signal.raise();
+        let text = include_str!("../../fixtures/cube_corner.json");
+        let started = std::time::Instant::now();
+        let outcome = execute(&state, "t1", text, signal).unwrap();
+        assert!(outcome.is_none(), "the planning was not abandoned");
+        assert!(started.elapsed() < std::time::Duration::from_millis(500));
+        drop(state);
+        for suffix in ["", "-wal", "-shm"] {
+            let _ = std::fs::remove_file(format!("{}{suffix}", db.display()));
+        }
+    }
 }
