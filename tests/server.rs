@@ -764,7 +764,13 @@ async fn every_planning_fixture_plans_with_its_progress_shown() {
                 6,
                 "{name}: {cf}"
             );
-            assert!(cf["label"].as_str().unwrap().contains('('), "{name}: {cf}");
+            let pcs = cf["principal_contacts"].as_array().unwrap();
+            let label = cf["label"].as_str().unwrap();
+            for pc in pcs {
+                assert!(label.contains(pc.as_str().unwrap()), "{name}: {cf}");
+            }
+            // Free space has none; every other CF has some.
+            assert_eq!(pcs.is_empty(), label == "{}", "{name}: {cf}");
             assert!(cf["duration"].as_f64().unwrap() >= 0.0);
         }
         for k in [
@@ -832,6 +838,15 @@ async fn every_planning_fixture_plans_with_its_progress_shown() {
         assert_eq!(seqs, vec![count - 3, count - 2, count - 1], "{name}");
     }
     let cube = s.wait_final(&ids[0].1).await;
+    assert_eq!(
+        cube["summary"]["contact_formations"][0]["principal_contacts"],
+        serde_json::json!([
+            "face-face(bottom,floor)",
+            "face-face(side_ny,wall_y)",
+            "face-face(side_nx,wall_x)"
+        ]),
+        "{cube}"
+    );
     assert!(
         !cube["summary"]["robustness"].as_array().unwrap().is_empty(),
         "the cube-corner path enters more constrained CFs: {cube}"

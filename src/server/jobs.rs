@@ -274,7 +274,7 @@ fn execute(
         TaskSpec::ExplicitPath(t) => {
             let (ctg, labels) = TaskSpec::ExplicitPath(t).run_with(&|_| None)?;
             Ok(Some(Done {
-                summary: TaskSummary::new(&labels, &ctg, &[]),
+                summary: TaskSummary::new(&labels, &[], &ctg, &[]),
                 ctg,
                 result: None,
             }))
@@ -296,6 +296,13 @@ fn execute(
                 Err(payload) if payload.is::<Abandoned>() => return Ok(None),
                 Err(payload) => std::panic::resume_unwind(payload),
             };
+            let (moving, fixed) = (o.scene.moving(), o.scene.fixed());
+            let pcs: Vec<Vec<String>> = o
+                .path
+                .sequence
+                .iter()
+                .map(|cf| cf.iter().map(|pc| pc.label(moving, fixed)).collect())
+                .collect();
             let path = serde_json::to_string(&PathDoc {
                 contact_formations: o.labels.clone(),
                 path: o.points,
@@ -304,7 +311,7 @@ fn execute(
             let graph = serde_json::to_string(&crate::graph::export::to_json(&o.graph, &o.scene))?;
             let graph_dot = crate::graph::export::to_dot(&o.graph, &o.scene);
             Ok(Some(Done {
-                summary: TaskSummary::new(&o.labels, &ctg, &o.path.bounds),
+                summary: TaskSummary::new(&o.labels, &pcs, &ctg, &o.path.bounds),
                 ctg,
                 result: Some(TaskResult {
                     path,

@@ -158,6 +158,10 @@ pub struct CfSummary {
     pub cf_index: u64,
     /// Its label (its principal contacts).
     pub label: String,
+    /// Its principal contacts, each `kind(moving feature,fixed feature)` with face names
+    /// (planning tasks; an explicit path's CFs are only labelled).
+    #[serde(default)]
+    pub principal_contacts: Vec<String>,
     /// `dim W`: force-controlled directions.
     pub dim_wrench: u64,
     /// `dim T = 6 − dim W`: velocity-controlled directions.
@@ -213,9 +217,15 @@ impl NormsView {
 }
 
 impl TaskSummary {
-    /// The summary of a generated task; `labels` name the CFs by index, `bounds` are the
-    /// planned path's robustness bounds (none for an explicit path).
-    pub fn new(labels: &[String], ctg: &CompliantTask, bounds: &[TransitionBound]) -> Self {
+    /// The summary of a generated task; `labels` name the CFs by index, `pcs` list their
+    /// principal contacts and `bounds` are the planned path's robustness bounds (both empty
+    /// for an explicit path).
+    pub fn new(
+        labels: &[String],
+        pcs: &[Vec<String>],
+        ctg: &CompliantTask,
+        bounds: &[TransitionBound],
+    ) -> Self {
         Self {
             contact_formations: ctg
                 .cf_spans()
@@ -226,6 +236,7 @@ impl TaskSummary {
                         .get(s.cf_index)
                         .cloned()
                         .unwrap_or_else(|| format!("CF{}", s.cf_index + 1)),
+                    principal_contacts: pcs.get(s.cf_index).cloned().unwrap_or_default(),
                     dim_wrench: s.dim_wrench as u64,
                     dim_twist: 6 - s.dim_wrench.min(6) as u64,
                     segment_count: s.segment_count as u64,
