@@ -541,6 +541,13 @@ async fn model_limits_apply_to_posted_models() {
     let p = problem(s.post_json("/v1/models", CUBE).await, 413).await;
     assert_eq!(p["type"], "urn:cfplan:problem:model-too-large");
     assert!(p["detail"].as_str().unwrap().contains("max_faces"), "{p}");
+    // An inline model of a task is held to the same limits.
+    let mut task: Value =
+        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
+    task["models"]["moving"] = serde_json::from_str(CUBE).unwrap();
+    let p = problem(s.post_json("/v1/tasks", &task.to_string()).await, 413).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:model-too-large");
+    assert_eq!(p["errors"][0]["pointer"], "/models/moving", "{p}");
     s.stop().await;
     // The model's size in bytes, below the body limit.
     let mut cfg = config(dir.db());

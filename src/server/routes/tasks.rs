@@ -9,11 +9,12 @@ use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use utoipa::IntoParams;
 
+use crate::model::{ModelOptions, Polyhedron};
 use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
 use crate::server::store::{TaskRow, TaskStatus};
 use crate::server::views::{Created, PathDoc, PathView, TaskBody, TaskPage, TaskView};
 use crate::server::{AppState, db_problem, new_id, unknown_task};
-use crate::task::TaskSpec;
+use crate::task::{ModelRef, TaskSpec};
 
 /// Paging of a list.
 #[derive(Debug, Deserialize, IntoParams)]
@@ -35,7 +36,7 @@ pub struct PageQuery {
             headers(("Location" = String, description = "URL of the new task"))),
         (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
         (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 413, description = "The body is too large", body = Problem, content_type = "application/problem+json"),
+        (status = 413, description = "The body, or an inline model, is too large", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "The body is not sent as application/json", body = Problem, content_type = "application/problem+json"),
         (status = 422, description = "The task is invalid (form, magnitudes, models, features, path); the problem names what and where", body = Problem, content_type = "application/problem+json"),
         (status = 429, description = "The queue is full; retry after `Retry-After` seconds", body = Problem, content_type = "application/problem+json",
@@ -46,9 +47,11 @@ pub async fn create_task(
     State(state): State<AppState>,
     ApiJsonBody(text): ApiJsonBody,
 ) -> Result<Response, Problem> {
-    let spec = TaskSpec::from_json(&text).map_err(|e| Problem::from_task_error(&e, &text))?;
-    spec.check_with(&|id| state.stored_model(id))
-        .map_err(|e| Problem::from_task_error(&e, &text))?;
+    // Parsing and checking build the models: off the async workers.
+    let st = state.clone();
+    let (spec, text) = tokio::task::spawn_blocking(move || check_task(&st, text))
+        .await
+        .map_err(|e| Problem::internal(format!("checking the task stopped unexpectedly: {e}")))??;
     if !state.jobs.has_room() {
         return Err(Problem::queue_full(state.config.queue, 5));
     }
@@ -70,6 +73,36 @@ pub async fn create_task(
         Json(Created { id }),
     )
         .into_response())
+}
+
+/// Parses and checks a posted task; inline models are held to the server's model limits, as
+/// posted models are.
+fn check_task(state: &AppState, text: String) -> Result<(TaskSpec, String), Problem> {
+    let spec = TaskSpec::from_json(&text).map_err(|e| Problem::from_task_error(&e, &text))?;
+    if let TaskSpec::Planning(t) = &spec {
+        let options = ModelOptions {
+            limits: state.config.model_limits,
+            ..ModelOptions::default()
+        };
+        for (role, model) in [("moving", &t.models.moving), ("fixed", &t.models.fixed)] {
+            if let ModelRef::Inline(data) = model {
+                let too_large = match Polyhedron::from_data(data.clone(), &options) {
+                    Err(e) => Problem::from_model_error(&e),
+                    Ok(_) => continue,
+                };
+                // Other model errors are reported by the check below, with the model's role.
+                if too_large.status == StatusCode::PAYLOAD_TOO_LARGE.as_u16() {
+                    return Err(too_large.with_item(
+                        Some(format!("/models/{role}")),
+                        format!("the inline {role} model is too large"),
+                    ));
+                }
+            }
+        }
+    }
+    spec.check_with(&|id| state.stored_model(id))
+        .map_err(|e| Problem::from_task_error(&e, &text))?;
+    Ok((spec, text))
 }
 
 /// Lists tasks, oldest first.
