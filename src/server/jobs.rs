@@ -1,14 +1,18 @@
 //! The job system: a bounded queue, a fixed set of workers, cancellation and a time budget.
 //!
-//! Handlers only enqueue ids; `workers` tokio tasks pop them and run the library's
-//! [`TaskSpec::generate`] on the blocking pool (`spawn_blocking`), one task per worker, bounded
-//! by the per-task time budget. The database is the source of truth for a task's state: every
+//! Handlers only enqueue ids; `workers` tokio tasks pop them and run the library (the task
+//! generator, or the whole planning pipeline with its progress reported) on the blocking pool
+//! (`spawn_blocking`), one task per worker, bounded by the per-task time budget. A planning
+//! task's path and graph are stored with its success. The database is the source of truth for a task's state: every
 //! change is a compare-and-set ([`Store::transition`](super::store::Store::transition)), so a
 //! cancel that lands while a worker is finishing wins, and a deleted task is simply skipped.
-//! A cancelled or timed-out generation cannot be interrupted inside the library; its result
-//! is discarded when it returns.
+//! A cancelled or timed-out planning task is abandoned at the pipeline's next progress report
+//! (the graph generator reports once per node) (it unwinds out of the library, which owns no shared state); the planner and
+//! task-generator stages cannot be interrupted, and their late result is discarded.
 
 use std::collections::{HashMap, VecDeque};
+use std::panic::AssertUnwindSafe;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use tokio::sync::Notify;
@@ -16,9 +20,10 @@ use tokio::task::JoinHandle;
 
 use super::AppState;
 use super::problem::Problem;
-use super::store::TaskStatus;
-use super::views::{TaskSummary, problem_json};
-use crate::task::TaskSpec;
+use super::store::{TaskResult, TaskStatus};
+use super::views::{PathDoc, TaskSummary, problem_json};
+use crate::task::{ExplicitPathTask, PlanningTask, TaskError, TaskSpec, run_planning};
+use crate::task_generator::CompliantTask;
 
 /// The queue of task ids waiting for a worker, and the cancel signals of running tasks.
 #[derive(Debug)]
@@ -26,8 +31,27 @@ pub struct Jobs {
     queue: Mutex<VecDeque<String>>,
     ready: Notify,
     capacity: usize,
-    cancels: Mutex<HashMap<String, Arc<Notify>>>,
+    cancels: Mutex<HashMap<String, Arc<CancelSignal>>>,
 }
+
+/// How a running task is told to stop: the worker waits on `notify`; the library's progress
+/// callback checks `stop` and abandons the work (the graph generation) when it is set.
+#[derive(Debug, Default)]
+struct CancelSignal {
+    notify: Notify,
+    stop: AtomicBool,
+}
+
+impl CancelSignal {
+    fn raise(&self) {
+        self.stop.store(true, Ordering::Relaxed);
+        self.notify.notify_one();
+    }
+}
+
+/// The unwinding payload that abandons a cancelled or over-budget task from inside the
+/// library's progress callback.
+struct Abandoned;
 
 /// The queue is full.
 #[derive(Debug, Clone, Copy)]
@@ -51,7 +75,7 @@ impl Jobs {
         self.queue.lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    fn lock_cancels(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<Notify>>> {
+    fn lock_cancels(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<CancelSignal>>> {
         self.cancels.lock().unwrap_or_else(|p| p.into_inner())
     }
 
@@ -107,8 +131,8 @@ impl Jobs {
     /// longer takes a place, and signals the worker running it, if any, to stop waiting for it.
     pub fn cancel(&self, id: &str) {
         self.lock_queue().retain(|q| q != id);
-        if let Some(n) = self.lock_cancels().get(id) {
-            n.notify_one();
+        if let Some(c) = self.lock_cancels().get(id) {
+            c.raise();
         }
     }
 }
@@ -135,7 +159,7 @@ async fn run(state: &AppState, id: &str) {
         id,
         &[TaskStatus::Queued],
         TaskStatus::Running,
-        0.1,
+        0.0,
         None,
         None,
     ) {
@@ -146,10 +170,10 @@ async fn run(state: &AppState, id: &str) {
             return;
         }
     }
-    state.emit(id, TaskStatus::Running, 0.1);
+    state.emit(id, TaskStatus::Running, 0.0);
     tracing::info!(task = id, "task running");
 
-    let cancel = Arc::new(Notify::new());
+    let cancel = Arc::new(CancelSignal::default());
     state
         .jobs
         .lock_cancels()
@@ -157,48 +181,164 @@ async fn run(state: &AppState, id: &str) {
     let outcome = generate(state, id, &cancel).await;
     state.jobs.lock_cancels().remove(id);
 
-    let (status, progress, error, summary) = match outcome {
-        Outcome::Done(labels, ctg) => {
-            let summary = TaskSummary::new(&labels, &ctg);
-            state.cache_put(id, Arc::new(*ctg));
-            (
-                TaskStatus::Succeeded,
-                1.0,
-                None,
-                serde_json::to_string(&summary).ok(),
-            )
+    let finished = match outcome {
+        Outcome::Done(done) => {
+            let summary = serde_json::to_string(&done.summary).unwrap_or_default();
+            state.cache_put(id, Arc::new(done.ctg));
+            store
+                .finish_succeeded(id, &summary, done.result.as_ref())
+                .map(|ok| (ok, TaskStatus::Succeeded))
         }
-        Outcome::Failed(p) => (TaskStatus::Failed, 1.0, Some(problem_json(&p)), None),
+        Outcome::Failed(p) => store
+            .transition(
+                id,
+                &[TaskStatus::Running],
+                TaskStatus::Failed,
+                1.0,
+                Some(&problem_json(&p)),
+                None,
+            )
+            .map(|ok| (ok, TaskStatus::Failed)),
         Outcome::Cancelled => {
             // DELETE already wrote `cancelled`; nothing to do.
             tracing::info!(task = id, "task cancelled while running");
             return;
         }
     };
-    match store.transition(
-        id,
-        &[TaskStatus::Running],
-        status,
-        progress,
-        error.as_deref(),
-        summary.as_deref(),
-    ) {
-        Ok(true) => {
+    match finished {
+        Ok((true, status)) => {
             tracing::info!(task = id, status = status.as_str(), "task finished");
-            state.emit(id, status, progress);
+            state.emit(id, status, 1.0);
         }
-        Ok(false) => state.cache_remove(id), // cancelled meanwhile: discard the result
+        Ok((false, _)) => state.cache_remove(id), // cancelled meanwhile: discard the result
         Err(e) => tracing::error!(task = id, error = %e, "database error finishing a task"),
     }
 }
 
+/// What a succeeded task produced.
+struct Done {
+    summary: TaskSummary,
+    ctg: CompliantTask,
+    /// The stored result (planning tasks).
+    result: Option<TaskResult>,
+}
+
 enum Outcome {
-    Done(Vec<String>, Box<crate::task_generator::CompliantTask>),
+    Done(Box<Done>),
     Failed(Problem),
     Cancelled,
 }
 
-async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
+/// Reports a running task's progress: raises it in the database and sends an event, at most
+/// every 2 % (the graph generator calls back once per node).
+struct Reporter {
+    state: AppState,
+    id: String,
+    last: f64,
+    cancel: Arc<CancelSignal>,
+}
+
+impl Reporter {
+    /// Called by the library; unwinds with [`Abandoned`] when the task was cancelled or ran
+    /// out of time, so that its work stops instead of running on unobserved.
+    fn report(&mut self, progress: f64) {
+        if self.cancel.stop.load(Ordering::Relaxed) {
+            std::panic::resume_unwind(Box::new(Abandoned));
+        }
+        // Never past 0.99: 1 is the final state's, written with it.
+        let p = progress.clamp(0.0, 0.99);
+        if p < self.last + 0.02 {
+            return;
+        }
+        self.last = p;
+        match self.state.store.set_progress(&self.id, p) {
+            Ok(true) => self.state.emit(&self.id, TaskStatus::Running, p),
+            Ok(false) => {} // no longer running (cancelled): stay quiet
+            Err(e) => tracing::warn!(task = %self.id, error = %e, "database error saving progress"),
+        }
+    }
+}
+
+/// Runs the library on the task (blocking): the task generator for an explicit path, the whole
+/// pipeline for a planning task, whose setpoints are then built from the path as stored so
+/// that the stream served after a restart (rebuilt from the stored path) is the same.
+/// `None`: abandoned (cancelled or over budget) through the progress callback.
+fn execute(
+    state: &AppState,
+    id: &str,
+    text: &str,
+    cancel: Arc<CancelSignal>,
+) -> Result<Option<Done>, TaskError> {
+    let spec = TaskSpec::from_json(text)?;
+    match spec {
+        TaskSpec::ExplicitPath(t) => {
+            let (ctg, labels) = TaskSpec::ExplicitPath(t).run_with(&|_| None)?;
+            Ok(Some(Done {
+                summary: TaskSummary::new(&labels, &[], &ctg, &[]),
+                ctg,
+                result: None,
+            }))
+        }
+        TaskSpec::Planning(t) => {
+            let mut reporter = Reporter {
+                state: state.clone(),
+                id: id.to_owned(),
+                last: 0.0,
+                cancel,
+            };
+            let planned = std::panic::catch_unwind(AssertUnwindSafe(|| {
+                run_planning(&t, &|m| state.stored_model(m), &mut |_, p| {
+                    reporter.report(p)
+                })
+            }));
+            let o = match planned {
+                Ok(o) => o?,
+                Err(payload) if payload.is::<Abandoned>() => return Ok(None),
+                Err(payload) => std::panic::resume_unwind(payload),
+            };
+            let (moving, fixed) = (o.scene.moving(), o.scene.fixed());
+            let pcs: Vec<Vec<String>> = o
+                .path
+                .sequence
+                .iter()
+                .map(|cf| cf.iter().map(|pc| pc.label(moving, fixed)).collect())
+                .collect();
+            let path = serde_json::to_string(&PathDoc {
+                contact_formations: o.labels.clone(),
+                path: o.points,
+            })?;
+            let ctg = compliant_from_path(&t, &path)?;
+            let graph = serde_json::to_string(&crate::graph::export::to_json(&o.graph, &o.scene))?;
+            let graph_dot = crate::graph::export::to_dot(&o.graph, &o.scene);
+            Ok(Some(Done {
+                summary: TaskSummary::new(&o.labels, &pcs, &ctg, &o.path.bounds),
+                ctg,
+                result: Some(TaskResult {
+                    path,
+                    graph,
+                    graph_dot,
+                }),
+            }))
+        }
+    }
+}
+
+/// The setpoint generator of a planning task from its stored path (`PathDoc` JSON): the
+/// explicit-path task with the planned path and the task's magnitudes and rate.
+pub fn compliant_from_path(t: &PlanningTask, path: &str) -> Result<CompliantTask, TaskError> {
+    let doc: PathDoc = serde_json::from_str(path)?;
+    ExplicitPathTask {
+        name: t.name.clone(),
+        description: String::new(),
+        magnitudes: t.magnitudes.clone(),
+        generator: t.generator,
+        contact_formations: doc.contact_formations,
+        path: doc.path,
+    }
+    .generate()
+}
+
+async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Outcome {
     let spec_text = match state.store.task(id) {
         Ok(Some(row)) => row.spec,
         Ok(None) => return Outcome::Cancelled,
@@ -207,22 +347,9 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
     let budget = state.config.task_budget;
     let st = state.clone();
     let task_id = id.to_owned();
+    let signal = cancel.clone();
     let work = tokio::task::spawn_blocking(move || {
-        let spec = TaskSpec::from_json(&spec_text).map_err(|e| (e, spec_text.clone()))?;
-        // Running tasks report 0.1 → 1 as the pipeline (graph, then each planned CF) goes,
-        // at most once per percent.
-        let mut last = 0.1;
-        let mut progress = |_: &str, f: f64| {
-            let p = 0.1 + 0.9 * f.clamp(0.0, 1.0);
-            if p >= last + 0.01 {
-                last = p;
-                st.emit(&task_id, TaskStatus::Running, p);
-            }
-        };
-        match spec.run_with_progress(&|id| st.stored_model(id), &mut progress) {
-            Ok((ctg, labels)) => Ok((labels, ctg)),
-            Err(e) => Err((e, spec_text)),
-        }
+        execute(&st, &task_id, &spec_text, signal).map_err(|e| (e, spec_text))
     });
     let started = std::time::Instant::now();
     tokio::select! {
@@ -230,14 +357,19 @@ async fn generate(state: &AppState, id: &str, cancel: &Notify) -> Outcome {
             // The timer has millisecond granularity: a result that comes back after the
             // budget is over budget too.
             Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
-            Ok(Ok(Ok((labels, ctg)))) => Outcome::Done(labels, Box::new(ctg)),
+            Ok(Ok(Ok(Some(done)))) => Outcome::Done(Box::new(done)),
+            // Abandoned: only after a cancel (a timeout is handled below).
+            Ok(Ok(Ok(None))) => Outcome::Cancelled,
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),
             Ok(Err(join)) => Outcome::Failed(Problem::internal(format!(
                 "the task generator stopped unexpectedly ({join}); please report it with the task"
             ))),
-            Err(_) => Outcome::Failed(over_budget(budget)),
+            Err(_) => {
+                cancel.raise(); // stop the work that runs on
+                Outcome::Failed(over_budget(budget))
+            }
         },
-        _ = cancel.notified() => Outcome::Cancelled,
+        _ = cancel.notify.notified() => Outcome::Cancelled,
     }
 }
 
@@ -251,4 +383,30 @@ fn over_budget(budget: std::time::Duration) -> Problem {
             budget.as_secs_f64()
         ),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::server::ServerConfig;
+    use crate::server::store::Store;
+
+    /// A raised signal abandons a planning task at the pipeline's next progress report (the
+    /// graph generator reports once per node) instead of planning on unobserved.
+    #[test]
+    fn a_raised_cancel_signal_abandons_the_planning() {
+        let db = std::env::temp_dir().join(format!("cfplan-jobs-{}.db", std::process::id()));
+        let state = AppState::new(Store::open(&db).unwrap(), ServerConfig::default());
+        let signal = Arc::new(CancelSignal::default());
+        signal.raise();
+        let text = include_str!("../../fixtures/cube_corner.json");
+        let started = std::time::Instant::now();
+        let outcome = execute(&state, "t1", text, signal).unwrap();
+        assert!(outcome.is_none(), "the planning was not abandoned");
+        assert!(started.elapsed() < std::time::Duration::from_millis(500));
+        drop(state);
+        for suffix in ["", "-wal", "-shm"] {
+            let _ = std::fs::remove_file(format!("{}{suffix}", db.display()));
+        }
+    }
 }

@@ -5,12 +5,19 @@ use utoipa::ToSchema;
 
 use super::problem::Problem;
 use super::store::{TaskRow, TaskStatus};
-use crate::task_generator::{CompliantTask, Norms, Setpoint};
+use crate::planner::TransitionBound;
+use crate::task_generator::{CompliantTask, Norms, PathPoint, Setpoint};
 
-/// A task as posted (documentation of the request body). Today the explicit-path form:
-/// poses with their contact formation and elementary contacts, magnitudes and the rate, exactly
-/// as `fixtures/cube_corner_demonstration.json`. A body with `models`/`start`/`goal` (planning)
-/// is answered 422 until the planner exists.
+/// A task as posted (documentation of the request body), in one of two forms recognised by
+/// their keys:
+/// - planning (`models`, `start`, `vias`, `goal`, `start_pose`, `goal_pose`, `planner`,
+///   `graph`, `magnitudes`, `generator`), exactly as `fixtures/cube_corner.json`: models inline
+///   or by id (built-in or stored with `POST /v1/models`), CFs as lists of principal contacts;
+/// - explicit path (`path`, `contact_formations`, `magnitudes`, `generator`), exactly as
+///   `fixtures/cube_corner_demonstration.json`.
+///
+/// The schema below documents the explicit-path form's fields; the planning form is accepted
+/// as documented in `fixtures/README.md`.
 #[derive(Debug, Deserialize, Serialize, ToSchema)]
 pub struct TaskBody {
     /// A name for people.
@@ -107,12 +114,41 @@ pub struct TaskSummary {
     pub contact_formations: Vec<CfSummary>,
     /// The norms of §4.1.
     pub norms: NormsView,
+    /// The §6.2 robustness bound of every transition into a more constrained CF (planning
+    /// tasks; empty for an explicit path).
+    #[serde(default)]
+    pub robustness: Vec<RobustnessView>,
     /// Number of setpoints of the stream.
     pub setpoint_count: u64,
     /// Duration of the task (s).
     pub duration: f64,
     /// Setpoint rate (Hz).
     pub rate_hz: f64,
+}
+
+/// The robustness bound of one transition: how far apart the last pose of the less constrained
+/// CF and the first pose of the more constrained one are.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct RobustnessView {
+    /// `cf_index` of the CF left.
+    pub from: u64,
+    /// `cf_index` of the CF entered.
+    pub to: u64,
+    /// Translational distance (m).
+    pub translation: f64,
+    /// Rotational distance (rad).
+    pub rotation: f64,
+}
+
+impl From<&TransitionBound> for RobustnessView {
+    fn from(b: &TransitionBound) -> Self {
+        Self {
+            from: b.from as u64,
+            to: b.to as u64,
+            translation: b.translation,
+            rotation: b.rotation,
+        }
+    }
 }
 
 /// One contact formation of the path.
@@ -122,6 +158,10 @@ pub struct CfSummary {
     pub cf_index: u64,
     /// Its label (its principal contacts).
     pub label: String,
+    /// Its principal contacts, each `kind(moving feature,fixed feature)` with face names
+    /// (planning tasks; an explicit path's CFs are only labelled).
+    #[serde(default)]
+    pub principal_contacts: Vec<String>,
     /// `dim W`: force-controlled directions.
     pub dim_wrench: u64,
     /// `dim T = 6 − dim W`: velocity-controlled directions.
@@ -177,8 +217,15 @@ impl NormsView {
 }
 
 impl TaskSummary {
-    /// The summary of a generated task; `labels` name the CFs by index.
-    pub fn new(labels: &[String], ctg: &CompliantTask) -> Self {
+    /// The summary of a generated task; `labels` name the CFs by index, `pcs` list their
+    /// principal contacts and `bounds` are the planned path's robustness bounds (both empty
+    /// for an explicit path).
+    pub fn new(
+        labels: &[String],
+        pcs: &[Vec<String>],
+        ctg: &CompliantTask,
+        bounds: &[TransitionBound],
+    ) -> Self {
         Self {
             contact_formations: ctg
                 .cf_spans()
@@ -189,6 +236,7 @@ impl TaskSummary {
                         .get(s.cf_index)
                         .cloned()
                         .unwrap_or_else(|| format!("CF{}", s.cf_index + 1)),
+                    principal_contacts: pcs.get(s.cf_index).cloned().unwrap_or_default(),
                     dim_wrench: s.dim_wrench as u64,
                     dim_twist: 6 - s.dim_wrench.min(6) as u64,
                     segment_count: s.segment_count as u64,
@@ -197,6 +245,7 @@ impl TaskSummary {
                 })
                 .collect(),
             norms: NormsView::new(ctg.norms()),
+            robustness: bounds.iter().map(RobustnessView::from).collect(),
             setpoint_count: ctg.setpoint_count(),
             duration: ctg.duration(),
             rate_hz: ctg.config().rate_hz,
@@ -266,7 +315,17 @@ pub struct PathView {
     pub contact_formations: Vec<String>,
     /// The poses in path order.
     #[schema(value_type = Vec<PathPointBody>)]
-    pub path: Vec<crate::task_generator::PathPoint>,
+    pub path: Vec<PathPoint>,
+}
+
+/// A planned path as stored with a succeeded planning task: a label per CF and the poses, the
+/// `contact_formations` and `path` of the equivalent explicit-path task.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct PathDoc {
+    /// Labels of the contact formations, indexed by `cf_index`.
+    pub contact_formations: Vec<String>,
+    /// The poses in path order.
+    pub path: Vec<PathPoint>,
 }
 
 /// A stored model.
