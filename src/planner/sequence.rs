@@ -8,7 +8,8 @@
 //! the first one that touches stops the motion the others still need. The paper's Table 1
 //! sequence changes one principal contact per transition. So
 //!
-//! `cost(CF_a → CF_b) = 1 + MULTI_CONTACT_PENALTY · max(0, n_new − 1)`
+//! `cost(CF_a → CF_b) = 1 + MULTI_CONTACT_PENALTY · max(0, n_new − 1) + POINT_CONTACT_PENALTY · n_point(CF_b)`
+//! ` + FREE_SPACE_PENALTY · [CF_b = ∅]`
 //!
 //! where `n_new` counts the PCs of `CF_b` that are neither a PC of `CF_a` nor a relaxation of
 //! one (a PC whose features are the same as, or on the boundary of, the features of a PC of
@@ -17,18 +18,34 @@
 //! both count. Relaxing (or removing) any number of PCs at once costs nothing extra: one
 //! motion away from the environment releases several contacts safely, and some CFs are only
 //! reachable that way.
+//!
+//! A second term prefers CFs that the hybrid controller can hold: each point contact
+//! (vertex-face, face-vertex, edge-edge) of `CF_b` adds [`POINT_CONTACT_PENALTY`]. Pressing on a
+//! single point leaves the rotations about it in the twist space, where only the weak pose
+//! feedback (eq 32) holds them against the moment of the contact force on the mount, so the
+//! object tips onto a neighbouring edge or face; a simulated run of the cube-corner task lost
+//! such CFs. They stay usable when no other route exists. Likewise, entering free space costs
+//! [`FREE_SPACE_PENALTY`]: a compliant path should stay in contact, where the contact guides
+//! the motion, unless the task needs to leave it.
 
 use petgraph::algo::astar;
 use petgraph::graph::NodeIndex;
 use petgraph::visit::EdgeRef;
 
-use crate::contact::{ContactFormation, PrincipalContact};
+use crate::contact::{ContactFormation, PcKind, PrincipalContact};
 use crate::graph::ContactStateGraph;
 use crate::model::{FeatureId, Polyhedron};
 
 /// Extra cost of each principal contact a transition creates beyond the first: a transition
 /// that makes two contacts at once costs as much as five single-contact transitions.
 pub const MULTI_CONTACT_PENALTY: f64 = 4.0;
+
+/// Extra cost of each point contact (vertex-face, face-vertex, edge-edge) in the CF a
+/// transition enters (module docs).
+pub const POINT_CONTACT_PENALTY: f64 = 2.0;
+
+/// Extra cost of a transition into free space (the empty CF).
+pub const FREE_SPACE_PENALTY: f64 = 2.0;
 
 /// Whether feature `sub` is `sup` or on its boundary.
 fn within(poly: &Polyhedron, sup: FeatureId, sub: FeatureId) -> bool {
@@ -67,7 +84,22 @@ pub fn transition_cost(
     fixed: &Polyhedron,
 ) -> f64 {
     let n = new_contacts(from, to, moving, fixed);
+    let points = to
+        .iter()
+        .filter(|pc| {
+            matches!(
+                pc.kind(),
+                PcKind::VertexFace | PcKind::FaceVertex | PcKind::EdgeEdge
+            )
+        })
+        .count();
     1.0 + MULTI_CONTACT_PENALTY * n.saturating_sub(1) as f64
+        + POINT_CONTACT_PENALTY * points as f64
+        + if to.is_empty() {
+            FREE_SPACE_PENALTY
+        } else {
+            0.0
+        }
 }
 
 /// The cheapest node sequence `start → vias… → goal` under [`transition_cost`], or the index
