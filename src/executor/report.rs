@@ -6,7 +6,7 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use super::run::PlannedCf;
+use super::run::{PlannedCf, SETTLED_DWELL};
 use super::telemetry::TelemetryRecord;
 
 /// One planned CF of a run.
@@ -73,8 +73,13 @@ pub struct RunSummary {
 struct Acc {
     time: f64,
     entered: Option<f64>,
-    /// First tick with the force error in W below the tolerance.
+    /// When the transient ended (see [`ReportBuilder::record`]).
     settled_at: Option<f64>,
+    /// The current run of ticks under the tolerance: its sums and its start.
+    run: (f64, f64, u64),
+    run_since: Option<f64>,
+    /// The end of the last guarded hold that was still waiting for its contact.
+    quiet_since: f64,
     achieved: BTreeMap<String, u64>,
     recognitions: u64,
     matches: u64,
@@ -107,8 +112,8 @@ pub(crate) struct ReportBuilder {
 }
 
 impl ReportBuilder {
-    /// A report for `planned`; a CF's transient ends `settle` s after it is entered, or at the
-    /// first tick whose force error in W is below `tolerance` (N), whichever comes first.
+    /// A report for `planned`; `settle` (s) and `tolerance` (N) define when a CF's transient
+    /// ends (see [`record`](Self::record)).
     pub(crate) fn new(planned: &[PlannedCf], settle: f64, tolerance: f64) -> Self {
         Self {
             planned: planned.to_vec(),
@@ -155,10 +160,37 @@ impl ReportBuilder {
         acc.sf += ef;
         acc.st += et;
         acc.n += 1;
-        if ef.sqrt() < tolerance {
-            acc.settled_at.get_or_insert(r.t);
+        // The transient ends once the force error has stayed under the tolerance for
+        // SETTLED_DWELL (those ticks count as settled), or `settle` s after the CF was entered
+        // and the last guarded hold let go (an approach under force control starts its own
+        // transient when the contact is made), whichever comes first.
+        if r.guarded && r.achieved_matches != Some(true) {
+            acc.quiet_since = r.t;
         }
-        if r.t - entered >= settle || acc.settled_at.is_some() {
+        let start = acc.quiet_since.max(entered);
+        if acc.settled_at.is_none() {
+            if ef.sqrt() < tolerance {
+                acc.run.0 += ef;
+                acc.run.1 += et;
+                acc.run.2 += 1;
+                let since = *acc.run_since.get_or_insert(r.t);
+                if r.t - since >= SETTLED_DWELL - 0.5 * dt || r.t - start >= settle {
+                    acc.settled_at = Some(r.t);
+                    acc.sf_s += acc.run.0;
+                    acc.st_s += acc.run.1;
+                    acc.n_s += acc.run.2;
+                }
+            } else {
+                acc.run = (0.0, 0.0, 0);
+                acc.run_since = None;
+                if r.t - start >= settle {
+                    acc.settled_at = Some(r.t);
+                    acc.sf_s += ef;
+                    acc.st_s += et;
+                    acc.n_s += 1;
+                }
+            }
+        } else {
             acc.sf_s += ef;
             acc.st_s += et;
             acc.n_s += 1;
