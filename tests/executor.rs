@@ -232,14 +232,10 @@ fn demonstration_fixture_end_to_end_against_the_server() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// The whole Table 1 task (nine CFs, ≈ 100 s of motion, a 0.37 m slide): planned, generated
-/// and executed without the server. Every planned CF is reached, the wrench in W tracks the
-/// desired one after settling, and the contact force stays bounded. This failed when the
-/// simulated robot was placed for the start pose only: the slide stretched its elbow into the
-/// singularity and the force ran away.
-#[test]
-fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
-    let spec = TaskSpec::from_json(include_str!("../fixtures/cube_corner_table1.json")).unwrap();
+/// Plans, generates and executes a fixture task without the server (the robot centred on the
+/// path, as the client does); returns the run summary.
+fn plan_and_execute(task_json: &str) -> cfplan::executor::RunSummary {
+    let spec = TaskSpec::from_json(task_json).unwrap();
     let (task, labels) = spec.run_with(&|_| None).unwrap();
     let scene = scene();
     let planned: Vec<PlannedCf> = task
@@ -247,7 +243,6 @@ fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
         .iter()
         .map(|s| PlannedCf::new(&labels[s.cf_index], s.dim_wrench, 6 - s.dim_wrench, &scene))
         .collect();
-    assert_eq!(planned.len(), 9);
     let sps: Vec<Setpoint> = task.setpoints().collect();
     let poses: Vec<_> = sps.iter().map(|s| s.pose).collect();
     let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
@@ -259,10 +254,23 @@ fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
     config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
     let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {}).unwrap();
     eprintln!("{}", s.table());
+    assert_eq!(s.cfs.len(), planned.len());
+    s
+}
+
+/// The acceptance figures of a cube-corner run: every planned CF reached in the planned order,
+/// the wrench in W tracked after settling, the contact force bounded, no penetration.
+fn assert_tracked(s: &cfplan::executor::RunSummary) {
     assert!(s.all_reached, "{}", s.table());
+    assert!(
+        s.sequence_as_planned,
+        "{:?}\n{}",
+        s.achieved_sequence,
+        s.table()
+    );
     for c in &s.cfs {
         assert!(
-            c.rms_force_error_w_settled < 5.0,
+            c.rms_force_error_w_settled < 2.5,
             "CF{}: settled force error {} N\n{}",
             c.cf_index + 1,
             c.rms_force_error_w_settled,
@@ -275,4 +283,23 @@ fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
         "penetration {}",
         s.max_penetration
     );
+}
+
+/// The whole Table 1 task (nine CFs, a slide and several tilts) planned, generated and executed.
+/// This failed when the simulated robot was placed for the start pose only (the motion
+/// stretched its elbow into the singularity and the force ran away) and when held setpoints
+/// kept their feed-forward twist.
+#[test]
+fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
+    let s = plan_and_execute(include_str!("../fixtures/cube_corner_table1.json"));
+    assert_eq!(s.cfs.len(), 9);
+    assert_tracked(&s);
+}
+
+/// The demo's task (§7.2: CF1 → CF4 → CF7 → CF9 with planner-chosen CFs between).
+#[test]
+fn cube_corner_task_executes_as_planned() {
+    assert_tracked(&plan_and_execute(include_str!(
+        "../fixtures/cube_corner.json"
+    )));
 }

@@ -44,6 +44,9 @@ pub struct CfReport {
     pub guard_timed_out: bool,
 }
 
+/// Consecutive recognitions a CF needs to enter [`RunSummary::achieved_sequence`].
+pub const MIN_RECOGNITIONS: u32 = 2;
+
 /// The whole run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RunSummary {
@@ -59,8 +62,19 @@ pub struct RunSummary {
     pub stopped_ticks: u64,
     /// Ticks with a guarded hold.
     pub guarded_ticks: u64,
-    /// The sequence of distinct CFs recognised (consecutive repeats merged).
+    /// The sequence of distinct CFs recognised (consecutive repeats merged), each counted once
+    /// it has been recognised [`MIN_RECOGNITIONS`] times in a row: a contact that flickers for
+    /// a single recognition (a vertex of an edge touching a moment before the whole edge) is a
+    /// transient, listed in `transients` instead.
     pub achieved_sequence: Vec<String>,
+    /// CFs recognised for fewer than [`MIN_RECOGNITIONS`] recognitions in a row, with the
+    /// simulated time they were first seen.
+    #[serde(default)]
+    pub transients: Vec<(String, f64)>,
+    /// Whether `achieved_sequence` is the planned CF sequence, CF for CF (`false` when the
+    /// planned CFs are not known as formations, e.g. free-text labels).
+    #[serde(default)]
+    pub sequence_as_planned: bool,
     /// Deepest penetration over the run (m).
     pub max_penetration: f64,
     /// Largest measured force (N).
@@ -107,6 +121,9 @@ pub(crate) struct ReportBuilder {
     stopped: u64,
     guarded: u64,
     sequence: Vec<String>,
+    /// The CF recognised last, how many times in a row, and when first.
+    candidate: Option<(String, u32, f64)>,
+    transients: Vec<(String, f64)>,
     max_pen: f64,
     max_force: f64,
 }
@@ -126,6 +143,8 @@ impl ReportBuilder {
             stopped: 0,
             guarded: 0,
             sequence: Vec::new(),
+            candidate: None,
+            transients: Vec::new(),
             max_pen: 0.0,
             max_force: 0.0,
         }
@@ -146,10 +165,24 @@ impl ReportBuilder {
         self.max_pen = self.max_pen.max(r.penetration);
         let f = r.wrench[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
         self.max_force = self.max_force.max(f);
-        if let Some(a) = &r.achieved_cf
-            && self.sequence.last() != Some(a)
-        {
-            self.sequence.push(a.clone());
+        if let Some(a) = &r.achieved_cf {
+            match &mut self.candidate {
+                Some((c, n, _)) if c == a => *n += 1,
+                _ => {
+                    if let Some((c, n, t)) = self.candidate.take()
+                        && n < MIN_RECOGNITIONS
+                    {
+                        self.transients.push((c, t));
+                    }
+                    self.candidate = Some((a.clone(), 1, r.t));
+                }
+            }
+            if let Some((c, n, _)) = &self.candidate
+                && *n >= MIN_RECOGNITIONS
+                && self.sequence.last() != Some(c)
+            {
+                self.sequence.push(c.clone());
+            }
         }
         let (settle, tolerance) = (self.settle, self.tolerance);
         let acc = self.acc(r.planned_cf);
@@ -254,14 +287,31 @@ impl ReportBuilder {
         // The start CF (the first setpoint, which places the object) may have no tick of its own.
         let all_reached = cfs.iter().all(|c| c.reached)
             && (0..self.planned.len()).all(|i| i == 0 || cfs.iter().any(|c| c.cf_index == i));
+        let mut sequence = self.sequence;
+        let mut transients = self.transients;
+        if let Some((c, n, t)) = self.candidate
+            && n < MIN_RECOGNITIONS
+            && sequence.last() != Some(&c)
+        {
+            transients.push((c, t));
+        }
+        let planned_labels: Option<Vec<String>> = self
+            .planned
+            .iter()
+            .map(|p| p.formation.as_ref().map(|_| p.label.clone()))
+            .collect();
+        let sequence_as_planned = planned_labels.is_some_and(|p| !p.is_empty() && p == sequence);
+        sequence.shrink_to_fit();
         RunSummary {
+            transients,
+            sequence_as_planned,
             cfs,
             ticks: self.ticks,
             sim_time: self.sim_time,
             wall_time,
             stopped_ticks: self.stopped,
             guarded_ticks: self.guarded,
-            achieved_sequence: self.sequence,
+            achieved_sequence: sequence,
             max_penetration: self.max_pen,
             max_force: self.max_force,
             all_reached,
@@ -330,6 +380,21 @@ impl RunSummary {
             self.stopped_ticks,
             self.guarded_ticks,
             self.all_reached
+        );
+        let _ = writeln!(
+            s,
+            "achieved CF sequence = planned: {}{}",
+            self.sequence_as_planned,
+            if self.transients.is_empty() {
+                String::new()
+            } else {
+                let t: Vec<String> = self
+                    .transients
+                    .iter()
+                    .map(|(l, t)| format!("{l} at {t:.2} s"))
+                    .collect();
+                format!(" (transients, seen once: {})", t.join("; "))
+            }
         );
         s
     }

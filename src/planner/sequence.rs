@@ -9,7 +9,7 @@
 //! sequence changes one principal contact per transition. So
 //!
 //! `cost(CF_a → CF_b) = 1 + MULTI_CONTACT_PENALTY · max(0, n_new − 1) + POINT_CONTACT_PENALTY · n_point(CF_b)`
-//! ` + FREE_SPACE_PENALTY · [CF_b = ∅]`
+//! ` + MULTI_RELEASE_PENALTY · max(0, n_released − 1) + FREE_SPACE_PENALTY · [CF_b = ∅]`
 //!
 //! where `n_new` counts the PCs of `CF_b` that are neither a PC of `CF_a` nor a relaxation of
 //! one (a PC whose features are the same as, or on the boundary of, the features of a PC of
@@ -27,6 +27,12 @@
 //! such CFs. They stay usable when no other route exists. Likewise, entering free space costs
 //! [`FREE_SPACE_PENALTY`]: a compliant path should stay in contact, where the contact guides
 //! the motion, unless the task needs to leave it.
+//!
+//! Releasing several contacts at once is cheap but not free: each PC of `CF_a` that the
+//! transition relaxes or removes beyond the first adds [`MULTI_RELEASE_PENALTY`]. In execution
+//! the contacts of one release do not let go at the same instant, so the object passes through
+//! intermediate CFs the plan does not name; one change per transition keeps the achieved
+//! sequence the planned one (as in the paper's Table 1).
 
 use petgraph::algo::astar;
 use petgraph::graph::NodeIndex;
@@ -43,6 +49,10 @@ pub const MULTI_CONTACT_PENALTY: f64 = 4.0;
 /// Extra cost of each point contact (vertex-face, face-vertex, edge-edge) in the CF a
 /// transition enters (module docs).
 pub const POINT_CONTACT_PENALTY: f64 = 2.0;
+
+/// Extra cost of each principal contact a transition releases (relaxes or removes) beyond the
+/// first (module docs).
+pub const MULTI_RELEASE_PENALTY: f64 = 1.5;
 
 /// Extra cost of a transition into free space (the empty CF).
 pub const FREE_SPACE_PENALTY: f64 = 2.0;
@@ -84,6 +94,10 @@ pub fn transition_cost(
     fixed: &Polyhedron,
 ) -> f64 {
     let n = new_contacts(from, to, moving, fixed);
+    let released = from
+        .iter()
+        .filter(|q| !to.iter().any(|pc| pc == *q))
+        .count();
     let points = to
         .iter()
         .filter(|pc| {
@@ -93,13 +107,15 @@ pub fn transition_cost(
             )
         })
         .count();
+    let free = if to.is_empty() {
+        FREE_SPACE_PENALTY
+    } else {
+        0.0
+    };
     1.0 + MULTI_CONTACT_PENALTY * n.saturating_sub(1) as f64
         + POINT_CONTACT_PENALTY * points as f64
-        + if to.is_empty() {
-            FREE_SPACE_PENALTY
-        } else {
-            0.0
-        }
+        + MULTI_RELEASE_PENALTY * released.saturating_sub(1) as f64
+        + free
 }
 
 /// The cheapest node sequence `start → vias… → goal` under [`transition_cost`], or the index
