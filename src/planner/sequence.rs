@@ -191,7 +191,24 @@ mod tests {
         // Upgrade and a new contact at once: two, and it costs more than two single steps.
         assert_eq!(new_contacts(&ef, &two, &cube, &corner), 2);
         assert!(transition_cost(&ef, &two, &cube, &corner) > 2.0);
-        assert_eq!(transition_cost(&two, &ef, &cube, &corner), 1.0);
+        // Releasing one contact costs one step; releasing two at once costs more, but less
+        // than making two at once.
+        assert_eq!(transition_cost(&ff, &ef, &cube, &corner), 1.0);
+        assert_eq!(
+            transition_cost(&two, &ef, &cube, &corner),
+            1.0 + MULTI_RELEASE_PENALTY
+        );
+        assert!(MULTI_RELEASE_PENALTY < MULTI_CONTACT_PENALTY);
+        // Point contacts and free space cost extra.
+        let vf = cf(&["vertex-face(bottom/side_ny/side_nx,floor)"], &cube, &corner);
+        assert_eq!(
+            transition_cost(&ef, &vf, &cube, &corner),
+            1.0 + POINT_CONTACT_PENALTY
+        );
+        assert_eq!(
+            transition_cost(&ff, &ContactFormation::free(), &cube, &corner),
+            1.0 + FREE_SPACE_PENALTY
+        );
         assert_eq!(
             new_contacts(&ContactFormation::free(), &two, &cube, &corner),
             2
