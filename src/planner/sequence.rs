@@ -198,9 +198,13 @@ mod tests {
             transition_cost(&two, &ef, &cube, &corner),
             1.0 + MULTI_RELEASE_PENALTY
         );
-        assert!(MULTI_RELEASE_PENALTY < MULTI_CONTACT_PENALTY);
+        const { assert!(MULTI_RELEASE_PENALTY < MULTI_CONTACT_PENALTY) };
         // Point contacts and free space cost extra.
-        let vf = cf(&["vertex-face(bottom/side_ny/side_nx,floor)"], &cube, &corner);
+        let vf = cf(
+            &["vertex-face(bottom/side_ny/side_nx,floor)"],
+            &cube,
+            &corner,
+        );
         assert_eq!(
             transition_cost(&ef, &vf, &cube, &corner),
             1.0 + POINT_CONTACT_PENALTY
