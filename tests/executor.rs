@@ -303,3 +303,37 @@ fn cube_corner_task_executes_as_planned() {
         "../fixtures/cube_corner.json"
     )));
 }
+
+/// The control rate is independent of the stream's: the 100 Hz demonstration run at 1 kHz (and
+/// at 250 Hz) takes the same simulated time and achieves the same CF sequence as at 100 Hz.
+/// (When setpoints were taken one per tick, 1 kHz played the task ten times too fast; when the
+/// stream clock could not pass a setpoint before its successor was taken, it stalled for ever.)
+#[test]
+fn control_rate_differs_from_the_stream_rate() {
+    let sps = setpoints();
+    let run = |rate: f64| {
+        let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
+        for sp in &sps {
+            tx.send(StreamEvent::Setpoint(Box::new(*sp))).unwrap();
+        }
+        tx.send(StreamEvent::End).unwrap();
+        let config = ExecutorConfig {
+            rate_hz: rate,
+            stream_timeout: Duration::from_secs(5),
+            ..ExecutorConfig::default()
+        };
+        run_loop(&rx, &scene(), &[], &config, &mut |_| {}).unwrap()
+    };
+    let base = run(100.0);
+    for rate in [250.0, 1000.0] {
+        let s = run(rate);
+        assert!(
+            (s.sim_time - base.sim_time).abs() < 0.05 * base.sim_time,
+            "{rate} Hz: {} s simulated, {} s at 100 Hz",
+            s.sim_time,
+            base.sim_time
+        );
+        assert!(s.ticks as f64 > 0.9 * base.ticks as f64 * rate / 100.0);
+        assert_eq!(s.achieved_sequence, base.achieved_sequence, "{rate} Hz");
+    }
+}

@@ -58,7 +58,8 @@ pub struct ExecutorConfig {
     pub guard_timeout: f64,
     /// Run CF recognition every n-th tick (and every tick while a guard holds). Default 10.
     pub recognise_every: u64,
-    /// Longest wait for the stream's first setpoint, and for a lost stream to come back.
+    /// Longest wait for the stream's first setpoint, for a lost stream to come back, and for a
+    /// connected stream that has stopped sending (wall clock); then the run is aborted.
     pub stream_timeout: Duration,
     /// The simulated world.
     pub sim: SimConfig,
@@ -290,9 +291,13 @@ pub fn run_loop(
     // The stream clock: the setpoint time the controller is at. It advances by `dt` per tick
     // except while a setpoint is held; setpoints are taken when the clock reaches their time.
     let mut clock = current.time;
-    // The time between the last two setpoints (the stream's period; `dt` until known).
+    // The time between the last two setpoints taken (the stream's period; `dt` until known).
+    // A setpoint is valid until its successor's time, or for one period when the successor
+    // has not arrived.
     let mut sp_period = dt;
     let eps = 1e-6 * dt;
+    // Since when (wall clock) no setpoint has been valid.
+    let mut starved_since: Option<Instant> = None;
 
     loop {
         let deadline = started + period.mul_f64(tick as f64 + 1.0);
@@ -414,11 +419,14 @@ pub fn run_loop(
             // Within its period the current setpoint is still valid; past it (no successor
             // arrived) the clock stalls one tick short of the successor's time, so that the
             // stream resumes where it stopped, and the watchdog counts the tick as late.
-            fresh |= target + eps < current.time + sp_period;
+            let valid_until = lookahead
+                .as_ref()
+                .map_or(current.time + sp_period, |n| n.time);
+            fresh |= target + eps < valid_until;
             clock = if fresh {
                 target
             } else {
-                clock.max(current.time + sp_period - dt)
+                clock.max(valid_until - dt)
             };
         }
         // The stream is over once its last setpoint has had its time (and any hold).
@@ -427,11 +435,24 @@ pub fn run_loop(
         }
         let connected = link.connected;
         let stopped = watchdog.tick(fresh || guarded) || !connected;
+        // A stream that stays connected but sends nothing stops the arm (above) and, after
+        // `stream_timeout`, the run.
+        if fresh || guarded {
+            starved_since = None;
+        } else if starved_since.get_or_insert_with(Instant::now).elapsed() > config.stream_timeout {
+            return Err(ExecError::Stream(format!(
+                "no setpoint after {} for more than {:?}",
+                current.seq, config.stream_timeout
+            )));
+        }
 
         // 4. Control on the last measurement, then one simulation step. The setpoint is
         // carried to the stream clock by eq 17 (the control rate may be higher than the
         // stream's); a held one keeps its pose and wrench but not its feed-forward twist.
-        let now = current.at(clock.min(current.time + sp_period));
+        let valid_until = lookahead
+            .as_ref()
+            .map_or(current.time + sp_period, |n| n.time);
+        let now = current.at(clock.min(valid_until));
         let held;
         let setpoint = if guarded {
             held = now.held();
