@@ -1,91 +1,188 @@
 //! SVG plots like the paper's Figs 10–12: the measured wrench projected in `W`, the desired
 //! wrench and the desired twist over time, with dotted vertical lines where the planned CF
-//! changes. No text is drawn (plotters' text needs font files); the series order and colours
-//! are fixed: x, y, z force (or linear) components red, green, blue; torque (angular)
-//! components dashed-looking lighter tones of the same.
+//! changes.
+//!
+//! Each figure has a title and two stacked panels, as in the paper: force and torque (Figs 10
+//! and 11), or linear and angular velocity (Fig. 12), since their units and scales differ. Each
+//! panel has a time axis `t [s]` with ticks, a y axis with its unit, a legend, and the planned
+//! CFs named `CF1`, `CF2`, … (the planned CF index + 1) at the start of each stretch. The x, y
+//! and z components are red, green and blue in both panels.
+//!
+//! Text is written as SVG `<text>` elements in the `sans-serif` family and rendered by the SVG
+//! viewer with its own font, so no font file is read or embedded: plotters without its `ttf`
+//! or `ab_glyph` feature estimates text extents (for the label areas) from the font size.
 
 use std::path::{Path, PathBuf};
 
+use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::telemetry::TelemetryRecord;
 
-const COLOURS: [RGBColor; 6] = [
+const COLOURS: [RGBColor; 3] = [
     RGBColor(200, 0, 0),
     RGBColor(0, 150, 0),
     RGBColor(0, 0, 200),
-    RGBColor(255, 140, 140),
-    RGBColor(120, 220, 120),
-    RGBColor(130, 130, 255),
 ];
+
+/// Font family of all text; the SVG viewer picks the actual font.
+const FONT: &str = "sans-serif";
 
 /// Six plotted components of one telemetry record.
 type Series<'a> = &'a dyn Fn(&TelemetryRecord) -> [f64; 6];
+
+/// What one figure shows: title, per-panel y-axis labels and legend names (first panel:
+/// components 0–2, second panel: components 3–5).
+struct Figure<'a> {
+    title: &'a str,
+    y_desc: [&'a str; 2],
+    names: [&'a str; 6],
+    /// Legend entry of the overlay (wide pale lines), if any.
+    overlay_name: Option<&'a str>,
+}
+
+const WRENCH_NAMES: [&str; 6] = ["fx", "fy", "fz", "τx", "τy", "τz"];
+const WRENCH_DESC: [&str; 2] = ["force [N]", "torque [N·m]"];
+
+/// Planned CF changes: `(t, planned CF index)` at the first record and at every record whose
+/// planned CF differs from the previous one.
+fn cf_stretches(records: &[TelemetryRecord]) -> Vec<(f64, usize)> {
+    let mut out: Vec<(f64, usize)> = Vec::new();
+    for r in records {
+        if out.last().is_none_or(|&(_, cf)| cf != r.planned_cf) {
+            out.push((r.t, r.planned_cf));
+        }
+    }
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+fn panel(
+    area: &DrawingArea<SVGBackend<'_>, Shift>,
+    records: &[TelemetryRecord],
+    series: Series<'_>,
+    overlay: Option<Series<'_>>,
+    fig: &Figure<'_>,
+    half: usize,
+    (t0, t1): (f64, f64),
+    stretches: &[(f64, usize)],
+) -> Result<(), Box<dyn std::error::Error>> {
+    let comps = 3 * half..3 * half + 3;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for r in records {
+        let s = series(r);
+        let o = overlay.map(|o| o(r));
+        for i in comps.clone() {
+            for v in std::iter::once(s[i]).chain(o.map(|o| o[i])) {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() || hi - lo < 1e-9 {
+        let mid = if lo.is_finite() { 0.5 * (lo + hi) } else { 0.0 };
+        lo = mid - 1.0;
+        hi = mid + 1.0;
+    }
+    // Room above the data for the CF names.
+    let (y0, y1) = (lo - 0.05 * (hi - lo), hi + 0.15 * (hi - lo));
+
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .margin_right(20)
+        .x_label_area_size(45)
+        .y_label_area_size(75)
+        .build_cartesian_2d(t0..t1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(fig.y_desc[half])
+        .x_labels(12)
+        .y_labels(7)
+        .light_line_style(BLACK.mix(0.04))
+        .bold_line_style(BLACK.mix(0.12))
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .draw()?;
+    // Zero line.
+    chart.draw_series(LineSeries::new([(t0, 0.0), (t1, 0.0)], BLACK.mix(0.4)))?;
+    // Dotted lines at planned CF changes, and the CF names.
+    for (k, &(t, cf)) in stretches.iter().enumerate() {
+        if k > 0 {
+            let n = 60;
+            let h = (y1 - y0) / n as f64;
+            chart.draw_series((0..n).step_by(2).map(|j| {
+                let y = y0 + j as f64 * h;
+                PathElement::new(vec![(t, y), (t, y + h)], BLACK.mix(0.6))
+            }))?;
+        }
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((t, y1))
+                + Text::new(format!("CF{}", cf + 1), (4, 4), (FONT, 13).into_font()),
+        ))?;
+    }
+    if let Some(o) = overlay {
+        for (i, colour) in comps.clone().zip(COLOURS) {
+            chart.draw_series(LineSeries::new(
+                records.iter().map(|r| (r.t, o(r)[i])),
+                colour.mix(0.35).stroke_width(3),
+            ))?;
+        }
+    }
+    for (i, colour) in comps.zip(COLOURS) {
+        chart
+            .draw_series(LineSeries::new(
+                records.iter().map(|r| (r.t, series(r)[i])),
+                colour,
+            ))?
+            .label(fig.names[i])
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+    }
+    if let Some(name) = fig.overlay_name {
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label(name)
+            .legend(|(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.3).stroke_width(3))
+            });
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .margin(8)
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.5))
+        .draw()?;
+    Ok(())
+}
 
 fn plot(
     path: &Path,
     records: &[TelemetryRecord],
     series: Series<'_>,
     overlay: Option<Series<'_>>,
+    fig: &Figure<'_>,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let t0 = records.first().map_or(0.0, |r| r.t);
     let t1 = records.last().map_or(1.0, |r| r.t).max(t0 + 1e-6);
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for r in records {
-        for v in series(r)
-            .into_iter()
-            .chain(overlay.map(|o| o(r)).into_iter().flatten())
-        {
-            lo = lo.min(v);
-            hi = hi.max(v);
-        }
-    }
-    if !lo.is_finite() || hi - lo < 1e-9 {
-        lo = -1.0;
-        hi = 1.0;
-    }
-    let pad = 0.05 * (hi - lo);
-    let root = SVGBackend::new(path, (1000, 500)).into_drawing_area();
+    let stretches = cf_stretches(records);
+    let root = SVGBackend::new(path, (1000, 800)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .margin(20)
-        .build_cartesian_2d(t0..t1, (lo - pad)..(hi + pad))?;
-    // Axes: zero line and frame.
-    chart.draw_series(LineSeries::new([(t0, 0.0), (t1, 0.0)], BLACK.mix(0.4)))?;
-    chart.draw_series(LineSeries::new(
-        [
-            (t0, lo - pad),
-            (t1, lo - pad),
-            (t1, hi + pad),
-            (t0, hi + pad),
-            (t0, lo - pad),
-        ],
-        BLACK,
-    ))?;
-    // Dotted lines at planned CF changes.
-    for w in records.windows(2) {
-        if w[0].planned_cf != w[1].planned_cf {
-            let t = w[1].t;
-            let n = 40;
-            let h = (hi - lo + 2.0 * pad) / n as f64;
-            for k in (0..n).step_by(2) {
-                let y = lo - pad + k as f64 * h;
-                chart.draw_series(LineSeries::new([(t, y), (t, y + h)], BLACK.mix(0.6)))?;
-            }
-        }
-    }
-    for (i, colour) in COLOURS.iter().enumerate() {
-        if let Some(o) = overlay {
-            chart.draw_series(LineSeries::new(
-                records.iter().map(|r| (r.t, o(r)[i])),
-                colour.mix(0.35).stroke_width(3),
-            ))?;
-        }
-        chart.draw_series(LineSeries::new(
-            records.iter().map(|r| (r.t, series(r)[i])),
-            colour,
-        ))?;
+    let root = root.titled(fig.title, (FONT, 22))?;
+    let panels = root.split_evenly((2, 1));
+    for (half, area) in panels.iter().enumerate() {
+        panel(
+            area,
+            records,
+            series,
+            overlay,
+            fig,
+            half,
+            (t0, t1),
+            &stretches,
+        )?;
     }
     root.present()?;
     Ok(())
@@ -93,17 +190,146 @@ fn plot(
 
 /// Writes `fig10_wrench_in_w.svg` (measured wrench projected in W, with the desired wrench as
 /// wide pale lines), `fig11_desired_wrench.svg` and `fig12_desired_twist.svg` into `dir`;
-/// returns their paths.
+/// returns their paths. Each has a title, force/torque (or linear/angular velocity) panels with
+/// labelled axes and legends, and the planned CFs marked `CF1`, `CF2`, ….
 pub fn write_plots(
     dir: &Path,
     records: &[TelemetryRecord],
 ) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     std::fs::create_dir_all(dir)?;
     let a = dir.join("fig10_wrench_in_w.svg");
-    plot(&a, records, &|r| r.wrench_in_w, Some(&|r| r.desired_wrench))?;
+    let fig = Figure {
+        title: "Fig. 10 — measured wrench projected in W",
+        y_desc: WRENCH_DESC,
+        names: WRENCH_NAMES,
+        overlay_name: Some("desired (wide, pale)"),
+    };
+    plot(
+        &a,
+        records,
+        &|r| r.wrench_in_w,
+        Some(&|r| r.desired_wrench),
+        &fig,
+    )?;
     let b = dir.join("fig11_desired_wrench.svg");
-    plot(&b, records, &|r| r.desired_wrench, None)?;
+    let fig = Figure {
+        title: "Fig. 11 — desired wrench",
+        y_desc: WRENCH_DESC,
+        names: WRENCH_NAMES,
+        overlay_name: None,
+    };
+    plot(&b, records, &|r| r.desired_wrench, None, &fig)?;
     let c = dir.join("fig12_desired_twist.svg");
-    plot(&c, records, &|r| r.desired_twist, None)?;
+    let fig = Figure {
+        title: "Fig. 12 — desired twist",
+        y_desc: ["linear velocity [m/s]", "angular velocity [rad/s]"],
+        names: ["vx", "vy", "vz", "ωx", "ωy", "ωz"],
+        overlay_name: None,
+    };
+    plot(&c, records, &|r| r.desired_twist, None, &fig)?;
     Ok(vec![a, b, c])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::se3::Pose;
+
+    fn record(tick: u64, cf: usize) -> TelemetryRecord {
+        let t = tick as f64 * 0.01;
+        let w = [t, -t, 2.0 * t, 0.1 * t, -0.1 * t, 0.05];
+        TelemetryRecord {
+            tick,
+            seq: tick,
+            t,
+            setpoint_t: t,
+            planned_cf: cf,
+            achieved_cf: None,
+            achieved_matches: None,
+            pose: Pose::identity(),
+            twist: [0.0; 6],
+            wrench: w,
+            desired_wrench: w.map(|v| v + 0.5),
+            wrench_in_w: w,
+            wrench_error_in_w: [0.0; 6],
+            desired_twist: [0.01, 0.0, -0.01, 0.0, 0.02, 0.0],
+            pose_error: [0.0; 6],
+            command: [0.0; 6],
+            penetration: 0.0,
+            contact_count: 0,
+            stopped: false,
+            guarded: false,
+            connected: true,
+        }
+    }
+
+    #[test]
+    fn plots_have_titles_axes_legends_and_cf_labels() {
+        let records: Vec<_> = (0..300).map(|k| record(k, (k / 100) as usize)).collect();
+        let dir = std::env::temp_dir().join(format!("cfplan-plots-test-{}", std::process::id()));
+        let paths = write_plots(&dir, &records).unwrap();
+        assert_eq!(paths.len(), 3);
+        let svgs: Vec<String> = paths
+            .iter()
+            .map(|p| std::fs::read_to_string(p).unwrap())
+            .collect();
+        // The contents of the SVG's `<text>` elements.
+        let texts = |svg: &str| -> Vec<String> {
+            svg.split("<text")
+                .skip(1)
+                .filter_map(|e| {
+                    let body = e.split_once("</text>")?.0;
+                    Some(body.split_once('>')?.1.to_string())
+                })
+                .collect()
+        };
+        let has_text = |svg: &str, s: &str| texts(svg).iter().any(|t| t.contains(s));
+        let titles = [
+            "Fig. 10 — measured wrench projected in W",
+            "Fig. 11 — desired wrench",
+            "Fig. 12 — desired twist",
+        ];
+        for (svg, title) in svgs.iter().zip(titles) {
+            assert!(has_text(svg, title), "{title}");
+            assert!(has_text(svg, "t [s]"));
+            for cf in ["CF1", "CF2", "CF3"] {
+                assert!(has_text(svg, cf), "{title}: {cf}");
+            }
+            assert!(!has_text(svg, "CF4"));
+            // Tick labels on the time axis.
+            let ticks = texts(svg)
+                .iter()
+                .filter(|t| t.trim().parse::<f64>().is_ok())
+                .count();
+            assert!(ticks >= 10, "{title}: {ticks} tick labels");
+        }
+        for svg in &svgs[..2] {
+            for s in [
+                "force [N]",
+                "torque [N·m]",
+                "fx",
+                "fy",
+                "fz",
+                "τx",
+                "τy",
+                "τz",
+            ] {
+                assert!(has_text(svg, s), "{s}");
+            }
+        }
+        assert!(has_text(&svgs[0], "desired (wide, pale)"));
+        for s in [
+            "linear velocity [m/s]",
+            "angular velocity [rad/s]",
+            "vx",
+            "vy",
+            "vz",
+            "ωx",
+            "ωy",
+            "ωz",
+        ] {
+            assert!(has_text(&svgs[2], s), "{s}");
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
