@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::telemetry::TelemetryRecord;
 
@@ -88,9 +89,10 @@ fn panel(
     // Room above the data for the CF names.
     let (y0, y1) = (lo - 0.05 * (hi - lo), hi + 0.15 * (hi - lo));
 
-    let mut chart = ChartBuilder::on(area)
+    // The legend goes right of the plot, where it cannot hide data or CF names.
+    let (plot_area, legend_area) = area.split_horizontally(area.dim_in_pixel().0 as i32 - 190);
+    let mut chart = ChartBuilder::on(&plot_area)
         .margin(10)
-        .margin_right(20)
         .x_label_area_size(45)
         .y_label_area_size(75)
         .build_cartesian_2d(t0..t1, y0..y1)?;
@@ -99,11 +101,11 @@ fn panel(
         .x_desc("t [s]")
         .y_desc(fig.y_desc[half])
         .x_labels(12)
-        .y_labels(7)
+        .y_labels(9)
         .light_line_style(BLACK.mix(0.04))
         .bold_line_style(BLACK.mix(0.12))
-        .label_style((FONT, 14))
-        .axis_desc_style((FONT, 15))
+        .label_style((FONT, 17))
+        .axis_desc_style((FONT, 19))
         .draw()?;
     // Zero line.
     chart.draw_series(LineSeries::new([(t0, 0.0), (t1, 0.0)], BLACK.mix(0.4)))?;
@@ -117,9 +119,11 @@ fn panel(
                 PathElement::new(vec![(t, y), (t, y + h)], BLACK.mix(0.6))
             }))?;
         }
+        // Alternate rows so that the names of short stretches do not overlap.
+        let row = 4 + 18 * (k as i32 % 2);
         chart.draw_series(std::iter::once(
             EmptyElement::at((t, y1))
-                + Text::new(format!("CF{}", cf + 1), (4, 4), (FONT, 13).into_font()),
+                + Text::new(format!("CF{}", cf + 1), (4, row), (FONT, 16).into_font()),
         ))?;
     }
     if let Some(o) = overlay {
@@ -130,31 +134,26 @@ fn panel(
             ))?;
         }
     }
+    let mut legend: Vec<(&str, ShapeStyle)> = Vec::new();
     for (i, colour) in comps.zip(COLOURS) {
-        chart
-            .draw_series(LineSeries::new(
-                records.iter().map(|r| (r.t, series(r)[i])),
-                colour,
-            ))?
-            .label(fig.names[i])
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+        chart.draw_series(LineSeries::new(
+            records.iter().map(|r| (r.t, series(r)[i])),
+            colour,
+        ))?;
+        legend.push((fig.names[i], colour.stroke_width(2)));
     }
     if let Some(name) = fig.overlay_name {
-        chart
-            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
-            .label(name)
-            .legend(|(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], BLACK.mix(0.3).stroke_width(3))
-            });
+        legend.push((name, BLACK.mix(0.3).stroke_width(4)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .margin(8)
-        .label_font((FONT, 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.5))
-        .draw()?;
+    for (k, (name, style)) in legend.into_iter().enumerate() {
+        let y = 30 + 24 * k as i32;
+        legend_area.draw(&PathElement::new(vec![(8, y), (36, y)], style))?;
+        legend_area.draw(&Text::new(
+            name,
+            (44, y),
+            TextStyle::from((FONT, 17).into_font()).pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
+    }
     Ok(())
 }
 
@@ -170,7 +169,7 @@ fn plot(
     let stretches = cf_stretches(records);
     let root = SVGBackend::new(path, (1000, 800)).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = root.titled(fig.title, (FONT, 22))?;
+    let root = root.titled(fig.title, (FONT, 27))?;
     let panels = root.split_evenly((2, 1));
     for (half, area) in panels.iter().enumerate() {
         panel(
