@@ -44,8 +44,10 @@ pub struct CfReport {
     pub guard_timed_out: bool,
 }
 
-/// Consecutive recognitions a CF needs to enter [`RunSummary::achieved_sequence`].
-pub const MIN_RECOGNITIONS: u32 = 2;
+/// How long (s, simulated) a CF must be recognised without interruption, from its first to its
+/// latest recognition, to enter [`RunSummary::achieved_sequence`]. Recognition runs every 10th
+/// tick (every tick while a guard holds), so at 100 Hz this is two recognitions in a row.
+pub const MIN_CF_DWELL: f64 = 0.05;
 
 /// The whole run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -63,12 +65,12 @@ pub struct RunSummary {
     /// Ticks with a guarded hold.
     pub guarded_ticks: u64,
     /// The sequence of distinct CFs recognised (consecutive repeats merged), each counted once
-    /// it has been recognised [`MIN_RECOGNITIONS`] times in a row: a contact that flickers for
-    /// a single recognition (a vertex of an edge touching a moment before the whole edge) is a
-    /// transient, listed in `transients` instead.
+    /// it has been recognised without interruption for [`MIN_CF_DWELL`]: a contact that
+    /// flickers (a vertex of an edge touching a moment before the whole edge) is a transient,
+    /// listed in `transients` instead.
     pub achieved_sequence: Vec<String>,
-    /// CFs recognised for fewer than [`MIN_RECOGNITIONS`] recognitions in a row, with the
-    /// simulated time they were first seen.
+    /// CFs recognised for less than [`MIN_CF_DWELL`] in a row, with the simulated time they
+    /// were first seen.
     #[serde(default)]
     pub transients: Vec<(String, f64)>,
     /// Whether `achieved_sequence` is the planned CF sequence, CF for CF (`false` when the
@@ -121,8 +123,8 @@ pub(crate) struct ReportBuilder {
     stopped: u64,
     guarded: u64,
     sequence: Vec<String>,
-    /// The CF recognised last, how many times in a row, and when first.
-    candidate: Option<(String, u32, f64)>,
+    /// The CF recognised last, whether it has dwelt long enough, and when it was first seen.
+    candidate: Option<(String, bool, f64)>,
     transients: Vec<(String, f64)>,
     max_pen: f64,
     max_force: f64,
@@ -167,18 +169,17 @@ impl ReportBuilder {
         self.max_force = self.max_force.max(f);
         if let Some(a) = &r.achieved_cf {
             match &mut self.candidate {
-                Some((c, n, _)) if c == a => *n += 1,
+                Some((c, dwelt, since)) if c == a => {
+                    *dwelt |= r.t - *since >= MIN_CF_DWELL - 1e-9;
+                }
                 _ => {
-                    if let Some((c, n, t)) = self.candidate.take()
-                        && n < MIN_RECOGNITIONS
-                    {
+                    if let Some((c, false, t)) = self.candidate.take() {
                         self.transients.push((c, t));
                     }
-                    self.candidate = Some((a.clone(), 1, r.t));
+                    self.candidate = Some((a.clone(), false, r.t));
                 }
             }
-            if let Some((c, n, _)) = &self.candidate
-                && *n >= MIN_RECOGNITIONS
+            if let Some((c, true, _)) = &self.candidate
                 && self.sequence.last() != Some(c)
             {
                 self.sequence.push(c.clone());
@@ -289,8 +290,7 @@ impl ReportBuilder {
             && (0..self.planned.len()).all(|i| i == 0 || cfs.iter().any(|c| c.cf_index == i));
         let mut sequence = self.sequence;
         let mut transients = self.transients;
-        if let Some((c, n, t)) = self.candidate
-            && n < MIN_RECOGNITIONS
+        if let Some((c, false, t)) = self.candidate
             && sequence.last() != Some(&c)
         {
             transients.push((c, t));
@@ -393,7 +393,7 @@ impl RunSummary {
                     .iter()
                     .map(|(l, t)| format!("{l} at {t:.2} s"))
                     .collect();
-                format!(" (transients, seen once: {})", t.join("; "))
+                format!(" (transients, seen < {MIN_CF_DWELL} s: {})", t.join("; "))
             }
         );
         s
