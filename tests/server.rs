@@ -1072,3 +1072,117 @@ async fn the_serve_command_runs_with_its_defaults() {
         .expect("the server answered in time");
     drop(child);
 }
+
+/// `data` with every vertex coordinate doubled (exact in floating point): a valid model that
+/// differs from every built-in one, so that an answer can only match it by serving it.
+fn doubled(data: &str) -> Value {
+    let mut v: Value = serde_json::from_str(data).unwrap();
+    for vertex in v["vertices"].as_array_mut().unwrap() {
+        for c in vertex.as_array_mut().unwrap() {
+            *c = (c.as_f64().unwrap() * 2.0).into();
+        }
+    }
+    v
+}
+
+fn model_data(v: &Value) -> cfplan::model::PolyhedronData {
+    serde_json::from_value(v.clone()).expect("a model's JSON form")
+}
+
+/// `GET /v1/tasks/{id}/models` serves the models a planning task names, however it names
+/// them: by built-in name, by stored model id, inline. They are there while the task waits
+/// (no worker runs here), and the executor's client reads them back as polyhedra.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_planning_task_serves_the_models_it_names() {
+    let dir = TempDir::new();
+    let s = TestServer::start(cfplan::server::ServerConfig {
+        workers: 0,
+        ..config(dir.db())
+    })
+    .await;
+    let builtin = |name: &str| -> Value {
+        let text = cfplan::task::BUILTIN_MODELS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .unwrap()
+            .1;
+        serde_json::from_str(text).unwrap()
+    };
+    let base: Value = serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
+    let models = |id: String| {
+        let s = &s;
+        async move {
+            let r = s.get(&format!("/v1/tasks/{id}/models")).await;
+            assert_eq!(r.status(), 200);
+            assert_eq!(r.headers()["content-type"], "application/json");
+            let v: Value = r.json().await.unwrap();
+            (model_data(&v["moving"]), model_data(&v["fixed"]))
+        }
+    };
+
+    // By built-in name.
+    let by_name = s.submit(&base.to_string()).await;
+    let (moving, fixed) = models(by_name.clone()).await;
+    assert_eq!(moving, model_data(&builtin("cube_0.25")));
+    assert_eq!(fixed, model_data(&builtin("corner")));
+
+    // By stored id (a cube twice the built-in one) and inline (a corner twice the built-in).
+    let stored = doubled(CUBE);
+    let r = s.post_json("/v1/models", &stored.to_string()).await;
+    assert_eq!(r.status(), 201);
+    let model_id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let inline = doubled(&builtin("corner").to_string());
+    let mut task = base.clone();
+    task["models"]["moving"] = model_id.into();
+    task["models"]["fixed"] = inline.clone();
+    let by_id_and_inline = s.submit(&task.to_string()).await;
+    let (moving, fixed) = models(by_id_and_inline.clone()).await;
+    assert_eq!(moving, model_data(&stored));
+    assert_eq!(fixed, model_data(&inline));
+    assert_ne!(moving, model_data(&builtin("cube_0.25")));
+
+    // The executor's client: the same models, as polyhedra; an explicit-path task has none.
+    let explicit = s.submit(FIXTURE).await;
+    let url = s.url.clone();
+    let (stored_back, inline_back, none) = tokio::task::spawn_blocking(move || {
+        let c = cfplan::executor::Client::new(&url).unwrap();
+        let (m, f) = c.task_models(&by_id_and_inline).unwrap();
+        (m.to_data(), f.to_data(), c.task_models(&explicit))
+    })
+    .await
+    .unwrap();
+    assert_eq!(stored_back, model_data(&stored));
+    assert_eq!(inline_back, model_data(&inline));
+    assert!(
+        matches!(none, Err(cfplan::executor::ClientError::NoModels { .. })),
+        "{none:?}"
+    );
+    s.stop().await;
+}
+
+/// An explicit-path task carries no models: 404 `no-models`, told apart from an unknown task
+/// (404 `not-found`).
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn task_models_of_an_explicit_path_or_an_unknown_task_are_404_problems() {
+    let dir = TempDir::new();
+    let s = TestServer::start(cfplan::server::ServerConfig {
+        workers: 0,
+        ..config(dir.db())
+    })
+    .await;
+    let id = s.submit(FIXTURE).await;
+    let p = problem(s.get(&format!("/v1/tasks/{id}/models")).await, 404).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:no-models");
+    assert!(p["detail"].as_str().unwrap().contains(&id), "{p}");
+    assert!(
+        p["detail"].as_str().unwrap().contains("explicit-path"),
+        "{p}"
+    );
+    let p = problem(s.get("/v1/tasks/t_no_such/models").await, 404).await;
+    assert_eq!(p["type"], "urn:cfplan:problem:not-found");
+    assert!(p["detail"].as_str().unwrap().contains("t_no_such"), "{p}");
+    s.stop().await;
+}

@@ -12,7 +12,7 @@ use cfplan::executor::client::FollowConfig;
 use cfplan::executor::{Client, ExecutorConfig, execute};
 use cfplan::server::{Server, ServerConfig};
 
-use super::execute::{load_model, write_outputs};
+use super::execute::write_outputs;
 
 /// The embedded default task.
 const DEMO_TASK: &str = include_str!("../../fixtures/cube_corner.json");
@@ -44,7 +44,9 @@ pub fn run(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
             "task {task} planned in {:.1} s",
             started.elapsed().as_secs_f64()
         );
-        let scene = ContactScene::new(load_model("cube_0.25")?, load_model("corner")?)?;
+        // The executor simulates the models the server planned with.
+        let (moving, fixed) = client.task_models(&task)?;
+        let scene = ContactScene::new(moving, fixed)?;
         let (execution, summary, records) = execute(
             &url,
             &task,

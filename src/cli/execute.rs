@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use cfplan::contact::ContactScene;
 use cfplan::executor::client::FollowConfig;
-use cfplan::executor::{ExecutorConfig, execute, plots};
+use cfplan::executor::{Client, ClientError, ExecutorConfig, execute, plots};
 use cfplan::model::{Polyhedron, PolyhedronData};
 use cfplan::task::BUILTIN_MODELS;
 
@@ -26,13 +26,15 @@ pub struct ExecuteArgs {
     /// Folder for the summary, telemetry and plots.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// The moving model simulated: a built-in name or a model JSON file (the server does not
-    /// serve a task's models, so the executor must be told).
-    #[arg(long, default_value = "cube_0.25")]
-    pub moving: String,
-    /// The fixed model simulated.
-    #[arg(long, default_value = "corner")]
-    pub fixed: String,
+    /// Override of the moving model simulated: a built-in name or a model JSON file. By
+    /// default the task's own model, as the server serves it (GET /v1/tasks/{id}/models). An
+    /// explicit-path task carries no models: then this defaults to cube_0.25 (with a note).
+    #[arg(long)]
+    pub moving: Option<String>,
+    /// Override of the fixed model simulated (as --moving; for an explicit-path task it
+    /// defaults to corner).
+    #[arg(long)]
+    pub fixed: Option<String>,
     /// Largest measured force (N) before the run is aborted.
     #[arg(long, default_value_t = 500.0)]
     pub wrench_limit: f64,
@@ -51,6 +53,39 @@ pub fn load_model(name: &str) -> Result<Polyhedron, Box<dyn std::error::Error>> 
     };
     let data: PolyhedronData = serde_json::from_str(&text)?;
     Ok(Polyhedron::new(data)?)
+}
+
+/// The models used for an explicit-path task, which carries none, when not given.
+const FALLBACK_MODELS: (&str, &str) = ("cube_0.25", "corner");
+
+/// The scene the executor simulates for `task`: the task's own models as the server serves
+/// them, each replaced by `moving`/`fixed` when given (a built-in name or a model file). An
+/// explicit-path task has no models on the server: the ones not given default to
+/// [`FALLBACK_MODELS`], with a note on stderr.
+pub fn task_scene(
+    client: &Client,
+    task: &str,
+    moving: Option<&str>,
+    fixed: Option<&str>,
+) -> Result<ContactScene, Box<dyn std::error::Error>> {
+    let (moving, fixed) = match client.task_models(task) {
+        Ok((m, f)) => (
+            moving.map(load_model).transpose()?.unwrap_or(m),
+            fixed.map(load_model).transpose()?.unwrap_or(f),
+        ),
+        Err(ClientError::NoModels { .. }) => {
+            let m = moving.unwrap_or(FALLBACK_MODELS.0);
+            let f = fixed.unwrap_or(FALLBACK_MODELS.1);
+            if moving.is_none() || fixed.is_none() {
+                eprintln!(
+                    "note: task {task} is an explicit-path task and carries no models; simulating {m} in {f} (choose with --moving/--fixed)"
+                );
+            }
+            (load_model(m)?, load_model(f)?)
+        }
+        Err(e) => return Err(e.into()),
+    };
+    Ok(ContactScene::new(moving, fixed)?)
 }
 
 /// Writes the summary (JSON), the telemetry (NDJSON) and the plots into `out`.
@@ -77,7 +112,12 @@ pub fn write_outputs(
 }
 
 pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
-    let scene = ContactScene::new(load_model(&args.moving)?, load_model(&args.fixed)?)?;
+    let scene = task_scene(
+        &Client::new(&args.server)?,
+        &args.task,
+        args.moving.as_deref(),
+        args.fixed.as_deref(),
+    )?;
     let config = ExecutorConfig {
         rate_hz: args.rate,
         realtime: args.realtime,

@@ -18,6 +18,7 @@ use super::run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 use super::telemetry::TelemetryRecord;
 use super::workspace::workspace_centre;
 use crate::contact::ContactScene;
+use crate::model::{Polyhedron, PolyhedronData};
 use crate::task_generator::Setpoint;
 
 /// Why talking to the server failed.
@@ -40,6 +41,13 @@ pub enum ClientError {
     /// The task is not usable.
     #[error("task: {0}")]
     Task(String),
+    /// The task carries no models (an explicit-path task: `GET /v1/tasks/{id}/models` answers
+    /// 404 `urn:cfplan:problem:no-models`); the models to simulate must come from elsewhere.
+    #[error("task {task} carries no models (an explicit-path task)")]
+    NoModels {
+        /// The task id.
+        task: String,
+    },
     /// The run was aborted (the execution is recorded as failed).
     #[error("execution {execution} failed: {source}")]
     Run {
@@ -82,6 +90,18 @@ pub struct Client {
 #[derive(Deserialize)]
 struct CreatedBody {
     id: String,
+}
+
+#[derive(Deserialize)]
+struct ModelsBody {
+    moving: PolyhedronData,
+    fixed: PolyhedronData,
+}
+
+#[derive(Deserialize)]
+struct ProblemBody {
+    #[serde(rename = "type")]
+    kind: String,
 }
 
 #[derive(Deserialize)]
@@ -186,6 +206,31 @@ impl Client {
             .map(|c| PlannedCf::new(&c.label, c.dim_wrench, c.dim_twist, scene))
             .collect();
         Ok((planned, s.rate_hz))
+    }
+
+    /// The moving and the fixed model of task `task` as the server resolved them
+    /// (`GET /v1/tasks/{id}/models`), validated. An explicit-path task, which carries no
+    /// models, gives [`ClientError::NoModels`].
+    pub fn task_models(&self, task: &str) -> Result<(Polyhedron, Polyhedron), ClientError> {
+        let m: ModelsBody = match self.get_json(&format!("/v1/tasks/{task}/models")) {
+            Err(ClientError::Status { status: 404, body })
+                if serde_json::from_str::<ProblemBody>(&body)
+                    .is_ok_and(|p| p.kind == "urn:cfplan:problem:no-models") =>
+            {
+                return Err(ClientError::NoModels {
+                    task: task.to_owned(),
+                });
+            }
+            other => other?,
+        };
+        let build = |role: &str, data: PolyhedronData| {
+            Polyhedron::new(data).map_err(|e| {
+                ClientError::Task(format!(
+                    "the server's {role} model of task {task} is invalid: {e}"
+                ))
+            })
+        };
+        Ok((build("moving", m.moving)?, build("fixed", m.fixed)?))
     }
 
     /// The poses of task `task`'s path (`GET /v1/tasks/{id}/path`).

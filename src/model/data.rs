@@ -29,8 +29,13 @@ use serde::{Deserialize, Serialize};
 
 /// A model as written in a file: vertex positions, face loops and optional face names. Not yet
 /// validated; [`Polyhedron::from_data`](super::Polyhedron::from_data) checks and builds it.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
+#[schema(example = json!({
+    "vertices": [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    "faces": [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    "face_names": {"bottom": 0}
+}))]
 pub struct PolyhedronData {
     /// Vertex positions `[x, y, z]` (m).
     pub vertices: Vec<[f64; 3]>,
@@ -38,5 +43,6 @@ pub struct PolyhedronData {
     pub faces: Vec<Vec<usize>>,
     /// Optional face names: name → face index.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[schema(nullable = false)]
     pub face_names: BTreeMap<String, usize>,
 }

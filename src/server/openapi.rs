@@ -12,7 +12,8 @@ use super::routes::tasks::GraphFormat;
 use super::store::TaskStatus;
 use super::views::{
     CfSummary, Created, Health, ModelView, NormsView, PathPointBody, PathView, RobustnessView,
-    SetpointDoc, SetpointPage, TaskBody, TaskEvent, TaskPage, TaskSummary, TaskView,
+    SetpointDoc, SetpointPage, TaskBody, TaskEvent, TaskModelsView, TaskPage, TaskSummary,
+    TaskView,
 };
 
 /// The document's static part; the paths are added by the router (`routes::api`).
@@ -33,7 +34,8 @@ use super::views::{
     components(schemas(
         Problem, ProblemItem, TaskStatus, TaskBody, PathPointBody, Created, TaskView, TaskSummary,
         CfSummary, NormsView, TaskPage, SetpointDoc, SetpointPage, PathView, ModelView, TaskEvent,
-        Health, ExecutionView, ExecutionFinish, TelemetryAccepted, RobustnessView, GraphFormat
+        Health, ExecutionView, ExecutionFinish, TelemetryAccepted, RobustnessView, GraphFormat,
+        TaskModelsView, crate::model::PolyhedronData
     ))
 )]
 pub struct ApiDoc;

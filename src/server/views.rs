@@ -350,6 +350,16 @@ pub struct ModelView {
     pub created_at: String,
 }
 
+/// The two models of a planning task, as resolved for it (a built-in name, a stored model or
+/// the inline model): what the planner planned with and what an executor should simulate.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct TaskModelsView {
+    /// The manipulated object, in its own frame.
+    pub moving: crate::model::PolyhedronData,
+    /// The environment, in the task frame.
+    pub fixed: crate::model::PolyhedronData,
+}
+
 /// A status or progress change, as sent on the events stream.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct TaskEvent {

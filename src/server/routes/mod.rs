@@ -21,6 +21,7 @@ pub fn api() -> OpenApiRouter<AppState> {
         .routes(routes!(tasks::get_task, tasks::delete_task))
         .routes(routes!(tasks::get_path))
         .routes(routes!(tasks::get_graph))
+        .routes(routes!(tasks::get_task_models))
         .routes(routes!(setpoints::get_setpoints))
         .routes(routes!(events::task_events))
         .routes(routes!(models::create_model))

@@ -12,7 +12,9 @@ use utoipa::IntoParams;
 use crate::model::{ModelOptions, Polyhedron};
 use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
 use crate::server::store::{TaskRow, TaskStatus};
-use crate::server::views::{Created, PathDoc, PathView, TaskBody, TaskPage, TaskView};
+use crate::server::views::{
+    Created, PathDoc, PathView, TaskBody, TaskModelsView, TaskPage, TaskView,
+};
 use crate::server::{AppState, db_problem, new_id, unknown_task};
 use crate::task::{ModelRef, TaskSpec};
 
@@ -304,4 +306,52 @@ pub async fn get_graph(
         "application/json"
     };
     Ok(([(CONTENT_TYPE, content_type)], text).into_response())
+}
+
+/// The two models of a planning task as resolved for it: a built-in model name, a stored
+/// model's id or an inline model, each answered as the model itself (`vertices`, `faces`,
+/// `face_names`), in any state of the task. An executor simulates these. Explicit-path tasks
+/// carry no models and answer 404 with the problem type `urn:cfplan:problem:no-models`
+/// (an unknown task answers 404 with `urn:cfplan:problem:not-found`).
+#[utoipa::path(get, path = "/v1/tasks/{id}/models", tag = "tasks", operation_id = "get_task_models",
+    params(("id" = String, Path, description = "Task id")),
+    responses(
+        (status = 200, description = "The moving and the fixed model", body = TaskModelsView),
+        (status = 404, description = "No such task (type `urn:cfplan:problem:not-found`), or an explicit-path task, which carries no models (type `urn:cfplan:problem:no-models`)", body = Problem, content_type = "application/problem+json"),
+        (status = 500, description = "Server fault (e.g. a stored model the task names can no longer be read)", body = Problem, content_type = "application/problem+json"),
+    ))]
+pub async fn get_task_models(
+    State(state): State<AppState>,
+    Path(id): Path<String>,
+) -> Result<Json<TaskModelsView>, Problem> {
+    let row = state.task_row(&id)?;
+    let spec = TaskSpec::from_json(&row.spec)
+        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
+    let TaskSpec::Planning(t) = spec else {
+        return Err(Problem::new(
+            StatusCode::NOT_FOUND,
+            "no-models",
+            "The task has no models",
+            format!(
+                "task {id} is an explicit-path task: it carries no models (only planning tasks name them); an executor must be told which models to simulate"
+            ),
+        ));
+    };
+    // Building the models validates them: off the async workers.
+    let st = state.clone();
+    let (moving, fixed) =
+        tokio::task::spawn_blocking(move || t.resolve_models(&|m| st.stored_model(m)))
+            .await
+            .map_err(|e| {
+                Problem::internal(format!("resolving the models stopped unexpectedly: {e}"))
+            })?
+            .map_err(|e| {
+                Problem::internal(format!(
+                    "task {id} was accepted but its models no longer resolve ({e})"
+                ))
+            })?;
+    Ok(Json(TaskModelsView {
+        moving: moving.to_data(),
+        fixed: fixed.to_data(),
+    }))
 }
