@@ -31,7 +31,9 @@ use serde::{Deserialize, Serialize};
 /// validated; [`Polyhedron::from_data`](super::Polyhedron::from_data) checks and builds it.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
-#[schema(example = json!({
+#[schema(
+    description = "A polyhedral model: vertex positions (m), face loops (vertex indices counter-clockwise seen from outside) and optional face names (name to face index).",
+    example = json!({
     "vertices": [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
     "faces": [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
     "face_names": {"bottom": 0}
