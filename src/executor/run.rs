@@ -18,8 +18,9 @@
 //! planned CF is recognised at the simulated pose, or [`ExecutorConfig::guard_timeout`] of
 //! simulated time has passed (then it goes on and the summary reports the timeout).
 //!
-//! Recognition (`classify`, a few hundred µs) runs every [`ExecutorConfig::recognise_every`]
-//! ticks, and every tick while a guard holds.
+//! Recognition (`classify`, tens of µs with the broad phase) runs every tick by default;
+//! [`ExecutorConfig::recognise_every`] can thin it out (it still runs every tick while a guard
+//! holds).
 
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
@@ -56,7 +57,8 @@ pub struct ExecutorConfig {
     pub fast_wait: Duration,
     /// Longest (simulated) hold of a guarded transition (s). Default 3.
     pub guard_timeout: f64,
-    /// Run CF recognition every n-th tick (and every tick while a guard holds). Default 10.
+    /// Run CF recognition every n-th tick (and every tick while a guard holds). Default 1:
+    /// every tick.
     pub recognise_every: u64,
     /// Longest wait for the stream's first setpoint, for a lost stream to come back, and for a
     /// connected stream that has stopped sending (wall clock); then the run is aborted.
@@ -87,7 +89,7 @@ impl Default for ExecutorConfig {
             watchdog_ticks: 2,
             fast_wait: Duration::from_millis(10),
             guard_timeout: 3.0,
-            recognise_every: 10,
+            recognise_every: 1,
             stream_timeout: Duration::from_secs(30),
             sim: SimConfig::default(),
             gains: ControllerGains::default(),
