@@ -288,7 +288,7 @@ impl ReportBuilder {
         // The start CF (the first setpoint, which places the object) may have no tick of its own.
         let all_reached = cfs.iter().all(|c| c.reached)
             && (0..self.planned.len()).all(|i| i == 0 || cfs.iter().any(|c| c.cf_index == i));
-        let mut sequence = self.sequence;
+        let sequence = self.sequence;
         let mut transients = self.transients;
         if let Some((c, false, t)) = self.candidate
             && sequence.last() != Some(&c)
@@ -301,7 +301,6 @@ impl ReportBuilder {
             .map(|p| p.formation.as_ref().map(|_| p.label.clone()))
             .collect();
         let sequence_as_planned = planned_labels.is_some_and(|p| !p.is_empty() && p == sequence);
-        sequence.shrink_to_fit();
         RunSummary {
             transients,
             sequence_as_planned,

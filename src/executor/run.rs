@@ -279,7 +279,6 @@ pub fn run_loop(
         ended: false,
         disconnected_at: None,
     };
-    let mut ended = false;
     // The CF whose first segment ends in a guarded hold, and the hold's start time.
     let mut pending_guard: Option<usize> = None;
     let mut guard_since: Option<f64> = None;
@@ -309,7 +308,7 @@ pub fn run_loop(
         let expired = target + eps >= current.time + sp_period;
         // 1. Keep one setpoint in the lookahead. Wait for it (until the tick's deadline, or
         // `fast_wait` in fast mode) only when it is due this tick; otherwise just look.
-        if lookahead.is_none() && !ended {
+        if lookahead.is_none() && !link.ended {
             let wait_until = if !expired {
                 Instant::now()
             } else if config.realtime {
@@ -318,7 +317,6 @@ pub fn run_loop(
                 Instant::now() + config.fast_wait
             };
             receive(events, wait_until, current.seq, &mut lookahead, &mut link)?;
-            ended = link.ended;
         }
         if let Some(at) = link.disconnected_at
             && at.elapsed() > config.stream_timeout
@@ -332,7 +330,7 @@ pub fn run_loop(
         // Does this tick cross into the lookahead (or past the end of the stream)?
         let crossing = match &lookahead {
             Some(next) => next.time <= target + eps,
-            None => ended && expired,
+            None => link.ended && expired,
         };
 
         // 2. Guard: hold `current` at the end of a guarded CF's first segment until the CF is
@@ -407,7 +405,7 @@ pub fn run_loop(
                 current = next;
                 took += 1;
                 fresh = true;
-                if !ended {
+                if !link.ended {
                     receive(
                         events,
                         Instant::now(),
@@ -415,15 +413,17 @@ pub fn run_loop(
                         &mut lookahead,
                         &mut link,
                     )?;
-                    ended = link.ended;
                 }
             }
-            // Within its period the current setpoint is still valid; past it (no successor
-            // arrived) the clock stalls one tick short of the successor's time, so that the
-            // stream resumes where it stopped, and the watchdog counts the tick as late.
-            let valid_until = lookahead
-                .as_ref()
-                .map_or(current.time + sp_period, |n| n.time);
+        }
+        // The current setpoint is valid until its successor's time (one period when the
+        // successor has not arrived). Past it the clock stalls one tick short of the successor's
+        // time, so that the stream resumes where it stopped, and the watchdog counts the tick
+        // as late.
+        let valid_until = lookahead
+            .as_ref()
+            .map_or(current.time + sp_period, |n| n.time);
+        if !guarded {
             fresh |= target + eps < valid_until;
             clock = if fresh {
                 target
@@ -432,7 +432,7 @@ pub fn run_loop(
             };
         }
         // The stream is over once its last setpoint has had its time (and any hold).
-        if ended && lookahead.is_none() && !guarded && took == 0 && expired {
+        if link.ended && lookahead.is_none() && !guarded && took == 0 && expired {
             break;
         }
         let connected = link.connected;
@@ -451,18 +451,9 @@ pub fn run_loop(
         // 4. Control on the last measurement, then one simulation step. The setpoint is
         // carried to the stream clock by eq 17 (the control rate may be higher than the
         // stream's); a held one keeps its pose and wrench but not its feed-forward twist.
-        let valid_until = lookahead
-            .as_ref()
-            .map_or(current.time + sp_period, |n| n.time);
         let now = current.at(clock.min(valid_until));
-        let held;
-        let setpoint = if guarded {
-            held = now.held();
-            &held
-        } else {
-            &now
-        };
-        let out = controller.step(setpoint, &meas.measured_pose, &meas.measured_wrench)?;
+        let setpoint = if guarded { now.held() } else { now };
+        let out = controller.step(&setpoint, &meas.measured_pose, &meas.measured_wrench)?;
         let command = if stopped {
             Twist::zero(Frame::Environment, out.twist.ref_point)
         } else {

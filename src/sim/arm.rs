@@ -33,7 +33,7 @@ use nalgebra::Point3;
 
 use super::kuka361::{JOINTS, Kuka361};
 use super::velocity_resolution::{
-    Resolution, ResolveError, VelocityResolver, scale_to_limits, twist_of,
+    Resolution, ResolveError, VelocityResolver, scale_to_limits, sigma_min_of_gram, twist_of,
 };
 use crate::se3::{Frame, Pose, Twist, log};
 
@@ -151,7 +151,7 @@ impl SimulatedArm {
     /// [`sigma_threshold`](super::velocity_resolution::DlsParams::sigma_threshold).
     pub fn sigma_min(&self) -> f64 {
         let j = self.model.jacobian(&self.q);
-        crate::linalg::left_singular_vectors(&(j * j.transpose())).1[5]
+        sigma_min_of_gram(&(j * j.transpose()))
     }
 
     /// Inverse kinematics by Newton steps on the flange error: moves the configuration (not
@@ -180,8 +180,8 @@ impl SimulatedArm {
                 break;
             }
             let t = Twist::new(v, w, Frame::RobotBase, f.translation.vector.into());
-            let r = self.resolver.resolve_at(&self.model, &self.q, &t)?;
-            let (step, _) = scale_to_limits(&r.qdot, &self.model.params.qdot_max);
+            // Already within the velocity limits: at most 1 rad per step.
+            let step = self.resolver.resolve_at(&self.model, &self.q, &t)?.qdot;
             for (q, d) in self.q.iter_mut().zip(&step) {
                 *q += d;
             }

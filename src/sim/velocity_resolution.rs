@@ -171,7 +171,7 @@ impl VelocityResolver {
         // q̇ = Jᵀ (J Jᵀ + λ² I)⁻¹ t = V diag(σ/(σ²+λ²)) Uᵀ t by Cholesky. nalgebra's SVD is
         // not used: it can fail to recompose near singular matrices (see `crate::linalg`).
         let gram = jacobian * jacobian.transpose();
-        let sigma_min = gram.symmetric_eigenvalues().min().max(0.0).sqrt();
+        let sigma_min = sigma_min_of_gram(&gram);
         let lambda = self.damping_for(sigma_min);
         let damped = gram + Matrix6::identity() * (lambda * lambda);
         let raw = match damped.cholesky() {
@@ -209,6 +209,11 @@ impl VelocityResolver {
             &arm.params.qdot_max,
         )
     }
+}
+
+/// The smallest singular value of `J` from its Gram matrix `J Jᵀ` (its eigenvalues are `σ²`).
+pub fn sigma_min_of_gram(gram: &Matrix6) -> f64 {
+    gram.symmetric_eigenvalues().min().max(0.0).sqrt()
 }
 
 /// `J q̇` as a [`Twist`] in the robot base frame at `flange_origin`.

@@ -228,14 +228,16 @@ mod fixture_tests {
         check_path(&o, &task);
     }
 
-    #[test]
-    fn peg_in_hole_reaches_the_inserted_cf() {
-        let text = include_str!("../../fixtures/peg_in_hole.json");
+    /// Plans `text` and checks what every goal-reaching fixture must hold: the sequence runs
+    /// from the start CF to the goal CF, the last pose is exactly the goal CF, every pose and
+    /// step checks out, and no transition creates two contacts at once.
+    fn plan_to_goal(text: &str) -> (PlanningTask, PlanOutcome) {
         let task: PlanningTask = serde_json::from_str(text).unwrap();
         let o = run(text);
-        let (_, _, goal) = task
+        let (start, _, goal) = task
             .resolve_formations(o.scene.moving(), o.scene.fixed())
             .unwrap();
+        assert_eq!(o.path.sequence.first(), Some(&start));
         assert_eq!(o.path.sequence.last(), Some(&goal));
         let last = o.path.poses.last().unwrap();
         assert!(
@@ -245,6 +247,12 @@ mod fixture_tests {
         );
         check_path(&o, &task);
         at_most_one_new_contact_per_transition(&o);
+        (task, o)
+    }
+
+    #[test]
+    fn peg_in_hole_reaches_the_inserted_cf() {
+        plan_to_goal(include_str!("../../fixtures/peg_in_hole.json"));
     }
 
     /// Every transition of the sequence creates at most one principal contact (the sequence
@@ -280,21 +288,7 @@ mod fixture_tests {
     /// the roadmap reaches it by continuing the transition evidence's separating motion.
     #[test]
     fn l_block_reaches_its_slot() {
-        let task: PlanningTask = serde_json::from_str(L_BLOCK).unwrap();
-        let o = run(L_BLOCK);
-        let (start, _, goal) = task
-            .resolve_formations(o.scene.moving(), o.scene.fixed())
-            .unwrap();
-        assert_eq!(o.path.sequence.first(), Some(&start));
-        assert_eq!(o.path.sequence.last(), Some(&goal));
-        let last = o.path.poses.last().unwrap();
-        assert!(
-            crate::contact::classify(&o.scene, last)
-                .unwrap()
-                .is_exactly(&goal)
-        );
-        check_path(&o, &task);
-        at_most_one_new_contact_per_transition(&o);
+        let (task, o) = plan_to_goal(L_BLOCK);
         // The new contact is approached from the planner's approach gap (§6.2 bound).
         let gap = task.planner.approach_gap;
         for b in &o.path.bounds {

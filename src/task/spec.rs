@@ -94,17 +94,6 @@ impl TaskSpec {
         &self,
         lookup: &ModelLookup<'_>,
     ) -> Result<(CompliantTask, Vec<String>), TaskError> {
-        self.run_with_progress(lookup, &mut |_, _| {})
-    }
-
-    /// [`run_with`](Self::run_with), reporting a planning task's progress (stage name and
-    /// fraction of the whole, as [`run_planning`]'s callback: graph generation, then each CF
-    /// of the planned sequence).
-    pub fn run_with_progress(
-        &self,
-        lookup: &ModelLookup<'_>,
-        progress: &mut dyn FnMut(&str, f64),
-    ) -> Result<(CompliantTask, Vec<String>), TaskError> {
         match self {
             Self::ExplicitPath(t) => {
                 let labels = (0..t.contact_formations.len().max(1))
@@ -113,7 +102,7 @@ impl TaskSpec {
                 Ok((t.generate()?, labels))
             }
             Self::Planning(t) => {
-                let o = run_planning(t, lookup, progress)?;
+                let o = run_planning(t, lookup, &mut |_, _| {})?;
                 Ok((o.compliant, o.labels))
             }
         }
