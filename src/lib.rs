@@ -17,6 +17,7 @@
 //! | the hybrid force/velocity controller | [`control`] | §5, eqs 31–41 |
 //! | the simulated Kuka 361 arm | [`sim`] | §7.1 |
 //! | task descriptions (JSON) | [`task`] | §3.1, §8.2.1 |
+//! | the wire types the server emits and the executor reads (serde only) | [`api`] | — |
 //! | the HTTP service (axum, OpenAPI, SQLite) | [`server`] | — |
 //!
 //! Every stage is a plain library module; the `cfplan` binary is a thin command-line layer on
@@ -25,6 +26,8 @@
 //! to; the task frame is the environment frame; a pose is the manipulated object's frame
 //! relative to the environment frame.
 
+pub mod api;
+pub mod cancel;
 pub mod contact;
 pub mod control;
 pub mod executor;

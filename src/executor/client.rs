@@ -17,8 +17,13 @@ use super::report::RunSummary;
 use super::run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 use super::telemetry::TelemetryRecord;
 use super::workspace::workspace_centre;
+use crate::api::{
+    CfSummary, Created, ExecutionFinish, ExecutionStatus, PathView, TaskModelsView, TaskStatus,
+    TaskView,
+};
 use crate::contact::ContactScene;
 use crate::model::{Polyhedron, PolyhedronData};
+
 use crate::task_generator::Setpoint;
 
 /// Why talking to the server failed.
@@ -87,46 +92,30 @@ pub struct Client {
     rt: tokio::runtime::Runtime,
 }
 
-#[derive(Deserialize)]
-struct CreatedBody {
-    id: String,
-}
-
-#[derive(Deserialize)]
-struct ModelsBody {
-    moving: PolyhedronData,
-    fixed: PolyhedronData,
-}
-
+/// The problem type of an error answer (all the client reads of it).
 #[derive(Deserialize)]
 struct ProblemBody {
     #[serde(rename = "type")]
     kind: String,
 }
 
-#[derive(Deserialize)]
-struct PathBody {
-    path: Vec<crate::task_generator::PathPoint>,
-}
-
-#[derive(Deserialize)]
-struct TaskBody {
-    status: String,
-    summary: Option<SummaryBody>,
-}
-
-#[derive(Deserialize)]
-struct SummaryBody {
-    contact_formations: Vec<CfBody>,
-    rate_hz: f64,
-}
-
-#[derive(Deserialize)]
-struct CfBody {
-    cf_index: usize,
-    label: String,
-    dim_wrench: usize,
-    dim_twist: usize,
+impl PlannedCf {
+    /// The planned CF of a task summary's entry: the CF itself when the summary carries its
+    /// typed principal contacts (planning tasks), else — an explicit path's CFs are only
+    /// labelled — the CF matched by its label against the scene, or by its number of PCs.
+    pub fn from_summary(cf: &CfSummary, scene: &ContactScene) -> Self {
+        let (dim_wrench, dim_twist) = (cf.dim_wrench as usize, cf.dim_twist as usize);
+        match cf.formation() {
+            Some(formation) => Self {
+                label: cf.label.clone(),
+                dim_wrench,
+                dim_twist,
+                pc_count: formation.len(),
+                formation: Some(formation),
+            },
+            None => Self::new(&cf.label, dim_wrench, dim_twist, scene),
+        }
+    }
 }
 
 async fn check(r: reqwest::Response) -> Result<reqwest::Response, ClientError> {
@@ -185,25 +174,28 @@ impl Client {
     }
 
     /// The planned CFs of a succeeded task and its rate, from `GET /v1/tasks/{id}`. The
-    /// summary labels each CF by its principal contacts (planning tasks) or by the label the
-    /// task gives (explicit paths).
+    /// summary gives each CF as typed principal contacts (planning tasks) or by the label the
+    /// task gives (explicit paths); see [`PlannedCf::from_summary`].
     pub fn planned(
         &self,
         task: &str,
         scene: &ContactScene,
     ) -> Result<(Vec<PlannedCf>, f64), ClientError> {
-        let t: TaskBody = self.get_json(&format!("/v1/tasks/{task}"))?;
+        let t: TaskView = self.get_json(&format!("/v1/tasks/{task}"))?;
         let s = t
             .summary
-            .filter(|_| t.status == "succeeded")
+            .filter(|_| t.status == TaskStatus::Succeeded)
             .ok_or_else(|| {
-                ClientError::Task(format!("task {task} is {}, not succeeded", t.status))
+                ClientError::Task(format!(
+                    "task {task} is {}, not succeeded",
+                    t.status.as_str()
+                ))
             })?;
         let mut cfs = s.contact_formations;
         cfs.sort_by_key(|c| c.cf_index);
         let planned = cfs
             .iter()
-            .map(|c| PlannedCf::new(&c.label, c.dim_wrench, c.dim_twist, scene))
+            .map(|c| PlannedCf::from_summary(c, scene))
             .collect();
         Ok((planned, s.rate_hz))
     }
@@ -212,7 +204,7 @@ impl Client {
     /// (`GET /v1/tasks/{id}/models`), validated. An explicit-path task, which carries no
     /// models, gives [`ClientError::NoModels`].
     pub fn task_models(&self, task: &str) -> Result<(Polyhedron, Polyhedron), ClientError> {
-        let m: ModelsBody = match self.get_json(&format!("/v1/tasks/{task}/models")) {
+        let m: TaskModelsView = match self.get_json(&format!("/v1/tasks/{task}/models")) {
             Err(ClientError::Status { status: 404, body })
                 if serde_json::from_str::<ProblemBody>(&body)
                     .is_ok_and(|p| p.kind == "urn:cfplan:problem:no-models") =>
@@ -235,16 +227,17 @@ impl Client {
 
     /// The poses of task `task`'s path (`GET /v1/tasks/{id}/path`).
     pub fn path_poses(&self, task: &str) -> Result<Vec<crate::se3::Pose>, ClientError> {
-        let p: PathBody = self.get_json(&format!("/v1/tasks/{task}/path"))?;
+        let p: PathView = self.get_json(&format!("/v1/tasks/{task}/path"))?;
         Ok(p.path.into_iter().map(|p| p.pose).collect())
     }
 
-    /// Waits until task `task` is finished (polling); returns its status.
-    pub fn wait_task(&self, task: &str, timeout: Duration) -> Result<String, ClientError> {
+    /// Waits until task `task` is finished (polling); returns its status (`queued` or
+    /// `running` when `timeout` passed first).
+    pub fn wait_task(&self, task: &str, timeout: Duration) -> Result<TaskStatus, ClientError> {
         let start = std::time::Instant::now();
         loop {
-            let t: TaskBody = self.get_json(&format!("/v1/tasks/{task}"))?;
-            if !matches!(t.status.as_str(), "queued" | "running") || start.elapsed() > timeout {
+            let t: TaskView = self.get_json(&format!("/v1/tasks/{task}"))?;
+            if t.status.is_terminal() || start.elapsed() > timeout {
                 return Ok(t.status);
             }
             std::thread::sleep(Duration::from_millis(50));
@@ -253,15 +246,14 @@ impl Client {
 
     /// `POST /v1/tasks` with a task's JSON; returns its id.
     pub fn submit(&self, task_json: &str) -> Result<String, ClientError> {
-        let c: Option<CreatedBody> = self.post_json("/v1/tasks", Some(task_json.to_owned()))?;
+        let c: Option<Created> = self.post_json("/v1/tasks", Some(task_json.to_owned()))?;
         c.map(|c| c.id)
             .ok_or_else(|| ClientError::Task("POST /v1/tasks answered no id".into()))
     }
 
     /// `POST /v1/tasks/{id}/executions`; returns the execution id.
     pub fn create_execution(&self, task: &str) -> Result<String, ClientError> {
-        let c: Option<CreatedBody> =
-            self.post_json(&format!("/v1/tasks/{task}/executions"), None)?;
+        let c: Option<Created> = self.post_json(&format!("/v1/tasks/{task}/executions"), None)?;
         c.map(|c| c.id)
             .ok_or_else(|| ClientError::Task("POST …/executions answered no id".into()))
     }
@@ -273,14 +265,23 @@ impl Client {
         error: Option<&str>,
         summary: Option<&RunSummary>,
     ) -> Result<(), ClientError> {
-        let body = serde_json::json!({
-            "status": if error.is_some() { "failed" } else { "succeeded" },
-            "error": error,
-            "summary": summary,
-        });
+        let body = ExecutionFinish {
+            status: if error.is_some() {
+                ExecutionStatus::Failed
+            } else {
+                ExecutionStatus::Succeeded
+            },
+            error: error.map(str::to_owned),
+            summary: summary
+                .map(serde_json::to_value)
+                .transpose()
+                .map_err(|e| ClientError::Task(format!("the run summary is not JSON: {e}")))?,
+        };
+        let body = serde_json::to_string(&body)
+            .map_err(|e| ClientError::Task(format!("the finish body is not JSON: {e}")))?;
         self.post_json::<serde_json::Value>(
             &format!("/v1/executions/{execution}/finish"),
-            Some(body.to_string()),
+            Some(body),
         )
         .map(|_| ())
     }

@@ -11,6 +11,7 @@ use serde::Serialize;
 use super::ContactOracle;
 use super::relaxation::candidates;
 use super::witness::{SearchOptions, Transition, find_witness, relax_into};
+use crate::cancel::CancelToken;
 use crate::contact::{Constraints, ContactFormation, ElementaryContact};
 use crate::se3::Pose;
 
@@ -40,6 +41,9 @@ pub struct GraphOptions {
     pub search: SearchOptions,
     /// Starting poses tried for a seed CF given without a usable pose.
     pub seed_tries: usize,
+    /// Checked before every seed and every relaxation candidate: once cancelled, generation
+    /// stops with [`GraphError::Cancelled`].
+    pub cancel: CancelToken,
 }
 
 impl Default for GraphOptions {
@@ -52,6 +56,7 @@ impl Default for GraphOptions {
             include_free_space: true,
             search: SearchOptions::default(),
             seed_tries: 64,
+            cancel: CancelToken::default(),
         }
     }
 }
@@ -59,6 +64,9 @@ impl Default for GraphOptions {
 /// Why no graph could be generated.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum GraphError {
+    /// The generation was cancelled through [`GraphOptions::cancel`].
+    #[error("the contact state graph generation was cancelled")]
+    Cancelled,
     /// No seeds were given.
     #[error("graph generation needs at least one seed (a pose or a contact formation)")]
     NoSeeds,
@@ -205,6 +213,9 @@ pub fn generate(
     // another seed); generation fails only when no seed gives a node.
     let mut first_error = None;
     for (index, seed) in seeds.iter().enumerate() {
+        if options.cancel.is_cancelled() {
+            return Err(GraphError::Cancelled);
+        }
         let mut rng = ChaCha8Rng::seed_from_u64(mix(options.seed, index as u64, u64::MAX));
         let found = match seed {
             Seed::Pose(x) => oracle
@@ -261,6 +272,9 @@ pub fn generate(
             .flat_map(|(_, list)| list.iter().copied())
             .collect();
         for (k, target) in list.iter().enumerate() {
+            if options.cancel.is_cancelled() {
+                return Err(GraphError::Cancelled);
+            }
             if g.graph.node_count() >= options.max_nodes
                 || started.elapsed() >= options.max_duration
             {

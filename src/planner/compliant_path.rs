@@ -7,8 +7,9 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::manifold::{EndDirections, InCfFailure, StepLimits, plan_in_cf, shortcut};
+use super::manifold::{EndDirections, InCfFailure, StepLimits, Stop, plan_in_cf, shortcut};
 use super::sequence::cf_sequence;
+use crate::cancel::CancelToken;
 use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
 use crate::se3::{Pose, PoseJson, pose_distance};
@@ -37,6 +38,9 @@ pub struct PlannerOptions {
     /// object away from the released contact although the mount stays compressed towards it
     /// (paper §7.3, DESIGN §12). Capped by the step limits.
     pub release_step: f64,
+    /// Checked once per projected pose: once cancelled, [`plan`] stops with
+    /// [`PlanError::Cancelled`].
+    pub cancel: CancelToken,
 }
 
 impl Default for PlannerOptions {
@@ -49,6 +53,7 @@ impl Default for PlannerOptions {
             shortcut_iterations: 100,
             approach_gap: 0.003,
             release_step: 0.01,
+            cancel: CancelToken::default(),
         }
     }
 }
@@ -56,6 +61,9 @@ impl Default for PlannerOptions {
 /// Why no path was planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
+    /// The plan was cancelled through [`PlannerOptions::cancel`].
+    #[error("the planning was cancelled")]
+    Cancelled,
     /// A CF the user named is not a node of the contact state graph.
     #[error(
         "{role} contact formation {cf} is not in the contact state graph (infeasible, or not \
@@ -202,7 +210,10 @@ pub fn plan(
     options: &PlannerOptions,
     progress: &mut dyn FnMut(PlanProgress),
 ) -> Result<CompliantPath, PlanError> {
-    let deadline = Instant::now() + options.time_budget;
+    let stop = Stop {
+        deadline: Instant::now() + options.time_budget,
+        cancel: options.cancel.clone(),
+    };
     let label = |cf: &ContactFormation| cf.label(oracle.moving(), oracle.fixed());
     let lookup = |role: String, cf: &ContactFormation| {
         graph.node(cf).ok_or_else(|| PlanError::NotInGraph {
@@ -275,6 +286,7 @@ pub fn plan(
     };
     let in_cf = |j: usize, e: InCfFailure| match e {
         InCfFailure::Deadline => out_of_time(j),
+        InCfFailure::Cancelled => PlanError::Cancelled,
         InCfFailure::Exhausted => PlanError::NoMotionInCf {
             cf: label(&sequence[j]),
             samples: options.prm_samples,
@@ -294,8 +306,8 @@ pub fn plan(
                              rng: &mut ChaCha8Rng,
                              shortcut_rng: &mut ChaCha8Rng|
      -> Result<Vec<Pose>, PlanError> {
-        if Instant::now() >= deadline {
-            return Err(out_of_time(j));
+        if let Some(why) = stop.reached() {
+            return Err(in_cf(j, why));
         }
         let within = plan_in_cf(
             oracle,
@@ -306,7 +318,7 @@ pub fn plan(
             &options.steps,
             options.prm_samples,
             rng,
-            deadline,
+            &stop,
         )
         .map_err(|e| in_cf(j, e))?;
         let mut with_start = vec![*from];
@@ -318,7 +330,7 @@ pub fn plan(
             &options.steps,
             options.shortcut_iterations,
             shortcut_rng,
-            deadline,
+            &stop,
         );
         progress(PlanProgress { done: j + 1, total });
         Ok(short[1..].to_vec())
@@ -360,6 +372,7 @@ pub fn plan(
             k,
             more_constrained,
             options,
+            &stop,
         ) {
             transition = local;
         } else if more_constrained
@@ -456,6 +469,7 @@ fn local_transition(
     k: usize,
     more_constrained: bool,
     options: &PlannerOptions,
+    stop: &Stop,
 ) -> Option<Vec<Pose>> {
     use crate::contact::{Constraints, ProjectionOptions, project};
     let (here, next) = cfs;
@@ -501,8 +515,16 @@ fn local_transition(
             };
             (in_cf(&x, here)
                 && options.steps.admits(&x, &y)
-                && super::manifold::connect(oracle, &here_c, here, current, &x, &options.steps)
-                    .is_some())
+                && super::manifold::connect(
+                    oracle,
+                    &here_c,
+                    here,
+                    current,
+                    &x,
+                    &options.steps,
+                    stop,
+                )
+                .is_some())
             .then(|| vec![x, y])
         })
     } else {

@@ -16,6 +16,7 @@ use petgraph::graph::{NodeIndex, UnGraph};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::cancel::CancelToken;
 use crate::contact::{Constraints, ContactFormation, ProjectionOptions, perturb, project};
 use crate::graph::ContactOracle;
 use crate::se3::{self, Pose, Vector6, pose_distance};
@@ -47,8 +48,41 @@ impl StepLimits {
     }
 }
 
+/// When the planner's work within a CF stops early: at its deadline (the plan's time budget),
+/// or when its token is cancelled. Checked once per projected pose, so a cancelled plan stops
+/// within microseconds of work.
+#[derive(Debug, Clone)]
+pub struct Stop {
+    /// The time budget's end.
+    pub deadline: Instant,
+    /// The caller's cancellation.
+    pub cancel: CancelToken,
+}
+
+impl Stop {
+    /// Never stops early (no deadline within a century, a token nobody cancels).
+    pub fn never() -> Self {
+        Self {
+            deadline: Instant::now() + std::time::Duration::from_secs(100 * 365 * 24 * 3600),
+            cancel: CancelToken::default(),
+        }
+    }
+
+    /// Why to stop now, if so: [`InCfFailure::Cancelled`] before [`InCfFailure::Deadline`].
+    pub fn reached(&self) -> Option<InCfFailure> {
+        if self.cancel.is_cancelled() {
+            Some(InCfFailure::Cancelled)
+        } else if Instant::now() >= self.deadline {
+            Some(InCfFailure::Deadline)
+        } else {
+            None
+        }
+    }
+}
+
 /// The poses after `a` up to and including `b` of a CF-compliant motion from `a` to `b`, or
-/// `None` when the projected geodesic leaves the CF or cannot keep to the step limits.
+/// `None` when the projected geodesic leaves the CF or cannot keep to the step limits, or
+/// `stop` is reached on the way.
 pub fn connect(
     oracle: &dyn ContactOracle,
     constraints: &Constraints,
@@ -56,6 +90,7 @@ pub fn connect(
     a: &Pose,
     b: &Pose,
     limits: &StepLimits,
+    stop: &Stop,
 ) -> Option<Vec<Pose>> {
     let (dp, dr) = pose_distance(a, b);
     let xi = se3::log(&(a.inverse() * b));
@@ -69,6 +104,9 @@ pub fn connect(
         let mut prev = *a;
         let mut ok = true;
         for k in 1..=n {
+            if stop.reached().is_some() {
+                return None;
+            }
             let x = if k == n {
                 *b
             } else {
@@ -100,6 +138,8 @@ pub fn connect(
 pub enum InCfFailure {
     /// The deadline passed first.
     Deadline,
+    /// The caller cancelled the plan.
+    Cancelled,
     /// All PRM samples were used without joining the two poses.
     Exhausted,
     /// The CF's constraints cannot be built (e.g. parallel edges of an edge-edge PC).
@@ -144,6 +184,7 @@ fn extend(
     limits: &StepLimits,
     length: f64,
     max_travel: f64,
+    stop: &Stop,
 ) -> Vec<Pose> {
     let (v, w) = (dir.fixed_rows::<3>(0).norm(), dir.fixed_rows::<3>(3).norm());
     let scale = 0.9
@@ -164,7 +205,7 @@ fn extend(
     let mut out = Vec::new();
     let mut x = *from;
     let mut travelled = 0.0;
-    while travelled < max_travel {
+    while travelled < max_travel && stop.reached().is_none() {
         let Ok(p) = project(constraints, &(x * step), &ProjectionOptions::default()) else {
             break;
         };
@@ -184,7 +225,7 @@ fn extend(
 
 /// A CF-compliant motion from `a` to `b` (poses after `a`, up to and including `b`): the
 /// straight connection if it works, else a PRM on the manifold with up to `samples` samples,
-/// stopping at `deadline`.
+/// stopping when `stop` is reached.
 ///
 /// The roadmap starts with two chains: `a` followed along `ends.leave` and `b` along
 /// `ends.retreat` (each up to the object's size, [`ContactOracle::length`]), joined pairwise
@@ -200,11 +241,11 @@ pub fn plan_in_cf(
     limits: &StepLimits,
     samples: usize,
     rng: &mut ChaCha8Rng,
-    deadline: Instant,
+    stop: &Stop,
 ) -> Result<Vec<Pose>, InCfFailure> {
     let constraints = Constraints::new(cf, oracle.moving(), oracle.fixed())
         .map_err(|_| InCfFailure::Constraints)?;
-    if let Some(p) = connect(oracle, &constraints, cf, a, b, limits) {
+    if let Some(p) = connect(oracle, &constraints, cf, a, b, limits, stop) {
         return Ok(p);
     }
     let length = oracle.length();
@@ -230,6 +271,7 @@ pub fn plan_in_cf(
                 limits,
                 length,
                 length,
+                stop,
             ) {
                 let prev = *nodes.last().unwrap();
                 let n = roadmap.add_node(x);
@@ -269,10 +311,20 @@ pub fn plan_in_cf(
     };
     let mut found = None;
     for (d, i, j) in pairs {
-        if Instant::now() >= deadline {
-            return Err(InCfFailure::Deadline);
+        if let Some(why) = stop.reached() {
+            return Err(why);
         }
-        if connect(oracle, &constraints, cf, &roadmap[i], &roadmap[j], limits).is_some() {
+        if connect(
+            oracle,
+            &constraints,
+            cf,
+            &roadmap[i],
+            &roadmap[j],
+            limits,
+            stop,
+        )
+        .is_some()
+        {
             roadmap.add_edge(i, j, d);
             found = route(&roadmap);
             break;
@@ -283,8 +335,8 @@ pub fn plan_in_cf(
     let mut left = samples;
     while found.is_none() && left > 0 {
         left -= 1;
-        if Instant::now() >= deadline {
-            return Err(InCfFailure::Deadline);
+        if let Some(why) = stop.reached() {
+            return Err(why);
         }
         // A point along the geodesic, perturbed by up to the a–b distance.
         let s: f64 = rng.random_range(-0.25..1.25);
@@ -316,7 +368,7 @@ pub fn plan_in_cf(
         near.sort_by(|x, y| x.0.total_cmp(&y.0));
         let mut joined = false;
         for &(d, m) in near.iter().take(k_nearest) {
-            if connect(oracle, &constraints, cf, &roadmap[m], &p.pose, limits).is_some() {
+            if connect(oracle, &constraints, cf, &roadmap[m], &p.pose, limits, stop).is_some() {
                 roadmap.add_edge(m, n, d);
                 joined = true;
             }
@@ -325,7 +377,7 @@ pub fn plan_in_cf(
             found = route(&roadmap);
         }
     }
-    let route = found.ok_or(InCfFailure::Exhausted)?;
+    let route = found.ok_or_else(|| stop.reached().unwrap_or(InCfFailure::Exhausted))?;
     // Re-create the fine motion along the route.
     let mut out = Vec::new();
     for pair in route.windows(2) {
@@ -336,8 +388,9 @@ pub fn plan_in_cf(
             &roadmap[pair[0]],
             &roadmap[pair[1]],
             limits,
+            stop,
         )
-        .ok_or(InCfFailure::Exhausted)?;
+        .ok_or_else(|| stop.reached().unwrap_or(InCfFailure::Exhausted))?;
         out.extend(seg);
     }
     Ok(out)
@@ -347,8 +400,8 @@ pub fn plan_in_cf(
 /// two poses, and if the local planner joins them by a motion shorter (translation +
 /// `length` · rotation) than the stretch between them, splice it in. Every pose of the result
 /// comes from [`connect`] or the input, so it stays in the CF and within the step limits; the
-/// result is never longer than the input. Deterministic for a given `rng` state; stops at
-/// `deadline`.
+/// result is never longer than the input. Deterministic for a given `rng` state; stops when
+/// `stop` is reached.
 #[allow(clippy::too_many_arguments)]
 pub fn shortcut(
     oracle: &dyn ContactOracle,
@@ -357,7 +410,7 @@ pub fn shortcut(
     limits: &StepLimits,
     iterations: usize,
     rng: &mut ChaCha8Rng,
-    deadline: Instant,
+    stop: &Stop,
 ) -> Vec<Pose> {
     let Ok(constraints) = Constraints::new(cf, oracle.moving(), oracle.fixed()) else {
         return poses;
@@ -369,7 +422,7 @@ pub fn shortcut(
     };
     let mut poses = poses;
     for _ in 0..iterations {
-        if poses.len() < 3 || Instant::now() >= deadline {
+        if poses.len() < 3 || stop.reached().is_some() {
             break;
         }
         let i = rng.random_range(0..poses.len() - 2);
@@ -378,7 +431,8 @@ pub fn shortcut(
         if old <= metric(&poses[i], &poses[j]) * (1.0 + 1e-9) {
             continue; // already straight
         }
-        let Some(seg) = connect(oracle, &constraints, cf, &poses[i], &poses[j], limits) else {
+        let Some(seg) = connect(oracle, &constraints, cf, &poses[i], &poses[j], limits, stop)
+        else {
             continue;
         };
         let new: f64 = std::iter::once(&poses[i])

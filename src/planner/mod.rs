@@ -19,4 +19,4 @@ pub mod sequence;
 pub use compliant_path::{
     CompliantPath, PlanError, PlanProgress, PlannerOptions, TransitionBound, plan,
 };
-pub use manifold::{EndDirections, InCfFailure, StepLimits, path_length, shortcut};
+pub use manifold::{EndDirections, InCfFailure, StepLimits, Stop, path_length, shortcut};

@@ -3,16 +3,17 @@
 //! Handlers only enqueue ids; `workers` tokio tasks pop them and run the library (the task
 //! generator, or the whole planning pipeline with its progress reported) on the blocking pool
 //! (`spawn_blocking`), one task per worker, bounded by the per-task time budget. A planning
-//! task's path and graph are stored with its success. The database is the source of truth for a task's state: every
-//! change is a compare-and-set ([`Store::transition`](super::store::Store::transition)), so a
-//! cancel that lands while a worker is finishing wins, and a deleted task is simply skipped.
-//! A cancelled or timed-out planning task is abandoned at the pipeline's next progress report
-//! (the graph generator reports once per node) (it unwinds out of the library, which owns no shared state); the planner and
-//! task-generator stages cannot be interrupted, and their late result is discarded.
+//! task's path document and graph are stored with its success, and its setpoint generator is
+//! built from the document as stored — the same road the setpoint route takes after a
+//! restart. The database is the source of truth for a task's state: every change is a
+//! compare-and-set ([`Store::transition`](super::store::Store::transition)), so a cancel that
+//! lands while a worker is finishing wins, and a deleted task is simply skipped.
+//!
+//! A cancel or an exhausted time budget cancels the task's [`CancelToken`]: the graph
+//! generation, the planner and the generator's setup check it within milliseconds of work
+//! and return their typed `Cancelled` errors, so the worker's core is free again at once.
 
 use std::collections::{HashMap, VecDeque};
-use std::panic::AssertUnwindSafe;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use tokio::sync::Notify;
@@ -21,8 +22,9 @@ use tokio::task::JoinHandle;
 use super::AppState;
 use super::problem::Problem;
 use super::store::{TaskResult, TaskStatus};
-use super::views::{PathDoc, TaskSummary, problem_json};
-use crate::task::{ExplicitPathTask, PlanningTask, TaskError, TaskSpec, run_planning};
+use super::views::{CfNames, TaskSummary, problem_json};
+use crate::cancel::CancelToken;
+use crate::task::{PathDocument, Planned, TaskError, TaskSpec};
 use crate::task_generator::CompliantTask;
 
 /// The queue of task ids waiting for a worker, and the cancel signals of running tasks.
@@ -34,24 +36,20 @@ pub struct Jobs {
     cancels: Mutex<HashMap<String, Arc<CancelSignal>>>,
 }
 
-/// How a running task is told to stop: the worker waits on `notify`; the library's progress
-/// callback checks `stop` and abandons the work (the graph generation) when it is set.
+/// How a running task is told to stop: the worker waits on `notify`; the library checks
+/// `token` in its inner loops and stops with a typed `Cancelled` error.
 #[derive(Debug, Default)]
 struct CancelSignal {
     notify: Notify,
-    stop: AtomicBool,
+    token: CancelToken,
 }
 
 impl CancelSignal {
     fn raise(&self) {
-        self.stop.store(true, Ordering::Relaxed);
+        self.token.cancel();
         self.notify.notify_one();
     }
 }
-
-/// The unwinding payload that abandons a cancelled or over-budget task from inside the
-/// library's progress callback.
-struct Abandoned;
 
 /// The queue is full.
 #[derive(Debug, Clone, Copy)]
@@ -235,16 +233,10 @@ struct Reporter {
     state: AppState,
     id: String,
     last: f64,
-    cancel: Arc<CancelSignal>,
 }
 
 impl Reporter {
-    /// Called by the library; unwinds with [`Abandoned`] when the task was cancelled or ran
-    /// out of time, so that its work stops instead of running on unobserved.
     fn report(&mut self, progress: f64) {
-        if self.cancel.stop.load(Ordering::Relaxed) {
-            std::panic::resume_unwind(Box::new(Abandoned));
-        }
         // Never past 0.99: 1 is the final state's, written with it.
         let p = progress.clamp(0.0, 0.99);
         if p < self.last + 0.02 {
@@ -259,83 +251,65 @@ impl Reporter {
     }
 }
 
-/// Runs the library on the task (blocking): the task generator for an explicit path, the whole
-/// pipeline for a planning task, whose setpoints are then built from the path as stored so
-/// that the stream served after a restart (rebuilt from the stored path) is the same.
-/// `None`: abandoned (cancelled or over budget) through the progress callback.
+/// Runs the library on the task (blocking), the road every task takes: its path document
+/// ([`TaskSpec::plan`]: the explicit path, or the planned one, stored with the graph), then
+/// the setpoint generator of the document as stored ([`TaskSpec::build_generator`]), so that
+/// the stream served after a restart, rebuilt from the stored document, is the same.
+/// `cancel` stops the work (a cancelled task ends in an error for which
+/// [`TaskError::is_cancelled`] holds).
 fn execute(
     state: &AppState,
     id: &str,
     text: &str,
-    cancel: Arc<CancelSignal>,
-) -> Result<Option<Done>, TaskError> {
+    cancel: &CancelToken,
+) -> Result<Done, TaskError> {
     let spec = TaskSpec::from_json(text)?;
-    match spec {
-        TaskSpec::ExplicitPath(t) => {
-            let (ctg, labels) = TaskSpec::ExplicitPath(t).run_with(&|_| None)?;
-            Ok(Some(Done {
-                summary: TaskSummary::new(&labels, &[], &ctg, &[]),
+    let mut reporter = Reporter {
+        state: state.clone(),
+        id: id.to_owned(),
+        last: 0.0,
+    };
+    let planned = spec.plan(&|m| state.stored_model(m), cancel, &mut |_, p| {
+        reporter.report(p)
+    })?;
+    match planned {
+        Planned::Explicit(document) => {
+            let ctg = spec.build_generator(&document, cancel)?;
+            let labels = document.labels();
+            let names = CfNames {
+                labels: &labels,
+                ..CfNames::default()
+            };
+            Ok(Done {
+                summary: TaskSummary::new(names, &ctg, &[]),
                 ctg,
                 result: None,
-            }))
+            })
         }
-        TaskSpec::Planning(t) => {
-            let mut reporter = Reporter {
-                state: state.clone(),
-                id: id.to_owned(),
-                last: 0.0,
-                cancel,
+        Planned::Planning(p) => {
+            let path = p.document.to_json()?;
+            let document = PathDocument::from_json(&path)?;
+            let ctg = spec.build_generator(&document, cancel)?;
+            let graph = serde_json::to_string(&crate::graph::export::to_json(&p.graph, &p.scene))?;
+            let graph_dot = crate::graph::export::to_dot(&p.graph, &p.scene);
+            let labels = document.labels();
+            let pcs = document.principal_contacts.clone().unwrap_or_default();
+            let names = CfNames {
+                labels: &labels,
+                pc_labels: &p.pc_labels,
+                pcs: &pcs,
             };
-            let planned = std::panic::catch_unwind(AssertUnwindSafe(|| {
-                run_planning(&t, &|m| state.stored_model(m), &mut |_, p| {
-                    reporter.report(p)
-                })
-            }));
-            let o = match planned {
-                Ok(o) => o?,
-                Err(payload) if payload.is::<Abandoned>() => return Ok(None),
-                Err(payload) => std::panic::resume_unwind(payload),
-            };
-            let (moving, fixed) = (o.scene.moving(), o.scene.fixed());
-            let pcs: Vec<Vec<String>> = o
-                .path
-                .sequence
-                .iter()
-                .map(|cf| cf.iter().map(|pc| pc.label(moving, fixed)).collect())
-                .collect();
-            let path = serde_json::to_string(&PathDoc {
-                contact_formations: o.labels.clone(),
-                path: o.points,
-            })?;
-            let ctg = compliant_from_path(&t, &path)?;
-            let graph = serde_json::to_string(&crate::graph::export::to_json(&o.graph, &o.scene))?;
-            let graph_dot = crate::graph::export::to_dot(&o.graph, &o.scene);
-            Ok(Some(Done {
-                summary: TaskSummary::new(&o.labels, &pcs, &ctg, &o.path.bounds),
+            Ok(Done {
+                summary: TaskSummary::new(names, &ctg, &p.path.bounds),
                 ctg,
                 result: Some(TaskResult {
                     path,
                     graph,
                     graph_dot,
                 }),
-            }))
+            })
         }
     }
-}
-
-/// The setpoint generator of a planning task from its stored path (`PathDoc` JSON): the
-/// explicit-path task with the planned path and the task's magnitudes and rate.
-pub fn compliant_from_path(t: &PlanningTask, path: &str) -> Result<CompliantTask, TaskError> {
-    let doc: PathDoc = serde_json::from_str(path)?;
-    ExplicitPathTask {
-        name: t.name.clone(),
-        description: String::new(),
-        magnitudes: t.magnitudes.clone(),
-        generator: t.generator,
-        contact_formations: doc.contact_formations,
-        path: doc.path,
-    }
-    .generate()
 }
 
 async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Outcome {
@@ -347,9 +321,9 @@ async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Out
     let budget = state.config.task_budget;
     let st = state.clone();
     let task_id = id.to_owned();
-    let signal = cancel.clone();
+    let token = cancel.token.clone();
     let work = tokio::task::spawn_blocking(move || {
-        execute(&st, &task_id, &spec_text, signal).map_err(|e| (e, spec_text))
+        execute(&st, &task_id, &spec_text, &token).map_err(|e| (e, spec_text))
     });
     let started = std::time::Instant::now();
     tokio::select! {
@@ -357,9 +331,9 @@ async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Out
             // The timer has millisecond granularity: a result that comes back after the
             // budget is over budget too.
             Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
-            Ok(Ok(Ok(Some(done)))) => Outcome::Done(Box::new(done)),
-            // Abandoned: only after a cancel (a timeout is handled below).
-            Ok(Ok(Ok(None))) => Outcome::Cancelled,
+            Ok(Ok(Ok(done))) => Outcome::Done(Box::new(done)),
+            // Stopped by its token: only after a cancel (a timeout is handled below).
+            Ok(Ok(Err((e, _)))) if e.is_cancelled() => Outcome::Cancelled,
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),
             Ok(Err(join)) => Outcome::Failed(Problem::internal(format!(
                 "the task generator stopped unexpectedly ({join}); please report it with the task"
@@ -391,18 +365,20 @@ mod tests {
     use crate::server::ServerConfig;
     use crate::server::store::Store;
 
-    /// A raised signal abandons a planning task at the pipeline's next progress report (the
-    /// graph generator reports once per node) instead of planning on unobserved.
+    /// A raised signal stops a planning task at once (the graph generation checks the token
+    /// before its first seed), with a typed cancellation.
     #[test]
-    fn a_raised_cancel_signal_abandons_the_planning() {
+    fn a_raised_cancel_signal_stops_the_planning() {
         let db = std::env::temp_dir().join(format!("cfplan-jobs-{}.db", std::process::id()));
         let state = AppState::new(Store::open(&db).unwrap(), ServerConfig::default());
         let signal = Arc::new(CancelSignal::default());
         signal.raise();
         let text = include_str!("../../fixtures/cube_corner.json");
         let started = std::time::Instant::now();
-        let outcome = execute(&state, "t1", text, signal).unwrap();
-        assert!(outcome.is_none(), "the planning was not abandoned");
+        let e = execute(&state, "t1", text, &signal.token)
+            .err()
+            .expect("the planning ran to its end");
+        assert!(e.is_cancelled(), "the planning was not cancelled: {e}");
         assert!(started.elapsed() < std::time::Duration::from_millis(500));
         drop(state);
         for suffix in ["", "-wal", "-shm"] {

@@ -9,9 +9,9 @@
 //!
 //! Restart recovery: tasks are persisted with their JSON spec and state. On start, every task
 //! left `running` is set back to `queued`, and every queued task is enqueued again (beyond the
-//! queue limit if need be). A succeeded planning task's path and graph are stored with it;
-//! setpoints are rebuilt on demand from the stored spec (explicit path) or the stored path
-//! (planning), never by planning again.
+//! queue limit if need be). A succeeded planning task's path document and graph are stored
+//! with it; setpoints are rebuilt on demand from the task's path document — its spec's
+//! (explicit path) or the stored one (planning) — never by planning again.
 
 // Handlers return `Result<_, Problem>`; a problem is ~150 bytes and only built on the error
 // path, so boxing it would buy nothing.
@@ -24,7 +24,7 @@ mod routes;
 pub mod store;
 pub mod views;
 
-pub use routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
+pub use crate::api::{ExecutionFinish, ExecutionView, TelemetryAccepted};
 
 use std::collections::HashMap;
 use std::net::SocketAddr;
@@ -44,7 +44,9 @@ use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::trace::TraceLayer;
 use utoipa_swagger_ui::SwaggerUi;
 
+use crate::cancel::CancelToken;
 use crate::model::ModelLimits;
+use crate::task::{PathDocument, TaskKind, TaskSpec};
 use crate::task_generator::CompliantTask;
 use jobs::Jobs;
 use problem::Problem;
@@ -170,7 +172,9 @@ impl AppState {
         self.lock_cache().remove(id);
     }
 
-    /// The generated task `id`: from the cache, or regenerated from its stored spec.
+    /// The generated task `id`: from the cache, or rebuilt from its path document
+    /// ([`path_document`](Self::path_document)) by the same [`TaskSpec::build_generator`]
+    /// the worker used.
     async fn result(&self, id: &str) -> Result<Arc<CompliantTask>, Problem> {
         let row = self.task_row(id)?;
         if row.status != TaskStatus::Succeeded {
@@ -182,31 +186,65 @@ impl AppState {
         if let Some(ctg) = self.lock_cache().get(id).cloned() {
             return Ok(ctg);
         }
-        let path = match crate::task::TaskSpec::from_json(&row.spec) {
-            Ok(crate::task::TaskSpec::Planning(_)) => Some(self.stored_path(id)?),
-            _ => None,
-        };
-        let spec = row.spec;
-        let ctg =
-            tokio::task::spawn_blocking(move || match crate::task::TaskSpec::from_json(&spec)? {
-                crate::task::TaskSpec::Planning(t) => {
-                    jobs::compliant_from_path(&t, path.as_deref().unwrap_or_default())
-                }
-                other => other.generate(),
-            })
-            .await
-            .map_err(|e| Problem::internal(format!("regenerating the setpoints failed: {e}")))?
-            .map_err(|e| {
-                Problem::internal(format!(
-                    "the stored task no longer generates ({e}); was it stored by another version?"
-                ))
-            })?;
+        let state = self.clone();
+        let ctg = tokio::task::spawn_blocking(move || {
+            let (spec, document) = state.path_document(&row, "setpoints")?;
+            spec.build_generator(&document, &CancelToken::default())
+                .map_err(|e| {
+                    Problem::internal(format!(
+                        "the stored task no longer generates ({e}); was it stored by another version?"
+                    ))
+                })
+        })
+        .await
+        .map_err(|e| Problem::internal(format!("regenerating the setpoints failed: {e}")))??;
         let ctg = Arc::new(ctg);
         self.cache_put(id, ctg.clone());
         Ok(ctg)
     }
 
-    /// The stored path (`PathDoc` JSON) of the succeeded planning task `id`.
+    /// The form of the stored task `row`: its `kind` column, or (rows stored before the
+    /// column existed) its spec's.
+    fn task_kind(&self, row: &store::TaskRow) -> Result<TaskKind, Problem> {
+        match row.kind.as_deref().and_then(TaskKind::parse) {
+            Some(kind) => Ok(kind),
+            None => Ok(parse_stored(&row.spec)?.kind()),
+        }
+    }
+
+    /// The stored task `row` and its path document: an explicit path's from its spec, a
+    /// planning task's as stored with its success (`what` names the thing asked for in the
+    /// 409 of a planning task that has not succeeded).
+    fn path_document(
+        &self,
+        row: &store::TaskRow,
+        what: &str,
+    ) -> Result<(TaskSpec, PathDocument), Problem> {
+        let spec = parse_stored(&row.spec)?;
+        let document = match &spec {
+            TaskSpec::Planning(_) => {
+                let id = &row.id;
+                if row.status != TaskStatus::Succeeded {
+                    return Err(Problem::conflict(format!(
+                        "task {id} is {}; its {what} exists once it has succeeded (poll GET /v1/tasks/{id} or watch /v1/tasks/{id}/events)",
+                        row.status.as_str()
+                    )));
+                }
+                let text = self.stored_path(id)?;
+                PathDocument::from_json(&text).map_err(|e| {
+                    Problem::internal(format!("the stored path no longer parses ({e})"))
+                })?
+            }
+            TaskSpec::ExplicitPath(t) => t.document().map_err(|e| {
+                Problem::internal(format!("the stored task no longer generates ({e})"))
+            })?,
+            #[allow(unreachable_patterns)]
+            _ => return Err(Problem::internal("the stored task has an unknown form")),
+        };
+        Ok((spec, document))
+    }
+
+    /// The stored path document (JSON) of the succeeded planning task `id`.
     fn stored_path(&self, id: &str) -> Result<String, Problem> {
         self.store
             .result_path(id)
@@ -224,6 +262,12 @@ impl AppState {
             .map_err(db_problem)?
             .ok_or_else(|| unknown_task(id))
     }
+}
+
+/// A stored task's spec, parsed (it was checked when it was accepted).
+fn parse_stored(text: &str) -> Result<TaskSpec, Problem> {
+    TaskSpec::from_json(text)
+        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))
 }
 
 fn unknown_task(id: &str) -> Problem {

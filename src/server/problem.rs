@@ -215,6 +215,13 @@ impl Problem {
                 "The task is not of a known form",
                 e,
             ),
+            TaskError::Setting { field, .. } => Self::new(
+                unprocessable,
+                "invalid-task",
+                "A setting of the task is out of range",
+                e,
+            )
+            .with_item(Some((*field).to_owned()), e),
         }
     }
 

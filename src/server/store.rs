@@ -7,7 +7,8 @@
 //!        status TEXT,                                     -- queued|running|succeeded|failed|cancelled
 //!        progress REAL, error TEXT,                       -- problem+json when failed
 //!        summary TEXT,                                    -- summary JSON when succeeded
-//!        created_at TEXT, updated_at TEXT)                -- RFC 3339, UTC
+//!        created_at TEXT, updated_at TEXT,                -- RFC 3339, UTC
+//!        kind TEXT)                                       -- planning|explicit-path (NULL: older rows)
 //! models (id TEXT PRIMARY KEY, name TEXT, spec TEXT, created_at TEXT)
 //! executions (id TEXT PRIMARY KEY, task_id TEXT,          -- a run of the executor on a task
 //!        status TEXT,                                     -- running|succeeded|failed
@@ -16,7 +17,7 @@
 //! telemetry (execution_id TEXT, tick INTEGER, record TEXT, -- one JSON record per control tick
 //!        PRIMARY KEY (execution_id, tick))
 //! task_results (task_id TEXT PRIMARY KEY,                 -- what a succeeded planning task produced
-//!        path TEXT,                                       -- {"contact_formations", "path"} JSON
+//!        path TEXT,                                       -- the path document (task::PathDocument) JSON
 //!        graph TEXT, graph_dot TEXT)                      -- the contact state graph, JSON and DOT
 //! ```
 //!
@@ -28,50 +29,17 @@ use std::path::Path;
 use std::sync::Mutex;
 
 use rusqlite::{Connection, OptionalExtension, params};
-use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
 
-/// A task's lifecycle state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum TaskStatus {
-    /// Waiting for a worker.
-    Queued,
-    /// A worker is on it.
-    Running,
-    /// Done; the summary and setpoints are available.
-    Succeeded,
-    /// Done with an error (see `error`).
-    Failed,
-    /// Cancelled by a client.
-    Cancelled,
-}
+pub use crate::api::TaskStatus;
 
-impl TaskStatus {
-    /// The database and JSON spelling.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Queued => "queued",
-            Self::Running => "running",
-            Self::Succeeded => "succeeded",
-            Self::Failed => "failed",
-            Self::Cancelled => "cancelled",
-        }
-    }
-
-    fn parse(s: &str) -> Self {
-        match s {
-            "queued" => Self::Queued,
-            "running" => Self::Running,
-            "succeeded" => Self::Succeeded,
-            "cancelled" => Self::Cancelled,
-            _ => Self::Failed,
-        }
-    }
-
-    /// Whether the task will not change any more.
-    pub fn is_terminal(self) -> bool {
-        matches!(self, Self::Succeeded | Self::Failed | Self::Cancelled)
+/// The status spelled `s` in the database (anything unknown reads as failed).
+fn parse_status(s: &str) -> TaskStatus {
+    match s {
+        "queued" => TaskStatus::Queued,
+        "running" => TaskStatus::Running,
+        "succeeded" => TaskStatus::Succeeded,
+        "cancelled" => TaskStatus::Cancelled,
+        _ => TaskStatus::Failed,
     }
 }
 
@@ -84,6 +52,9 @@ pub struct TaskRow {
     pub name: String,
     /// The task JSON as posted.
     pub spec: String,
+    /// The task's form (`planning`, `explicit-path`) as stored with it; `None` for rows
+    /// stored before the column existed.
+    pub kind: Option<String>,
     /// State.
     pub status: TaskStatus,
     /// 0..=1.
@@ -180,6 +151,7 @@ impl Store {
                  graph TEXT NOT NULL,
                  graph_dot TEXT NOT NULL);",
         )?;
+        add_kind_column(&conn)?;
         Ok(Self {
             conn: Mutex::new(conn),
         })
@@ -190,14 +162,27 @@ impl Store {
         self.conn.lock().unwrap_or_else(|p| p.into_inner())
     }
 
-    /// Inserts a new task with status `queued`.
+    /// Inserts a new task with status `queued` and no kind (readers then tell it from the
+    /// spec).
     pub fn insert_task(&self, id: &str, name: &str, spec: &str) -> Result<(), StoreError> {
+        self.insert_task_kind(id, name, None, spec)
+    }
+
+    /// Inserts a new task with status `queued` and its form `kind` (`planning`,
+    /// `explicit-path`).
+    pub fn insert_task_kind(
+        &self,
+        id: &str,
+        name: &str,
+        kind: Option<&str>,
+        spec: &str,
+    ) -> Result<(), StoreError> {
         self.conn().execute(
             &format!(
-                "INSERT INTO tasks (id, name, spec, status, progress, created_at, updated_at)
-                 VALUES (?1, ?2, ?3, 'queued', 0, {NOW}, {NOW})"
+                "INSERT INTO tasks (id, name, spec, kind, status, progress, created_at, updated_at)
+                 VALUES (?1, ?2, ?3, ?4, 'queued', 0, {NOW}, {NOW})"
             ),
-            params![id, name, spec],
+            params![id, name, spec, kind],
         )?;
         Ok(())
     }
@@ -206,7 +191,7 @@ impl Store {
     pub fn task(&self, id: &str) -> Result<Option<TaskRow>, StoreError> {
         self.conn()
             .query_row(
-                "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at
+                "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at, kind
                  FROM tasks WHERE id = ?1",
                 params![id],
                 task_row,
@@ -219,7 +204,7 @@ impl Store {
         let conn = self.conn();
         let total: i64 = conn.query_row("SELECT COUNT(*) FROM tasks", [], |r| r.get(0))?;
         let mut stmt = conn.prepare(
-            "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at
+            "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at, kind
              FROM tasks ORDER BY rowid LIMIT ?1 OFFSET ?2",
         )?;
         let rows = stmt
@@ -508,16 +493,29 @@ impl Store {
     }
 }
 
+/// Migration: the `kind` column of `tasks` (the task's form), added to databases made before
+/// it existed (their rows keep `NULL`).
+fn add_kind_column(conn: &Connection) -> Result<(), StoreError> {
+    let has_kind = conn
+        .prepare("SELECT 1 FROM pragma_table_info('tasks') WHERE name = 'kind'")?
+        .exists([])?;
+    if !has_kind {
+        conn.execute_batch("ALTER TABLE tasks ADD COLUMN kind TEXT;")?;
+    }
+    Ok(())
+}
+
 fn task_row(r: &rusqlite::Row<'_>) -> rusqlite::Result<TaskRow> {
     Ok(TaskRow {
         id: r.get(0)?,
         name: r.get(1)?,
         spec: r.get(2)?,
-        status: TaskStatus::parse(&r.get::<_, String>(3)?),
+        status: parse_status(&r.get::<_, String>(3)?),
         progress: r.get(4)?,
         error: r.get(5)?,
         summary: r.get(6)?,
         created_at: r.get(7)?,
         updated_at: r.get(8)?,
+        kind: r.get(9)?,
     })
 }

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::{PathDocument, build_generator};
+use crate::cancel::CancelToken;
 use crate::task_generator::{
     CompliantTask, GeneratorConfig, MagnitudeSpec, NormError, PathPoint, TaskGeneratorError,
 };
@@ -80,6 +82,16 @@ pub enum TaskError {
         /// Why.
         source: crate::contact::SceneError,
     },
+    /// A setting of the task is out of range.
+    #[error("{field} = {value}: {reason}")]
+    Setting {
+        /// The setting, as a JSON pointer into the task (`/planner/time_budget_s`).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
     /// The JSON object is neither an explicit-path task nor a planning task.
     #[error(
         "the task has neither `path` (an explicit compliant path) nor `models`/`start`/`goal` (planning); found keys: {keys:?}"
@@ -88,6 +100,19 @@ pub enum TaskError {
         /// The top-level keys found.
         keys: Vec<String>,
     },
+}
+
+impl TaskError {
+    /// Whether the work was cancelled through its [`CancelToken`](crate::cancel::CancelToken)
+    /// (the graph generation, the planner or the generator's setup stopped early).
+    pub fn is_cancelled(&self) -> bool {
+        matches!(
+            self,
+            Self::Graph(crate::graph::GraphError::Cancelled)
+                | Self::Plan(crate::planner::PlanError::Cancelled)
+                | Self::Generator(TaskGeneratorError::Cancelled)
+        )
+    }
 }
 
 impl ExplicitPathTask {
@@ -105,38 +130,34 @@ impl ExplicitPathTask {
     }
 
     fn check_cf_indices(&self) -> Result<(), TaskError> {
-        if !self.contact_formations.is_empty() {
-            let count = self.contact_formations.len();
-            if let Some((pose, p)) = self
-                .path
-                .iter()
-                .enumerate()
-                .find(|(_, p)| p.cf_index >= count)
-            {
-                return Err(TaskError::UnknownContactFormation {
-                    pose,
-                    cf_index: p.cf_index,
-                    count,
-                });
-            }
-        }
-        Ok(())
+        PathDocument::check_cf_indices_of(&self.contact_formations, &self.path)
     }
 
-    /// Checks the task and runs the Compliant Task Generator over its path.
-    pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+    /// The task's path document: its path and labels as given (checked: every `cf_index`
+    /// names a listed contact formation).
+    pub fn document(&self) -> Result<PathDocument, TaskError> {
         self.check_cf_indices()?;
-        let norms = self.magnitudes.resolve()?;
-        Ok(CompliantTask::new(&self.path, &norms, &self.generator)?)
+        Ok(PathDocument {
+            contact_formations: self.contact_formations.clone(),
+            principal_contacts: None,
+            path: self.path.clone(),
+        })
+    }
+
+    /// Checks the task and runs the Compliant Task Generator over its path
+    /// ([`build_generator`] on its [`document`](Self::document)).
+    pub fn generate(&self) -> Result<CompliantTask, TaskError> {
+        build_generator(
+            &self.document()?,
+            &self.magnitudes,
+            &self.generator,
+            &CancelToken::default(),
+        )
     }
 
     /// The label of contact formation `cf_index` (or `CF<k>` when none is given).
     pub fn cf_label(&self, cf_index: usize) -> String {
-        self.contact_formations
-            .get(cf_index)
-            .filter(|s| !s.is_empty())
-            .cloned()
-            .unwrap_or_else(|| format!("CF{}", cf_index + 1))
+        PathDocument::label_of(&self.contact_formations, cf_index)
     }
 }
 

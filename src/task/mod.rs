@@ -7,14 +7,21 @@
 //!   elementary contacts of each pose — for instance recorded from a human demonstration
 //!   (paper §8.2.1) — so that only the Compliant Task Generator runs.
 
+//!
+//! Either way the task becomes a [`PathDocument`] ([`TaskSpec::plan`]), and the document is the
+//! one input of [`build_generator`]: the CLI, the server's workers and its routes all take
+//! this road, so they give the same setpoints.
+
+mod document;
 mod explicit_path;
 mod pipeline;
 mod planning;
 mod spec;
 
+pub use document::{PathDocument, build_generator};
 pub use explicit_path::{ExplicitPathTask, TaskError};
-pub use pipeline::{PlanOutcome, graph_seeds, run_planning};
+pub use pipeline::{PlanOutcome, PlannedPath, graph_seeds, plan_path, run_planning};
 pub use planning::{
     BUILTIN_MODELS, GraphSpec, ModelPair, ModelRef, PlannerSpec, PlanningTask, ResolveError,
 };
-pub use spec::{ModelLookup, TaskSpec};
+pub use spec::{ModelLookup, Planned, TaskKind, TaskSpec};

@@ -1,17 +1,32 @@
 //! The whole pipeline for a [`PlanningTask`]: models → contact state graph → compliant path →
 //! elementary contacts per pose → Compliant Task Generator.
 
-use std::time::Duration;
-
-use super::{PlanningTask, TaskError};
+use super::{PathDocument, PlanningTask, TaskError, build_generator};
+use crate::cancel::CancelToken;
 use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
-use crate::graph::{ContactStateGraph, Seed, generate};
+use crate::graph::{ContactStateGraph, GraphOptions, Seed, generate};
 use crate::model::PolyhedronData;
 use crate::planner::{CompliantPath, PlannerOptions, plan};
 use crate::se3::Pose;
 use crate::task_generator::{CompliantTask, PathPoint};
 
-/// Everything a planning task produced.
+/// What planning a task produced, up to its path document.
+#[derive(Debug)]
+pub struct PlannedPath {
+    /// The two models with their contact model.
+    pub scene: ContactScene,
+    /// The contact state graph.
+    pub graph: ContactStateGraph,
+    /// The planned path.
+    pub path: CompliantPath,
+    /// The principal contacts of each CF of the path's sequence as text with face names.
+    pub pc_labels: Vec<Vec<String>>,
+    /// The generator's input: the poses with their CF index and elementary contacts, a label
+    /// and the typed principal contacts per CF.
+    pub document: PathDocument,
+}
+
+/// Everything a planning task produced, its setpoint generator included.
 #[derive(Debug)]
 pub struct PlanOutcome {
     /// The two models with their contact model.
@@ -20,11 +35,9 @@ pub struct PlanOutcome {
     pub graph: ContactStateGraph,
     /// The planned path.
     pub path: CompliantPath,
-    /// The generator's input: poses with their CF index and elementary contacts.
-    pub points: Vec<PathPoint>,
-    /// The label of each CF of the path's sequence.
-    pub labels: Vec<String>,
-    /// The setpoint generator.
+    /// The generator's input.
+    pub document: PathDocument,
+    /// The setpoint generator, built from `document` ([`build_generator`]).
     pub compliant: CompliantTask,
 }
 
@@ -43,15 +56,19 @@ pub fn graph_seeds(
     seeds
 }
 
-/// Runs the pipeline; `lookup` resolves model ids before the built-in models (e.g. the
-/// server's store); `progress` hears each stage's name and a fraction of the whole.
-pub fn run_planning(
+/// Runs the pipeline up to the path document: models → graph → plan → elementary contacts
+/// per pose. `lookup` resolves model ids before the built-in models (e.g. the server's
+/// store); `cancel` stops the graph generation and the planner within milliseconds (a typed
+/// `Cancelled` error, [`TaskError::is_cancelled`]); `progress` hears each stage's name and a
+/// fraction of the whole.
+pub fn plan_path(
     task: &PlanningTask,
     lookup: &dyn Fn(&str) -> Option<PolyhedronData>,
+    cancel: &CancelToken,
     progress: &mut dyn FnMut(&str, f64),
-) -> Result<PlanOutcome, TaskError> {
+) -> Result<PlannedPath, TaskError> {
     progress("models", 0.0);
-    let norms = task.magnitudes.resolve()?;
+    task.magnitudes.resolve()?;
     let (moving, fixed) = task.resolve_models(lookup)?;
     let scene = ContactScene::new(moving, fixed)?;
     let (start, vias, goal) = task.resolve_formations(scene.moving(), scene.fixed())?;
@@ -59,7 +76,10 @@ pub fn run_planning(
     let goal_pose = task.goal_pose.map(|p| p.to_pose()).transpose()?;
 
     let seeds = graph_seeds(&start, &vias, &goal, start_pose, goal_pose);
-    let options = task.graph.options();
+    let options = GraphOptions {
+        cancel: cancel.clone(),
+        ..task.graph.options()?
+    };
     progress("graph", 0.05);
     let graph = generate(&scene, &seeds, &options, &mut |p| {
         progress(
@@ -70,13 +90,8 @@ pub fn run_planning(
 
     progress("plan", 0.7);
     let planner = PlannerOptions {
-        steps: task.planner.steps,
-        seed: task.planner.seed,
-        time_budget: Duration::from_secs_f64(task.planner.time_budget_s.max(0.0)),
-        prm_samples: task.planner.prm_samples,
-        shortcut_iterations: task.planner.shortcut_iterations,
-        approach_gap: task.planner.approach_gap,
-        release_step: task.planner.release_step,
+        cancel: cancel.clone(),
+        ..task.planner.options()?
     };
     let path = plan(
         &scene,
@@ -97,6 +112,9 @@ pub fn run_planning(
         .zip(&path.cf_of_pose)
         .enumerate()
         .map(|(i, (pose, &j))| {
+            if cancel.is_cancelled() {
+                return Err(TaskError::Plan(crate::planner::PlanError::Cancelled));
+            }
             let contacts = elementary_contacts(&scene, &path.sequence[j], pose)
                 .map_err(|source| TaskError::Contacts { pose: i, source })?;
             Ok(PathPoint {
@@ -106,19 +124,47 @@ pub fn run_planning(
             })
         })
         .collect::<Result<Vec<_>, TaskError>>()?;
-    let compliant = CompliantTask::new(&points, &norms, &task.generator)?;
-    let labels = path
+    let (m, f) = (scene.moving(), scene.fixed());
+    let document = PathDocument {
+        contact_formations: path.sequence.iter().map(|cf| cf.label(m, f)).collect(),
+        principal_contacts: Some(
+            path.sequence
+                .iter()
+                .map(|cf| cf.iter().copied().collect())
+                .collect(),
+        ),
+        path: points,
+    };
+    let pc_labels = path
         .sequence
         .iter()
-        .map(|cf| cf.label(scene.moving(), scene.fixed()))
+        .map(|cf| cf.iter().map(|pc| pc.label(m, f)).collect())
         .collect();
-    progress("done", 1.0);
-    Ok(PlanOutcome {
+    Ok(PlannedPath {
         scene,
         graph,
         path,
-        points,
-        labels,
+        pc_labels,
+        document,
+    })
+}
+
+/// Runs the whole pipeline: [`plan_path`] (never cancelled), then [`build_generator`] on its
+/// document.
+pub fn run_planning(
+    task: &PlanningTask,
+    lookup: &dyn Fn(&str) -> Option<PolyhedronData>,
+    progress: &mut dyn FnMut(&str, f64),
+) -> Result<PlanOutcome, TaskError> {
+    let cancel = CancelToken::default();
+    let p = plan_path(task, lookup, &cancel, progress)?;
+    let compliant = build_generator(&p.document, &task.magnitudes, &task.generator, &cancel)?;
+    progress("done", 1.0);
+    Ok(PlanOutcome {
+        scene: p.scene,
+        graph: p.graph,
+        path: p.path,
+        document: p.document,
         compliant,
     })
 }
@@ -336,7 +382,7 @@ mod fixture_tests {
     #[test]
     fn an_exhausted_time_budget_is_a_clear_error() {
         let mut task: PlanningTask = serde_json::from_str(L_BLOCK).unwrap();
-        task.planner.time_budget_s = 0.0;
+        task.planner.time_budget_s = 0.0; // no time at all
         let e = run_planning(&task, &|_| None, &mut |_, _| {}).unwrap_err();
         assert!(
             matches!(

@@ -3,9 +3,13 @@
 
 use serde::{Deserialize, Serialize};
 
+use std::time::Duration;
+
+use super::TaskError;
 use crate::contact::{ContactError, ContactFormation, PrincipalContactSpec};
+use crate::graph::GraphOptions;
 use crate::model::{ModelError, Polyhedron, PolyhedronData};
-use crate::planner::StepLimits;
+use crate::planner::{PlannerOptions, StepLimits};
 use crate::se3::PoseJson;
 use crate::task_generator::{GeneratorConfig, MagnitudeSpec};
 
@@ -96,17 +100,46 @@ pub struct PlannerSpec {
 }
 
 impl Default for PlannerSpec {
+    /// The planner's own defaults ([`PlannerOptions::default`], written once there).
     fn default() -> Self {
+        let o = PlannerOptions::default();
         Self {
-            steps: StepLimits::default(),
-            seed: 0,
-            time_budget_s: 30.0,
-            prm_samples: 200,
-            shortcut_iterations: 100,
-            approach_gap: 0.003,
-            release_step: 0.01,
+            steps: o.steps,
+            seed: o.seed,
+            time_budget_s: o.time_budget.as_secs_f64(),
+            prm_samples: o.prm_samples,
+            shortcut_iterations: o.shortcut_iterations,
+            approach_gap: o.approach_gap,
+            release_step: o.release_step,
         }
     }
+}
+
+impl PlannerSpec {
+    /// The planner options these settings stand for (a negative budget is no time at all; a
+    /// budget no [`Duration`] holds is a [`TaskError::Setting`]).
+    pub fn options(&self) -> Result<PlannerOptions, TaskError> {
+        Ok(PlannerOptions {
+            steps: self.steps,
+            seed: self.seed,
+            time_budget: seconds("/planner/time_budget_s", self.time_budget_s)?,
+            prm_samples: self.prm_samples,
+            shortcut_iterations: self.shortcut_iterations,
+            approach_gap: self.approach_gap,
+            release_step: self.release_step,
+            cancel: Default::default(),
+        })
+    }
+}
+
+/// `s` seconds as a [`Duration`] (negative: zero); a [`TaskError::Setting`] naming `field`
+/// (a JSON pointer) when no duration holds it.
+fn seconds(field: &'static str, s: f64) -> Result<Duration, TaskError> {
+    Duration::try_from_secs_f64(s.max(0.0)).map_err(|_| TaskError::Setting {
+        field,
+        value: s,
+        reason: "is not a duration the server can represent",
+    })
 }
 
 /// Graph generation settings of a task.
@@ -124,25 +157,28 @@ pub struct GraphSpec {
 }
 
 impl GraphSpec {
-    /// The generation options these settings stand for (the rest at their defaults).
-    pub fn options(&self) -> crate::graph::GraphOptions {
-        crate::graph::GraphOptions {
+    /// The generation options these settings stand for (the rest at their defaults); a
+    /// duration no [`Duration`] holds is a [`TaskError::Setting`].
+    pub fn options(&self) -> Result<GraphOptions, TaskError> {
+        Ok(GraphOptions {
             seed: self.seed,
             max_nodes: self.max_nodes,
-            max_duration: std::time::Duration::from_secs_f64(self.max_duration_s.max(0.0)),
+            max_duration: seconds("/graph/max_duration_s", self.max_duration_s)?,
             max_simultaneous_relaxations: self.max_simultaneous_relaxations,
-            ..crate::graph::GraphOptions::default()
-        }
+            ..GraphOptions::default()
+        })
     }
 }
 
 impl Default for GraphSpec {
+    /// The generator's own defaults ([`GraphOptions::default`], written once there).
     fn default() -> Self {
+        let o = GraphOptions::default();
         Self {
-            seed: 0,
-            max_nodes: 5000,
-            max_duration_s: 60.0,
-            max_simultaneous_relaxations: 3,
+            seed: o.seed,
+            max_nodes: o.max_nodes,
+            max_duration_s: o.max_duration.as_secs_f64(),
+            max_simultaneous_relaxations: o.max_simultaneous_relaxations,
         }
     }
 }

@@ -2,8 +2,12 @@
 
 use serde::Serialize;
 
-use super::{ExplicitPathTask, PlanningTask, TaskError, run_planning};
-use crate::task_generator::CompliantTask;
+use super::{
+    ExplicitPathTask, PathDocument, PlannedPath, PlanningTask, TaskError, build_generator,
+    plan_path,
+};
+use crate::cancel::CancelToken;
+use crate::task_generator::{CompliantTask, GeneratorConfig, MagnitudeSpec};
 
 /// Resolves a model id to a model (e.g. the server's stored models); `None` falls back to the
 /// built-in models.
@@ -55,6 +59,30 @@ impl TaskSpec {
         }
     }
 
+    /// The task's form.
+    pub fn kind(&self) -> TaskKind {
+        match self {
+            Self::ExplicitPath(_) => TaskKind::ExplicitPath,
+            Self::Planning(_) => TaskKind::Planning,
+        }
+    }
+
+    /// The norms and magnitudes the setpoints are generated with.
+    pub fn magnitudes(&self) -> &MagnitudeSpec {
+        match self {
+            Self::ExplicitPath(t) => &t.magnitudes,
+            Self::Planning(t) => &t.magnitudes,
+        }
+    }
+
+    /// The generator's rate and SVD threshold.
+    pub fn generator_config(&self) -> &GeneratorConfig {
+        match self {
+            Self::ExplicitPath(t) => &t.generator,
+            Self::Planning(t) => &t.generator,
+        }
+    }
+
     /// Cheap validation before any work is queued (see [`ExplicitPathTask::check`]).
     pub fn check(&self) -> Result<(), TaskError> {
         self.check_with(&|_| None)
@@ -66,6 +94,8 @@ impl TaskSpec {
             Self::ExplicitPath(t) => t.check(),
             Self::Planning(t) => {
                 t.magnitudes.resolve()?;
+                t.graph.options()?;
+                t.planner.options()?;
                 let (moving, fixed) = t.resolve_models(lookup)?;
                 t.resolve_formations(&moving, &fixed)?;
                 for pose in [&t.start_pose, &t.goal_pose].into_iter().flatten() {
@@ -74,6 +104,35 @@ impl TaskSpec {
                 Ok(())
             }
         }
+    }
+
+    /// The first half of the one road from a task to its setpoints: the task's path document
+    /// — the explicit path as given, or the planned path ([`plan_path`]; `lookup` resolves
+    /// model ids before the built-in models, `cancel` stops the planning, `progress` hears
+    /// each stage and a fraction of the whole). The second half is
+    /// [`build_generator`](Self::build_generator).
+    pub fn plan(
+        &self,
+        lookup: &ModelLookup<'_>,
+        cancel: &CancelToken,
+        progress: &mut dyn FnMut(&str, f64),
+    ) -> Result<Planned, TaskError> {
+        Ok(match self {
+            Self::ExplicitPath(t) => Planned::Explicit(t.document()?),
+            Self::Planning(t) => {
+                Planned::Planning(Box::new(plan_path(t, lookup, cancel, progress)?))
+            }
+        })
+    }
+
+    /// The setpoint generator of `document` with this task's magnitudes and rate
+    /// ([`build_generator`]).
+    pub fn build_generator(
+        &self,
+        document: &PathDocument,
+        cancel: &CancelToken,
+    ) -> Result<CompliantTask, TaskError> {
+        build_generator(document, self.magnitudes(), self.generator_config(), cancel)
     }
 
     /// Runs the pipeline stages the task needs and returns the setpoint generator.
@@ -94,17 +153,56 @@ impl TaskSpec {
         &self,
         lookup: &ModelLookup<'_>,
     ) -> Result<(CompliantTask, Vec<String>), TaskError> {
+        let cancel = CancelToken::default();
+        let planned = self.plan(lookup, &cancel, &mut |_, _| {})?;
+        let ctg = self.build_generator(planned.document(), &cancel)?;
+        Ok((ctg, planned.document().labels()))
+    }
+}
+
+/// A task's form, as stored with it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum TaskKind {
+    /// [`PlanningTask`]: the whole pipeline runs.
+    Planning,
+    /// [`ExplicitPathTask`]: only the task generator runs.
+    ExplicitPath,
+}
+
+impl TaskKind {
+    /// The stored spelling: `planning`, `explicit-path`.
+    pub fn as_str(self) -> &'static str {
         match self {
-            Self::ExplicitPath(t) => {
-                let labels = (0..t.contact_formations.len().max(1))
-                    .map(|i| t.cf_label(i))
-                    .collect();
-                Ok((t.generate()?, labels))
-            }
-            Self::Planning(t) => {
-                let o = run_planning(t, lookup, &mut |_, _| {})?;
-                Ok((o.compliant, o.labels))
-            }
+            Self::Planning => "planning",
+            Self::ExplicitPath => "explicit-path",
+        }
+    }
+
+    /// The kind spelled `s`, if any.
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "planning" => Some(Self::Planning),
+            "explicit-path" => Some(Self::ExplicitPath),
+            _ => None,
+        }
+    }
+}
+
+/// What [`TaskSpec::plan`] produced: a path document, with what planning produced besides.
+#[derive(Debug)]
+pub enum Planned {
+    /// An explicit path's document.
+    Explicit(PathDocument),
+    /// A planned path (scene, graph, path and document).
+    Planning(Box<PlannedPath>),
+}
+
+impl Planned {
+    /// The path document, the generator's one input.
+    pub fn document(&self) -> &PathDocument {
+        match self {
+            Self::Explicit(d) => d,
+            Self::Planning(p) => &p.document,
         }
     }
 }

@@ -15,6 +15,7 @@ use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::{Norms, PathPoint, Setpoint, Subspaces};
+use crate::cancel::CancelToken;
 use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
 
 /// Tolerance on `|n| − 1` for an elementary contact's normal.
@@ -42,6 +43,9 @@ impl Default for GeneratorConfig {
 /// Why a path cannot be turned into setpoints.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TaskGeneratorError {
+    /// The setup was cancelled ([`CompliantTask::with_cancel`]).
+    #[error("the task generator's setup was cancelled")]
+    Cancelled,
     /// Fewer than two poses: there is no motion to generate.
     #[error("a compliant path needs at least two poses, got {count}")]
     TooFewPoses {
@@ -161,6 +165,17 @@ impl CompliantTask {
         norms: &Norms,
         config: &GeneratorConfig,
     ) -> Result<Self, TaskGeneratorError> {
+        Self::with_cancel(path, norms, config, &CancelToken::default())
+    }
+
+    /// [`new`](Self::new), checking `cancel` once per segment: once it is cancelled, the setup
+    /// stops with [`TaskGeneratorError::Cancelled`].
+    pub fn with_cancel(
+        path: &[PathPoint],
+        norms: &Norms,
+        config: &GeneratorConfig,
+        cancel: &CancelToken,
+    ) -> Result<Self, TaskGeneratorError> {
         if path.len() < 2 {
             return Err(TaskGeneratorError::TooFewPoses { count: path.len() });
         }
@@ -179,6 +194,9 @@ impl CompliantTask {
         let mut segments = Vec::with_capacity(path.len() - 1);
         let mut start_time = 0.0;
         for (i, pair) in path.windows(2).enumerate() {
+            if cancel.is_cancelled() {
+                return Err(TaskGeneratorError::Cancelled);
+            }
             let (a, b) = (&pair[0], &pair[1]);
             let relative = a.pose.inverse() * b.pose;
             let angle = relative.rotation.angle();

@@ -9,66 +9,25 @@ use axum::http::StatusCode;
 use axum::http::header::{CONTENT_TYPE, LOCATION};
 use axum::response::{IntoResponse, Response};
 use bytes::Bytes;
-use serde::{Deserialize, Serialize};
-use utoipa::ToSchema;
 
+use crate::api::ExecutionStatus;
+pub use crate::api::{ExecutionFinish, ExecutionView, TelemetryAccepted};
 use crate::server::problem::Problem;
 use crate::server::store::ExecutionRow;
 use crate::server::views::Created;
 use crate::server::{AppState, db_problem, new_id};
 
-/// An execution: a run of the executor on a task.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-pub struct ExecutionView {
-    /// Execution id.
-    pub id: String,
-    /// The task executed.
-    pub task_id: String,
-    /// `running`, `succeeded` or `failed`.
-    pub status: String,
-    /// Why the run failed (e.g. the wrench limit), if it did.
-    pub error: Option<String>,
-    /// The run summary the executor reported (per planned CF: time, achieved CFs, RMS wrench
-    /// error in W, max penetration), once finished.
-    #[schema(value_type = Option<Object>)]
-    pub summary: Option<serde_json::Value>,
-    /// RFC 3339, UTC.
-    pub created_at: String,
-    /// RFC 3339, UTC.
-    pub updated_at: String,
-}
-
-impl ExecutionView {
-    fn from_row(r: ExecutionRow) -> Self {
-        Self {
-            id: r.id,
-            task_id: r.task_id,
-            status: r.status,
-            error: r.error,
-            summary: r.summary.and_then(|s| serde_json::from_str(&s).ok()),
-            created_at: r.created_at,
-            updated_at: r.updated_at,
-        }
+/// The view of a stored execution (an unknown status text reads as `failed`).
+fn execution_view(r: ExecutionRow) -> ExecutionView {
+    ExecutionView {
+        id: r.id,
+        task_id: r.task_id,
+        status: ExecutionStatus::parse(&r.status).unwrap_or(ExecutionStatus::Failed),
+        error: r.error,
+        summary: r.summary.and_then(|s| serde_json::from_str(&s).ok()),
+        created_at: r.created_at,
+        updated_at: r.updated_at,
     }
-}
-
-/// How an execution ended, posted by the executor.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-pub struct ExecutionFinish {
-    /// `succeeded` or `failed`.
-    pub status: String,
-    /// Why it failed.
-    pub error: Option<String>,
-    /// The run summary.
-    #[schema(value_type = Option<Object>)]
-    pub summary: Option<serde_json::Value>,
-}
-
-/// How many telemetry records were stored.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-pub struct TelemetryAccepted {
-    /// Records in the batch.
-    pub accepted: u64,
 }
 
 fn unknown_execution(id: &str) -> Problem {
@@ -127,7 +86,7 @@ pub async fn get_execution(
         .execution(&id)
         .map_err(db_problem)?
         .ok_or_else(|| unknown_execution(&id))?;
-    Ok(Json(ExecutionView::from_row(row)))
+    Ok(Json(execution_view(row)))
 }
 
 /// Ends an execution with its status and summary (the executor's last call).
@@ -149,16 +108,21 @@ pub async fn finish_execution(
     let f: ExecutionFinish = serde_json::from_slice(&body).map_err(|e| {
         Problem::bad_request("invalid-body", format!("not an ExecutionFinish: {e}"))
     })?;
-    if f.status != "succeeded" && f.status != "failed" {
+    if f.status == ExecutionStatus::Running {
         return Err(Problem::bad_request(
             "invalid-body",
-            format!("status must be succeeded or failed, not {:?}", f.status),
+            "status must be succeeded or failed, not \"running\"",
         ));
     }
     let summary = f.summary.as_ref().map(|s| s.to_string());
     let found = state
         .store
-        .finish_execution(&id, &f.status, f.error.as_deref(), summary.as_deref())
+        .finish_execution(
+            &id,
+            f.status.as_str(),
+            f.error.as_deref(),
+            summary.as_deref(),
+        )
         .map_err(db_problem)?;
     if !found {
         return Err(unknown_execution(&id));

@@ -12,11 +12,9 @@ use utoipa::IntoParams;
 use crate::model::{ModelOptions, Polyhedron};
 use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
 use crate::server::store::{TaskRow, TaskStatus};
-use crate::server::views::{
-    Created, PathDoc, PathView, TaskBody, TaskModelsView, TaskPage, TaskView,
-};
+use crate::server::views::{Created, PathView, TaskBody, TaskModelsView, TaskPage, TaskView};
 use crate::server::{AppState, db_problem, new_id, unknown_task};
-use crate::task::{ModelRef, TaskSpec};
+use crate::task::{ModelRef, TaskKind, TaskSpec};
 
 /// Paging of a list.
 #[derive(Debug, Deserialize, IntoParams)]
@@ -60,7 +58,7 @@ pub async fn create_task(
     let id = new_id('t');
     state
         .store
-        .insert_task(&id, spec.name(), &text)
+        .insert_task_kind(&id, spec.name(), Some(spec.kind().as_str()), &text)
         .map_err(db_problem)?;
     if let Err(full) = state.jobs.try_push(id.clone()) {
         let _ = state.store.delete_task(&id);
@@ -205,27 +203,16 @@ pub async fn get_path(
     Path(id): Path<String>,
 ) -> Result<Json<PathView>, Problem> {
     let row = state.task_row(&id)?;
-    let spec = TaskSpec::from_json(&row.spec)
-        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
-    match spec {
-        TaskSpec::ExplicitPath(t) => Ok(Json(PathView {
-            id,
-            contact_formations: t.contact_formations,
-            path: t.path,
-        })),
-        TaskSpec::Planning(_) => {
-            require_succeeded(&row, "path")?;
-            let text = state.stored_path(&id)?;
-            let doc: PathDoc = serde_json::from_str(&text).map_err(|e| {
-                Problem::internal(format!("the stored path no longer parses ({e})"))
-            })?;
-            Ok(Json(PathView {
-                id,
-                contact_formations: doc.contact_formations,
-                path: doc.path,
-            }))
-        }
-    }
+    let document = tokio::task::spawn_blocking(move || state.path_document(&row, "path"))
+        .await
+        .map_err(|e| Problem::internal(format!("reading the path stopped unexpectedly: {e}")))??
+        .1;
+    Ok(Json(PathView {
+        id,
+        contact_formations: document.contact_formations,
+        principal_contacts: document.principal_contacts,
+        path: document.path,
+    }))
 }
 
 /// 409 unless the planning task `row` has succeeded (it has no `what` before).
@@ -277,9 +264,7 @@ pub async fn get_graph(
     ApiQuery(q): ApiQuery<GraphQuery>,
 ) -> Result<Response, Problem> {
     let row = state.task_row(&id)?;
-    let spec = TaskSpec::from_json(&row.spec)
-        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
-    if !matches!(spec, TaskSpec::Planning(_)) {
+    if state.task_kind(&row)? != TaskKind::Planning {
         return Err(Problem::new(
             StatusCode::NOT_FOUND,
             "no-graph",
