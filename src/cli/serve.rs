@@ -45,16 +45,17 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
                 .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
         )
         .init();
-    if !(args.task_budget.is_finite() && args.task_budget > 0.0) {
-        return Err("--task-budget must be a positive number of seconds".into());
-    }
+    let task_budget = Duration::try_from_secs_f64(args.task_budget)
+        .ok()
+        .filter(|b| !b.is_zero())
+        .ok_or("--task-budget must be a positive number of seconds")?;
     let config = ServerConfig {
         addr: args.addr,
         db: args.db,
         workers: usize::from(args.workers),
         queue: args.queue,
         body_limit: args.body_limit,
-        task_budget: Duration::from_secs_f64(args.task_budget),
+        task_budget,
         token: std::env::var("CFPLAN_TOKEN").ok().filter(|t| !t.is_empty()),
         model_limits: ModelLimits {
             max_vertices: args.max_model_vertices,
