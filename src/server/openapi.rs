@@ -7,7 +7,6 @@
 use utoipa::OpenApi;
 
 use super::problem::{Problem, ProblemItem};
-use super::routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
 use super::routes::tasks::GraphFormat;
 use super::store::TaskStatus;
 use super::views::{
@@ -15,6 +14,7 @@ use super::views::{
     SetpointDoc, SetpointPage, TaskBody, TaskEvent, TaskModelsView, TaskPage, TaskSummary,
     TaskView,
 };
+use crate::api::{ExecutionFinish, ExecutionStatus, ExecutionView, TelemetryAccepted};
 
 /// The document's static part; the paths are added by the router (`routes::api`).
 #[derive(OpenApi)]
@@ -32,7 +32,7 @@ use super::views::{
         (name = "health", description = "Liveness"),
     ),
     components(schemas(
-        Problem, ProblemItem, TaskStatus, TaskBody, PathPointBody, Created, TaskView, TaskSummary,
+        Problem, ProblemItem, TaskStatus, ExecutionStatus, TaskBody, PathPointBody, Created, TaskView, TaskSummary,
         CfSummary, NormsView, TaskPage, SetpointDoc, SetpointPage, PathView, ModelView, TaskEvent,
         Health, ExecutionView, ExecutionFinish, TelemetryAccepted, RobustnessView, GraphFormat,
         TaskModelsView, crate::model::PolyhedronData

@@ -20,7 +20,7 @@ use crate::task_generator::{CompliantTask, GeneratorConfig, MagnitudeSpec, PathP
 /// A compliant path as the generator takes it: the poses with their CF index and elementary
 /// contacts, a label per CF, and for a planned path each CF's principal contacts.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "StoredDocument")]
+#[serde(from = "StoredDocument")]
 pub struct PathDocument {
     /// A label per contact formation, indexed by `PathPoint::cf_index` (an explicit path's
     /// labels as given, possibly empty).
@@ -131,10 +131,9 @@ struct StoredPoint {
     contacts: Vec<ElementaryContact>,
 }
 
-impl TryFrom<StoredDocument> for PathDocument {
-    type Error = std::convert::Infallible;
-    fn try_from(d: StoredDocument) -> Result<Self, Self::Error> {
-        Ok(Self {
+impl From<StoredDocument> for PathDocument {
+    fn from(d: StoredDocument) -> Self {
+        Self {
             contact_formations: d.contact_formations,
             principal_contacts: d.principal_contacts,
             path: d
@@ -146,7 +145,7 @@ impl TryFrom<StoredDocument> for PathDocument {
                     contacts: p.contacts,
                 })
                 .collect(),
-        })
+        }
     }
 }
 
