@@ -60,14 +60,6 @@ pub struct Stop {
 }
 
 impl Stop {
-    /// Never stops early (no deadline within a century, a token nobody cancels).
-    pub fn never() -> Self {
-        Self {
-            deadline: Instant::now() + std::time::Duration::from_secs(100 * 365 * 24 * 3600),
-            cancel: CancelToken::default(),
-        }
-    }
-
     /// Why to stop now, if so: [`InCfFailure::Cancelled`] before [`InCfFailure::Deadline`].
     pub fn reached(&self) -> Option<InCfFailure> {
         if self.cancel.is_cancelled() {

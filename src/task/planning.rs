@@ -173,12 +173,18 @@ impl GraphSpec {
 impl Default for GraphSpec {
     /// The generator's own defaults ([`GraphOptions::default`], written once there).
     fn default() -> Self {
-        let o = GraphOptions::default();
+        let GraphOptions {
+            seed,
+            max_nodes,
+            max_duration,
+            max_simultaneous_relaxations,
+            ..
+        } = GraphOptions::default();
         Self {
-            seed: o.seed,
-            max_nodes: o.max_nodes,
-            max_duration_s: o.max_duration.as_secs_f64(),
-            max_simultaneous_relaxations: o.max_simultaneous_relaxations,
+            seed,
+            max_nodes,
+            max_duration_s: max_duration.as_secs_f64(),
+            max_simultaneous_relaxations,
         }
     }
 }
