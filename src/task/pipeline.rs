@@ -398,6 +398,39 @@ mod fixture_tests {
         assert!(e.to_string().contains("time budget"), "{e}");
     }
 
+    /// A token cancelled while the planner works (tiny steps make it slow) stops it within
+    /// milliseconds with a typed cancellation: the PRM and the local planner check the token
+    /// once per projected pose. (The bound allows for scheduling on a loaded machine.)
+    #[test]
+    fn a_cancelled_token_stops_the_planner_at_once() {
+        let mut task: PlanningTask =
+            serde_json::from_str(include_str!("../../fixtures/cube_corner.json")).unwrap();
+        task.planner.steps = crate::planner::StepLimits {
+            translation: 1e-4,
+            rotation: 1e-4,
+        };
+        let cancel = CancelToken::new();
+        let token = cancel.clone();
+        let (planning, started) = std::sync::mpsc::channel();
+        let worker = std::thread::spawn(move || {
+            let r = plan_path(&task, &|_| None, &token, &mut |stage, _| {
+                if stage == "plan" {
+                    let _ = planning.send(());
+                }
+            });
+            (r, std::time::Instant::now())
+        });
+        started.recv().unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        let at = std::time::Instant::now();
+        cancel.cancel();
+        let (r, ended) = worker.join().unwrap();
+        let e = r.err().expect("the slow plan finished within 0.3 s");
+        assert!(e.is_cancelled(), "{e}");
+        let took = ended.duration_since(at);
+        assert!(took < std::time::Duration::from_millis(200), "{took:?}");
+    }
+
     #[test]
     fn planning_reports_progress_per_cf() {
         let task: PlanningTask = serde_json::from_str(L_BLOCK).unwrap();

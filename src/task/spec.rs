@@ -213,6 +213,27 @@ mod tests {
 
     const DEMO: &str = include_str!("../../fixtures/cube_corner_demonstration.json");
 
+    /// Durations too long for a `Duration` are typed errors naming the setting (not panics).
+    #[test]
+    fn unrepresentable_durations_are_setting_errors() {
+        for (section, key, field) in [
+            ("graph", "max_duration_s", "/graph/max_duration_s"),
+            ("planner", "time_budget_s", "/planner/time_budget_s"),
+        ] {
+            let mut v: serde_json::Value =
+                serde_json::from_str(include_str!("../../fixtures/cube_corner.json")).unwrap();
+            v[section][key] = 1e300.into();
+            let e = TaskSpec::from_json(&v.to_string())
+                .unwrap()
+                .check()
+                .unwrap_err();
+            assert!(
+                matches!(e, TaskError::Setting { field: f, .. } if f == field),
+                "{field}: {e}"
+            );
+        }
+    }
+
     #[test]
     fn forms_are_recognised_by_their_keys() {
         assert!(matches!(
