@@ -425,7 +425,7 @@ mod fixture_tests {
         let at = std::time::Instant::now();
         cancel.cancel();
         let (r, ended) = worker.join().unwrap();
-        let e = r.err().expect("the slow plan finished within 0.3 s");
+        let e = r.expect_err("the slow plan finished within 0.3 s");
         assert!(e.is_cancelled(), "{e}");
         let took = ended.duration_since(at);
         assert!(took < std::time::Duration::from_millis(200), "{took:?}");
