@@ -9,7 +9,11 @@ use utoipa::ToSchema;
 
 use crate::contact::{ContactFormation, PrincipalContact};
 use crate::model::PolyhedronData;
-use crate::task_generator::{PathPoint, Setpoint};
+use crate::task_generator::PathPoint;
+
+/// One setpoint of the stream (`GET /v1/tasks/{id}/setpoints`, one per line), as the
+/// generator makes it and the executor reads it.
+pub use crate::task_generator::Setpoint;
 
 /// A task's lifecycle state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]

@@ -18,13 +18,11 @@ use super::run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 use super::telemetry::TelemetryRecord;
 use super::workspace::workspace_centre;
 use crate::api::{
-    CfSummary, Created, ExecutionFinish, ExecutionStatus, PathView, TaskModelsView, TaskStatus,
-    TaskView,
+    CfSummary, Created, ExecutionFinish, ExecutionStatus, PathView, Setpoint, TaskModelsView,
+    TaskStatus, TaskView,
 };
 use crate::contact::ContactScene;
 use crate::model::{Polyhedron, PolyhedronData};
-
-use crate::task_generator::Setpoint;
 
 /// Why talking to the server failed.
 #[derive(Debug, thiserror::Error)]

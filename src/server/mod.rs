@@ -238,8 +238,6 @@ impl AppState {
             TaskSpec::ExplicitPath(t) => t.document().map_err(|e| {
                 Problem::internal(format!("the stored task no longer generates ({e})"))
             })?,
-            #[allow(unreachable_patterns)]
-            _ => return Err(Problem::internal("the stored task has an unknown form")),
         };
         Ok((spec, document))
     }
