@@ -272,44 +272,39 @@ fn execute(
     let planned = spec.plan(&|m| state.stored_model(m), cancel, &mut |_, p| {
         reporter.report(p)
     })?;
-    match planned {
-        Planned::Explicit(document) => {
-            let ctg = spec.build_generator(&document, cancel)?;
-            let labels = document.labels();
-            let names = CfNames {
-                labels: &labels,
-                ..CfNames::default()
-            };
-            Ok(Done {
-                summary: TaskSummary::new(names, &ctg, &[]),
-                ctg,
-                result: None,
-            })
-        }
+    // The generator's input: a planned path as stored (and as read back after a restart).
+    let (document, result, planning) = match planned {
+        Planned::Explicit(document) => (document, None, None),
         Planned::Planning(p) => {
             let path = p.document.to_json()?;
-            let document = PathDocument::from_json(&path)?;
-            let ctg = spec.build_generator(&document, cancel)?;
             let graph = serde_json::to_string(&crate::graph::export::to_json(&p.graph, &p.scene))?;
             let graph_dot = crate::graph::export::to_dot(&p.graph, &p.scene);
-            let labels = document.labels();
-            let pcs = document.principal_contacts.clone().unwrap_or_default();
-            let names = CfNames {
-                labels: &labels,
-                pc_labels: &p.pc_labels,
-                pcs: &pcs,
+            let result = TaskResult {
+                graph,
+                graph_dot,
+                path,
             };
-            Ok(Done {
-                summary: TaskSummary::new(names, &ctg, &p.path.bounds),
-                ctg,
-                result: Some(TaskResult {
-                    path,
-                    graph,
-                    graph_dot,
-                }),
-            })
+            (
+                PathDocument::from_json(&result.path)?,
+                Some(result),
+                Some(p),
+            )
         }
-    }
+    };
+    let ctg = spec.build_generator(&document, cancel)?;
+    let labels = document.labels();
+    let pcs = document.principal_contacts.clone().unwrap_or_default();
+    let names = CfNames {
+        labels: &labels,
+        pc_labels: planning.as_ref().map_or(&[], |p| &p.pc_labels),
+        pcs: &pcs,
+    };
+    let bounds = planning.as_ref().map_or(&[][..], |p| &p.path.bounds);
+    Ok(Done {
+        summary: TaskSummary::new(names, &ctg, bounds),
+        ctg,
+        result,
+    })
 }
 
 async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Outcome {

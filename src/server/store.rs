@@ -72,8 +72,8 @@ pub struct TaskRow {
 /// What a succeeded planning task produced, as stored in `task_results`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskResult {
-    /// The planned path: `{"contact_formations": [labels], "path": [points]}`, the form of an
-    /// explicit-path task's `contact_formations` and `path`.
+    /// The planned path document (`task::PathDocument` JSON: `contact_formations` labels,
+    /// typed `principal_contacts` and the `path`), written and read back exactly.
     pub path: String,
     /// The contact state graph as JSON.
     pub graph: String,
