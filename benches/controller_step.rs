@@ -73,7 +73,8 @@ fn bench(c: &mut Criterion) {
         Point3::new(r.x + 1e-3, r.y, r.z),
     );
 
-    let mut ctl = HybridController::new(ControllerGains::default()).unwrap();
+    let mut ctl =
+        HybridController::new(ControllerGains::default(), &cfplan::sim::eq56_stiffness()).unwrap();
     let n = allocations(|| {
         for k in 0..1000 {
             let sp = if k % 2 == 0 { &sp_a } else { &sp_b };
@@ -82,7 +83,8 @@ fn bench(c: &mut Criterion) {
     });
     assert_eq!(n, 0, "the controller step allocated");
 
-    let mut ctl = HybridController::new(ControllerGains::default()).unwrap();
+    let mut ctl =
+        HybridController::new(ControllerGains::default(), &cfplan::sim::eq56_stiffness()).unwrap();
     ctl.step(&sp_a, &x_m, &w_m).unwrap();
     c.bench_function("controller_step/steady", |b| {
         b.iter(|| {
@@ -91,7 +93,8 @@ fn bench(c: &mut Criterion) {
         })
     });
 
-    let mut ctl = HybridController::new(ControllerGains::default()).unwrap();
+    let mut ctl =
+        HybridController::new(ControllerGains::default(), &cfplan::sim::eq56_stiffness()).unwrap();
     let mut flip = false;
     c.bench_function("controller_step/subspace_change", |b| {
         b.iter(|| {

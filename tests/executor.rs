@@ -1,16 +1,20 @@
 //! The executor: watchdog on a stalling stream, the wrench limit, resume after a dropped
-//! connection, and an end-to-end run of the demonstration fixture against the real server.
+//! connection, the closed loop of the controller and the simulated plant, and an end-to-end run of the demonstration fixture against the real server.
 
 use std::sync::mpsc;
 use std::time::Duration;
 
-use cfplan::contact::ContactScene;
+use cfplan::contact::{ContactScene, ElementaryContact};
+use cfplan::control::{ControllerGains, HybridController, compliance};
 use cfplan::executor::client::FollowConfig;
 use cfplan::executor::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, execute, run_loop};
 use cfplan::model::{Polyhedron, PolyhedronData};
+use cfplan::se3::{Frame, Pose, Twist, Wrench};
 use cfplan::server::{Server, ServerConfig};
+use cfplan::sim::{SimConfig, SimWorld};
 use cfplan::task::{BUILTIN_MODELS, TaskSpec};
-use cfplan::task_generator::Setpoint;
+use cfplan::task_generator::{Setpoint, Subspaces};
+use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 
 const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
 
@@ -336,4 +340,94 @@ fn control_rate_differs_from_the_stream_rate() {
         assert!(s.ticks as f64 > 0.9 * base.ticks as f64 * rate / 100.0);
         assert_eq!(s.achieved_sequence, base.achieved_sequence, "{rate} Hz");
     }
+}
+
+fn fixture_model(name: &str) -> Polyhedron {
+    Polyhedron::load(format!(
+        "{}/fixtures/models/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn at(x: f64, y: f64, z: f64) -> Pose {
+    Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
+}
+
+/// DESIGN.md §12: the cube pressed onto a floor through the mount converges to the desired
+/// normal force with the paper's controller and does not run away from the floor.
+#[test]
+fn closed_loop_hybrid_control_presses_the_cube_with_the_desired_force() {
+    closed_loop(1e-3);
+    closed_loop(1e-2);
+}
+
+fn closed_loop(dt: f64) {
+    let mut w = SimWorld::with_object_at(
+        &fixture_model("cube_0.25"),
+        &fixture_model("table"),
+        at(0.0, 0.0, 0.1255),
+        &SimConfig::default(),
+    )
+    .unwrap();
+    // The controller's K_c is the simulated mount's.
+    let mut ctrl =
+        HybridController::new(ControllerGains::default(), w.mount().stiffness()).unwrap();
+    let l = compliance(w.mount().stiffness()).cholesky().unwrap().l();
+    let centre = Point3::new(0.0, 0.0, 0.125);
+    let contacts: Vec<ElementaryContact> = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .iter()
+        .map(|&(sx, sy)| {
+            ElementaryContact::new(Point3::new(0.125 * sx, 0.125 * sy, 0.0), Vector3::z()).unwrap()
+        })
+        .collect();
+    let subspaces = Subspaces::from_contacts(&contacts, centre, &l, 1e-6);
+    assert_eq!(subspaces.dim_wrench, 3);
+    let desired = 30.0;
+    let setpoint = Setpoint {
+        seq: 0,
+        time: 0.0,
+        segment: 0,
+        cf_index: 0,
+        pose: at(0.0, 0.0, 0.125),
+        twist: Twist::zero(Frame::Environment, centre),
+        wrench: Wrench::new(
+            Vector3::z() * desired,
+            Vector3::zeros(),
+            Frame::Environment,
+            centre,
+        ),
+        subspaces,
+    };
+    let mut out = w
+        .step(&Twist::zero(Frame::Environment, centre), dt)
+        .unwrap();
+    let mut worst: f64 = 0.0;
+    let mut min_late = f64::INFINITY;
+    let ticks = (4.0 / dt).round() as usize;
+    let mut first_contact = None;
+    for k in 0..ticks {
+        let c = ctrl
+            .step(&setpoint, &out.measured_pose, &out.measured_wrench)
+            .unwrap();
+        out = w.step(&c.twist, dt).unwrap();
+        worst = worst.max(out.penetration);
+        if first_contact.is_none() && out.contact_count > 0 {
+            first_contact = Some(out.time);
+        }
+        if k >= ticks * 3 / 4 {
+            min_late = min_late.min(out.measured_wrench.force.z);
+        }
+    }
+    let f = out.measured_wrench.force;
+    eprintln!(
+        "closed loop dt={dt}: contact at {:?} s, f={f:?}, min over last s {min_late}, penetration {worst:e}",
+        first_contact
+    );
+    assert!((f.z - desired).abs() < 0.3, "{f:?}");
+    assert!(f.xy().norm() < 0.1, "{f:?}");
+    assert!(min_late > desired - 1.0, "force dropped to {min_late}");
+    assert!(worst < 1e-9);
+    let p = out.measured_pose.translation.vector;
+    assert!(p.xy().norm() < 1e-4 && (p.z - 0.125).abs() < 1e-8, "{p:?}");
 }

@@ -1,27 +1,30 @@
-//! [`ControllerGains`]: the feedback constants and weighting matrices of the hybrid controller
-//! (paper §6.5.3, §7.2 eqs 53–56).
+//! [`ControllerGains`]: the feedback constants and the inertia weighting of the hybrid
+//! controller (paper §6.5.3, §7.2 eqs 53–55), and [`compliance`], the weighting of the wrench
+//! projection that comes from the plant (eq 56).
 //!
 //! Both weighting matrices are understood at the controller's *working point* (the object
 //! reference point the setpoint's subspaces are reduced to) and expressed in the task
 //! (environment) frame, like every twist and wrench the controller combines (footnote 3).
 //!
-//! Eq 56 prints the matrix called `C_c` with units N/m and N·m/rad: a *stiffness*. Eq 39 needs a
-//! *compliance* (m/N) to turn a rate of wrench change into a velocity. cfplan therefore stores the
-//! printed numbers as the mount stiffness `K_c` ([`ControllerGains::mount_stiffness`]) and uses
-//! `C_c = K_c⁻¹` ([`ControllerGains::compliance_weight`]) wherever the paper writes `C_c`
-//! (DESIGN.md §6).
+//! Eq 56 prints the matrix called `C_c` with units N/m and N·m/rad: a *stiffness*, the stiffness
+//! `K_c` of the flexible mount. Eq 39 needs a *compliance* (m/N) to turn a rate of wrench change
+//! into a velocity. cfplan therefore takes the printed numbers as the mount's stiffness and uses
+//! `C_c = K_c⁻¹` ([`compliance`]) wherever the paper writes `C_c` (DESIGN.md §6). `K_c` is a
+//! property of the plant, not a tuning knob: it is not part of [`ControllerGains`] but given to
+//! [`HybridController::new`](super::HybridController::new) next to them (the executor reads it
+//! from the simulated mount, [`crate::sim::Mount::stiffness`]; the paper's value is
+//! [`crate::sim::eq56_stiffness`]).
 //!
 //! # JSON form
 //!
 //! ```json
 //! {"k_pose": 0.05, "k_wrench": 3.0,
-//!  "inertia_weight": [[3.6,0,0,0,0,0], …six rows…],
-//!  "mount_stiffness": [50000,50000,50000,1000,1000,1000]}
+//!  "inertia_weight": [[3.6,0,0,0,0,0], …six rows…]}
 //! ```
 //!
 //! A matrix is written as six rows of six numbers (row-major). On input a plain array of six
 //! numbers is accepted as a shortcut for a diagonal matrix. Missing fields take the paper's
-//! values.
+//! values; unknown fields (such as a `mount_stiffness`, which belongs to the plant) are refused.
 
 use nalgebra::linalg::Cholesky;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -30,7 +33,7 @@ use crate::se3::{Matrix6, Vector6};
 
 /// Feedback gains and weights of the [`HybridController`](super::HybridController).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct ControllerGains {
     /// `K_X` (1/s): proportional pose feedback in the twist space `T` (eq 32; paper 0.05, eq 53).
     pub k_pose: f64,
@@ -41,21 +44,15 @@ pub struct ControllerGains {
     /// `diag(3.6 I, 1.9 I)`, eq 55). Symmetric positive definite.
     #[serde(serialize_with = "ser_matrix", deserialize_with = "de_matrix")]
     pub inertia_weight: Matrix6,
-    /// `K_c`: the stiffness (N/m, N·m/rad) of the flexible mount, the numbers printed as `C_c` in
-    /// eq 56 (paper `diag(50·10³ I, 10³ I)`). Symmetric positive definite; the compliance the
-    /// controller uses is its inverse, [`Self::compliance_weight`].
-    #[serde(serialize_with = "ser_matrix", deserialize_with = "de_matrix")]
-    pub mount_stiffness: Matrix6,
 }
 
 impl Default for ControllerGains {
-    /// The values of the paper's cube-corner experiment (§7.2, eqs 53–56).
+    /// The values of the paper's cube-corner experiment (§7.2, eqs 53–55).
     fn default() -> Self {
         Self {
             k_pose: 0.05,
             k_wrench: 3.0,
             inertia_weight: Matrix6::from_diagonal(&Vector6::new(3.6, 3.6, 3.6, 1.9, 1.9, 1.9)),
-            mount_stiffness: Matrix6::from_diagonal(&Vector6::new(50e3, 50e3, 50e3, 1e3, 1e3, 1e3)),
         }
     }
 }
@@ -104,20 +101,26 @@ pub enum GainsError {
     },
 }
 
-impl ControllerGains {
-    /// `C_c = K_c⁻¹`: the compliance (m/N, rad/(N·m)) that weights the wrench projection (eq 37)
-    /// and maps a rate of wrench change to a velocity (eq 39).
-    ///
-    /// Computed through the Cholesky factor of `K_c`; if `K_c` is not SPD (see
-    /// [`Self::validate`]) every entry is NaN.
-    pub fn compliance_weight(&self) -> Matrix6 {
-        Cholesky::new(self.mount_stiffness)
-            .map(|c| c.inverse())
-            .unwrap_or_else(|| Matrix6::from_element(f64::NAN))
-    }
+/// `C_c = K_c⁻¹`: the compliance (m/N, rad/(N·m)) of a mount of stiffness `stiffness`, which
+/// weights the wrench projection (eq 37) and maps a rate of wrench change to a velocity (eq 39).
+///
+/// Computed through the Cholesky factor of `K_c`; if `K_c` is not SPD (see
+/// [`validate_stiffness`]) every entry is NaN.
+pub fn compliance(stiffness: &Matrix6) -> Matrix6 {
+    Cholesky::new(*stiffness)
+        .map(|c| c.inverse())
+        .unwrap_or_else(|| Matrix6::from_element(f64::NAN))
+}
 
-    /// Checks that the gains are finite and non-negative and that `M_c` and `K_c` are
-    /// symmetric positive definite.
+/// Checks that a mount stiffness `K_c` is finite, symmetric and positive definite (errors name
+/// it `mount_stiffness`).
+pub fn validate_stiffness(stiffness: &Matrix6) -> Result<(), GainsError> {
+    check_spd("mount_stiffness", stiffness)
+}
+
+impl ControllerGains {
+    /// Checks that the gains are finite and non-negative and that `M_c` is symmetric positive
+    /// definite.
     pub fn validate(&self) -> Result<(), GainsError> {
         for (name, value) in [("k_pose", self.k_pose), ("k_wrench", self.k_wrench)] {
             if !value.is_finite() {
@@ -127,8 +130,7 @@ impl ControllerGains {
                 return Err(GainsError::NegativeGain { name, value });
             }
         }
-        check_spd("inertia_weight", &self.inertia_weight)?;
-        check_spd("mount_stiffness", &self.mount_stiffness)
+        check_spd("inertia_weight", &self.inertia_weight)
     }
 }
 
@@ -187,10 +189,12 @@ mod tests {
         assert_eq!(g.k_wrench, 3.0);
         assert_eq!(g.inertia_weight[(0, 0)], 3.6);
         assert_eq!(g.inertia_weight[(5, 5)], 1.9);
-        let c = g.compliance_weight();
+        let k = crate::sim::eq56_stiffness();
+        validate_stiffness(&k).unwrap();
+        let c = compliance(&k);
         assert!((c[(2, 2)] - 1.0 / 50e3).abs() < 1e-18);
         assert!((c[(4, 4)] - 1.0 / 1e3).abs() < 1e-15);
-        assert!((c * g.mount_stiffness - Matrix6::identity()).amax() < 1e-12);
+        assert!((c * k - Matrix6::identity()).amax() < 1e-12);
     }
 
     #[test]
@@ -200,14 +204,19 @@ mod tests {
         let back: ControllerGains = serde_json::from_str(&s).unwrap();
         assert_eq!(back, g);
         let short: ControllerGains = serde_json::from_str(
-            r#"{"k_wrench": 2.0, "mount_stiffness": [1e4, 1e4, 1e4, 500, 500, 500]}"#,
+            r#"{"k_wrench": 2.0, "inertia_weight": [1, 1, 1, 0.5, 0.5, 0.5]}"#,
         )
         .unwrap();
         assert_eq!(short.k_wrench, 2.0);
         assert_eq!(short.k_pose, 0.05);
-        assert_eq!(short.mount_stiffness[(3, 3)], 500.0);
-        assert_eq!(short.mount_stiffness[(0, 1)], 0.0);
+        assert_eq!(short.inertia_weight[(3, 3)], 0.5);
+        assert_eq!(short.inertia_weight[(0, 1)], 0.0);
         assert!(serde_json::from_str::<ControllerGains>(r#"{"inertia_weight": [1, 2]}"#).is_err());
+        // The mount's stiffness is the plant's, not a gain.
+        let e =
+            serde_json::from_str::<ControllerGains>(r#"{"mount_stiffness": [1, 1, 1, 1, 1, 1]}"#)
+                .unwrap_err();
+        assert!(e.to_string().contains("mount_stiffness"), "{e}");
     }
 
     #[test]
@@ -237,13 +246,25 @@ mod tests {
             GainsError::NotSymmetric { .. }
         ));
         assert!(matches!(
-            bad(&|g| g.mount_stiffness[(4, 4)] = -1.0),
+            bad(&|g| g.inertia_weight[(4, 4)] = -1.0),
             GainsError::NotPositiveDefinite {
-                name: "mount_stiffness"
+                name: "inertia_weight"
             }
         ));
-        let mut g = ControllerGains::default();
-        g.mount_stiffness[(0, 0)] = 0.0;
-        assert!(g.compliance_weight()[(0, 0)].is_nan());
+    }
+
+    #[test]
+    fn invalid_stiffness_is_rejected() {
+        let mut k = crate::sim::eq56_stiffness();
+        k[(4, 4)] = -1.0;
+        assert!(matches!(
+            validate_stiffness(&k),
+            Err(GainsError::NotPositiveDefinite {
+                name: "mount_stiffness"
+            })
+        ));
+        k[(4, 4)] = 1e3;
+        k[(0, 0)] = 0.0;
+        assert!(compliance(&k)[(0, 0)].is_nan());
     }
 }

@@ -4,7 +4,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::gains::{ControllerGains, GainsError};
+use super::gains::{ControllerGains, GainsError, compliance, validate_stiffness};
 use super::weighted_pinv::{SubspaceOperators, Weights};
 use crate::se3::{Frame, Matrix6, Pose, Twist, Vector6, Wrench, log};
 use crate::task_generator::{Setpoint, Subspaces};
@@ -98,6 +98,7 @@ pub enum ControlError {
 #[derive(Debug, Clone)]
 pub struct HybridController {
     gains: ControllerGains,
+    mount_stiffness: Matrix6,
     weights: Weights,
     cached: Option<Subspaces>,
     ops: SubspaceOperators,
@@ -105,10 +106,14 @@ pub struct HybridController {
 }
 
 impl HybridController {
-    /// A controller with `gains`, after [`ControllerGains::validate`].
-    pub fn new(gains: ControllerGains) -> Result<Self, GainsError> {
+    /// A controller with `gains` (after [`ControllerGains::validate`]) working through a mount
+    /// of stiffness `mount_stiffness` (`K_c`, body coordinates at the object origin, after
+    /// [`validate_stiffness`]; its inverse is the `C_c` of eqs 37 and 39). `K_c` belongs to the
+    /// plant: take it from the mount the controller acts through.
+    pub fn new(gains: ControllerGains, mount_stiffness: &Matrix6) -> Result<Self, GainsError> {
         gains.validate()?;
-        let weights = Weights::new(&gains.inertia_weight, &gains.compliance_weight()).ok_or(
+        validate_stiffness(mount_stiffness)?;
+        let weights = Weights::new(&gains.inertia_weight, &compliance(mount_stiffness)).ok_or(
             GainsError::NotPositiveDefinite {
                 name: "mount_stiffness",
             },
@@ -116,6 +121,7 @@ impl HybridController {
         let zero = Matrix6::zeros();
         Ok(Self {
             gains,
+            mount_stiffness: *mount_stiffness,
             weights,
             cached: None,
             ops: SubspaceOperators {
@@ -134,6 +140,11 @@ impl HybridController {
     /// The gains in use.
     pub fn gains(&self) -> &ControllerGains {
         &self.gains
+    }
+
+    /// `K_c`, the stiffness of the mount the controller works through.
+    pub fn mount_stiffness(&self) -> &Matrix6 {
+        &self.mount_stiffness
     }
 
     /// The weights `M_c`, `C_c` and their square roots.

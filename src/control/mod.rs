@@ -53,8 +53,8 @@
 //! # Units of `C_c`
 //!
 //! Eq 56 prints `C_c` in N/m and N·m/rad: that is a stiffness. cfplan stores it as the mount
-//! stiffness `K_c` ([`ControllerGains::mount_stiffness`]) and uses `C_c = K_c⁻¹`
-//! ([`ControllerGains::compliance_weight`]) in eqs 37 and 39 (DESIGN.md §6).
+//! stiffness `K_c` of the mount (a property of the plant, given to [`HybridController::new`]
+//! next to the gains) and uses `C_c = K_c⁻¹` ([`compliance`]) in eqs 37 and 39 (DESIGN.md §6).
 //!
 //! # Frames, points and cost
 //!
@@ -79,7 +79,8 @@
 //!     wrench: Wrench::zero(Frame::Environment, r),
 //!     subspaces: Subspaces::free(Frame::Environment, r),
 //! };
-//! let mut controller = HybridController::new(ControllerGains::default()).unwrap();
+//! let k_c = cfplan::sim::eq56_stiffness();
+//! let mut controller = HybridController::new(ControllerGains::default(), &k_c).unwrap();
 //! let out = controller.step(&sp, &sp.pose, &sp.wrench).unwrap();
 //! assert_eq!(out.twist.to_vector().norm(), 0.0);
 //! ```
@@ -88,7 +89,7 @@ mod gains;
 mod hybrid;
 mod weighted_pinv;
 
-pub use gains::{ControllerGains, GainName, GainsError};
+pub use gains::{ControllerGains, GainName, GainsError, compliance, validate_stiffness};
 pub use hybrid::{ControlError, ControlOutput, HybridController, RECIPROCITY_TOLERANCE};
 pub use weighted_pinv::{
     RANK_TOLERANCE, SubspaceOperators, WeightedPinv, Weights, pseudo_inverse, spd_sqrt,

@@ -63,9 +63,10 @@ pub struct ExecutorConfig {
     /// Longest wait for the stream's first setpoint, for a lost stream to come back, and for a
     /// connected stream that has stopped sending (wall clock); then the run is aborted.
     pub stream_timeout: Duration,
-    /// The simulated world.
+    /// The simulated world, with the mount's stiffness `K_c`.
     pub sim: SimConfig,
-    /// The controller's gains.
+    /// The controller's gains. Its `C_c = K_c⁻¹` is not among them: the executor takes `K_c`
+    /// from the simulated mount ([`SimConfig::mount_stiffness`]), so the two cannot disagree.
     pub gains: ControllerGains,
     /// Time after a CF is entered that is left out of its "settled" RMS figures (s). Default 1.
     pub settle_time: f64,
@@ -250,8 +251,10 @@ pub fn run_loop(
     }
     let dt = 1.0 / config.rate_hz;
     let period = Duration::from_secs_f64(dt);
-    let mut controller =
-        HybridController::new(config.gains).map_err(|e| ExecError::Config(e.to_string()))?;
+    config
+        .gains
+        .validate()
+        .map_err(|e| ExecError::Config(e.to_string()))?;
     let started = Instant::now();
 
     // The first setpoint places the object.
@@ -266,6 +269,8 @@ pub fn run_loop(
     };
     let mut world =
         SimWorld::with_object_at(scene.moving(), scene.fixed(), current.pose, &config.sim)?;
+    let mut controller = HybridController::new(config.gains, world.mount().stiffness())
+        .map_err(|e| ExecError::Config(e.to_string()))?;
     let mut meas = world.step(
         &Twist::zero(Frame::Environment, nalgebra::Point3::origin()),
         dt,

@@ -831,7 +831,6 @@ impl QuasiStaticContact {
 mod tests {
     use super::*;
     use crate::contact::{PenetrationSolid, penetration_depth};
-    use crate::control::ControllerGains;
     use nalgebra::{Translation3, UnitQuaternion};
 
     pub(crate) fn model(name: &str) -> Polyhedron {
@@ -852,7 +851,7 @@ mod tests {
     }
 
     fn k() -> Matrix6 {
-        ControllerGains::default().mount_stiffness
+        crate::sim::eq56_stiffness()
     }
 
     fn at(x: f64, y: f64, z: f64) -> Pose {

@@ -65,7 +65,7 @@ pub use contact::{
     ActiveContact, ContactKind, ContactSolution, ContactSolverConfig, QuasiStaticContact,
 };
 pub use kuka361::{ChainState, JOINTS, Kuka361, Kuka361Params};
-pub use mount::{Mount, MountError};
+pub use mount::{Mount, MountError, eq56_stiffness};
 pub use sensor::{SensorConfig, WrenchSensor, low_pass_alpha};
 pub use velocity_resolution::{
     DlsParams, Resolution, ResolveError, VelocityResolver, scale_to_limits, twist_of,

@@ -4,7 +4,8 @@
 //! a position error of the velocity-controlled robot turns into a moderate contact force
 //! instead of a crash. cfplan models it as a **6-DOF linear spring** of stiffness `K_c`
 //! (6×6, symmetric positive definite; the default is eq 56,
-//! `diag(50·10³ N/m ×3, 10³ N·m/rad ×3)`, [`ControllerGains::mount_stiffness`]).
+//! `diag(50·10³ N/m ×3, 10³ N·m/rad ×3)`, [`eq56_stiffness`]). The plant knows no controller: a
+//! controller that needs the mount's compliance reads it from [`Mount::stiffness`].
 //!
 //! # Geometry
 //!
@@ -32,7 +33,6 @@
 use nalgebra::linalg::Cholesky;
 use nalgebra::{Point3, Vector3};
 
-use crate::control::ControllerGains;
 use crate::se3::{Frame, Matrix6, Pose, Vector6, Wrench, log, right_jacobian};
 
 /// Why a [`Mount`] was rejected.
@@ -56,6 +56,13 @@ pub struct Mount {
     stiffness: Matrix6,
     damping: Matrix6,
     offset: Pose,
+}
+
+/// The stiffness `K_c` of the paper's flexible mount (eq 56, printed there as `C_c`):
+/// `diag(50·10³ N/m ×3, 10³ N·m/rad ×3)`, object body coordinates at the object origin. This is
+/// the one place the number is written; DESIGN.md §6 explains why it is a stiffness.
+pub fn eq56_stiffness() -> Matrix6 {
+    Matrix6::from_diagonal(&Vector6::new(50e3, 50e3, 50e3, 1e3, 1e3, 1e3))
 }
 
 fn symmetric_finite(m: &Matrix6) -> bool {
@@ -82,9 +89,10 @@ impl Mount {
         })
     }
 
-    /// A mount with the stiffness of `gains` ([`ControllerGains::mount_stiffness`], eq 56).
-    pub fn from_gains(gains: &ControllerGains, offset: Pose) -> Result<Self, MountError> {
-        Self::new(gains.mount_stiffness, offset)
+    /// A mount of the paper's stiffness ([`eq56_stiffness`]), no damping, and nominal offset
+    /// `offset`.
+    pub fn paper(offset: Pose) -> Result<Self, MountError> {
+        Self::new(eq56_stiffness(), offset)
     }
 
     /// The same mount with viscous damping `damping` (`D`, symmetric positive semi-definite,
@@ -171,7 +179,7 @@ mod tests {
     #[test]
     fn pushing_the_object_up_makes_the_mount_pull_it_down() {
         let g = Pose::from_parts(Translation3::new(0.0, 0.0, 0.2), UnitQuaternion::identity());
-        let m = Mount::from_gains(&ControllerGains::default(), g).unwrap();
+        let m = Mount::paper(g).unwrap();
         let f = Pose::from_parts(
             Translation3::new(0.3, 0.1, 0.5),
             UnitQuaternion::from_euler_angles(3.0, 0.2, -0.4),
@@ -191,7 +199,7 @@ mod tests {
 
     #[test]
     fn a_small_rotation_gives_the_restoring_torque() {
-        let m = Mount::from_gains(&ControllerGains::default(), Pose::identity()).unwrap();
+        let m = Mount::paper(Pose::identity()).unwrap();
         let d = Vector6::new(0.0, 0.0, 0.0, 2e-3, 0.0, 0.0);
         let x = exp(&d);
         let w = m.spring_wrench(&Pose::identity(), &x, &Vector6::zeros());
@@ -202,7 +210,7 @@ mod tests {
 
     #[test]
     fn bad_matrices_are_rejected() {
-        let mut k = ControllerGains::default().mount_stiffness;
+        let mut k = eq56_stiffness();
         k[(0, 0)] = -1.0;
         assert_eq!(
             Mount::new(k, Pose::identity()),

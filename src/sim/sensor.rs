@@ -25,8 +25,8 @@
 //! # Sign
 //!
 //! [`WrenchSensor`] reports the wrench **the environment exerts on the object** (DESIGN.md §12),
-//! in the environment frame at the object origin, the convention of
-//! [`HybridController::step`](crate::control::HybridController::step). Physically the sensor
+//! in the environment frame at the object origin, the convention every contact wrench in cfplan
+//! follows (a controller reads it as its measured `w_m`). Physically the sensor
 //! sits between flange and mount and feels the spring; at quasi-static equilibrium the spring
 //! holds the contact wrench, so the reading is `−(mount wrench on the object)`.
 

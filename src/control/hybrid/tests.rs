@@ -8,7 +8,7 @@ use crate::control::weighted_pinv::masked;
 const ENV: Frame = Frame::Environment;
 
 fn controller() -> HybridController {
-    HybridController::new(ControllerGains::default()).unwrap()
+    HybridController::new(ControllerGains::default(), &crate::sim::eq56_stiffness()).unwrap()
 }
 
 fn setpoint(pose: Pose, twist: Twist, wrench: Wrench, subspaces: Subspaces) -> Setpoint {
@@ -392,8 +392,8 @@ impl CubeOnFloor {
 /// Runs the 100 Hz loop; `flip` uses the paper's printed sign t_c^w = +C_c W u_w instead.
 fn press_cube(flip: bool, seconds: f64) -> (CubeOnFloor, Vec<(f64, bool)>) {
     let half = 0.125;
-    let gains = ControllerGains::default();
-    let mut c = HybridController::new(gains).unwrap();
+    let stiffness = crate::sim::eq56_stiffness();
+    let mut c = HybridController::new(ControllerGains::default(), &stiffness).unwrap();
     let r = Point3::new(0.0, 0.0, half);
     let s = cube_floor_subspaces(r);
     assert_eq!(s.dim_wrench, 3);
@@ -406,7 +406,7 @@ fn press_cube(flip: bool, seconds: f64) -> (CubeOnFloor, Vec<(f64, bool)>) {
             Translation3::new(1e-3, 0.0, half + 2e-3),
             UnitQuaternion::from_euler_angles(0.0, 0.0, 0.01),
         ),
-        stiffness: gains.mount_stiffness,
+        stiffness,
         half,
     };
     let dt = 0.01;
