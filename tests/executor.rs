@@ -1,13 +1,19 @@
-//! The executor: watchdog on a stalling stream, the wrench limit, resume after a dropped
+//! The executor: watchdog on a stalling stream and the stream timeout (on a simulated clock),
+//! the wrench limit, resume after a dropped
 //! connection, the closed loop of the controller and the simulated plant, and an end-to-end run of the demonstration fixture against the real server.
 
-use std::sync::mpsc;
-use std::time::Duration;
+use std::cell::Cell;
+use std::collections::VecDeque;
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::time::{Duration, Instant};
 
 use cfplan::contact::{ContactScene, ElementaryContact};
 use cfplan::control::{ControllerGains, HybridController, compliance};
 use cfplan::executor::client::FollowConfig;
-use cfplan::executor::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, execute, run_loop};
+use cfplan::executor::{
+    Clock, EventSource, ExecError, ExecutorConfig, PlannedCf, StreamEvent, execute, run_loop,
+    run_loop_with,
+};
 use cfplan::model::{Polyhedron, PolyhedronData};
 use cfplan::se3::{Frame, Pose, Twist, Wrench};
 use cfplan::server::{Server, ServerConfig};
@@ -36,28 +42,99 @@ fn setpoints() -> Vec<Setpoint> {
         .collect()
 }
 
-#[test]
-fn watchdog_stops_the_arm_when_the_stream_stalls() {
+/// A simulated wall clock: it moves only when the loop waits.
+struct ManualClock(Cell<Instant>);
+
+impl ManualClock {
+    fn new() -> Self {
+        Self(Cell::new(Instant::now()))
+    }
+}
+
+impl Clock for ManualClock {
+    fn now(&self) -> Instant {
+        self.0.get()
+    }
+
+    fn sleep_until(&self, deadline: Instant) {
+        if deadline > self.0.get() {
+            self.0.set(deadline);
+        }
+    }
+}
+
+/// A scripted stream: each event becomes available at its offset from `start` on the clock;
+/// waiting for a later one advances the clock to the wait's end.
+struct Scripted {
+    start: Instant,
+    events: VecDeque<(Duration, StreamEvent)>,
+}
+
+impl Scripted {
+    fn new(clock: &ManualClock, events: impl IntoIterator<Item = (Duration, StreamEvent)>) -> Self {
+        Self {
+            start: clock.now(),
+            events: events.into_iter().collect(),
+        }
+    }
+}
+
+impl EventSource for Scripted {
+    fn next_event(
+        &mut self,
+        until: Instant,
+        clock: &dyn Clock,
+    ) -> Result<StreamEvent, RecvTimeoutError> {
+        match self.events.front() {
+            Some((at, _)) if self.start + *at <= until => {
+                clock.sleep_until(self.start + *at);
+                Ok(self.events.pop_front().unwrap().1)
+            }
+            Some(_) => {
+                clock.sleep_until(until);
+                Err(RecvTimeoutError::Timeout)
+            }
+            None => Err(RecvTimeoutError::Disconnected),
+        }
+    }
+}
+
+fn event(sp: &Setpoint) -> StreamEvent {
+    StreamEvent::Setpoint(Box::new(*sp))
+}
+
+/// The first 50 setpoints at once, the next 70 after a 150 ms stall, then the end; run on the
+/// simulated clock.
+fn stalled_run() -> (
+    cfplan::executor::RunSummary,
+    Vec<cfplan::executor::TelemetryRecord>,
+) {
     let sps = setpoints();
-    let (tx, rx) = mpsc::sync_channel(4096);
-    let feed = sps[..50].to_vec();
-    let rest = sps[50..120].to_vec();
-    std::thread::spawn(move || {
-        for sp in feed {
-            tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
-        }
-        std::thread::sleep(Duration::from_millis(150));
-        for sp in rest {
-            tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
-        }
-        tx.send(StreamEvent::End).unwrap();
-    });
+    let stall = Duration::from_millis(150);
+    let clock = ManualClock::new();
+    let mut source = Scripted::new(
+        &clock,
+        sps[..50]
+            .iter()
+            .map(|sp| (Duration::ZERO, event(sp)))
+            .chain(sps[50..120].iter().map(|sp| (stall, event(sp))))
+            .chain([(stall, StreamEvent::End)]),
+    );
     let mut records = Vec::new();
     let config = ExecutorConfig {
         fast_wait: Duration::from_millis(10),
         ..ExecutorConfig::default()
     };
-    let s = run_loop(&rx, &scene(), &[], &config, &mut |r| records.push(r)).unwrap();
+    let s = run_loop_with(&mut source, &clock, &scene(), &[], &config, &mut |r| {
+        records.push(r)
+    })
+    .unwrap();
+    (s, records)
+}
+
+#[test]
+fn watchdog_stops_the_arm_when_the_stream_stalls() {
+    let (s, records) = stalled_run();
     assert!(s.stopped_ticks >= 5, "stopped ticks {}", s.stopped_ticks);
     // The first two late ticks reuse the last setpoint; from the third on the command is zero.
     let first_stop = records.iter().position(|r| r.stopped).unwrap();
@@ -69,6 +146,71 @@ fn watchdog_stops_the_arm_when_the_stream_stalls() {
     assert!(late.len() >= 3 + 2, "{}", late.len());
     assert!(!late[1].stopped && !late[2].stopped && late[3].stopped);
     assert!(!records.last().unwrap().stopped);
+}
+
+/// On the simulated clock a stall is a number of waits, not a race with a thread: 150 ms of
+/// 10 ms waits are 15 late ticks, of which the watchdog lets 2 through.
+#[test]
+fn a_stall_on_the_simulated_clock_gives_the_same_ticks_every_time() {
+    let (a, ra) = stalled_run();
+    let (b, rb) = stalled_run();
+    assert_eq!(ra, rb);
+    assert_eq!(a.stopped_ticks, b.stopped_ticks);
+    assert_eq!(a.stopped_ticks, 15 - 2);
+}
+
+/// A connected stream that stops sending aborts the run after `stream_timeout` (30 s of wall
+/// clock by default; simulated here, so the test takes no time).
+#[test]
+fn a_stream_that_stops_sending_aborts_after_the_stream_timeout() {
+    let sps = setpoints();
+    let clock = ManualClock::new();
+    let mut source = Scripted::new(
+        &clock,
+        sps[..20]
+            .iter()
+            .map(|sp| (Duration::ZERO, event(sp)))
+            .chain([(Duration::from_secs(3600), StreamEvent::End)]),
+    );
+    let config = ExecutorConfig::default();
+    let start = clock.now();
+    let err = run_loop_with(&mut source, &clock, &scene(), &[], &config, &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(&err, ExecError::Stream(m) if m.contains("no setpoint after 19")),
+        "{err}"
+    );
+    let waited = clock.now() - start;
+    assert!(
+        waited > config.stream_timeout && waited < config.stream_timeout + Duration::from_secs(1),
+        "{waited:?}"
+    );
+}
+
+/// In real time the loop keeps the tick schedule: on the simulated clock the run's wall time is
+/// its ticks times the period, exactly.
+#[test]
+fn realtime_mode_sleeps_to_each_tick_deadline() {
+    let sps = setpoints();
+    let clock = ManualClock::new();
+    let mut source = Scripted::new(
+        &clock,
+        sps[..100]
+            .iter()
+            .map(|sp| (Duration::ZERO, event(sp)))
+            .chain([(Duration::ZERO, StreamEvent::End)]),
+    );
+    let config = ExecutorConfig {
+        realtime: true,
+        ..ExecutorConfig::default()
+    };
+    let s = run_loop_with(&mut source, &clock, &scene(), &[], &config, &mut |_| {}).unwrap();
+    assert!(s.ticks >= 99, "{}", s.ticks);
+    assert!(
+        (s.wall_time - s.ticks as f64 / config.rate_hz).abs() < 1e-9,
+        "{} s for {} ticks",
+        s.wall_time,
+        s.ticks
+    );
 }
 
 #[test]

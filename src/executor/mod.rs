@@ -5,23 +5,37 @@
 //!
 //! - [`client`]: the HTTP side (the NDJSON stream follower with resume, telemetry batches,
 //!   execution records);
-//! - [`run`]: the control loop, with the [`watchdog`], the wrench limit and guarded
-//!   transitions;
+//! - [`run`]: the control loop, in three parts: the stream cursor (`cursor`), the holds
+//!   (`holds`: guarded transitions, the end-of-CF hold) and the per-tick step (`step`), with
+//!   the [`watchdog`] and the wrench limit; [`config`]: its settings and errors; [`source`]: the
+//!   event source and the clock it waits on; [`settle`]: when a wrench error has settled;
+//!   [`planned`]: the planned CFs;
 //! - [`telemetry`]: the per-tick record; [`report`]: the run summary (Table 1-like);
 //!   [`plots`]: SVG plots like the paper's Figs 10–12;
 //! - [`workspace`]: where the simulated robot stands (centred on the planned path).
 
 pub mod client;
+pub mod config;
+mod cursor;
+mod holds;
+pub mod planned;
 pub mod plots;
 pub mod report;
 pub mod run;
+pub mod settle;
+pub mod source;
+mod step;
 pub mod telemetry;
 pub mod watchdog;
 pub mod workspace;
 
 pub use client::{Client, ClientError, execute};
+pub use config::{ExecError, ExecutorConfig};
+pub use planned::PlannedCf;
 pub use report::{CfReport, RunSummary};
-pub use run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
+pub use run::{run_loop, run_loop_with};
+pub use settle::{SETTLED_DWELL, SettleTracker};
+pub use source::{Clock, EventSource, StreamEvent, WallClock};
 pub use telemetry::TelemetryRecord;
 pub use watchdog::Watchdog;
 pub use workspace::workspace_centre;

@@ -6,7 +6,8 @@ use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
-use super::run::{PlannedCf, SETTLED_DWELL};
+use super::planned::PlannedCf;
+use super::settle::{SettleTracker, force_norm};
 use super::telemetry::TelemetryRecord;
 
 /// One planned CF of a run.
@@ -91,9 +92,9 @@ struct Acc {
     entered: Option<f64>,
     /// When the transient ended (see [`ReportBuilder::record`]).
     settled_at: Option<f64>,
-    /// The current run of ticks under the tolerance: its sums and its start.
+    /// The current run of ticks under the tolerance: its sums, and since when.
     run: (f64, f64, u64),
-    run_since: Option<f64>,
+    dwell: SettleTracker,
     /// The end of the last guarded hold that was still waiting for its contact.
     quiet_since: f64,
     achieved: BTreeMap<String, u64>,
@@ -165,8 +166,7 @@ impl ReportBuilder {
         self.stopped += u64::from(r.stopped);
         self.guarded += u64::from(r.guarded);
         self.max_pen = self.max_pen.max(r.penetration);
-        let f = r.wrench[..3].iter().map(|x| x * x).sum::<f64>().sqrt();
-        self.max_force = self.max_force.max(f);
+        self.max_force = self.max_force.max(force_norm(&r.wrench));
         if let Some(a) = &r.achieved_cf {
             match &mut self.candidate {
                 Some((c, dwelt, since)) if c == a => {
@@ -203,12 +203,13 @@ impl ReportBuilder {
         }
         let start = acc.quiet_since.max(entered);
         if acc.settled_at.is_none() {
-            if ef.sqrt() < tolerance {
+            let under = ef.sqrt() < tolerance;
+            acc.dwell.observe(r.t, under);
+            if under {
                 acc.run.0 += ef;
                 acc.run.1 += et;
                 acc.run.2 += 1;
-                let since = *acc.run_since.get_or_insert(r.t);
-                if r.t - since >= SETTLED_DWELL - 0.5 * dt || r.t - start >= settle {
+                if acc.dwell.settled(r.t) || r.t - start >= settle {
                     acc.settled_at = Some(r.t);
                     acc.sf_s += acc.run.0;
                     acc.st_s += acc.run.1;
@@ -216,7 +217,6 @@ impl ReportBuilder {
                 }
             } else {
                 acc.run = (0.0, 0.0, 0);
-                acc.run_since = None;
                 if r.t - start >= settle {
                     acc.settled_at = Some(r.t);
                     acc.sf_s += ef;

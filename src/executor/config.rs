@@ -1,0 +1,101 @@
+//! [`ExecutorConfig`]: how the executor runs; [`ExecError`]: why a run stopped early.
+
+use std::time::Duration;
+
+use crate::control::ControllerGains;
+use crate::sim::SimConfig;
+
+/// How the executor runs.
+#[derive(Debug, Clone)]
+pub struct ExecutorConfig {
+    /// Control rate (Hz); default 100 (the paper's). `None` in the CLI means the task's rate.
+    pub rate_hz: f64,
+    /// Hold the rate in wall-clock time (sleep to each tick's deadline); otherwise as fast as
+    /// possible.
+    pub realtime: bool,
+    /// Largest measured contact force (N) before the run is aborted. Default 500.
+    pub wrench_limit: f64,
+    /// Late ticks tolerated before the watchdog stops the arm. Default 2.
+    pub watchdog_ticks: u32,
+    /// In fast mode, how long a tick waits for its setpoint before it counts as late.
+    /// Default 10 ms.
+    pub fast_wait: Duration,
+    /// Longest (simulated) hold of a guarded transition (s). Default 3.
+    pub guard_timeout: f64,
+    /// Run CF recognition every n-th tick (and every tick while a guard holds). Default 1:
+    /// every tick.
+    pub recognise_every: u64,
+    /// Longest wait for the stream's first setpoint, for a lost stream to come back, and for a
+    /// connected stream that has stopped sending (wall clock); then the run is aborted.
+    pub stream_timeout: Duration,
+    /// The simulated world, with the mount's stiffness `K_c`.
+    pub sim: SimConfig,
+    /// The controller's gains. Its `C_c = K_c⁻¹` is not among them: the executor takes `K_c`
+    /// from the simulated mount ([`SimConfig::mount_stiffness`]), so the two cannot disagree.
+    pub gains: ControllerGains,
+    /// Time after a CF is entered that is left out of its "settled" RMS figures (s). Default 1.
+    pub settle_time: f64,
+    /// Hold the last setpoint of each contact formation ([`Setpoint::held`](crate::task_generator::Setpoint::held)) until the wrench
+    /// error in W has settled below [`settle_tolerance`](Self::settle_tolerance), for at most
+    /// this long (s of simulated time), before moving on to the next CF; 0 disables it.
+    /// Default 2: with the paper's `K_w = 3 s⁻¹` the wrench loop needs about a second to
+    /// settle, and a planner may cross a CF in a few ticks.
+    pub cf_end_hold: f64,
+    /// The wrench error (N, force part projected in W) below which a CF counts as settled.
+    /// Default 1 N.
+    pub settle_tolerance: f64,
+}
+
+impl Default for ExecutorConfig {
+    fn default() -> Self {
+        Self {
+            rate_hz: 100.0,
+            realtime: false,
+            wrench_limit: 500.0,
+            watchdog_ticks: 2,
+            fast_wait: Duration::from_millis(10),
+            guard_timeout: 3.0,
+            recognise_every: 1,
+            stream_timeout: Duration::from_secs(30),
+            sim: SimConfig::default(),
+            gains: ControllerGains::default(),
+            settle_time: 1.0,
+            cf_end_hold: 2.0,
+            settle_tolerance: 1.0,
+        }
+    }
+}
+
+/// Why a run stopped early.
+#[derive(Debug, thiserror::Error)]
+pub enum ExecError {
+    /// The measured force exceeded the limit.
+    #[error(
+        "wrench limit: measured force {force:.1} N exceeds the limit of {limit:.1} N at t = {t:.3} s (setpoint {seq}); the arm was stopped"
+    )]
+    WrenchLimit {
+        /// |f| measured (N).
+        force: f64,
+        /// The limit (N).
+        limit: f64,
+        /// Simulated time (s).
+        t: f64,
+        /// Setpoint sequence number.
+        seq: u64,
+    },
+    /// The setpoint stream failed for good.
+    #[error("setpoint stream: {0}; the arm was stopped")]
+    Stream(String),
+    /// The controller refused a tick.
+    #[error("controller: {0}")]
+    Control(#[from] crate::control::ControlError),
+    /// The simulation refused a tick.
+    #[error("simulation: {0}")]
+    Sim(#[from] crate::sim::SimError),
+    /// The scene could not classify a pose.
+    #[error("CF recognition: {0}")]
+    Scene(#[from] crate::contact::SceneError),
+    /// Bad configuration.
+    #[error("configuration: {0}")]
+    Config(String),
+}

@@ -1,0 +1,147 @@
+//! [`Plant`]: the per-tick step of the control loop — the hybrid controller on the last
+//! measurement, one simulation step with the commanded twist, the wrench limit, CF recognition
+//! and the tick's [`TelemetryRecord`]. It does no I/O and reads no clock: what the stream
+//! decided for the tick comes in as a [`TickInput`].
+
+use nalgebra::Point3;
+
+use super::config::{ExecError, ExecutorConfig};
+use super::planned::PlannedCf;
+use super::telemetry::{TelemetryRecord, arr};
+use crate::contact::{ContactScene, classify};
+use crate::control::HybridController;
+use crate::se3::{Frame, Twist};
+use crate::sim::{SimOutput, SimWorld};
+use crate::task_generator::Setpoint;
+
+/// What the stream side decided for one tick.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TickInput<'a> {
+    /// Tick number, 0-based.
+    pub tick: u64,
+    /// The setpoint in use (its sequence number, CF and subspaces go into the record).
+    pub current: &'a Setpoint,
+    /// What the controller tracks this tick: `current` at the stream clock, or held.
+    pub setpoint: Setpoint,
+    /// Whether a hold holds the setpoint.
+    pub held: bool,
+    /// Whether the arm is commanded zero twist (watchdog, lost connection).
+    pub stopped: bool,
+    /// Whether the stream is connected.
+    pub connected: bool,
+}
+
+/// The controller and the simulated world it drives.
+#[derive(Debug)]
+pub(crate) struct Plant<'a> {
+    scene: &'a ContactScene,
+    planned: &'a [PlannedCf],
+    controller: HybridController,
+    world: SimWorld,
+    meas: SimOutput,
+    dt: f64,
+    wrench_limit: f64,
+    recognise_every: u64,
+}
+
+impl<'a> Plant<'a> {
+    /// The world of `config.sim` with the object at `first`'s pose, one still tick of `dt` (s)
+    /// run, and a controller with `config.gains` working through the simulated mount's `K_c`.
+    pub(crate) fn new(
+        scene: &'a ContactScene,
+        planned: &'a [PlannedCf],
+        config: &ExecutorConfig,
+        first: &Setpoint,
+        dt: f64,
+    ) -> Result<Self, ExecError> {
+        let mut world =
+            SimWorld::with_object_at(scene.moving(), scene.fixed(), first.pose, &config.sim)?;
+        let controller = HybridController::new(config.gains, world.mount().stiffness())
+            .map_err(|e| ExecError::Config(e.to_string()))?;
+        let meas = world.step(&Twist::zero(Frame::Environment, Point3::origin()), dt)?;
+        Ok(Self {
+            scene,
+            planned,
+            controller,
+            world,
+            meas,
+            dt,
+            wrench_limit: config.wrench_limit,
+            recognise_every: config.recognise_every.max(1),
+        })
+    }
+
+    /// Simulated time (s) of the last measurement.
+    pub(crate) fn time(&self) -> f64 {
+        self.meas.time
+    }
+
+    /// One tick: control on the last measurement, one simulation step, the wrench limit (the
+    /// arm is stopped and the run aborted above it), recognition (every tick while held,
+    /// otherwise every `recognise_every`-th), and the record.
+    pub(crate) fn step(&mut self, input: TickInput<'_>) -> Result<TelemetryRecord, ExecError> {
+        let TickInput {
+            tick,
+            current,
+            setpoint,
+            held,
+            stopped,
+            connected,
+        } = input;
+        let out = self.controller.step(
+            &setpoint,
+            &self.meas.measured_pose,
+            &self.meas.measured_wrench,
+        )?;
+        let zero = Twist::zero(Frame::Environment, out.twist.ref_point);
+        let command = if stopped { zero } else { out.twist };
+        let meas = self.world.step(&command, self.dt)?;
+        self.meas = meas;
+
+        let force = meas.measured_wrench.force.norm();
+        if force > self.wrench_limit {
+            let _ = self.world.step(&zero, self.dt);
+            return Err(ExecError::WrenchLimit {
+                force,
+                limit: self.wrench_limit,
+                t: meas.time,
+                seq: current.seq,
+            });
+        }
+
+        let (achieved, matches) = if held || tick.is_multiple_of(self.recognise_every) {
+            let c = classify(self.scene, &meas.measured_pose)?;
+            let m = self.planned.get(current.cf_index).map(|p| p.matches(&c.cf));
+            (Some(c.cf.label(self.scene.moving(), self.scene.fixed())), m)
+        } else {
+            (None, None)
+        };
+
+        let r = current.subspaces.ref_point;
+        let w_d = current.wrench.reduced_to(r).to_vector();
+        let e_w = out.wrench_error_in_w.reduced_to(r).to_vector();
+        Ok(TelemetryRecord {
+            tick,
+            seq: current.seq,
+            t: meas.time,
+            setpoint_t: setpoint.time,
+            planned_cf: current.cf_index,
+            achieved_cf: achieved,
+            achieved_matches: matches,
+            pose: meas.measured_pose,
+            twist: arr(&meas.measured_twist.reduced_to(r).to_vector()),
+            wrench: arr(&meas.measured_wrench.reduced_to(r).to_vector()),
+            desired_wrench: arr(&w_d),
+            wrench_in_w: arr(&(w_d - e_w)),
+            wrench_error_in_w: arr(&e_w),
+            desired_twist: arr(&setpoint.twist.reduced_to(r).to_vector()),
+            pose_error: arr(&out.pose_error.to_vector()),
+            command: arr(&command.to_vector()),
+            penetration: meas.penetration,
+            contact_count: meas.contact_count,
+            stopped,
+            guarded: held,
+            connected,
+        })
+    }
+}
