@@ -148,15 +148,16 @@ fn watchdog_stops_the_arm_when_the_stream_stalls() {
     assert!(!records.last().unwrap().stopped);
 }
 
-/// On the simulated clock a stall is a number of waits, not a race with a thread: 150 ms of
-/// 10 ms waits are 15 late ticks, of which the watchdog lets 2 through.
+/// On the simulated clock a stall is a number of waits, not a race with a thread: in 150 ms of
+/// 10 ms waits, 14 time out (the 15th ends as the setpoints arrive) and are late ticks, of
+/// which the watchdog lets 2 through.
 #[test]
 fn a_stall_on_the_simulated_clock_gives_the_same_ticks_every_time() {
     let (a, ra) = stalled_run();
     let (b, rb) = stalled_run();
     assert_eq!(ra, rb);
     assert_eq!(a.stopped_ticks, b.stopped_ticks);
-    assert_eq!(a.stopped_ticks, 15 - 2);
+    assert_eq!(a.stopped_ticks, 14 - 2);
 }
 
 /// A connected stream that stops sending aborts the run after `stream_timeout` (30 s of wall

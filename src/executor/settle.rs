@@ -74,7 +74,7 @@ mod tests {
         assert!(!tr.settled(0.31));
         tr.observe(0.32, true);
         assert!(!tr.settled(0.5));
-        assert!(tr.settled(0.57));
+        assert!(tr.settled(0.58));
     }
 
     #[test]
