@@ -57,17 +57,31 @@ fn cf_stretches(records: &[TelemetryRecord]) -> Vec<(f64, usize)> {
     out
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What both panels of a figure plot: the records, the series and its overlay, the time range
+/// and the planned CF stretches.
+#[derive(Clone, Copy)]
+struct PanelData<'a> {
+    records: &'a [TelemetryRecord],
+    series: Series<'a>,
+    overlay: Option<Series<'a>>,
+    span: (f64, f64),
+    stretches: &'a [(f64, usize)],
+}
+
+/// Draws panel `half` (0: components 0–2, 1: components 3–5) of `fig` into `area`.
 fn panel(
     area: &DrawingArea<SVGBackend<'_>, Shift>,
-    records: &[TelemetryRecord],
-    series: Series<'_>,
-    overlay: Option<Series<'_>>,
+    data: PanelData<'_>,
     fig: &Figure<'_>,
     half: usize,
-    (t0, t1): (f64, f64),
-    stretches: &[(f64, usize)],
 ) -> Result<(), Box<dyn std::error::Error>> {
+    let PanelData {
+        records,
+        series,
+        overlay,
+        span: (t0, t1),
+        stretches,
+    } = data;
     let comps = 3 * half..3 * half + 3;
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
@@ -167,21 +181,19 @@ fn plot(
     let t0 = records.first().map_or(0.0, |r| r.t);
     let t1 = records.last().map_or(1.0, |r| r.t).max(t0 + 1e-6);
     let stretches = cf_stretches(records);
+    let data = PanelData {
+        records,
+        series,
+        overlay,
+        span: (t0, t1),
+        stretches: &stretches,
+    };
     let root = SVGBackend::new(path, (1000, 800)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(fig.title, (FONT, 27))?;
     let panels = root.split_evenly((2, 1));
     for (half, area) in panels.iter().enumerate() {
-        panel(
-            area,
-            records,
-            series,
-            overlay,
-            fig,
-            half,
-            (t0, t1),
-            &stretches,
-        )?;
+        panel(area, data, fig, half)?;
     }
     root.present()?;
     Ok(())
