@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::ContactOracle;
 use super::relaxation::candidates;
-use super::witness::{SearchOptions, Transition, find_witness, relax_into};
+use super::witness::{RelaxFrom, SearchOptions, Transition, find_witness, relax_into};
 use crate::contact::{Constraints, ContactFormation, ElementaryContact};
 use crate::se3::Pose;
 
@@ -286,11 +286,14 @@ pub fn generate(
             };
             let mut rng = ChaCha8Rng::seed_from_u64(mix(options.seed, n.index() as u64, k as u64));
             let mut others: Vec<Transition> = Vec::new();
+            let from = RelaxFrom {
+                cf: &cf,
+                pose: &witness,
+                ecs: &ecs,
+            };
             let found = relax_into(
                 oracle,
-                &cf,
-                &witness,
-                &ecs,
+                from,
                 target,
                 &mut rng,
                 &search,

@@ -66,26 +66,39 @@ impl Default for SearchOptions {
     }
 }
 
-/// Looks for a motion from `start` (a pose of `from`) into `target`, a relaxation of `from`.
-/// `ecs` are the elementary contacts of `from` at `start` (they decide which motions open
-/// which contacts; may be empty).
+/// Where a relaxation starts: a CF, a pose of it, and its elementary contacts there.
+#[derive(Debug, Clone, Copy)]
+pub struct RelaxFrom<'a> {
+    /// The CF relaxed.
+    pub cf: &'a ContactFormation,
+    /// A pose of `cf` (its witness).
+    pub pose: &'a Pose,
+    /// The elementary contacts of `cf` at `pose` (they decide which motions open which
+    /// contacts; may be empty).
+    pub ecs: &'a [ElementaryContact],
+}
+
+/// Looks for a motion from `from.pose` (a pose of `from.cf`) into `target`, a relaxation of
+/// `from.cf`.
 ///
 /// Returns the transition into `target` if one is found. Transitions into *other* CFs met on
 /// the way (a pose that is neither `from` nor `target` but a valid CF) are pushed onto `others`
 /// — they are real adjacencies too — unless `known` says that adjacency is already established
 /// (such a landing is then not followed up: no penetration test, no evidence).
-#[allow(clippy::too_many_arguments)]
 pub fn relax_into(
     oracle: &dyn ContactOracle,
-    from: &ContactFormation,
-    start: &Pose,
-    ecs: &[ElementaryContact],
+    from: RelaxFrom<'_>,
     target: &ContactFormation,
     rng: &mut ChaCha8Rng,
     options: &SearchOptions,
     known: &dyn Fn(&ContactFormation) -> bool,
     others: &mut Vec<Transition>,
 ) -> Option<Transition> {
+    let RelaxFrom {
+        cf: from,
+        pose: start,
+        ecs,
+    } = from;
     let (moving, fixed) = (oracle.moving(), oracle.fixed());
     let length = oracle.length();
     let child = Constraints::new(target, moving, fixed).ok()?;
@@ -148,16 +161,14 @@ pub fn relax_into(
             };
             let along = constraints.as_ref().unwrap_or(&child);
             let end = constraints.is_none().then_some(p.pose);
-            let Some(evidence) = evidence(
-                oracle,
-                from,
-                &reached,
+            let motion = Motion {
                 start,
-                &delta,
+                delta: &delta,
                 along,
                 end,
-                options.evidence_steps,
-            ) else {
+            };
+            let Some(evidence) = evidence(oracle, from, &reached, &motion, options.evidence_steps)
+            else {
                 continue;
             };
             let t = Transition {
@@ -174,20 +185,31 @@ pub fn relax_into(
     None
 }
 
-/// The poses `start ⊕ (k/n)·delta`, projected onto `along`, for k = 0..=n, if each is classified
-/// as `from` or `to` (and the last as `to`). `end`, when given, is the last pose, already
-/// known to be `to`'s (the projection of `start ⊕ delta` onto `along`).
-#[allow(clippy::too_many_arguments)]
+/// A motion of the evidence: `start ⊕ s·delta` for `s` in `[0, 1]`, projected onto `along`;
+/// `end`, when given, is its last pose, already known.
+struct Motion<'a> {
+    start: &'a Pose,
+    delta: &'a Vector6,
+    along: &'a Constraints,
+    end: Option<Pose>,
+}
+
+/// The poses `start ⊕ (k/n)·delta` of `motion`, projected onto `along`, for k = 0..=n, if each
+/// is classified as `from` or `to` (and the last as `to`). `end`, when given, is the last pose,
+/// already known to be `to`'s (the projection of `start ⊕ delta` onto `along`).
 fn evidence(
     oracle: &dyn ContactOracle,
     from: &ContactFormation,
     to: &ContactFormation,
-    start: &Pose,
-    delta: &Vector6,
-    along: &Constraints,
-    end: Option<Pose>,
+    motion: &Motion<'_>,
     steps: usize,
 ) -> Option<Vec<Pose>> {
+    let &Motion {
+        start,
+        delta,
+        along,
+        end,
+    } = motion;
     let n = steps + 1;
     let mut poses = vec![*start];
     for k in 1..=n {
