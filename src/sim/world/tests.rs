@@ -11,6 +11,16 @@ fn model(name: &str) -> Polyhedron {
     .unwrap()
 }
 
+/// The 0.25 m cube at `x0` in the environment `env`, with `config`.
+fn cube_in_with(env: &str, x0: Pose, config: &SimConfig) -> SimWorld {
+    SimWorld::with_object_at(&model("cube_0.25"), &model(env), x0, config).unwrap()
+}
+
+/// The 0.25 m cube at `x0` in the environment `env`, with the default configuration.
+fn cube_in(env: &str, x0: Pose) -> SimWorld {
+    cube_in_with(env, x0, &SimConfig::default())
+}
+
 fn at(x: f64, y: f64, z: f64) -> Pose {
     Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
 }
@@ -31,13 +41,7 @@ fn run(world: &mut SimWorld, command: &Twist, ticks: usize) -> SimOutput {
 #[test]
 fn the_start_pose_is_where_it_was_asked_and_the_base_is_upright() {
     let x0 = at(0.3, 0.2, 0.4);
-    let w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("corner"),
-        x0,
-        &SimConfig::default(),
-    )
-    .unwrap();
+    let w = cube_in("corner", x0);
     let n = w.nominal_pose();
     assert!((n.translation.vector - x0.translation.vector).norm() < 1e-12);
     assert!(n.rotation.angle_to(&x0.rotation) < 1e-12);
@@ -55,7 +59,7 @@ fn a_workspace_centre_places_the_base_for_it_and_the_arm_reaches_the_start_pose(
         workspace_centre: Some(centre),
         ..SimConfig::default()
     };
-    let w = SimWorld::with_object_at(&model("cube_0.25"), &model("corner"), x0, &config).unwrap();
+    let w = cube_in_with("corner", x0, &config);
     // The object is where it was asked, unloaded …
     let n = w.nominal_pose();
     assert!((n.translation.vector - x0.translation.vector).norm() < 1e-9);
@@ -83,13 +87,7 @@ fn a_workspace_centre_places_the_base_for_it_and_the_arm_reaches_the_start_pose(
 
 #[test]
 fn cube_lowered_onto_the_table_rests_with_50_newton_up_then_releases() {
-    let mut w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("table"),
-        at(0.0, 0.0, 0.126),
-        &SimConfig::default(),
-    )
-    .unwrap();
+    let mut w = cube_in("table", at(0.0, 0.0, 0.126));
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
         let o = w.step(&twist(-Vector3::z() * 0.01), 1e-3).unwrap();
@@ -118,13 +116,7 @@ fn cube_lowered_onto_the_table_rests_with_50_newton_up_then_releases() {
 #[test]
 fn cube_pushed_into_the_corner_gets_three_face_contacts() {
     let c = 0.125;
-    let mut w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("corner"),
-        at(c + 1e-3, c + 1e-3, c + 1e-3),
-        &SimConfig::default(),
-    )
-    .unwrap();
+    let mut w = cube_in("corner", at(c + 1e-3, c + 1e-3, c + 1e-3));
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
         let o = w.step(&twist(-Vector3::repeat(0.01)), 1e-3).unwrap();
@@ -160,13 +152,7 @@ fn lowering_a_tilted_cube_loads_its_lowest_edge() {
     let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), theta);
     let h = 0.125 * (theta.sin() + theta.cos());
     let x0 = Pose::from_parts(Translation3::new(0.0, 0.0, h + 1e-3), rot);
-    let mut w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("table"),
-        x0,
-        &SimConfig::default(),
-    )
-    .unwrap();
+    let mut w = cube_in("table", x0);
     let mut worst: f64 = 0.0;
     for _ in 0..200 {
         worst = worst.max(
@@ -198,13 +184,7 @@ fn mount_damping_adds_d_times_the_compression_rate() {
         mount_damping: k * 5e-3, // 5 ms damping time constant
         ..SimConfig::default()
     };
-    let mut w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("table"),
-        at(0.0, 0.0, 0.126),
-        &config,
-    )
-    .unwrap();
+    let mut w = cube_in_with("table", at(0.0, 0.0, 0.126), &config);
     let o = run(&mut w, &twist(-Vector3::z() * 0.01), 200);
     // 1 mm compressed at 1 cm/s: K·1 mm + D·v = 50 N + 2.5 N.
     assert!(
@@ -237,13 +217,7 @@ fn mount_damping_adds_d_times_the_compression_rate() {
 fn a_fast_tick_is_sub_stepped_and_does_not_jump_the_contact() {
     // 8 mm above the table (beyond the 5 mm candidate margin), then one 40 Hz tick fast
     // enough to end below the table top.
-    let mut w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("table"),
-        at(0.0, 0.0, 0.133),
-        &SimConfig::default(),
-    )
-    .unwrap();
+    let mut w = cube_in("table", at(0.0, 0.0, 0.133));
     let o = w.step(&twist(-Vector3::z() * 1.0), 2.5e-2).unwrap();
     let below = 0.125 - o.nominal_pose.translation.z;
     assert!(
@@ -257,13 +231,7 @@ fn a_fast_tick_is_sub_stepped_and_does_not_jump_the_contact() {
 
 #[test]
 fn the_measured_twist_follows_a_free_motion() {
-    let mut w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("corner"),
-        at(0.3, 0.3, 0.3),
-        &SimConfig::default(),
-    )
-    .unwrap();
+    let mut w = cube_in("corner", at(0.3, 0.3, 0.3));
     let c = Twist::new(
         Vector3::new(0.01, -0.005, 0.002),
         Vector3::new(0.0, 0.0, 0.05),
@@ -298,13 +266,7 @@ fn noisy_runs_are_deterministic_for_a_seed() {
     let go = |seed: u64| {
         let mut cfg = config;
         cfg.sensor.seed = seed;
-        let mut w = SimWorld::with_object_at(
-            &model("cube_0.25"),
-            &model("table"),
-            at(0.0, 0.0, 0.1255),
-            &cfg,
-        )
-        .unwrap();
+        let mut w = cube_in_with("table", at(0.0, 0.0, 0.1255), &cfg);
         (0..300)
             .map(|_| w.step(&twist(-Vector3::z() * 0.01), 1e-3).unwrap())
             .collect::<Vec<_>>()
@@ -316,13 +278,7 @@ fn noisy_runs_are_deterministic_for_a_seed() {
 
 #[test]
 fn bad_inputs_are_refused_and_leave_the_world_unchanged() {
-    let mut w = SimWorld::with_object_at(
-        &model("cube_0.25"),
-        &model("table"),
-        at(0.0, 0.0, 0.2),
-        &SimConfig::default(),
-    )
-    .unwrap();
+    let mut w = cube_in("table", at(0.0, 0.0, 0.2));
     let before = *w.object_pose();
     assert!(matches!(
         w.step(&twist(Vector3::zeros()), 0.0),
