@@ -46,8 +46,9 @@ pub struct CfReport {
 }
 
 /// How long (s, simulated) a CF must be recognised without interruption, from its first to its
-/// latest recognition, to enter [`RunSummary::achieved_sequence`]. Recognition runs every 10th
-/// tick (every tick while a guard holds), so at 100 Hz this is two recognitions in a row.
+/// latest recognition, to enter [`RunSummary::achieved_sequence`]. Recognition runs every tick by
+/// default ([`ExecutorConfig::recognise_every`](super::ExecutorConfig::recognise_every)), so at
+/// 100 Hz this is six recognitions in a row.
 pub const MIN_CF_DWELL: f64 = 0.05;
 
 /// The whole run.
