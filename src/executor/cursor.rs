@@ -243,3 +243,101 @@ impl StreamCursor {
         self.current.at(self.clock.min(valid_until))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::executor::WallClock;
+    use crate::se3::{Frame, Pose, Twist, Wrench};
+    use crate::task_generator::Subspaces;
+    use nalgebra::Point3;
+    use std::collections::VecDeque;
+
+    /// Events already queued; then the end of the stream.
+    struct Queue(VecDeque<StreamEvent>);
+
+    impl EventSource for Queue {
+        fn next_event(
+            &mut self,
+            _until: Instant,
+            _clock: &dyn Clock,
+        ) -> Result<StreamEvent, RecvTimeoutError> {
+            self.0.pop_front().ok_or(RecvTimeoutError::Disconnected)
+        }
+    }
+
+    fn sp(seq: u64, time: f64, segment: usize) -> Setpoint {
+        let r = Point3::origin();
+        Setpoint {
+            seq,
+            time,
+            segment,
+            cf_index: segment,
+            pose: Pose::identity(),
+            twist: Twist::zero(Frame::Environment, r),
+            wrench: Wrench::zero(Frame::Environment, r),
+            subspaces: Subspaces::free(Frame::Environment, r),
+        }
+    }
+
+    /// Runs ticks of `dt` over `setpoints` (all queued); returns per tick the sequence number in
+    /// use and whether the tick was fresh, until the stream is finished.
+    fn ticks(setpoints: Vec<Setpoint>, dt: f64) -> Vec<(u64, bool)> {
+        let clock = WallClock;
+        let mut events: VecDeque<StreamEvent> = setpoints
+            .into_iter()
+            .map(|s| StreamEvent::Setpoint(Box::new(s)))
+            .collect();
+        let StreamEvent::Setpoint(first) = events.pop_front().unwrap() else {
+            unreachable!()
+        };
+        let mut source = Queue(events);
+        let mut c = StreamCursor::new(*first, dt);
+        let mut out = Vec::new();
+        for _ in 0..100 {
+            let offer = c
+                .poll(&mut source, &clock, clock.now(), Duration::from_secs(1))
+                .unwrap();
+            let a = c
+                .advance(&offer, false, &mut source, &clock, &mut |_| {})
+                .unwrap();
+            if c.finished(&offer, false, &a) {
+                return out;
+            }
+            out.push((c.current().seq, a.fresh));
+        }
+        panic!("the stream did not finish: {out:?}");
+    }
+
+    #[test]
+    fn a_slower_control_rate_takes_every_setpoint_due_in_a_tick() {
+        // A 100 Hz stream at 50 Hz: two setpoints per tick.
+        let sps = (0..7).map(|k| sp(k, k as f64 * 0.01, 0)).collect();
+        let t = ticks(sps, 0.02);
+        assert_eq!(t, vec![(2, true), (4, true), (6, true)]);
+    }
+
+    #[test]
+    fn a_setpoint_that_starts_a_segment_is_taken_first_in_its_tick() {
+        // The 2nd setpoint starts segment 1: the first tick stops before it.
+        let sps = vec![
+            sp(0, 0.0, 0),
+            sp(1, 0.01, 0),
+            sp(2, 0.02, 1),
+            sp(3, 0.03, 1),
+        ];
+        let t = ticks(sps, 0.02);
+        assert_eq!(t[0], (1, true));
+        assert_eq!(t[1].0, 3);
+    }
+
+    #[test]
+    fn a_faster_control_rate_carries_a_setpoint_over_several_ticks() {
+        // A 100 Hz stream at 400 Hz: each setpoint is used for four ticks.
+        let sps = (0..3).map(|k| sp(k, k as f64 * 0.01, 0)).collect();
+        let t = ticks(sps, 0.0025);
+        let seqs: Vec<u64> = t.iter().map(|(s, _)| *s).collect();
+        assert_eq!(seqs, vec![0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2]);
+        assert!(t.iter().all(|(_, fresh)| *fresh));
+    }
+}
