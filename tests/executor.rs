@@ -1,6 +1,7 @@
 //! The executor: watchdog on a stalling stream and the stream timeout (on a simulated clock),
-//! the wrench limit, resume after a dropped
-//! connection, the closed loop of the controller and the simulated plant, and an end-to-end run of the demonstration fixture against the real server.
+//! the wrench limit, resume after a dropped connection, the closed loop of the controller and
+//! the simulated plant, and an end-to-end run of the demonstration fixture against the real
+//! server.
 
 use std::cell::Cell;
 use std::collections::VecDeque;

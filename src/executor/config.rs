@@ -35,9 +35,11 @@ pub struct ExecutorConfig {
     pub gains: ControllerGains,
     /// Time after a CF is entered that is left out of its "settled" RMS figures (s). Default 1.
     pub settle_time: f64,
-    /// Hold the last setpoint of each contact formation ([`Setpoint::held`](crate::task_generator::Setpoint::held)) until the wrench
-    /// error in W has settled below [`settle_tolerance`](Self::settle_tolerance), for at most
-    /// this long (s of simulated time), before moving on to the next CF; 0 disables it.
+    /// Hold the last setpoint of each contact formation
+    /// ([`Setpoint::held`](crate::task_generator::Setpoint::held)) until the wrench error in W
+    /// has settled below [`settle_tolerance`](Self::settle_tolerance) (see
+    /// [`super::settle`]), for at most this long (s of simulated time), before moving on to
+    /// the next CF; 0 disables it.
     /// Default 2: with the paper's `K_w = 3 s⁻¹` the wrench loop needs about a second to
     /// settle, and a planner may cross a CF in a few ticks.
     pub cf_end_hold: f64,

@@ -1,4 +1,4 @@
-//! [`StreamCursor`]: where the control loop is in the setpoint stream.
+//! `StreamCursor`: where the control loop is in the setpoint stream.
 //!
 //! The cursor holds the setpoint in use (`current`), at most one received setpoint ahead of it
 //! (the lookahead), the state of the connection as the follower's events report it, and the

@@ -1,4 +1,4 @@
-//! [`Holds`]: when the control loop holds the last setpoint ([`Setpoint::held`]: its pose and
+//! `Holds`: when the control loop holds the last setpoint ([`Setpoint::held`]: its pose and
 //! wrench, zero desired twist; the stream clock does not advance) instead of moving on.
 //!
 //! - **Guarded transition** (DESIGN §12): when the stream enters a CF with more wrench

@@ -5,8 +5,8 @@
 //!
 //! - [`client`]: the HTTP side (the NDJSON stream follower with resume, telemetry batches,
 //!   execution records);
-//! - [`run`]: the control loop, in three parts: the stream cursor (`cursor`), the holds
-//!   (`holds`: guarded transitions, the end-of-CF hold) and the per-tick step (`step`), with
+//! - [`run`]: the control loop, in three parts: the stream [`cursor`], the [`holds`] (guarded
+//!   transitions, the end-of-CF hold) and the per-tick [`step`], with
 //!   the [`watchdog`] and the wrench limit; [`config`]: its settings and errors; [`source`]: the
 //!   event source and the clock it waits on; [`settle`]: when a wrench error has settled;
 //!   [`planned`]: the planned CFs;
@@ -16,15 +16,15 @@
 
 pub mod client;
 pub mod config;
-mod cursor;
-mod holds;
+pub mod cursor;
+pub mod holds;
 pub mod planned;
 pub mod plots;
 pub mod report;
 pub mod run;
 pub mod settle;
 pub mod source;
-mod step;
+pub mod step;
 pub mod telemetry;
 pub mod watchdog;
 pub mod workspace;

@@ -1,7 +1,7 @@
-//! [`Plant`]: the per-tick step of the control loop — the hybrid controller on the last
+//! `Plant`: the per-tick step of the control loop — the hybrid controller on the last
 //! measurement, one simulation step with the commanded twist, the wrench limit, CF recognition
 //! and the tick's [`TelemetryRecord`]. It does no I/O and reads no clock: what the stream
-//! decided for the tick comes in as a [`TickInput`].
+//! decided for the tick comes in as a `TickInput`.
 
 use nalgebra::Point3;
 
