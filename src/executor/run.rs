@@ -19,11 +19,12 @@
 //! event source are injected ([`run_loop_with`]), so the loop runs on a simulated clock in tests.
 //!
 //! Recognition (`classify`, tens of µs with the broad phase) runs every tick by default;
-//! [`ExecutorConfig::recognise_every`] can thin it out (it still runs every tick while a guard
+//! [`ExecutorConfig::recognise_every`] can thin it out (it still runs every tick while a hold
 //! holds).
 
 use std::sync::mpsc::Receiver;
 
+// The loop's types, also under their old paths (`executor::run::…`).
 use super::RunSummary;
 pub use super::config::{ExecError, ExecutorConfig};
 use super::cursor::{StreamCursor, first_setpoint};
