@@ -1,16 +1,27 @@
-//! The executor: watchdog on a stalling stream, the wrench limit, resume after a dropped
-//! connection, and an end-to-end run of the demonstration fixture against the real server.
+//! The executor: watchdog on a stalling stream and the stream timeout (on a simulated clock),
+//! the wrench limit, resume after a dropped connection, the closed loop of the controller and
+//! the simulated plant, and an end-to-end run of the demonstration fixture against the real
+//! server.
 
-use std::sync::mpsc;
-use std::time::Duration;
+use std::cell::Cell;
+use std::collections::VecDeque;
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::time::{Duration, Instant};
 
-use cfplan::contact::ContactScene;
+use cfplan::contact::{ContactScene, ElementaryContact};
+use cfplan::control::{ControllerGains, HybridController, compliance};
 use cfplan::executor::client::FollowConfig;
-use cfplan::executor::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, execute, run_loop};
+use cfplan::executor::{
+    Clock, EventSource, ExecError, ExecutorConfig, PlannedCf, StreamEvent, execute, run_loop,
+    run_loop_with,
+};
 use cfplan::model::{Polyhedron, PolyhedronData};
+use cfplan::se3::{Frame, Pose, Twist, Wrench};
 use cfplan::server::{Server, ServerConfig};
+use cfplan::sim::{SimConfig, SimWorld};
 use cfplan::task::{BUILTIN_MODELS, TaskSpec};
-use cfplan::task_generator::Setpoint;
+use cfplan::task_generator::{Setpoint, Subspaces};
+use nalgebra::{Point3, Translation3, UnitQuaternion, Vector3};
 
 const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
 
@@ -32,28 +43,99 @@ fn setpoints() -> Vec<Setpoint> {
         .collect()
 }
 
-#[test]
-fn watchdog_stops_the_arm_when_the_stream_stalls() {
+/// A simulated wall clock: it moves only when the loop waits.
+struct ManualClock(Cell<Instant>);
+
+impl ManualClock {
+    fn new() -> Self {
+        Self(Cell::new(Instant::now()))
+    }
+}
+
+impl Clock for ManualClock {
+    fn now(&self) -> Instant {
+        self.0.get()
+    }
+
+    fn sleep_until(&self, deadline: Instant) {
+        if deadline > self.0.get() {
+            self.0.set(deadline);
+        }
+    }
+}
+
+/// A scripted stream: each event becomes available at its offset from `start` on the clock;
+/// waiting for a later one advances the clock to the wait's end.
+struct Scripted {
+    start: Instant,
+    events: VecDeque<(Duration, StreamEvent)>,
+}
+
+impl Scripted {
+    fn new(clock: &ManualClock, events: impl IntoIterator<Item = (Duration, StreamEvent)>) -> Self {
+        Self {
+            start: clock.now(),
+            events: events.into_iter().collect(),
+        }
+    }
+}
+
+impl EventSource for Scripted {
+    fn next_event(
+        &mut self,
+        until: Instant,
+        clock: &dyn Clock,
+    ) -> Result<StreamEvent, RecvTimeoutError> {
+        match self.events.front() {
+            Some((at, _)) if self.start + *at <= until => {
+                clock.sleep_until(self.start + *at);
+                Ok(self.events.pop_front().unwrap().1)
+            }
+            Some(_) => {
+                clock.sleep_until(until);
+                Err(RecvTimeoutError::Timeout)
+            }
+            None => Err(RecvTimeoutError::Disconnected),
+        }
+    }
+}
+
+fn event(sp: &Setpoint) -> StreamEvent {
+    StreamEvent::Setpoint(Box::new(*sp))
+}
+
+/// The first 50 setpoints at once, the next 70 after a 150 ms stall, then the end; run on the
+/// simulated clock.
+fn stalled_run() -> (
+    cfplan::executor::RunSummary,
+    Vec<cfplan::executor::TelemetryRecord>,
+) {
     let sps = setpoints();
-    let (tx, rx) = mpsc::sync_channel(4096);
-    let feed = sps[..50].to_vec();
-    let rest = sps[50..120].to_vec();
-    std::thread::spawn(move || {
-        for sp in feed {
-            tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
-        }
-        std::thread::sleep(Duration::from_millis(150));
-        for sp in rest {
-            tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
-        }
-        tx.send(StreamEvent::End).unwrap();
-    });
+    let stall = Duration::from_millis(150);
+    let clock = ManualClock::new();
+    let mut source = Scripted::new(
+        &clock,
+        sps[..50]
+            .iter()
+            .map(|sp| (Duration::ZERO, event(sp)))
+            .chain(sps[50..120].iter().map(|sp| (stall, event(sp))))
+            .chain([(stall, StreamEvent::End)]),
+    );
     let mut records = Vec::new();
     let config = ExecutorConfig {
         fast_wait: Duration::from_millis(10),
         ..ExecutorConfig::default()
     };
-    let s = run_loop(&rx, &scene(), &[], &config, &mut |r| records.push(r)).unwrap();
+    let s = run_loop_with(&mut source, &clock, &scene(), &[], &config, &mut |r| {
+        records.push(r)
+    })
+    .unwrap();
+    (s, records)
+}
+
+#[test]
+fn watchdog_stops_the_arm_when_the_stream_stalls() {
+    let (s, records) = stalled_run();
     assert!(s.stopped_ticks >= 5, "stopped ticks {}", s.stopped_ticks);
     // The first two late ticks reuse the last setpoint; from the third on the command is zero.
     let first_stop = records.iter().position(|r| r.stopped).unwrap();
@@ -65,6 +147,72 @@ fn watchdog_stops_the_arm_when_the_stream_stalls() {
     assert!(late.len() >= 3 + 2, "{}", late.len());
     assert!(!late[1].stopped && !late[2].stopped && late[3].stopped);
     assert!(!records.last().unwrap().stopped);
+}
+
+/// On the simulated clock a stall is a number of waits, not a race with a thread: in 150 ms of
+/// 10 ms waits, 14 time out (the 15th ends as the setpoints arrive) and are late ticks, of
+/// which the watchdog lets 2 through.
+#[test]
+fn a_stall_on_the_simulated_clock_gives_the_same_ticks_every_time() {
+    let (a, ra) = stalled_run();
+    let (b, rb) = stalled_run();
+    assert_eq!(ra, rb);
+    assert_eq!(a.stopped_ticks, b.stopped_ticks);
+    assert_eq!(a.stopped_ticks, 14 - 2);
+}
+
+/// A connected stream that stops sending aborts the run after `stream_timeout` (30 s of wall
+/// clock by default; simulated here, so the test takes no time).
+#[test]
+fn a_stream_that_stops_sending_aborts_after_the_stream_timeout() {
+    let sps = setpoints();
+    let clock = ManualClock::new();
+    let mut source = Scripted::new(
+        &clock,
+        sps[..20]
+            .iter()
+            .map(|sp| (Duration::ZERO, event(sp)))
+            .chain([(Duration::from_secs(3600), StreamEvent::End)]),
+    );
+    let config = ExecutorConfig::default();
+    let start = clock.now();
+    let err = run_loop_with(&mut source, &clock, &scene(), &[], &config, &mut |_| {}).unwrap_err();
+    assert!(
+        matches!(&err, ExecError::Stream(m) if m.contains("no setpoint after 19")),
+        "{err}"
+    );
+    let waited = clock.now() - start;
+    assert!(
+        waited > config.stream_timeout && waited < config.stream_timeout + Duration::from_secs(1),
+        "{waited:?}"
+    );
+}
+
+/// In real time the loop keeps the tick schedule: on the simulated clock the run's wall time is
+/// its ticks times the period, exactly.
+#[test]
+fn realtime_mode_sleeps_to_each_tick_deadline() {
+    let sps = setpoints();
+    let clock = ManualClock::new();
+    let mut source = Scripted::new(
+        &clock,
+        sps[..100]
+            .iter()
+            .map(|sp| (Duration::ZERO, event(sp)))
+            .chain([(Duration::ZERO, StreamEvent::End)]),
+    );
+    let config = ExecutorConfig {
+        realtime: true,
+        ..ExecutorConfig::default()
+    };
+    let s = run_loop_with(&mut source, &clock, &scene(), &[], &config, &mut |_| {}).unwrap();
+    assert!(s.ticks >= 99, "{}", s.ticks);
+    assert!(
+        (s.wall_time - s.ticks as f64 / config.rate_hz).abs() < 1e-9,
+        "{} s for {} ticks",
+        s.wall_time,
+        s.ticks
+    );
 }
 
 #[test]
@@ -336,4 +484,94 @@ fn control_rate_differs_from_the_stream_rate() {
         assert!(s.ticks as f64 > 0.9 * base.ticks as f64 * rate / 100.0);
         assert_eq!(s.achieved_sequence, base.achieved_sequence, "{rate} Hz");
     }
+}
+
+fn fixture_model(name: &str) -> Polyhedron {
+    Polyhedron::load(format!(
+        "{}/fixtures/models/{name}.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+fn at(x: f64, y: f64, z: f64) -> Pose {
+    Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
+}
+
+/// DESIGN.md §12: the cube pressed onto a floor through the mount converges to the desired
+/// normal force with the paper's controller and does not run away from the floor.
+#[test]
+fn closed_loop_hybrid_control_presses_the_cube_with_the_desired_force() {
+    closed_loop(1e-3);
+    closed_loop(1e-2);
+}
+
+fn closed_loop(dt: f64) {
+    let mut w = SimWorld::with_object_at(
+        &fixture_model("cube_0.25"),
+        &fixture_model("table"),
+        at(0.0, 0.0, 0.1255),
+        &SimConfig::default(),
+    )
+    .unwrap();
+    // The controller's K_c is the simulated mount's.
+    let mut ctrl =
+        HybridController::new(ControllerGains::default(), w.mount().stiffness()).unwrap();
+    let l = compliance(w.mount().stiffness()).cholesky().unwrap().l();
+    let centre = Point3::new(0.0, 0.0, 0.125);
+    let contacts: Vec<ElementaryContact> = [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)]
+        .iter()
+        .map(|&(sx, sy)| {
+            ElementaryContact::new(Point3::new(0.125 * sx, 0.125 * sy, 0.0), Vector3::z()).unwrap()
+        })
+        .collect();
+    let subspaces = Subspaces::from_contacts(&contacts, centre, &l, 1e-6);
+    assert_eq!(subspaces.dim_wrench, 3);
+    let desired = 30.0;
+    let setpoint = Setpoint {
+        seq: 0,
+        time: 0.0,
+        segment: 0,
+        cf_index: 0,
+        pose: at(0.0, 0.0, 0.125),
+        twist: Twist::zero(Frame::Environment, centre),
+        wrench: Wrench::new(
+            Vector3::z() * desired,
+            Vector3::zeros(),
+            Frame::Environment,
+            centre,
+        ),
+        subspaces,
+    };
+    let mut out = w
+        .step(&Twist::zero(Frame::Environment, centre), dt)
+        .unwrap();
+    let mut worst: f64 = 0.0;
+    let mut min_late = f64::INFINITY;
+    let ticks = (4.0 / dt).round() as usize;
+    let mut first_contact = None;
+    for k in 0..ticks {
+        let c = ctrl
+            .step(&setpoint, &out.measured_pose, &out.measured_wrench)
+            .unwrap();
+        out = w.step(&c.twist, dt).unwrap();
+        worst = worst.max(out.penetration);
+        if first_contact.is_none() && out.contact_count > 0 {
+            first_contact = Some(out.time);
+        }
+        if k >= ticks * 3 / 4 {
+            min_late = min_late.min(out.measured_wrench.force.z);
+        }
+    }
+    let f = out.measured_wrench.force;
+    eprintln!(
+        "closed loop dt={dt}: contact at {:?} s, f={f:?}, min over last s {min_late}, penetration {worst:e}",
+        first_contact
+    );
+    assert!((f.z - desired).abs() < 0.3, "{f:?}");
+    assert!(f.xy().norm() < 0.1, "{f:?}");
+    assert!(min_late > desired - 1.0, "force dropped to {min_late}");
+    assert!(worst < 1e-9);
+    let p = out.measured_pose.translation.vector;
+    assert!(p.xy().norm() < 1e-4 && (p.z - 0.125).abs() < 1e-8, "{p:?}");
 }
