@@ -28,6 +28,7 @@
 pub mod contact;
 pub mod control;
 pub mod executor;
+pub mod geometry;
 pub mod graph;
 pub mod linalg;
 pub mod model;
