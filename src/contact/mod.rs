@@ -20,6 +20,7 @@
 pub mod area;
 pub mod classify;
 pub mod constraint;
+pub mod degenerate;
 mod elementary;
 pub mod elementary_contacts;
 pub mod error;

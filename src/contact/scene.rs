@@ -65,7 +65,7 @@ use crate::model::{Convexity, FeatureId, Polyhedron};
 use crate::se3::Pose;
 
 use super::area::AreaError;
-use super::classify::DegenerateContact;
+use super::degenerate::DegenerateContact;
 use super::error::{ContactError, Side};
 use super::penetration::{PenetrationSolid, SolidError};
 use super::principal::PrincipalContact;
