@@ -8,7 +8,7 @@ use std::fmt;
 
 use crate::model::{FeatureId, ModelError};
 
-use super::principal::PcKind;
+use super::kind::PcKind;
 
 /// Which body a feature belongs to: the manipulated (moving) object A or the fixed environment B.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -26,6 +26,7 @@ pub mod elementary_contacts;
 pub mod error;
 pub mod feasibility;
 pub mod formation;
+pub mod kind;
 mod parry_adapter;
 pub mod penetration;
 pub mod principal;

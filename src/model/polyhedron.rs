@@ -1,7 +1,6 @@
 //! [`Polyhedron`]: a validated solid with its faces, edges, vertices and queries on them.
 
 use std::collections::{BTreeMap, HashMap};
-use std::path::Path;
 
 use nalgebra::{Point3, Unit, Vector3};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -155,13 +154,6 @@ impl Polyhedron {
             message: e.to_string(),
         })?;
         Self::from_data(data, options)
-    }
-
-    /// Loads a model file, choosing the format by extension: `.json` (exact faces, validated as
-    /// given), or `.obj`, `.stl`, `.off` (meshes: welded and coplanar-merged, see
-    /// [`import`](super::import)).
-    pub fn load(path: impl AsRef<Path>) -> Result<Polyhedron, ModelError> {
-        super::import::load(path.as_ref())
     }
 
     /// The plain form (vertices, face loops, names), which [`Polyhedron::from_data`] accepts

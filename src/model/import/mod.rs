@@ -32,6 +32,16 @@ pub fn from_mesh(raw: &PolyhedronData, options: &ModelOptions) -> Result<Polyhed
     Polyhedron::from_data(clean, options)
 }
 
+impl Polyhedron {
+    /// Loads a model file, choosing the format by extension: `.json` (exact faces, validated as
+    /// given), or `.obj`, `.stl`, `.off` (meshes: welded and coplanar-merged, see
+    /// [`import`](super::import)). Defined here, with the readers, so that
+    /// [`polyhedron`](super::polyhedron) does not depend on [`import`](self).
+    pub fn load(path: impl AsRef<Path>) -> Result<Polyhedron, ModelError> {
+        load(path.as_ref())
+    }
+}
+
 /// Reads a file by extension (`.json`, `.obj`, `.stl`, `.off`, case-insensitive) with default
 /// options: [`ModelOptions::default`] for JSON, [`ModelOptions::for_import`] for meshes.
 pub fn load(path: &Path) -> Result<Polyhedron, ModelError> {
