@@ -82,12 +82,16 @@
 //! *linearised* gaps, re-linearised to convergence, so the final penetration is at rounding
 //! level (≈10⁻¹³ m in the tests) unless the linearisation budget runs out.
 
-use nalgebra::{Matrix3, Point3, Vector3};
+mod candidates;
+mod solver;
+
+use nalgebra::{Point3, Vector3};
 
 use super::mount::body_to_environment;
-use crate::model::topology::Convexity;
 use crate::model::{FeatureId, Polyhedron};
 use crate::se3::{Matrix6, Pose, Vector6, Wrench, exp, right_jacobian};
+use candidates::{Candidate, Geometry, collect};
+use solver::{Row, active_set, gauss_seidel, tangents, unit_wrench};
 
 /// Tuning of [`QuasiStaticContact`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -181,308 +185,6 @@ pub struct ContactSolution {
     pub linearisations: usize,
 }
 
-/// A face, precomputed for gap and inside tests.
-#[derive(Debug, Clone)]
-struct FaceGeom {
-    normal: Vector3<f64>,
-    offset: f64,
-    origin: Point3<f64>,
-    e1: Vector3<f64>,
-    e2: Vector3<f64>,
-    polygon: Vec<[f64; 2]>,
-}
-
-impl FaceGeom {
-    /// Whether the projection of `p` onto the plane lies in the polygon or within `tol` of it.
-    fn contains_projection(&self, p: &Point3<f64>, tol: f64) -> bool {
-        let d = p - self.origin;
-        let (x, y) = (d.dot(&self.e1), d.dot(&self.e2));
-        let n = self.polygon.len();
-        let mut inside = false;
-        let mut near = f64::INFINITY;
-        for i in 0..n {
-            let [x0, y0] = self.polygon[i];
-            let [x1, y1] = self.polygon[(i + 1) % n];
-            if (y0 > y) != (y1 > y) && x < x0 + (y - y0) * (x1 - x0) / (y1 - y0) {
-                inside = !inside;
-            }
-            let (ex, ey) = (x1 - x0, y1 - y0);
-            let len2 = ex * ex + ey * ey;
-            let t = if len2 > 0.0 {
-                (((x - x0) * ex + (y - y0) * ey) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let (dx, dy) = (x - x0 - t * ex, y - y0 - t * ey);
-            near = near.min((dx * dx + dy * dy).sqrt());
-        }
-        inside || near <= tol
-    }
-}
-
-/// A convex edge with its two face normals.
-#[derive(Debug, Clone, Copy)]
-struct EdgeGeom {
-    index: usize,
-    a: Point3<f64>,
-    b: Point3<f64>,
-    n0: Vector3<f64>,
-    n1: Vector3<f64>,
-}
-
-/// Whether `m` (perpendicular to the edge) lies in the cone spanned by the edge's face normals.
-fn in_normal_cone(m: &Vector3<f64>, n0: &Vector3<f64>, n1: &Vector3<f64>) -> bool {
-    let c = n0.dot(n1);
-    let s = 1.0 - c * c;
-    if s <= 1e-12 {
-        return false;
-    }
-    let (m0, m1) = (m.dot(n0), m.dot(n1));
-    let alpha = (m0 - c * m1) / s;
-    let beta = (m1 - c * m0) / s;
-    alpha >= -1e-9 && beta >= -1e-9
-}
-
-/// A polyhedron's vertices, faces and convex edges in the form the solver needs.
-#[derive(Debug, Clone)]
-struct Geometry {
-    vertices: Vec<Point3<f64>>,
-    faces: Vec<FaceGeom>,
-    edges: Vec<EdgeGeom>,
-}
-
-impl Geometry {
-    fn new(p: &Polyhedron) -> Self {
-        let vertices: Vec<_> = (0..p.vertices().len()).map(|v| p.position(v)).collect();
-        let faces = p
-            .faces()
-            .iter()
-            .map(|f| {
-                let normal = f.normal().into_inner();
-                let origin = vertices[f.vertices()[0]];
-                let seed = if normal.x.abs() < 0.9 {
-                    Vector3::x()
-                } else {
-                    Vector3::y()
-                };
-                let e1 = normal.cross(&seed).normalize();
-                let e2 = normal.cross(&e1);
-                let polygon = f
-                    .vertices()
-                    .iter()
-                    .map(|&v| {
-                        let d = vertices[v] - origin;
-                        [d.dot(&e1), d.dot(&e2)]
-                    })
-                    .collect();
-                FaceGeom {
-                    normal,
-                    offset: f.offset(),
-                    origin,
-                    e1,
-                    e2,
-                    polygon,
-                }
-            })
-            .collect();
-        let edges = p
-            .edges()
-            .iter()
-            .enumerate()
-            .filter(|(_, e)| e.convexity() == Convexity::Convex)
-            .map(|(index, e)| {
-                let [v0, v1] = e.vertices();
-                let [f0, f1] = e.faces();
-                EdgeGeom {
-                    index,
-                    a: vertices[v0],
-                    b: vertices[v1],
-                    n0: p.faces()[f0].normal().into_inner(),
-                    n1: p.faces()[f1].normal().into_inner(),
-                }
-            })
-            .collect();
-        Self {
-            vertices,
-            faces,
-            edges,
-        }
-    }
-}
-
-/// One linearised candidate contact.
-#[derive(Debug, Clone, Copy)]
-struct Candidate {
-    kind: ContactKind,
-    object: FeatureId,
-    environment: FeatureId,
-    /// Contact point, object coordinates.
-    c: Vector3<f64>,
-    /// Normal (environment pushes object along it), object coordinates.
-    u: Vector3<f64>,
-    gap: f64,
-}
-
-/// `[u; c × u]`: the body wrench of a unit force along `u` at the point `c`, which is also the
-/// gradient of a gap (or slip) along `u` at `c` for a body perturbation.
-fn unit_wrench(c: &Vector3<f64>, u: &Vector3<f64>) -> Vector6 {
-    let m = c.cross(u);
-    Vector6::new(u.x, u.y, u.z, m.x, m.y, m.z)
-}
-
-/// Two unit tangents completing the unit normal `u` to a right-handed orthonormal basis.
-fn tangents(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-    let seed = if u.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let t1 = u.cross(&seed).normalize();
-    (t1, u.cross(&t1))
-}
-
-/// Per-candidate QP data.
-#[derive(Debug, Clone, Copy)]
-struct Row {
-    candidate: usize,
-    /// The force direction of this row in object coordinates: the normal, or a tangent.
-    direction: Vector3<f64>,
-    /// For a friction row, the index of its contact's normal row.
-    friction_of: Option<usize>,
-    /// The constraint `a·δ ≥ b` (or `=` for a friction row).
-    a: Vector6,
-    hinv_a: Vector6,
-    diag: f64,
-    b: f64,
-    /// The same constraint whitened, `c·y ≥ r` with `δ = δ_free + L⁻ᵀ y`, `H = L Lᵀ`.
-    c: Vector6,
-    r: f64,
-    lambda: f64,
-}
-
-/// The Goldfarb–Idnani dual active-set method for `min ½|y|²` subject to `c_i·y ≥ r_i` (the
-/// whitened QP). It starts at the unconstrained minimum `y = 0` and adds the most violated
-/// constraint, dropping active ones whose multiplier would turn negative, so the active
-/// normals stay linearly independent (at most six) however redundant the contact set is.
-/// Exact up to rounding; stops after `max_steps` steps. Writes the multipliers into the rows
-/// and returns `y` and the number of steps.
-fn active_set(rows: &mut [Row], tol: f64, max_steps: usize) -> (Vector6, usize) {
-    let mut y = Vector6::zeros();
-    let mut act = [0usize; 6];
-    let mut lam = [0.0f64; 6];
-    let mut n = 0;
-    let mut q = [Vector6::zeros(); 6];
-    let mut rr = Matrix6::zeros();
-    let mut steps = 0;
-    'outer: loop {
-        let mut p = usize::MAX;
-        let mut worst = -tol;
-        for (i, r) in rows.iter().enumerate() {
-            let s = r.c.dot(&y) - r.r;
-            if s < worst && !act[..n].contains(&i) {
-                worst = s;
-                p = i;
-            }
-        }
-        if p == usize::MAX {
-            break;
-        }
-        let cp = rows[p].c;
-        let mut lp = 0.0;
-        loop {
-            steps += 1;
-            if steps > max_steps {
-                break 'outer;
-            }
-            // Primal direction z (c_p off the active span) and dual direction d (R d = Qᵀ c_p).
-            let mut qc = [0.0; 6];
-            let mut z = cp;
-            for j in 0..n {
-                qc[j] = q[j].dot(&cp);
-                z -= q[j] * qc[j];
-            }
-            let mut d = [0.0; 6];
-            for j in (0..n).rev() {
-                let mut s = qc[j];
-                for k in j + 1..n {
-                    s -= rr[(j, k)] * d[k];
-                }
-                d[j] = s / rr[(j, j)];
-            }
-            let mut t1 = f64::INFINITY;
-            let mut block = usize::MAX;
-            for j in 0..n {
-                if d[j] > 1e-14 {
-                    let t = lam[j] / d[j];
-                    if t < t1 {
-                        t1 = t;
-                        block = j;
-                    }
-                }
-            }
-            let independent = n < 6 && z.norm() > 1e-9 * cp.norm();
-            let t2 = if independent {
-                -(cp.dot(&y) - rows[p].r) / z.dot(&cp)
-            } else {
-                f64::INFINITY
-            };
-            if !t1.is_finite() && !t2.is_finite() {
-                break 'outer; // infeasible: the constraints contradict each other
-            }
-            let t = t1.min(t2);
-            if t2.is_finite() {
-                y += z * t;
-            }
-            for j in 0..n {
-                lam[j] -= t * d[j];
-            }
-            lp += t;
-            if t2 <= t1 {
-                act[n] = p;
-                lam[n] = lp;
-                n += 1;
-                factor(rows, &act[..n], &mut q, &mut rr);
-                continue 'outer;
-            }
-            for j in block..n - 1 {
-                act[j] = act[j + 1];
-                lam[j] = lam[j + 1];
-            }
-            n -= 1;
-            factor(rows, &act[..n], &mut q, &mut rr);
-        }
-    }
-    for r in rows.iter_mut() {
-        r.lambda = 0.0;
-    }
-    for j in 0..n {
-        rows[act[j]].lambda = lam[j].max(0.0);
-    }
-    (y, steps)
-}
-
-/// Gram–Schmidt `N = Q R` of the active normals (columns `c_i`, `i ∈ act`).
-fn factor(rows: &[Row], act: &[usize], q: &mut [Vector6; 6], rr: &mut Matrix6) {
-    *rr = Matrix6::zeros();
-    for (j, &i) in act.iter().enumerate() {
-        let mut v = rows[i].c;
-        for k in 0..j {
-            // Twice, for orthogonality to rounding (classical Gram–Schmidt with reorthogonalisation).
-            let h = q[k].dot(&v);
-            v -= q[k] * h;
-            rr[(k, j)] = h;
-        }
-        for k in 0..j {
-            let h = q[k].dot(&v);
-            v -= q[k] * h;
-            rr[(k, j)] += h;
-        }
-        let norm = v.norm();
-        rr[(j, j)] = norm;
-        q[j] = if norm > 0.0 { v / norm } else { v };
-    }
-}
-
 /// The quasi-static contact solver for one object against one rigid environment. See the
 /// [module docs](self) for the model.
 #[derive(Debug, Clone)]
@@ -536,7 +238,7 @@ impl QuasiStaticContact {
     /// The smallest gap (m) over all candidates within the margin at `pose`, or `+∞` when there
     /// are none. Negative means penetration.
     pub fn min_gap(&mut self, pose: &Pose) -> f64 {
-        self.collect(pose);
+        self.collect_at(pose);
         self.candidates
             .iter()
             .map(|c| c.gap)
@@ -571,7 +273,7 @@ impl QuasiStaticContact {
         for _ in 0..self.config.relinearisations.max(1) {
             linearisations += 1;
             let x = nominal * exp(&delta);
-            self.collect(&x);
+            self.collect_at(&x);
             let jr = right_jacobian(&delta);
             let rot = x.rotation;
             self.rows.clear();
@@ -619,7 +321,13 @@ impl QuasiStaticContact {
                 }
             }
             let d = if mu > 0.0 {
-                let (d, n) = self.gauss_seidel(delta_free, mu);
+                let (d, n) = gauss_seidel(
+                    &mut self.rows,
+                    delta_free,
+                    mu,
+                    self.config.max_sweeps,
+                    self.config.tolerance,
+                );
                 sweeps += n;
                 d
             } else {
@@ -660,42 +368,6 @@ impl QuasiStaticContact {
         }
     }
 
-    /// Projected Gauss–Seidel on the dual, with the friction rows boxed by `±μ λ_n`. Returns the
-    /// deflection and the sweeps used.
-    fn gauss_seidel(&mut self, delta_free: &Vector6, mu: f64) -> (Vector6, usize) {
-        let mut d = *delta_free;
-        let mut sweeps = 0;
-        for r in self.rows.iter_mut() {
-            r.lambda = 0.0;
-        }
-        for _ in 0..self.config.max_sweeps {
-            sweeps += 1;
-            let mut change: f64 = 0.0;
-            for k in 0..self.rows.len() {
-                let (lo, hi) = match self.rows[k].friction_of {
-                    None => (0.0, f64::INFINITY),
-                    Some(n) => {
-                        let bound = mu * self.rows[n].lambda;
-                        (-bound, bound)
-                    }
-                };
-                let r = &mut self.rows[k];
-                let residual = r.b - r.a.dot(&d);
-                let new = (r.lambda + residual / r.diag).clamp(lo, hi);
-                let step = new - r.lambda;
-                if step != 0.0 {
-                    d += r.hinv_a * step;
-                    r.lambda = new;
-                    change = change.max((step * r.diag).abs());
-                }
-            }
-            if change <= self.config.tolerance {
-                break;
-            }
-        }
-        (d, sweeps)
-    }
-
     /// Re-collects the candidates at the final pose and fills the active contact list, with the
     /// forces of the last QP matched by feature pair.
     fn report(&mut self, pose: &Pose) {
@@ -714,7 +386,7 @@ impl QuasiStaticContact {
             }
         }
         self.active.clear();
-        self.collect(pose);
+        self.collect_at(pose);
         let r = pose.rotation;
         for c in &self.candidates {
             if c.gap > self.config.contact_tolerance {
@@ -739,388 +411,17 @@ impl QuasiStaticContact {
     }
 
     /// Fills `candidates` with every pair within the margin at object pose `x`.
-    fn collect(&mut self, x: &Pose) {
-        let margin = self.config.margin;
-        let tol = self.config.boundary_tolerance;
-        let r = x.rotation;
-        let rt: Matrix3<f64> = r.to_rotation_matrix().into_inner().transpose();
-        let xinv = x.inverse();
-        self.candidates.clear();
-        // Object vertices on environment faces.
-        for (vi, a) in self.object.vertices.iter().enumerate() {
-            let p = x * a;
-            for (fi, f) in self.environment.faces.iter().enumerate() {
-                let g = f.normal.dot(&p.coords) - f.offset;
-                if g.abs() < margin && f.contains_projection(&p, tol) {
-                    self.candidates.push(Candidate {
-                        kind: ContactKind::VertexFace,
-                        object: FeatureId::Vertex(vi),
-                        environment: FeatureId::Face(fi),
-                        c: a.coords,
-                        u: rt * f.normal,
-                        gap: g,
-                    });
-                }
-            }
-        }
-        // Environment vertices on object faces.
-        for (vi, q) in self.environment.vertices.iter().enumerate() {
-            let aq = xinv * q;
-            for (fi, f) in self.object.faces.iter().enumerate() {
-                let g = f.normal.dot(&aq.coords) - f.offset;
-                if g.abs() < margin && f.contains_projection(&aq, tol) {
-                    self.candidates.push(Candidate {
-                        kind: ContactKind::FaceVertex,
-                        object: FeatureId::Face(fi),
-                        environment: FeatureId::Vertex(vi),
-                        c: aq.coords,
-                        u: -f.normal,
-                        gap: g,
-                    });
-                }
-            }
-        }
-        // Convex edges against convex edges.
-        for ea in &self.object.edges {
-            let a0 = x * ea.a;
-            let ua = r * (ea.b - ea.a);
-            let (na0, na1) = (r * ea.n0, r * ea.n1);
-            for eb in &self.environment.edges {
-                let wb = eb.b - eb.a;
-                let m = ua.cross(&wb);
-                let mn = m.norm();
-                if mn <= 1e-9 * ua.norm() * wb.norm() {
-                    continue;
-                }
-                let rr = a0 - eb.a;
-                let (aa, bb, ee) = (ua.dot(&ua), ua.dot(&wb), wb.dot(&wb));
-                let (cc, ff) = (ua.dot(&rr), wb.dot(&rr));
-                let den = aa * ee - bb * bb;
-                let s = (bb * ff - cc * ee) / den;
-                let t = (aa * ff - bb * cc) / den;
-                let (sa, tb) = (tol / aa.sqrt(), tol / ee.sqrt());
-                if !(s > sa && s < 1.0 - sa && t > tb && t < 1.0 - tb) {
-                    continue;
-                }
-                let mut m = m / mn;
-                if !(in_normal_cone(&m, &eb.n0, &eb.n1) && in_normal_cone(&(-m), &na0, &na1)) {
-                    m = -m;
-                    if !(in_normal_cone(&m, &eb.n0, &eb.n1) && in_normal_cone(&(-m), &na0, &na1)) {
-                        continue;
-                    }
-                }
-                let pa = a0 + ua * s;
-                let pb = eb.a + wb * t;
-                let g = m.dot(&(pa - pb));
-                if g.abs() < margin {
-                    self.candidates.push(Candidate {
-                        kind: ContactKind::EdgeEdge,
-                        object: FeatureId::Edge(ea.index),
-                        environment: FeatureId::Edge(eb.index),
-                        c: (xinv * pa).coords,
-                        u: rt * m,
-                        gap: g,
-                    });
-                }
-            }
-        }
+    fn collect_at(&mut self, x: &Pose) {
+        collect(
+            &self.object,
+            &self.environment,
+            x,
+            self.config.margin,
+            self.config.boundary_tolerance,
+            &mut self.candidates,
+        );
     }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::contact::{PenetrationSolid, penetration_depth};
-    use crate::control::ControllerGains;
-    use nalgebra::{Translation3, UnitQuaternion};
-
-    pub(crate) fn model(name: &str) -> Polyhedron {
-        Polyhedron::load(format!(
-            "{}/fixtures/models/{name}.json",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap()
-    }
-
-    fn solid(p: &Polyhedron) -> PenetrationSolid {
-        let faces: Vec<Vec<usize>> = p.faces().iter().map(|f| f.vertices().to_vec()).collect();
-        PenetrationSolid::new(
-            (0..p.vertices().len()).map(|v| p.position(v)).collect(),
-            &faces,
-        )
-        .unwrap()
-    }
-
-    fn k() -> Matrix6 {
-        ControllerGains::default().mount_stiffness
-    }
-
-    fn at(x: f64, y: f64, z: f64) -> Pose {
-        Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
-    }
-
-    /// Solves from a start pose `lift` above the nominal one (a feasible start).
-    fn solve(env: &str, nominal: Pose, start: Pose) -> (ContactSolution, Vec<ActiveContact>) {
-        let cube = model("cube_0.25");
-        let e = model(env);
-        let mut s = QuasiStaticContact::new(&cube, &e, ContactSolverConfig::default());
-        let sol = s.solve(&nominal, &start, &k(), &Vector6::zeros());
-        let pen = penetration_depth(
-            &solid(&cube),
-            &sol.pose,
-            &solid(&e),
-            &Pose::identity(),
-            1e-7,
-        );
-        assert!(!pen.penetrates, "parry finds penetration {}", pen.depth);
-        (sol, s.active_contacts().to_vec())
-    }
-
-    #[test]
-    fn cube_pressed_1mm_into_the_table_rests_on_it_with_50_newton() {
-        let (sol, active) = solve("table", at(0.0, 0.0, 0.124), at(0.0, 0.0, 0.126));
-        assert!(sol.penetration < 1e-9, "{}", sol.penetration);
-        assert!((sol.pose.translation.z - 0.125).abs() < 1e-9);
-        let w = sol.contact_wrench;
-        assert!(
-            (w.force - Vector3::new(0.0, 0.0, 50.0)).norm() < 1e-6,
-            "{:?}",
-            w.force
-        );
-        assert!(w.torque.norm() < 1e-6);
-        assert_eq!(w.ref_point, Point3::from(sol.pose.translation.vector));
-        // The four bottom vertices on the top face, sharing the load.
-        assert_eq!(active.len(), 4);
-        assert!(active.iter().all(|c| c.kind == ContactKind::VertexFace));
-        let total: f64 = active.iter().map(|c| c.force).sum();
-        assert!((total - 50.0).abs() < 1e-6);
-    }
-
-    #[test]
-    fn released_cube_has_no_contact_force() {
-        let (sol, active) = solve("table", at(0.0, 0.0, 0.126), at(0.0, 0.0, 0.1252));
-        assert!(sol.contact_wrench.to_vector().norm() < 1e-12);
-        assert!(sol.deflection.norm() < 1e-12);
-        assert!(active.is_empty());
-    }
-
-    #[test]
-    fn tilted_cube_on_its_edge_gets_the_edge_force_and_torque() {
-        let theta: f64 = 0.1;
-        let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), theta);
-        let h = 0.125 * (theta.sin() + theta.cos());
-        let nominal = Pose::from_parts(Translation3::new(0.0, 0.0, h - 1e-3), rot);
-        let start = Pose::from_parts(Translation3::new(0.0, 0.0, h + 1e-3), rot);
-        let (sol, active) = solve("table", nominal, start);
-        assert!(sol.penetration < 1e-9);
-        // Linear prediction: f (1/k_t + r_y²/k_r) = 1 mm with the lever r_y of the edge.
-        let r_y = -0.125 * (theta.cos() - theta.sin());
-        let f = 1e-3 / (1.0 / 50e3 + r_y * r_y / 1e3);
-        let w = sol.contact_wrench;
-        assert!((w.force.z / f - 1.0).abs() < 0.02, "{} vs {f}", w.force.z);
-        assert!(w.force.xy().norm() < 1e-6);
-        // Torque about the object origin of a vertical force on the edge line.
-        let lever = active[0].point - Point3::from(sol.pose.translation.vector);
-        assert!((w.torque.x - lever.y * w.force.z).abs() < 1e-6 * f);
-        assert!(w.torque.x < 0.0);
-        assert_eq!(active.len(), 2);
-        assert!(active.iter().all(|c| (c.point.z).abs() < 1e-9));
-    }
-
-    #[test]
-    fn cube_pushed_into_the_corner_touches_three_faces_without_penetration() {
-        let c = 0.125;
-        let (sol, active) = solve(
-            "corner",
-            at(c - 1e-3, c - 1e-3, c - 1e-3),
-            at(c + 1e-3, c + 1e-3, c + 1e-3),
-        );
-        assert!(sol.penetration < 1e-9, "{}", sol.penetration);
-        let p = sol.pose.translation.vector;
-        assert!((p - Vector3::new(c, c, c)).norm() < 1e-9, "{p:?}");
-        let w = sol.contact_wrench;
-        assert!(
-            (w.force - Vector3::new(50.0, 50.0, 50.0)).norm() < 1e-6,
-            "{:?}",
-            w.force
-        );
-        assert!(w.torque.norm() < 1e-6);
-        let mut faces: Vec<FeatureId> = active
-            .iter()
-            .filter(|a| a.kind == ContactKind::VertexFace)
-            .map(|a| a.environment)
-            .collect();
-        faces.sort();
-        faces.dedup();
-        assert_eq!(
-            faces,
-            vec![FeatureId::Face(0), FeatureId::Face(1), FeatureId::Face(2)]
-        );
-    }
-
-    #[test]
-    fn cube_edge_across_the_table_edge_makes_an_edge_edge_contact() {
-        // Cube on one edge (45° about x), that edge along x, hanging over the table's +x side.
-        let rot = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_4);
-        let h = 0.125 * std::f64::consts::SQRT_2;
-        let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 0.05);
-        let nominal = Pose::from_parts(Translation3::new(0.52, 0.0, h - 1e-3), tilt * rot);
-        let start = Pose::from_parts(Translation3::new(0.52, 0.0, h + 0.02), tilt * rot);
-        let cube = model("cube_0.25");
-        let e = model("table");
-        let mut s = QuasiStaticContact::new(&cube, &e, ContactSolverConfig::default());
-        // Walk down in 0.5 mm steps so each solve starts within the margin.
-        let mut pose = start;
-        let mut sol = s.solve(&start, &start, &k(), &Vector6::zeros());
-        for i in 1..=60 {
-            let z = (h + 0.02 - i as f64 * 5e-4).max(h - 1e-3);
-            let n = Pose::from_parts(Translation3::new(0.52, 0.0, z), tilt * rot);
-            sol = s.solve(&n, &pose, &k(), &Vector6::zeros());
-            pose = sol.pose;
-        }
-        let _ = nominal;
-        assert!(sol.penetration < 1e-8, "{}", sol.penetration);
-        let kinds: Vec<ContactKind> = s.active_contacts().iter().map(|c| c.kind).collect();
-        assert!(
-            kinds.contains(&ContactKind::EdgeEdge),
-            "{:?}",
-            s.active_contacts()
-        );
-        let pen = penetration_depth(
-            &solid(&cube),
-            &sol.pose,
-            &solid(&e),
-            &Pose::identity(),
-            1e-7,
-        );
-        assert!(!pen.penetrates, "{}", pen.depth);
-        assert!(sol.contact_wrench.force.z > 1.0);
-    }
-
-    #[test]
-    fn coulomb_friction_sticks_inside_the_cone_and_slides_on_its_boundary() {
-        let cube = model("cube_0.25");
-        let table = model("table");
-        let config = ContactSolverConfig {
-            friction: 0.5,
-            ..ContactSolverConfig::default()
-        };
-        let mut s = QuasiStaticContact::new(&cube, &table, config);
-        let rest = s.solve(
-            &at(0.0, 0.0, 0.124),
-            &at(0.0, 0.0, 0.126),
-            &k(),
-            &Vector6::zeros(),
-        );
-        assert!((rest.contact_wrench.force.z - 50.0).abs() < 1e-6);
-        // Flange 0.1 mm to the side: 5 N of pull < μN = 25 N, the cube sticks.
-        let stick = s.solve(&at(1e-4, 0.0, 0.124), &rest.pose, &k(), &Vector6::zeros());
-        assert!(
-            stick.pose.translation.x.abs() < 1e-9,
-            "{}",
-            stick.pose.translation.x
-        );
-        let w = stick.contact_wrench;
-        assert!((w.force.x + 5.0).abs() < 1e-3, "{:?}", w.force);
-        assert!((w.force.z - 50.0).abs() < 1e-3);
-        let friction: Vector3<f64> = s.active_contacts().iter().map(|c| c.friction).sum();
-        assert!((friction.x + 5.0).abs() < 1e-3);
-        // Flange 1 mm to the side: 50 N of pull > 25 N, the cube slides until the pull is μN.
-        let slide = s.solve(&at(1e-3, 0.0, 0.124), &stick.pose, &k(), &Vector6::zeros());
-        let w = slide.contact_wrench;
-        assert!((w.force.x + 25.0).abs() < 0.05, "{:?}", w.force);
-        assert!(
-            (slide.pose.translation.x - 0.5e-3).abs() < 2e-6,
-            "{}",
-            slide.pose.translation.x
-        );
-        assert!(slide.penetration < 1e-9);
-        // Without friction the cube follows the flange with no tangential force.
-        let mut free = QuasiStaticContact::new(&cube, &table, ContactSolverConfig::default());
-        let rest = free.solve(
-            &at(0.0, 0.0, 0.124),
-            &at(0.0, 0.0, 0.126),
-            &k(),
-            &Vector6::zeros(),
-        );
-        let moved = free.solve(&at(1e-3, 0.0, 0.124), &rest.pose, &k(), &Vector6::zeros());
-        assert!((moved.pose.translation.x - 1e-3).abs() < 1e-9);
-        assert!(moved.contact_wrench.force.x.abs() < 1e-9);
-    }
-
-    /// A random walk of the nominal pose around the corner (up to 3 mm into the walls, tilts up
-    /// to ~0.1 rad): every solution is free of penetration (ours and parry's check) and in
-    /// equilibrium with the mount.
-    #[test]
-    fn random_walk_in_the_corner_never_penetrates_and_balances_the_mount() {
-        use crate::sim::Mount;
-        use rand::{Rng, SeedableRng};
-        let cube = model("cube_0.25");
-        let corner = model("corner");
-        let (cs, es) = (solid(&cube), solid(&corner));
-        let mut s = QuasiStaticContact::new(&cube, &corner, ContactSolverConfig::default());
-        let mount = Mount::new(k(), Pose::identity()).unwrap();
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let base = Vector3::repeat(0.125);
-        let mut pose = at(0.13, 0.13, 0.13);
-        let mut worst: f64 = 0.0;
-        let mut max_contacts = 0;
-        let mut max_lin = 0;
-        let mut kinds = std::collections::BTreeSet::new();
-        for i in 0..400 {
-            let phase = i as f64 * 0.05;
-            let offset = Vector3::new(phase.sin(), (1.3 * phase).cos(), (0.7 * phase).sin()) * 2e-3
-                - Vector3::repeat(1e-3);
-            let axis = Vector3::new(
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-            );
-            let rot = UnitQuaternion::from_scaled_axis(axis * 0.06 * (0.3 * phase).sin());
-            let nominal = Pose::from_parts(Translation3::from(base + offset), rot);
-            let sol = s.solve(&nominal, &pose, &k(), &Vector6::zeros());
-            worst = worst.max(sol.penetration);
-            let p = penetration_depth(&cs, &sol.pose, &es, &Pose::identity(), 1e-7);
-            assert!(
-                !p.penetrates,
-                "step {i}: parry depth {} witness {:?}, ours {}, sweeps {} lin {}, contacts {:?}, pose {:?}",
-                p.depth,
-                p.witness,
-                sol.penetration,
-                sol.sweeps,
-                sol.linearisations,
-                s.active_contacts().len(),
-                sol.pose
-            );
-            let spring = mount.spring_wrench(&nominal, &sol.pose, &Vector6::zeros());
-            let balance = sol.contact_wrench.to_vector() + spring.to_vector();
-            assert!(
-                balance.norm() < 1e-6 * (1.0 + spring.to_vector().norm()),
-                "step {i}: {balance:?}"
-            );
-            max_contacts = max_contacts.max(s.active_contacts().len());
-            kinds.extend(s.active_contacts().iter().map(|c| format!("{:?}", c.kind)));
-            max_lin = max_lin.max(sol.linearisations);
-            pose = sol.pose;
-        }
-        assert!(worst < 1e-8, "penetration {worst}");
-        assert!(max_contacts >= 3, "{max_contacts}");
-        eprintln!(
-            "random walk: worst penetration {worst:e}, up to {max_contacts} contacts, kinds {kinds:?}"
-        );
-    }
-
-    #[test]
-    fn an_initially_penetrating_start_is_pushed_out() {
-        let (sol, _) = solve("table", at(0.0, 0.0, 0.124), at(0.0, 0.0, 0.123));
-        assert!(sol.penetration < 1e-9);
-        assert!((sol.pose.translation.z - 0.125).abs() < 1e-9);
-    }
-
-    #[test]
-    fn solve_is_deterministic() {
-        let a = solve("corner", at(0.12, 0.12, 0.12), at(0.127, 0.127, 0.127)).0;
-        let b = solve("corner", at(0.12, 0.12, 0.12), at(0.127, 0.127, 0.127)).0;
-        assert_eq!(a, b);
-    }
-}
+mod tests;
