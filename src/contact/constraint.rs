@@ -366,13 +366,9 @@ impl Constraints {
 }
 
 fn check_pose(pose: &Pose) -> Result<(), ContactError> {
-    let ok = pose.translation.vector.iter().all(|x| x.is_finite())
-        && pose.rotation.coords.iter().all(|x| x.is_finite());
-    if ok {
-        Ok(())
-    } else {
-        Err(ContactError::NonFinitePose)
-    }
+    crate::geometry::is_finite_isometry(pose)
+        .then_some(())
+        .ok_or(ContactError::NonFinitePose)
 }
 
 /// Right singular vectors (columns) and singular values (descending) of `J S`, with

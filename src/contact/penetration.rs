@@ -69,7 +69,7 @@ use thiserror::Error;
 
 use crate::contact::parry_adapter::OrientedMesh;
 use crate::geometry::{
-    Aabb, PlaneFrame, clean_loop_indices, newell, point_in_polygon, triangulate,
+    Aabb, PlaneFrame, clean_loop_indices, is_finite_isometry, newell, point_in_polygon, triangulate,
 };
 use crate::se3::Pose;
 
@@ -298,11 +298,7 @@ pub fn penetration_depth(
         depth: f64::INFINITY,
         witness: None,
     };
-    let finite = |p: &Pose| {
-        p.translation.vector.iter().all(|x| x.is_finite())
-            && p.rotation.coords.iter().all(|x| x.is_finite())
-    };
-    if !(tol.is_finite() && finite(pose_a) && finite(pose_b)) {
+    if !(tol.is_finite() && is_finite_isometry(pose_a) && is_finite_isometry(pose_b)) {
         return unknown;
     }
     let tol = tol.max(0.0);

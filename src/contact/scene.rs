@@ -61,6 +61,7 @@
 use nalgebra::{Point3, Unit, Vector3};
 use thiserror::Error;
 
+use crate::geometry::is_finite_isometry;
 use crate::model::{Convexity, FeatureId, Polyhedron};
 use crate::se3::Pose;
 
@@ -302,13 +303,9 @@ impl ContactScene {
 
 /// Fails on a pose with a non-finite coordinate.
 pub(crate) fn check_pose(pose: &Pose) -> Result<(), SceneError> {
-    let ok = pose.translation.vector.iter().all(|x| x.is_finite())
-        && pose.rotation.coords.iter().all(|x| x.is_finite());
-    if ok {
-        Ok(())
-    } else {
-        Err(SceneError::NonFinitePose)
-    }
+    is_finite_isometry(pose)
+        .then_some(())
+        .ok_or(SceneError::NonFinitePose)
 }
 
 /// One body's features placed in the environment frame.

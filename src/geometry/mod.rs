@@ -12,6 +12,7 @@
 //! | an orthonormal basis of a plane, 2-D coordinates in it | [`plane`] |
 //! | closest points of two lines | [`lines`] |
 //! | the distance from a point to a segment | [`segment`] |
+//! | finiteness of a rigid transform (a pose) | [`finite`] |
 //!
 //! # Conventions
 //!
@@ -32,6 +33,7 @@
 //!   collecting them.
 
 pub mod aabb;
+pub mod finite;
 pub mod lines;
 pub mod overlay;
 pub mod plane;
@@ -39,7 +41,11 @@ pub mod polygon;
 pub mod segment;
 pub mod triangulate;
 
+#[cfg(test)]
+pub(crate) mod test_shapes;
+
 pub use aabb::Aabb;
+pub use finite::is_finite_isometry;
 pub use lines::{LinePair, PARALLEL_SINE, closest_points_of_lines};
 pub use overlay::intersect_polygons;
 pub use plane::{PlaneFrame, plane_basis};

@@ -167,6 +167,7 @@ pub fn locate_in_polygon(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::test_shapes::l_shape;
     use nalgebra::{Rotation2, Vector2};
     use proptest::prelude::*;
 
@@ -177,14 +178,6 @@ mod tests {
             Point3::new(1.0, 1.0, 0.0),
             Point3::new(0.0, 1.0, 0.0),
         ]
-    }
-
-    /// The L: [0,2]×[0,1] ∪ [0,1]×[1,2], counter-clockwise.
-    pub(crate) fn l_shape() -> Vec<Point2<f64>> {
-        [(0., 0.), (2., 0.), (2., 1.), (1., 1.), (1., 2.), (0., 2.)]
-            .iter()
-            .map(|&(x, y)| Point2::new(x, y))
-            .collect()
     }
 
     #[test]

@@ -74,17 +74,11 @@ pub fn triangulate(p: &[Point2<f64>]) -> Vec<[usize; 3]> {
 mod tests {
     use super::*;
     use crate::geometry::polygon::signed_area;
+    use crate::geometry::test_shapes::l_shape;
     use proptest::prelude::*;
 
     fn tri_area(p: &[Point2<f64>], t: &[usize; 3]) -> f64 {
         signed_area(&[p[t[0]], p[t[1]], p[t[2]]])
-    }
-
-    fn l_shape() -> Vec<Point2<f64>> {
-        [(0., 0.), (2., 0.), (2., 1.), (1., 1.), (1., 2.), (0., 2.)]
-            .iter()
-            .map(|&(x, y)| Point2::new(x, y))
-            .collect()
     }
 
     #[test]

@@ -89,7 +89,7 @@ mod tests {
     use super::*;
 
     fn l_shape() -> Vec<Point3<f64>> {
-        [(0., 0.), (2., 0.), (2., 1.), (1., 1.), (1., 2.), (0., 2.)]
+        crate::geometry::test_shapes::L_XY
             .iter()
             .map(|&(x, y)| Point3::new(x, y, 0.0))
             .collect()

@@ -458,46 +458,33 @@ impl Polyhedron {
     /// The boundary of a feature: a face's edges (loop order) then its vertices (loop order);
     /// an edge's two vertices; nothing for a vertex. Empty for an id not in the model.
     pub fn boundary(&self, id: FeatureId) -> Vec<FeatureId> {
+        use FeatureId::{Edge, Face, Vertex};
         match id {
-            FeatureId::Face(f) => match self.faces.get(f) {
-                Some(face) => face
-                    .edges
-                    .iter()
-                    .map(|&e| FeatureId::Edge(e))
-                    .chain(face.vertices.iter().map(|&v| FeatureId::Vertex(v)))
-                    .collect(),
-                None => Vec::new(),
-            },
-            FeatureId::Edge(e) => match self.edges.get(e) {
-                Some(edge) => edge
-                    .vertices
-                    .iter()
-                    .map(|&v| FeatureId::Vertex(v))
-                    .collect(),
-                None => Vec::new(),
-            },
-            FeatureId::Vertex(_) => Vec::new(),
+            Face(f) => self.faces.get(f).map_or_else(Vec::new, |face| {
+                ids(&face.edges, Edge, &face.vertices, Vertex)
+            }),
+            Edge(e) => self
+                .edges
+                .get(e)
+                .map_or_else(Vec::new, |edge| ids(&edge.vertices, Vertex, &[], Vertex)),
+            Vertex(_) => Vec::new(),
         }
     }
 
     /// The features whose boundary contains this one: a vertex's edges then faces; an edge's two
     /// faces; nothing for a face. Empty for an id not in the model.
     pub fn coboundary(&self, id: FeatureId) -> Vec<FeatureId> {
+        use FeatureId::{Edge, Face, Vertex};
         match id {
-            FeatureId::Vertex(v) => match self.vertices.get(v) {
-                Some(vx) => vx
-                    .edges
-                    .iter()
-                    .map(|&e| FeatureId::Edge(e))
-                    .chain(vx.faces.iter().map(|&f| FeatureId::Face(f)))
-                    .collect(),
-                None => Vec::new(),
-            },
-            FeatureId::Edge(e) => match self.edges.get(e) {
-                Some(edge) => edge.faces.iter().map(|&f| FeatureId::Face(f)).collect(),
-                None => Vec::new(),
-            },
-            FeatureId::Face(_) => Vec::new(),
+            Vertex(v) => self
+                .vertices
+                .get(v)
+                .map_or_else(Vec::new, |vx| ids(&vx.edges, Edge, &vx.faces, Face)),
+            Edge(e) => self
+                .edges
+                .get(e)
+                .map_or_else(Vec::new, |edge| ids(&edge.faces, Face, &[], Face)),
+            Face(_) => Vec::new(),
         }
     }
 
@@ -531,4 +518,18 @@ impl<'de> Deserialize<'de> for Polyhedron {
         let data = PolyhedronData::deserialize(deserializer)?;
         Polyhedron::new(data).map_err(serde::de::Error::custom)
     }
+}
+
+/// The ids of `first` (as `a`) followed by those of `second` (as `b`).
+fn ids(
+    first: &[usize],
+    a: fn(usize) -> FeatureId,
+    second: &[usize],
+    b: fn(usize) -> FeatureId,
+) -> Vec<FeatureId> {
+    first
+        .iter()
+        .map(|&i| a(i))
+        .chain(second.iter().map(|&i| b(i)))
+        .collect()
 }

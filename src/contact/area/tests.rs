@@ -27,14 +27,7 @@ fn rect_down(x0: f64, y0: f64, x1: f64, y1: f64) -> Vec<Point3<f64>> {
 
 /// The L-shaped face [0,2]² minus the notch (1,2]×(1,2], CCW about +z.
 fn l_face() -> Vec<Point3<f64>> {
-    poly(&[
-        (0.0, 0.0),
-        (2.0, 0.0),
-        (2.0, 1.0),
-        (1.0, 1.0),
-        (1.0, 2.0),
-        (0.0, 2.0),
-    ])
+    poly(&crate::geometry::test_shapes::L_XY)
 }
 
 fn has_point(a: &ContactArea, x: f64, y: f64) -> bool {
@@ -344,35 +337,5 @@ fn edge_edge_degenerate_cases() {
     assert_eq!(
         edge_edge_ec((p, p), fixed, &Vector3::z()),
         Err(AreaError::DegenerateEdge)
-    );
-}
-
-#[test]
-fn triangulation_handles_an_l_and_collinear_points() {
-    let l: Vec<Point2<f64>> = l_face().iter().map(|p| Point2::new(p.x, p.y)).collect();
-    let tris = crate::geometry::triangulate(&l);
-    assert_eq!(tris.len(), 4);
-    let area: f64 = tris
-        .iter()
-        .map(|t| signed_area(&[l[t[0]], l[t[1]], l[t[2]]]))
-        .sum();
-    assert!((area - 3.0).abs() < 1e-12);
-    // A square with a midpoint on one side.
-    let sq = [
-        Point2::new(0.0, 0.0),
-        Point2::new(0.5, 0.0),
-        Point2::new(1.0, 0.0),
-        Point2::new(1.0, 1.0),
-        Point2::new(0.0, 1.0),
-    ];
-    let tris = crate::geometry::triangulate(&sq);
-    let area: f64 = tris
-        .iter()
-        .map(|t| signed_area(&[sq[t[0]], sq[t[1]], sq[t[2]]]))
-        .sum();
-    assert!((area - 1.0).abs() < 1e-12);
-    assert!(
-        tris.iter()
-            .all(|t| signed_area(&[sq[t[0]], sq[t[1]], sq[t[2]]]) > 0.0)
     );
 }

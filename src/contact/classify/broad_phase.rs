@@ -1,6 +1,8 @@
 //! Step 1 of classification: every pair of features touching through their interiors, with a
 //! bounding-box broad phase in front of the exact [pair tests](super::pairs).
 
+use nalgebra::Point3;
+
 use crate::contact::degenerate::DegenerateKind;
 use crate::contact::principal::PcKind;
 use crate::contact::scene::{Placed, is_contact_edge, is_contact_vertex};
@@ -97,6 +99,68 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
     touching_pairs_within(a, b, tol, angle, 2.0 * tol)
 }
 
+/// One body's features that come near the other body at all, with their boxes.
+struct Near<'a> {
+    body: &'a Placed<'a>,
+    boxes: FeatureBoxes,
+    vertices: Vec<usize>,
+    edges: Vec<usize>,
+    faces: Vec<usize>,
+}
+
+impl<'a> Near<'a> {
+    /// The box of vertex `v` (empty for a non-feature).
+    fn vertex_box(&self, v: usize) -> Aabb {
+        self.boxes.vertices[v].unwrap_or(Aabb::EMPTY)
+    }
+
+    /// The box of edge `e` (empty for a non-feature).
+    fn edge_box(&self, e: usize) -> Aabb {
+        self.boxes.edges[e].unwrap_or(Aabb::EMPTY)
+    }
+
+    /// Calls `hit` with every face of this body whose interior the point `p` (box `bp`) touches,
+    /// then with every edge whose interior it touches (faces first, in index order).
+    fn point_touches(
+        &self,
+        p: &Point3<f64>,
+        bp: &Aabb,
+        tol: f64,
+        margin: f64,
+        mut hit: impl FnMut(FeatureId),
+    ) {
+        for &g in &self.faces {
+            if bp.near(&self.boxes.faces[g], margin) && vertex_on_face(p, self.body, g, tol).is_ok()
+            {
+                hit(FeatureId::Face(g));
+            }
+        }
+        for &e in &self.edges {
+            if bp.near(&self.edge_box(e), margin)
+                && vertex_on_edge(p, self.body.edge_points(e), tol)
+            {
+                hit(FeatureId::Edge(e));
+            }
+        }
+    }
+
+    /// Calls `hit` with every face of this body that the segment `s` (box `bs`) lies on.
+    fn segment_on_faces(
+        &self,
+        s: (Point3<f64>, Point3<f64>),
+        bs: &Aabb,
+        tol: f64,
+        margin: f64,
+        mut hit: impl FnMut(usize),
+    ) {
+        for &g in &self.faces {
+            if bs.near(&self.boxes.faces[g], margin) && edge_on_face(s, self.body, g, tol).is_ok() {
+                hit(g);
+            }
+        }
+    }
+}
+
 /// [`touching_pairs`] with the broad phase's box margin given (`f64::INFINITY` tests every
 /// pair).
 pub(super) fn touching_pairs_within(
@@ -116,56 +180,48 @@ pub(super) fn touching_pairs_within(
     };
     let (boxes_a, boxes_b) = (FeatureBoxes::new(a), FeatureBoxes::new(b));
     // Features of each body near the other body at all.
-    let (verts_a, edges_a, faces_a) = boxes_a.near(&boxes_b.all, margin);
-    let (verts_b, edges_b, faces_b) = boxes_b.near(&boxes_a.all, margin);
-    let vb = |v: usize, bx: &FeatureBoxes| bx.vertices[v].unwrap_or(Aabb::EMPTY);
-    let eb = |e: usize, bx: &FeatureBoxes| bx.edges[e].unwrap_or(Aabb::EMPTY);
+    let near = |body, boxes: FeatureBoxes, other: &Aabb| {
+        let (vertices, edges, faces) = boxes.near(other, margin);
+        Near {
+            body,
+            boxes,
+            vertices,
+            edges,
+            faces,
+        }
+    };
+    let (all_a, all_b) = (boxes_a.all, boxes_b.all);
+    let na = near(a, boxes_a, &all_b);
+    let nb = near(b, boxes_b, &all_a);
     use DegenerateKind as D;
     use FeatureId::{Edge, Face, Vertex};
     use TouchClass::{Degenerate, Pc};
-    for &v in &verts_a {
+    for &v in &na.vertices {
         let p = a.pos[v];
-        let bv = vb(v, &boxes_a);
-        for &g in &faces_b {
-            if bv.near(&boxes_b.faces[g], margin) && vertex_on_face(&p, b, g, tol).is_ok() {
-                push(Vertex(v), Face(g), Pc(PcKind::VertexFace));
-            }
-        }
-        for &e in &edges_b {
-            if bv.near(&eb(e, &boxes_b), margin) && vertex_on_edge(&p, b.edge_points(e), tol) {
-                push(Vertex(v), Edge(e), Degenerate(D::VertexEdge));
-            }
-        }
-        for &q in &verts_b {
+        nb.point_touches(&p, &na.vertex_box(v), tol, margin, |f| match f {
+            Face(_) => push(Vertex(v), f, Pc(PcKind::VertexFace)),
+            _ => push(Vertex(v), f, Degenerate(D::VertexEdge)),
+        });
+        for &q in &nb.vertices {
             if (p - b.pos[q]).norm() <= tol {
                 push(Vertex(v), Vertex(q), Degenerate(D::VertexVertex));
             }
         }
     }
-    for &q in &verts_b {
-        let p = b.pos[q];
-        let bq = vb(q, &boxes_b);
-        for &f in &faces_a {
-            if bq.near(&boxes_a.faces[f], margin) && vertex_on_face(&p, a, f, tol).is_ok() {
-                push(Face(f), Vertex(q), Pc(PcKind::FaceVertex));
-            }
-        }
-        for &e in &edges_a {
-            if bq.near(&eb(e, &boxes_a), margin) && vertex_on_edge(&p, a.edge_points(e), tol) {
-                push(Edge(e), Vertex(q), Degenerate(D::EdgeVertex));
-            }
-        }
+    for &q in &nb.vertices {
+        na.point_touches(&b.pos[q], &nb.vertex_box(q), tol, margin, |f| match f {
+            Face(_) => push(f, Vertex(q), Pc(PcKind::FaceVertex)),
+            _ => push(f, Vertex(q), Degenerate(D::EdgeVertex)),
+        });
     }
-    for &ea in &edges_a {
+    for &ea in &na.edges {
         let sa = a.edge_points(ea);
-        let ba = eb(ea, &boxes_a);
-        for &g in &faces_b {
-            if ba.near(&boxes_b.faces[g], margin) && edge_on_face(sa, b, g, tol).is_ok() {
-                push(Edge(ea), Face(g), Pc(PcKind::EdgeFace));
-            }
-        }
-        for &e in &edges_b {
-            if !ba.near(&eb(e, &boxes_b), margin) {
+        let ba = na.edge_box(ea);
+        nb.segment_on_faces(sa, &ba, tol, margin, |g| {
+            push(Edge(ea), Face(g), Pc(PcKind::EdgeFace))
+        });
+        for &e in &nb.edges {
+            if !ba.near(&nb.edge_box(e), margin) {
                 continue;
             }
             let sb = b.edge_points(e);
@@ -178,18 +234,14 @@ pub(super) fn touching_pairs_within(
             }
         }
     }
-    for &e in &edges_b {
-        let sb = b.edge_points(e);
-        let be = eb(e, &boxes_b);
-        for &f in &faces_a {
-            if be.near(&boxes_a.faces[f], margin) && edge_on_face(sb, a, f, tol).is_ok() {
-                push(Face(f), Edge(e), Pc(PcKind::FaceEdge));
-            }
-        }
+    for &e in &nb.edges {
+        na.segment_on_faces(b.edge_points(e), &nb.edge_box(e), tol, margin, |f| {
+            push(Face(f), Edge(e), Pc(PcKind::FaceEdge))
+        });
     }
-    for &f in &faces_a {
-        for &g in &faces_b {
-            if boxes_a.faces[f].near(&boxes_b.faces[g], margin)
+    for &f in &na.faces {
+        for &g in &nb.faces {
+            if na.boxes.faces[f].near(&nb.boxes.faces[g], margin)
                 && face_on_face(a, f, b, g, tol).is_ok()
             {
                 push(Face(f), Face(g), Pc(PcKind::FaceFace));

@@ -167,14 +167,7 @@ fn cube_in_a_concave_corner_touching_three_walls() {
 /// An L-shaped block by hand: profile [0,2]² minus the notch (1,2]², extruded over
 /// z ∈ [0, 1]; its top and bottom faces are non-convex L polygons.
 fn l_block() -> PenetrationSolid {
-    let xy = [
-        (0.0, 0.0),
-        (2.0, 0.0),
-        (2.0, 1.0),
-        (1.0, 1.0),
-        (1.0, 2.0),
-        (0.0, 2.0),
-    ];
+    let xy = crate::geometry::test_shapes::L_XY;
     let mut vertices: Vec<Point3<f64>> = xy.iter().map(|&(x, y)| Point3::new(x, y, 0.0)).collect();
     vertices.extend(xy.iter().map(|&(x, y)| Point3::new(x, y, 1.0)));
     let mut faces = vec![vec![5, 4, 3, 2, 1, 0], vec![6, 7, 8, 9, 10, 11]];

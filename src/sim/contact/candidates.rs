@@ -26,6 +26,13 @@ impl FaceGeom {
     fn contains_projection(&self, p: &Point3<f64>, tol: f64) -> bool {
         locate_in_polygon(&self.frame.to2(p), self.polygon.iter().copied()).within(tol)
     }
+
+    /// The gap (m) of `p` over the face when it is within `±margin` and projects inside the
+    /// face polygon (within `tol`).
+    fn gap_over(&self, p: &Point3<f64>, margin: f64, tol: f64) -> Option<f64> {
+        let g = self.normal.dot(&p.coords) - self.offset;
+        (g.abs() < margin && self.contains_projection(p, tol)).then_some(g)
+    }
 }
 
 /// A convex edge with its two face normals.
@@ -133,36 +140,39 @@ pub(super) fn collect(
     let rt: Matrix3<f64> = r.to_rotation_matrix().into_inner().transpose();
     let xinv = x.inverse();
     out.clear();
-    // Object vertices on environment faces.
+    use FeatureId::{Face, Vertex};
+    // Object vertices on environment faces (gap in the environment frame).
     for (vi, a) in object.vertices.iter().enumerate() {
         let p = x * a;
         for (fi, f) in environment.faces.iter().enumerate() {
-            let g = f.normal.dot(&p.coords) - f.offset;
-            if g.abs() < margin && f.contains_projection(&p, tol) {
+            if let Some(gap) = f.gap_over(&p, margin, tol) {
+                let (c, u) = (a.coords, rt * f.normal);
+                let kind = ContactKind::VertexFace;
                 out.push(Candidate {
-                    kind: ContactKind::VertexFace,
-                    object: FeatureId::Vertex(vi),
-                    environment: FeatureId::Face(fi),
-                    c: a.coords,
-                    u: rt * f.normal,
-                    gap: g,
+                    kind,
+                    object: Vertex(vi),
+                    environment: Face(fi),
+                    c,
+                    u,
+                    gap,
                 });
             }
         }
     }
-    // Environment vertices on object faces.
+    // Environment vertices on object faces (gap in the object frame).
     for (vi, q) in environment.vertices.iter().enumerate() {
         let aq = xinv * q;
         for (fi, f) in object.faces.iter().enumerate() {
-            let g = f.normal.dot(&aq.coords) - f.offset;
-            if g.abs() < margin && f.contains_projection(&aq, tol) {
+            if let Some(gap) = f.gap_over(&aq, margin, tol) {
+                let (c, u) = (aq.coords, -f.normal);
+                let kind = ContactKind::FaceVertex;
                 out.push(Candidate {
-                    kind: ContactKind::FaceVertex,
-                    object: FeatureId::Face(fi),
-                    environment: FeatureId::Vertex(vi),
-                    c: aq.coords,
-                    u: -f.normal,
-                    gap: g,
+                    kind,
+                    object: Face(fi),
+                    environment: Vertex(vi),
+                    c,
+                    u,
+                    gap,
                 });
             }
         }

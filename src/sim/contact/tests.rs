@@ -31,20 +31,26 @@ fn at(x: f64, y: f64, z: f64) -> Pose {
     Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::identity())
 }
 
+/// Asserts that the penetration test (parry's oriented mesh) finds no penetration deeper than
+/// 0.1 µm of `object` at `pose` into `environment`.
+fn assert_no_penetration(object: &Polyhedron, environment: &Polyhedron, pose: &Pose) {
+    let pen = penetration_depth(
+        &solid(object),
+        pose,
+        &solid(environment),
+        &Pose::identity(),
+        1e-7,
+    );
+    assert!(!pen.penetrates, "parry finds penetration {}", pen.depth);
+}
+
 /// Solves from a start pose `lift` above the nominal one (a feasible start).
 fn solve(env: &str, nominal: Pose, start: Pose) -> (ContactSolution, Vec<ActiveContact>) {
     let cube = model("cube_0.25");
     let e = model(env);
     let mut s = QuasiStaticContact::new(&cube, &e, ContactSolverConfig::default());
     let sol = s.solve(&nominal, &start, &k(), &Vector6::zeros());
-    let pen = penetration_depth(
-        &solid(&cube),
-        &sol.pose,
-        &solid(&e),
-        &Pose::identity(),
-        1e-7,
-    );
-    assert!(!pen.penetrates, "parry finds penetration {}", pen.depth);
+    assert_no_penetration(&cube, &e, &sol.pose);
     (sol, s.active_contacts().to_vec())
 }
 
@@ -158,14 +164,7 @@ fn cube_edge_across_the_table_edge_makes_an_edge_edge_contact() {
         "{:?}",
         s.active_contacts()
     );
-    let pen = penetration_depth(
-        &solid(&cube),
-        &sol.pose,
-        &solid(&e),
-        &Pose::identity(),
-        1e-7,
-    );
-    assert!(!pen.penetrates, "{}", pen.depth);
+    assert_no_penetration(&cube, &e, &sol.pose);
     assert!(sol.contact_wrench.force.z > 1.0);
 }
 
