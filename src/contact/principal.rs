@@ -223,20 +223,13 @@ impl PrincipalContact {
         fixed: &Polyhedron,
     ) -> Result<Self, ContactError> {
         let kind: PcKind = spec.kind.trim().parse()?;
-        let m =
-            moving
-                .feature(spec.moving.trim())
-                .map_err(|source| ContactError::UnknownFeature {
-                    side: Side::Moving,
-                    source,
-                })?;
-        let f =
-            fixed
-                .feature(spec.fixed.trim())
-                .map_err(|source| ContactError::UnknownFeature {
-                    side: Side::Fixed,
-                    source,
-                })?;
+        let lookup = |model: &Polyhedron, name: &str, side: Side| {
+            model
+                .feature(name.trim())
+                .map_err(|source| ContactError::UnknownFeature { side, source })
+        };
+        let m = lookup(moving, &spec.moving, Side::Moving)?;
+        let f = lookup(fixed, &spec.fixed, Side::Fixed)?;
         PrincipalContact::new(kind, m, f)
     }
 
@@ -376,32 +369,25 @@ mod tests {
     #[test]
     fn mismatched_and_unknown_features_give_clear_errors() {
         let (a, b) = (cube(), corner());
-        let spec = PrincipalContactSpec {
-            kind: "face-face".into(),
-            moving: "E3".into(),
-            fixed: "floor".into(),
+        let resolve = |kind: &str, moving: &str, fixed: &str| {
+            let spec = PrincipalContactSpec {
+                kind: kind.into(),
+                moving: moving.into(),
+                fixed: fixed.into(),
+            };
+            PrincipalContact::resolve(&spec, &a, &b).unwrap_err()
         };
-        let e = PrincipalContact::resolve(&spec, &a, &b).unwrap_err();
+        let e = resolve("face-face", "E3", "floor");
         assert_eq!(
             e.to_string(),
             "moving feature E3 is an edge, but a face-face contact needs a face"
         );
-        let spec = PrincipalContactSpec {
-            kind: "vertex-face".into(),
-            moving: "V1".into(),
-            fixed: "E0".into(),
-        };
-        let e = PrincipalContact::resolve(&spec, &a, &b).unwrap_err();
+        let e = resolve("vertex-face", "V1", "E0");
         assert_eq!(
             e.to_string(),
             "fixed feature E0 is an edge, but a vertex-face contact needs a face"
         );
-        let spec = PrincipalContactSpec {
-            kind: "vertex-face".into(),
-            moving: "V99".into(),
-            fixed: "floor".into(),
-        };
-        let e = PrincipalContact::resolve(&spec, &a, &b).unwrap_err();
+        let e = resolve("vertex-face", "V99", "floor");
         assert!(
             matches!(
                 e,
@@ -412,12 +398,7 @@ mod tests {
             ),
             "{e}"
         );
-        let spec = PrincipalContactSpec {
-            kind: "vertex-face".into(),
-            moving: "V1".into(),
-            fixed: "ceiling".into(),
-        };
-        let e = PrincipalContact::resolve(&spec, &a, &b).unwrap_err();
+        let e = resolve("vertex-face", "V1", "ceiling");
         assert!(e.to_string().starts_with("fixed feature"), "{e}");
         assert!(e.to_string().contains("wall_x"), "{e}");
         for bad in [

@@ -77,6 +77,10 @@ mod tests {
     use crate::geometry::test_shapes::l_shape;
     use proptest::prelude::*;
 
+    fn pts(xy: &[(f64, f64)]) -> Vec<Point2<f64>> {
+        xy.iter().map(|&(x, y)| Point2::new(x, y)).collect()
+    }
+
     fn tri_area(p: &[Point2<f64>], t: &[usize; 3]) -> f64 {
         signed_area(&[p[t[0]], p[t[1]], p[t[2]]])
     }
@@ -96,13 +100,7 @@ mod tests {
 
     #[test]
     fn collinear_vertices_are_never_ear_tips() {
-        let sq = [
-            Point2::new(0.0, 0.0),
-            Point2::new(0.5, 0.0),
-            Point2::new(1.0, 0.0),
-            Point2::new(1.0, 1.0),
-            Point2::new(0.0, 1.0),
-        ];
+        let sq = pts(&[(0.0, 0.0), (0.5, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]);
         let tris = triangulate(&sq);
         assert_eq!(tris.len(), 3);
         let area: f64 = tris.iter().map(|t| tri_area(&sq, t)).sum();
@@ -113,12 +111,7 @@ mod tests {
 
     #[test]
     fn a_bowtie_still_terminates() {
-        let bow = [
-            Point2::new(0.0, 0.0),
-            Point2::new(1.0, 1.0),
-            Point2::new(1.0, 0.0),
-            Point2::new(0.0, 1.0),
-        ];
+        let bow = pts(&[(0.0, 0.0), (1.0, 1.0), (1.0, 0.0), (0.0, 1.0)]);
         assert_eq!(triangulate(&bow).len(), 2);
     }
 

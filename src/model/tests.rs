@@ -692,35 +692,31 @@ fn error_zero_volume() {
 
 #[test]
 fn error_limits() {
-    let small = ModelOptions {
-        limits: ModelLimits {
-            max_vertices: 7,
-            ..Default::default()
-        },
+    let with = |limits: ModelLimits| ModelOptions {
+        limits,
         ..Default::default()
     };
+    let limits = ModelLimits::default();
+    let small = with(ModelLimits {
+        max_vertices: 7,
+        ..limits
+    });
     assert_eq!(
         Polyhedron::from_data(cube_data(), &small).unwrap_err(),
         ModelError::TooManyVertices { count: 8, max: 7 }
     );
-    let small = ModelOptions {
-        limits: ModelLimits {
-            max_faces: 5,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let small = with(ModelLimits {
+        max_faces: 5,
+        ..limits
+    });
     assert_eq!(
         Polyhedron::from_data(cube_data(), &small).unwrap_err(),
         ModelError::TooManyFaces { count: 6, max: 5 }
     );
-    let small = ModelOptions {
-        limits: ModelLimits {
-            max_face_vertices: 3,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let small = with(ModelLimits {
+        max_face_vertices: 3,
+        ..limits
+    });
     assert_eq!(
         Polyhedron::from_data(cube_data(), &small).unwrap_err(),
         ModelError::FaceTooLarge {
@@ -729,13 +725,10 @@ fn error_limits() {
             max: 3
         }
     );
-    let small = ModelOptions {
-        limits: ModelLimits {
-            max_input_bytes: 10,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let small = with(ModelLimits {
+        max_input_bytes: 10,
+        ..limits
+    });
     let json = serde_json::to_string(&cube_data()).unwrap();
     assert!(matches!(
         Polyhedron::from_json_str_with(&json, &small),

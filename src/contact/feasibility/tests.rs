@@ -151,14 +151,14 @@ fn l_block_slot_cases(s: &ContactScene) -> Vec<Case> {
     ]
 }
 
+/// The edge between the two named faces of `m`.
+fn named_edge(m: &Polyhedron, f: &str, g: &str) -> usize {
+    m.edge_between_faces(m.face_by_name(f).unwrap(), m.face_by_name(g).unwrap())
+        .unwrap()
+}
+
 fn prism_table_cases(s: &ContactScene) -> Vec<Case> {
-    let p = s.moving();
-    let edge = p
-        .edge_between_faces(
-            p.face_by_name("bottom").unwrap(),
-            p.face_by_name("slope").unwrap(),
-        )
-        .unwrap();
+    let edge = named_edge(s.moving(), "bottom", "slope");
     let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians());
     let at = Vector3::new(0.1, 0.0, 0.0) - tilt * Vector3::new(0.1, 0.0, 0.0);
     vec![
@@ -254,28 +254,23 @@ fn property(s: &ContactScene, cases: &[Case]) {
     }
 }
 
-#[test]
-fn property_cube_corner() {
-    let s = scene("cube_0.25", "corner");
-    property(&s, &cube_corner_cases(&s));
+/// One test per fixture scene: `name: moving on fixed with cases;` runs [`property`] on the
+/// scene's cases.
+macro_rules! property_tests {
+    ($($name:ident: $moving:literal on $fixed:literal with $cases:ident;)*) => {$(
+        #[test]
+        fn $name() {
+            let s = scene($moving, $fixed);
+            property(&s, &$cases(&s));
+        }
+    )*};
 }
 
-#[test]
-fn property_peg_in_hole() {
-    let s = scene("peg_square", "block_with_hole");
-    property(&s, &peg_hole_cases(&s));
-}
-
-#[test]
-fn property_l_block_in_slot() {
-    let s = scene("l_block", "slot");
-    property(&s, &l_block_slot_cases(&s));
-}
-
-#[test]
-fn property_prism_on_table() {
-    let s = scene("prism", "table");
-    property(&s, &prism_table_cases(&s));
+property_tests! {
+    property_cube_corner: "cube_0.25" on "corner" with cube_corner_cases;
+    property_peg_in_hole: "peg_square" on "block_with_hole" with peg_hole_cases;
+    property_l_block_in_slot: "l_block" on "slot" with l_block_slot_cases;
+    property_prism_on_table: "prism" on "table" with prism_table_cases;
 }
 
 #[test]
@@ -539,13 +534,7 @@ fn property_face_vertex_face_edge_edge_edge() {
 
     // Face-edge: the cube's bottom face lying on the prism's ridge (back ∩ slope).
     let s = ContactScene::new(model("cube_0.25"), model("prism")).unwrap();
-    let p = s.fixed();
-    let ridge = p
-        .edge_between_faces(
-            p.face_by_name("back").unwrap(),
-            p.face_by_name("slope").unwrap(),
-        )
-        .unwrap();
+    let ridge = named_edge(s.fixed(), "back", "slope");
     let fe = Case {
         cf: cf(&s, &format!("{{face-edge(bottom,E{ridge})}}")),
         pose: pose([0.0, 0.0, 0.1 + H], id()),

@@ -44,6 +44,12 @@ fn assert_no_penetration(object: &Polyhedron, environment: &Polyhedron, pose: &P
     assert!(!pen.penetrates, "parry finds penetration {}", pen.depth);
 }
 
+/// Asserts that the wrench is the force `f` (to 1 µN) with no torque about its reference point.
+fn assert_pure_force(w: &Wrench, f: Vector3<f64>) {
+    assert!((w.force - f).norm() < 1e-6, "{:?}", w.force);
+    assert!(w.torque.norm() < 1e-6, "{:?}", w.torque);
+}
+
 /// Solves from a start pose `lift` above the nominal one (a feasible start).
 fn solve(env: &str, nominal: Pose, start: Pose) -> (ContactSolution, Vec<ActiveContact>) {
     let cube = model("cube_0.25");
@@ -60,12 +66,7 @@ fn cube_pressed_1mm_into_the_table_rests_on_it_with_50_newton() {
     assert!(sol.penetration < 1e-9, "{}", sol.penetration);
     assert!((sol.pose.translation.z - 0.125).abs() < 1e-9);
     let w = sol.contact_wrench;
-    assert!(
-        (w.force - Vector3::new(0.0, 0.0, 50.0)).norm() < 1e-6,
-        "{:?}",
-        w.force
-    );
-    assert!(w.torque.norm() < 1e-6);
+    assert_pure_force(&w, Vector3::new(0.0, 0.0, 50.0));
     assert_eq!(w.ref_point, Point3::from(sol.pose.translation.vector));
     // The four bottom vertices on the top face, sharing the load.
     assert_eq!(active.len(), 4);
@@ -117,12 +118,7 @@ fn cube_pushed_into_the_corner_touches_three_faces_without_penetration() {
     let p = sol.pose.translation.vector;
     assert!((p - Vector3::new(c, c, c)).norm() < 1e-9, "{p:?}");
     let w = sol.contact_wrench;
-    assert!(
-        (w.force - Vector3::new(50.0, 50.0, 50.0)).norm() < 1e-6,
-        "{:?}",
-        w.force
-    );
-    assert!(w.torque.norm() < 1e-6);
+    assert_pure_force(&w, Vector3::new(50.0, 50.0, 50.0));
     let mut faces: Vec<FeatureId> = active
         .iter()
         .filter(|a| a.kind == ContactKind::VertexFace)
