@@ -391,12 +391,7 @@ pub fn find_witness(
 }
 
 fn any_perpendicular(n: &Unit<Vector3<f64>>) -> Unit<Vector3<f64>> {
-    let a = if n.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    Unit::new_normalize(n.cross(&a))
+    Unit::new_unchecked(crate::geometry::plane_basis(n).0)
 }
 
 fn random_rotation(rng: &mut ChaCha8Rng) -> UnitQuaternion<f64> {
