@@ -7,7 +7,7 @@
 //! | axis-aligned bounding boxes and their overlap | [`aabb`] |
 //! | Newell normal, perimeter, centroid, signed area, loop cleaning of polygons | [`polygon`] |
 //! | point-in-polygon (crossing number) and distance to a polygon's boundary | [`polygon`] |
-//! | triangulation of simple polygons by ear clipping | [`triangulate`] |
+//! | triangulation of simple polygons by ear clipping | [`triangulate`](mod@triangulate) |
 //! | the intersection of two simple polygons as boundary loops | [`overlay`] |
 //! | an orthonormal basis of a plane, 2-D coordinates in it | [`plane`] |
 //! | closest points of two lines | [`lines`] |
