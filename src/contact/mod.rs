@@ -2,8 +2,9 @@
 //!
 //! * [`ElementaryContact`]: a point contact with a normal, the lowest-level description of a
 //!   contact formation (Fig. 2), and the input of the Compliant Task Generator.
-//! * [`PrincipalContact`] and [`PcKind`]: which feature of the manipulated object touches which
-//!   feature of the environment (Fig. 1); [`ContactFormation`]: a canonical set of PCs.
+//! * [`PrincipalContact`] and [`PcKind`] ([`kind`]): which feature of the manipulated object
+//!   touches which feature of the environment (Fig. 1); [`ContactFormation`]: a canonical set
+//!   of PCs; [`degenerate`]: the touching pairs outside the six kinds.
 //! * [`Constraints`]: the equality constraints a CF puts on the pose, with analytic Jacobians;
 //!   [`project`] moves a pose onto a CF's manifold (Newton steps, as OMPL's ProjectedStateSpace).
 //! * [`area`]: the contacting area of each principal contact and the ECs on its boundary.
@@ -13,6 +14,10 @@
 //!   decide when a contact holds.
 //! * [`classify`](mod@classify): the CF at a pose (touching pairs reduced by the
 //!   boundary-element rule; degenerate contacts and penetration reported).
+//!
+//! The polygon and line primitives underneath (triangulation, polygon intersection,
+//! point-in-polygon, plane frames, closest points of lines, bounding boxes) are the geometry
+//! kernel's, [`crate::geometry`].
 //! * [`feasibility`]: the inequality checks that make a PC real, and CF compliance of a pose.
 //! * [`elementary_contacts`](mod@elementary_contacts): the ECs of a CF at a pose, from the real
 //!   geometry (Fig. 2), for the task generator.

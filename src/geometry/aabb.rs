@@ -20,6 +20,7 @@ impl Aabb {
     };
 
     /// The bounding box of a non-empty set of points (a degenerate box at the origin if empty).
+    #[inline]
     pub fn of_points<'a>(points: impl IntoIterator<Item = &'a Point3<f64>>) -> Aabb {
         let mut it = points.into_iter();
         let Some(first) = it.next() else {
@@ -39,12 +40,14 @@ impl Aabb {
     }
 
     /// Grows the box to contain `p`.
+    #[inline]
     pub fn include(&mut self, p: &Point3<f64>) {
         self.min = self.min.inf(p);
         self.max = self.max.sup(p);
     }
 
     /// The box grown by `margin` (m) on every side.
+    #[inline]
     pub fn grown(&self, margin: f64) -> Aabb {
         let m = Vector3::repeat(margin);
         Aabb {
@@ -55,12 +58,14 @@ impl Aabb {
 
     /// Whether the two closed boxes meet (touching counts, as parry's `Aabb::intersects`).
     /// A NaN coordinate meets everything, so that the exact tests behind a broad phase decide.
+    #[inline]
     pub fn intersects(&self, other: &Aabb) -> bool {
         (0..3).all(|k| !(self.min[k] > other.max[k] || other.min[k] > self.max[k]))
     }
 
     /// Whether the boxes, **each** grown by `margin` (m), meet (so they are within `2·margin`
     /// of each other along every axis). A NaN coordinate meets everything.
+    #[inline]
     pub fn near(&self, other: &Aabb, margin: f64) -> bool {
         (0..3).all(|k| {
             !(self.min[k] - margin > other.max[k] + margin
@@ -69,21 +74,25 @@ impl Aabb {
     }
 
     /// Whether the closed box contains `p` (a NaN coordinate is contained).
+    #[inline]
     pub fn contains(&self, p: &Point3<f64>) -> bool {
         (0..3).all(|k| !(p[k] < self.min[k] || p[k] > self.max[k]))
     }
 
     /// `max − min`.
+    #[inline]
     pub fn extents(&self) -> Vector3<f64> {
         self.max - self.min
     }
 
     /// The centre of the box.
+    #[inline]
     pub fn center(&self) -> Point3<f64> {
         nalgebra::center(&self.min, &self.max)
     }
 
     /// Length of the diagonal.
+    #[inline]
     pub fn diagonal(&self) -> f64 {
         self.extents().norm()
     }

@@ -4,6 +4,7 @@ use nalgebra::Isometry3;
 
 /// Whether every coordinate of the rigid transform (translation and unit quaternion) is
 /// finite. A pose with a NaN or infinite coordinate cannot be placed, so queries refuse it.
+#[inline]
 pub fn is_finite_isometry(x: &Isometry3<f64>) -> bool {
     x.translation.vector.iter().all(|v| v.is_finite())
         && x.rotation.coords.iter().all(|v| v.is_finite())

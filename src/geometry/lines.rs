@@ -26,6 +26,7 @@ pub struct LinePair {
 
 impl LinePair {
     /// The unit common normal `(d × e) / |d × e|`.
+    #[inline]
     pub fn normal(&self) -> Vector3<f64> {
         self.cross / self.cross_norm
     }
@@ -35,6 +36,7 @@ impl LinePair {
 /// parallel: `|d × e| ≤ min_sine · |d| |e|` (pass [`PARALLEL_SINE`] unless the caller has its
 /// own angle tolerance). Neither direction needs to be a unit vector; a zero direction is
 /// parallel to everything.
+#[inline]
 pub fn closest_points_of_lines(
     p: &Point3<f64>,
     d: &Vector3<f64>,

@@ -7,6 +7,7 @@ use nalgebra::{Point2, Point3, Unit, Vector3};
 /// signed area in `(u, v)` coordinates. `u = n × x̂ / |n × x̂|`, or `n × ŷ` when `n` is within
 /// about 26° of `x̂` (`|n_x| ≥ 0.9`), a fixed rule so the basis is a deterministic function of
 /// `n`.
+#[inline]
 pub fn plane_basis(n: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let a = if n.x.abs() < 0.9 {
         Vector3::x()
@@ -31,23 +32,27 @@ pub struct PlaneFrame {
 
 impl PlaneFrame {
     /// The frame at `origin` of the plane with unit normal `n`.
+    #[inline]
     pub fn new(origin: Point3<f64>, n: &Unit<Vector3<f64>>) -> Self {
         let (u, v) = plane_basis(n);
         Self { origin, u, v }
     }
 
     /// The 2-D coordinates of the orthogonal projection of `p` onto the plane.
+    #[inline]
     pub fn to2(&self, p: &Point3<f64>) -> Point2<f64> {
         let d = p - self.origin;
         Point2::new(d.dot(&self.u), d.dot(&self.v))
     }
 
     /// [`to2`](Self::to2) of every point.
+    #[inline]
     pub fn project(&self, pts: &[Point3<f64>]) -> Vec<Point2<f64>> {
         pts.iter().map(|p| self.to2(p)).collect()
     }
 
     /// The point of the plane with 2-D coordinates `p`.
+    #[inline]
     pub fn lift(&self, p: &Point2<f64>) -> Point3<f64> {
         self.origin + self.u * p.x + self.v * p.y
     }

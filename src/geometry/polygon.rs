@@ -54,11 +54,13 @@ pub fn polygon_centroid(points: &[Point3<f64>], n: &Vector3<f64>) -> Point3<f64>
 }
 
 /// The 2-D cross product `a.x b.y − a.y b.x`.
+#[inline]
 pub fn cross2(a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
     a.x * b.y - a.y * b.x
 }
 
 /// The signed area of a 2-D loop (positive when counter-clockwise).
+#[inline]
 pub fn signed_area(p: &[Point2<f64>]) -> f64 {
     let mut s = 0.0;
     for i in 0..p.len() {
@@ -100,6 +102,7 @@ pub fn clean_loop_indices(pts: &[Point2<f64>], tol: f64) -> Vec<usize> {
 
 /// Whether the horizontal ray from `p` towards `+x` crosses the edge `[a, b]` (half-open in
 /// `y`, so a vertex on the ray is counted once).
+#[inline]
 fn ray_crosses(p: &Point2<f64>, a: &Point2<f64>, b: &Point2<f64>) -> bool {
     (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x)
 }
@@ -107,6 +110,7 @@ fn ray_crosses(p: &Point2<f64>, a: &Point2<f64>, b: &Point2<f64>) -> bool {
 /// Whether the 2-D point is inside the closed loop `poly` by the crossing-number (even–odd)
 /// rule. A point on the boundary may go either way; use [`locate_in_polygon`] with a tolerance
 /// where that matters.
+#[inline]
 pub fn point_in_polygon(p: &Point2<f64>, poly: &[Point2<f64>]) -> bool {
     let n = poly.len();
     let mut inside = false;
@@ -130,6 +134,7 @@ pub struct PolygonLocation {
 
 impl PolygonLocation {
     /// Inside, or within `tol` (m) of the boundary.
+    #[inline]
     pub fn within(&self, tol: f64) -> bool {
         self.inside || self.boundary_distance <= tol
     }
@@ -137,6 +142,7 @@ impl PolygonLocation {
 
 /// [`PolygonLocation`] of `p` for the closed loop whose vertices `ring` yields in order (an
 /// iterator, so the caller can project the vertices on the fly without allocating).
+#[inline]
 pub fn locate_in_polygon(
     p: &Point2<f64>,
     ring: impl IntoIterator<Item = Point2<f64>>,

@@ -4,6 +4,7 @@ use nalgebra::Point;
 
 /// The distance from `p` to the closed segment `[a, b]` (in 2-D or 3-D); the distance to `a`
 /// when the segment has zero length.
+#[inline]
 pub fn point_segment_distance<const D: usize>(
     p: &Point<f64, D>,
     a: &Point<f64, D>,

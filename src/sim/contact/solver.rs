@@ -9,6 +9,7 @@ use crate::se3::{Matrix6, Vector6};
 
 /// `[u; c × u]`: the body wrench of a unit force along `u` at the point `c`, which is also the
 /// gradient of a gap (or slip) along `u` at `c` for a body perturbation.
+#[inline]
 pub(super) fn unit_wrench(c: &Vector3<f64>, u: &Vector3<f64>) -> Vector6 {
     let m = c.cross(u);
     Vector6::new(u.x, u.y, u.z, m.x, m.y, m.z)
@@ -16,6 +17,7 @@ pub(super) fn unit_wrench(c: &Vector3<f64>, u: &Vector3<f64>) -> Vector6 {
 
 /// Two unit tangents completing the unit normal `u` to a right-handed orthonormal basis (the
 /// kernel's [`plane_basis`]).
+#[inline]
 pub(super) fn tangents(u: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     plane_basis(u)
 }
