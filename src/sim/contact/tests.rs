@@ -3,7 +3,6 @@
 
 use super::*;
 use crate::contact::{PenetrationSolid, penetration_depth};
-use crate::control::ControllerGains;
 use nalgebra::{Translation3, UnitQuaternion};
 
 pub(crate) fn model(name: &str) -> Polyhedron {
@@ -23,8 +22,9 @@ fn solid(p: &Polyhedron) -> PenetrationSolid {
     .unwrap()
 }
 
+/// The plant's mount stiffness (eq 56), from the simulator's own configuration.
 fn k() -> Matrix6 {
-    ControllerGains::default().mount_stiffness
+    crate::sim::SimConfig::default().mount_stiffness
 }
 
 fn at(x: f64, y: f64, z: f64) -> Pose {
