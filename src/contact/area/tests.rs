@@ -30,6 +30,11 @@ fn l_face() -> Vec<Point3<f64>> {
     poly(&crate::geometry::test_shapes::L_XY)
 }
 
+/// The face-face area of two faces in the plane z = 0, fixed normal +z.
+fn overlap(moving: Vec<Point3<f64>>, fixed: Vec<Point3<f64>>) -> ContactArea {
+    face_face_area(&moving, &fixed, &up(), TOL).unwrap()
+}
+
 fn has_point(a: &ContactArea, x: f64, y: f64) -> bool {
     a.ecs
         .iter()
@@ -125,25 +130,13 @@ fn smaller_face_inside_bigger_face_gives_its_vertices() {
         assert!(has_point(&a, x, y));
     }
     // And the other way round: the fixed face is the small one.
-    let a = face_face_area(
-        &rect_down(0.0, 0.0, 4.0, 4.0),
-        &rect(1.0, 1.0, 2.0, 3.0),
-        &up(),
-        TOL,
-    )
-    .unwrap();
+    let a = overlap(rect_down(0.0, 0.0, 4.0, 4.0), rect(1.0, 1.0, 2.0, 3.0));
     assert_eq!(a.ecs.len(), 4);
 }
 
 #[test]
 fn identical_faces_share_all_vertices() {
-    let a = face_face_area(
-        &rect_down(0.0, 0.0, 1.0, 1.0),
-        &rect(0.0, 0.0, 1.0, 1.0),
-        &up(),
-        TOL,
-    )
-    .unwrap();
+    let a = overlap(rect_down(0.0, 0.0, 1.0, 1.0), rect(0.0, 0.0, 1.0, 1.0));
     assert_eq!(a.ecs.len(), 4);
     assert!((a.area() - 1.0).abs() < 1e-12);
 }

@@ -60,13 +60,7 @@ fn cube_corner_cases(s: &ContactScene) -> Vec<Case> {
         })
         .collect();
     // Vertex-face: balanced on a corner.
-    let diag = Vector3::new(-1.0, -1.0, -1.0).normalize();
-    let rot = UnitQuaternion::rotation_between(&diag, &-Vector3::z()).unwrap();
-    let v = s
-        .moving()
-        .vertices()
-        .iter()
-        .position(|v| (v.position().coords - Vector3::new(-H, -H, -H)).norm() < 1e-12);
+    let (rot, v) = balanced_on_corner(&s);
     cases.push(Case {
         cf: cf(s, &format!("{{vertex-face(V{},floor)}}", v.unwrap())),
         pose: pose([0.5, 0.5, H * 3f64.sqrt()], rot),
@@ -149,6 +143,29 @@ fn l_block_slot_cases(s: &ContactScene) -> Vec<Case> {
             amp_r: 4e-3,
         },
     ]
+}
+
+/// The rotation that puts the moving cube's body diagonal vertical with its corner
+/// `(−H, −H, −H)` lowest, and that corner's vertex id.
+fn balanced_on_corner(s: &ContactScene) -> (UnitQuaternion<f64>, Option<usize>) {
+    let diag = Vector3::new(-1.0, -1.0, -1.0).normalize();
+    let rot = UnitQuaternion::rotation_between(&diag, &-Vector3::z()).unwrap();
+    let v = s
+        .moving()
+        .vertices()
+        .iter()
+        .position(|v| (v.position().coords - Vector3::new(-H, -H, -H)).norm() < 1e-12);
+    (rot, v)
+}
+
+/// A case with the perturbation amplitudes of the single-PC checks (1 cm, 0.05 rad).
+fn small_case(cf: ContactFormation, pose: Pose) -> Case {
+    Case {
+        cf,
+        pose,
+        amp_p: 0.01,
+        amp_r: 0.05,
+    }
 }
 
 /// The edge between the two named faces of `m`.
@@ -315,14 +332,8 @@ fn vertex_on_the_face_boundary_is_not_vertex_face() {
     // The cube balanced on a corner placed on the floor's concave edge with wall_x would
     // penetrate; use a fixed cube: the lowest vertex on the fixed top face's edge.
     let s = ContactScene::new(model("cube_0.25"), model("cube_0.25")).unwrap();
-    let diag = Vector3::new(-1.0, -1.0, -1.0).normalize();
-    let rot = UnitQuaternion::rotation_between(&diag, &-Vector3::z()).unwrap();
-    let v = s
-        .moving()
-        .vertices()
-        .iter()
-        .position(|v| (v.position().coords - Vector3::new(-H, -H, -H)).norm() < 1e-12)
-        .unwrap();
+    let (rot, v) = balanced_on_corner(&s);
+    let v = v.unwrap();
     let c = cf(&s, &format!("{{vertex-face(V{v},top)}}"));
     let inside = pose([0.0, 0.0, H + H * 3f64.sqrt()], rot);
     assert!(is_compliant(&s, &c, &inside).unwrap());
@@ -524,23 +535,19 @@ fn property_face_vertex_face_edge_edge_edge() {
     let out = Vector3::new(-1.0, -1.0, 1.0).normalize();
     let rot = UnitQuaternion::rotation_between(&-Vector3::z(), &-out).unwrap();
     let centre = Vector3::new(-0.1, -0.1, 1.0) + out * H;
-    let fv = Case {
-        cf: cf(&s, &format!("{{face-vertex(bottom,V{q})}}")),
-        pose: pose([centre.x, centre.y, centre.z], rot),
-        amp_p: 0.01,
-        amp_r: 0.05,
-    };
+    let fv = small_case(
+        cf(&s, &format!("{{face-vertex(bottom,V{q})}}")),
+        pose([centre.x, centre.y, centre.z], rot),
+    );
     property(&s, &[fv]);
 
     // Face-edge: the cube's bottom face lying on the prism's ridge (back ∩ slope).
     let s = ContactScene::new(model("cube_0.25"), model("prism")).unwrap();
     let ridge = named_edge(s.fixed(), "back", "slope");
-    let fe = Case {
-        cf: cf(&s, &format!("{{face-edge(bottom,E{ridge})}}")),
-        pose: pose([0.0, 0.0, 0.1 + H], id()),
-        amp_p: 0.01,
-        amp_r: 0.05,
-    };
+    let fe = small_case(
+        cf(&s, &format!("{{face-edge(bottom,E{ridge})}}")),
+        pose([0.0, 0.0, 0.1 + H], id()),
+    );
     property(&s, &[fe]);
 
     // Edge-edge: as in the classification test.
@@ -552,12 +559,10 @@ fn property_face_vertex_face_edge_edge_edge() {
         s.moving().edge_between_faces(0, 2).unwrap(),
         s.fixed().edge_between_faces(1, 3).unwrap(),
     );
-    let ee = Case {
-        cf: cf(&s, &format!("{{edge-edge(E{ea},E{eb})}}")),
-        pose: pose([t.x, t.y, t.z], rot),
-        amp_p: 0.01,
-        amp_r: 0.05,
-    };
+    let ee = small_case(
+        cf(&s, &format!("{{edge-edge(E{ea},E{eb})}}")),
+        pose([t.x, t.y, t.z], rot),
+    );
     property(&s, &[ee]);
 }
 

@@ -81,13 +81,12 @@ pub fn parse_off(text: &str, options: &ModelOptions) -> Result<PolyhedronData, M
         faces: Vec::with_capacity(nf),
         face_names: Default::default(),
     };
+    // The error for a file that stops after `what` (reported at its last line).
+    let ends_early = |what: String| err(text.lines().count(), format!("file ends after {what}"));
     for v in 0..nv {
-        let (n, toks) = lines.next().ok_or_else(|| {
-            err(
-                text.lines().count(),
-                format!("file ends after {v} of {nv} vertices"),
-            )
-        })?;
+        let (n, toks) = lines
+            .next()
+            .ok_or_else(|| ends_early(format!("{v} of {nv} vertices")))?;
         if toks.len() < 3 {
             return Err(err(n, format!("vertex {v} needs three coordinates")));
         }
@@ -100,12 +99,9 @@ pub fn parse_off(text: &str, options: &ModelOptions) -> Result<PolyhedronData, M
         data.vertices.push(c);
     }
     for f in 0..nf {
-        let (n, toks) = lines.next().ok_or_else(|| {
-            err(
-                text.lines().count(),
-                format!("file ends after {f} of {nf} faces"),
-            )
-        })?;
+        let (n, toks) = lines
+            .next()
+            .ok_or_else(|| ends_early(format!("{f} of {nf} faces")))?;
         let k: usize = toks[0].parse().map_err(|_| {
             err(
                 n,
