@@ -60,7 +60,7 @@ fn cube_corner_cases(s: &ContactScene) -> Vec<Case> {
         })
         .collect();
     // Vertex-face: balanced on a corner.
-    let (rot, v) = balanced_on_corner(&s);
+    let (rot, v) = balanced_on_corner(s);
     cases.push(Case {
         cf: cf(s, &format!("{{vertex-face(V{},floor)}}", v.unwrap())),
         pose: pose([0.5, 0.5, H * 3f64.sqrt()], rot),
