@@ -50,6 +50,18 @@ use crate::geometry::{
     locate_in_polygon, newell, signed_area,
 };
 
+/// The edge-edge normal's sign is ambiguous when the orientation hint is this close to
+/// perpendicular to it: `|n·h| ≤ HINT_COSINE·|h|` (dimensionless).
+const HINT_COSINE: f64 = 1e-9;
+
+/// An edge of a face and a segment in the face's plane cross at a point only when the sine of
+/// their angle exceeds this (dimensionless); otherwise they are treated as parallel.
+const CROSSING_SINE: f64 = 1e-12;
+
+/// A crossing counts as on a face edge when its parameter along the edge is in
+/// `[−CROSSING_SLACK, 1 + CROSSING_SLACK]` (a fraction of the edge's length).
+const CROSSING_SLACK: f64 = 1e-12;
+
 /// Why a contacting area could not be computed.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum AreaError {
@@ -248,7 +260,7 @@ pub fn edge_edge_ec(
     let mut n = pair.normal();
     let h = fixed_outward_hint.norm();
     let dot = n.dot(fixed_outward_hint);
-    if h == 0.0 || dot.abs() <= 1e-9 * h {
+    if h == 0.0 || dot.abs() <= HINT_COSINE * h {
         return Err(AreaError::AmbiguousOrientation);
     }
     if dot < 0.0 {
@@ -299,10 +311,10 @@ fn segment_in_face(
         let (p, q) = (poly[i], poly[(i + 1) % n]);
         let e = q - p;
         let den = cross2(&d, &e);
-        if den.abs() > 1e-12 * d.norm() * e.norm() {
+        if den.abs() > CROSSING_SINE * d.norm() * e.norm() {
             let t = cross2(&(p - a), &e) / den;
             let s = cross2(&(p - a), &d) / den;
-            if (-1e-12..=1.0 + 1e-12).contains(&s) {
+            if (-CROSSING_SLACK..=1.0 + CROSSING_SLACK).contains(&s) {
                 ts.push(t);
             }
         } else {

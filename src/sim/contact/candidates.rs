@@ -45,17 +45,25 @@ struct EdgeGeom {
     n1: Vector3<f64>,
 }
 
+/// An edge whose two face normals have `1 − (n₀·n₁)² ≤ FLAT_EDGE_SINE2` (the squared sine of
+/// the angle between them) has no normal cone of its own (dimensionless).
+const FLAT_EDGE_SINE2: f64 = 1e-12;
+
+/// How far (in units of the unit normals) a direction may lie outside an edge's normal cone
+/// and still count as in it.
+const CONE_SLACK: f64 = 1e-9;
+
 /// Whether `m` (perpendicular to the edge) lies in the cone spanned by the edge's face normals.
 fn in_normal_cone(m: &Vector3<f64>, n0: &Vector3<f64>, n1: &Vector3<f64>) -> bool {
     let c = n0.dot(n1);
     let s = 1.0 - c * c;
-    if s <= 1e-12 {
+    if s <= FLAT_EDGE_SINE2 {
         return false;
     }
     let (m0, m1) = (m.dot(n0), m.dot(n1));
     let alpha = (m0 - c * m1) / s;
     let beta = (m1 - c * m0) / s;
-    alpha >= -1e-9 && beta >= -1e-9
+    alpha >= -CONE_SLACK && beta >= -CONE_SLACK
 }
 
 /// A polyhedron's vertices, faces and convex edges in the form the solver needs.
