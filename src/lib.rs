@@ -31,6 +31,7 @@ pub mod cancel;
 pub mod contact;
 pub mod control;
 pub mod executor;
+pub mod geometry;
 pub mod graph;
 pub mod linalg;
 pub mod model;

@@ -60,13 +60,7 @@ fn cube_corner_cases(s: &ContactScene) -> Vec<Case> {
         })
         .collect();
     // Vertex-face: balanced on a corner.
-    let diag = Vector3::new(-1.0, -1.0, -1.0).normalize();
-    let rot = UnitQuaternion::rotation_between(&diag, &-Vector3::z()).unwrap();
-    let v = s
-        .moving()
-        .vertices()
-        .iter()
-        .position(|v| (v.position().coords - Vector3::new(-H, -H, -H)).norm() < 1e-12);
+    let (rot, v) = balanced_on_corner(s);
     cases.push(Case {
         cf: cf(s, &format!("{{vertex-face(V{},floor)}}", v.unwrap())),
         pose: pose([0.5, 0.5, H * 3f64.sqrt()], rot),
@@ -151,14 +145,37 @@ fn l_block_slot_cases(s: &ContactScene) -> Vec<Case> {
     ]
 }
 
+/// The rotation that puts the moving cube's body diagonal vertical with its corner
+/// `(−H, −H, −H)` lowest, and that corner's vertex id.
+fn balanced_on_corner(s: &ContactScene) -> (UnitQuaternion<f64>, Option<usize>) {
+    let diag = Vector3::new(-1.0, -1.0, -1.0).normalize();
+    let rot = UnitQuaternion::rotation_between(&diag, &-Vector3::z()).unwrap();
+    let v = s
+        .moving()
+        .vertices()
+        .iter()
+        .position(|v| (v.position().coords - Vector3::new(-H, -H, -H)).norm() < 1e-12);
+    (rot, v)
+}
+
+/// A case with the perturbation amplitudes of the single-PC checks (1 cm, 0.05 rad).
+fn small_case(cf: ContactFormation, pose: Pose) -> Case {
+    Case {
+        cf,
+        pose,
+        amp_p: 0.01,
+        amp_r: 0.05,
+    }
+}
+
+/// The edge between the two named faces of `m`.
+fn named_edge(m: &Polyhedron, f: &str, g: &str) -> usize {
+    m.edge_between_faces(m.face_by_name(f).unwrap(), m.face_by_name(g).unwrap())
+        .unwrap()
+}
+
 fn prism_table_cases(s: &ContactScene) -> Vec<Case> {
-    let p = s.moving();
-    let edge = p
-        .edge_between_faces(
-            p.face_by_name("bottom").unwrap(),
-            p.face_by_name("slope").unwrap(),
-        )
-        .unwrap();
+    let edge = named_edge(s.moving(), "bottom", "slope");
     let tilt = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), 20f64.to_radians());
     let at = Vector3::new(0.1, 0.0, 0.0) - tilt * Vector3::new(0.1, 0.0, 0.0);
     vec![
@@ -254,28 +271,23 @@ fn property(s: &ContactScene, cases: &[Case]) {
     }
 }
 
-#[test]
-fn property_cube_corner() {
-    let s = scene("cube_0.25", "corner");
-    property(&s, &cube_corner_cases(&s));
+/// One test per fixture scene: `name: moving on fixed with cases;` runs [`property`] on the
+/// scene's cases.
+macro_rules! property_tests {
+    ($($name:ident: $moving:literal on $fixed:literal with $cases:ident;)*) => {$(
+        #[test]
+        fn $name() {
+            let s = scene($moving, $fixed);
+            property(&s, &$cases(&s));
+        }
+    )*};
 }
 
-#[test]
-fn property_peg_in_hole() {
-    let s = scene("peg_square", "block_with_hole");
-    property(&s, &peg_hole_cases(&s));
-}
-
-#[test]
-fn property_l_block_in_slot() {
-    let s = scene("l_block", "slot");
-    property(&s, &l_block_slot_cases(&s));
-}
-
-#[test]
-fn property_prism_on_table() {
-    let s = scene("prism", "table");
-    property(&s, &prism_table_cases(&s));
+property_tests! {
+    property_cube_corner: "cube_0.25" on "corner" with cube_corner_cases;
+    property_peg_in_hole: "peg_square" on "block_with_hole" with peg_hole_cases;
+    property_l_block_in_slot: "l_block" on "slot" with l_block_slot_cases;
+    property_prism_on_table: "prism" on "table" with prism_table_cases;
 }
 
 #[test]
@@ -320,14 +332,8 @@ fn vertex_on_the_face_boundary_is_not_vertex_face() {
     // The cube balanced on a corner placed on the floor's concave edge with wall_x would
     // penetrate; use a fixed cube: the lowest vertex on the fixed top face's edge.
     let s = ContactScene::new(model("cube_0.25"), model("cube_0.25")).unwrap();
-    let diag = Vector3::new(-1.0, -1.0, -1.0).normalize();
-    let rot = UnitQuaternion::rotation_between(&diag, &-Vector3::z()).unwrap();
-    let v = s
-        .moving()
-        .vertices()
-        .iter()
-        .position(|v| (v.position().coords - Vector3::new(-H, -H, -H)).norm() < 1e-12)
-        .unwrap();
+    let (rot, v) = balanced_on_corner(&s);
+    let v = v.unwrap();
     let c = cf(&s, &format!("{{vertex-face(V{v},top)}}"));
     let inside = pose([0.0, 0.0, H + H * 3f64.sqrt()], rot);
     assert!(is_compliant(&s, &c, &inside).unwrap());
@@ -529,29 +535,19 @@ fn property_face_vertex_face_edge_edge_edge() {
     let out = Vector3::new(-1.0, -1.0, 1.0).normalize();
     let rot = UnitQuaternion::rotation_between(&-Vector3::z(), &-out).unwrap();
     let centre = Vector3::new(-0.1, -0.1, 1.0) + out * H;
-    let fv = Case {
-        cf: cf(&s, &format!("{{face-vertex(bottom,V{q})}}")),
-        pose: pose([centre.x, centre.y, centre.z], rot),
-        amp_p: 0.01,
-        amp_r: 0.05,
-    };
+    let fv = small_case(
+        cf(&s, &format!("{{face-vertex(bottom,V{q})}}")),
+        pose([centre.x, centre.y, centre.z], rot),
+    );
     property(&s, &[fv]);
 
     // Face-edge: the cube's bottom face lying on the prism's ridge (back ∩ slope).
     let s = ContactScene::new(model("cube_0.25"), model("prism")).unwrap();
-    let p = s.fixed();
-    let ridge = p
-        .edge_between_faces(
-            p.face_by_name("back").unwrap(),
-            p.face_by_name("slope").unwrap(),
-        )
-        .unwrap();
-    let fe = Case {
-        cf: cf(&s, &format!("{{face-edge(bottom,E{ridge})}}")),
-        pose: pose([0.0, 0.0, 0.1 + H], id()),
-        amp_p: 0.01,
-        amp_r: 0.05,
-    };
+    let ridge = named_edge(s.fixed(), "back", "slope");
+    let fe = small_case(
+        cf(&s, &format!("{{face-edge(bottom,E{ridge})}}")),
+        pose([0.0, 0.0, 0.1 + H], id()),
+    );
     property(&s, &[fe]);
 
     // Edge-edge: as in the classification test.
@@ -563,12 +559,10 @@ fn property_face_vertex_face_edge_edge_edge() {
         s.moving().edge_between_faces(0, 2).unwrap(),
         s.fixed().edge_between_faces(1, 3).unwrap(),
     );
-    let ee = Case {
-        cf: cf(&s, &format!("{{edge-edge(E{ea},E{eb})}}")),
-        pose: pose([t.x, t.y, t.z], rot),
-        amp_p: 0.01,
-        amp_r: 0.05,
-    };
+    let ee = small_case(
+        cf(&s, &format!("{{edge-edge(E{ea},E{eb})}}")),
+        pose([t.x, t.y, t.z], rot),
+    );
     property(&s, &[ee]);
 }
 
