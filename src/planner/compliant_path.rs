@@ -126,6 +126,17 @@ pub enum PlanError {
         /// The CF's label.
         cf: String,
     },
+    /// The step limits are not positive finite numbers.
+    #[error(
+        "the planner's step limits must be positive finite numbers, got translation {translation} \
+         and rotation {rotation}"
+    )]
+    InvalidSteps {
+        /// Δtrans given (m).
+        translation: f64,
+        /// Δrot given (rad).
+        rotation: f64,
+    },
 }
 
 /// Progress of [`plan`]: reported once the CF sequence is known (`done = 0`) and after the
@@ -202,7 +213,17 @@ pub fn plan(
     options: &PlannerOptions,
     progress: &mut dyn FnMut(PlanProgress),
 ) -> Result<CompliantPath, PlanError> {
-    let deadline = Instant::now() + options.time_budget;
+    if !options.steps.is_valid() {
+        return Err(PlanError::InvalidSteps {
+            translation: options.steps.translation,
+            rotation: options.steps.rotation,
+        });
+    }
+    // A budget beyond what the clock can represent is no budget.
+    let now = Instant::now();
+    let deadline = now
+        .checked_add(options.time_budget)
+        .unwrap_or_else(|| now + Duration::from_secs(1 << 32));
     let label = |cf: &ContactFormation| cf.label(oracle.moving(), oracle.fixed());
     let lookup = |role: String, cf: &ContactFormation| {
         graph.node(cf).ok_or_else(|| PlanError::NotInGraph {

@@ -39,7 +39,18 @@ impl Default for StepLimits {
     }
 }
 
+/// The most poses one call of [`connect`] interpolates: a motion that would need more (step
+/// limits absurdly small for the distance) is not attempted, instead of allocating for it.
+pub const MAX_POSES_PER_MOTION: usize = 1 << 20;
+
 impl StepLimits {
+    /// True when both limits are positive and finite (the only limits the planner can use).
+    pub fn is_valid(&self) -> bool {
+        [self.translation, self.rotation]
+            .iter()
+            .all(|x| x.is_finite() && *x > 0.0)
+    }
+
     /// True when `a → b` is within both limits.
     pub fn admits(&self, a: &Pose, b: &Pose) -> bool {
         let (dp, dr) = pose_distance(a, b);
@@ -62,7 +73,13 @@ pub fn connect(
     let base = (dp / limits.translation)
         .max(dr / limits.rotation)
         .ceil()
-        .max(1.0) as usize;
+        .max(1.0);
+    // Invalid limits give NaN; limits tiny for the distance give more poses than any motion
+    // needs: neither is attempted (the caller validates limits; this is a second line).
+    if !(base <= (MAX_POSES_PER_MOTION / 4) as f64) {
+        return None;
+    }
+    let base = base as usize;
     // Projection can stretch a step; refine twice before giving up.
     for n in [base, base * 2, base * 4] {
         let mut poses = Vec::with_capacity(n);

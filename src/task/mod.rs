@@ -8,11 +8,13 @@
 //!   (paper §8.2.1) — so that only the Compliant Task Generator runs.
 
 mod explicit_path;
+mod limits;
 mod pipeline;
 mod planning;
 mod spec;
 
 pub use explicit_path::{ExplicitPathTask, TaskError};
+pub use limits::{LimitError, TaskLimits, seconds};
 pub use pipeline::{PlanOutcome, graph_seeds, run_planning};
 pub use planning::{
     BUILTIN_MODELS, GraphSpec, ModelPair, ModelRef, PlannerSpec, PlanningTask, ResolveError,

@@ -1,7 +1,6 @@
 //! The whole pipeline for a [`PlanningTask`]: models → contact state graph → compliant path →
 //! elementary contacts per pose → Compliant Task Generator.
 
-use std::time::Duration;
 
 use super::{PlanningTask, TaskError};
 use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
@@ -72,7 +71,7 @@ pub fn run_planning(
     let planner = PlannerOptions {
         steps: task.planner.steps,
         seed: task.planner.seed,
-        time_budget: Duration::from_secs_f64(task.planner.time_budget_s.max(0.0)),
+        time_budget: super::seconds(task.planner.time_budget_s),
         prm_samples: task.planner.prm_samples,
         shortcut_iterations: task.planner.shortcut_iterations,
         approach_gap: task.planner.approach_gap,

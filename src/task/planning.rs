@@ -129,7 +129,7 @@ impl GraphSpec {
         crate::graph::GraphOptions {
             seed: self.seed,
             max_nodes: self.max_nodes,
-            max_duration: std::time::Duration::from_secs_f64(self.max_duration_s.max(0.0)),
+            max_duration: super::seconds(self.max_duration_s),
             max_simultaneous_relaxations: self.max_simultaneous_relaxations,
             ..crate::graph::GraphOptions::default()
         }

@@ -20,6 +20,11 @@ use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
 /// Tolerance on `|n| − 1` for an elementary contact's normal.
 const NORMAL_TOLERANCE: f64 = 1e-6;
 
+/// The most setpoints one task may have, whatever the caller's own limit: a count beyond it
+/// (2^53, the last integer an `f64` tick time holds exactly) means a path or a rate far
+/// outside any task's.
+pub const MAX_SETPOINTS: u64 = 1 << 53;
+
 /// Settings of the generator that are not norms or magnitudes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -77,6 +82,19 @@ pub enum TaskGeneratorError {
         index: usize,
         /// The rotation angle between the two poses (degrees).
         angle_deg: f64,
+    },
+    /// The path's duration at the rate gives no countable number of setpoints (non-finite, or
+    /// beyond [`MAX_SETPOINTS`]): coordinates or a rate far outside any task's.
+    #[error(
+        "the path lasts {duration_s} s, which at {rate_hz} Hz is not a usable number of setpoints \
+         (at most {max}); check the path's coordinates and the rate",
+        max = MAX_SETPOINTS
+    )]
+    TooManySetpoints {
+        /// The path's duration (s).
+        duration_s: f64,
+        /// The rate (Hz).
+        rate_hz: f64,
     },
     /// An elementary contact is not finite or its normal is not unit.
     #[error("elementary contact {contact} of pose {pose}: {reason}")]
@@ -246,7 +264,14 @@ impl CompliantTask {
         );
         let duration = start_time;
         // Ticks at k/rate while k/rate < duration, then one final tick holding X_n.
-        let moving_ticks = (duration * config.rate_hz).ceil() as u64;
+        let moving_ticks = (duration * config.rate_hz).ceil();
+        if !(moving_ticks >= 0.0 && moving_ticks < MAX_SETPOINTS as f64) {
+            return Err(TaskGeneratorError::TooManySetpoints {
+                duration_s: duration,
+                rate_hz: config.rate_hz,
+            });
+        }
+        let moving_ticks = moving_ticks as u64;
         Ok(Self {
             segments,
             initial_cf,

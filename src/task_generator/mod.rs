@@ -18,7 +18,7 @@ mod setpoint;
 mod subspaces;
 
 pub use generator::{
-    CfSpan, CompliantTask, GeneratorConfig, Segment, Setpoints, TaskGeneratorError,
+    CfSpan, CompliantTask, GeneratorConfig, MAX_SETPOINTS, Segment, Setpoints, TaskGeneratorError,
 };
 pub use norms::{DirectSpec, IndirectSpec, MagnitudeSpec, NormError, Norms};
 pub use path::PathPoint;
