@@ -2,10 +2,10 @@
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
-use std::time::Duration;
 
 use cfplan::model::ModelLimits;
 use cfplan::server::{Server, ServerConfig};
+use cfplan::task::TaskLimits;
 
 /// Options of `cfplan serve`.
 #[derive(Debug, clap::Args)]
@@ -34,6 +34,12 @@ pub struct ServeArgs {
     /// Most faces of a posted model.
     #[arg(long, default_value_t = ModelLimits::default().max_faces)]
     max_model_faces: usize,
+    /// Highest setpoint rate a task may ask for (Hz); faster tasks get 422.
+    #[arg(long, default_value_t = TaskLimits::default().max_rate_hz)]
+    max_rate: f64,
+    /// Most setpoints of one task; a task that would stream more fails with 422.
+    #[arg(long, default_value_t = TaskLimits::default().max_setpoints)]
+    max_setpoints: u64,
 }
 
 /// Starts the server and serves until interrupted. `CFPLAN_TOKEN`, when set, is the bearer
@@ -48,13 +54,18 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
     if !(args.task_budget.is_finite() && args.task_budget > 0.0) {
         return Err("--task-budget must be a positive number of seconds".into());
     }
+    if !(args.max_rate.is_finite() && args.max_rate > 0.0) {
+        return Err("--max-rate must be a positive number of Hz".into());
+    }
     let config = ServerConfig {
         addr: args.addr,
         db: args.db,
         workers: usize::from(args.workers),
         queue: args.queue,
         body_limit: args.body_limit,
-        task_budget: Duration::from_secs_f64(args.task_budget),
+        task_budget: cfplan::task::seconds(args.task_budget),
+        max_rate_hz: args.max_rate,
+        max_setpoints: args.max_setpoints,
         token: std::env::var("CFPLAN_TOKEN").ok().filter(|t| !t.is_empty()),
         model_limits: ModelLimits {
             max_vertices: args.max_model_vertices,

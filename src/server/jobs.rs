@@ -344,7 +344,10 @@ async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Out
         Ok(None) => return Outcome::Cancelled,
         Err(e) => return Outcome::Failed(Problem::internal(format!("database error: {e}"))),
     };
+    #[cfg(feature = "fault-injection")]
+    super::fault::abort_if_asked(&spec_text);
     let budget = state.config.task_budget;
+    let limits = state.config.task_limits();
     let st = state.clone();
     let task_id = id.to_owned();
     let signal = cancel.clone();
@@ -357,7 +360,10 @@ async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Out
             // The timer has millisecond granularity: a result that comes back after the
             // budget is over budget too.
             Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
-            Ok(Ok(Ok(Some(done)))) => Outcome::Done(Box::new(done)),
+            Ok(Ok(Ok(Some(done)))) => match limits.check_setpoints(done.ctg.setpoint_count(), done.ctg.config().rate_hz) {
+                Ok(()) => Outcome::Done(Box::new(done)),
+                Err(e) => Outcome::Failed(Problem::from_limit_error(&e)),
+            },
             // Abandoned: only after a cancel (a timeout is handled below).
             Ok(Ok(Ok(None))) => Outcome::Cancelled,
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),

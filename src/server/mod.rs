@@ -8,8 +8,8 @@
 //!   bounded worker pool, [`openapi`] the OpenAPI 3.1 document.
 //!
 //! Restart recovery: tasks are persisted with their JSON spec and state. On start, every task
-//! left `running` is set back to `queued`, and every queued task is enqueued again (beyond the
-//! queue limit if need be). A succeeded planning task's path and graph are stored with it;
+//! left `running` is set back to `queued` — at most [`MAX_RETRIES`] times, after which it
+//! fails — and every queued task is enqueued again (beyond the queue limit if need be). A succeeded planning task's path and graph are stored with it;
 //! setpoints are rebuilt on demand from the stored spec (explicit path) or the stored path
 //! (planning), never by planning again.
 
@@ -17,11 +17,14 @@
 // path, so boxing it would buy nothing.
 #![allow(clippy::result_large_err)]
 
+#[cfg(feature = "fault-injection")]
+mod fault;
 pub mod jobs;
 pub mod openapi;
 pub mod problem;
 mod routes;
 pub mod store;
+mod submit;
 pub mod views;
 
 pub use routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
@@ -72,6 +75,22 @@ pub struct ServerConfig {
     pub model_limits: ModelLimits,
     /// Results kept in memory (older ones are rebuilt from the database when asked).
     pub cache_entries: usize,
+    /// Highest setpoint rate a task may ask for (Hz, default 10 kHz).
+    pub max_rate_hz: f64,
+    /// Most setpoints of one task (default 10 million).
+    pub max_setpoints: u64,
+}
+
+impl ServerConfig {
+    /// The limits every task is held to at submit: the rate and setpoint limits and, for
+    /// its time settings, the task budget.
+    pub fn task_limits(&self) -> crate::task::TaskLimits {
+        crate::task::TaskLimits {
+            max_rate_hz: self.max_rate_hz,
+            max_setpoints: self.max_setpoints,
+            max_duration_s: self.task_budget.as_secs_f64(),
+        }
+    }
 }
 
 impl Default for ServerConfig {
@@ -86,6 +105,8 @@ impl Default for ServerConfig {
             token: None,
             model_limits: ModelLimits::default(),
             cache_entries: 32,
+            max_rate_hz: crate::task::TaskLimits::default().max_rate_hz,
+            max_setpoints: crate::task::TaskLimits::default().max_setpoints,
         }
     }
 }
@@ -237,6 +258,36 @@ fn db_problem(e: StoreError) -> Problem {
     Problem::internal(format!("database error: {e}"))
 }
 
+/// How many times a task that was running when the process stopped or died is run again;
+/// interrupted once more, it fails (so that a task that crashes the process cannot keep the
+/// server from coming up).
+pub const MAX_RETRIES: u32 = 3;
+
+/// Fails the tasks restart recovery gave up on, each with a problem saying why.
+fn give_up(store: &Store, tasks: &[(String, u32)]) -> Result<(), StoreError> {
+    for (id, interruptions) in tasks {
+        let p = Problem::new(
+            axum::http::StatusCode::INTERNAL_SERVER_ERROR,
+            "interrupted",
+            "The task was interrupted too often",
+            format!(
+                "the server stopped or crashed {interruptions} times while this task ran (it was retried {MAX_RETRIES} times); it is not retried again. If it crashes the server, please report it with the task"
+            ),
+        );
+        if store.transition(
+            id,
+            &[TaskStatus::Running],
+            TaskStatus::Failed,
+            1.0,
+            Some(&views::problem_json(&p)),
+            None,
+        )? {
+            tracing::error!(task = %id, interruptions, "task failed: interrupted too often");
+        }
+    }
+    Ok(())
+}
+
 /// A running server.
 #[derive(Debug)]
 pub struct Server {
@@ -250,9 +301,10 @@ impl Server {
     /// Opens the database, recovers unfinished tasks, starts the workers and listens.
     pub async fn bind(config: ServerConfig) -> Result<Server, ServerError> {
         let store = Store::open(&config.db)?;
-        let recovered = store.recover()?;
+        let recovered = store.recover(MAX_RETRIES)?;
+        give_up(&store, &recovered.given_up)?;
         let state = AppState::new(store, config.clone());
-        for id in recovered {
+        for id in recovered.requeued {
             state.jobs.push_recovered(id);
         }
         let workers = jobs::spawn_workers(&state, config.workers);
@@ -345,7 +397,7 @@ async fn require_token(State(state): State<AppState>, req: Request, next: Next) 
                 .headers()
                 .get(axum::http::header::AUTHORIZATION)
                 .and_then(|v| v.to_str().ok())
-                .and_then(|v| v.strip_prefix("Bearer "));
+                .and_then(bearer_credentials);
             match given {
                 Some(g) if constant_time_eq(g.as_bytes(), token.as_bytes()) => {}
                 Some(_) => {
@@ -364,6 +416,15 @@ async fn require_token(State(state): State<AppState>, req: Request, next: Next) 
         }
     }
     next.run(req).await
+}
+
+/// The credentials of a `Bearer` authorization (the scheme name is case-insensitive,
+/// RFC 9110 §11.1).
+fn bearer_credentials(value: &str) -> Option<&str> {
+    let (scheme, credentials) = value.split_once(' ')?;
+    scheme
+        .eq_ignore_ascii_case("bearer")
+        .then(|| credentials.trim_start_matches(' '))
 }
 
 fn constant_time_eq(a: &[u8], b: &[u8]) -> bool {

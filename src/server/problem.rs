@@ -19,7 +19,9 @@ use utoipa::ToSchema;
 
 use crate::model::ModelError;
 use crate::planner::PlanError;
-use crate::task::TaskError;
+use crate::task::{LimitError, TaskError};
+
+use super::store::StoreError;
 
 /// The media type of every error answer.
 pub const PROBLEM_JSON: &str = "application/problem+json";
@@ -218,6 +220,23 @@ impl Problem {
         }
     }
 
+    /// The problem for a task setting outside the server's limits: 422, located at the
+    /// setting.
+    pub fn from_limit_error(e: &LimitError) -> Self {
+        let kind = match e {
+            LimitError::TooManySetpoints { .. } => "too-many-setpoints",
+            LimitError::OutOfRange { .. } => "setting-out-of-range",
+            LimitError::Resolve(_) => "invalid-task-models",
+        };
+        Self::new(
+            StatusCode::UNPROCESSABLE_ENTITY,
+            kind,
+            "A task setting is outside the server's limits",
+            e,
+        )
+        .with_item(Some(e.pointer().to_owned()), e)
+    }
+
     /// The problem for a model that cannot be stored.
     pub fn from_model_error(e: &ModelError) -> Self {
         match e {
@@ -239,6 +258,14 @@ impl Problem {
                 e,
             ),
         }
+    }
+}
+
+/// A database error is the server's fault: 500, logged.
+impl From<StoreError> for Problem {
+    fn from(e: StoreError) -> Self {
+        tracing::error!(error = %e, "database error");
+        Self::internal(format!("database error: {e}"))
     }
 }
 

@@ -20,6 +20,10 @@
 //!        graph TEXT, graph_dot TEXT)                      -- the contact state graph, JSON and DOT
 //! ```
 //!
+//! A separate migration step adds `tasks.interruptions INTEGER NOT NULL DEFAULT 0` to a
+//! database without it: the number of runs of the task that were cut short because the
+//! process stopped or died while it ran (see [`Store::recover`]).
+//!
 //! Setpoints are not stored: they regenerate deterministically from `spec` (explicit-path
 //! tasks) or from the stored path (planning tasks), never by planning again. Every statement
 //! is short; the connection sits behind a mutex.
@@ -180,6 +184,7 @@ impl Store {
                  graph TEXT NOT NULL,
                  graph_dot TEXT NOT NULL);",
         )?;
+        migrate_interruptions(&conn)?;
         Ok(Self {
             conn: Mutex::new(conn),
         })
@@ -349,17 +354,33 @@ impl Store {
         Ok(n == 1)
     }
 
-    /// Restart recovery: every task left `running` goes back to `queued` (its work is lost but
-    /// deterministic, so it is simply done again); returns the ids of all queued tasks in
-    /// creation order, to be re-queued.
-    pub fn recover(&self) -> Result<Vec<String>, StoreError> {
-        let conn = self.conn();
-        let n = conn.execute(
+    /// Restart recovery. Every task left `running` was interrupted: its interruption count
+    /// goes up by one; it goes back to `queued` (its work is lost but deterministic, so it is
+    /// simply done again) unless it has now been interrupted more than `max_retries` times —
+    /// a task that kills the process every time must not keep the server from coming up — in
+    /// which case it stays `running` and is listed in [`Recovery::given_up`] for the caller to
+    /// fail. Returns those and the ids of all queued tasks in creation order, to be re-queued.
+    pub fn recover(&self, max_retries: u32) -> Result<Recovery, StoreError> {
+        let mut conn = self.conn();
+        let tx = conn.transaction()?;
+        tx.execute(
+            "UPDATE tasks SET interruptions = interruptions + 1 WHERE status = 'running'",
+            [],
+        )?;
+        let given_up = {
+            let mut stmt = tx.prepare(
+                "SELECT id, interruptions FROM tasks
+                 WHERE status = 'running' AND interruptions > ?1 ORDER BY rowid",
+            )?;
+            stmt.query_map(params![max_retries], |r| Ok((r.get(0)?, r.get(1)?)))?
+                .collect::<Result<Vec<(String, u32)>, _>>()?
+        };
+        let n = tx.execute(
             &format!(
                 "UPDATE tasks SET status = 'queued', progress = 0, updated_at = {NOW}
-                 WHERE status = 'running'"
+                 WHERE status = 'running' AND interruptions <= ?1"
             ),
-            [],
+            params![max_retries],
         )?;
         if n > 0 {
             tracing::warn!(
@@ -367,12 +388,25 @@ impl Store {
                 "re-queued tasks that were running when the server stopped"
             );
         }
-        let mut stmt =
-            conn.prepare("SELECT id FROM tasks WHERE status = 'queued' ORDER BY rowid")?;
-        let ids = stmt
-            .query_map([], |r| r.get(0))?
-            .collect::<Result<Vec<String>, _>>()?;
-        Ok(ids)
+        let requeued = {
+            let mut stmt =
+                tx.prepare("SELECT id FROM tasks WHERE status = 'queued' ORDER BY rowid")?;
+            stmt.query_map([], |r| r.get(0))?
+                .collect::<Result<Vec<String>, _>>()?
+        };
+        tx.commit()?;
+        Ok(Recovery { requeued, given_up })
+    }
+
+    /// How many times task `id` was interrupted (see [`recover`](Self::recover)).
+    pub fn interruptions(&self, id: &str) -> Result<Option<u32>, StoreError> {
+        self.conn()
+            .query_row(
+                "SELECT interruptions FROM tasks WHERE id = ?1",
+                params![id],
+                |r| r.get(0),
+            )
+            .optional()
     }
 
     /// Inserts a model.
@@ -401,6 +435,31 @@ impl Store {
             )
             .optional()
     }
+}
+
+/// What [`Store::recover`] found.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Recovery {
+    /// Queued tasks (re-queued ones included), in creation order.
+    pub requeued: Vec<String>,
+    /// Tasks interrupted more often than allowed, with their interruption counts: still
+    /// `running`, to be failed.
+    pub given_up: Vec<(String, u32)>,
+}
+
+/// The migration step that adds the interruption counter to a database without it.
+fn migrate_interruptions(conn: &Connection) -> Result<(), StoreError> {
+    let present: i64 = conn.query_row(
+        "SELECT COUNT(*) FROM pragma_table_info('tasks') WHERE name = 'interruptions'",
+        [],
+        |r| r.get(0),
+    )?;
+    if present == 0 {
+        conn.execute_batch(
+            "ALTER TABLE tasks ADD COLUMN interruptions INTEGER NOT NULL DEFAULT 0;",
+        )?;
+    }
+    Ok(())
 }
 
 /// One row of `executions`.
@@ -520,4 +579,68 @@ fn task_row(r: &rusqlite::Row<'_>) -> rusqlite::Result<TaskRow> {
         created_at: r.get(7)?,
         updated_at: r.get(8)?,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A temporary database, removed on drop.
+    struct TempDb(std::path::PathBuf);
+
+    impl Drop for TempDb {
+        fn drop(&mut self) {
+            for suffix in ["", "-wal", "-shm"] {
+                let _ = std::fs::remove_file(format!("{}{suffix}", self.0.display()));
+            }
+        }
+    }
+
+    #[test]
+    fn an_interrupted_task_is_requeued_max_retries_times_then_given_up() {
+        let db = TempDb(
+            std::env::temp_dir().join(format!("cfplan-store-recover-{}.db", std::process::id())),
+        );
+        let store = Store::open(&db.0).unwrap();
+        store.insert_task("t1", "n", "{}").unwrap();
+        store.insert_task("t2", "n", "{}").unwrap();
+        for interruption in 1..=4 {
+            store.set_status("t1", TaskStatus::Running).unwrap();
+            let r = store.recover(3).unwrap();
+            assert_eq!(store.interruptions("t1").unwrap(), Some(interruption));
+            if interruption <= 3 {
+                assert_eq!(r.requeued, ["t1", "t2"], "interruption {interruption}");
+                assert!(r.given_up.is_empty());
+            } else {
+                assert_eq!(r.requeued, ["t2"]);
+                assert_eq!(r.given_up, [("t1".to_owned(), 4)]);
+                assert_eq!(
+                    store.task("t1").unwrap().unwrap().status,
+                    TaskStatus::Running
+                );
+            }
+        }
+        // A queued task that was never interrupted keeps its count.
+        assert_eq!(store.interruptions("t2").unwrap(), Some(0));
+    }
+
+    #[test]
+    fn the_interruption_column_is_added_to_an_older_database() {
+        let db = TempDb(
+            std::env::temp_dir().join(format!("cfplan-store-migrate-{}.db", std::process::id())),
+        );
+        {
+            let conn = Connection::open(&db.0).unwrap();
+            conn.execute_batch(
+                "CREATE TABLE tasks (id TEXT PRIMARY KEY, name TEXT NOT NULL, spec TEXT NOT NULL,
+                 status TEXT NOT NULL, progress REAL NOT NULL DEFAULT 0, error TEXT, summary TEXT,
+                 created_at TEXT NOT NULL, updated_at TEXT NOT NULL);
+                 INSERT INTO tasks VALUES ('t1', 'n', '{}', 'running', 0, NULL, NULL, 'x', 'x');",
+            )
+            .unwrap();
+        }
+        let store = Store::open(&db.0).unwrap();
+        assert_eq!(store.interruptions("t1").unwrap(), Some(0));
+        assert_eq!(store.recover(3).unwrap().requeued, ["t1"]);
+    }
 }

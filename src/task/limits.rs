@@ -234,7 +234,12 @@ impl TaskLimits {
                 why: "a rotation step between 1e-4 rad and half a turn",
             },
             budget("/planner/time_budget_s"),
-            count("/planner/prm_samples", 1, MAX_PRM_SAMPLES, "a bounded roadmap"),
+            count(
+                "/planner/prm_samples",
+                1,
+                MAX_PRM_SAMPLES,
+                "a bounded roadmap",
+            ),
             count(
                 "/planner/shortcut_iterations",
                 0,
@@ -279,7 +284,10 @@ impl TaskLimits {
         Ok(())
     }
 
-    fn check_generator(&self, g: &crate::task_generator::GeneratorConfig) -> Result<(), LimitError> {
+    fn check_generator(
+        &self,
+        g: &crate::task_generator::GeneratorConfig,
+    ) -> Result<(), LimitError> {
         let [rate, threshold] = self.generator_ranges();
         within(&rate, g.rate_hz)?;
         within(&threshold, g.singular_value_threshold)
@@ -469,14 +477,20 @@ mod tests {
             ..TaskLimits::default()
         };
         let mut posted: serde_json::Value = serde_json::from_str(PEG).unwrap();
-        posted["graph"].as_object_mut().unwrap().remove("max_duration_s");
+        posted["graph"]
+            .as_object_mut()
+            .unwrap()
+            .remove("max_duration_s");
         let spec = TaskSpec::from_json(&posted.to_string()).unwrap();
         let checked = limits.check(&spec, &posted, &|_| None);
         assert!(checked.is_ok(), "{checked:?}");
         let given: serde_json::Value = serde_json::from_str(PEG).unwrap();
         let spec = TaskSpec::from_json(PEG).unwrap();
         assert_eq!(
-            limits.check(&spec, &given, &|_| None).unwrap_err().pointer(),
+            limits
+                .check(&spec, &given, &|_| None)
+                .unwrap_err()
+                .pointer(),
             "/graph/max_duration_s"
         );
     }

@@ -1,7 +1,6 @@
 //! The whole pipeline for a [`PlanningTask`]: models → contact state graph → compliant path →
 //! elementary contacts per pose → Compliant Task Generator.
 
-
 use super::{PlanningTask, TaskError};
 use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
 use crate::graph::{ContactStateGraph, Seed, generate};

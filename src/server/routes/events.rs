@@ -9,7 +9,7 @@ use tokio::sync::broadcast;
 
 use crate::server::problem::Problem;
 use crate::server::views::TaskEvent;
-use crate::server::{AppState, db_problem, unknown_task};
+use crate::server::{AppState, unknown_task};
 
 /// The task's status and progress as server-sent events: the current state first, then every
 /// change; the stream ends after a final state (`succeeded`, `failed`, `cancelled`). Each event
@@ -27,11 +27,7 @@ pub async fn task_events(
 ) -> Result<Sse<impl futures_util::Stream<Item = Result<Event, Infallible>>>, Problem> {
     // Subscribe before reading the state, so that no change falls between the two.
     let rx = state.events.subscribe();
-    let row = state
-        .store
-        .task(&id)
-        .map_err(db_problem)?
-        .ok_or_else(|| unknown_task(&id))?;
+    let row = state.store.task(&id)?.ok_or_else(|| unknown_task(&id))?;
     let first = TaskEvent {
         id: id.clone(),
         status: row.status,

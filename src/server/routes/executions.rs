@@ -15,7 +15,7 @@ use utoipa::ToSchema;
 use crate::server::problem::Problem;
 use crate::server::store::ExecutionRow;
 use crate::server::views::Created;
-use crate::server::{AppState, db_problem, new_id};
+use crate::server::{AppState, new_id};
 
 /// An execution: a run of the executor on a task.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
@@ -99,10 +99,7 @@ pub async fn create_execution(
         )));
     }
     let id = new_id('e');
-    state
-        .store
-        .insert_execution(&id, &task)
-        .map_err(db_problem)?;
+    state.store.insert_execution(&id, &task)?;
     let mut r = (StatusCode::CREATED, Json(Created { id: id.clone() })).into_response();
     if let Ok(v) = HeaderValue::from_str(&format!("/v1/executions/{id}")) {
         r.headers_mut().insert(LOCATION, v);
@@ -124,8 +121,7 @@ pub async fn get_execution(
 ) -> Result<Json<ExecutionView>, Problem> {
     let row = state
         .store
-        .execution(&id)
-        .map_err(db_problem)?
+        .execution(&id)?
         .ok_or_else(|| unknown_execution(&id))?;
     Ok(Json(ExecutionView::from_row(row)))
 }
@@ -156,10 +152,10 @@ pub async fn finish_execution(
         ));
     }
     let summary = f.summary.as_ref().map(|s| s.to_string());
-    let found = state
-        .store
-        .finish_execution(&id, &f.status, f.error.as_deref(), summary.as_deref())
-        .map_err(db_problem)?;
+    let found =
+        state
+            .store
+            .finish_execution(&id, &f.status, f.error.as_deref(), summary.as_deref())?;
     if !found {
         return Err(unknown_execution(&id));
     }
@@ -185,7 +181,7 @@ pub async fn post_telemetry(
     Path(id): Path<String>,
     body: Bytes,
 ) -> Result<Json<TelemetryAccepted>, Problem> {
-    if state.store.execution(&id).map_err(db_problem)?.is_none() {
+    if state.store.execution(&id)?.is_none() {
         return Err(unknown_execution(&id));
     }
     let values: Vec<serde_json::Value> = if body.iter().find(|b| !b.is_ascii_whitespace())
@@ -218,8 +214,7 @@ pub async fn post_telemetry(
     let store_state = state.clone();
     tokio::task::spawn_blocking(move || store_state.store.insert_telemetry(&id, &rows))
         .await
-        .map_err(|e| Problem::internal(format!("storing telemetry stopped: {e}")))?
-        .map_err(db_problem)?;
+        .map_err(|e| Problem::internal(format!("storing telemetry stopped: {e}")))??;
     Ok(Json(TelemetryAccepted { accepted: n }))
 }
 
@@ -235,10 +230,10 @@ pub async fn get_telemetry(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
-    if state.store.execution(&id).map_err(db_problem)?.is_none() {
+    if state.store.execution(&id)?.is_none() {
         return Err(unknown_execution(&id));
     }
-    let records = state.store.telemetry(&id).map_err(db_problem)?;
+    let records = state.store.telemetry(&id)?;
     let mut text = String::with_capacity(records.iter().map(|r| r.len() + 1).sum());
     for r in records {
         text.push_str(&r);

@@ -11,7 +11,7 @@ use utoipa::IntoParams;
 use crate::model::{ModelOptions, Polyhedron};
 use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
 use crate::server::views::{Created, ModelView};
-use crate::server::{AppState, db_problem, new_id};
+use crate::server::{AppState, new_id};
 
 /// Optional name of a posted model.
 #[derive(Debug, Deserialize, IntoParams)]
@@ -54,10 +54,7 @@ pub async fn create_model(
     let (model, text) = model.map_err(|e| Problem::from_model_error(&e))?;
     let id = new_id('m');
     let name = q.name.unwrap_or_default();
-    state
-        .store
-        .insert_model(&id, &name, &text)
-        .map_err(db_problem)?;
+    state.store.insert_model(&id, &name, &text)?;
     tracing::info!(model = %id, faces = model.faces().len(), "model stored");
     let location = format!("/v1/models/{id}");
     Ok((
@@ -80,7 +77,7 @@ pub async fn get_model(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<ModelView>, Problem> {
-    let row = state.store.model(&id).map_err(db_problem)?.ok_or_else(|| {
+    let row = state.store.model(&id)?.ok_or_else(|| {
         Problem::not_found(format!(
             "no model with id {id}; store one with POST /v1/models"
         ))

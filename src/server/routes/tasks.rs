@@ -9,14 +9,13 @@ use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use utoipa::IntoParams;
 
-use crate::model::{ModelOptions, Polyhedron};
 use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
 use crate::server::store::{TaskRow, TaskStatus};
 use crate::server::views::{
     Created, PathDoc, PathView, TaskBody, TaskModelsView, TaskPage, TaskView,
 };
-use crate::server::{AppState, db_problem, new_id, unknown_task};
-use crate::task::{ModelRef, TaskSpec};
+use crate::server::{AppState, unknown_task};
+use crate::task::TaskSpec;
 
 /// Paging of a list.
 #[derive(Debug, Deserialize, IntoParams)]
@@ -40,7 +39,7 @@ pub struct PageQuery {
         (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
         (status = 413, description = "The body, or an inline model, is too large", body = Problem, content_type = "application/problem+json"),
         (status = 415, description = "The body is not sent as application/json", body = Problem, content_type = "application/problem+json"),
-        (status = 422, description = "The task is invalid (form, magnitudes, models, features, path); the problem names what and where", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "The task is invalid (form, magnitudes, models, features, path), or a setting is outside the server's limits (rate, steps, budgets, counts, coordinates: see the settings schemas); the problem names what and where (a JSON pointer)", body = Problem, content_type = "application/problem+json"),
         (status = 429, description = "The queue is full; retry after `Retry-After` seconds", body = Problem, content_type = "application/problem+json",
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
         (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
@@ -49,25 +48,7 @@ pub async fn create_task(
     State(state): State<AppState>,
     ApiJsonBody(text): ApiJsonBody,
 ) -> Result<Response, Problem> {
-    // Parsing and checking build the models: off the async workers.
-    let st = state.clone();
-    let (spec, text) = tokio::task::spawn_blocking(move || check_task(&st, text))
-        .await
-        .map_err(|e| Problem::internal(format!("checking the task stopped unexpectedly: {e}")))??;
-    if !state.jobs.has_room() {
-        return Err(Problem::queue_full(state.config.queue, 5));
-    }
-    let id = new_id('t');
-    state
-        .store
-        .insert_task(&id, spec.name(), &text)
-        .map_err(db_problem)?;
-    if let Err(full) = state.jobs.try_push(id.clone()) {
-        let _ = state.store.delete_task(&id);
-        return Err(Problem::queue_full(full.capacity, 5));
-    }
-    tracing::info!(task = %id, name = spec.name(), "task queued");
-    state.emit(&id, TaskStatus::Queued, 0.0);
+    let id = state.submit(text).await?;
     let location = format!("/v1/tasks/{id}");
     Ok((
         StatusCode::ACCEPTED,
@@ -75,36 +56,6 @@ pub async fn create_task(
         Json(Created { id }),
     )
         .into_response())
-}
-
-/// Parses and checks a posted task; inline models are held to the server's model limits, as
-/// posted models are.
-fn check_task(state: &AppState, text: String) -> Result<(TaskSpec, String), Problem> {
-    let spec = TaskSpec::from_json(&text).map_err(|e| Problem::from_task_error(&e, &text))?;
-    if let TaskSpec::Planning(t) = &spec {
-        let options = ModelOptions {
-            limits: state.config.model_limits,
-            ..ModelOptions::default()
-        };
-        for (role, model) in [("moving", &t.models.moving), ("fixed", &t.models.fixed)] {
-            if let ModelRef::Inline(data) = model {
-                let too_large = match Polyhedron::from_data(data.clone(), &options) {
-                    Err(e) => Problem::from_model_error(&e),
-                    Ok(_) => continue,
-                };
-                // Other model errors are reported by the check below, with the model's role.
-                if too_large.status == StatusCode::PAYLOAD_TOO_LARGE.as_u16() {
-                    return Err(too_large.with_item(
-                        Some(format!("/models/{role}")),
-                        format!("the inline {role} model is too large"),
-                    ));
-                }
-            }
-        }
-    }
-    spec.check_with(&|id| state.stored_model(id))
-        .map_err(|e| Problem::from_task_error(&e, &text))?;
-    Ok((spec, text))
 }
 
 /// Lists tasks, oldest first.
@@ -121,7 +72,7 @@ pub async fn list_tasks(
 ) -> Result<Json<TaskPage>, Problem> {
     let offset = q.offset.unwrap_or(0);
     let limit = q.limit.unwrap_or(50).min(500);
-    let (rows, total) = state.store.tasks(offset, limit).map_err(db_problem)?;
+    let (rows, total) = state.store.tasks(offset, limit)?;
     Ok(Json(TaskPage {
         items: rows.iter().map(TaskView::from_row).collect(),
         offset,
@@ -162,17 +113,14 @@ pub async fn delete_task(
 ) -> Result<Response, Problem> {
     let row = state.task_row(&id)?;
     if !row.status.is_terminal() {
-        let cancelled = state
-            .store
-            .transition(
-                &id,
-                &[TaskStatus::Queued, TaskStatus::Running],
-                TaskStatus::Cancelled,
-                row.progress,
-                None,
-                None,
-            )
-            .map_err(db_problem)?;
+        let cancelled = state.store.transition(
+            &id,
+            &[TaskStatus::Queued, TaskStatus::Running],
+            TaskStatus::Cancelled,
+            row.progress,
+            None,
+            None,
+        )?;
         if cancelled {
             state.jobs.cancel(&id);
             state.emit(&id, TaskStatus::Cancelled, row.progress);
@@ -181,7 +129,7 @@ pub async fn delete_task(
         }
         // It finished meanwhile: fall through and delete it.
     }
-    if !state.store.delete_task(&id).map_err(db_problem)? {
+    if !state.store.delete_task(&id)? {
         return Err(unknown_task(&id));
     }
     state.cache_remove(&id);
@@ -291,15 +239,11 @@ pub async fn get_graph(
     }
     require_succeeded(&row, "graph")?;
     let dot = q.format == Some(GraphFormat::Dot);
-    let text = state
-        .store
-        .result_graph(&id, dot)
-        .map_err(db_problem)?
-        .ok_or_else(|| {
-            Problem::internal(format!(
-                "task {id} succeeded but its graph is not in the database; submit the task again"
-            ))
-        })?;
+    let text = state.store.result_graph(&id, dot)?.ok_or_else(|| {
+        Problem::internal(format!(
+            "task {id} succeeded but its graph is not in the database; submit the task again"
+        ))
+    })?;
     let content_type = if dot {
         "text/vnd.graphviz"
     } else {

@@ -1,0 +1,24 @@
+//! Test-only fault injection (cargo feature `fault-injection`, which the integration tests
+//! enable through the package's dev-dependency on itself): a worker aborts the whole process
+//! when it starts a task whose name is the value of `CFPLAN_FAULT_ABORT_TASK`, as an
+//! allocation failure or a crash in the library would. The crash-loop test uses it to check
+//! that a task that kills the process is given up after its retries and the server comes up.
+//! Without the feature none of this is compiled; with it, nothing happens unless the variable
+//! is set.
+
+/// The environment variable naming the task (by its `name`) whose worker aborts.
+pub const ABORT_TASK_VAR: &str = "CFPLAN_FAULT_ABORT_TASK";
+
+/// Aborts the process when the posted task `spec` is named by [`ABORT_TASK_VAR`].
+pub fn abort_if_asked(spec: &str) {
+    let Some(target) = std::env::var_os(ABORT_TASK_VAR) else {
+        return;
+    };
+    let name = serde_json::from_str::<serde_json::Value>(spec)
+        .ok()
+        .and_then(|v| v.get("name").and_then(|n| n.as_str()).map(str::to_owned));
+    if name.is_some_and(|n| *target == *n) {
+        tracing::error!(task = ?target, "fault injection: aborting the process");
+        std::process::abort();
+    }
+}
