@@ -159,17 +159,26 @@ impl Problem {
     pub fn from_task_error(e: &TaskError, body: &str) -> Self {
         let unprocessable = StatusCode::UNPROCESSABLE_ENTITY;
         match e {
-            TaskError::Parse(j) => match j.classify() {
-                serde_json::error::Category::Data => Self::new(
+            // A body that is JSON but not a task (some shapes, such as `{}` where a
+            // magnitudes variant belongs, are reported by serde as syntax) is of the wrong form.
+            TaskError::Parse(j)
+                if j.classify() == serde_json::error::Category::Data
+                    || serde_json::from_str::<serde::de::IgnoredAny>(body).is_ok() =>
+            {
+                let p = Self::new(
                     unprocessable,
                     "invalid-task",
                     "The task is not of the expected form",
                     format!(
                         "{j}; see fixtures/cube_corner.json (planning) or fixtures/cube_corner_demonstration.json (explicit path) for the forms"
                     ),
-                ),
-                _ => malformed_json(j, body),
-            },
+                );
+                match form_error_pointer(body) {
+                    Some(pointer) => p.with_item(Some(pointer), j),
+                    None => p,
+                }
+            }
+            TaskError::Parse(j) => malformed_json(j, body),
             TaskError::Norms(n) => Self::new(
                 unprocessable,
                 "invalid-magnitudes",
@@ -312,6 +321,37 @@ fn plan_problem(p: &PlanError, e: &TaskError) -> Problem {
             ),
         ),
     }
+}
+
+/// The JSON pointer (RFC 6901) of the place where the task `body` (valid JSON) stops being
+/// of its form, recognised as [`TaskSpec::from_json`](crate::task::TaskSpec::from_json) does.
+fn form_error_pointer(body: &str) -> Option<String> {
+    use serde_path_to_error::Segment;
+    let value: serde_json::Value = serde_json::from_str(body).ok()?;
+    let de = &mut serde_json::Deserializer::from_str(body);
+    let path = if value.get("path").is_some() {
+        serde_path_to_error::deserialize::<_, crate::task::ExplicitPathTask>(de)
+            .err()?
+            .path()
+            .clone()
+    } else {
+        serde_path_to_error::deserialize::<_, crate::task::PlanningTask>(de)
+            .err()?
+            .path()
+            .clone()
+    };
+    let mut pointer = String::new();
+    for segment in path.iter() {
+        pointer.push('/');
+        match segment {
+            Segment::Seq { index } => pointer.push_str(&index.to_string()),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                pointer.push_str(&key.replace('~', "~0").replace('/', "~1"))
+            }
+            Segment::Unknown => pointer.push('?'),
+        }
+    }
+    (!pointer.is_empty() && !pointer.contains('?')).then_some(pointer)
 }
 
 /// The JSON pointer of a CF named by the planner's role: "start", "via 2", "goal".
@@ -548,6 +588,31 @@ mod tests {
         let ok = ensure_problem(StatusCode::OK.into_response()).await;
         assert_eq!(ok.status(), StatusCode::OK);
         assert!(ok.headers().get(CONTENT_TYPE).is_none());
+    }
+
+    #[test]
+    fn json_of_the_wrong_form_is_a_422_at_the_place_it_goes_wrong() {
+        for (text, pointer) in [
+            (r#"{"magnitudes": {}, "path": []}"#, Some("/magnitudes")),
+            (
+                r#"{"magnitudes": {"indirect": {}}, "path": []}"#,
+                Some("/magnitudes/indirect"),
+            ),
+            (
+                r#"{"magnitudes": {"bogus": 1}, "path": []}"#,
+                Some("/magnitudes"),
+            ),
+        ] {
+            let e = crate::task::TaskSpec::from_json(text).unwrap_err();
+            let p = Problem::from_task_error(&e, text);
+            assert_eq!(p.status, 422, "{text}");
+            assert_eq!(p.kind, "urn:cfplan:problem:invalid-task", "{text}");
+            assert_eq!(
+                p.errors.first().and_then(|i| i.pointer.as_deref()),
+                pointer,
+                "{text}: {p:?}"
+            );
+        }
     }
 
     #[test]
