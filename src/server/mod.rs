@@ -372,7 +372,8 @@ impl Server {
 
 /// The whole application: API routes, docs, fallbacks and the layers.
 fn app(state: AppState) -> axum::Router {
-    let (api, spec) = routes::api().split_for_parts();
+    let (api, _) = routes::api().split_for_parts();
+    let spec = openapi::spec_for(&state.config.task_limits());
     let body_limit = state.config.body_limit;
     api.merge(SwaggerUi::new("/docs").url("/openapi.json", spec))
         .fallback(problem::not_found_fallback)

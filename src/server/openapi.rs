@@ -1,10 +1,13 @@
-//! The OpenAPI 3.1 document (utoipa), committed as `openapi/openapi.json`.
+//! The OpenAPI 3.1 document (utoipa), committed as `openapi/openapi.json` (for a server with
+//! the default limits; a server serves its own, with its limits, at `/openapi.json`).
 //!
 //! Regenerate the committed file with `cargo run --release -- openapi > openapi/openapi.json`
 //! (or `CFPLAN_UPDATE_OPENAPI=1 cargo test --release --test openapi`); a test fails when it
 //! drifts from what the code generates.
 
-use utoipa::OpenApi;
+use utoipa::OpenApi as DeriveOpenApi;
+use utoipa::openapi::schema::{AdditionalProperties, ObjectBuilder, Schema, Type};
+use utoipa::openapi::{OpenApi, Ref, RefOr};
 
 use super::problem::{Problem, ProblemItem};
 use super::routes::executions::{ExecutionFinish, ExecutionView, TelemetryAccepted};
@@ -15,9 +18,12 @@ use super::views::{
     SetpointDoc, SetpointPage, TaskBody, TaskEvent, TaskModelsView, TaskPage, TaskSummary,
     TaskView,
 };
+use crate::task::TaskLimits;
+use crate::task::limits::{MIN_STEP_FRACTION, Range, SettingRange};
 
-/// The document's static part; the paths are added by the router (`routes::api`).
-#[derive(OpenApi)]
+/// The document's static part; [`spec_for`] adds the paths the router (`routes::api`)
+/// documents and the settings ranges.
+#[derive(DeriveOpenApi)]
 #[openapi(
     info(
         title = "cfplan",
@@ -40,9 +46,19 @@ use super::views::{
 )]
 pub struct ApiDoc;
 
-/// The full document, paths included.
-pub fn spec() -> utoipa::openapi::OpenApi {
-    super::routes::api().into_openapi()
+/// The full document, paths included, with the settings ranges of a default server.
+pub fn spec() -> OpenApi {
+    spec_for(&super::ServerConfig::default().task_limits())
+}
+
+/// The full document of a server holding tasks to `limits`: the static part, the paths the
+/// router documents, and the settings schemas with the ranges the submit check applies.
+/// (This module depends on `routes`, never the other way.)
+pub fn spec_for(limits: &TaskLimits) -> OpenApi {
+    let mut doc = ApiDoc::openapi();
+    doc.merge(super::routes::api().into_openapi());
+    add_settings(&mut doc, limits);
+    doc
 }
 
 /// The full document as pretty JSON with a final newline (the form of `openapi/openapi.json`).
@@ -52,4 +68,158 @@ pub fn spec_json() -> String {
         .unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
+}
+
+/// A number (or integer) setting with the range of `setting`.
+fn ranged(ty: Type, range: Range, description: &str) -> RefOr<Schema> {
+    let finite = |x: f64| x.is_finite().then_some(x);
+    let mut b = ObjectBuilder::new()
+        .schema_type(ty)
+        .description(Some(description));
+    b = if range.min_exclusive {
+        b.exclusive_minimum(finite(range.min))
+    } else {
+        b.minimum(finite(range.min))
+    };
+    b = if range.max_exclusive {
+        b.exclusive_maximum(finite(range.max))
+    } else {
+        b.maximum(finite(range.max))
+    };
+    RefOr::T(Schema::Object(b.build()))
+}
+
+/// An object of `properties` that refuses unknown fields, as the task parser does.
+fn closed_object(description: &str, properties: Vec<(&str, RefOr<Schema>)>) -> Schema {
+    let mut b = ObjectBuilder::new()
+        .schema_type(Type::Object)
+        .description(Some(description))
+        .additional_properties(Some(AdditionalProperties::<Schema>::FreeForm(false)));
+    for (name, schema) in properties {
+        b = b.property(name, schema);
+    }
+    Schema::Object(b.build())
+}
+
+/// The settings schemas (`GeneratorSettings`, `PlannerSettings`, `StepSettings`,
+/// `GraphSettings`) with the ranges of [`TaskLimits`], and `TaskBody.generator` pointing at
+/// the first.
+fn add_settings(doc: &mut OpenApi, limits: &TaskLimits) {
+    let described = |s: &SettingRange| {
+        format!(
+            "Accepted: {} ({}); a task outside it gets 422 with this pointer: {}.",
+            s.range, s.why, s.pointer
+        )
+    };
+    let by_pointer = |pointer: &str, ty: Type| {
+        let s = limits
+            .generator_ranges()
+            .into_iter()
+            .chain(limits.planning_ranges())
+            .find(|s| s.pointer == pointer)
+            .expect("every documented setting has a range");
+        ranged(ty, s.range, &described(&s))
+    };
+    let integer = |description: &str| {
+        RefOr::T(Schema::Object(
+            ObjectBuilder::new()
+                .schema_type(Type::Integer)
+                .minimum(Some(0))
+                .description(Some(description))
+                .build(),
+        ))
+    };
+    let scene_length = |what: &str| {
+        ranged(
+            Type::Number,
+            Range::closed(0.0, f64::INFINITY),
+            &format!("{what} At most the scene's size (the larger model diagonal)."),
+        )
+    };
+    let generator = closed_object(
+        "Settings of the setpoint generator.",
+        vec![
+            ("rate_hz", by_pointer("/generator/rate_hz", Type::Number)),
+            (
+                "singular_value_threshold",
+                by_pointer("/generator/singular_value_threshold", Type::Number),
+            ),
+        ],
+    );
+    let steps = closed_object(
+        "The planner's step limits Δtrans and Δrot (eqs 43–44).",
+        vec![
+            (
+                "translation",
+                ranged(
+                    Type::Number,
+                    Range::above(0.0, f64::INFINITY),
+                    &format!(
+                        "Δtrans (m): at least {MIN_STEP_FRACTION} × the scene's size (the larger model diagonal); 422 at /planner/steps/translation otherwise."
+                    ),
+                ),
+            ),
+            (
+                "rotation",
+                by_pointer("/planner/steps/rotation", Type::Number),
+            ),
+        ],
+    );
+    let planner = closed_object(
+        "Planner settings of a planning task.",
+        vec![
+            ("steps", RefOr::Ref(Ref::from_schema_name("StepSettings"))),
+            ("seed", integer("Seed of the planner's random choices.")),
+            (
+                "time_budget_s",
+                by_pointer("/planner/time_budget_s", Type::Number),
+            ),
+            (
+                "prm_samples",
+                by_pointer("/planner/prm_samples", Type::Integer),
+            ),
+            (
+                "shortcut_iterations",
+                by_pointer("/planner/shortcut_iterations", Type::Integer),
+            ),
+            (
+                "approach_gap",
+                scene_length("Gap (m) before a new contact."),
+            ),
+            (
+                "release_step",
+                scene_length("Step (m) that releases contacts."),
+            ),
+        ],
+    );
+    let graph = closed_object(
+        "Contact state graph settings of a planning task.",
+        vec![
+            ("seed", integer("Seed of the generation's random choices.")),
+            ("max_nodes", by_pointer("/graph/max_nodes", Type::Integer)),
+            (
+                "max_duration_s",
+                by_pointer("/graph/max_duration_s", Type::Number),
+            ),
+            (
+                "max_simultaneous_relaxations",
+                by_pointer("/graph/max_simultaneous_relaxations", Type::Integer),
+            ),
+        ],
+    );
+    let components = doc.components.get_or_insert_with(Default::default);
+    for (name, schema) in [
+        ("GeneratorSettings", generator),
+        ("StepSettings", steps),
+        ("PlannerSettings", planner),
+        ("GraphSettings", graph),
+    ] {
+        components.schemas.insert(name.to_owned(), RefOr::T(schema));
+    }
+    if let Some(RefOr::T(Schema::Object(body))) = components.schemas.get_mut("TaskBody") {
+        body.properties.insert(
+            "generator".to_owned(),
+            RefOr::Ref(Ref::from_schema_name("GeneratorSettings")),
+        );
+    }
 }

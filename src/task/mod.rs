@@ -8,7 +8,7 @@
 //!   (paper §8.2.1) — so that only the Compliant Task Generator runs.
 
 mod explicit_path;
-mod limits;
+pub mod limits;
 mod pipeline;
 mod planning;
 mod spec;
