@@ -6,7 +6,7 @@ mod common;
 use std::time::Duration;
 
 use cfplan::server::store::{Store, TaskStatus};
-use common::{CUBE, FIXTURE, TempDir, TestServer, config, problem, sse_data};
+use common::{CUBE, FIXTURE, Refused, TempDir, TestServer, config, problem, sse_data, with};
 use futures_util::StreamExt;
 use serde_json::Value;
 
@@ -176,155 +176,349 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
     s.stop().await;
 }
 
+/// The planning fixture with the rocket-fast settings of the limit cases.
+const PEG: &str = include_str!("../fixtures/peg_in_hole.json");
+const CUBE_CORNER: &str = include_str!("../fixtures/cube_corner.json");
+
+/// Every task body the server refuses at submit, with what its problem must say.
+fn refused_bodies() -> Vec<Refused> {
+    use serde_json::json;
+    let row = |name, body: String, status, kind, pointer, detail_has| Refused {
+        name,
+        body,
+        status,
+        kind,
+        pointer,
+        detail_has,
+    };
+    let limit = |name, text: &str, pointer: &'static str, value: Value| {
+        row(
+            name,
+            with(text, pointer, value),
+            422,
+            Some("setting-out-of-range"),
+            Some(pointer),
+            pointer,
+        )
+    };
+    let force =
+        |value: &str| FIXTURE.replacen("\"force\": 25.0", &format!("\"force\": {value}"), 1);
+    vec![
+        row(
+            "not JSON",
+            "{\"name\": ".into(),
+            400,
+            Some("malformed-json"),
+            None,
+            "line 1",
+        ),
+        row(
+            "too large",
+            format!("{{\"pad\": \"{}\"}}", "x".repeat(100 << 10)),
+            413,
+            None,
+            None,
+            "--body-limit",
+        ),
+        row(
+            "NaN",
+            force("NaN"),
+            422,
+            Some("non-finite-number"),
+            None,
+            "finite",
+        ),
+        row(
+            "1e999",
+            force("1e999"),
+            422,
+            Some("non-finite-number"),
+            None,
+            "finite",
+        ),
+        row(
+            "negative force",
+            force("-1.0"),
+            422,
+            Some("invalid-magnitudes"),
+            Some("/magnitudes"),
+            "",
+        ),
+        row(
+            "unknown cf_index",
+            with(FIXTURE, "/path/3/cf_index", 99.into()),
+            422,
+            None,
+            Some("/path/3/cf_index"),
+            "",
+        ),
+        row(
+            "unknown field",
+            with(FIXTURE, "/colour", "red".into()),
+            422,
+            Some("invalid-task"),
+            None,
+            "colour",
+        ),
+        row(
+            "empty magnitudes",
+            r#"{"magnitudes": {}, "path": []}"#.into(),
+            422,
+            Some("invalid-task"),
+            Some("/magnitudes"),
+            "",
+        ),
+        row(
+            "unknown form",
+            r#"{"hello": 1}"#.into(),
+            422,
+            Some("invalid-task"),
+            None,
+            "hello",
+        ),
+        row(
+            "not an object",
+            "[]".into(),
+            422,
+            Some("invalid-task"),
+            None,
+            "",
+        ),
+        row(
+            "malformed planning task",
+            r#"{"models": {"a": "m1"}, "start": "CF1", "goal": "CF2"}"#.into(),
+            422,
+            Some("invalid-task"),
+            None,
+            "moving",
+        ),
+        row(
+            "unknown model",
+            with(CUBE_CORNER, "/models/fixed", "no_such_model".into()),
+            422,
+            Some("invalid-task-models"),
+            None,
+            "no_such_model",
+        ),
+        row(
+            "unknown feature",
+            with(CUBE_CORNER, "/goal/0/fixed", "ceiling".into()),
+            422,
+            Some("invalid-task-models"),
+            None,
+            "ceiling",
+        ),
+        // Issue 16: settings that took the service down or panicked a worker.
+        limit(
+            "a translation step of 1e-12",
+            PEG,
+            "/planner/steps/translation",
+            json!(1e-12),
+        ),
+        limit(
+            "a rotation step of 1e-12",
+            PEG,
+            "/planner/steps/rotation",
+            json!(1e-12),
+        ),
+        limit(
+            "a translation step of 0",
+            PEG,
+            "/planner/steps/translation",
+            json!(0.0),
+        ),
+        limit(
+            "a graph duration of 1e20",
+            PEG,
+            "/graph/max_duration_s",
+            json!(1e20),
+        ),
+        limit(
+            "a graph duration of 1e308",
+            PEG,
+            "/graph/max_duration_s",
+            json!(1e308),
+        ),
+        limit(
+            "a planner budget of 1e300",
+            PEG,
+            "/planner/time_budget_s",
+            json!(1e300),
+        ),
+        limit(
+            "a rate of 1e308",
+            FIXTURE,
+            "/generator/rate_hz",
+            json!(1e308),
+        ),
+        limit("a rate of 1e7", FIXTURE, "/generator/rate_hz", json!(1e7)),
+        limit(
+            "a coordinate of 1e308",
+            FIXTURE,
+            "/path/2/pose/position/1",
+            json!(1e308),
+        ),
+        row(
+            "a start pose far off the scene",
+            with(
+                CUBE_CORNER,
+                "/start_pose",
+                json!({"position": [1e6, 0.0, 0.0], "orientation": [0.0, 0.0, 0.0, 1.0]}),
+            ),
+            422,
+            Some("setting-out-of-range"),
+            Some("/start_pose/position/0"),
+            "scene radii",
+        ),
+    ]
+    .into_iter()
+    .collect()
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn every_error_is_an_actionable_problem() {
+async fn a_refused_task_gets_a_problem_that_names_what_to_fix() {
     let dir = TempDir::new();
     let mut cfg = config(dir.db());
     cfg.body_limit = 64 << 10;
     let s = TestServer::start(cfg).await;
-
-    // Not JSON / wrong media type / too large.
-    let p = problem(s.post_json("/v1/tasks", "{\"name\": ").await, 400).await;
-    assert!(p["detail"].as_str().unwrap().contains("line 1"), "{p}");
-    let r = s
-        .http
-        .post(s.at("/v1/tasks"))
-        .header("content-type", "text/plain")
-        .body(FIXTURE)
-        .send()
-        .await
-        .unwrap();
-    let p = problem(r, 415).await;
-    assert!(p["detail"].as_str().unwrap().contains("application/json"));
-    let r = s
-        .http
-        .post(s.at("/v1/tasks"))
-        .body(FIXTURE)
-        .send()
-        .await
-        .unwrap();
-    problem(r, 415).await;
-    let big = format!("{{\"pad\": \"{}\"}}", "x".repeat(100 << 10));
-    let p = problem(s.post_json("/v1/tasks", &big).await, 413).await;
-    assert!(
-        p["detail"].as_str().unwrap().contains("--body-limit"),
-        "{p}"
-    );
-
-    // The library's typed errors: 422 with details.
-    let nan = FIXTURE.replacen("\"force\": 25.0", "\"force\": NaN", 1);
-    let p = problem(s.post_json("/v1/tasks", &nan).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:non-finite-number");
-    let huge = FIXTURE.replacen("\"force\": 25.0", "\"force\": 1e999", 1);
-    problem(s.post_json("/v1/tasks", &huge).await, 422).await;
-    let negative = FIXTURE.replacen("\"force\": 25.0", "\"force\": -1.0", 1);
-    let p = problem(s.post_json("/v1/tasks", &negative).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:invalid-magnitudes");
-    assert_eq!(p["errors"][0]["pointer"], "/magnitudes");
-    let mut bad_cf: Value = serde_json::from_str(FIXTURE).unwrap();
-    bad_cf["path"][3]["cf_index"] = 99.into();
-    let p = problem(s.post_json("/v1/tasks", &bad_cf.to_string()).await, 422).await;
-    assert_eq!(p["errors"][0]["pointer"], "/path/3/cf_index");
-    let mut unknown_field: Value = serde_json::from_str(FIXTURE).unwrap();
-    unknown_field["colour"] = "red".into();
-    let p = problem(
-        s.post_json("/v1/tasks", &unknown_field.to_string()).await,
-        422,
-    )
-    .await;
-    assert!(p["detail"].as_str().unwrap().contains("colour"), "{p}");
-    // Planning tasks: malformed, an unknown model id, an unknown feature name.
-    let p = problem(
-        s.post_json(
-            "/v1/tasks",
-            r#"{"models": {"a": "m1"}, "start": "CF1", "goal": "CF2"}"#,
-        )
-        .await,
-        422,
-    )
-    .await;
-    assert!(p["detail"].as_str().unwrap().contains("moving"), "{p}");
-    let planning: Value =
-        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
-    let mut unknown_model = planning.clone();
-    unknown_model["models"]["fixed"] = "no_such_model".into();
-    let p = problem(
-        s.post_json("/v1/tasks", &unknown_model.to_string()).await,
-        422,
-    )
-    .await;
-    assert!(
-        p["detail"].as_str().unwrap().contains("no_such_model"),
-        "{p}"
-    );
-    let mut unknown_feature = planning;
-    unknown_feature["goal"][0]["fixed"] = "ceiling".into();
-    let p = problem(
-        s.post_json("/v1/tasks", &unknown_feature.to_string()).await,
-        422,
-    )
-    .await;
-    assert!(p["detail"].as_str().unwrap().contains("ceiling"), "{p}");
-    problem(s.post_json("/v1/tasks", r#"{"hello": 1}"#).await, 422).await;
-    problem(s.post_json("/v1/tasks", "[]").await, 422).await;
-
-    // A path the generator rejects fails the task, with the problem recorded.
-    let mut one_pose: Value = serde_json::from_str(FIXTURE).unwrap();
-    one_pose["path"] = Value::Array(vec![one_pose["path"][0].clone()]);
-    let r = s.post_json("/v1/tasks", &one_pose.to_string()).await;
-    if r.status() == 202 {
-        let id = r.json::<Value>().await.unwrap()["id"]
-            .as_str()
-            .unwrap()
-            .to_owned();
-        let t = s.wait_final(&id).await;
-        assert_eq!(t["status"], "failed", "{t}");
-        assert_eq!(t["error"]["status"], 422);
-        problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
-    } else {
-        problem(r, 422).await;
+    for case in refused_bodies() {
+        s.assert_refused(&case).await;
     }
+    s.stop().await;
+}
 
-    // Models: invalid ones name the element; valid ones round-trip.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_body_not_sent_as_json_is_415() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    for content_type in [Some("text/plain"), None] {
+        let mut r = s.http.post(s.at("/v1/tasks")).body(FIXTURE);
+        if let Some(ct) = content_type {
+            r = r.header("content-type", ct);
+        }
+        let p = problem(r.send().await.unwrap(), 415).await;
+        assert!(
+            p["detail"].as_str().unwrap().contains("application/json"),
+            "{p}"
+        );
+    }
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_server_limits_are_its_flags() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.max_rate_hz = 50.0;
+    let s = TestServer::start(cfg).await;
+    s.assert_refused(&Refused {
+        name: "a rate over --max-rate",
+        body: FIXTURE.to_owned(), // 100 Hz
+        status: 422,
+        kind: Some("setting-out-of-range"),
+        pointer: Some("/generator/rate_hz"),
+        detail_has: "--max-rate",
+    })
+    .await;
+    let spec = s.get_json("/openapi.json").await;
+    assert_eq!(
+        spec["components"]["schemas"]["GeneratorSettings"]["properties"]["rate_hz"]["maximum"],
+        50.0
+    );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_task_over_the_setpoint_limit_fails_before_streaming() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.max_setpoints = 10;
+    let s = TestServer::start(cfg).await;
+    let id = s.submit(FIXTURE).await;
+    let t = s.wait_final(&id).await;
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(
+        t["error"]["type"], "urn:cfplan:problem:too-many-setpoints",
+        "{t}"
+    );
+    assert_eq!(
+        t["error"]["errors"][0]["pointer"], "/generator/rate_hz",
+        "{t}"
+    );
+    s.stop().await;
+}
+
+/// A path the generator rejects (one pose: no motion) passes the submit check and fails the
+/// task, with the problem recorded; it has no setpoints.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_path_the_generator_rejects_fails_the_task() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let fixture: Value = serde_json::from_str(FIXTURE).unwrap();
+    let one_pose = with(
+        FIXTURE,
+        "/path",
+        Value::Array(vec![fixture["path"][0].clone()]),
+    );
+    let id = s.submit(&one_pose).await;
+    let t = s.wait_final(&id).await;
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(t["error"]["status"], 422);
+    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_invalid_model_is_refused_naming_the_element() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
     let broken = CUBE.replacen("[3, 2, 1, 0]", "[3, 2, 1, 99]", 1);
     let p = problem(s.post_json("/v1/models", &broken).await, 422).await;
     let detail = p["detail"].as_str().unwrap();
     assert!(detail.contains("F0") && detail.contains("99"), "{detail}");
+    problem(s.post_json("/v1/models", "{\"vertices\": [").await, 400).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_posted_model_round_trips() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
     let r = s.post_json("/v1/models?name=cube", CUBE).await;
     assert_eq!(r.status(), 201);
     let id = r.json::<Value>().await.unwrap()["id"]
         .as_str()
         .unwrap()
         .to_owned();
-    let m: Value = s
-        .get(&format!("/v1/models/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
-    assert_eq!(m["faces"], 6);
-    assert_eq!(m["edges"], 12);
-    assert_eq!(m["vertices"], 8);
-    assert_eq!(m["name"], "cube");
-    problem(s.get("/v1/models/m404").await, 404).await;
-    problem(s.post_json("/v1/models", "{\"vertices\": [").await, 400).await;
+    let m = s.get_json(&format!("/v1/models/{id}")).await;
+    assert_eq!(
+        (&m["faces"], &m["edges"], &m["vertices"], &m["name"]),
+        (
+            &Value::from(6),
+            &Value::from(12),
+            &Value::from(8),
+            &Value::from("cube")
+        )
+    );
+    s.stop().await;
+}
 
-    // Unknown ids, routes, methods, bad queries.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn unknown_ids_routes_methods_and_queries_are_problems() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
     for path in [
         "/v1/tasks/t404",
         "/v1/tasks/t404/setpoints",
         "/v1/tasks/t404/events",
         "/v1/tasks/t404/path",
         "/v1/tasks/t404/graph",
+        "/v1/models/m404",
         "/nowhere",
     ] {
         problem(s.get(path).await, 404).await;
     }
-    problem(
-        s.http.delete(s.at("/v1/tasks/t404")).send().await.unwrap(),
-        404,
-    )
-    .await;
+    problem(s.delete("/v1/tasks/t404").await, 404).await;
     problem(s.http.put(s.at("/v1/tasks")).send().await.unwrap(), 405).await;
     problem(s.get("/v1/tasks?limit=many").await, 400).await;
     s.stop().await;
@@ -365,6 +559,22 @@ async fn a_token_guards_mutating_routes() {
         .unwrap();
     assert_eq!(r.status(), 202);
     assert_eq!(s.get("/v1/tasks").await.status(), 200); // reading needs no token
+    s.stop().await;
+}
+
+/// RFC 9110 §11.1: the scheme name is case-insensitive.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_bearer_scheme_is_case_insensitive() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.token = Some("s3cret".into());
+    let s = TestServer::start(cfg).await;
+    for scheme in ["bearer", "BEARER", "Bearer"] {
+        let r = s
+            .post_json_as("/v1/tasks", &format!("{scheme} s3cret"), FIXTURE)
+            .await;
+        assert_eq!(r.status(), 202, "{scheme}");
+    }
     s.stop().await;
 }
 

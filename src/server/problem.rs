@@ -163,7 +163,7 @@ impl Problem {
             // magnitudes variant belongs, are reported by serde as syntax) is of the wrong form.
             TaskError::Parse(j)
                 if j.classify() == serde_json::error::Category::Data
-                    || serde_json::from_str::<serde::de::IgnoredAny>(body).is_ok() =>
+                    || serde_json::from_str::<serde_json::Value>(body).is_ok() =>
             {
                 let p = Self::new(
                     unprocessable,

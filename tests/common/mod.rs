@@ -100,6 +100,62 @@ impl TestServer {
             .expect("POST")
     }
 
+    /// `DELETE path`.
+    pub async fn delete(&self, path: &str) -> reqwest::Response {
+        self.http
+            .delete(self.at(path))
+            .send()
+            .await
+            .expect("DELETE")
+    }
+
+    /// `GET path` as JSON (any status).
+    pub async fn get_json(&self, path: &str) -> Value {
+        self.get(path).await.json().await.expect("a JSON body")
+    }
+
+    /// Posts `body` as JSON with `Authorization: authorization`.
+    pub async fn post_json_as(
+        &self,
+        path: &str,
+        authorization: &str,
+        body: &str,
+    ) -> reqwest::Response {
+        self.http
+            .post(self.at(path))
+            .header("content-type", "application/json")
+            .header("authorization", authorization)
+            .body(body.to_owned())
+            .send()
+            .await
+            .expect("POST")
+    }
+
+    /// Posts the task of `case` and checks that it is refused as the case says.
+    pub async fn assert_refused(&self, case: &Refused) {
+        let r = self.post_json("/v1/tasks", &case.body).await;
+        let status = r.status().as_u16();
+        assert_eq!(status, case.status, "{}: status", case.name);
+        let p = problem(r, case.status).await;
+        if let Some(kind) = case.kind {
+            assert_eq!(
+                p["type"],
+                format!("urn:cfplan:problem:{kind}"),
+                "{}: {p}",
+                case.name
+            );
+        }
+        if let Some(pointer) = case.pointer {
+            assert_eq!(p["errors"][0]["pointer"], pointer, "{}: {p}", case.name);
+        }
+        assert!(
+            p["detail"].as_str().unwrap().contains(case.detail_has),
+            "{}: the detail lacks {:?}: {p}",
+            case.name,
+            case.detail_has
+        );
+    }
+
     /// Posts a task, expects 202, returns its id.
     pub async fn submit(&self, body: &str) -> String {
         let r = self.post_json("/v1/tasks", body).await;
@@ -162,4 +218,37 @@ pub async fn problem(r: reqwest::Response, status: u16) -> Value {
         assert!(v[field].is_string(), "problem lacks {field}: {v}");
     }
     v
+}
+
+/// A task body the server refuses, and how: one row of a table-driven test.
+pub struct Refused {
+    /// What the row checks.
+    pub name: &'static str,
+    /// The body posted.
+    pub body: String,
+    /// The answer's status.
+    pub status: u16,
+    /// The problem's kind (`urn:cfplan:problem:<kind>`), when the row checks it.
+    pub kind: Option<&'static str>,
+    /// The first error's JSON pointer, when the row checks it.
+    pub pointer: Option<&'static str>,
+    /// Text the detail must contain (`""`: any).
+    pub detail_has: &'static str,
+}
+
+/// `text` (a JSON object) with the value at `pointer` set to `value` (the last key is added
+/// when missing).
+pub fn with(text: &str, pointer: &str, value: Value) -> String {
+    let mut v: Value = serde_json::from_str(text).expect("JSON");
+    let (parent, key) = pointer.rsplit_once('/').expect("a pointer");
+    match v.pointer_mut(parent).expect("the parent exists") {
+        Value::Array(a) => a[key.parse::<usize>().expect("an index")] = value,
+        other => {
+            other
+                .as_object_mut()
+                .expect("an object")
+                .insert(key.to_owned(), value);
+        }
+    }
+    v.to_string()
 }
