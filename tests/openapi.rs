@@ -81,27 +81,41 @@ assert seen == count
 print("python client ok:", task_id, count, "setpoints")
 "#;
 
+/// How to run openapi-python-client here: its script, or the module through `python3 -m`
+/// (a pip install whose script folder is not on `PATH`); `None` when neither runs.
+fn client_generator() -> Option<Command> {
+    let runs = |mut c: Command| {
+        c.arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    if runs(Command::new("openapi-python-client")) {
+        return Some(Command::new("openapi-python-client"));
+    }
+    let module = || {
+        let mut c = Command::new("python3");
+        c.args(["-m", "openapi_python_client"]);
+        c
+    };
+    runs(module()).then(module)
+}
+
 /// Generates a Python client with openapi-python-client and uses it against the live server:
-/// POST the fixture task, poll it, read all setpoints page by page. Skipped (loudly) when the
-/// generator is not installed, except under CI (`CI` set), where it fails.
+/// POST the fixture task, poll it, read all setpoints page by page. Fails (never skips) when
+/// the generator is missing, saying how to install it; `.ci/run` installs it.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_generated_python_client_drives_the_server() {
-    let available = Command::new("openapi-python-client")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !available {
-        let msg = "openapi-python-client is not installed (pip install openapi-python-client)";
-        if std::env::var_os("CI").is_some() {
-            panic!("{msg}: CI must run this test");
-        }
-        eprintln!("\n!!!!!!!! SKIPPED: {msg} !!!!!!!!\n");
-        return;
-    }
+    let Some(mut generator) = client_generator() else {
+        panic!(
+            "openapi-python-client is not installed, and this test needs it. Install it with\n\n    \
+             python3 -m pip install openapi-python-client httpx attrs python-dateutil\n\n\
+             (what .ci/run does), then run the tests again."
+        );
+    };
     let dir = TempDir::new();
     let out = dir.path().join("pkg").join("cfplan_client");
     std::fs::create_dir_all(out.parent().unwrap()).unwrap();
-    let generated = Command::new("openapi-python-client")
+    let generated = generator
         .arg("generate")
         .arg("--path")
         .arg(committed_path())
