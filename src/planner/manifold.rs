@@ -76,7 +76,7 @@ pub fn connect(
         .max(1.0);
     // Invalid limits give NaN; limits tiny for the distance give more poses than any motion
     // needs: neither is attempted (the caller validates limits; this is a second line).
-    if !(base <= (MAX_POSES_PER_MOTION / 4) as f64) {
+    if base.is_nan() || base > (MAX_POSES_PER_MOTION / 4) as f64 {
         return None;
     }
     let base = base as usize;

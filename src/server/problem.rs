@@ -57,6 +57,33 @@ pub struct Problem {
     headers: Vec<(HeaderName, HeaderValue)>,
 }
 
+/// One documented error answer, for the routes' OpenAPI `responses` (the variant's doc is
+/// the description; the body is a [`Problem`]).
+macro_rules! problem_response {
+    ($(#[doc = $what:literal] $name:ident = $status:literal: $description:literal;)*) => {$(
+        #[doc = $what]
+        #[derive(utoipa::IntoResponses)]
+        pub enum $name {
+            #[doc = $description]
+            #[response(status = $status, content_type = "application/problem+json")]
+            Problem(Problem),
+        }
+    )*};
+}
+
+problem_response! {
+    /// 500, any route.
+    ServerFault = 500: "Server fault";
+    /// 401, the mutating routes.
+    TokenRequired = 401: "A token is required (CFPLAN_TOKEN)";
+    /// 415, the routes with a JSON body.
+    NotJson = 415: "The body is not sent as application/json";
+    /// 404, the task routes.
+    NoSuchTask = 404: "No such task";
+    /// 404, the execution routes.
+    NoSuchExecution = 404: "No such execution";
+}
+
 /// One located error of a [`Problem`].
 #[derive(Debug, Clone, Serialize, ToSchema)]
 pub struct ProblemItem {
@@ -179,27 +206,27 @@ impl Problem {
                 }
             }
             TaskError::Parse(j) => malformed_json(j, body),
-            TaskError::Norms(n) => Self::new(
-                unprocessable,
-                "invalid-magnitudes",
-                "Invalid magnitudes",
-                format!("magnitudes: {n}"),
-            )
-            .with_item(Some("/magnitudes".into()), n),
-            TaskError::Generator(g) => Self::new(
-                unprocessable,
-                "invalid-path",
-                "The path cannot be turned into setpoints",
-                format!("path: {g}"),
-            )
-            .with_item(Some("/path".into()), g),
-            TaskError::UnknownContactFormation { pose, .. } => Self::new(
-                unprocessable,
-                "invalid-path",
-                "The path names an unknown contact formation",
+            TaskError::Norms(n) => Self::located(
+                ("invalid-magnitudes", "Invalid magnitudes"),
+                "/magnitudes".into(),
                 e,
-            )
-            .with_item(Some(format!("/path/{pose}/cf_index")), e),
+                n,
+            ),
+            TaskError::Generator(g) => Self::located(
+                ("invalid-path", "The path cannot be turned into setpoints"),
+                "/path".into(),
+                e,
+                g,
+            ),
+            TaskError::UnknownContactFormation { pose, .. } => Self::located(
+                (
+                    "invalid-path",
+                    "The path names an unknown contact formation",
+                ),
+                format!("/path/{pose}/cf_index"),
+                e,
+                e,
+            ),
             TaskError::Resolve(r) => Self::new(
                 unprocessable,
                 "invalid-task-models",
@@ -229,6 +256,17 @@ impl Problem {
         }
     }
 
+    /// A 422 of `(kind, title)` saying `detail`, with the located error `item` at `pointer`.
+    fn located(
+        (kind, title): (&str, &str),
+        pointer: String,
+        detail: impl Display,
+        item: impl Display,
+    ) -> Self {
+        Self::new(StatusCode::UNPROCESSABLE_ENTITY, kind, title, detail)
+            .with_item(Some(pointer), item)
+    }
+
     /// The problem for a task setting outside the server's limits: 422, located at the
     /// setting.
     pub fn from_limit_error(e: &LimitError) -> Self {
@@ -237,13 +275,12 @@ impl Problem {
             LimitError::OutOfRange { .. } => "setting-out-of-range",
             LimitError::Resolve(_) => "invalid-task-models",
         };
-        Self::new(
-            StatusCode::UNPROCESSABLE_ENTITY,
-            kind,
-            "A task setting is outside the server's limits",
+        Self::located(
+            (kind, "A task setting is outside the server's limits"),
+            e.pointer().to_owned(),
+            e,
             e,
         )
-        .with_item(Some(e.pointer().to_owned()), e)
     }
 
     /// The problem for a model that cannot be stored.

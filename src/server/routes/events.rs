@@ -7,7 +7,7 @@ use axum::extract::{Path, State};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use tokio::sync::broadcast;
 
-use crate::server::problem::Problem;
+use crate::server::problem::{NoSuchTask, Problem, ServerFault};
 use crate::server::views::TaskEvent;
 use crate::server::{AppState, unknown_task};
 
@@ -18,8 +18,8 @@ use crate::server::{AppState, unknown_task};
     params(("id" = String, Path, description = "Task id")),
     responses(
         (status = 200, description = "A text/event-stream of `status` events, each with a TaskEvent as JSON data", body = TaskEvent, content_type = "text/event-stream"),
-        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        NoSuchTask,
+        ServerFault,
     ))]
 pub async fn task_events(
     State(state): State<AppState>,

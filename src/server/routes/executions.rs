@@ -6,13 +6,13 @@ use axum::body::Body;
 use axum::extract::{Path, State};
 use axum::http::HeaderValue;
 use axum::http::StatusCode;
-use axum::http::header::{CONTENT_TYPE, LOCATION};
-use axum::response::{IntoResponse, Response};
+use axum::http::header::CONTENT_TYPE;
+use axum::response::Response;
 use bytes::Bytes;
 use serde::{Deserialize, Serialize};
 use utoipa::ToSchema;
 
-use crate::server::problem::Problem;
+use crate::server::problem::{NoSuchExecution, NoSuchTask, Problem, ServerFault, TokenRequired};
 use crate::server::store::ExecutionRow;
 use crate::server::views::Created;
 use crate::server::{AppState, new_id};
@@ -82,10 +82,10 @@ fn unknown_execution(id: &str) -> Problem {
     responses(
         (status = 201, description = "Created; `Location` names the execution", body = Created,
             headers(("Location" = String, description = "URL of the new execution"))),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
+        NoSuchTask,
         (status = 409, description = "The task has not succeeded", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn create_execution(
     State(state): State<AppState>,
@@ -100,11 +100,7 @@ pub async fn create_execution(
     }
     let id = new_id('e');
     state.store.insert_execution(&id, &task)?;
-    let mut r = (StatusCode::CREATED, Json(Created { id: id.clone() })).into_response();
-    if let Ok(v) = HeaderValue::from_str(&format!("/v1/executions/{id}")) {
-        r.headers_mut().insert(LOCATION, v);
-    }
-    Ok(r)
+    Ok(super::created(StatusCode::CREATED, "/v1/executions", id))
 }
 
 /// An execution's state and, once finished, its summary.
@@ -112,8 +108,8 @@ pub async fn create_execution(
     params(("id" = String, Path, description = "Execution id")),
     responses(
         (status = 200, description = "The execution", body = ExecutionView),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn get_execution(
     State(state): State<AppState>,
@@ -133,9 +129,9 @@ pub async fn get_execution(
     responses(
         (status = 200, description = "The finished execution", body = ExecutionView),
         (status = 400, description = "The body is not an ExecutionFinish", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn finish_execution(
     State(state): State<AppState>,
@@ -172,9 +168,9 @@ pub async fn finish_execution(
     responses(
         (status = 200, description = "Stored", body = TelemetryAccepted),
         (status = 400, description = "A record is not a JSON object with an integer `tick`", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn post_telemetry(
     State(state): State<AppState>,
@@ -223,8 +219,8 @@ pub async fn post_telemetry(
     params(("id" = String, Path, description = "Execution id")),
     responses(
         (status = 200, description = "The records, one JSON object per line", content_type = "application/x-ndjson", body = String),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn get_telemetry(
     State(state): State<AppState>,

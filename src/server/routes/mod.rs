@@ -7,10 +7,22 @@ pub mod models;
 pub mod setpoints;
 pub mod tasks;
 
+use axum::Json;
+use axum::http::StatusCode;
+use axum::http::header::LOCATION;
+use axum::response::{IntoResponse, Response};
 use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 use super::AppState;
+use super::views::Created;
+
+/// The answer to a request that created resource `id` at `{collection}/{id}`: `status` (201
+/// or 202), `Location` and the id.
+pub fn created(status: StatusCode, collection: &str, id: String) -> Response {
+    let location = format!("{collection}/{id}");
+    (status, [(LOCATION, location)], Json(Created { id })).into_response()
+}
 
 /// Every documented route; `openapi::spec_for` completes their document.
 pub fn api() -> OpenApiRouter<AppState> {

@@ -3,13 +3,12 @@
 use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
-use axum::http::header::LOCATION;
-use axum::response::{IntoResponse, Response};
+use axum::response::Response;
 use serde::Deserialize;
 use utoipa::IntoParams;
 
 use crate::model::{ModelOptions, Polyhedron};
-use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
+use crate::server::problem::{ApiJsonBody, ApiQuery, NotJson, Problem, ServerFault, TokenRequired};
 use crate::server::views::{Created, ModelView};
 use crate::server::{AppState, new_id};
 
@@ -31,11 +30,11 @@ pub struct ModelQuery {
         (status = 201, description = "Stored; `Location` names the model", body = Created,
             headers(("Location" = String, description = "URL of the new model"))),
         (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
         (status = 413, description = "The body or the model is too large", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "The body is not sent as application/json", body = Problem, content_type = "application/problem+json"),
+        NotJson,
         (status = 422, description = "The model is not a valid polyhedron (the element is named)", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn create_model(
     State(state): State<AppState>,
@@ -56,13 +55,7 @@ pub async fn create_model(
     let name = q.name.unwrap_or_default();
     state.store.insert_model(&id, &name, &text)?;
     tracing::info!(model = %id, faces = model.faces().len(), "model stored");
-    let location = format!("/v1/models/{id}");
-    Ok((
-        StatusCode::CREATED,
-        [(LOCATION, location)],
-        Json(Created { id }),
-    )
-        .into_response())
+    Ok(super::created(StatusCode::CREATED, "/v1/models", id))
 }
 
 /// A stored model with its counts.
@@ -71,7 +64,7 @@ pub async fn create_model(
     responses(
         (status = 200, description = "The model", body = ModelView),
         (status = 404, description = "No such model", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn get_model(
     State(state): State<AppState>,

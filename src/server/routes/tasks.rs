@@ -4,12 +4,14 @@
 use axum::Json;
 use axum::extract::{Path, State};
 use axum::http::StatusCode;
-use axum::http::header::{CONTENT_TYPE, LOCATION};
+use axum::http::header::CONTENT_TYPE;
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use utoipa::IntoParams;
 
-use crate::server::problem::{ApiJsonBody, ApiQuery, Problem};
+use crate::server::problem::{
+    ApiJsonBody, ApiQuery, NoSuchTask, NotJson, Problem, ServerFault, TokenRequired,
+};
 use crate::server::store::{TaskRow, TaskStatus};
 use crate::server::views::{
     Created, PathDoc, PathView, TaskBody, TaskModelsView, TaskPage, TaskView,
@@ -36,26 +38,20 @@ pub struct PageQuery {
         (status = 202, description = "Accepted and queued; `Location` names the task", body = Created,
             headers(("Location" = String, description = "URL of the new task"))),
         (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
         (status = 413, description = "The body, or an inline model, is too large", body = Problem, content_type = "application/problem+json"),
-        (status = 415, description = "The body is not sent as application/json", body = Problem, content_type = "application/problem+json"),
+        NotJson,
         (status = 422, description = "The task is invalid (form, magnitudes, models, features, path), or a setting is outside the server's limits (rate, steps, budgets, counts, coordinates: see the settings schemas); the problem names what and where (a JSON pointer)", body = Problem, content_type = "application/problem+json"),
         (status = 429, description = "The queue is full; retry after `Retry-After` seconds", body = Problem, content_type = "application/problem+json",
             headers(("Retry-After" = u64, description = "Seconds to wait"))),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn create_task(
     State(state): State<AppState>,
     ApiJsonBody(text): ApiJsonBody,
 ) -> Result<Response, Problem> {
     let id = state.submit(text).await?;
-    let location = format!("/v1/tasks/{id}");
-    Ok((
-        StatusCode::ACCEPTED,
-        [(LOCATION, location)],
-        Json(Created { id }),
-    )
-        .into_response())
+    Ok(super::created(StatusCode::ACCEPTED, "/v1/tasks", id))
 }
 
 /// Lists tasks, oldest first.
@@ -64,7 +60,7 @@ pub async fn create_task(
     responses(
         (status = 200, description = "A page of tasks", body = TaskPage),
         (status = 400, description = "Bad paging parameters", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn list_tasks(
     State(state): State<AppState>,
@@ -86,8 +82,8 @@ pub async fn list_tasks(
     params(("id" = String, Path, description = "Task id")),
     responses(
         (status = 200, description = "The task", body = TaskView),
-        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        NoSuchTask,
+        ServerFault,
     ))]
 pub async fn get_task(
     State(state): State<AppState>,
@@ -103,9 +99,9 @@ pub async fn get_task(
     responses(
         (status = 200, description = "The task was queued or running and is now cancelled", body = TaskView),
         (status = 204, description = "The finished task was deleted"),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
+        NoSuchTask,
+        ServerFault,
     ))]
 pub async fn delete_task(
     State(state): State<AppState>,
@@ -144,17 +140,16 @@ pub async fn delete_task(
     params(("id" = String, Path, description = "Task id")),
     responses(
         (status = 200, description = "The path", body = PathView),
-        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        NoSuchTask,
         (status = 409, description = "A planning task that has not succeeded (yet): it has no path", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn get_path(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Json<PathView>, Problem> {
     let row = state.task_row(&id)?;
-    let spec = TaskSpec::from_json(&row.spec)
-        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
+    let spec = stored_spec(&row)?;
     match spec {
         TaskSpec::ExplicitPath(t) => Ok(Json(PathView {
             id,
@@ -174,6 +169,13 @@ pub async fn get_path(
             }))
         }
     }
+}
+
+/// The stored task of `row` (a parse failure is the server's fault: it was checked when
+/// posted).
+fn stored_spec(row: &TaskRow) -> Result<TaskSpec, Problem> {
+    TaskSpec::from_json(&row.spec)
+        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))
 }
 
 /// 409 unless the planning task `row` has succeeded (it has no `what` before).
@@ -217,7 +219,7 @@ pub enum GraphFormat {
         (status = 400, description = "Unknown format", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such task, or the task has no graph", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "The planning task has not succeeded (yet)", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn get_graph(
     State(state): State<AppState>,
@@ -225,8 +227,7 @@ pub async fn get_graph(
     ApiQuery(q): ApiQuery<GraphQuery>,
 ) -> Result<Response, Problem> {
     let row = state.task_row(&id)?;
-    let spec = TaskSpec::from_json(&row.spec)
-        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
+    let spec = stored_spec(&row)?;
     if !matches!(spec, TaskSpec::Planning(_)) {
         return Err(Problem::new(
             StatusCode::NOT_FOUND,
@@ -269,8 +270,7 @@ pub async fn get_task_models(
     Path(id): Path<String>,
 ) -> Result<Json<TaskModelsView>, Problem> {
     let row = state.task_row(&id)?;
-    let spec = TaskSpec::from_json(&row.spec)
-        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))?;
+    let spec = stored_spec(&row)?;
     let TaskSpec::Planning(t) = spec else {
         return Err(Problem::new(
             StatusCode::NOT_FOUND,
