@@ -6,41 +6,36 @@ mod common;
 use std::time::Duration;
 
 use cfplan::server::store::{Store, TaskStatus};
-use common::{CUBE, FIXTURE, Refused, TempDir, TestServer, config, problem, sse_data, with};
+use common::{
+    CUBE, FIXTURE, Refused, TempDir, TestServer, config, problem, sse_data, succeeded, with,
+};
 use futures_util::StreamExt;
 use serde_json::Value;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn fixture_task_runs_and_streams_its_setpoints() {
+async fn the_server_is_healthy() {
     let dir = TempDir::new();
     let s = TestServer::start(config(dir.db())).await;
+    assert_eq!(s.get_json("/healthz").await["status"], "ok");
+    s.stop().await;
+}
 
-    let health: Value = s.get("/healthz").await.json().await.unwrap();
-    assert_eq!(health["status"], "ok");
-
-    let id = s.submit(FIXTURE).await;
-    let task = s.wait_final(&id).await;
-    assert_eq!(task["status"], "succeeded", "{task}");
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_fixture_task_succeeds_with_table_1s_subspace_dimensions() {
+    let (_dir, s, _id, task) = succeeded(FIXTURE).await;
     assert_eq!(task["progress"], 1.0);
+    let cfs = task["summary"]["contact_formations"].as_array().unwrap();
+    let dims = |key: &str| -> Vec<u64> { cfs.iter().map(|c| c[key].as_u64().unwrap()).collect() };
+    assert_eq!(dims("dim_wrench"), vec![6, 5, 3, 2, 3]);
+    assert_eq!(dims("dim_twist"), vec![0, 1, 3, 4, 3]);
+    assert_eq!(cfs[3]["label"], "edge-face with floor");
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_summary_gives_the_norms_and_the_setpoint_count() {
+    let (_dir, s, _id, task) = succeeded(FIXTURE).await;
     let summary = &task["summary"];
-    let dims: Vec<u64> = summary["contact_formations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["dim_wrench"].as_u64().unwrap())
-        .collect();
-    assert_eq!(dims, vec![6, 5, 3, 2, 3]);
-    let twist_dims: Vec<u64> = summary["contact_formations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["dim_twist"].as_u64().unwrap())
-        .collect();
-    assert_eq!(twist_dims, vec![0, 1, 3, 4, 3]);
-    assert_eq!(
-        summary["contact_formations"][3]["label"],
-        "edge-face with floor"
-    );
     let norms = &summary["norms"];
     for k in [
         "kinetic_energy",
@@ -52,11 +47,14 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
     }
     assert_eq!(norms["inertia"].as_array().unwrap().len(), 6);
     assert_eq!(norms["compliance"][5].as_array().unwrap().len(), 6);
-    let count = summary["setpoint_count"].as_u64().unwrap();
-    assert!(count > 100);
+    assert!(summary["setpoint_count"].as_u64().unwrap() > 100);
     assert!(summary["duration"].as_f64().unwrap() > 0.0);
+    s.stop().await;
+}
 
-    // NDJSON, read as a stream.
+/// The whole NDJSON stream of a succeeded task, read as a stream, and its count.
+async fn ndjson_lines(s: &TestServer, id: &str, task: &Value) -> (Vec<String>, u64) {
+    let count = task["summary"]["setpoint_count"].as_u64().unwrap();
     let r = s.get(&format!("/v1/tasks/{id}/setpoints")).await;
     assert_eq!(r.status(), 200);
     assert_eq!(r.headers()["content-type"], "application/x-ndjson");
@@ -67,15 +65,26 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
         body.extend_from_slice(&chunk.unwrap());
     }
     let text = String::from_utf8(body).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
+    (text.lines().map(str::to_owned).collect(), count)
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_setpoints_stream_as_ndjson_one_per_line_in_order() {
+    let (_dir, s, id, task) = succeeded(FIXTURE).await;
+    let (lines, count) = ndjson_lines(&s, &id, &task).await;
     assert_eq!(lines.len() as u64, count);
     for (i, line) in lines.iter().enumerate().step_by(97) {
         let sp: Value = serde_json::from_str(line).unwrap();
         assert_eq!(sp["seq"], i as u64);
         assert!(sp["t"].is_number());
     }
+    s.stop().await;
+}
 
-    // Resume: the tail, identical to the full stream's.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_resumed_stream_is_the_full_streams_tail() {
+    let (_dir, s, id, task) = succeeded(FIXTURE).await;
+    let (lines, count) = ndjson_lines(&s, &id, &task).await;
     let from = count - 10;
     let tail = s
         .get(&format!("/v1/tasks/{id}/setpoints?from={from}"))
@@ -92,14 +101,16 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
         .await
         .unwrap();
     assert!(past.is_empty());
+    s.stop().await;
+}
 
-    // Paged JSON: by offset/limit and by Accept.
-    let page: Value = s
-        .get(&format!("/v1/tasks/{id}/setpoints?offset=5&limit=3"))
-        .await
-        .json()
-        .await
-        .unwrap();
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_setpoints_page_as_json_by_offset_or_accept() {
+    let (_dir, s, id, task) = succeeded(FIXTURE).await;
+    let (lines, count) = ndjson_lines(&s, &id, &task).await;
+    let page = s
+        .get_json(&format!("/v1/tasks/{id}/setpoints?offset=5&limit=3"))
+        .await;
     assert_eq!(page["total"], count);
     assert_eq!(page["offset"], 5);
     let seqs: Vec<u64> = page["items"]
@@ -111,7 +122,7 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
     assert_eq!(seqs, vec![5, 6, 7]);
     assert_eq!(
         serde_json::to_string(&page["items"][0]).unwrap(),
-        serde_json::to_string(&serde_json::from_str::<Value>(lines[5]).unwrap()).unwrap()
+        serde_json::to_string(&serde_json::from_str::<Value>(&lines[5]).unwrap()).unwrap()
     );
     let r = s
         .http
@@ -126,14 +137,13 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
         page["items"].as_array().unwrap().len() as u64,
         count.min(1000)
     );
+    s.stop().await;
+}
 
-    // Path, graph, list, events, docs.
-    let path: Value = s
-        .get(&format!("/v1/tasks/{id}/path"))
-        .await
-        .json()
-        .await
-        .unwrap();
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_explicit_path_task_serves_its_path_as_posted_and_no_graph() {
+    let (_dir, s, id, _task) = succeeded(FIXTURE).await;
+    let path = s.get_json(&format!("/v1/tasks/{id}/path")).await;
     let fixture: Value = serde_json::from_str(FIXTURE).unwrap();
     assert_eq!(
         path["path"].as_array().unwrap().len(),
@@ -147,12 +157,13 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
             .unwrap()
             .contains("explicit-path tasks skip graph generation")
     );
-    let list: Value = s
-        .get("/v1/tasks?offset=0&limit=10")
-        .await
-        .json()
-        .await
-        .unwrap();
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_task_is_listed_and_its_events_end_with_its_final_state() {
+    let (_dir, s, id, _task) = succeeded(FIXTURE).await;
+    let list = s.get_json("/v1/tasks?offset=0&limit=10").await;
     assert_eq!(list["total"], 1);
     assert_eq!(list["items"][0]["id"], id.as_str());
     let r = s.get(&format!("/v1/tasks/{id}/events")).await;
@@ -160,18 +171,22 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
     let events = r.text().await.unwrap(); // ends: the task is final
     assert!(events.contains("event: status"), "{events}");
     assert!(events.contains("\"succeeded\""), "{events}");
-    let spec: Value = s.get("/openapi.json").await.json().await.unwrap();
-    assert_eq!(spec["openapi"], "3.1.0");
-    assert_eq!(s.get("/docs/").await.status(), 200);
+    s.stop().await;
+}
 
-    // Delete a finished task.
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 204);
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_server_serves_its_openapi_document_and_docs() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    assert_eq!(s.get_json("/openapi.json").await["openapi"], "3.1.0");
+    assert_eq!(s.get("/docs/").await.status(), 200);
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_finished_task_deletes() {
+    let (_dir, s, id, _task) = succeeded(FIXTURE).await;
+    assert_eq!(s.delete(&format!("/v1/tasks/{id}")).await.status(), 204);
     problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
     s.stop().await;
 }

@@ -188,6 +188,17 @@ impl TestServer {
     }
 }
 
+/// A server with the task `body` submitted and succeeded: the folder (keep it alive), the
+/// server, the task's id and its final view.
+pub async fn succeeded(body: &str) -> (TempDir, TestServer, String, Value) {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let id = s.submit(body).await;
+    let task = s.wait_final(&id).await;
+    assert_eq!(task["status"], "succeeded", "{task}");
+    (dir, s, id, task)
+}
+
 /// Reads a server-sent events body to its end and returns the JSON data of each event.
 pub async fn sse_data(r: reqwest::Response) -> Vec<Value> {
     assert_eq!(r.headers()["content-type"], "text/event-stream");
