@@ -593,55 +593,63 @@ async fn the_bearer_scheme_is_case_insensitive() {
     s.stop().await;
 }
 
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
+/// A server whose one queue place holds the fixture task (no workers: it stays queued).
+async fn one_queued_task() -> (TempDir, TestServer, String) {
     let dir = TempDir::new();
     let mut cfg = config(dir.db());
     cfg.workers = 0; // nothing runs: tasks stay queued
     cfg.queue = 1;
     let s = TestServer::start(cfg).await;
     let id = s.submit(FIXTURE).await;
+    (dir, s, id)
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_full_queue_answers_429_with_retry_after() {
+    let (_dir, s, _id) = one_queued_task().await;
     let r = s.post_json("/v1/tasks", FIXTURE).await;
     assert_eq!(r.headers()["retry-after"], "5");
     let p = problem(r, 429).await;
     assert!(p["detail"].as_str().unwrap().contains("--queue"));
-    let queued: Value = s
-        .get(&format!("/v1/tasks/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
-    assert_eq!(queued["status"], "queued");
-    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+    s.stop().await;
+}
 
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_queued_task_has_no_setpoints_yet() {
+    let (_dir, s, id) = one_queued_task().await;
+    assert_eq!(
+        s.get_json(&format!("/v1/tasks/{id}")).await["status"],
+        "queued"
+    );
+    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_queued_task_cancels_while_watched_and_frees_its_place() {
+    let (_dir, s, id) = one_queued_task().await;
     // Watch the events live while the task is cancelled.
     let watch = s.get(&format!("/v1/tasks/{id}/events")).await;
     let mut events = watch.bytes_stream();
     let first = String::from_utf8(events.next().await.unwrap().unwrap().to_vec()).unwrap();
     assert!(first.contains("\"queued\""), "{first}");
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete(&format!("/v1/tasks/{id}")).await;
     assert_eq!(r.status(), 200);
     let mut rest = String::new();
     while let Some(chunk) = events.next().await {
         rest.push_str(std::str::from_utf8(&chunk.unwrap()).unwrap());
     }
     assert!(rest.contains("\"cancelled\""), "{rest}");
-    let cancelled: Value = r.json().await.unwrap();
-    assert_eq!(cancelled["status"], "cancelled");
+    assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
     // Its place in the queue is free again.
-    let next = s.submit(FIXTURE).await;
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{next}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 200);
+    s.submit(FIXTURE).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_cancelled_task_shows_it_in_its_events_and_then_deletes() {
+    let (_dir, s, id) = one_queued_task().await;
+    assert_eq!(s.delete(&format!("/v1/tasks/{id}")).await.status(), 200);
     let events = s
         .get(&format!("/v1/tasks/{id}/events"))
         .await
@@ -650,25 +658,19 @@ async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
         .unwrap();
     assert!(events.contains("\"cancelled\""), "{events}");
     // Deleting a cancelled (final) task removes it.
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 204);
+    assert_eq!(s.delete(&format!("/v1/tasks/{id}")).await.status(), 204);
     problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
+    s.stop().await;
+}
 
-    // A running task (marked so in the database: the fixture runs too fast to catch) cancels.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_running_task_cancels() {
+    let (dir, s, _id) = one_queued_task().await;
+    // Marked running in the database: the fixture runs too fast to catch.
     let store = Store::open(&dir.db()).unwrap();
     store.insert_task("trunning", "running", FIXTURE).unwrap();
     store.set_status("trunning", TaskStatus::Running).unwrap();
-    let r = s
-        .http
-        .delete(s.at("/v1/tasks/trunning"))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete("/v1/tasks/trunning").await;
     assert_eq!(r.status(), 200);
     assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
     assert_eq!(
