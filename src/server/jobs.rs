@@ -360,10 +360,14 @@ async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Out
             // The timer has millisecond granularity: a result that comes back after the
             // budget is over budget too.
             Ok(Ok(Ok(_))) if started.elapsed() > budget => Outcome::Failed(over_budget(budget)),
-            Ok(Ok(Ok(Some(done)))) => match limits.check_setpoints(done.ctg.setpoint_count(), done.ctg.config().rate_hz) {
-                Ok(()) => Outcome::Done(Box::new(done)),
-                Err(e) => Outcome::Failed(Problem::from_limit_error(&e)),
-            },
+            // The setpoint count is known now, before any is streamed: held to the limit.
+            Ok(Ok(Ok(Some(done)))) => {
+                let (count, rate) = (done.ctg.setpoint_count(), done.ctg.config().rate_hz);
+                match limits.check_setpoints(count, rate) {
+                    Ok(()) => Outcome::Done(Box::new(done)),
+                    Err(e) => Outcome::Failed(Problem::from_limit_error(&e)),
+                }
+            }
             // Abandoned: only after a cancel (a timeout is handled below).
             Ok(Ok(Ok(None))) => Outcome::Cancelled,
             Ok(Ok(Err((e, text)))) => Outcome::Failed(Problem::from_task_error(&e, &text)),

@@ -9,9 +9,10 @@
 //!
 //! Restart recovery: tasks are persisted with their JSON spec and state. On start, every task
 //! left `running` is set back to `queued` — at most [`MAX_RETRIES`] times, after which it
-//! fails — and every queued task is enqueued again (beyond the queue limit if need be). A succeeded planning task's path and graph are stored with it;
-//! setpoints are rebuilt on demand from the stored spec (explicit path) or the stored path
-//! (planning), never by planning again.
+//! fails — and every queued task is enqueued again (beyond the queue limit if need be). A
+//! succeeded planning task's path and graph are stored with it; setpoints are rebuilt on
+//! demand from the stored spec (explicit path) or the stored path (planning), never by
+//! planning again.
 
 // Handlers return `Result<_, Problem>`; a problem is ~150 bytes and only built on the error
 // path, so boxing it would buy nothing.
