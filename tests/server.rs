@@ -558,11 +558,7 @@ async fn a_token_guards_mutating_routes() {
         .await
         .unwrap();
     problem(r, 401).await;
-    problem(
-        s.http.delete(s.at("/v1/tasks/t1")).send().await.unwrap(),
-        401,
-    )
-    .await;
+    problem(s.delete("/v1/tasks/t1").await, 401).await;
     let r = s
         .http
         .post(s.at("/v1/tasks"))
@@ -727,12 +723,7 @@ async fn a_restart_loses_nothing_and_leaves_nothing_running() {
     };
 
     let s = TestServer::start(config(dir.db())).await;
-    let after: Value = s
-        .get(&format!("/v1/tasks/{done}"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let after: Value = s.get_json(&format!("/v1/tasks/{done}")).await;
     assert_eq!(after["status"], "succeeded");
     assert_eq!(after["summary"], before["summary"]);
     // Regenerated from the stored spec: the same stream.
@@ -747,7 +738,7 @@ async fn a_restart_loses_nothing_and_leaves_nothing_running() {
         let t = s.wait_final(id).await;
         assert_eq!(t["status"], "succeeded", "{id}: {t}");
     }
-    let list: Value = s.get("/v1/tasks").await.json().await.unwrap();
+    let list: Value = s.get_json("/v1/tasks").await;
     assert_eq!(list["total"], 3);
     assert!(
         list["items"]
@@ -817,20 +808,10 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         .unwrap();
     assert!(first.contains("face-face(bottom,floor)"), "{first}");
 
-    let path: Value = s
-        .get(&format!("/v1/tasks/{id}/path"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let path: Value = s.get_json(&format!("/v1/tasks/{id}/path")).await;
     assert_eq!(path["contact_formations"].as_array().unwrap().len(), 9);
     assert!(path["path"].as_array().unwrap().len() > 9);
-    let graph: Value = s
-        .get(&format!("/v1/tasks/{id}/graph"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let graph: Value = s.get_json(&format!("/v1/tasks/{id}/graph")).await;
     assert!(
         graph["nodes"].as_array().unwrap().len() > 100,
         "{}",
@@ -875,26 +856,11 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         assert_eq!(n, 1);
     }
     let s = TestServer::start(config(dir.db())).await;
-    let again: Value = s
-        .get(&format!("/v1/tasks/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let again: Value = s.get_json(&format!("/v1/tasks/{id}")).await;
     assert_eq!(again["summary"], done["summary"]);
-    let path_again: Value = s
-        .get(&format!("/v1/tasks/{id}/path"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let path_again: Value = s.get_json(&format!("/v1/tasks/{id}/path")).await;
     assert_eq!(path_again, path);
-    let graph_again: Value = s
-        .get(&format!("/v1/tasks/{id}/graph"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let graph_again: Value = s.get_json(&format!("/v1/tasks/{id}/graph")).await;
     assert_eq!(graph_again, graph);
     let dot_again = s
         .get(&format!("/v1/tasks/{id}/graph?format=dot"))
@@ -911,12 +877,7 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         "the same stream after a restart"
     );
     // Deleting the task deletes its result.
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete(&format!("/v1/tasks/{id}")).await;
     assert_eq!(r.status(), 204);
     let store = Store::open(&dir.db()).unwrap();
     assert_eq!(store.result_path(&id).unwrap(), None);
@@ -1026,12 +987,7 @@ async fn every_planning_fixture_plans_with_its_progress_shown() {
             assert!(b["translation"].as_f64().unwrap() >= 0.0);
         }
 
-        let path: Value = s
-            .get(&format!("/v1/tasks/{id}/path"))
-            .await
-            .json()
-            .await
-            .unwrap();
+        let path: Value = s.get_json(&format!("/v1/tasks/{id}/path")).await;
         let labels = path["contact_formations"].as_array().unwrap();
         assert_eq!(labels.len(), cfs.len(), "{name}");
         assert_eq!(labels[0], cfs[0]["label"], "{name}");
@@ -1185,12 +1141,7 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
     let id = s.submit(include_str!("../fixtures/cube_corner.json")).await;
     let mut running = false;
     for _ in 0..2000 {
-        let v: Value = s
-            .get(&format!("/v1/tasks/{id}"))
-            .await
-            .json()
-            .await
-            .unwrap();
+        let v: Value = s.get_json(&format!("/v1/tasks/{id}")).await;
         if v["status"] == "running" {
             running = true;
             break;
@@ -1199,12 +1150,7 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
     }
     assert!(running, "the task never ran");
     let watch = s.get(&format!("/v1/tasks/{id}/events")).await;
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete(&format!("/v1/tasks/{id}")).await;
     assert_eq!(r.status(), 200);
     assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
     let events = sse_data(watch).await;
@@ -1213,12 +1159,7 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
     let next = s.submit(FIXTURE).await;
     let t = s.wait_final(&next).await;
     assert_eq!(t["status"], "succeeded");
-    let t: Value = s
-        .get(&format!("/v1/tasks/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let t: Value = s.get_json(&format!("/v1/tasks/{id}")).await;
     assert_eq!(t["status"], "cancelled");
     problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
     s.stop().await;
