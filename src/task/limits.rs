@@ -128,7 +128,8 @@ impl fmt::Display for Range {
         } else {
             ']'
         };
-        write!(f, "{open}{}, {}{close}", self.min, self.max)
+        // Debug: exponents for the very large and small (1e-12, not 0.000000000001).
+        write!(f, "{open}{:?}, {:?}{close}", self.min, self.max)
     }
 }
 
@@ -148,7 +149,7 @@ pub struct SettingRange {
 #[derive(Debug, thiserror::Error)]
 pub enum LimitError {
     /// A setting is outside its range.
-    #[error("{pointer} is {value}, outside the accepted {range}: {why}")]
+    #[error("{pointer} is {value:?}, outside the accepted {range}: {why}")]
     OutOfRange {
         /// JSON pointer of the setting.
         pointer: String,
@@ -518,7 +519,7 @@ mod tests {
 
     #[test]
     fn ranges_print_as_intervals() {
-        assert_eq!(Range::above(0.0, 10.0).to_string(), "(0, 10]");
-        assert_eq!(Range::closed(1.0, f64::INFINITY).to_string(), "[1, inf)");
+        assert_eq!(Range::above(0.0, 10.0).to_string(), "(0.0, 10.0]");
+        assert_eq!(Range::closed(1e-12, f64::INFINITY).to_string(), "[1e-12, inf)");
     }
 }
