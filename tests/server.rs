@@ -323,6 +323,43 @@ fn refused_bodies() -> Vec<Refused> {
             None,
             "ceiling",
         ),
+        row(
+            "a zero quaternion",
+            with(
+                CUBE_CORNER,
+                "/start_pose",
+                json!({"position": [0.0, 0.0, 0.125], "orientation": [0.0, 0.0, 0.0, 0.0]}),
+            ),
+            422,
+            Some("invalid-geometry"),
+            None,
+            "",
+        ),
+        row(
+            "NaN in a pose",
+            with(FIXTURE, "/path/2/pose/position/0", "__nan__".into())
+                .replace("\"__nan__\"", "NaN"),
+            422,
+            Some("non-finite-number"),
+            None,
+            "",
+        ),
+        row(
+            "an open inline model names its role",
+            with(CUBE_CORNER, "/models/moving", open_cube()),
+            422,
+            None,
+            None,
+            "moving model",
+        ),
+        row(
+            "an open inline model says it is open",
+            with(CUBE_CORNER, "/models/moving", open_cube()),
+            422,
+            None,
+            None,
+            "open",
+        ),
         // Issue 16: settings that took the service down or panicked a worker.
         limit(
             "a translation step of 1e-12",
@@ -1053,20 +1090,23 @@ async fn every_planning_fixture_plans_with_its_progress_shown() {
 
 /// The planner's typed errors, found by a worker, fail the task with a 422 problem that names
 /// the CF; geometry errors found up front are answered 422 at once.
+/// Two faces of the cube on the floor at once: infeasible, found when the graph is built.
+fn infeasible_start() -> String {
+    with(
+        CUBE_CORNER,
+        "/start",
+        serde_json::json!([
+            {"kind": "face-face", "moving": "bottom", "fixed": "floor"},
+            {"kind": "face-face", "moving": "top", "fixed": "floor"}
+        ]),
+    )
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn planning_errors_are_422_problems_naming_what_to_fix() {
+async fn an_infeasible_contact_formation_fails_the_task_at_its_pointer() {
     let dir = TempDir::new();
     let s = TestServer::start(config(dir.db())).await;
-    let cube_corner: Value =
-        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
-
-    // Two faces of the cube on the floor at once: infeasible.
-    let mut infeasible = cube_corner.clone();
-    infeasible["start"] = serde_json::json!([
-        {"kind": "face-face", "moving": "bottom", "fixed": "floor"},
-        {"kind": "face-face", "moving": "top", "fixed": "floor"}
-    ]);
-    let id = s.submit(&infeasible.to_string()).await;
+    let id = s.submit(&infeasible_start()).await;
     let t = s.wait_final(&id).await;
     assert_eq!(t["status"], "failed", "{t}");
     let e = &t["error"];
@@ -1080,15 +1120,27 @@ async fn planning_errors_are_422_problems_naming_what_to_fix() {
             .contains("face-face(top,floor)"),
         "{e}"
     );
-    // A failed planning task has no path or graph (409), no setpoints (409).
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_failed_planning_task_has_no_path_graph_or_setpoints() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let id = s.submit(&infeasible_start()).await;
+    assert_eq!(s.wait_final(&id).await["status"], "failed");
     for what in ["path", "graph", "setpoints"] {
         problem(s.get(&format!("/v1/tasks/{id}/{what}")).await, 409).await;
     }
+    s.stop().await;
+}
 
-    // A graph cut to its seeds: the first via is not reachable.
-    let mut cut = cube_corner.clone();
-    cut["graph"] = serde_json::json!({"max_nodes": 4});
-    let id = s.submit(&cut.to_string()).await;
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_graph_cut_to_its_seeds_fails_as_an_unreachable_goal() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let cut = with(CUBE_CORNER, "/graph", serde_json::json!({"max_nodes": 4}));
+    let id = s.submit(&cut).await;
     let t = s.wait_final(&id).await;
     assert_eq!(t["status"], "failed", "{t}");
     assert_eq!(t["error"]["type"], "urn:cfplan:problem:unreachable-goal");
@@ -1096,36 +1148,30 @@ async fn planning_errors_are_422_problems_naming_what_to_fix() {
         t["error"]["detail"].as_str().unwrap().contains("max_nodes"),
         "{t}"
     );
+    s.stop().await;
+}
 
-    // Not a pose: a zero quaternion, and NaN (JSON has none) in a pose of an explicit path.
-    let mut zero = cube_corner.clone();
-    zero["start_pose"] = serde_json::json!({
-        "position": [0.0, 0.0, 0.125], "orientation": [0.0, 0.0, 0.0, 0.0]});
-    let p = problem(s.post_json("/v1/tasks", &zero.to_string()).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:invalid-geometry", "{p}");
-    let mut nan: Value = serde_json::from_str(FIXTURE).unwrap();
-    nan["path"][2]["pose"]["position"][0] = "__nan__".into();
-    let nan = nan.to_string().replace("\"__nan__\"", "NaN");
-    let p = problem(s.post_json("/v1/tasks", &nan).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:non-finite-number");
-
-    // An open mesh, as a model and inline in a task.
+/// The cube model without one face (and its name): an open mesh.
+fn open_cube() -> Value {
     let mut open: Value = serde_json::from_str(CUBE).unwrap();
     open["faces"].as_array_mut().unwrap().pop();
     open["face_names"]
         .as_object_mut()
         .unwrap()
         .remove("side_nx");
-    let p = problem(s.post_json("/v1/models", &open.to_string()).await, 422).await;
+    open
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_open_mesh_is_refused_as_a_model() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let p = problem(
+        s.post_json("/v1/models", &open_cube().to_string()).await,
+        422,
+    )
+    .await;
     assert_eq!(p["type"], "urn:cfplan:problem:invalid-model");
-    assert!(p["detail"].as_str().unwrap().contains("open"), "{p}");
-    let mut inline = cube_corner;
-    inline["models"]["moving"] = open;
-    let p = problem(s.post_json("/v1/tasks", &inline.to_string()).await, 422).await;
-    assert!(
-        p["detail"].as_str().unwrap().contains("moving model"),
-        "{p}"
-    );
     assert!(p["detail"].as_str().unwrap().contains("open"), "{p}");
     s.stop().await;
 }

@@ -520,6 +520,9 @@ mod tests {
     #[test]
     fn ranges_print_as_intervals() {
         assert_eq!(Range::above(0.0, 10.0).to_string(), "(0.0, 10.0]");
-        assert_eq!(Range::closed(1e-12, f64::INFINITY).to_string(), "[1e-12, inf)");
+        assert_eq!(
+            Range::closed(1e-12, f64::INFINITY).to_string(),
+            "[1e-12, inf)"
+        );
     }
 }
