@@ -6,41 +6,36 @@ mod common;
 use std::time::Duration;
 
 use cfplan::server::store::{Store, TaskStatus};
-use common::{CUBE, FIXTURE, TempDir, TestServer, config, problem, sse_data};
+use common::{
+    CUBE, FIXTURE, Refused, TempDir, TestServer, config, problem, sse_data, succeeded, with,
+};
 use futures_util::StreamExt;
 use serde_json::Value;
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn fixture_task_runs_and_streams_its_setpoints() {
+async fn the_server_is_healthy() {
     let dir = TempDir::new();
     let s = TestServer::start(config(dir.db())).await;
+    assert_eq!(s.get_json("/healthz").await["status"], "ok");
+    s.stop().await;
+}
 
-    let health: Value = s.get("/healthz").await.json().await.unwrap();
-    assert_eq!(health["status"], "ok");
-
-    let id = s.submit(FIXTURE).await;
-    let task = s.wait_final(&id).await;
-    assert_eq!(task["status"], "succeeded", "{task}");
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_fixture_task_succeeds_with_table_1s_subspace_dimensions() {
+    let (_dir, s, _id, task) = succeeded(FIXTURE).await;
     assert_eq!(task["progress"], 1.0);
+    let cfs = task["summary"]["contact_formations"].as_array().unwrap();
+    let dims = |key: &str| -> Vec<u64> { cfs.iter().map(|c| c[key].as_u64().unwrap()).collect() };
+    assert_eq!(dims("dim_wrench"), vec![6, 5, 3, 2, 3]);
+    assert_eq!(dims("dim_twist"), vec![0, 1, 3, 4, 3]);
+    assert_eq!(cfs[3]["label"], "edge-face with floor");
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_summary_gives_the_norms_and_the_setpoint_count() {
+    let (_dir, s, _id, task) = succeeded(FIXTURE).await;
     let summary = &task["summary"];
-    let dims: Vec<u64> = summary["contact_formations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["dim_wrench"].as_u64().unwrap())
-        .collect();
-    assert_eq!(dims, vec![6, 5, 3, 2, 3]);
-    let twist_dims: Vec<u64> = summary["contact_formations"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["dim_twist"].as_u64().unwrap())
-        .collect();
-    assert_eq!(twist_dims, vec![0, 1, 3, 4, 3]);
-    assert_eq!(
-        summary["contact_formations"][3]["label"],
-        "edge-face with floor"
-    );
     let norms = &summary["norms"];
     for k in [
         "kinetic_energy",
@@ -52,11 +47,14 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
     }
     assert_eq!(norms["inertia"].as_array().unwrap().len(), 6);
     assert_eq!(norms["compliance"][5].as_array().unwrap().len(), 6);
-    let count = summary["setpoint_count"].as_u64().unwrap();
-    assert!(count > 100);
+    assert!(summary["setpoint_count"].as_u64().unwrap() > 100);
     assert!(summary["duration"].as_f64().unwrap() > 0.0);
+    s.stop().await;
+}
 
-    // NDJSON, read as a stream.
+/// The whole NDJSON stream of a succeeded task, read as a stream, and its count.
+async fn ndjson_lines(s: &TestServer, id: &str, task: &Value) -> (Vec<String>, u64) {
+    let count = task["summary"]["setpoint_count"].as_u64().unwrap();
     let r = s.get(&format!("/v1/tasks/{id}/setpoints")).await;
     assert_eq!(r.status(), 200);
     assert_eq!(r.headers()["content-type"], "application/x-ndjson");
@@ -67,15 +65,26 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
         body.extend_from_slice(&chunk.unwrap());
     }
     let text = String::from_utf8(body).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
+    (text.lines().map(str::to_owned).collect(), count)
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_setpoints_stream_as_ndjson_one_per_line_in_order() {
+    let (_dir, s, id, task) = succeeded(FIXTURE).await;
+    let (lines, count) = ndjson_lines(&s, &id, &task).await;
     assert_eq!(lines.len() as u64, count);
     for (i, line) in lines.iter().enumerate().step_by(97) {
         let sp: Value = serde_json::from_str(line).unwrap();
         assert_eq!(sp["seq"], i as u64);
         assert!(sp["t"].is_number());
     }
+    s.stop().await;
+}
 
-    // Resume: the tail, identical to the full stream's.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_resumed_stream_is_the_full_streams_tail() {
+    let (_dir, s, id, task) = succeeded(FIXTURE).await;
+    let (lines, count) = ndjson_lines(&s, &id, &task).await;
     let from = count - 10;
     let tail = s
         .get(&format!("/v1/tasks/{id}/setpoints?from={from}"))
@@ -92,14 +101,16 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
         .await
         .unwrap();
     assert!(past.is_empty());
+    s.stop().await;
+}
 
-    // Paged JSON: by offset/limit and by Accept.
-    let page: Value = s
-        .get(&format!("/v1/tasks/{id}/setpoints?offset=5&limit=3"))
-        .await
-        .json()
-        .await
-        .unwrap();
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_setpoints_page_as_json_by_offset_or_accept() {
+    let (_dir, s, id, task) = succeeded(FIXTURE).await;
+    let (lines, count) = ndjson_lines(&s, &id, &task).await;
+    let page = s
+        .get_json(&format!("/v1/tasks/{id}/setpoints?offset=5&limit=3"))
+        .await;
     assert_eq!(page["total"], count);
     assert_eq!(page["offset"], 5);
     let seqs: Vec<u64> = page["items"]
@@ -111,7 +122,7 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
     assert_eq!(seqs, vec![5, 6, 7]);
     assert_eq!(
         serde_json::to_string(&page["items"][0]).unwrap(),
-        serde_json::to_string(&serde_json::from_str::<Value>(lines[5]).unwrap()).unwrap()
+        serde_json::to_string(&serde_json::from_str::<Value>(&lines[5]).unwrap()).unwrap()
     );
     let r = s
         .http
@@ -126,14 +137,13 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
         page["items"].as_array().unwrap().len() as u64,
         count.min(1000)
     );
+    s.stop().await;
+}
 
-    // Path, graph, list, events, docs.
-    let path: Value = s
-        .get(&format!("/v1/tasks/{id}/path"))
-        .await
-        .json()
-        .await
-        .unwrap();
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_explicit_path_task_serves_its_path_as_posted_and_no_graph() {
+    let (_dir, s, id, _task) = succeeded(FIXTURE).await;
+    let path = s.get_json(&format!("/v1/tasks/{id}/path")).await;
     let fixture: Value = serde_json::from_str(FIXTURE).unwrap();
     assert_eq!(
         path["path"].as_array().unwrap().len(),
@@ -147,12 +157,13 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
             .unwrap()
             .contains("explicit-path tasks skip graph generation")
     );
-    let list: Value = s
-        .get("/v1/tasks?offset=0&limit=10")
-        .await
-        .json()
-        .await
-        .unwrap();
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_task_is_listed_and_its_events_end_with_its_final_state() {
+    let (_dir, s, id, _task) = succeeded(FIXTURE).await;
+    let list = s.get_json("/v1/tasks?offset=0&limit=10").await;
     assert_eq!(list["total"], 1);
     assert_eq!(list["items"][0]["id"], id.as_str());
     let r = s.get(&format!("/v1/tasks/{id}/events")).await;
@@ -160,171 +171,406 @@ async fn fixture_task_runs_and_streams_its_setpoints() {
     let events = r.text().await.unwrap(); // ends: the task is final
     assert!(events.contains("event: status"), "{events}");
     assert!(events.contains("\"succeeded\""), "{events}");
-    let spec: Value = s.get("/openapi.json").await.json().await.unwrap();
-    assert_eq!(spec["openapi"], "3.1.0");
-    assert_eq!(s.get("/docs/").await.status(), 200);
-
-    // Delete a finished task.
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 204);
-    problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
     s.stop().await;
 }
 
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn every_error_is_an_actionable_problem() {
+async fn the_server_serves_its_openapi_document_and_docs() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    assert_eq!(s.get_json("/openapi.json").await["openapi"], "3.1.0");
+    assert_eq!(s.get("/docs/").await.status(), 200);
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_finished_task_deletes() {
+    let (_dir, s, id, _task) = succeeded(FIXTURE).await;
+    assert_eq!(s.delete(&format!("/v1/tasks/{id}")).await.status(), 204);
+    problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
+    s.stop().await;
+}
+
+/// The planning fixture with the rocket-fast settings of the limit cases.
+const PEG: &str = include_str!("../fixtures/peg_in_hole.json");
+const CUBE_CORNER: &str = include_str!("../fixtures/cube_corner.json");
+
+/// Every task body the server refuses at submit, with what its problem must say.
+fn refused_bodies() -> Vec<Refused> {
+    use serde_json::json;
+    let row = |name, body: String, status, kind, pointer, detail_has| Refused {
+        name,
+        body,
+        status,
+        kind,
+        pointer,
+        detail_has,
+    };
+    let limit = |name, text: &str, pointer: &'static str, value: Value| {
+        row(
+            name,
+            with(text, pointer, value),
+            422,
+            Some("setting-out-of-range"),
+            Some(pointer),
+            pointer,
+        )
+    };
+    let force =
+        |value: &str| FIXTURE.replacen("\"force\": 25.0", &format!("\"force\": {value}"), 1);
+    vec![
+        row(
+            "not JSON",
+            "{\"name\": ".into(),
+            400,
+            Some("malformed-json"),
+            None,
+            "line 1",
+        ),
+        row(
+            "too large",
+            format!("{{\"pad\": \"{}\"}}", "x".repeat(100 << 10)),
+            413,
+            None,
+            None,
+            "--body-limit",
+        ),
+        row(
+            "NaN",
+            force("NaN"),
+            422,
+            Some("non-finite-number"),
+            None,
+            "finite",
+        ),
+        row(
+            "1e999",
+            force("1e999"),
+            422,
+            Some("non-finite-number"),
+            None,
+            "finite",
+        ),
+        row(
+            "negative force",
+            force("-1.0"),
+            422,
+            Some("invalid-magnitudes"),
+            Some("/magnitudes"),
+            "",
+        ),
+        row(
+            "unknown cf_index",
+            with(FIXTURE, "/path/3/cf_index", 99.into()),
+            422,
+            None,
+            Some("/path/3/cf_index"),
+            "",
+        ),
+        row(
+            "unknown field",
+            with(FIXTURE, "/colour", "red".into()),
+            422,
+            Some("invalid-task"),
+            None,
+            "colour",
+        ),
+        row(
+            "empty magnitudes",
+            r#"{"magnitudes": {}, "path": []}"#.into(),
+            422,
+            Some("invalid-task"),
+            Some("/magnitudes"),
+            "",
+        ),
+        row(
+            "unknown form",
+            r#"{"hello": 1}"#.into(),
+            422,
+            Some("invalid-task"),
+            None,
+            "hello",
+        ),
+        row(
+            "not an object",
+            "[]".into(),
+            422,
+            Some("invalid-task"),
+            None,
+            "",
+        ),
+        row(
+            "malformed planning task",
+            r#"{"models": {"a": "m1"}, "start": "CF1", "goal": "CF2"}"#.into(),
+            422,
+            Some("invalid-task"),
+            None,
+            "moving",
+        ),
+        row(
+            "unknown model",
+            with(CUBE_CORNER, "/models/fixed", "no_such_model".into()),
+            422,
+            Some("invalid-task-models"),
+            None,
+            "no_such_model",
+        ),
+        row(
+            "unknown feature",
+            with(CUBE_CORNER, "/goal/0/fixed", "ceiling".into()),
+            422,
+            Some("invalid-task-models"),
+            None,
+            "ceiling",
+        ),
+        row(
+            "a zero quaternion",
+            with(
+                CUBE_CORNER,
+                "/start_pose",
+                json!({"position": [0.0, 0.0, 0.125], "orientation": [0.0, 0.0, 0.0, 0.0]}),
+            ),
+            422,
+            Some("invalid-geometry"),
+            None,
+            "",
+        ),
+        row(
+            "NaN in a pose",
+            with(FIXTURE, "/path/2/pose/position/0", "__nan__".into())
+                .replace("\"__nan__\"", "NaN"),
+            422,
+            Some("non-finite-number"),
+            None,
+            "",
+        ),
+        row(
+            "an open inline model names its role",
+            with(CUBE_CORNER, "/models/moving", open_cube()),
+            422,
+            None,
+            None,
+            "moving model",
+        ),
+        row(
+            "an open inline model says it is open",
+            with(CUBE_CORNER, "/models/moving", open_cube()),
+            422,
+            None,
+            None,
+            "open",
+        ),
+        // Issue 16: settings that took the service down or panicked a worker.
+        limit(
+            "a translation step of 1e-12",
+            PEG,
+            "/planner/steps/translation",
+            json!(1e-12),
+        ),
+        limit(
+            "a rotation step of 1e-12",
+            PEG,
+            "/planner/steps/rotation",
+            json!(1e-12),
+        ),
+        limit(
+            "a translation step of 0",
+            PEG,
+            "/planner/steps/translation",
+            json!(0.0),
+        ),
+        limit(
+            "a graph duration of 1e20",
+            PEG,
+            "/graph/max_duration_s",
+            json!(1e20),
+        ),
+        limit(
+            "a graph duration of 1e308",
+            PEG,
+            "/graph/max_duration_s",
+            json!(1e308),
+        ),
+        limit(
+            "a planner budget of 1e300",
+            PEG,
+            "/planner/time_budget_s",
+            json!(1e300),
+        ),
+        limit(
+            "a rate of 1e308",
+            FIXTURE,
+            "/generator/rate_hz",
+            json!(1e308),
+        ),
+        limit("a rate of 1e7", FIXTURE, "/generator/rate_hz", json!(1e7)),
+        limit(
+            "a coordinate of 1e308",
+            FIXTURE,
+            "/path/2/pose/position/1",
+            json!(1e308),
+        ),
+        row(
+            "a start pose far off the scene",
+            with(
+                CUBE_CORNER,
+                "/start_pose",
+                json!({"position": [1e6, 0.0, 0.0], "orientation": [0.0, 0.0, 0.0, 1.0]}),
+            ),
+            422,
+            Some("setting-out-of-range"),
+            Some("/start_pose/position/0"),
+            "scene radii",
+        ),
+    ]
+    .into_iter()
+    .collect()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_refused_task_gets_a_problem_that_names_what_to_fix() {
     let dir = TempDir::new();
     let mut cfg = config(dir.db());
     cfg.body_limit = 64 << 10;
     let s = TestServer::start(cfg).await;
-
-    // Not JSON / wrong media type / too large.
-    let p = problem(s.post_json("/v1/tasks", "{\"name\": ").await, 400).await;
-    assert!(p["detail"].as_str().unwrap().contains("line 1"), "{p}");
-    let r = s
-        .http
-        .post(s.at("/v1/tasks"))
-        .header("content-type", "text/plain")
-        .body(FIXTURE)
-        .send()
-        .await
-        .unwrap();
-    let p = problem(r, 415).await;
-    assert!(p["detail"].as_str().unwrap().contains("application/json"));
-    let r = s
-        .http
-        .post(s.at("/v1/tasks"))
-        .body(FIXTURE)
-        .send()
-        .await
-        .unwrap();
-    problem(r, 415).await;
-    let big = format!("{{\"pad\": \"{}\"}}", "x".repeat(100 << 10));
-    let p = problem(s.post_json("/v1/tasks", &big).await, 413).await;
-    assert!(
-        p["detail"].as_str().unwrap().contains("--body-limit"),
-        "{p}"
-    );
-
-    // The library's typed errors: 422 with details.
-    let nan = FIXTURE.replacen("\"force\": 25.0", "\"force\": NaN", 1);
-    let p = problem(s.post_json("/v1/tasks", &nan).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:non-finite-number");
-    let huge = FIXTURE.replacen("\"force\": 25.0", "\"force\": 1e999", 1);
-    problem(s.post_json("/v1/tasks", &huge).await, 422).await;
-    let negative = FIXTURE.replacen("\"force\": 25.0", "\"force\": -1.0", 1);
-    let p = problem(s.post_json("/v1/tasks", &negative).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:invalid-magnitudes");
-    assert_eq!(p["errors"][0]["pointer"], "/magnitudes");
-    let mut bad_cf: Value = serde_json::from_str(FIXTURE).unwrap();
-    bad_cf["path"][3]["cf_index"] = 99.into();
-    let p = problem(s.post_json("/v1/tasks", &bad_cf.to_string()).await, 422).await;
-    assert_eq!(p["errors"][0]["pointer"], "/path/3/cf_index");
-    let mut unknown_field: Value = serde_json::from_str(FIXTURE).unwrap();
-    unknown_field["colour"] = "red".into();
-    let p = problem(
-        s.post_json("/v1/tasks", &unknown_field.to_string()).await,
-        422,
-    )
-    .await;
-    assert!(p["detail"].as_str().unwrap().contains("colour"), "{p}");
-    // Planning tasks: malformed, an unknown model id, an unknown feature name.
-    let p = problem(
-        s.post_json(
-            "/v1/tasks",
-            r#"{"models": {"a": "m1"}, "start": "CF1", "goal": "CF2"}"#,
-        )
-        .await,
-        422,
-    )
-    .await;
-    assert!(p["detail"].as_str().unwrap().contains("moving"), "{p}");
-    let planning: Value =
-        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
-    let mut unknown_model = planning.clone();
-    unknown_model["models"]["fixed"] = "no_such_model".into();
-    let p = problem(
-        s.post_json("/v1/tasks", &unknown_model.to_string()).await,
-        422,
-    )
-    .await;
-    assert!(
-        p["detail"].as_str().unwrap().contains("no_such_model"),
-        "{p}"
-    );
-    let mut unknown_feature = planning;
-    unknown_feature["goal"][0]["fixed"] = "ceiling".into();
-    let p = problem(
-        s.post_json("/v1/tasks", &unknown_feature.to_string()).await,
-        422,
-    )
-    .await;
-    assert!(p["detail"].as_str().unwrap().contains("ceiling"), "{p}");
-    problem(s.post_json("/v1/tasks", r#"{"hello": 1}"#).await, 422).await;
-    problem(s.post_json("/v1/tasks", "[]").await, 422).await;
-
-    // A path the generator rejects fails the task, with the problem recorded.
-    let mut one_pose: Value = serde_json::from_str(FIXTURE).unwrap();
-    one_pose["path"] = Value::Array(vec![one_pose["path"][0].clone()]);
-    let r = s.post_json("/v1/tasks", &one_pose.to_string()).await;
-    if r.status() == 202 {
-        let id = r.json::<Value>().await.unwrap()["id"]
-            .as_str()
-            .unwrap()
-            .to_owned();
-        let t = s.wait_final(&id).await;
-        assert_eq!(t["status"], "failed", "{t}");
-        assert_eq!(t["error"]["status"], 422);
-        problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
-    } else {
-        problem(r, 422).await;
+    for case in refused_bodies() {
+        s.assert_refused(&case).await;
     }
+    s.stop().await;
+}
 
-    // Models: invalid ones name the element; valid ones round-trip.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_body_not_sent_as_json_is_415() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    for content_type in [Some("text/plain"), None] {
+        let mut r = s.http.post(s.at("/v1/tasks")).body(FIXTURE);
+        if let Some(ct) = content_type {
+            r = r.header("content-type", ct);
+        }
+        let p = problem(r.send().await.unwrap(), 415).await;
+        assert!(
+            p["detail"].as_str().unwrap().contains("application/json"),
+            "{p}"
+        );
+    }
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn the_server_limits_are_its_flags() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.max_rate_hz = 50.0;
+    let s = TestServer::start(cfg).await;
+    s.assert_refused(&Refused {
+        name: "a rate over --max-rate",
+        body: FIXTURE.to_owned(), // 100 Hz
+        status: 422,
+        kind: Some("setting-out-of-range"),
+        pointer: Some("/generator/rate_hz"),
+        detail_has: "--max-rate",
+    })
+    .await;
+    let spec = s.get_json("/openapi.json").await;
+    assert_eq!(
+        spec["components"]["schemas"]["GeneratorSettings"]["properties"]["rate_hz"]["maximum"],
+        50.0
+    );
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_task_over_the_setpoint_limit_fails_before_streaming() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.max_setpoints = 10;
+    let s = TestServer::start(cfg).await;
+    let id = s.submit(FIXTURE).await;
+    let t = s.wait_final(&id).await;
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(
+        t["error"]["type"], "urn:cfplan:problem:too-many-setpoints",
+        "{t}"
+    );
+    assert_eq!(
+        t["error"]["errors"][0]["pointer"], "/generator/rate_hz",
+        "{t}"
+    );
+    s.stop().await;
+}
+
+/// A path the generator rejects (one pose: no motion) passes the submit check and fails the
+/// task, with the problem recorded; it has no setpoints.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_path_the_generator_rejects_fails_the_task() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let fixture: Value = serde_json::from_str(FIXTURE).unwrap();
+    let one_pose = with(
+        FIXTURE,
+        "/path",
+        Value::Array(vec![fixture["path"][0].clone()]),
+    );
+    let id = s.submit(&one_pose).await;
+    let t = s.wait_final(&id).await;
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(t["error"]["status"], 422);
+    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_invalid_model_is_refused_naming_the_element() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
     let broken = CUBE.replacen("[3, 2, 1, 0]", "[3, 2, 1, 99]", 1);
     let p = problem(s.post_json("/v1/models", &broken).await, 422).await;
     let detail = p["detail"].as_str().unwrap();
     assert!(detail.contains("F0") && detail.contains("99"), "{detail}");
+    problem(s.post_json("/v1/models", "{\"vertices\": [").await, 400).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_posted_model_round_trips() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
     let r = s.post_json("/v1/models?name=cube", CUBE).await;
     assert_eq!(r.status(), 201);
     let id = r.json::<Value>().await.unwrap()["id"]
         .as_str()
         .unwrap()
         .to_owned();
-    let m: Value = s
-        .get(&format!("/v1/models/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
-    assert_eq!(m["faces"], 6);
-    assert_eq!(m["edges"], 12);
-    assert_eq!(m["vertices"], 8);
-    assert_eq!(m["name"], "cube");
-    problem(s.get("/v1/models/m404").await, 404).await;
-    problem(s.post_json("/v1/models", "{\"vertices\": [").await, 400).await;
+    let m = s.get_json(&format!("/v1/models/{id}")).await;
+    assert_eq!(
+        (&m["faces"], &m["edges"], &m["vertices"], &m["name"]),
+        (
+            &Value::from(6),
+            &Value::from(12),
+            &Value::from(8),
+            &Value::from("cube")
+        )
+    );
+    s.stop().await;
+}
 
-    // Unknown ids, routes, methods, bad queries.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn unknown_ids_routes_methods_and_queries_are_problems() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
     for path in [
         "/v1/tasks/t404",
         "/v1/tasks/t404/setpoints",
         "/v1/tasks/t404/events",
         "/v1/tasks/t404/path",
         "/v1/tasks/t404/graph",
+        "/v1/models/m404",
         "/nowhere",
     ] {
         problem(s.get(path).await, 404).await;
     }
-    problem(
-        s.http.delete(s.at("/v1/tasks/t404")).send().await.unwrap(),
-        404,
-    )
-    .await;
+    problem(s.delete("/v1/tasks/t404").await, 404).await;
     problem(s.http.put(s.at("/v1/tasks")).send().await.unwrap(), 405).await;
     problem(s.get("/v1/tasks?limit=many").await, 400).await;
     s.stop().await;
@@ -349,11 +595,7 @@ async fn a_token_guards_mutating_routes() {
         .await
         .unwrap();
     problem(r, 401).await;
-    problem(
-        s.http.delete(s.at("/v1/tasks/t1")).send().await.unwrap(),
-        401,
-    )
-    .await;
+    problem(s.delete("/v1/tasks/t1").await, 401).await;
     let r = s
         .http
         .post(s.at("/v1/tasks"))
@@ -368,55 +610,79 @@ async fn a_token_guards_mutating_routes() {
     s.stop().await;
 }
 
+/// RFC 9110 §11.1: the scheme name is case-insensitive.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
+async fn the_bearer_scheme_is_case_insensitive() {
+    let dir = TempDir::new();
+    let mut cfg = config(dir.db());
+    cfg.token = Some("s3cret".into());
+    let s = TestServer::start(cfg).await;
+    for scheme in ["bearer", "BEARER", "Bearer"] {
+        let r = s
+            .post_json_as("/v1/tasks", &format!("{scheme} s3cret"), FIXTURE)
+            .await;
+        assert_eq!(r.status(), 202, "{scheme}");
+    }
+    s.stop().await;
+}
+
+/// A server whose one queue place holds the fixture task (no workers: it stays queued).
+async fn one_queued_task() -> (TempDir, TestServer, String) {
     let dir = TempDir::new();
     let mut cfg = config(dir.db());
     cfg.workers = 0; // nothing runs: tasks stay queued
     cfg.queue = 1;
     let s = TestServer::start(cfg).await;
     let id = s.submit(FIXTURE).await;
+    (dir, s, id)
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_full_queue_answers_429_with_retry_after() {
+    let (_dir, s, _id) = one_queued_task().await;
     let r = s.post_json("/v1/tasks", FIXTURE).await;
     assert_eq!(r.headers()["retry-after"], "5");
     let p = problem(r, 429).await;
     assert!(p["detail"].as_str().unwrap().contains("--queue"));
-    let queued: Value = s
-        .get(&format!("/v1/tasks/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
-    assert_eq!(queued["status"], "queued");
-    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+    s.stop().await;
+}
 
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_queued_task_has_no_setpoints_yet() {
+    let (_dir, s, id) = one_queued_task().await;
+    assert_eq!(
+        s.get_json(&format!("/v1/tasks/{id}")).await["status"],
+        "queued"
+    );
+    problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_queued_task_cancels_while_watched_and_frees_its_place() {
+    let (_dir, s, id) = one_queued_task().await;
     // Watch the events live while the task is cancelled.
     let watch = s.get(&format!("/v1/tasks/{id}/events")).await;
     let mut events = watch.bytes_stream();
     let first = String::from_utf8(events.next().await.unwrap().unwrap().to_vec()).unwrap();
     assert!(first.contains("\"queued\""), "{first}");
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete(&format!("/v1/tasks/{id}")).await;
     assert_eq!(r.status(), 200);
     let mut rest = String::new();
     while let Some(chunk) = events.next().await {
         rest.push_str(std::str::from_utf8(&chunk.unwrap()).unwrap());
     }
     assert!(rest.contains("\"cancelled\""), "{rest}");
-    let cancelled: Value = r.json().await.unwrap();
-    assert_eq!(cancelled["status"], "cancelled");
+    assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
     // Its place in the queue is free again.
-    let next = s.submit(FIXTURE).await;
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{next}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 200);
+    s.submit(FIXTURE).await;
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_cancelled_task_shows_it_in_its_events_and_then_deletes() {
+    let (_dir, s, id) = one_queued_task().await;
+    assert_eq!(s.delete(&format!("/v1/tasks/{id}")).await.status(), 200);
     let events = s
         .get(&format!("/v1/tasks/{id}/events"))
         .await
@@ -425,25 +691,19 @@ async fn a_full_queue_answers_429_and_queued_tasks_cancel() {
         .unwrap();
     assert!(events.contains("\"cancelled\""), "{events}");
     // Deleting a cancelled (final) task removes it.
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 204);
+    assert_eq!(s.delete(&format!("/v1/tasks/{id}")).await.status(), 204);
     problem(s.get(&format!("/v1/tasks/{id}")).await, 404).await;
+    s.stop().await;
+}
 
-    // A running task (marked so in the database: the fixture runs too fast to catch) cancels.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_running_task_cancels() {
+    let (dir, s, _id) = one_queued_task().await;
+    // Marked running in the database: the fixture runs too fast to catch.
     let store = Store::open(&dir.db()).unwrap();
     store.insert_task("trunning", "running", FIXTURE).unwrap();
     store.set_status("trunning", TaskStatus::Running).unwrap();
-    let r = s
-        .http
-        .delete(s.at("/v1/tasks/trunning"))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete("/v1/tasks/trunning").await;
     assert_eq!(r.status(), 200);
     assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
     assert_eq!(
@@ -500,12 +760,7 @@ async fn a_restart_loses_nothing_and_leaves_nothing_running() {
     };
 
     let s = TestServer::start(config(dir.db())).await;
-    let after: Value = s
-        .get(&format!("/v1/tasks/{done}"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let after: Value = s.get_json(&format!("/v1/tasks/{done}")).await;
     assert_eq!(after["status"], "succeeded");
     assert_eq!(after["summary"], before["summary"]);
     // Regenerated from the stored spec: the same stream.
@@ -520,7 +775,7 @@ async fn a_restart_loses_nothing_and_leaves_nothing_running() {
         let t = s.wait_final(id).await;
         assert_eq!(t["status"], "succeeded", "{id}: {t}");
     }
-    let list: Value = s.get("/v1/tasks").await.json().await.unwrap();
+    let list: Value = s.get_json("/v1/tasks").await;
     assert_eq!(list["total"], 3);
     assert!(
         list["items"]
@@ -590,20 +845,10 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         .unwrap();
     assert!(first.contains("face-face(bottom,floor)"), "{first}");
 
-    let path: Value = s
-        .get(&format!("/v1/tasks/{id}/path"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let path: Value = s.get_json(&format!("/v1/tasks/{id}/path")).await;
     assert_eq!(path["contact_formations"].as_array().unwrap().len(), 9);
     assert!(path["path"].as_array().unwrap().len() > 9);
-    let graph: Value = s
-        .get(&format!("/v1/tasks/{id}/graph"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let graph: Value = s.get_json(&format!("/v1/tasks/{id}/graph")).await;
     assert!(
         graph["nodes"].as_array().unwrap().len() > 100,
         "{}",
@@ -648,26 +893,11 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         assert_eq!(n, 1);
     }
     let s = TestServer::start(config(dir.db())).await;
-    let again: Value = s
-        .get(&format!("/v1/tasks/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let again: Value = s.get_json(&format!("/v1/tasks/{id}")).await;
     assert_eq!(again["summary"], done["summary"]);
-    let path_again: Value = s
-        .get(&format!("/v1/tasks/{id}/path"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let path_again: Value = s.get_json(&format!("/v1/tasks/{id}/path")).await;
     assert_eq!(path_again, path);
-    let graph_again: Value = s
-        .get(&format!("/v1/tasks/{id}/graph"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let graph_again: Value = s.get_json(&format!("/v1/tasks/{id}/graph")).await;
     assert_eq!(graph_again, graph);
     let dot_again = s
         .get(&format!("/v1/tasks/{id}/graph?format=dot"))
@@ -684,12 +914,7 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
         "the same stream after a restart"
     );
     // Deleting the task deletes its result.
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete(&format!("/v1/tasks/{id}")).await;
     assert_eq!(r.status(), 204);
     let store = Store::open(&dir.db()).unwrap();
     assert_eq!(store.result_path(&id).unwrap(), None);
@@ -799,12 +1024,7 @@ async fn every_planning_fixture_plans_with_its_progress_shown() {
             assert!(b["translation"].as_f64().unwrap() >= 0.0);
         }
 
-        let path: Value = s
-            .get(&format!("/v1/tasks/{id}/path"))
-            .await
-            .json()
-            .await
-            .unwrap();
+        let path: Value = s.get_json(&format!("/v1/tasks/{id}/path")).await;
         let labels = path["contact_formations"].as_array().unwrap();
         assert_eq!(labels.len(), cfs.len(), "{name}");
         assert_eq!(labels[0], cfs[0]["label"], "{name}");
@@ -870,20 +1090,23 @@ async fn every_planning_fixture_plans_with_its_progress_shown() {
 
 /// The planner's typed errors, found by a worker, fail the task with a 422 problem that names
 /// the CF; geometry errors found up front are answered 422 at once.
+/// Two faces of the cube on the floor at once: infeasible, found when the graph is built.
+fn infeasible_start() -> String {
+    with(
+        CUBE_CORNER,
+        "/start",
+        serde_json::json!([
+            {"kind": "face-face", "moving": "bottom", "fixed": "floor"},
+            {"kind": "face-face", "moving": "top", "fixed": "floor"}
+        ]),
+    )
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn planning_errors_are_422_problems_naming_what_to_fix() {
+async fn an_infeasible_contact_formation_fails_the_task_at_its_pointer() {
     let dir = TempDir::new();
     let s = TestServer::start(config(dir.db())).await;
-    let cube_corner: Value =
-        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
-
-    // Two faces of the cube on the floor at once: infeasible.
-    let mut infeasible = cube_corner.clone();
-    infeasible["start"] = serde_json::json!([
-        {"kind": "face-face", "moving": "bottom", "fixed": "floor"},
-        {"kind": "face-face", "moving": "top", "fixed": "floor"}
-    ]);
-    let id = s.submit(&infeasible.to_string()).await;
+    let id = s.submit(&infeasible_start()).await;
     let t = s.wait_final(&id).await;
     assert_eq!(t["status"], "failed", "{t}");
     let e = &t["error"];
@@ -897,15 +1120,27 @@ async fn planning_errors_are_422_problems_naming_what_to_fix() {
             .contains("face-face(top,floor)"),
         "{e}"
     );
-    // A failed planning task has no path or graph (409), no setpoints (409).
+    s.stop().await;
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_failed_planning_task_has_no_path_graph_or_setpoints() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let id = s.submit(&infeasible_start()).await;
+    assert_eq!(s.wait_final(&id).await["status"], "failed");
     for what in ["path", "graph", "setpoints"] {
         problem(s.get(&format!("/v1/tasks/{id}/{what}")).await, 409).await;
     }
+    s.stop().await;
+}
 
-    // A graph cut to its seeds: the first via is not reachable.
-    let mut cut = cube_corner.clone();
-    cut["graph"] = serde_json::json!({"max_nodes": 4});
-    let id = s.submit(&cut.to_string()).await;
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_graph_cut_to_its_seeds_fails_as_an_unreachable_goal() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let cut = with(CUBE_CORNER, "/graph", serde_json::json!({"max_nodes": 4}));
+    let id = s.submit(&cut).await;
     let t = s.wait_final(&id).await;
     assert_eq!(t["status"], "failed", "{t}");
     assert_eq!(t["error"]["type"], "urn:cfplan:problem:unreachable-goal");
@@ -913,36 +1148,30 @@ async fn planning_errors_are_422_problems_naming_what_to_fix() {
         t["error"]["detail"].as_str().unwrap().contains("max_nodes"),
         "{t}"
     );
+    s.stop().await;
+}
 
-    // Not a pose: a zero quaternion, and NaN (JSON has none) in a pose of an explicit path.
-    let mut zero = cube_corner.clone();
-    zero["start_pose"] = serde_json::json!({
-        "position": [0.0, 0.0, 0.125], "orientation": [0.0, 0.0, 0.0, 0.0]});
-    let p = problem(s.post_json("/v1/tasks", &zero.to_string()).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:invalid-geometry", "{p}");
-    let mut nan: Value = serde_json::from_str(FIXTURE).unwrap();
-    nan["path"][2]["pose"]["position"][0] = "__nan__".into();
-    let nan = nan.to_string().replace("\"__nan__\"", "NaN");
-    let p = problem(s.post_json("/v1/tasks", &nan).await, 422).await;
-    assert_eq!(p["type"], "urn:cfplan:problem:non-finite-number");
-
-    // An open mesh, as a model and inline in a task.
+/// The cube model without one face (and its name): an open mesh.
+fn open_cube() -> Value {
     let mut open: Value = serde_json::from_str(CUBE).unwrap();
     open["faces"].as_array_mut().unwrap().pop();
     open["face_names"]
         .as_object_mut()
         .unwrap()
         .remove("side_nx");
-    let p = problem(s.post_json("/v1/models", &open.to_string()).await, 422).await;
+    open
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn an_open_mesh_is_refused_as_a_model() {
+    let dir = TempDir::new();
+    let s = TestServer::start(config(dir.db())).await;
+    let p = problem(
+        s.post_json("/v1/models", &open_cube().to_string()).await,
+        422,
+    )
+    .await;
     assert_eq!(p["type"], "urn:cfplan:problem:invalid-model");
-    assert!(p["detail"].as_str().unwrap().contains("open"), "{p}");
-    let mut inline = cube_corner;
-    inline["models"]["moving"] = open;
-    let p = problem(s.post_json("/v1/tasks", &inline.to_string()).await, 422).await;
-    assert!(
-        p["detail"].as_str().unwrap().contains("moving model"),
-        "{p}"
-    );
     assert!(p["detail"].as_str().unwrap().contains("open"), "{p}");
     s.stop().await;
 }
@@ -958,12 +1187,7 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
     let id = s.submit(include_str!("../fixtures/cube_corner.json")).await;
     let mut running = false;
     for _ in 0..2000 {
-        let v: Value = s
-            .get(&format!("/v1/tasks/{id}"))
-            .await
-            .json()
-            .await
-            .unwrap();
+        let v: Value = s.get_json(&format!("/v1/tasks/{id}")).await;
         if v["status"] == "running" {
             running = true;
             break;
@@ -972,12 +1196,7 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
     }
     assert!(running, "the task never ran");
     let watch = s.get(&format!("/v1/tasks/{id}/events")).await;
-    let r = s
-        .http
-        .delete(s.at(&format!("/v1/tasks/{id}")))
-        .send()
-        .await
-        .unwrap();
+    let r = s.delete(&format!("/v1/tasks/{id}")).await;
     assert_eq!(r.status(), 200);
     assert_eq!(r.json::<Value>().await.unwrap()["status"], "cancelled");
     let events = sse_data(watch).await;
@@ -986,12 +1205,7 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
     let next = s.submit(FIXTURE).await;
     let t = s.wait_final(&next).await;
     assert_eq!(t["status"], "succeeded");
-    let t: Value = s
-        .get(&format!("/v1/tasks/{id}"))
-        .await
-        .json()
-        .await
-        .unwrap();
+    let t: Value = s.get_json(&format!("/v1/tasks/{id}")).await;
     assert_eq!(t["status"], "cancelled");
     problem(s.get(&format!("/v1/tasks/{id}/setpoints")).await, 409).await;
     s.stop().await;

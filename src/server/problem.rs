@@ -19,7 +19,9 @@ use utoipa::ToSchema;
 
 use crate::model::ModelError;
 use crate::planner::PlanError;
-use crate::task::TaskError;
+use crate::task::{LimitError, TaskError};
+
+use super::store::StoreError;
 
 /// The media type of every error answer.
 pub const PROBLEM_JSON: &str = "application/problem+json";
@@ -53,6 +55,33 @@ pub struct Problem {
     #[serde(skip)]
     #[schema(ignore)]
     headers: Vec<(HeaderName, HeaderValue)>,
+}
+
+/// One documented error answer, for the routes' OpenAPI `responses` (the variant's doc is
+/// the description; the body is a [`Problem`]).
+macro_rules! problem_response {
+    ($(#[doc = $what:literal] $name:ident = $status:literal: $description:literal;)*) => {$(
+        #[doc = $what]
+        #[derive(utoipa::IntoResponses)]
+        pub enum $name {
+            #[doc = $description]
+            #[response(status = $status, content_type = "application/problem+json")]
+            Problem(Problem),
+        }
+    )*};
+}
+
+problem_response! {
+    /// 500, any route.
+    ServerFault = 500: "Server fault";
+    /// 401, the mutating routes.
+    TokenRequired = 401: "A token is required (CFPLAN_TOKEN)";
+    /// 415, the routes with a JSON body.
+    NotJson = 415: "The body is not sent as application/json";
+    /// 404, the task routes.
+    NoSuchTask = 404: "No such task";
+    /// 404, the execution routes.
+    NoSuchExecution = 404: "No such execution";
 }
 
 /// One located error of a [`Problem`].
@@ -157,38 +186,47 @@ impl Problem {
     pub fn from_task_error(e: &TaskError, body: &str) -> Self {
         let unprocessable = StatusCode::UNPROCESSABLE_ENTITY;
         match e {
-            TaskError::Parse(j) => match j.classify() {
-                serde_json::error::Category::Data => Self::new(
+            // A body that is JSON but not a task (some shapes, such as `{}` where a
+            // magnitudes variant belongs, are reported by serde as syntax) is of the wrong form.
+            TaskError::Parse(j)
+                if j.classify() == serde_json::error::Category::Data
+                    || serde_json::from_str::<serde_json::Value>(body).is_ok() =>
+            {
+                let p = Self::new(
                     unprocessable,
                     "invalid-task",
                     "The task is not of the expected form",
                     format!(
                         "{j}; see fixtures/cube_corner.json (planning) or fixtures/cube_corner_demonstration.json (explicit path) for the forms"
                     ),
-                ),
-                _ => malformed_json(j, body),
-            },
-            TaskError::Norms(n) => Self::new(
-                unprocessable,
-                "invalid-magnitudes",
-                "Invalid magnitudes",
-                format!("magnitudes: {n}"),
-            )
-            .with_item(Some("/magnitudes".into()), n),
-            TaskError::Generator(g) => Self::new(
-                unprocessable,
-                "invalid-path",
-                "The path cannot be turned into setpoints",
-                format!("path: {g}"),
-            )
-            .with_item(Some("/path".into()), g),
-            TaskError::UnknownContactFormation { pose, .. } => Self::new(
-                unprocessable,
-                "invalid-path",
-                "The path names an unknown contact formation",
+                );
+                match form_error_pointer(body) {
+                    Some(pointer) => p.with_item(Some(pointer), j),
+                    None => p,
+                }
+            }
+            TaskError::Parse(j) => malformed_json(j, body),
+            TaskError::Norms(n) => Self::located(
+                ("invalid-magnitudes", "Invalid magnitudes"),
+                "/magnitudes".into(),
                 e,
-            )
-            .with_item(Some(format!("/path/{pose}/cf_index")), e),
+                n,
+            ),
+            TaskError::Generator(g) => Self::located(
+                ("invalid-path", "The path cannot be turned into setpoints"),
+                "/path".into(),
+                e,
+                g,
+            ),
+            TaskError::UnknownContactFormation { pose, .. } => Self::located(
+                (
+                    "invalid-path",
+                    "The path names an unknown contact formation",
+                ),
+                format!("/path/{pose}/cf_index"),
+                e,
+                e,
+            ),
             TaskError::Resolve(r) => Self::new(
                 unprocessable,
                 "invalid-task-models",
@@ -225,6 +263,33 @@ impl Problem {
         }
     }
 
+    /// A 422 of `(kind, title)` saying `detail`, with the located error `item` at `pointer`.
+    fn located(
+        (kind, title): (&str, &str),
+        pointer: String,
+        detail: impl Display,
+        item: impl Display,
+    ) -> Self {
+        Self::new(StatusCode::UNPROCESSABLE_ENTITY, kind, title, detail)
+            .with_item(Some(pointer), item)
+    }
+
+    /// The problem for a task setting outside the server's limits: 422, located at the
+    /// setting.
+    pub fn from_limit_error(e: &LimitError) -> Self {
+        let kind = match e {
+            LimitError::TooManySetpoints { .. } => "too-many-setpoints",
+            LimitError::OutOfRange { .. } => "setting-out-of-range",
+            LimitError::Resolve(_) => "invalid-task-models",
+        };
+        Self::located(
+            (kind, "A task setting is outside the server's limits"),
+            e.pointer().to_owned(),
+            e,
+            e,
+        )
+    }
+
     /// The problem for a model that cannot be stored.
     pub fn from_model_error(e: &ModelError) -> Self {
         match e {
@@ -246,6 +311,14 @@ impl Problem {
                 e,
             ),
         }
+    }
+}
+
+/// A database error is the server's fault: 500, logged.
+impl From<StoreError> for Problem {
+    fn from(e: StoreError) -> Self {
+        tracing::error!(error = %e, "database error");
+        Self::internal(format!("database error: {e}"))
     }
 }
 
@@ -292,6 +365,37 @@ fn plan_problem(p: &PlanError, e: &TaskError) -> Problem {
             ),
         ),
     }
+}
+
+/// The JSON pointer (RFC 6901) of the place where the task `body` (valid JSON) stops being
+/// of its form, recognised as [`TaskSpec::from_json`](crate::task::TaskSpec::from_json) does.
+fn form_error_pointer(body: &str) -> Option<String> {
+    use serde_path_to_error::Segment;
+    let value: serde_json::Value = serde_json::from_str(body).ok()?;
+    let de = &mut serde_json::Deserializer::from_str(body);
+    let path = if value.get("path").is_some() {
+        serde_path_to_error::deserialize::<_, crate::task::ExplicitPathTask>(de)
+            .err()?
+            .path()
+            .clone()
+    } else {
+        serde_path_to_error::deserialize::<_, crate::task::PlanningTask>(de)
+            .err()?
+            .path()
+            .clone()
+    };
+    let mut pointer = String::new();
+    for segment in path.iter() {
+        pointer.push('/');
+        match segment {
+            Segment::Seq { index } => pointer.push_str(&index.to_string()),
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                pointer.push_str(&key.replace('~', "~0").replace('/', "~1"))
+            }
+            Segment::Unknown => pointer.push('?'),
+        }
+    }
+    (!pointer.is_empty() && !pointer.contains('?')).then_some(pointer)
 }
 
 /// The JSON pointer of a CF named by the planner's role: "start", "via 2", "goal".
@@ -528,6 +632,31 @@ mod tests {
         let ok = ensure_problem(StatusCode::OK.into_response()).await;
         assert_eq!(ok.status(), StatusCode::OK);
         assert!(ok.headers().get(CONTENT_TYPE).is_none());
+    }
+
+    #[test]
+    fn json_of_the_wrong_form_is_a_422_at_the_place_it_goes_wrong() {
+        for (text, pointer) in [
+            (r#"{"magnitudes": {}, "path": []}"#, Some("/magnitudes")),
+            (
+                r#"{"magnitudes": {"indirect": {}}, "path": []}"#,
+                Some("/magnitudes/indirect"),
+            ),
+            (
+                r#"{"magnitudes": {"bogus": 1}, "path": []}"#,
+                Some("/magnitudes"),
+            ),
+        ] {
+            let e = crate::task::TaskSpec::from_json(text).unwrap_err();
+            let p = Problem::from_task_error(&e, text);
+            assert_eq!(p.status, 422, "{text}");
+            assert_eq!(p.kind, "urn:cfplan:problem:invalid-task", "{text}");
+            assert_eq!(
+                p.errors.first().and_then(|i| i.pointer.as_deref()),
+                pointer,
+                "{text}: {p:?}"
+            );
+        }
     }
 
     #[test]

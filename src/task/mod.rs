@@ -14,12 +14,14 @@
 
 mod document;
 mod explicit_path;
+pub mod limits;
 mod pipeline;
 mod planning;
 mod spec;
 
 pub use document::{PathDocument, build_generator};
 pub use explicit_path::{ExplicitPathTask, TaskError};
+pub use limits::{LimitError, TaskLimits, seconds};
 pub use pipeline::{PlanOutcome, PlannedPath, graph_seeds, plan_path, run_planning};
 pub use planning::{
     BUILTIN_MODELS, GraphSpec, ModelPair, ModelRef, PlannerSpec, PlanningTask, ResolveError,

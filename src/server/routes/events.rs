@@ -7,9 +7,9 @@ use axum::extract::{Path, State};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use tokio::sync::broadcast;
 
-use crate::server::problem::Problem;
+use crate::server::problem::{NoSuchTask, Problem, ServerFault};
 use crate::server::views::TaskEvent;
-use crate::server::{AppState, db_problem, unknown_task};
+use crate::server::{AppState, unknown_task};
 
 /// The task's status and progress as server-sent events: the current state first, then every
 /// change; the stream ends after a final state (`succeeded`, `failed`, `cancelled`). Each event
@@ -18,8 +18,8 @@ use crate::server::{AppState, db_problem, unknown_task};
     params(("id" = String, Path, description = "Task id")),
     responses(
         (status = 200, description = "A text/event-stream of `status` events, each with a TaskEvent as JSON data", body = TaskEvent, content_type = "text/event-stream"),
-        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        NoSuchTask,
+        ServerFault,
     ))]
 pub async fn task_events(
     State(state): State<AppState>,
@@ -27,11 +27,7 @@ pub async fn task_events(
 ) -> Result<Sse<impl futures_util::Stream<Item = Result<Event, Infallible>>>, Problem> {
     // Subscribe before reading the state, so that no change falls between the two.
     let rx = state.events.subscribe();
-    let row = state
-        .store
-        .task(&id)
-        .map_err(db_problem)?
-        .ok_or_else(|| unknown_task(&id))?;
+    let row = state.store.task(&id)?.ok_or_else(|| unknown_task(&id))?;
     let first = TaskEvent {
         id: id.clone(),
         status: row.status,

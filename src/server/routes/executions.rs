@@ -6,16 +6,16 @@ use axum::body::Body;
 use axum::extract::{Path, State};
 use axum::http::HeaderValue;
 use axum::http::StatusCode;
-use axum::http::header::{CONTENT_TYPE, LOCATION};
-use axum::response::{IntoResponse, Response};
+use axum::http::header::CONTENT_TYPE;
+use axum::response::Response;
 use bytes::Bytes;
 
 use crate::api::ExecutionStatus;
 pub use crate::api::{ExecutionFinish, ExecutionView, TelemetryAccepted};
-use crate::server::problem::Problem;
+use crate::server::problem::{NoSuchExecution, NoSuchTask, Problem, ServerFault, TokenRequired};
 use crate::server::store::ExecutionRow;
 use crate::server::views::Created;
-use crate::server::{AppState, db_problem, new_id};
+use crate::server::{AppState, new_id};
 
 /// The view of a stored execution (an unknown status text reads as `failed`).
 fn execution_view(r: ExecutionRow) -> ExecutionView {
@@ -41,10 +41,10 @@ fn unknown_execution(id: &str) -> Problem {
     responses(
         (status = 201, description = "Created; `Location` names the execution", body = Created,
             headers(("Location" = String, description = "URL of the new execution"))),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "No such task", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
+        NoSuchTask,
         (status = 409, description = "The task has not succeeded", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        ServerFault,
     ))]
 pub async fn create_execution(
     State(state): State<AppState>,
@@ -58,15 +58,8 @@ pub async fn create_execution(
         )));
     }
     let id = new_id('e');
-    state
-        .store
-        .insert_execution(&id, &task)
-        .map_err(db_problem)?;
-    let mut r = (StatusCode::CREATED, Json(Created { id: id.clone() })).into_response();
-    if let Ok(v) = HeaderValue::from_str(&format!("/v1/executions/{id}")) {
-        r.headers_mut().insert(LOCATION, v);
-    }
-    Ok(r)
+    state.store.insert_execution(&id, &task)?;
+    Ok(super::created(StatusCode::CREATED, "/v1/executions", id))
 }
 
 /// An execution's state and, once finished, its summary.
@@ -74,8 +67,8 @@ pub async fn create_execution(
     params(("id" = String, Path, description = "Execution id")),
     responses(
         (status = 200, description = "The execution", body = ExecutionView),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn get_execution(
     State(state): State<AppState>,
@@ -83,8 +76,7 @@ pub async fn get_execution(
 ) -> Result<Json<ExecutionView>, Problem> {
     let row = state
         .store
-        .execution(&id)
-        .map_err(db_problem)?
+        .execution(&id)?
         .ok_or_else(|| unknown_execution(&id))?;
     Ok(Json(execution_view(row)))
 }
@@ -96,9 +88,9 @@ pub async fn get_execution(
     responses(
         (status = 200, description = "The finished execution", body = ExecutionView),
         (status = 400, description = "The body is not an ExecutionFinish", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn finish_execution(
     State(state): State<AppState>,
@@ -115,15 +107,12 @@ pub async fn finish_execution(
         ));
     }
     let summary = f.summary.as_ref().map(|s| s.to_string());
-    let found = state
-        .store
-        .finish_execution(
-            &id,
-            f.status.as_str(),
-            f.error.as_deref(),
-            summary.as_deref(),
-        )
-        .map_err(db_problem)?;
+    let found = state.store.finish_execution(
+        &id,
+        f.status.as_str(),
+        f.error.as_deref(),
+        summary.as_deref(),
+    )?;
     if !found {
         return Err(unknown_execution(&id));
     }
@@ -140,16 +129,16 @@ pub async fn finish_execution(
     responses(
         (status = 200, description = "Stored", body = TelemetryAccepted),
         (status = 400, description = "A record is not a JSON object with an integer `tick`", body = Problem, content_type = "application/problem+json"),
-        (status = 401, description = "A token is required (CFPLAN_TOKEN)", body = Problem, content_type = "application/problem+json"),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        TokenRequired,
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn post_telemetry(
     State(state): State<AppState>,
     Path(id): Path<String>,
     body: Bytes,
 ) -> Result<Json<TelemetryAccepted>, Problem> {
-    if state.store.execution(&id).map_err(db_problem)?.is_none() {
+    if state.store.execution(&id)?.is_none() {
         return Err(unknown_execution(&id));
     }
     let values: Vec<serde_json::Value> = if body.iter().find(|b| !b.is_ascii_whitespace())
@@ -182,8 +171,7 @@ pub async fn post_telemetry(
     let store_state = state.clone();
     tokio::task::spawn_blocking(move || store_state.store.insert_telemetry(&id, &rows))
         .await
-        .map_err(|e| Problem::internal(format!("storing telemetry stopped: {e}")))?
-        .map_err(db_problem)?;
+        .map_err(|e| Problem::internal(format!("storing telemetry stopped: {e}")))??;
     Ok(Json(TelemetryAccepted { accepted: n }))
 }
 
@@ -192,17 +180,17 @@ pub async fn post_telemetry(
     params(("id" = String, Path, description = "Execution id")),
     responses(
         (status = 200, description = "The records, one JSON object per line", content_type = "application/x-ndjson", body = String),
-        (status = 404, description = "No such execution", body = Problem, content_type = "application/problem+json"),
-        (status = 500, description = "Server fault", body = Problem, content_type = "application/problem+json"),
+        NoSuchExecution,
+        ServerFault,
     ))]
 pub async fn get_telemetry(
     State(state): State<AppState>,
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
-    if state.store.execution(&id).map_err(db_problem)?.is_none() {
+    if state.store.execution(&id)?.is_none() {
         return Err(unknown_execution(&id));
     }
-    let records = state.store.telemetry(&id).map_err(db_problem)?;
+    let records = state.store.telemetry(&id)?;
     let mut text = String::with_capacity(records.iter().map(|r| r.len() + 1).sum());
     for r in records {
         text.push_str(&r);
