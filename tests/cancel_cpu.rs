@@ -87,11 +87,11 @@ impl Drop for ServerProcess {
     }
 }
 
-/// The cube-corner task with planner steps of 0.1 mm and 0.1 mrad: its planning stage takes
-/// tens of seconds of CPU.
+/// The cube-corner task with planner steps of 0.3 mm and 0.3 mrad (a few times the smallest
+/// steps the server accepts): its planning stage takes several seconds of CPU.
 fn slow_task() -> String {
     let mut t: Value = serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
-    t["planner"]["steps"] = serde_json::json!({"translation": 1e-4, "rotation": 1e-4});
+    t["planner"]["steps"] = serde_json::json!({"translation": 3e-4, "rotation": 3e-4});
     t.to_string()
 }
 

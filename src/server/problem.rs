@@ -255,7 +255,7 @@ impl Problem {
             ),
             TaskError::Setting { field, .. } => Self::new(
                 unprocessable,
-                "invalid-task",
+                "setting-out-of-range",
                 "A setting of the task is out of range",
                 e,
             )
