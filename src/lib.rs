@@ -9,14 +9,17 @@
 //! | stage | module | paper |
 //! |---|---|---|
 //! | poses, twists, wrenches; exp/log, adjoint | [`se3`] | §3.2, eqs 1–3, 13, 17 |
+//! | the geometry kernel: boxes, polygons, triangulation, planes, lines, segments | [`geometry`] | — |
 //! | polyhedral models, topology, validation, import | [`model`] | §2.1 |
 //! | principal contacts, contact formations, elementary contacts | [`contact`] | §2.1, Figs 1–2 |
 //! | the contact state graph: generation by relaxation, witnesses, exports | [`graph`] | §2.2 |
 //! | compliant path planning: CF sequence, manifold PRM, transitions | [`planner`] | §3.1, §6.2 |
 //! | norms, magnitudes and the Compliant Task Generator | [`task_generator`] | §4, eqs 4–30 |
 //! | the hybrid force/velocity controller | [`control`] | §5, eqs 31–41 |
-//! | the simulated Kuka 361 arm | [`sim`] | §7.1 |
-//! | task descriptions (JSON) | [`task`] | §3.1, §8.2.1 |
+//! | the simulated plant: Kuka 361 arm, mount, contact, sensor | [`sim`] | §7.1 |
+//! | the executor: stream follower, control loop, telemetry, plots | [`executor`] | §5, §7 |
+//! | task descriptions (JSON), the path document and the one `build_generator` | [`task`] | §3.1, §8.2.1 |
+//! | cooperative cancellation of long stages | [`cancel`] | — |
 //! | the wire types the server emits and the executor reads (serde only) | [`api`] | — |
 //! | the HTTP service (axum, OpenAPI, SQLite) | [`server`] | — |
 //!
