@@ -267,8 +267,7 @@ impl AppState {
     /// The stored path document (JSON) of the succeeded planning task `id`.
     fn stored_path(&self, id: &str) -> Result<String, Problem> {
         self.store
-            .result_path(id)
-            .map_err(db_problem)?
+            .result_path(id)?
             .ok_or_else(|| {
                 Problem::internal(format!(
                     "task {id} succeeded but its planned path is not in the database; submit the task again"
@@ -278,8 +277,7 @@ impl AppState {
 
     fn task_row(&self, id: &str) -> Result<store::TaskRow, Problem> {
         self.store
-            .task(id)
-            .map_err(db_problem)?
+            .task(id)?
             .ok_or_else(|| unknown_task(id))
     }
 }
@@ -294,11 +292,6 @@ fn unknown_task(id: &str) -> Problem {
     Problem::not_found(format!(
         "no task with id {id}; list tasks with GET /v1/tasks"
     ))
-}
-
-fn db_problem(e: StoreError) -> Problem {
-    tracing::error!(error = %e, "database error");
-    Problem::internal(format!("database error: {e}"))
 }
 
 /// How many times a task that was running when the process stopped or died is run again;
