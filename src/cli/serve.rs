@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use cfplan::model::ModelLimits;
-use cfplan::server::{Server, ServerConfig};
+use cfplan::server::{ConnectionLimits, Server, ServerConfig};
 use cfplan::task::TaskLimits;
 
 /// Options of `cfplan serve`.
@@ -41,6 +41,27 @@ pub struct ServeArgs {
     /// Most setpoints of one task; a task that would stream more fails with 422.
     #[arg(long, default_value_t = TaskLimits::default().max_setpoints)]
     max_setpoints: u64,
+    /// Seconds a client may take to send a request's head (line and headers).
+    #[arg(long, default_value_t = ConnectionLimits::default().header_read_timeout.as_secs_f64())]
+    header_read_timeout: f64,
+    /// Seconds a connection may stay without any byte moving (idle keep-alive included).
+    #[arg(long, default_value_t = ConnectionLimits::default().idle_timeout.as_secs_f64())]
+    idle_timeout: f64,
+    /// Seconds a response may wait for its reader to take a byte before it is dropped.
+    #[arg(long, default_value_t = ConnectionLimits::default().stalled_write_timeout.as_secs_f64())]
+    stalled_write_timeout: f64,
+    /// Connections served at once; more wait to be accepted.
+    #[arg(long, default_value_t = ConnectionLimits::default().max_connections as u64,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    max_connections: u64,
+}
+
+/// A positive number of seconds as a [`Duration`], or the flag's error.
+fn positive_seconds(flag: &str, s: f64) -> Result<Duration, String> {
+    Duration::try_from_secs_f64(s)
+        .ok()
+        .filter(|d| !d.is_zero())
+        .ok_or_else(|| format!("--{flag} must be a positive number of seconds"))
 }
 
 /// Starts the server and serves until interrupted. `CFPLAN_TOKEN`, when set, is the bearer
@@ -52,10 +73,16 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
                 .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
         )
         .init();
-    let task_budget = Duration::try_from_secs_f64(args.task_budget)
-        .ok()
-        .filter(|b| !b.is_zero())
-        .ok_or("--task-budget must be a positive number of seconds")?;
+    let task_budget = positive_seconds("task-budget", args.task_budget)?;
+    let connections = ConnectionLimits {
+        header_read_timeout: positive_seconds("header-read-timeout", args.header_read_timeout)?,
+        idle_timeout: positive_seconds("idle-timeout", args.idle_timeout)?,
+        stalled_write_timeout: positive_seconds(
+            "stalled-write-timeout",
+            args.stalled_write_timeout,
+        )?,
+        max_connections: usize::try_from(args.max_connections)?,
+    };
     if !(args.max_rate.is_finite() && args.max_rate > 0.0) {
         return Err("--max-rate must be a positive number of Hz".into());
     }
@@ -68,6 +95,7 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
         task_budget,
         max_rate_hz: args.max_rate,
         max_setpoints: args.max_setpoints,
+        connections,
         token: std::env::var("CFPLAN_TOKEN").ok().filter(|t| !t.is_empty()),
         model_limits: ModelLimits {
             max_vertices: args.max_model_vertices,

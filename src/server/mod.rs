@@ -21,6 +21,7 @@
 #[cfg(feature = "fault-injection")]
 mod fault;
 pub mod jobs;
+mod listener;
 pub mod openapi;
 pub mod problem;
 mod routes;
@@ -29,6 +30,7 @@ mod submit;
 pub mod views;
 
 pub use crate::api::{ExecutionFinish, ExecutionView, TelemetryAccepted};
+pub use listener::ConnectionLimits;
 
 use std::collections::HashMap;
 use std::net::SocketAddr;
@@ -82,6 +84,8 @@ pub struct ServerConfig {
     pub max_rate_hz: f64,
     /// Most setpoints of one task (default 10 million).
     pub max_setpoints: u64,
+    /// Timeouts and the connection limit of the listener.
+    pub connections: ConnectionLimits,
 }
 
 impl ServerConfig {
@@ -110,6 +114,7 @@ impl Default for ServerConfig {
             cache_entries: 32,
             max_rate_hz: crate::task::TaskLimits::default().max_rate_hz,
             max_setpoints: crate::task::TaskLimits::default().max_setpoints,
+            connections: ConnectionLimits::default(),
         }
     }
 }
@@ -276,9 +281,7 @@ impl AppState {
     }
 
     fn task_row(&self, id: &str) -> Result<store::TaskRow, Problem> {
-        self.store
-            .task(id)?
-            .ok_or_else(|| unknown_task(id))
+        self.store.task(id)?.ok_or_else(|| unknown_task(id))
     }
 }
 
@@ -348,13 +351,10 @@ impl Server {
         let listener = TcpListener::bind(config.addr).await?;
         let addr = listener.local_addr()?;
         let (tx, rx) = oneshot::channel::<()>();
-        let serve = tokio::spawn(async move {
-            axum::serve(listener, app)
-                .with_graceful_shutdown(async {
-                    let _ = rx.await;
-                })
-                .await
-        });
+        let serve =
+            tokio::spawn(
+                async move { listener::serve(listener, app, config.connections, rx).await },
+            );
         tracing::info!(%addr, db = %config.db.display(), workers = config.workers, "cfplan serving");
         Ok(Server {
             addr,

@@ -1,0 +1,244 @@
+//! The accept loop: every connection is bounded in time and in number.
+//!
+//! `axum::serve` has no timeouts and no connection limit, so a slowloris client (headers sent
+//! a byte at a time), an idle keep-alive connection or a stream reader that stopped reading
+//! would hold a socket and a task for good. This loop serves the same router through
+//! hyper-util's connection builder and adds, per [`ConnectionLimits`]:
+//!
+//! - a **header-read timeout** (hyper's own: the request head must arrive within it);
+//! - an **idle timeout**: a connection with no byte read or written for that long is closed
+//!   (keep-alive connections between requests, and any request that stalls);
+//! - a **stalled-write timeout**: a response whose reader takes no byte for that long is
+//!   dropped (a setpoint stream nobody reads);
+//! - a **connection limit**: beyond it, new connections wait in the kernel's accept backlog
+//!   until one closes.
+//!
+//! The last two are enforced by [`WatchedIo`], a thin wrapper around the socket that tracks
+//! when bytes last moved; the SSE route sends a keep-alive comment every 15 s, so an open
+//! event stream is never idle.
+
+use std::future::Future;
+use std::io;
+use std::pin::Pin;
+use std::sync::Arc;
+use std::task::{Context, Poll};
+use std::time::Duration;
+
+use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
+use hyper_util::server::conn::auto::Builder;
+use hyper_util::server::graceful::GracefulShutdown;
+use hyper_util::service::TowerToHyperService;
+use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::{Semaphore, oneshot};
+use tokio::time::{Instant, Sleep, sleep_until};
+
+/// How long and how many connections the server keeps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConnectionLimits {
+    /// The request head (request line and headers) must arrive within this (default 10 s).
+    pub header_read_timeout: Duration,
+    /// A connection on which no byte moves for this long is closed (default 60 s).
+    pub idle_timeout: Duration,
+    /// A response whose reader takes no byte for this long is dropped (default 60 s).
+    pub stalled_write_timeout: Duration,
+    /// Connections served at once; more wait to be accepted (default 1024).
+    pub max_connections: usize,
+}
+
+impl Default for ConnectionLimits {
+    fn default() -> Self {
+        Self {
+            header_read_timeout: Duration::from_secs(10),
+            idle_timeout: Duration::from_secs(60),
+            stalled_write_timeout: Duration::from_secs(60),
+            max_connections: 1024,
+        }
+    }
+}
+
+/// Serves `app` on `listener` under `limits` until `shutdown` fires; then stops accepting
+/// and waits for the open connections to finish (the caller bounds that wait).
+pub async fn serve(
+    listener: TcpListener,
+    app: axum::Router,
+    limits: ConnectionLimits,
+    shutdown: oneshot::Receiver<()>,
+) -> io::Result<()> {
+    let mut builder = Builder::new(TokioExecutor::new());
+    builder
+        .http1()
+        .timer(TokioTimer::new())
+        .header_read_timeout(limits.header_read_timeout);
+    builder.http2().timer(TokioTimer::new());
+    let permits = Arc::new(Semaphore::new(limits.max_connections.max(1)));
+    let graceful = GracefulShutdown::new();
+    tokio::pin!(shutdown);
+    loop {
+        // A permit first: beyond the limit, connections wait in the accept backlog.
+        let permit = tokio::select! {
+            _ = &mut shutdown => break,
+            p = permits.clone().acquire_owned() => p.expect("the semaphore is never closed"),
+        };
+        let (stream, peer) = tokio::select! {
+            _ = &mut shutdown => break,
+            accepted = listener.accept() => match accepted {
+                Ok(a) => a,
+                Err(e) => {
+                    // Out of file descriptors and the like: back off instead of spinning.
+                    tracing::warn!(error = %e, "accept failed");
+                    tokio::time::sleep(Duration::from_millis(50)).await;
+                    continue;
+                }
+            },
+        };
+        let _ = stream.set_nodelay(true);
+        let io = TokioIo::new(WatchedIo::new(stream, &limits));
+        let service = TowerToHyperService::new(app.clone());
+        let builder = builder.clone();
+        let watcher = graceful.watcher();
+        tokio::spawn(async move {
+            let connection = builder.serve_connection_with_upgrades(io, service);
+            if let Err(e) = watcher.watch(connection).await {
+                tracing::debug!(%peer, error = %e, "connection closed with an error");
+            }
+            drop(permit);
+        });
+    }
+    drop(listener);
+    graceful.shutdown().await;
+    Ok(())
+}
+
+/// A socket that fails with [`io::ErrorKind::TimedOut`] when no byte has moved for the idle
+/// timeout, or a write has waited for the reader longer than the stalled-write timeout.
+#[derive(Debug)]
+pub struct WatchedIo {
+    inner: TcpStream,
+    idle_timeout: Duration,
+    stalled_write_timeout: Duration,
+    /// When bytes last moved, plus the idle timeout.
+    idle: Pin<Box<Sleep>>,
+    /// Armed while a write waits for the reader.
+    stalled: Option<Pin<Box<Sleep>>>,
+}
+
+impl WatchedIo {
+    /// Watches `inner` with the timeouts of `limits`.
+    pub fn new(inner: TcpStream, limits: &ConnectionLimits) -> Self {
+        Self {
+            inner,
+            idle_timeout: limits.idle_timeout,
+            stalled_write_timeout: limits.stalled_write_timeout,
+            idle: Box::pin(sleep_until(Instant::now() + limits.idle_timeout)),
+            stalled: None,
+        }
+    }
+
+    /// Bytes moved: the idle clock starts again.
+    fn moved(&mut self) {
+        self.idle.as_mut().reset(Instant::now() + self.idle_timeout);
+    }
+
+    /// `Err(TimedOut)` when the idle timeout has passed (registers the waker otherwise).
+    fn poll_idle(&mut self, cx: &mut Context<'_>) -> io::Result<()> {
+        match self.idle.as_mut().poll(cx) {
+            Poll::Ready(()) => Err(io::Error::new(
+                io::ErrorKind::TimedOut,
+                "connection idle for longer than the idle timeout",
+            )),
+            Poll::Pending => Ok(()),
+        }
+    }
+}
+
+impl AsyncRead for WatchedIo {
+    fn poll_read(
+        self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        buf: &mut ReadBuf<'_>,
+    ) -> Poll<io::Result<()>> {
+        let this = self.get_mut();
+        let before = buf.filled().len();
+        match Pin::new(&mut this.inner).poll_read(cx, buf) {
+            Poll::Ready(Ok(())) => {
+                if buf.filled().len() > before {
+                    this.moved();
+                }
+                Poll::Ready(Ok(()))
+            }
+            Poll::Ready(Err(e)) => Poll::Ready(Err(e)),
+            Poll::Pending => {
+                this.poll_idle(cx)?;
+                Poll::Pending
+            }
+        }
+    }
+}
+
+impl WatchedIo {
+    /// What a write `result` means for the clocks: bytes taken restart both; a write left
+    /// pending arms the stalled-write clock, and fails once it has run out.
+    fn after_write(
+        &mut self,
+        cx: &mut Context<'_>,
+        result: Poll<io::Result<usize>>,
+    ) -> Poll<io::Result<usize>> {
+        match result {
+            Poll::Ready(r) => {
+                if matches!(r, Ok(n) if n > 0) {
+                    self.stalled = None;
+                    self.moved();
+                }
+                Poll::Ready(r)
+            }
+            Poll::Pending => {
+                let timeout = self.stalled_write_timeout;
+                let stalled = self
+                    .stalled
+                    .get_or_insert_with(|| Box::pin(sleep_until(Instant::now() + timeout)));
+                if stalled.as_mut().poll(cx).is_ready() {
+                    return Poll::Ready(Err(io::Error::new(
+                        io::ErrorKind::TimedOut,
+                        "the reader took no byte for longer than the stalled-write timeout",
+                    )));
+                }
+                Poll::Pending
+            }
+        }
+    }
+}
+
+impl AsyncWrite for WatchedIo {
+    fn poll_write(
+        self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        data: &[u8],
+    ) -> Poll<io::Result<usize>> {
+        let this = self.get_mut();
+        let result = Pin::new(&mut this.inner).poll_write(cx, data);
+        this.after_write(cx, result)
+    }
+
+    fn poll_write_vectored(
+        self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        bufs: &[io::IoSlice<'_>],
+    ) -> Poll<io::Result<usize>> {
+        let this = self.get_mut();
+        let result = Pin::new(&mut this.inner).poll_write_vectored(cx, bufs);
+        this.after_write(cx, result)
+    }
+
+    fn is_write_vectored(&self) -> bool {
+        self.inner.is_write_vectored()
+    }
+
+    fn poll_flush(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        Pin::new(&mut self.get_mut().inner).poll_flush(cx)
+    }
+
+    fn poll_shutdown(self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<io::Result<()>> {
+        Pin::new(&mut self.get_mut().inner).poll_shutdown(cx)
+    }
+}
