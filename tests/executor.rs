@@ -294,6 +294,7 @@ fn stream_resumes_after_a_dropped_connection() {
     let (rx, h) = cfplan::executor::client::follow(
         &format!("http://{addr}"),
         "t1",
+        None,
         FollowConfig {
             reconnect_delay: Duration::from_millis(20),
             ..FollowConfig::default()
@@ -332,19 +333,27 @@ fn demonstration_fixture_end_to_end_against_the_server() {
         .block_on(Server::bind(ServerConfig {
             addr: ([127, 0, 0, 1], 0).into(),
             db: dir.join("t.db"),
+            // Every change the executor makes (submit, execution, telemetry, finish) must
+            // carry the token.
+            token: Some("s3cret".into()),
             ..ServerConfig::default()
         }))
         .unwrap();
     let url = server.url();
-    let client = cfplan::executor::Client::new(&url).unwrap();
+    let client = cfplan::executor::Client::with_token(&url, Some("s3cret".into())).unwrap();
     let task = client.submit(DEMO).unwrap();
+    let anonymous = cfplan::executor::Client::new(&url).unwrap();
+    assert!(matches!(
+        anonymous.create_execution(&task),
+        Err(cfplan::executor::ClientError::Status { status: 401, .. })
+    ));
     assert_eq!(
         client.wait_task(&task, Duration::from_secs(30)).unwrap(),
         "succeeded"
     );
     let scene = scene();
     let (execution, summary, records) = execute(
-        &url,
+        &client,
         &task,
         &scene,
         &ExecutorConfig::default(),

@@ -48,7 +48,7 @@ pub fn run(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
         let (moving, fixed) = client.task_models(&task)?;
         let scene = ContactScene::new(moving, fixed)?;
         let (execution, summary, records) = execute(
-            &url,
+            &client,
             &task,
             &scene,
             &ExecutorConfig::default(),

@@ -14,6 +14,10 @@ pub struct ExecuteArgs {
     /// The server, e.g. http://127.0.0.1:8080.
     #[arg(long)]
     pub server: String,
+    /// The bearer token of a server started with `CFPLAN_TOKEN` (default: this process's
+    /// `CFPLAN_TOKEN`).
+    #[arg(long, env = "CFPLAN_TOKEN", hide_env_values = true)]
+    pub token: Option<String>,
     /// The task id (a succeeded task).
     #[arg(long)]
     pub task: String,
@@ -112,8 +116,9 @@ pub fn write_outputs(
 }
 
 pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let client = Client::with_token(&args.server, args.token.clone().filter(|t| !t.is_empty()))?;
     let scene = task_scene(
-        &Client::new(&args.server)?,
+        &client,
         &args.task,
         args.moving.as_deref(),
         args.fixed.as_deref(),
@@ -126,7 +131,7 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         ..ExecutorConfig::default()
     };
     let (execution, summary, records) = execute(
-        &args.server,
+        &client,
         &args.task,
         &scene,
         &config,

@@ -41,6 +41,9 @@ pub enum ClientError {
     /// The runtime could not start.
     #[error("runtime: {0}")]
     Io(#[from] std::io::Error),
+    /// The bearer token cannot be sent in an HTTP header (it holds control characters).
+    #[error("the token is not usable in an Authorization header (control characters?)")]
+    Token,
     /// The task is not usable.
     #[error("task: {0}")]
     Task(String),
@@ -86,8 +89,24 @@ impl Default for FollowConfig {
 #[derive(Debug)]
 pub struct Client {
     base: String,
+    token: Option<String>,
     http: reqwest::Client,
     rt: tokio::runtime::Runtime,
+}
+
+/// An HTTP client that sends `Authorization: Bearer <token>` with every request when a
+/// token is given (the server asks for it on changes: executions, telemetry, submissions).
+fn http_client(token: Option<&str>) -> Result<reqwest::Client, ClientError> {
+    let mut headers = reqwest::header::HeaderMap::new();
+    if let Some(token) = token {
+        let mut value = reqwest::header::HeaderValue::from_str(&format!("Bearer {token}"))
+            .map_err(|_| ClientError::Token)?;
+        value.set_sensitive(true);
+        headers.insert(reqwest::header::AUTHORIZATION, value);
+    }
+    Ok(reqwest::Client::builder()
+        .default_headers(headers)
+        .build()?)
 }
 
 /// The problem type of an error answer (all the client reads of it).
@@ -130,14 +149,26 @@ impl Client {
     /// A client of the server at `base` (e.g. `http://127.0.0.1:8080`). Must not be called
     /// from inside a tokio runtime (it owns one).
     pub fn new(base: &str) -> Result<Self, ClientError> {
+        Self::with_token(base, None)
+    }
+
+    /// [`new`](Self::new), sending `Authorization: Bearer <token>` with every request when
+    /// `token` is given (a server started with `CFPLAN_TOKEN` needs it for changes).
+    pub fn with_token(base: &str, token: Option<String>) -> Result<Self, ClientError> {
         let rt = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()?;
         Ok(Self {
             base: base.trim_end_matches('/').to_owned(),
-            http: reqwest::Client::new(),
+            http: http_client(token.as_deref())?,
+            token,
             rt,
         })
+    }
+
+    /// The server's base URL.
+    pub fn base(&self) -> &str {
+        &self.base
     }
 
     /// `GET {path}`, the answer parsed as JSON.
@@ -309,8 +340,10 @@ impl Client {
 pub fn follow(
     base: &str,
     task: &str,
+    token: Option<&str>,
     config: FollowConfig,
 ) -> (Receiver<StreamEvent>, JoinHandle<()>) {
+    let token = token.map(str::to_owned);
     let (tx, rx) = mpsc::sync_channel(config.buffer.max(1));
     let url = format!("{}/v1/tasks/{task}/setpoints", base.trim_end_matches('/'));
     let h = std::thread::spawn(move || {
@@ -324,13 +357,24 @@ pub fn follow(
                 return;
             }
         };
-        rt.block_on(follow_async(url, tx, config));
+        let http = match http_client(token.as_deref()) {
+            Ok(http) => http,
+            Err(e) => {
+                let _ = tx.send(StreamEvent::Failed(e.to_string()));
+                return;
+            }
+        };
+        rt.block_on(follow_async(http, url, tx, config));
     });
     (rx, h)
 }
 
-async fn follow_async(url: String, tx: SyncSender<StreamEvent>, config: FollowConfig) {
-    let http = reqwest::Client::new();
+async fn follow_async(
+    http: reqwest::Client,
+    url: String,
+    tx: SyncSender<StreamEvent>,
+    config: FollowConfig,
+) {
     let mut next: u64 = 0;
     let mut total: Option<u64> = None;
     let mut failures: u32 = 0;
@@ -432,6 +476,7 @@ async fn follow_async(url: String, tx: SyncSender<StreamEvent>, config: FollowCo
 fn telemetry_sender(
     base: &str,
     execution: &str,
+    token: Option<&str>,
 ) -> (
     mpsc::Sender<Vec<TelemetryRecord>>,
     JoinHandle<Result<(), String>>,
@@ -441,12 +486,13 @@ fn telemetry_sender(
         "{}/v1/executions/{execution}/telemetry",
         base.trim_end_matches('/')
     );
+    let token = token.map(str::to_owned);
     let h = std::thread::spawn(move || {
         let rt = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()
             .map_err(|e| e.to_string())?;
-        let http = reqwest::Client::new();
+        let http = http_client(token.as_deref()).map_err(|e| e.to_string())?;
         let mut first_error = None;
         for batch in rx {
             let mut body = Vec::with_capacity(batch.len() * 900);
@@ -483,13 +529,13 @@ const BATCH: usize = 500;
 /// sends telemetry in batches, and finishes the execution with its summary (or its error).
 /// Returns the execution id, the summary and every telemetry record.
 pub fn execute(
-    base: &str,
+    client: &Client,
     task: &str,
     scene: &ContactScene,
     config: &ExecutorConfig,
     follow_config: FollowConfig,
 ) -> Result<(String, RunSummary, Vec<TelemetryRecord>), ClientError> {
-    let client = Client::new(base)?;
+    let (base, token) = (client.base(), client.token.as_deref());
     let (planned, _rate) = client.planned(task, scene)?;
     // Stand the simulated robot in the middle of the planned motion (unless told where).
     let mut config = config.clone();
@@ -498,8 +544,8 @@ pub fn execute(
     }
     let config = &config;
     let execution = client.create_execution(task)?;
-    let (events, follower) = follow(base, task, follow_config);
-    let (tel, sender) = telemetry_sender(base, &execution);
+    let (events, follower) = follow(base, task, token, follow_config);
+    let (tel, sender) = telemetry_sender(base, &execution, token);
     let mut all = Vec::new();
     let mut batch = Vec::with_capacity(BATCH);
     let result = run_loop(&events, scene, &planned, config, &mut |r| {
