@@ -17,7 +17,11 @@ fn main() -> ExitCode {
                 eprintln!("  caused by: {s}");
                 source = s.source();
             }
-            ExitCode::FAILURE
+            if e.downcast_ref::<cli::execute::Unreported>().is_some() {
+                ExitCode::from(cli::execute::Unreported::EXIT_CODE)
+            } else {
+                ExitCode::FAILURE
+            }
         }
     }
 }

@@ -352,7 +352,7 @@ fn demonstration_fixture_end_to_end_against_the_server() {
         "succeeded"
     );
     let scene = scene();
-    let (execution, summary, records) = execute(
+    let run = execute(
         &client,
         &task,
         &scene,
@@ -360,6 +360,8 @@ fn demonstration_fixture_end_to_end_against_the_server() {
         FollowConfig::default(),
     )
     .unwrap();
+    assert_eq!(run.finish_error, None);
+    let (execution, summary, records) = (run.execution, run.summary, run.records);
     // PC counts of the planned CFs: 3, 2, 1, 1 (edge-face), 1.
     let planned: Vec<PlannedCf> = client.planned(&task, &scene).unwrap().0;
     assert_eq!(
@@ -583,4 +585,46 @@ fn closed_loop(dt: f64) {
     assert!(worst < 1e-9);
     let p = out.measured_pose.translation.vector;
     assert!(p.xy().norm() < 1e-4 && (p.z - 0.125).abs() < 1e-8, "{p:?}");
+}
+
+#[test]
+fn a_request_made_while_the_server_is_down_is_retried_until_it_is_back() {
+    // A free port, with no server on it yet.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let dir = std::env::temp_dir().join(format!("cfplan-exec-retry-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let db = dir.join("t.db");
+    // The server comes up 0.5 s after the request was first sent, and stays until `done`.
+    let (done, stop) = mpsc::channel::<()>();
+    let server = std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(500));
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(1)
+            .enable_all()
+            .build()
+            .unwrap();
+        let s = rt
+            .block_on(Server::bind(ServerConfig {
+                addr: ([127, 0, 0, 1], port).into(),
+                db,
+                ..ServerConfig::default()
+            }))
+            .unwrap();
+        let _ = stop.recv_timeout(Duration::from_secs(30));
+        rt.block_on(s.shutdown()).unwrap();
+    });
+    let client = cfplan::executor::Client::new(&format!("http://127.0.0.1:{port}")).unwrap();
+    // The answer comes from the server (404: no such execution), not from the refused
+    // connection.
+    match client.telemetry("no-such-execution") {
+        Err(cfplan::executor::ClientError::Status { status: 404, .. }) => {}
+        other => panic!("expected the server's 404 after retries, got {other:?}"),
+    }
+    done.send(()).unwrap();
+    server.join().unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
 }

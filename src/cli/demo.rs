@@ -47,16 +47,20 @@ pub fn run(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
         // The executor simulates the models the server planned with.
         let (moving, fixed) = client.task_models(&task)?;
         let scene = ContactScene::new(moving, fixed)?;
-        let (execution, summary, records) = execute(
+        let run = execute(
             &client,
             &task,
             &scene,
             &ExecutorConfig::default(),
             FollowConfig::default(),
         )?;
-        println!("execution {execution}:");
-        print!("{}", summary.table());
-        write_outputs(out, &summary, &records)?;
+        println!("execution {}:", run.execution);
+        print!("{}", run.summary.table());
+        write_outputs(out, &run.summary, &run.records)?;
+        if let Some(e) = &run.finish_error {
+            return Err(format!("the run could not be reported to the server: {e}").into());
+        }
+        let summary = run.summary;
         if !summary.all_reached {
             println!("note: not every planned CF was reached (see the table above)");
         }

@@ -130,17 +130,41 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         cf_end_hold: args.settle_hold,
         ..ExecutorConfig::default()
     };
-    let (execution, summary, records) = execute(
+    let run = execute(
         &client,
         &args.task,
         &scene,
         &config,
         FollowConfig::default(),
     )?;
-    println!("execution {execution} of task {}", args.task);
-    print!("{}", summary.table());
+    println!("execution {} of task {}", run.execution, args.task);
+    print!("{}", run.summary.table());
     if let Some(out) = &args.out {
-        write_outputs(out, &summary, &records)?;
+        write_outputs(out, &run.summary, &run.records)?;
     }
-    Ok(())
+    match run.finish_error {
+        Some(reason) => Err(Box::new(Unreported {
+            execution: run.execution,
+            reason,
+        })),
+        None => Ok(()),
+    }
+}
+
+/// The run finished (its summary is printed and its files are written), but the server could
+/// not be told: `cfplan execute` then exits with [`Unreported::EXIT_CODE`].
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "execution {execution} ran to its end, but the server could not be told ({reason}); the summary above and the --out files are the run's record"
+)]
+pub struct Unreported {
+    /// The execution id.
+    pub execution: String,
+    /// Why the finish could not be delivered.
+    pub reason: String,
+}
+
+impl Unreported {
+    /// The exit code of a run that finished but could not be reported.
+    pub const EXIT_CODE: u8 = 3;
 }

@@ -1,7 +1,7 @@
 //! Subcommands of the `cfplan` binary. Each parses its arguments, calls the library and prints.
 
 mod demo;
-mod execute;
+pub mod execute;
 mod graph;
 mod plan;
 mod serve;

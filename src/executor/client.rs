@@ -135,6 +135,52 @@ impl PlannedCf {
     }
 }
 
+/// Which failed requests are sent again.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Retry {
+    /// Idempotent requests: after any transport failure or a 502/503/504 answer.
+    Always,
+    /// Requests that create something: only when the request never reached the server (the
+    /// connection could not be made), so that nothing is created twice.
+    UnsentOnly,
+}
+
+/// How many times a request is sent at most, and the first pause between two sends (it
+/// doubles each time: 0.1 + 0.2 + … + 1.6 s ≈ 3 s over 6 attempts, enough for a server
+/// restart).
+const ATTEMPTS: u32 = 6;
+const FIRST_BACKOFF: Duration = Duration::from_millis(100);
+
+/// Sends the request `build` makes, again after a failure `retry` allows, with exponential
+/// backoff. A failed connection is not reused: reqwest drops it from its pool, so the next
+/// attempt opens a fresh one.
+async fn send_with_retries(
+    build: impl Fn() -> reqwest::RequestBuilder,
+    retry: Retry,
+) -> Result<reqwest::Response, ClientError> {
+    let mut pause = FIRST_BACKOFF;
+    let mut attempt = 1;
+    loop {
+        let again = match build().send().await {
+            Ok(r) if matches!(r.status().as_u16(), 502..=504) && retry == Retry::Always => {
+                if attempt >= ATTEMPTS {
+                    return Ok(r);
+                }
+                format!("answer {}", r.status())
+            }
+            Ok(r) => return Ok(r),
+            Err(e) if attempt < ATTEMPTS && (retry == Retry::Always || e.is_connect()) => {
+                e.to_string()
+            }
+            Err(e) => return Err(e.into()),
+        };
+        tracing::warn!(attempt, reason = %again, "request failed; trying again in {pause:?}");
+        tokio::time::sleep(pause).await;
+        pause *= 2;
+        attempt += 1;
+    }
+}
+
 async fn check(r: reqwest::Response) -> Result<reqwest::Response, ClientError> {
     if r.status().is_success() {
         Ok(r)
@@ -174,7 +220,8 @@ impl Client {
     /// `GET {path}`, the answer parsed as JSON.
     fn get_json<T: serde::de::DeserializeOwned>(&self, path: &str) -> Result<T, ClientError> {
         self.rt.block_on(async {
-            let r = self.http.get(format!("{}{path}", self.base)).send().await?;
+            let url = format!("{}{path}", self.base);
+            let r = send_with_retries(|| self.http.get(&url), Retry::Always).await?;
             Ok(check(r).await?.json().await?)
         })
     }
@@ -185,13 +232,20 @@ impl Client {
         &self,
         path: &str,
         body: Option<String>,
+        retry: Retry,
     ) -> Result<Option<T>, ClientError> {
         self.rt.block_on(async {
-            let mut req = self.http.post(format!("{}{path}", self.base));
-            if let Some(b) = body {
-                req = req.header("content-type", "application/json").body(b);
-            }
-            let r = check(req.send().await?).await?;
+            let url = format!("{}{path}", self.base);
+            let request = || {
+                let req = self.http.post(&url);
+                match &body {
+                    Some(b) => req
+                        .header("content-type", "application/json")
+                        .body(b.clone()),
+                    None => req,
+                }
+            };
+            let r = check(send_with_retries(request, retry).await?).await?;
             let text = r.text().await?;
             if text.trim().is_empty() {
                 return Ok(None);
@@ -275,14 +329,19 @@ impl Client {
 
     /// `POST /v1/tasks` with a task's JSON; returns its id.
     pub fn submit(&self, task_json: &str) -> Result<String, ClientError> {
-        let c: Option<Created> = self.post_json("/v1/tasks", Some(task_json.to_owned()))?;
+        let c: Option<Created> =
+            self.post_json("/v1/tasks", Some(task_json.to_owned()), Retry::UnsentOnly)?;
         c.map(|c| c.id)
             .ok_or_else(|| ClientError::Task("POST /v1/tasks answered no id".into()))
     }
 
     /// `POST /v1/tasks/{id}/executions`; returns the execution id.
     pub fn create_execution(&self, task: &str) -> Result<String, ClientError> {
-        let c: Option<Created> = self.post_json(&format!("/v1/tasks/{task}/executions"), None)?;
+        let c: Option<Created> = self.post_json(
+            &format!("/v1/tasks/{task}/executions"),
+            None,
+            Retry::UnsentOnly,
+        )?;
         c.map(|c| c.id)
             .ok_or_else(|| ClientError::Task("POST …/executions answered no id".into()))
     }
@@ -311,6 +370,8 @@ impl Client {
         self.post_json::<serde_json::Value>(
             &format!("/v1/executions/{execution}/finish"),
             Some(body),
+            // Finishing twice stores the same status and summary.
+            Retry::Always,
         )
         .map(|_| ())
     }
@@ -318,11 +379,8 @@ impl Client {
     /// `GET /v1/executions/{id}/telemetry`, parsed.
     pub fn telemetry(&self, execution: &str) -> Result<Vec<TelemetryRecord>, ClientError> {
         let text = self.rt.block_on(async {
-            let r = self
-                .http
-                .get(format!("{}/v1/executions/{execution}/telemetry", self.base))
-                .send()
-                .await?;
+            let url = format!("{}/v1/executions/{execution}/telemetry", self.base);
+            let r = send_with_retries(|| self.http.get(&url), Retry::Always).await?;
             Ok::<_, ClientError>(check(r).await?.text().await?)
         })?;
         text.lines()
@@ -501,12 +559,15 @@ fn telemetry_sender(
                     body.push(b'\n');
                 }
             }
+            // A resent batch replaces the records of its ticks: safe to retry.
+            let body = bytes::Bytes::from(body);
             let res = rt.block_on(async {
-                let r = http
-                    .post(&url)
-                    .header("content-type", "application/x-ndjson")
-                    .body(body)
-                    .send()
+                let request = || {
+                    http.post(&url)
+                        .header("content-type", "application/x-ndjson")
+                        .body(body.clone())
+                };
+                let r = send_with_retries(request, Retry::Always)
                     .await
                     .map_err(|e| e.to_string())?;
                 check(r).await.map(|_| ()).map_err(|e| e.to_string())
@@ -524,17 +585,32 @@ fn telemetry_sender(
 /// Records per telemetry batch.
 const BATCH: usize = 500;
 
+/// A finished run: what [`execute`] hands back even when the server could not be told.
+#[derive(Debug)]
+pub struct Executed {
+    /// The execution id.
+    pub execution: String,
+    /// The run summary.
+    pub summary: RunSummary,
+    /// Every telemetry record of the run, in tick order.
+    pub records: Vec<TelemetryRecord>,
+    /// Why `POST /v1/executions/{id}/finish` could not be delivered after its retries, if it
+    /// could not (the summary and records are still here, so they can be written locally).
+    pub finish_error: Option<String>,
+}
+
 /// The whole executor: creates an execution of `task` on the server at `base`, follows the
 /// setpoint stream, runs the loop ([`run_loop`]) against a simulated world built from `scene`,
 /// sends telemetry in batches, and finishes the execution with its summary (or its error).
-/// Returns the execution id, the summary and every telemetry record.
+/// Returns the execution id, the summary and every telemetry record; a run whose finish
+/// cannot be delivered is still returned, with [`Executed::finish_error`] saying why.
 pub fn execute(
     client: &Client,
     task: &str,
     scene: &ContactScene,
     config: &ExecutorConfig,
     follow_config: FollowConfig,
-) -> Result<(String, RunSummary, Vec<TelemetryRecord>), ClientError> {
+) -> Result<Executed, ClientError> {
     let (base, token) = (client.base(), client.token.as_deref());
     let (planned, _rate) = client.planned(task, scene)?;
     // Stand the simulated robot in the middle of the planned motion (unless told where).
@@ -569,8 +645,16 @@ pub fn execute(
             if let Err(e) = tel_result {
                 tracing::warn!(error = %e, "some telemetry was not stored");
             }
-            client.finish(&execution, None, Some(&summary))?;
-            Ok((execution, summary, all))
+            let finish_error = client
+                .finish(&execution, None, Some(&summary))
+                .err()
+                .map(|e| e.to_string());
+            Ok(Executed {
+                execution,
+                summary,
+                records: all,
+                finish_error,
+            })
         }
         Err(source) => {
             let _ = client.finish(&execution, Some(&source.to_string()), None);

@@ -29,7 +29,7 @@ pub mod telemetry;
 pub mod watchdog;
 pub mod workspace;
 
-pub use client::{Client, ClientError, execute};
+pub use client::{Client, ClientError, Executed, execute};
 pub use config::{ExecError, ExecutorConfig};
 pub use planned::PlannedCf;
 pub use report::{CfReport, RunSummary};
