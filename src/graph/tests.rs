@@ -22,46 +22,35 @@ struct Fixture {
     graph: ContactStateGraph,
 }
 
+/// The graph generated from one seed pose of `moving` against `fixed`.
+fn fixture(moving: &str, fixed: &str, x: Pose, options: &GraphOptions) -> Fixture {
+    let scene = ContactScene::new(model(moving), model(fixed)).unwrap();
+    let graph = generate(&scene, &[Seed::Pose(x)], options, &mut |_| {}).unwrap();
+    Fixture { scene, graph }
+}
+
 /// The cube in the corner, generated from CF1 (generated once for all tests).
 static CUBE_CORNER: LazyLock<Fixture> = LazyLock::new(|| {
-    let scene = ContactScene::new(model("cube_0.25"), model("corner")).unwrap();
     let x = Pose::from_parts(
         Translation3::new(0.125, 0.125, 0.125),
         UnitQuaternion::identity(),
     );
-    let graph = generate(
-        &scene,
-        &[Seed::Pose(x)],
-        &GraphOptions::default(),
-        &mut |_| {},
-    )
-    .unwrap();
-    Fixture { scene, graph }
+    fixture("cube_0.25", "corner", x, &GraphOptions::default())
 });
 
 /// The peg inserted in the hole against two walls (1 mm clearance per side).
 static PEG_IN_HOLE: LazyLock<Fixture> = LazyLock::new(|| {
-    let scene = ContactScene::new(model("peg_square"), model("block_with_hole")).unwrap();
     let x = Pose::translation(-0.001, -0.001, -0.05);
-    let graph = generate(
-        &scene,
-        &[Seed::Pose(x)],
-        &GraphOptions::default(),
-        &mut |_| {},
-    )
-    .unwrap();
-    Fixture { scene, graph }
+    fixture("peg_square", "block_with_hole", x, &GraphOptions::default())
 });
 
 /// The prism on the table and the L-block lying across the slot's groove.
 fn small_fixture(moving: &str, fixed: &str, x: Pose) -> Fixture {
-    let scene = ContactScene::new(model(moving), model(fixed)).unwrap();
     let options = GraphOptions {
         max_nodes: 300,
         ..GraphOptions::default()
     };
-    let graph = generate(&scene, &[Seed::Pose(x)], &options, &mut |_| {}).unwrap();
-    Fixture { scene, graph }
+    fixture(moving, fixed, x, &options)
 }
 
 fn signature(cf: &ContactFormation) -> String {

@@ -55,13 +55,7 @@ pub fn vee(m: &Matrix4<f64>) -> Vector6 {
 /// frame A, then `Ad_X ξ` is the same twist expressed in A and reduced to A's origin. It also
 /// satisfies `X exp(ξ) X⁻¹ = exp(Ad_X ξ)`.
 pub fn adjoint(x: &Pose) -> Matrix6 {
-    let r = x.rotation.to_rotation_matrix().into_inner();
-    let px = so3::hat(&x.translation.vector);
-    let mut ad = Matrix6::zeros();
-    ad.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    ad.fixed_view_mut::<3, 3>(0, 3).copy_from(&(px * r));
-    ad.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
-    ad
+    block_triangular(x, (0, 3))
 }
 
 /// The co-adjoint `Ad_X⁻ᵀ = [[R, 0], [[p×]R, R]]` acting on wrench coordinates `[f; τ]`.
@@ -70,11 +64,17 @@ pub fn adjoint(x: &Pose) -> Matrix6 {
 /// in A, then `coadjoint(X) · w` is the same wrench expressed in A and reduced to A's origin.
 /// With [`adjoint`] it keeps the pairing: `(Ad⁻ᵀ w)·(Ad ξ) = w·ξ`.
 pub fn coadjoint(x: &Pose) -> Matrix6 {
+    block_triangular(x, (3, 0))
+}
+
+/// `[[R, ·], [·, R]]` with `[p×]R` in the off-diagonal 3×3 block starting at `(row, col)`
+/// (`(0, 3)`: the adjoint; `(3, 0)`: the co-adjoint) and zeros in the other one.
+fn block_triangular(x: &Pose, (row, col): (usize, usize)) -> Matrix6 {
     let r = x.rotation.to_rotation_matrix().into_inner();
     let px = so3::hat(&x.translation.vector);
     let mut ad = Matrix6::zeros();
     ad.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    ad.fixed_view_mut::<3, 3>(3, 0).copy_from(&(px * r));
+    ad.fixed_view_mut::<3, 3>(row, col).copy_from(&(px * r));
     ad.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
     ad
 }

@@ -25,6 +25,7 @@ mod exp_log;
 mod frame;
 mod jacobian;
 mod pose;
+mod screw;
 pub mod so3;
 mod twist;
 mod wrench;

@@ -3,8 +3,8 @@
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::frame::same_frame;
-use super::{Frame, FrameChange, FrameError, Vector6};
+use super::Frame;
+use super::screw::screw_vector_ops;
 
 /// The velocity of a rigid body, `t = [v; ω]` (paper eq 3).
 ///
@@ -24,49 +24,9 @@ pub struct Twist {
     pub ref_point: Point3<f64>,
 }
 
+screw_vector_ops!(Twist, linear, angular, "[v; ω]");
+
 impl Twist {
-    /// A twist from its parts.
-    pub fn new(
-        linear: Vector3<f64>,
-        angular: Vector3<f64>,
-        frame: Frame,
-        ref_point: Point3<f64>,
-    ) -> Self {
-        Self {
-            linear,
-            angular,
-            frame,
-            ref_point,
-        }
-    }
-
-    /// The zero twist in `frame` at `ref_point`.
-    pub fn zero(frame: Frame, ref_point: Point3<f64>) -> Self {
-        Self::new(Vector3::zeros(), Vector3::zeros(), frame, ref_point)
-    }
-
-    /// A twist from `[v; ω]` coordinates.
-    pub fn from_vector(coords: &Vector6, frame: Frame, ref_point: Point3<f64>) -> Self {
-        Self::new(
-            coords.fixed_rows::<3>(0).into_owned(),
-            coords.fixed_rows::<3>(3).into_owned(),
-            frame,
-            ref_point,
-        )
-    }
-
-    /// The `[v; ω]` coordinates (in `frame`, at `ref_point`).
-    pub fn to_vector(&self) -> Vector6 {
-        Vector6::new(
-            self.linear.x,
-            self.linear.y,
-            self.linear.z,
-            self.angular.x,
-            self.angular.y,
-            self.angular.z,
-        )
-    }
-
     /// The same motion with `v` taken at the point `p` (coordinates in `frame`).
     pub fn reduced_to(&self, p: Point3<f64>) -> Self {
         Self {
@@ -75,53 +35,13 @@ impl Twist {
             ..*self
         }
     }
-
-    /// The same motion expressed in `change.to` (vectors rotated, reference point mapped).
-    pub fn expressed_in(&self, change: &FrameChange) -> Result<Self, FrameError> {
-        same_frame(self.frame, change.from)?;
-        Ok(Self {
-            linear: change.pose.rotation * self.linear,
-            angular: change.pose.rotation * self.angular,
-            frame: change.to,
-            ref_point: change.pose * self.ref_point,
-        })
-    }
-
-    /// The twist multiplied by `k` (both parts).
-    pub fn scaled(&self, k: f64) -> Self {
-        Self {
-            linear: self.linear * k,
-            angular: self.angular * k,
-            ..*self
-        }
-    }
-
-    /// `self + other`, with `other` first reduced to `self`'s reference point.
-    pub fn try_add(&self, other: &Twist) -> Result<Self, FrameError> {
-        same_frame(self.frame, other.frame)?;
-        let o = other.reduced_to(self.ref_point);
-        Ok(Self {
-            linear: self.linear + o.linear,
-            angular: self.angular + o.angular,
-            ..*self
-        })
-    }
-
-    /// True when all six coordinates and the reference point are finite.
-    pub fn is_finite(&self) -> bool {
-        self.linear
-            .iter()
-            .chain(self.angular.iter())
-            .all(|x| x.is_finite())
-            && self.ref_point.iter().all(|x| x.is_finite())
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::se3::exp_log::tests::pose;
-    use crate::se3::{Wrench, adjoint};
+    use crate::se3::{FrameChange, FrameError, Wrench, adjoint};
     use proptest::prelude::*;
 
     fn vec3() -> impl Strategy<Value = Vector3<f64>> {

@@ -4,7 +4,8 @@ use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::frame::same_frame;
-use super::{Frame, FrameChange, FrameError, Twist, Vector6};
+use super::screw::screw_vector_ops;
+use super::{Frame, FrameError, Twist};
 
 /// A force and a moment acting on a body, `w = [f; τ]` (paper eq 2).
 ///
@@ -25,27 +26,9 @@ pub struct Wrench {
     pub ref_point: Point3<f64>,
 }
 
+screw_vector_ops!(Wrench, force, torque, "[f; τ]");
+
 impl Wrench {
-    /// A wrench from its parts.
-    pub fn new(
-        force: Vector3<f64>,
-        torque: Vector3<f64>,
-        frame: Frame,
-        ref_point: Point3<f64>,
-    ) -> Self {
-        Self {
-            force,
-            torque,
-            frame,
-            ref_point,
-        }
-    }
-
-    /// The zero wrench in `frame` at `ref_point`.
-    pub fn zero(frame: Frame, ref_point: Point3<f64>) -> Self {
-        Self::new(Vector3::zeros(), Vector3::zeros(), frame, ref_point)
-    }
-
     /// The wrench of a pure force `f` whose line of action passes through `point`, reduced to
     /// `ref_point` (paper eq 19 with `f` the contact normal: `[n; (c − r) × n]`).
     pub fn from_force_at(
@@ -57,28 +40,6 @@ impl Wrench {
         Self::new(force, (point - ref_point).cross(&force), frame, ref_point)
     }
 
-    /// A wrench from `[f; τ]` coordinates.
-    pub fn from_vector(coords: &Vector6, frame: Frame, ref_point: Point3<f64>) -> Self {
-        Self::new(
-            coords.fixed_rows::<3>(0).into_owned(),
-            coords.fixed_rows::<3>(3).into_owned(),
-            frame,
-            ref_point,
-        )
-    }
-
-    /// The `[f; τ]` coordinates (in `frame`, about `ref_point`).
-    pub fn to_vector(&self) -> Vector6 {
-        Vector6::new(
-            self.force.x,
-            self.force.y,
-            self.force.z,
-            self.torque.x,
-            self.torque.y,
-            self.torque.z,
-        )
-    }
-
     /// The same wrench with its moment taken about `p` (coordinates in `frame`).
     pub fn reduced_to(&self, p: Point3<f64>) -> Self {
         Self {
@@ -86,37 +47,6 @@ impl Wrench {
             ref_point: p,
             ..*self
         }
-    }
-
-    /// The same wrench expressed in `change.to`.
-    pub fn expressed_in(&self, change: &FrameChange) -> Result<Self, FrameError> {
-        same_frame(self.frame, change.from)?;
-        Ok(Self {
-            force: change.pose.rotation * self.force,
-            torque: change.pose.rotation * self.torque,
-            frame: change.to,
-            ref_point: change.pose * self.ref_point,
-        })
-    }
-
-    /// The wrench multiplied by `k`.
-    pub fn scaled(&self, k: f64) -> Self {
-        Self {
-            force: self.force * k,
-            torque: self.torque * k,
-            ..*self
-        }
-    }
-
-    /// `self + other`, with `other` first reduced to `self`'s reference point.
-    pub fn try_add(&self, other: &Wrench) -> Result<Self, FrameError> {
-        same_frame(self.frame, other.frame)?;
-        let o = other.reduced_to(self.ref_point);
-        Ok(Self {
-            force: self.force + o.force,
-            torque: self.torque + o.torque,
-            ..*self
-        })
     }
 
     /// The power `w · t = f·v + τ·ω` (W) of this wrench on the motion `t` (the pairing behind
@@ -127,22 +57,13 @@ impl Wrench {
         let t = t.reduced_to(self.ref_point);
         Ok(self.force.dot(&t.linear) + self.torque.dot(&t.angular))
     }
-
-    /// True when all six coordinates and the reference point are finite.
-    pub fn is_finite(&self) -> bool {
-        self.force
-            .iter()
-            .chain(self.torque.iter())
-            .all(|x| x.is_finite())
-            && self.ref_point.iter().all(|x| x.is_finite())
-    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::se3::coadjoint;
     use crate::se3::exp_log::tests::pose;
+    use crate::se3::{FrameChange, coadjoint};
     use proptest::prelude::*;
 
     #[test]
