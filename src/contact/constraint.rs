@@ -537,18 +537,30 @@ pub(crate) mod tests {
             })
     }
 
+    /// A random single-PC case: its kind, the PC of the cube against the corner, its
+    /// constraints and a random pose.
+    fn single_pc_case() -> impl Strategy<Value = (PcKind, PrincipalContact, Constraints, Pose)> {
+        (
+            prop::sample::select(PcKind::ALL.to_vec()),
+            0usize..64,
+            0usize..64,
+            arb_pose(),
+        )
+            .prop_map(|(kind, i, k, x)| {
+                let pc = pc_of(kind, i, k);
+                let cf = ContactFormation::new([pc]);
+                let c = Constraints::new(&cf, &cube(), &corner()).unwrap();
+                (kind, pc, c, x)
+            })
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(200))]
 
         /// Analytic Jacobians match central differences of the residual under `perturb`,
         /// for every kind, at random poses.
         #[test]
-        fn jacobians_match_finite_differences(
-            kind in prop::sample::select(PcKind::ALL.to_vec()),
-            i in 0usize..64, k in 0usize..64, x in arb_pose(),
-        ) {
-            let pc = pc_of(kind, i, k);
-            let c = Constraints::new(&ContactFormation::new([pc]), &cube(), &corner()).unwrap();
+        fn jacobians_match_finite_differences((kind, pc, c, x) in single_pc_case()) {
             let j = match c.jacobian(&x) {
                 Ok(j) => j,
                 Err(ContactError::ParallelEdges { .. }) => return Ok(()),
@@ -575,12 +587,7 @@ pub(crate) mod tests {
 
         /// A single PC removes as many freedoms as it has equations at a generic pose.
         #[test]
-        fn single_pc_rank_is_its_equation_count(
-            kind in prop::sample::select(PcKind::ALL.to_vec()),
-            i in 0usize..64, k in 0usize..64, x in arb_pose(),
-        ) {
-            let pc = pc_of(kind, i, k);
-            let c = Constraints::new(&ContactFormation::new([pc]), &cube(), &corner()).unwrap();
+        fn single_pc_rank_is_its_equation_count((kind, pc, c, x) in single_pc_case()) {
             if let Ok(dim) = c.manifold_dimension(&x) {
                 prop_assert_eq!(dim, 6 - kind.equations(), "{}", pc);
             }

@@ -85,23 +85,30 @@ pub(crate) mod tests {
     use nalgebra::UnitQuaternion;
     use proptest::prelude::*;
 
+    /// A random rotation vector: a direction drawn in the cube `[-1, 1]³` (`fallback` when it
+    /// is nearly zero) times an angle in `[0, max_angle)`.
+    pub(crate) fn rotation_vector(
+        max_angle: f64,
+        fallback: Vector3<f64>,
+    ) -> impl Strategy<Value = Vector3<f64>> {
+        (proptest::array::uniform3(-1.0f64..1.0), 0.0..max_angle).prop_map(move |(axis, angle)| {
+            let a = Vector3::from(axis);
+            let a = if a.norm() < 1e-3 {
+                fallback
+            } else {
+                a.normalize()
+            };
+            a * angle
+        })
+    }
+
     /// A random twist with `|ω| < max_w` and `|v|` up to `max_v` per axis.
     pub(crate) fn twist_coords(max_v: f64, max_w: f64) -> impl Strategy<Value = Vector6> {
         (
             proptest::array::uniform3(-max_v..max_v),
-            proptest::array::uniform3(-1.0f64..1.0),
-            0.0..max_w,
+            rotation_vector(max_w, Vector3::x()),
         )
-            .prop_map(|(v, axis, angle)| {
-                let a = Vector3::from(axis);
-                let a = if a.norm() < 1e-3 {
-                    Vector3::x()
-                } else {
-                    a.normalize()
-                };
-                let w = a * angle;
-                Vector6::new(v[0], v[1], v[2], w.x, w.y, w.z)
-            })
+            .prop_map(|(v, w)| Vector6::new(v[0], v[1], v[2], w.x, w.y, w.z))
     }
 
     /// A random pose with rotation angle up to π and translation up to `max_p` per axis.

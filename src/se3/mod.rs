@@ -30,6 +30,9 @@ pub mod so3;
 mod twist;
 mod wrench;
 
+/// Proptest strategies for poses, twists and rotation vectors (for the tests of other modules).
+#[cfg(test)]
+pub(crate) use exp_log::tests as strategies;
 pub use exp_log::{adjoint, coadjoint, exp, hat, log, vee};
 pub use frame::{Frame, FrameChange, FrameError};
 pub use jacobian::{left_jacobian, right_jacobian};

@@ -7,6 +7,7 @@ use proptest::prelude::*;
 use super::test_support::sample_path;
 use super::*;
 use crate::contact::ElementaryContact;
+use crate::se3::strategies::rotation_vector;
 use crate::se3::{Matrix6, Pose, Vector6, pose_distance};
 
 fn paper_spec(length_unit: f64) -> MagnitudeSpec {
@@ -78,19 +79,12 @@ fn scaled_path(path: &[PathPoint], k: f64) -> Vec<PathPoint> {
 fn rigid_motion() -> impl Strategy<Value = Pose> {
     (
         proptest::array::uniform3(-5.0f64..5.0),
-        proptest::array::uniform3(-1.0f64..1.0),
-        0.0f64..3.1,
+        rotation_vector(3.1, Vector3::z()),
     )
-        .prop_map(|(p, axis, angle)| {
-            let a = Vector3::from(axis);
-            let a = if a.norm() < 1e-3 {
-                Vector3::z()
-            } else {
-                a.normalize()
-            };
+        .prop_map(|(p, w)| {
             Isometry3::from_parts(
                 Translation3::new(p[0], p[1], p[2]),
-                UnitQuaternion::from_scaled_axis(a * angle),
+                UnitQuaternion::from_scaled_axis(w),
             )
         })
 }

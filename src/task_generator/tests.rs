@@ -256,22 +256,27 @@ fn invalid_inputs_are_typed_errors() {
         CompliantTask::new(&path[..1], &n, &cfg).unwrap_err(),
         TaskGeneratorError::TooFewPoses { count: 1 }
     );
-    let bad_rate = GeneratorConfig {
-        rate_hz: 0.0,
-        ..cfg
-    };
-    assert!(matches!(
-        CompliantTask::new(&path, &n, &bad_rate),
-        Err(TaskGeneratorError::InvalidRate { .. })
-    ));
-    let bad_eps = GeneratorConfig {
-        singular_value_threshold: 2.0,
-        ..cfg
-    };
-    assert!(matches!(
-        CompliantTask::new(&path, &n, &bad_eps),
-        Err(TaskGeneratorError::InvalidThreshold { .. })
-    ));
+    type Expect = fn(&TaskGeneratorError) -> bool;
+    let bad_configs: [(GeneratorConfig, Expect); 2] = [
+        (
+            GeneratorConfig {
+                rate_hz: 0.0,
+                ..cfg
+            },
+            |e| matches!(e, TaskGeneratorError::InvalidRate { .. }),
+        ),
+        (
+            GeneratorConfig {
+                singular_value_threshold: 2.0,
+                ..cfg
+            },
+            |e| matches!(e, TaskGeneratorError::InvalidThreshold { .. }),
+        ),
+    ];
+    for (bad, expected) in bad_configs {
+        let e = CompliantTask::new(&path, &n, &bad).unwrap_err();
+        assert!(expected(&e), "{bad:?}: {e:?}");
+    }
     let mut flipped = path.clone();
     flipped[1].pose =
         flipped[0].pose * UnitQuaternion::from_scaled_axis(Vector3::z() * std::f64::consts::PI);
