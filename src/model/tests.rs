@@ -697,34 +697,39 @@ fn error_limits() {
         ..Default::default()
     };
     let limits = ModelLimits::default();
-    let small = with(ModelLimits {
-        max_vertices: 7,
-        ..limits
-    });
-    assert_eq!(
-        Polyhedron::from_data(cube_data(), &small).unwrap_err(),
-        ModelError::TooManyVertices { count: 8, max: 7 }
-    );
-    let small = with(ModelLimits {
-        max_faces: 5,
-        ..limits
-    });
-    assert_eq!(
-        Polyhedron::from_data(cube_data(), &small).unwrap_err(),
-        ModelError::TooManyFaces { count: 6, max: 5 }
-    );
-    let small = with(ModelLimits {
-        max_face_vertices: 3,
-        ..limits
-    });
-    assert_eq!(
-        Polyhedron::from_data(cube_data(), &small).unwrap_err(),
-        ModelError::FaceTooLarge {
-            face: 0,
-            count: 4,
-            max: 3
-        }
-    );
+    let cases = [
+        (
+            ModelLimits {
+                max_vertices: 7,
+                ..limits
+            },
+            ModelError::TooManyVertices { count: 8, max: 7 },
+        ),
+        (
+            ModelLimits {
+                max_faces: 5,
+                ..limits
+            },
+            ModelError::TooManyFaces { count: 6, max: 5 },
+        ),
+        (
+            ModelLimits {
+                max_face_vertices: 3,
+                ..limits
+            },
+            ModelError::FaceTooLarge {
+                face: 0,
+                count: 4,
+                max: 3,
+            },
+        ),
+    ];
+    for (small, expected) in cases {
+        assert_eq!(
+            Polyhedron::from_data(cube_data(), &with(small)).unwrap_err(),
+            expected
+        );
+    }
     let small = with(ModelLimits {
         max_input_bytes: 10,
         ..limits

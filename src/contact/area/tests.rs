@@ -41,6 +41,13 @@ fn has_point(a: &ContactArea, x: f64, y: f64) -> bool {
         .any(|ec| (ec.point - Point3::new(x, y, 0.0)).norm() < 1e-9)
 }
 
+/// Asserts that every `(x, y)` of `points` (in z = 0) is one of the area's EC points.
+fn assert_has_points(a: &ContactArea, points: &[(f64, f64)]) {
+    for &(x, y) in points {
+        assert!(has_point(a, x, y), "no EC at ({x}, {y}): {:?}", a.ecs);
+    }
+}
+
 fn normals_are(a: &ContactArea, n: Vector3<f64>) -> bool {
     a.ecs
         .iter()
@@ -51,8 +58,7 @@ fn normals_are(a: &ContactArea, n: Vector3<f64>) -> bool {
 #[test]
 fn fig2_three_ecs_triangle_overlap() {
     let fixed = poly(&[(0.0, 0.0), (2.0, 0.0), (0.0, 2.0)]);
-    let moving = rect_down(0.0, 0.0, 3.0, 3.0);
-    let a = face_face_area(&moving, &fixed, &up(), TOL).unwrap();
+    let a = overlap(rect_down(0.0, 0.0, 3.0, 3.0), fixed);
     assert_eq!(a.ecs.len(), 3);
     assert!((a.area() - 2.0).abs() < 1e-12);
     assert!(normals_are(&a, Vector3::z()));
@@ -61,14 +67,10 @@ fn fig2_three_ecs_triangle_overlap() {
 /// Fig. 2: the square over a big square, offset: the overlap is a square → 4 ECs.
 #[test]
 fn fig2_four_ecs_square_offset_overlap() {
-    let fixed = rect(0.0, 0.0, 2.0, 2.0);
-    let moving = rect_down(1.0, 1.0, 3.0, 3.0);
-    let a = face_face_area(&moving, &fixed, &up(), TOL).unwrap();
+    let a = overlap(rect_down(1.0, 1.0, 3.0, 3.0), rect(0.0, 0.0, 2.0, 2.0));
     assert_eq!(a.ecs.len(), 4);
     assert!((a.area() - 1.0).abs() < 1e-12);
-    for (x, y) in [(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)] {
-        assert!(has_point(&a, x, y));
-    }
+    assert_has_points(&a, &[(1.0, 1.0), (2.0, 1.0), (2.0, 2.0), (1.0, 2.0)]);
 }
 
 /// Fig. 2: a square face standing on its corner (|x| + |y| <= 1) under a wide moving
@@ -78,16 +80,17 @@ fn fig2_six_ecs_hexagon_overlap() {
     let diamond = poly(&[(1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0)]);
     let a = face_face_area(&rect_down(-2.0, -0.5, 2.0, 0.5), &diamond, &up(), TOL).unwrap();
     assert_eq!(a.ecs.len(), 6, "{:?}", a.shape);
-    for (x, y) in [
-        (1.0, 0.0),
-        (0.5, 0.5),
-        (-0.5, 0.5),
-        (-1.0, 0.0),
-        (-0.5, -0.5),
-        (0.5, -0.5),
-    ] {
-        assert!(has_point(&a, x, y));
-    }
+    assert_has_points(
+        &a,
+        &[
+            (1.0, 0.0),
+            (0.5, 0.5),
+            (-0.5, 0.5),
+            (-1.0, 0.0),
+            (-0.5, -0.5),
+            (0.5, -0.5),
+        ],
+    );
     assert!((a.area() - 1.5).abs() < 1e-12);
     // Sanity check of the counting: a centred square [-0.75, 0.75]² gives an octagon.
     let a = face_face_area(&rect_down(-0.75, -0.75, 0.75, 0.75), &diamond, &up(), TOL).unwrap();
@@ -122,13 +125,9 @@ fn face_face_in_a_tilted_plane() {
 
 #[test]
 fn smaller_face_inside_bigger_face_gives_its_vertices() {
-    let fixed = rect(0.0, 0.0, 4.0, 4.0);
-    let moving = rect_down(1.0, 1.0, 2.0, 3.0);
-    let a = face_face_area(&moving, &fixed, &up(), TOL).unwrap();
+    let a = overlap(rect_down(1.0, 1.0, 2.0, 3.0), rect(0.0, 0.0, 4.0, 4.0));
     assert_eq!(a.ecs.len(), 4);
-    for (x, y) in [(1.0, 1.0), (2.0, 1.0), (2.0, 3.0), (1.0, 3.0)] {
-        assert!(has_point(&a, x, y));
-    }
+    assert_has_points(&a, &[(1.0, 1.0), (2.0, 1.0), (2.0, 3.0), (1.0, 3.0)]);
     // And the other way round: the fixed face is the small one.
     let a = overlap(rect_down(0.0, 0.0, 4.0, 4.0), rect(1.0, 1.0, 2.0, 3.0));
     assert_eq!(a.ecs.len(), 4);
@@ -148,16 +147,17 @@ fn identical_faces_share_all_vertices() {
 fn non_convex_l_face_with_square_over_the_notch() {
     let a = face_face_area(&rect_down(0.5, 0.5, 1.5, 1.5), &l_face(), &up(), TOL).unwrap();
     assert_eq!(a.ecs.len(), 6, "{:?}", a.shape);
-    for (x, y) in [
-        (0.5, 0.5),
-        (1.5, 0.5),
-        (1.5, 1.0),
-        (1.0, 1.0),
-        (1.0, 1.5),
-        (0.5, 1.5),
-    ] {
-        assert!(has_point(&a, x, y));
-    }
+    assert_has_points(
+        &a,
+        &[
+            (0.5, 0.5),
+            (1.5, 0.5),
+            (1.5, 1.0),
+            (1.0, 1.0),
+            (1.0, 1.5),
+            (0.5, 1.5),
+        ],
+    );
     assert!((a.area() - 0.75).abs() < 1e-12);
     // A wide moving face spanning both arms of the L across the notch: [0.5, 2]×[0.5, 2]
     // overlaps in (0.5..2)×(0.5..1) ∪ (0.5..1)×(0.5..2): again one L hexagon.
@@ -247,9 +247,7 @@ fn edge_across_the_l_notch_gives_two_segments() {
     };
     assert_eq!(segs.len(), 2);
     assert_eq!(a.ecs.len(), 4);
-    for (x, y) in [(0.5, 2.0), (1.0, 1.5), (1.5, 1.0), (2.0, 0.5)] {
-        assert!(has_point(&a, x, y), "missing ({x}, {y})");
-    }
+    assert_has_points(&a, &[(0.5, 2.0), (1.0, 1.5), (1.5, 1.0), (2.0, 0.5)]);
 }
 
 #[test]
