@@ -3,12 +3,35 @@
 //! reduced to a reference point. Only the change of reference point differs between them (and
 //! stays written out in each type's own file).
 
-/// Implements, for a screw-vector type with fields `$first`, `$second`, `frame` and
-/// `ref_point`, the operations that treat both parts alike: `new`, `zero`, `from_vector`,
-/// `to_vector`, `expressed_in`, `scaled`, `try_add` and `is_finite`. The type must itself define
+/// Declares a screw-vector type: the struct with its two 3-vector parts `$first` and `$second`
+/// (in that order in the coordinates `$coords`), its `frame` and its `ref_point`, and the
+/// operations that treat both parts alike: `new`, `zero`, `from_vector`, `to_vector`,
+/// `expressed_in`, `scaled`, `try_add` and `is_finite`. The type must itself define
 /// `reduced_to(&self, Point3<f64>) -> Self`.
-macro_rules! screw_vector_ops {
-    ($ty:ident, $first:ident, $second:ident, $coords:literal) => {
+macro_rules! screw_vector {
+    (
+        $(#[$meta:meta])*
+        pub struct $ty:ident {
+            $(#[$first_doc:meta])*
+            $first:ident,
+            $(#[$second_doc:meta])*
+            $second:ident,
+        }
+        coordinates = $coords:literal;
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+        pub struct $ty {
+            $(#[$first_doc])*
+            pub $first: nalgebra::Vector3<f64>,
+            $(#[$second_doc])*
+            pub $second: nalgebra::Vector3<f64>,
+            /// The frame both vectors and `ref_point` are expressed in.
+            pub frame: $crate::se3::Frame,
+            /// The reference point (m), in `frame` coordinates.
+            pub ref_point: nalgebra::Point3<f64>,
+        }
+
         impl $ty {
             /// A value from its parts.
             pub fn new(
@@ -107,4 +130,4 @@ macro_rules! screw_vector_ops {
     };
 }
 
-pub(super) use screw_vector_ops;
+pub(super) use screw_vector;

@@ -1,30 +1,24 @@
 //! [`Twist`]: a velocity screw `[v; ω]` with its frame and reference point.
 
-use nalgebra::{Point3, Vector3};
-use serde::{Deserialize, Serialize};
+use nalgebra::Point3;
 
-use super::Frame;
-use super::screw::screw_vector_ops;
+use super::screw::screw_vector;
 
-/// The velocity of a rigid body, `t = [v; ω]` (paper eq 3).
-///
-/// `angular` is the body's angular velocity ω; `linear` is the velocity `v` of the body's material
-/// point that coincides with `ref_point` at this instant. Both vectors are expressed in `frame`,
-/// and `ref_point` is given in `frame`'s coordinates. Moving the reference point changes `v`
-/// (`v_p = v_r + ω × (p − r)`); the physical motion stays the same.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Twist {
-    /// `v` (m/s): velocity of the body point at `ref_point`.
-    pub linear: Vector3<f64>,
-    /// `ω` (rad/s).
-    pub angular: Vector3<f64>,
-    /// The frame both vectors and `ref_point` are expressed in.
-    pub frame: Frame,
-    /// The reference point (m), in `frame` coordinates.
-    pub ref_point: Point3<f64>,
+screw_vector! {
+    /// The velocity of a rigid body, `t = [v; ω]` (paper eq 3).
+    ///
+    /// `angular` is the body's angular velocity ω; `linear` is the velocity `v` of the body's material
+    /// point that coincides with `ref_point` at this instant. Both vectors are expressed in `frame`,
+    /// and `ref_point` is given in `frame`'s coordinates. Moving the reference point changes `v`
+    /// (`v_p = v_r + ω × (p − r)`); the physical motion stays the same.
+    pub struct Twist {
+        /// `v` (m/s): velocity of the body point at `ref_point`.
+        linear,
+        /// `ω` (rad/s).
+        angular,
+    }
+    coordinates = "[v; ω]";
 }
-
-screw_vector_ops!(Twist, linear, angular, "[v; ω]");
 
 impl Twist {
     /// The same motion with `v` taken at the point `p` (coordinates in `frame`).
@@ -41,7 +35,8 @@ impl Twist {
 mod tests {
     use super::*;
     use crate::se3::exp_log::tests::pose;
-    use crate::se3::{FrameChange, FrameError, Wrench, adjoint};
+    use crate::se3::{Frame, FrameChange, FrameError, Wrench, adjoint};
+    use nalgebra::Vector3;
     use proptest::prelude::*;
 
     fn vec3() -> impl Strategy<Value = Vector3<f64>> {

@@ -1,32 +1,27 @@
 //! [`Wrench`]: a force screw `[f; τ]` with its frame and reference point.
 
 use nalgebra::{Point3, Vector3};
-use serde::{Deserialize, Serialize};
 
 use super::frame::same_frame;
-use super::screw::screw_vector_ops;
+use super::screw::screw_vector;
 use super::{Frame, FrameError, Twist};
 
-/// A force and a moment acting on a body, `w = [f; τ]` (paper eq 2).
-///
-/// `torque` is the moment about `ref_point`; both vectors are expressed in `frame` and
-/// `ref_point` is given in `frame`'s coordinates. Moving the reference point changes `τ`
-/// (`τ_p = τ_r + (r − p) × f`). Which body exerts it on which is a convention of the user of the
-/// type; cfplan's contact wrenches are *exerted by the environment on the manipulated object*
-/// (paper eq 19: the unit force points from the environment towards the object).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Wrench {
-    /// `f` (N).
-    pub force: Vector3<f64>,
-    /// `τ` (N·m), the moment about `ref_point`.
-    pub torque: Vector3<f64>,
-    /// The frame both vectors and `ref_point` are expressed in.
-    pub frame: Frame,
-    /// The reference point (m), in `frame` coordinates.
-    pub ref_point: Point3<f64>,
+screw_vector! {
+    /// A force and a moment acting on a body, `w = [f; τ]` (paper eq 2).
+    ///
+    /// `torque` is the moment about `ref_point`; both vectors are expressed in `frame` and
+    /// `ref_point` is given in `frame`'s coordinates. Moving the reference point changes `τ`
+    /// (`τ_p = τ_r + (r − p) × f`). Which body exerts it on which is a convention of the user of the
+    /// type; cfplan's contact wrenches are *exerted by the environment on the manipulated object*
+    /// (paper eq 19: the unit force points from the environment towards the object).
+    pub struct Wrench {
+        /// `f` (N).
+        force,
+        /// `τ` (N·m), the moment about `ref_point`.
+        torque,
+    }
+    coordinates = "[f; τ]";
 }
-
-screw_vector_ops!(Wrench, force, torque, "[f; τ]");
 
 impl Wrench {
     /// The wrench of a pure force `f` whose line of action passes through `point`, reduced to
