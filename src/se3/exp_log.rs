@@ -55,13 +55,7 @@ pub fn vee(m: &Matrix4<f64>) -> Vector6 {
 /// frame A, then `Ad_X ξ` is the same twist expressed in A and reduced to A's origin. It also
 /// satisfies `X exp(ξ) X⁻¹ = exp(Ad_X ξ)`.
 pub fn adjoint(x: &Pose) -> Matrix6 {
-    let r = x.rotation.to_rotation_matrix().into_inner();
-    let px = so3::hat(&x.translation.vector);
-    let mut ad = Matrix6::zeros();
-    ad.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    ad.fixed_view_mut::<3, 3>(0, 3).copy_from(&(px * r));
-    ad.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
-    ad
+    block_triangular(x, (0, 3))
 }
 
 /// The co-adjoint `Ad_X⁻ᵀ = [[R, 0], [[p×]R, R]]` acting on wrench coordinates `[f; τ]`.
@@ -70,11 +64,17 @@ pub fn adjoint(x: &Pose) -> Matrix6 {
 /// in A, then `coadjoint(X) · w` is the same wrench expressed in A and reduced to A's origin.
 /// With [`adjoint`] it keeps the pairing: `(Ad⁻ᵀ w)·(Ad ξ) = w·ξ`.
 pub fn coadjoint(x: &Pose) -> Matrix6 {
+    block_triangular(x, (3, 0))
+}
+
+/// `[[R, ·], [·, R]]` with `[p×]R` in the off-diagonal 3×3 block starting at `(row, col)`
+/// (`(0, 3)`: the adjoint; `(3, 0)`: the co-adjoint) and zeros in the other one.
+fn block_triangular(x: &Pose, (row, col): (usize, usize)) -> Matrix6 {
     let r = x.rotation.to_rotation_matrix().into_inner();
     let px = so3::hat(&x.translation.vector);
     let mut ad = Matrix6::zeros();
     ad.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    ad.fixed_view_mut::<3, 3>(3, 0).copy_from(&(px * r));
+    ad.fixed_view_mut::<3, 3>(row, col).copy_from(&(px * r));
     ad.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
     ad
 }
@@ -85,23 +85,30 @@ pub(crate) mod tests {
     use nalgebra::UnitQuaternion;
     use proptest::prelude::*;
 
+    /// A random rotation vector: a direction drawn in the cube `[-1, 1]³` (`fallback` when it
+    /// is nearly zero) times an angle in `[0, max_angle)`.
+    pub(crate) fn rotation_vector(
+        max_angle: f64,
+        fallback: Vector3<f64>,
+    ) -> impl Strategy<Value = Vector3<f64>> {
+        (proptest::array::uniform3(-1.0f64..1.0), 0.0..max_angle).prop_map(move |(axis, angle)| {
+            let a = Vector3::from(axis);
+            let a = if a.norm() < 1e-3 {
+                fallback
+            } else {
+                a.normalize()
+            };
+            a * angle
+        })
+    }
+
     /// A random twist with `|ω| < max_w` and `|v|` up to `max_v` per axis.
     pub(crate) fn twist_coords(max_v: f64, max_w: f64) -> impl Strategy<Value = Vector6> {
         (
             proptest::array::uniform3(-max_v..max_v),
-            proptest::array::uniform3(-1.0f64..1.0),
-            0.0..max_w,
+            rotation_vector(max_w, Vector3::x()),
         )
-            .prop_map(|(v, axis, angle)| {
-                let a = Vector3::from(axis);
-                let a = if a.norm() < 1e-3 {
-                    Vector3::x()
-                } else {
-                    a.normalize()
-                };
-                let w = a * angle;
-                Vector6::new(v[0], v[1], v[2], w.x, w.y, w.z)
-            })
+            .prop_map(|(v, w)| Vector6::new(v[0], v[1], v[2], w.x, w.y, w.z))
     }
 
     /// A random pose with rotation angle up to π and translation up to `max_p` per axis.
