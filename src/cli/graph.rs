@@ -30,7 +30,7 @@ pub fn run(
     let scene = ContactScene::new(moving, fixed)?;
     let (start, vias, goal) = task.resolve_formations(scene.moving(), scene.fixed())?;
     let seeds = graph_seeds(&start, &vias, &goal, None, None);
-    let options = task.graph.options()?;
+    let options = task.graph_options()?;
     let mut last = 0;
     let g = generate(&scene, &seeds, &options, &mut |p| {
         if p.nodes >= last + 25 {

@@ -24,25 +24,39 @@ pub enum Seed {
     Formation(ContactFormation, Option<Pose>),
 }
 
-/// Limits and tuning of [`generate`].
-#[derive(Debug, Clone, PartialEq)]
+/// Limits and tuning of [`generate`], and a planning task's `graph` settings: one type, its
+/// defaults written once ([`GraphOptions::default`]). The JSON form carries `seed`,
+/// `max_nodes`, `max_duration_s` and `max_simultaneous_relaxations` (each may be left out;
+/// unknown fields are refused); the other fields keep their defaults there.
+///
+/// The time limit stays the number of seconds the task gave ([`max_duration_s`]
+/// (Self::max_duration_s)), so that a value no [`Duration`] holds is still read and then
+/// refused where the task is checked, naming its setting.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct GraphOptions {
     /// Seed of every random choice (same seed, same graph).
     pub seed: u64,
     /// Stop (and mark the graph partial) at this many nodes.
     pub max_nodes: usize,
-    /// Stop (and mark the graph partial) after this long.
-    pub max_duration: Duration,
+    /// Stop (and mark the graph partial) after this long (s); see
+    /// [`max_duration`](Self::max_duration).
+    pub max_duration_s: f64,
     /// The largest number of PCs relaxed by one motion.
     pub max_simultaneous_relaxations: usize,
-    /// Keep the free-space CF (no contact) as a node.
+    /// Keep the free-space CF (no contact) as a node. Not part of the JSON form.
+    #[serde(skip)]
     pub include_free_space: bool,
-    /// Witness search tuning.
+    /// Witness search tuning. Not part of the JSON form.
+    #[serde(skip)]
     pub search: SearchOptions,
-    /// Starting poses tried for a seed CF given without a usable pose.
+    /// Starting poses tried for a seed CF given without a usable pose. Not part of the JSON
+    /// form.
+    #[serde(skip)]
     pub seed_tries: usize,
     /// Checked before every seed and every relaxation candidate: once cancelled, generation
-    /// stops with [`GraphError::Cancelled`].
+    /// stops with [`GraphError::Cancelled`]. Not part of the JSON form.
+    #[serde(skip)]
     pub cancel: CancelToken,
 }
 
@@ -51,13 +65,22 @@ impl Default for GraphOptions {
         Self {
             seed: 0,
             max_nodes: 5000,
-            max_duration: Duration::from_secs(60),
+            max_duration_s: 60.0,
             max_simultaneous_relaxations: 3,
             include_free_space: true,
             search: SearchOptions::default(),
             seed_tries: 64,
             cancel: CancelToken::default(),
         }
+    }
+}
+
+impl GraphOptions {
+    /// The time limit as a [`Duration`], saturating: negative or NaN is no time at all,
+    /// beyond what a [`Duration`] holds is [`Duration::MAX`] (no limit). A task refuses the
+    /// latter before generation ([`Duration::try_from_secs_f64`]).
+    pub fn max_duration(&self) -> Duration {
+        Duration::try_from_secs_f64(self.max_duration_s.max(0.0)).unwrap_or(Duration::MAX)
     }
 }
 
@@ -198,6 +221,7 @@ pub fn generate(
     options: &GraphOptions,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<ContactStateGraph, GraphError> {
+    let max_duration = options.max_duration();
     let started = Instant::now();
     if seeds.is_empty() {
         return Err(GraphError::NoSeeds);
@@ -275,9 +299,7 @@ pub fn generate(
             if options.cancel.is_cancelled() {
                 return Err(GraphError::Cancelled);
             }
-            if g.graph.node_count() >= options.max_nodes
-                || started.elapsed() >= options.max_duration
-            {
+            if g.graph.node_count() >= options.max_nodes || started.elapsed() >= max_duration {
                 g.partial = true;
                 break 'explore;
             }
@@ -370,4 +392,44 @@ fn mix(seed: u64, a: u64, b: u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+#[cfg(test)]
+mod options_tests {
+    use super::GraphOptions;
+
+    /// The JSON form: the four settings, unknown (and non-JSON) fields refused.
+    #[test]
+    fn the_json_form_is_the_four_settings() {
+        let v = serde_json::to_value(GraphOptions::default()).unwrap();
+        let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+        keys.sort_unstable();
+        assert_eq!(
+            keys,
+            [
+                "max_duration_s",
+                "max_nodes",
+                "max_simultaneous_relaxations",
+                "seed"
+            ]
+        );
+        assert_eq!(v["max_duration_s"], 60.0);
+        let parsed: GraphOptions = serde_json::from_str(r#"{"max_nodes": 9}"#).unwrap();
+        assert_eq!(
+            parsed,
+            GraphOptions {
+                max_nodes: 9,
+                ..GraphOptions::default()
+            }
+        );
+        assert!(serde_json::from_str::<GraphOptions>(r#"{"seed_tries": 1}"#).is_err());
+        assert_eq!(
+            GraphOptions {
+                max_duration_s: 1e300,
+                ..GraphOptions::default()
+            }
+            .max_duration(),
+            std::time::Duration::MAX
+        );
+    }
 }

@@ -7,56 +7,12 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::manifold::{EndDirections, InCfFailure, StepLimits, Stop, plan_in_cf, shortcut};
+use super::manifold::{EndDirections, InCfFailure, Stop, plan_in_cf, shortcut};
+use super::options::PlannerOptions;
 use super::sequence::cf_sequence;
-use crate::cancel::CancelToken;
 use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
 use crate::se3::{Pose, PoseJson, pose_distance};
-
-/// Tuning of [`plan`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlannerOptions {
-    /// Δtrans and Δrot.
-    pub steps: StepLimits,
-    /// Seed of every random choice.
-    pub seed: u64,
-    /// Time budget for the whole plan.
-    pub time_budget: Duration,
-    /// Samples of the PRM within one CF when the straight connection fails.
-    pub prm_samples: usize,
-    /// Shortcut attempts per motion within a CF ([`shortcut`]); 0 turns shortcutting off.
-    pub shortcut_iterations: usize,
-    /// Distance (m; translation + object size · rotation) between the last pose before a
-    /// new contact and the first pose with it: the §6.2 robustness bound of the transition,
-    /// and the gap the executor closes under force control (DESIGN §12). Shorter where the
-    /// geometry does not leave that much room in the less constrained CF, and capped by
-    /// the step limits.
-    pub approach_gap: f64,
-    /// Length (m; translation + object size · rotation) of the step that releases contacts
-    /// at a transition into a less constrained CF: long enough for the motion to carry the
-    /// object away from the released contact although the mount stays compressed towards it
-    /// (paper §7.3, DESIGN §12). Capped by the step limits.
-    pub release_step: f64,
-    /// Checked once per projected pose: once cancelled, [`plan`] stops with
-    /// [`PlanError::Cancelled`].
-    pub cancel: CancelToken,
-}
-
-impl Default for PlannerOptions {
-    fn default() -> Self {
-        Self {
-            steps: StepLimits::default(),
-            seed: 0,
-            time_budget: Duration::from_secs(30),
-            prm_samples: 200,
-            shortcut_iterations: 100,
-            approach_gap: 0.003,
-            release_step: 0.01,
-            cancel: CancelToken::default(),
-        }
-    }
-}
 
 /// Why no path was planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -208,7 +164,7 @@ impl CompliantPath {
 /// is approached under force control, so the gap should be a few millimetres).
 ///
 /// `progress` hears a [`PlanProgress`] once the sequence is known and after each CF's motion.
-/// The whole call keeps to `options.time_budget` ([`PlanError::OutOfTime`]).
+/// The whole call keeps to `options.time_budget_s` ([`PlanError::OutOfTime`]).
 #[allow(clippy::too_many_arguments)]
 pub fn plan(
     oracle: &dyn ContactOracle,
@@ -231,7 +187,7 @@ pub fn plan(
     let now = Instant::now();
     let stop = Stop {
         deadline: now
-            .checked_add(options.time_budget)
+            .checked_add(options.time_budget())
             .unwrap_or_else(|| now + Duration::from_secs(1 << 32)),
         cancel: options.cancel.clone(),
     };
@@ -300,7 +256,7 @@ pub fn plan(
     let mut shortcut_rng = ChaCha8Rng::seed_from_u64(options.seed);
     shortcut_rng.set_stream(1);
     let out_of_time = |j: usize| PlanError::OutOfTime {
-        budget_s: options.time_budget.as_secs_f64(),
+        budget_s: options.time_budget().as_secs_f64(),
         cf: label(&sequence[j]),
         done: j,
         total,

@@ -14,9 +14,9 @@
 
 pub mod compliant_path;
 pub mod manifold;
+mod options;
 pub mod sequence;
 
-pub use compliant_path::{
-    CompliantPath, PlanError, PlanProgress, PlannerOptions, TransitionBound, plan,
-};
+pub use compliant_path::{CompliantPath, PlanError, PlanProgress, TransitionBound, plan};
 pub use manifold::{EndDirections, InCfFailure, StepLimits, Stop, path_length, shortcut};
+pub use options::PlannerOptions;

@@ -78,7 +78,7 @@ pub fn plan_path(
     let seeds = graph_seeds(&start, &vias, &goal, start_pose, goal_pose);
     let options = GraphOptions {
         cancel: cancel.clone(),
-        ..task.graph.options()?
+        ..task.graph_options()?
     };
     progress("graph", 0.05);
     let graph = generate(&scene, &seeds, &options, &mut |p| {
@@ -91,7 +91,7 @@ pub fn plan_path(
     progress("plan", 0.7);
     let planner = PlannerOptions {
         cancel: cancel.clone(),
-        ..task.planner.options()?
+        ..task.planner_options()?
     };
     let path = plan(
         &scene,

@@ -9,7 +9,7 @@ use super::TaskError;
 use crate::contact::{ContactError, ContactFormation, PrincipalContactSpec};
 use crate::graph::GraphOptions;
 use crate::model::{ModelError, Polyhedron, PolyhedronData};
-use crate::planner::{PlannerOptions, StepLimits};
+use crate::planner::PlannerOptions;
 use crate::se3::PoseJson;
 use crate::task_generator::{GeneratorConfig, MagnitudeSpec};
 
@@ -50,12 +50,12 @@ pub struct PlanningTask {
     /// Rate and SVD threshold.
     #[serde(default)]
     pub generator: GeneratorConfig,
-    /// Planner settings.
+    /// Planner settings (its own defaults for those left out).
     #[serde(default)]
-    pub planner: PlannerSpec,
-    /// Graph generation settings.
+    pub planner: PlannerOptions,
+    /// Graph generation settings (its own defaults for those left out).
     #[serde(default)]
-    pub graph: GraphSpec,
+    pub graph: GraphOptions,
 }
 
 /// The two models: each a model id (a built-in fixture name such as `"cube_0.25"`, or a model
@@ -79,114 +79,14 @@ pub enum ModelRef {
     Inline(PolyhedronData),
 }
 
-/// Planner settings of a task.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PlannerSpec {
-    /// Δtrans and Δrot (eqs 43–44).
-    pub steps: StepLimits,
-    /// Seed of the planner's random choices.
-    pub seed: u64,
-    /// Time budget of the planner (s).
-    pub time_budget_s: f64,
-    /// PRM samples within one CF.
-    pub prm_samples: usize,
-    /// Shortcut attempts per motion within a CF (0: no shortcutting).
-    pub shortcut_iterations: usize,
-    /// Gap (m) between the last pose before a new contact and the first with it (§6.2).
-    pub approach_gap: f64,
-    /// Length (m) of the step that releases contacts (transition to a less constrained CF).
-    pub release_step: f64,
-}
-
-impl Default for PlannerSpec {
-    /// The planner's own defaults ([`PlannerOptions::default`], written once there).
-    fn default() -> Self {
-        let o = PlannerOptions::default();
-        Self {
-            steps: o.steps,
-            seed: o.seed,
-            time_budget_s: o.time_budget.as_secs_f64(),
-            prm_samples: o.prm_samples,
-            shortcut_iterations: o.shortcut_iterations,
-            approach_gap: o.approach_gap,
-            release_step: o.release_step,
-        }
-    }
-}
-
-impl PlannerSpec {
-    /// The planner options these settings stand for (a negative budget is no time at all; a
-    /// budget no [`Duration`] holds is a [`TaskError::Setting`]).
-    pub fn options(&self) -> Result<PlannerOptions, TaskError> {
-        Ok(PlannerOptions {
-            steps: self.steps,
-            seed: self.seed,
-            time_budget: seconds("/planner/time_budget_s", self.time_budget_s)?,
-            prm_samples: self.prm_samples,
-            shortcut_iterations: self.shortcut_iterations,
-            approach_gap: self.approach_gap,
-            release_step: self.release_step,
-            cancel: Default::default(),
-        })
-    }
-}
-
-/// `s` seconds as a [`Duration`] (negative: zero); a [`TaskError::Setting`] naming `field`
-/// (a JSON pointer) when no duration holds it.
+/// `s` seconds, the time setting at `field` (a JSON pointer), as a [`Duration`] (negative:
+/// zero); a [`TaskError::Setting`] naming `field` when no duration holds it.
 fn seconds(field: &'static str, s: f64) -> Result<Duration, TaskError> {
     Duration::try_from_secs_f64(s.max(0.0)).map_err(|_| TaskError::Setting {
         field,
         value: s,
         reason: "is not a duration the server can represent",
     })
-}
-
-/// Graph generation settings of a task.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct GraphSpec {
-    /// Seed of the generation's random choices.
-    pub seed: u64,
-    /// Node limit.
-    pub max_nodes: usize,
-    /// Time limit (s).
-    pub max_duration_s: f64,
-    /// The most PCs one relaxing motion may relax.
-    pub max_simultaneous_relaxations: usize,
-}
-
-impl GraphSpec {
-    /// The generation options these settings stand for (the rest at their defaults); a
-    /// duration no [`Duration`] holds is a [`TaskError::Setting`].
-    pub fn options(&self) -> Result<GraphOptions, TaskError> {
-        Ok(GraphOptions {
-            seed: self.seed,
-            max_nodes: self.max_nodes,
-            max_duration: seconds("/graph/max_duration_s", self.max_duration_s)?,
-            max_simultaneous_relaxations: self.max_simultaneous_relaxations,
-            ..GraphOptions::default()
-        })
-    }
-}
-
-impl Default for GraphSpec {
-    /// The generator's own defaults ([`GraphOptions::default`], written once there).
-    fn default() -> Self {
-        let GraphOptions {
-            seed,
-            max_nodes,
-            max_duration,
-            max_simultaneous_relaxations,
-            ..
-        } = GraphOptions::default();
-        Self {
-            seed,
-            max_nodes,
-            max_duration_s: max_duration.as_secs_f64(),
-            max_simultaneous_relaxations,
-        }
-    }
 }
 
 /// Built-in models: the fixtures in `fixtures/models/`, by file stem.
@@ -247,6 +147,20 @@ pub enum ResolveError {
 }
 
 impl PlanningTask {
+    /// The planner settings, once their time budget is one a [`Duration`] holds (else a
+    /// [`TaskError::Setting`] at `/planner/time_budget_s`).
+    pub fn planner_options(&self) -> Result<PlannerOptions, TaskError> {
+        seconds("/planner/time_budget_s", self.planner.time_budget_s)?;
+        Ok(self.planner.clone())
+    }
+
+    /// The graph generation settings, once their time limit is one a [`Duration`] holds (else
+    /// a [`TaskError::Setting`] at `/graph/max_duration_s`).
+    pub fn graph_options(&self) -> Result<GraphOptions, TaskError> {
+        seconds("/graph/max_duration_s", self.graph.max_duration_s)?;
+        Ok(self.graph.clone())
+    }
+
     /// Builds the two models, looking ids up first in `lookup` (e.g. the server's store), then
     /// among the built-in models.
     pub fn resolve_models(

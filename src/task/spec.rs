@@ -94,8 +94,8 @@ impl TaskSpec {
             Self::ExplicitPath(t) => t.check(),
             Self::Planning(t) => {
                 t.magnitudes.resolve()?;
-                t.graph.options()?;
-                t.planner.options()?;
+                t.graph_options()?;
+                t.planner_options()?;
                 let (moving, fixed) = t.resolve_models(lookup)?;
                 t.resolve_formations(&moving, &fixed)?;
                 for pose in [&t.start_pose, &t.goal_pose].into_iter().flatten() {
