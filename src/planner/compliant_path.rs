@@ -7,7 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
-use super::manifold::{EndDirections, InCfFailure, Stop, plan_in_cf, shortcut};
+use super::manifold::{EndDirections, InCfFailure, Stop, WithinCf, plan_in_cf, shortcut};
 use super::options::PlannerOptions;
 use super::sequence::cf_sequence;
 use crate::contact::ContactFormation;
@@ -149,7 +149,24 @@ impl CompliantPath {
     }
 }
 
-/// Plans a compliant path from `start` through `vias` (in order) to `goal` over `graph`.
+/// What [`plan`] is asked for: the CFs to pass through and, optionally, the poses to start
+/// and end at (all in the task frame, the fixed model's frame).
+#[derive(Debug, Clone, Copy)]
+pub struct PlanRequest<'a> {
+    /// The CF the path starts in.
+    pub start: &'a ContactFormation,
+    /// CFs to pass through, in order.
+    pub vias: &'a [ContactFormation],
+    /// The CF the path ends in.
+    pub goal: &'a ContactFormation,
+    /// The first pose (checked to be in `start`); else the start CF's witness.
+    pub start_pose: Option<&'a Pose>,
+    /// The last pose (checked to be in `goal`); else the first pose reached in the goal CF.
+    pub goal_pose: Option<&'a Pose>,
+}
+
+/// Plans a compliant path from `request.start` through `request.vias` (in order) to
+/// `request.goal` over `graph`.
 ///
 /// The CF sequence comes from [`cf_sequence`] (cheapest under the one-new-contact-at-a-time
 /// transition cost). The path starts at `start_pose` (checked to be in `start`) or the start
@@ -165,18 +182,20 @@ impl CompliantPath {
 ///
 /// `progress` hears a [`PlanProgress`] once the sequence is known and after each CF's motion.
 /// The whole call keeps to `options.time_budget_s` ([`PlanError::OutOfTime`]).
-#[allow(clippy::too_many_arguments)]
 pub fn plan(
     oracle: &dyn ContactOracle,
     graph: &ContactStateGraph,
-    start: &ContactFormation,
-    vias: &[ContactFormation],
-    goal: &ContactFormation,
-    start_pose: Option<&Pose>,
-    goal_pose: Option<&Pose>,
+    request: &PlanRequest<'_>,
     options: &PlannerOptions,
     progress: &mut dyn FnMut(PlanProgress),
 ) -> Result<CompliantPath, PlanError> {
+    let PlanRequest {
+        start,
+        vias,
+        goal,
+        start_pose,
+        goal_pose,
+    } = *request;
     if !options.steps.is_valid() {
         return Err(PlanError::InvalidSteps {
             translation: options.steps.translation,
@@ -286,28 +305,21 @@ pub fn plan(
         if let Some(why) = stop.reached() {
             return Err(in_cf(j, why));
         }
-        let within = plan_in_cf(
+        let within_cf = WithinCf {
             oracle,
-            &sequence[j],
-            from,
-            to,
-            ends,
-            &options.steps,
-            options.prm_samples,
-            rng,
-            &stop,
-        )
-        .map_err(|e| in_cf(j, e))?;
+            cf: &sequence[j],
+            limits: &options.steps,
+            stop: &stop,
+        };
+        let within = plan_in_cf(&within_cf, from, to, ends, options.prm_samples, rng)
+            .map_err(|e| in_cf(j, e))?;
         let mut with_start = vec![*from];
         with_start.extend(within);
         let short = shortcut(
-            oracle,
-            &sequence[j],
+            &within_cf,
             with_start,
-            &options.steps,
             options.shortcut_iterations,
             shortcut_rng,
-            &stop,
         );
         progress(PlanProgress { done: j + 1, total });
         Ok(short[1..].to_vec())
@@ -341,16 +353,13 @@ pub fn plan(
             .max(1);
         let more_constrained = g[b].dim_twist < g[a].dim_twist;
         let mut transition: Vec<Pose> = evidence.clone();
-        if let Some(local) = local_transition(
+        let leg = Leg {
             oracle,
-            (&sequence[j], &sequence[j + 1]),
-            &current,
-            &evidence,
-            k,
-            more_constrained,
+            cfs: (&sequence[j], &sequence[j + 1]),
             options,
-            &stop,
-        ) {
+            stop: &stop,
+        };
+        if let Some(local) = local_transition(&leg, &current, &evidence, k, more_constrained) {
             transition = local;
         } else if more_constrained
             && k < evidence.len()
@@ -423,7 +432,16 @@ pub fn plan(
     })
 }
 
-/// A transition from CF_j (`cfs.0`) to CF_{j+1} (`cfs.1`) made near `current` instead of at
+/// One transition of [`plan`]'s CF sequence: from CF_j (`cfs.0`) to CF_{j+1} (`cfs.1`), with
+/// the geometry, the settings and when to stop. The parameter object of [`local_transition`].
+struct Leg<'a> {
+    oracle: &'a dyn ContactOracle,
+    cfs: (&'a ContactFormation, &'a ContactFormation),
+    options: &'a PlannerOptions,
+    stop: &'a Stop,
+}
+
+/// A transition from CF_j (`leg.cfs.0`) to CF_{j+1} (`leg.cfs.1`) made near `current` instead of at
 /// the graph's evidence (which sits wherever graph generation found the arc, often far from
 /// where the path is, so the motion within CF_j would cross it witness to witness):
 ///
@@ -437,19 +455,20 @@ pub fn plan(
 ///
 /// Each pose is checked to classify as its CF and the steps to keep to the limits; `None`
 /// when no candidate passes (the caller then uses the evidence).
-#[allow(clippy::too_many_arguments)]
 fn local_transition(
-    oracle: &dyn ContactOracle,
-    cfs: (&ContactFormation, &ContactFormation),
+    leg: &Leg<'_>,
     current: &Pose,
     evidence: &[Pose],
     k: usize,
     more_constrained: bool,
-    options: &PlannerOptions,
-    stop: &Stop,
 ) -> Option<Vec<Pose>> {
     use crate::contact::{Constraints, ProjectionOptions, project};
-    let (here, next) = cfs;
+    let Leg {
+        oracle,
+        cfs: (here, next),
+        options,
+        stop,
+    } = *leg;
     let (moving, fixed) = (oracle.moving(), oracle.fixed());
     let next_c = Constraints::new(next, moving, fixed).ok()?;
     let proj = ProjectionOptions::default();
@@ -493,13 +512,15 @@ fn local_transition(
             (in_cf(&x, here)
                 && options.steps.admits(&x, &y)
                 && super::manifold::connect(
-                    oracle,
+                    &WithinCf {
+                        oracle,
+                        cf: here,
+                        limits: &options.steps,
+                        stop,
+                    },
                     &here_c,
-                    here,
                     current,
                     &x,
-                    &options.steps,
-                    stop,
                 )
                 .is_some())
             .then(|| vec![x, y])

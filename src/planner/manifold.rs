@@ -83,18 +83,35 @@ impl Stop {
     }
 }
 
-/// The poses after `a` up to and including `b` of a CF-compliant motion from `a` to `b`, or
-/// `None` when the projected geodesic leaves the CF or cannot keep to the step limits, or
-/// `stop` is reached on the way.
+/// What every motion within one CF is planned against: the geometry, the CF, the step limits
+/// and when to stop. The parameter object of [`connect`], [`plan_in_cf`] and [`shortcut`].
+#[derive(Clone, Copy)]
+pub struct WithinCf<'a> {
+    /// The contact model (classification, models, object size).
+    pub oracle: &'a dyn ContactOracle,
+    /// The CF every pose of the motion must classify as.
+    pub cf: &'a ContactFormation,
+    /// Δtrans and Δrot between consecutive poses.
+    pub limits: &'a StepLimits,
+    /// When to give up early.
+    pub stop: &'a Stop,
+}
+
+/// The poses after `a` up to and including `b` of a CF-compliant motion from `a` to `b` in
+/// `within.cf` (whose equations are `constraints`), or `None` when the projected geodesic
+/// leaves the CF or cannot keep to the step limits, or `within.stop` is reached on the way.
 pub fn connect(
-    oracle: &dyn ContactOracle,
+    within: &WithinCf<'_>,
     constraints: &Constraints,
-    cf: &ContactFormation,
     a: &Pose,
     b: &Pose,
-    limits: &StepLimits,
-    stop: &Stop,
 ) -> Option<Vec<Pose>> {
+    let WithinCf {
+        oracle,
+        cf,
+        limits,
+        stop,
+    } = *within;
     let (dp, dr) = pose_distance(a, b);
     let xi = se3::log(&(a.inverse() * b));
     let base = (dp / limits.translation)
@@ -183,18 +200,20 @@ impl EndDirections {
 /// The poses reached from `from` by repeating the body twist `dir` (scaled to a step within
 /// the limits), each projected onto the CF and classified as it, until one is not or the
 /// travelled distance (translation + `length` · rotation) reaches `max_travel`.
-#[allow(clippy::too_many_arguments)]
 fn extend(
-    oracle: &dyn ContactOracle,
+    within: &WithinCf<'_>,
     constraints: &Constraints,
-    cf: &ContactFormation,
     from: &Pose,
     dir: &Vector6,
-    limits: &StepLimits,
     length: f64,
     max_travel: f64,
-    stop: &Stop,
 ) -> Vec<Pose> {
+    let WithinCf {
+        oracle,
+        cf,
+        limits,
+        stop,
+    } = *within;
     let (v, w) = (dir.fixed_rows::<3>(0).norm(), dir.fixed_rows::<3>(3).norm());
     let scale = 0.9
         * (if v > 1e-12 {
@@ -232,29 +251,31 @@ fn extend(
     out
 }
 
-/// A CF-compliant motion from `a` to `b` (poses after `a`, up to and including `b`): the
-/// straight connection if it works, else a PRM on the manifold with up to `samples` samples,
-/// stopping when `stop` is reached.
+/// A motion from `a` to `b` compliant with `within.cf` (poses after `a`, up to and including
+/// `b`): the straight connection if it works, else a PRM on the manifold with up to `samples`
+/// samples, stopping when `within.stop` is reached.
 ///
 /// The roadmap starts with two chains: `a` followed along `ends.leave` and `b` along
 /// `ends.retreat` (each up to the object's size, [`ContactOracle::length`]), joined pairwise
 /// where the local planner can; then samples around the geodesic from `a` to `b`, each
 /// joined to its nearest roadmap poses, until A* finds a route from `a` to `b`.
-#[allow(clippy::too_many_arguments)]
 pub fn plan_in_cf(
-    oracle: &dyn ContactOracle,
-    cf: &ContactFormation,
+    within: &WithinCf<'_>,
     a: &Pose,
     b: &Pose,
     ends: &EndDirections,
-    limits: &StepLimits,
     samples: usize,
     rng: &mut ChaCha8Rng,
-    stop: &Stop,
 ) -> Result<Vec<Pose>, InCfFailure> {
+    let WithinCf {
+        oracle,
+        cf,
+        limits,
+        stop,
+    } = *within;
     let constraints = Constraints::new(cf, oracle.moving(), oracle.fixed())
         .map_err(|_| InCfFailure::Constraints)?;
-    if let Some(p) = connect(oracle, &constraints, cf, a, b, limits, stop) {
+    if let Some(p) = connect(within, &constraints, a, b) {
         return Ok(p);
     }
     let length = oracle.length();
@@ -271,17 +292,7 @@ pub fn plan_in_cf(
         let mut nodes = vec![start];
         if let Some(dir) = dir {
             let from = roadmap[start];
-            for x in extend(
-                oracle,
-                &constraints,
-                cf,
-                &from,
-                &dir,
-                limits,
-                length,
-                length,
-                stop,
-            ) {
+            for x in extend(within, &constraints, &from, &dir, length, length) {
                 let prev = *nodes.last().unwrap();
                 let n = roadmap.add_node(x);
                 let d = metric(&roadmap[prev], &x);
@@ -323,17 +334,7 @@ pub fn plan_in_cf(
         if let Some(why) = stop.reached() {
             return Err(why);
         }
-        if connect(
-            oracle,
-            &constraints,
-            cf,
-            &roadmap[i],
-            &roadmap[j],
-            limits,
-            stop,
-        )
-        .is_some()
-        {
+        if connect(within, &constraints, &roadmap[i], &roadmap[j]).is_some() {
             roadmap.add_edge(i, j, d);
             found = route(&roadmap);
             break;
@@ -377,7 +378,7 @@ pub fn plan_in_cf(
         near.sort_by(|x, y| x.0.total_cmp(&y.0));
         let mut joined = false;
         for &(d, m) in near.iter().take(k_nearest) {
-            if connect(oracle, &constraints, cf, &roadmap[m], &p.pose, limits, stop).is_some() {
+            if connect(within, &constraints, &roadmap[m], &p.pose).is_some() {
                 roadmap.add_edge(m, n, d);
                 joined = true;
             }
@@ -390,16 +391,8 @@ pub fn plan_in_cf(
     // Re-create the fine motion along the route.
     let mut out = Vec::new();
     for pair in route.windows(2) {
-        let seg = connect(
-            oracle,
-            &constraints,
-            cf,
-            &roadmap[pair[0]],
-            &roadmap[pair[1]],
-            limits,
-            stop,
-        )
-        .ok_or_else(|| stop.reached().unwrap_or(InCfFailure::Exhausted))?;
+        let seg = connect(within, &constraints, &roadmap[pair[0]], &roadmap[pair[1]])
+            .ok_or_else(|| stop.reached().unwrap_or(InCfFailure::Exhausted))?;
         out.extend(seg);
     }
     Ok(out)
@@ -410,17 +403,16 @@ pub fn plan_in_cf(
 /// `length` · rotation) than the stretch between them, splice it in. Every pose of the result
 /// comes from [`connect`] or the input, so it stays in the CF and within the step limits; the
 /// result is never longer than the input. Deterministic for a given `rng` state; stops when
-/// `stop` is reached.
-#[allow(clippy::too_many_arguments)]
+/// `within.stop` is reached.
 pub fn shortcut(
-    oracle: &dyn ContactOracle,
-    cf: &ContactFormation,
+    within: &WithinCf<'_>,
     poses: Vec<Pose>,
-    limits: &StepLimits,
     iterations: usize,
     rng: &mut ChaCha8Rng,
-    stop: &Stop,
 ) -> Vec<Pose> {
+    let WithinCf {
+        oracle, cf, stop, ..
+    } = *within;
     let Ok(constraints) = Constraints::new(cf, oracle.moving(), oracle.fixed()) else {
         return poses;
     };
@@ -440,8 +432,7 @@ pub fn shortcut(
         if old <= metric(&poses[i], &poses[j]) * (1.0 + 1e-9) {
             continue; // already straight
         }
-        let Some(seg) = connect(oracle, &constraints, cf, &poses[i], &poses[j], limits, stop)
-        else {
+        let Some(seg) = connect(within, &constraints, &poses[i], &poses[j]) else {
             continue;
         };
         let new: f64 = std::iter::once(&poses[i])

@@ -17,6 +17,8 @@ pub mod manifold;
 mod options;
 pub mod sequence;
 
-pub use compliant_path::{CompliantPath, PlanError, PlanProgress, TransitionBound, plan};
-pub use manifold::{EndDirections, InCfFailure, StepLimits, Stop, path_length, shortcut};
+pub use compliant_path::{
+    CompliantPath, PlanError, PlanProgress, PlanRequest, TransitionBound, plan,
+};
+pub use manifold::{EndDirections, InCfFailure, StepLimits, Stop, WithinCf, path_length, shortcut};
 pub use options::PlannerOptions;

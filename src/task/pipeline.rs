@@ -6,7 +6,7 @@ use crate::cancel::CancelToken;
 use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
 use crate::graph::{ContactStateGraph, GraphOptions, Seed, generate};
 use crate::model::PolyhedronData;
-use crate::planner::{CompliantPath, PlannerOptions, plan};
+use crate::planner::{CompliantPath, PlanRequest, PlannerOptions, plan};
 use crate::se3::Pose;
 use crate::task_generator::{CompliantTask, PathPoint};
 
@@ -93,17 +93,16 @@ pub fn plan_path(
         cancel: cancel.clone(),
         ..task.planner_options()?
     };
-    let path = plan(
-        &scene,
-        &graph,
-        &start,
-        &vias,
-        &goal,
-        start_pose.as_ref(),
-        goal_pose.as_ref(),
-        &planner,
-        &mut |p| progress("plan", 0.7 + 0.2 * p.done as f64 / p.total.max(1) as f64),
-    )?;
+    let request = PlanRequest {
+        start: &start,
+        vias: &vias,
+        goal: &goal,
+        start_pose: start_pose.as_ref(),
+        goal_pose: goal_pose.as_ref(),
+    };
+    let path = plan(&scene, &graph, &request, &planner, &mut |p| {
+        progress("plan", 0.7 + 0.2 * p.done as f64 / p.total.max(1) as f64)
+    })?;
 
     progress("task generator", 0.9);
     let points = path
