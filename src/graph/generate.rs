@@ -398,38 +398,23 @@ fn mix(seed: u64, a: u64, b: u64) -> u64 {
 mod options_tests {
     use super::GraphOptions;
 
-    /// The JSON form: the four settings, unknown (and non-JSON) fields refused.
+    /// The JSON form: the four settings at their defaults; the others are not part of it.
     #[test]
     fn the_json_form_is_the_four_settings() {
-        let v = serde_json::to_value(GraphOptions::default()).unwrap();
-        let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
-        keys.sort_unstable();
         assert_eq!(
-            keys,
-            [
-                "max_duration_s",
-                "max_nodes",
-                "max_simultaneous_relaxations",
-                "seed"
-            ]
+            serde_json::to_value(GraphOptions::default()).unwrap(),
+            serde_json::json!({
+                "seed": 0, "max_nodes": 5000, "max_duration_s": 60.0,
+                "max_simultaneous_relaxations": 3,
+            })
         );
-        assert_eq!(v["max_duration_s"], 60.0);
         let parsed: GraphOptions = serde_json::from_str(r#"{"max_nodes": 9}"#).unwrap();
-        assert_eq!(
-            parsed,
-            GraphOptions {
-                max_nodes: 9,
-                ..GraphOptions::default()
-            }
-        );
+        assert_eq!((parsed.max_nodes, parsed.seed_tries), (9, 64));
         assert!(serde_json::from_str::<GraphOptions>(r#"{"seed_tries": 1}"#).is_err());
-        assert_eq!(
-            GraphOptions {
-                max_duration_s: 1e300,
-                ..GraphOptions::default()
-            }
-            .max_duration(),
-            std::time::Duration::MAX
-        );
+        let unbounded = GraphOptions {
+            max_duration_s: 1e300,
+            ..GraphOptions::default()
+        };
+        assert_eq!(unbounded.max_duration(), std::time::Duration::MAX);
     }
 }

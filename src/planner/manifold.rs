@@ -97,6 +97,13 @@ pub struct WithinCf<'a> {
     pub stop: &'a Stop,
 }
 
+impl WithinCf<'_> {
+    /// True when the step `prev → x` keeps to the limits and `x` classifies as the CF.
+    fn admits(&self, prev: &Pose, x: &Pose) -> bool {
+        self.limits.admits(prev, x) && self.oracle.classify(x).as_ref() == Some(self.cf)
+    }
+}
+
 /// The poses after `a` up to and including `b` of a CF-compliant motion from `a` to `b` in
 /// `within.cf` (whose equations are `constraints`), or `None` when the projected geodesic
 /// leaves the CF or cannot keep to the step limits, or `within.stop` is reached on the way.
@@ -106,12 +113,7 @@ pub fn connect(
     a: &Pose,
     b: &Pose,
 ) -> Option<Vec<Pose>> {
-    let WithinCf {
-        oracle,
-        cf,
-        limits,
-        stop,
-    } = *within;
+    let (limits, stop) = (within.limits, within.stop);
     let (dp, dr) = pose_distance(a, b);
     let xi = se3::log(&(a.inverse() * b));
     let base = (dp / limits.translation)
@@ -145,7 +147,7 @@ pub fn connect(
                     }
                 }
             };
-            if !limits.admits(&prev, &x) || oracle.classify(&x).as_ref() != Some(cf) {
+            if !within.admits(&prev, &x) {
                 ok = false;
                 break;
             }
@@ -208,12 +210,7 @@ fn extend(
     length: f64,
     max_travel: f64,
 ) -> Vec<Pose> {
-    let WithinCf {
-        oracle,
-        cf,
-        limits,
-        stop,
-    } = *within;
+    let (limits, stop) = (within.limits, within.stop);
     let (v, w) = (dir.fixed_rows::<3>(0).norm(), dir.fixed_rows::<3>(3).norm());
     let scale = 0.9
         * (if v > 1e-12 {
@@ -237,7 +234,7 @@ fn extend(
         let Ok(p) = project(constraints, &(x * step), &ProjectionOptions::default()) else {
             break;
         };
-        if !limits.admits(&x, &p.pose) || oracle.classify(&p.pose).as_ref() != Some(cf) {
+        if !within.admits(&x, &p.pose) {
             break;
         }
         let (dp, dr) = pose_distance(&x, &p.pose);

@@ -74,34 +74,22 @@ impl PlannerOptions {
 mod tests {
     use super::*;
 
-    /// The JSON form: the seven settings (the token is not one), unknown fields refused,
-    /// absent ones at their defaults.
+    /// The JSON form: the seven settings at their defaults (the token is not one); absent
+    /// ones take their defaults, unknown ones are refused.
     #[test]
     fn the_json_form_is_the_seven_settings() {
-        let v = serde_json::to_value(PlannerOptions::default()).unwrap();
-        let mut keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
-        keys.sort_unstable();
+        let steps = StepLimits::default();
         assert_eq!(
-            keys,
-            [
-                "approach_gap",
-                "prm_samples",
-                "release_step",
-                "seed",
-                "shortcut_iterations",
-                "steps",
-                "time_budget_s"
-            ]
+            serde_json::to_value(PlannerOptions::default()).unwrap(),
+            serde_json::json!({
+                "steps": {"translation": steps.translation, "rotation": steps.rotation},
+                "seed": 0, "time_budget_s": 30.0, "prm_samples": 200, "shortcut_iterations": 100,
+                "approach_gap": 0.003, "release_step": 0.01,
+            })
         );
-        assert_eq!(v["time_budget_s"], 30.0);
         let parsed: PlannerOptions = serde_json::from_str(r#"{"seed": 7}"#).unwrap();
-        assert_eq!(
-            parsed,
-            PlannerOptions {
-                seed: 7,
-                ..PlannerOptions::default()
-            }
-        );
+        assert_eq!(parsed.seed, 7);
+        assert_eq!(parsed.steps, steps);
         assert!(serde_json::from_str::<PlannerOptions>(r#"{"cancel": true}"#).is_err());
     }
 
