@@ -29,9 +29,9 @@ pub enum Seed {
 /// `max_nodes`, `max_duration_s` and `max_simultaneous_relaxations` (each may be left out;
 /// unknown fields are refused); the other fields keep their defaults there.
 ///
-/// The time limit stays the number of seconds the task gave ([`max_duration_s`]
-/// (Self::max_duration_s)), so that a value no [`Duration`] holds is still read and then
-/// refused where the task is checked, naming its setting.
+/// The time limit stays the number of seconds the task gave
+/// ([`max_duration_s`](Self::max_duration_s)), so that a value no [`Duration`] holds is still
+/// read and then refused where the task is checked, naming its setting.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GraphOptions {

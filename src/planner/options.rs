@@ -12,9 +12,10 @@ use crate::cancel::CancelToken;
 /// defaults written once ([`PlannerOptions::default`]); every field may be left out of the
 /// JSON, unknown fields are refused.
 ///
-/// The time budget stays the number of seconds the task gave ([`time_budget_s`]
-/// (Self::time_budget_s)), so that a value no [`Duration`] holds (negative, or 10³⁰⁰ s) is
-/// still read and then refused where the task is checked, naming its setting.
+/// The time budget stays the number of seconds the task gave
+/// ([`time_budget_s`](Self::time_budget_s)), so that a value no [`Duration`] holds
+/// (negative, or 10³⁰⁰ s) is still read and then refused where the task is checked, naming
+/// its setting.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerOptions {
