@@ -14,9 +14,11 @@
 
 pub mod compliant_path;
 pub mod manifold;
+mod options;
 pub mod sequence;
 
 pub use compliant_path::{
-    CompliantPath, PlanError, PlanProgress, PlannerOptions, TransitionBound, plan,
+    CompliantPath, PlanError, PlanProgress, PlanRequest, TransitionBound, plan,
 };
-pub use manifold::{EndDirections, InCfFailure, StepLimits, Stop, path_length, shortcut};
+pub use manifold::{EndDirections, InCfFailure, StepLimits, Stop, WithinCf, path_length, shortcut};
+pub use options::PlannerOptions;

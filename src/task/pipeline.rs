@@ -6,7 +6,7 @@ use crate::cancel::CancelToken;
 use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
 use crate::graph::{ContactStateGraph, GraphOptions, Seed, generate};
 use crate::model::PolyhedronData;
-use crate::planner::{CompliantPath, PlannerOptions, plan};
+use crate::planner::{CompliantPath, PlanRequest, PlannerOptions, plan};
 use crate::se3::Pose;
 use crate::task_generator::{CompliantTask, PathPoint};
 
@@ -78,7 +78,7 @@ pub fn plan_path(
     let seeds = graph_seeds(&start, &vias, &goal, start_pose, goal_pose);
     let options = GraphOptions {
         cancel: cancel.clone(),
-        ..task.graph.options()?
+        ..task.graph_options()?
     };
     progress("graph", 0.05);
     let graph = generate(&scene, &seeds, &options, &mut |p| {
@@ -91,19 +91,18 @@ pub fn plan_path(
     progress("plan", 0.7);
     let planner = PlannerOptions {
         cancel: cancel.clone(),
-        ..task.planner.options()?
+        ..task.planner_options()?
     };
-    let path = plan(
-        &scene,
-        &graph,
-        &start,
-        &vias,
-        &goal,
-        start_pose.as_ref(),
-        goal_pose.as_ref(),
-        &planner,
-        &mut |p| progress("plan", 0.7 + 0.2 * p.done as f64 / p.total.max(1) as f64),
-    )?;
+    let request = PlanRequest {
+        start: &start,
+        vias: &vias,
+        goal: &goal,
+        start_pose: start_pose.as_ref(),
+        goal_pose: goal_pose.as_ref(),
+    };
+    let path = plan(&scene, &graph, &request, &planner, &mut |p| {
+        progress("plan", 0.7 + 0.2 * p.done as f64 / p.total.max(1) as f64)
+    })?;
 
     progress("task generator", 0.9);
     let points = path
