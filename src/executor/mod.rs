@@ -21,6 +21,7 @@ pub mod holds;
 pub mod planned;
 pub mod plots;
 pub mod report;
+mod retry;
 pub mod run;
 pub mod settle;
 pub mod source;
