@@ -92,7 +92,6 @@ pub async fn serve(
                 }
             },
         };
-        let _ = stream.set_nodelay(true);
         let io = TokioIo::new(WatchedIo::new(stream, &limits));
         let service = TowerToHyperService::new(app.clone());
         let builder = builder.clone();
@@ -112,43 +111,56 @@ pub async fn serve(
 
 /// A socket that fails with [`io::ErrorKind::TimedOut`] when no byte has moved for the idle
 /// timeout, or a write has waited for the reader longer than the stalled-write timeout.
+///
+/// The clocks are lazy, because this sits on the setpoint stream's hot path: a byte moved
+/// only records the time (no timer is touched per write); the idle timer, when it fires,
+/// checks that time and re-arms itself if bytes moved meanwhile; the stalled-write timer is
+/// armed only when a write has to wait.
 #[derive(Debug)]
 pub struct WatchedIo {
     inner: TcpStream,
     idle_timeout: Duration,
     stalled_write_timeout: Duration,
-    /// When bytes last moved, plus the idle timeout.
+    /// When bytes last moved.
+    last_moved: Instant,
+    /// Fires at the earliest time the connection may have been idle for the idle timeout.
     idle: Pin<Box<Sleep>>,
-    /// Armed while a write waits for the reader.
-    stalled: Option<Pin<Box<Sleep>>>,
+    /// Fires when the waiting write has waited for the stalled-write timeout.
+    stalled: Pin<Box<Sleep>>,
+    /// Whether a write is waiting (so `stalled` is armed).
+    write_waiting: bool,
 }
 
 impl WatchedIo {
     /// Watches `inner` with the timeouts of `limits`.
     pub fn new(inner: TcpStream, limits: &ConnectionLimits) -> Self {
+        let now = Instant::now();
         Self {
             inner,
             idle_timeout: limits.idle_timeout,
             stalled_write_timeout: limits.stalled_write_timeout,
-            idle: Box::pin(sleep_until(Instant::now() + limits.idle_timeout)),
-            stalled: None,
+            last_moved: now,
+            idle: Box::pin(sleep_until(now + limits.idle_timeout)),
+            stalled: Box::pin(sleep_until(now + limits.stalled_write_timeout)),
+            write_waiting: false,
         }
     }
 
-    /// Bytes moved: the idle clock starts again.
-    fn moved(&mut self) {
-        self.idle.as_mut().reset(Instant::now() + self.idle_timeout);
-    }
-
-    /// `Err(TimedOut)` when the idle timeout has passed (registers the waker otherwise).
+    /// `Err(TimedOut)` when no byte has moved for the idle timeout (registers the waker
+    /// otherwise).
     fn poll_idle(&mut self, cx: &mut Context<'_>) -> io::Result<()> {
-        match self.idle.as_mut().poll(cx) {
-            Poll::Ready(()) => Err(io::Error::new(
-                io::ErrorKind::TimedOut,
-                "connection idle for longer than the idle timeout",
-            )),
-            Poll::Pending => Ok(()),
+        while self.idle.as_mut().poll(cx).is_ready() {
+            let due = self.last_moved + self.idle_timeout;
+            if due <= Instant::now() {
+                return Err(io::Error::new(
+                    io::ErrorKind::TimedOut,
+                    "connection idle for longer than the idle timeout",
+                ));
+            }
+            // Bytes moved since the timer was set: set it again from then.
+            self.idle.as_mut().reset(due);
         }
+        Ok(())
     }
 }
 
@@ -163,7 +175,7 @@ impl AsyncRead for WatchedIo {
         match Pin::new(&mut this.inner).poll_read(cx, buf) {
             Poll::Ready(Ok(())) => {
                 if buf.filled().len() > before {
-                    this.moved();
+                    this.last_moved = Instant::now();
                 }
                 Poll::Ready(Ok(()))
             }
@@ -187,17 +199,18 @@ impl WatchedIo {
         match result {
             Poll::Ready(r) => {
                 if matches!(r, Ok(n) if n > 0) {
-                    self.stalled = None;
-                    self.moved();
+                    self.write_waiting = false;
+                    self.last_moved = Instant::now();
                 }
                 Poll::Ready(r)
             }
             Poll::Pending => {
-                let timeout = self.stalled_write_timeout;
-                let stalled = self
-                    .stalled
-                    .get_or_insert_with(|| Box::pin(sleep_until(Instant::now() + timeout)));
-                if stalled.as_mut().poll(cx).is_ready() {
+                if !self.write_waiting {
+                    self.write_waiting = true;
+                    let due = Instant::now() + self.stalled_write_timeout;
+                    self.stalled.as_mut().reset(due);
+                }
+                if self.stalled.as_mut().poll(cx).is_ready() {
                     return Poll::Ready(Err(io::Error::new(
                         io::ErrorKind::TimedOut,
                         "the reader took no byte for longer than the stalled-write timeout",
