@@ -72,6 +72,9 @@ pub enum ExecutionStatus {
     Succeeded,
     /// The run was aborted (see `error`).
     Failed,
+    /// The executor sent nothing (no telemetry, no finish) for the server's execution
+    /// timeout (`cfplan serve --execution-timeout`); a late finish still ends it.
+    Abandoned,
 }
 
 impl ExecutionStatus {
@@ -81,6 +84,7 @@ impl ExecutionStatus {
             Self::Running => "running",
             Self::Succeeded => "succeeded",
             Self::Failed => "failed",
+            Self::Abandoned => "abandoned",
         }
     }
 
@@ -90,6 +94,7 @@ impl ExecutionStatus {
             "running" => Some(Self::Running),
             "succeeded" => Some(Self::Succeeded),
             "failed" => Some(Self::Failed),
+            "abandoned" => Some(Self::Abandoned),
             _ => None,
         }
     }

@@ -54,6 +54,9 @@ pub struct ServeArgs {
     #[arg(long, default_value_t = ConnectionLimits::default().max_connections as u64,
           value_parser = clap::value_parser!(u64).range(1..))]
     max_connections: u64,
+    /// Seconds a running execution may send nothing before it becomes `abandoned`.
+    #[arg(long, default_value_t = 120.0)]
+    execution_timeout: f64,
 }
 
 /// A positive number of seconds as a [`Duration`], or the flag's error.
@@ -96,6 +99,7 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
         max_rate_hz: args.max_rate,
         max_setpoints: args.max_setpoints,
         connections,
+        execution_timeout: positive_seconds("execution-timeout", args.execution_timeout)?,
         token: std::env::var("CFPLAN_TOKEN").ok().filter(|t| !t.is_empty()),
         model_limits: ModelLimits {
             max_vertices: args.max_model_vertices,

@@ -86,6 +86,9 @@ pub struct ServerConfig {
     pub max_setpoints: u64,
     /// Timeouts and the connection limit of the listener.
     pub connections: ConnectionLimits,
+    /// A running execution whose executor sends nothing (no telemetry, no finish) for this
+    /// long becomes `abandoned` (default 120 s).
+    pub execution_timeout: Duration,
 }
 
 impl ServerConfig {
@@ -115,6 +118,7 @@ impl Default for ServerConfig {
             max_rate_hz: crate::task::TaskLimits::default().max_rate_hz,
             max_setpoints: crate::task::TaskLimits::default().max_setpoints,
             connections: ConnectionLimits::default(),
+            execution_timeout: Duration::from_secs(120),
         }
     }
 }
@@ -327,6 +331,33 @@ fn give_up(store: &Store, tasks: &[(String, u32)]) -> Result<(), StoreError> {
     Ok(())
 }
 
+/// Marks silent executions `abandoned` ([`ServerConfig::execution_timeout`]), checking a few
+/// times per timeout (at least every 5 s).
+fn spawn_execution_sweeper(state: &AppState) -> JoinHandle<()> {
+    let state = state.clone();
+    let timeout = state.config.execution_timeout;
+    let every = (timeout / 4).clamp(Duration::from_millis(50), Duration::from_secs(5));
+    tokio::spawn(async move {
+        let mut tick = tokio::time::interval(every);
+        tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+        loop {
+            tick.tick().await;
+            let st = state.clone();
+            match tokio::task::spawn_blocking(move || st.store.abandon_silent_executions(timeout))
+                .await
+            {
+                Ok(Ok(ids)) => {
+                    for id in ids {
+                        tracing::warn!(execution = %id, ?timeout, "execution abandoned: its executor went silent");
+                    }
+                }
+                Ok(Err(e)) => tracing::error!(error = %e, "sweeping silent executions failed"),
+                Err(e) => tracing::error!(error = %e, "the execution sweeper stopped unexpectedly"),
+            }
+        }
+    })
+}
+
 /// A running server.
 #[derive(Debug)]
 pub struct Server {
@@ -346,7 +377,8 @@ impl Server {
         for id in recovered.requeued {
             state.jobs.push_recovered(id);
         }
-        let workers = jobs::spawn_workers(&state, config.workers);
+        let mut workers = jobs::spawn_workers(&state, config.workers);
+        workers.push(spawn_execution_sweeper(&state));
         let app = app(state);
         let listener = TcpListener::bind(config.addr).await?;
         let addr = listener.local_addr()?;

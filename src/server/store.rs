@@ -519,6 +519,42 @@ impl Store {
         Ok(n == 1)
     }
 
+    /// Marks `abandoned` every running execution that has sent nothing (no telemetry, no
+    /// finish) for `timeout`; returns their ids.
+    pub fn abandon_silent_executions(
+        &self,
+        timeout: std::time::Duration,
+    ) -> Result<Vec<String>, StoreError> {
+        let secs = timeout.as_secs_f64();
+        let mut conn = self.conn();
+        let tx = conn.transaction()?;
+        let cutoff = format!("strftime('%Y-%m-%dT%H:%M:%fZ', 'now', '-{secs:.3} seconds')");
+        let ids = {
+            let mut stmt = tx.prepare(&format!(
+                "SELECT id FROM executions WHERE status = 'running' AND updated_at < {cutoff}
+                 ORDER BY rowid"
+            ))?;
+            stmt.query_map([], |r| r.get::<_, String>(0))?
+                .collect::<Result<Vec<_>, _>>()?
+        };
+        for id in &ids {
+            tx.execute(
+                &format!(
+                    "UPDATE executions SET status = 'abandoned', updated_at = {NOW},
+                     error = ?2 WHERE id = ?1 AND status = 'running'"
+                ),
+                params![
+                    id,
+                    format!(
+                        "the executor sent nothing for {secs} s (the server's execution timeout)"
+                    )
+                ],
+            )?;
+        }
+        tx.commit()?;
+        Ok(ids)
+    }
+
     /// Appends telemetry records `(tick, JSON)` to execution `id` in one transaction (a tick
     /// sent twice replaces the earlier record, so a resent batch is harmless).
     pub fn insert_telemetry(&self, id: &str, records: &[(u64, String)]) -> Result<(), StoreError> {
@@ -536,6 +572,13 @@ impl Store {
                 ])?;
             }
         }
+        // Telemetry is the executor's sign of life (see `abandon_silent_executions`).
+        tx.execute(
+            &format!(
+                "UPDATE executions SET updated_at = {NOW} WHERE id = ?1 AND status = 'running'"
+            ),
+            params![id],
+        )?;
         tx.commit()?;
         Ok(())
     }
