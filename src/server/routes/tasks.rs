@@ -159,13 +159,6 @@ pub async fn get_path(
     }))
 }
 
-/// The stored task of `row` (a parse failure is the server's fault: it was checked when
-/// posted).
-fn stored_spec(row: &TaskRow) -> Result<TaskSpec, Problem> {
-    TaskSpec::from_json(&row.spec)
-        .map_err(|e| Problem::internal(format!("the stored task no longer parses ({e})")))
-}
-
 /// 409 unless the planning task `row` has succeeded (it has no `what` before).
 fn require_succeeded(row: &TaskRow, what: &str) -> Result<(), Problem> {
     if row.status == TaskStatus::Succeeded {
@@ -257,7 +250,7 @@ pub async fn get_task_models(
     Path(id): Path<String>,
 ) -> Result<Json<TaskModelsView>, Problem> {
     let row = state.task_row(&id)?;
-    let spec = stored_spec(&row)?;
+    let spec = crate::server::parse_stored(&row.spec)?;
     let TaskSpec::Planning(t) = spec else {
         return Err(Problem::new(
             StatusCode::NOT_FOUND,
