@@ -1400,3 +1400,63 @@ async fn task_models_of_an_explicit_path_or_an_unknown_task_are_404_problems() {
     assert!(p["detail"].as_str().unwrap().contains("t_no_such"), "{p}");
     s.stop().await;
 }
+
+/// The telemetry body is required (at least one record) and the finish summary is an
+/// `ExecutionSummary`, as the OpenAPI document says: an empty batch, a summary of the wrong
+/// shape and a finish with a state only the server sets are refused with 400; a summary with
+/// `null` for an undefined RMS (what the executor sends for a CF without samples) is taken.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn telemetry_and_finish_bodies_are_checked_as_documented() {
+    let (_dir, s, task, _) = succeeded(FIXTURE).await;
+    let r = s
+        .post_json(&format!("/v1/tasks/{task}/executions"), "")
+        .await;
+    assert_eq!(r.status(), 201);
+    let e = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let telemetry = format!("/v1/executions/{e}/telemetry");
+    for empty in ["", "\n\n", "[]", " [ ] "] {
+        let p = problem(s.post_json(&telemetry, empty).await, 400).await;
+        assert!(
+            p["detail"]
+                .as_str()
+                .unwrap()
+                .contains("no telemetry record"),
+            "{empty:?}: {p}"
+        );
+    }
+    let r = s
+        .post_json(&telemetry, r#"[{"tick": 0}, {"tick": 1, "t": 0.01}]"#)
+        .await;
+    assert_eq!(r.status(), 200);
+    assert_eq!(r.json::<Value>().await.unwrap()["accepted"], 2);
+
+    let finish = format!("/v1/executions/{e}/finish");
+    for bad in [
+        r#"{"status": "running"}"#,
+        r#"{"status": "abandoned"}"#,
+        r#"{"status": "succeeded", "summary": [1]}"#,
+        r#"{"status": "succeeded", "summary": {"ticks": "many"}}"#,
+        r#"{"status": "succeeded", "summary": {"cfs": [{"achieved": [["CF1"]]}]}}"#,
+    ] {
+        problem(s.post_json(&finish, bad).await, 400).await;
+    }
+    let summary = serde_json::json!({"cfs": [{"cf_index": 0, "label": "CF1", "dim_wrench": 3,
+        "dim_twist": 3, "time_in_cf": 1.5, "achieved": [["CF1", 1.0]], "reached": true,
+        "match_fraction": 1.0, "rms_force_error_w": 0.5, "rms_torque_error_w": 0.1,
+        "rms_force_error_w_settled": null, "rms_torque_error_w_settled": null,
+        "max_penetration": 1e-4, "guard_hold": null, "guard_timed_out": false}],
+        "ticks": 150, "sim_time": 1.5, "wall_time": 0.2, "stopped_ticks": 0,
+        "guarded_ticks": 0, "achieved_sequence": ["CF1"], "transients": [],
+        "sequence_as_planned": true, "max_penetration": 1e-4, "max_force": 30.0,
+        "all_reached": true});
+    let body = serde_json::json!({"status": "succeeded", "summary": summary}).to_string();
+    let r = s.post_json(&finish, &body).await;
+    assert_eq!(r.status(), 200);
+    let v: Value = r.json().await.unwrap();
+    assert_eq!(v["status"], "succeeded");
+    assert_eq!(v["summary"], summary);
+    s.stop().await;
+}

@@ -117,6 +117,7 @@ pub struct TaskView {
     /// Lifecycle state.
     pub status: TaskStatus,
     /// Progress, 0 to 1.
+    #[schema(minimum = 0.0, maximum = 1.0)]
     pub progress: f64,
     /// Why it failed (when `status` is `failed`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -127,8 +128,10 @@ pub struct TaskView {
     #[schema(nullable = false)]
     pub summary: Option<TaskSummary>,
     /// Creation time (RFC 3339, UTC).
+    #[schema(format = DateTime)]
     pub created_at: String,
     /// Last change (RFC 3339, UTC).
+    #[schema(format = DateTime)]
     pub updated_at: String,
 }
 
@@ -180,7 +183,7 @@ pub struct CfSummary {
     /// (planning tasks; absent for an explicit path's CFs, which are only labelled; empty
     /// for free space).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(value_type = Option<Vec<Object>>, nullable = false)]
+    #[schema(value_type = Option<Vec<PrincipalContactDoc>>, nullable = false)]
     pub pcs: Option<Vec<PrincipalContact>>,
     /// `dim W`: force-controlled directions.
     pub dim_wrench: u64,
@@ -237,29 +240,117 @@ pub struct TaskPage {
 }
 
 /// One setpoint (the documentation of the library's `Setpoint` JSON): desired pose, twist,
-/// wrench and the force/velocity subspaces of one controller tick.
+/// wrench and the force/velocity subspaces of one controller tick. Everything is expressed in
+/// the task (environment) frame; each screw carries its reference point.
 #[derive(Debug, Serialize, Deserialize, ToSchema)]
+#[schema(as = Setpoint)]
 pub struct SetpointDoc {
     /// Sequence number, 0-based.
     pub seq: u64,
     /// Time since the start (s).
     pub t: f64,
-    /// Path segment index.
+    /// Path segment index `i` (the segment `X_i → X_{i+1}`).
     pub segment: u64,
-    /// Contact formation index.
+    /// Contact formation index (that of `X_{i+1}`).
     pub cf: u64,
-    /// Desired pose `X_d`.
-    #[schema(value_type = Object)]
-    pub pose: serde_json::Value,
-    /// Desired twist `t_d`.
-    #[schema(value_type = Object)]
-    pub twist: serde_json::Value,
-    /// Desired wrench `w_d`.
-    #[schema(value_type = Object)]
-    pub wrench: serde_json::Value,
-    /// Subspaces `W` and `T`.
-    #[schema(value_type = Object)]
-    pub subspaces: serde_json::Value,
+    /// Desired pose `X_d` (eq 17): the object frame in the task frame.
+    pub pose: PoseDoc,
+    /// Desired twist `t_d` (eq 14), reduced to the object's reference point at `X_d`.
+    pub twist: TwistDoc,
+    /// Desired wrench `w_d` (eq 21), exerted by the environment on the object, reduced to the
+    /// object's reference point at the segment's end pose.
+    pub wrench: WrenchDoc,
+    /// Subspaces `W` and `T` (eqs 25–29).
+    pub subspaces: SubspacesDoc,
+}
+
+/// A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
+/// (environment) frame.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = Pose)]
+pub struct PoseDoc {
+    /// Position `p = [x, y, z]` (m) of the object frame's origin, task frame.
+    #[schema(min_items = 3, max_items = 3)]
+    pub position: [f64; 3],
+    /// Orientation `R` as a unit quaternion in the order `[qx, qy, qz, qw]` (vector part
+    /// first, scalar last, as ROS); its norm must be 1 within 1e-6.
+    #[schema(min_items = 4, max_items = 4)]
+    pub orientation: [f64; 4],
+}
+
+/// A twist `t = [v; ω]` (paper eq 3) with its frame and reference point.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = Twist)]
+pub struct TwistDoc {
+    /// `v` (m/s): the velocity of the body point at `ref_point`, in `frame`.
+    #[schema(min_items = 3, max_items = 3)]
+    pub linear: [f64; 3],
+    /// `ω` (rad/s), in `frame`.
+    #[schema(min_items = 3, max_items = 3)]
+    pub angular: [f64; 3],
+    /// The frame both vectors and `ref_point` are expressed in.
+    pub frame: crate::se3::Frame,
+    /// The reference point `[x, y, z]` (m), in `frame` coordinates.
+    #[schema(min_items = 3, max_items = 3)]
+    pub ref_point: [f64; 3],
+}
+
+/// A wrench `w = [f; τ]` (paper eq 2) with its frame and reference point.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = Wrench)]
+pub struct WrenchDoc {
+    /// `f` (N), in `frame`.
+    #[schema(min_items = 3, max_items = 3)]
+    pub force: [f64; 3],
+    /// `τ` (N·m), the moment about `ref_point`, in `frame`.
+    #[schema(min_items = 3, max_items = 3)]
+    pub torque: [f64; 3],
+    /// The frame both vectors and `ref_point` are expressed in.
+    pub frame: crate::se3::Frame,
+    /// The reference point `[x, y, z]` (m), in `frame` coordinates.
+    #[schema(min_items = 3, max_items = 3)]
+    pub ref_point: [f64; 3],
+}
+
+/// The wrench-controlled subspace `W` and the twist-controlled subspace `T` (eqs 25–30):
+/// `dim_wrench` wrench directions `[f; τ]` and `dim_twist = 6 − dim_wrench` twist directions
+/// `[v; ω]`, expressed in `frame` and reduced to `ref_point`.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = Subspaces)]
+pub struct SubspacesDoc {
+    /// `h = dim W`, the contact strength (eq 24).
+    #[schema(minimum = 0, maximum = 6)]
+    pub dim_wrench: u64,
+    /// `dim T = 6 − dim W`.
+    #[schema(minimum = 0, maximum = 6)]
+    pub dim_twist: u64,
+    /// The frame of both bases and of `ref_point`.
+    pub frame: crate::se3::Frame,
+    /// The reference point `[x, y, z]` (m) both bases are reduced to, in `frame` coordinates.
+    #[schema(min_items = 3, max_items = 3)]
+    pub ref_point: [f64; 3],
+    /// The basis of `W`: `dim_wrench` wrenches `[fx, fy, fz, τx, τy, τz]`.
+    #[schema(value_type = Vec<[f64; 6]>, max_items = 6)]
+    pub wrench_basis: Vec<[f64; 6]>,
+    /// The basis of `T`: `dim_twist` twists `[vx, vy, vz, ωx, ωy, ωz]`.
+    #[schema(value_type = Vec<[f64; 6]>, max_items = 6)]
+    pub twist_basis: Vec<[f64; 6]>,
+}
+
+/// A principal contact `{kind, moving, fixed}` with feature ids (`F3`, `E7`, `V0`).
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = PrincipalContact)]
+pub struct PrincipalContactDoc {
+    /// The kind: the features' dimensions, moving first (`face-face`, `edge-face`,
+    /// `vertex-face`, `face-edge`, `edge-edge`, `face-vertex`).
+    #[schema(example = "face-face")]
+    pub kind: String,
+    /// A feature id of the manipulated object (`F<n>`, `E<n>`, `V<n>`).
+    #[schema(pattern = "^[FEV](0|[1-9][0-9]*)$")]
+    pub moving: String,
+    /// A feature id of the environment.
+    #[schema(pattern = "^[FEV](0|[1-9][0-9]*)$")]
+    pub fixed: String,
 }
 
 /// A page of setpoints (the JSON form of the stream, for generated clients).
@@ -287,7 +378,7 @@ pub struct PathView {
     /// by `cf_index` (planning tasks; absent for an explicit path, whose CFs are only
     /// labelled).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    #[schema(value_type = Option<Vec<Vec<Object>>>, nullable = false)]
+    #[schema(value_type = Option<Vec<Vec<PrincipalContactDoc>>>, nullable = false)]
     pub principal_contacts: Option<Vec<Vec<PrincipalContact>>>,
     /// The poses in path order.
     #[schema(value_type = Vec<crate::server::views::PathPointBody>)]
@@ -312,7 +403,28 @@ pub struct TaskEvent {
     /// New state.
     pub status: TaskStatus,
     /// Progress, 0 to 1.
+    #[schema(minimum = 0.0, maximum = 1.0)]
     pub progress: f64,
+}
+
+/// One server-sent event of `GET /v1/tasks/{id}/events`. On the wire (`text/event-stream`)
+/// each is two lines and a blank one, `event: status` and `data: <TaskEvent as JSON>`; lines
+/// starting with `:` are keep-alive comments.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+pub struct StatusEventFrame {
+    /// The event's name (its `event:` line): always `status`.
+    #[schema(schema_with = status_event_name)]
+    pub event: String,
+    /// The event's data (its `data:` line), as JSON.
+    pub data: TaskEvent,
+}
+
+/// The one event name of the events stream.
+fn status_event_name() -> utoipa::openapi::schema::Object {
+    utoipa::openapi::schema::ObjectBuilder::new()
+        .schema_type(utoipa::openapi::schema::Type::String)
+        .enum_values(Some(["status"]))
+        .build()
 }
 
 /// Liveness.
@@ -337,24 +449,201 @@ pub struct ExecutionView {
     pub error: Option<String>,
     /// The run summary the executor reported (per planned CF: time, achieved CFs, RMS wrench
     /// error in W, max penetration), once finished.
-    #[schema(value_type = Option<Object>)]
+    #[schema(value_type = Option<ExecutionSummary>)]
     pub summary: Option<serde_json::Value>,
-    /// RFC 3339, UTC.
+    /// Creation time (RFC 3339, UTC).
+    #[schema(format = DateTime)]
     pub created_at: String,
-    /// RFC 3339, UTC.
+    /// Last change (RFC 3339, UTC).
+    #[schema(format = DateTime)]
     pub updated_at: String,
 }
 
 /// How an execution ended, posted by the executor.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 pub struct ExecutionFinish {
-    /// `succeeded` or `failed`.
+    /// `succeeded` or `failed` (`running` and `abandoned` are the server's states; a finish
+    /// with them is refused with 400).
+    #[schema(schema_with = finish_status)]
     pub status: ExecutionStatus,
     /// Why it failed.
+    #[serde(default)]
     pub error: Option<String>,
-    /// The run summary.
-    #[schema(value_type = Option<Object>)]
+    /// The run summary (checked against [`ExecutionSummary`]; 400 when it does not fit).
+    #[serde(default)]
+    #[schema(value_type = Option<ExecutionSummary>)]
     pub summary: Option<serde_json::Value>,
+}
+
+/// The statuses an executor may finish an execution with.
+fn finish_status() -> utoipa::openapi::schema::Object {
+    utoipa::openapi::schema::ObjectBuilder::new()
+        .schema_type(utoipa::openapi::schema::Type::String)
+        .enum_values(Some(["succeeded", "failed"]))
+        .description(Some("How the run ended."))
+        .build()
+}
+
+/// The run summary an executor reports with its finish (the JSON of
+/// `executor::RunSummary`). The server checks the types of the fields it knows and keeps
+/// the summary as sent; fields are optional so that executors of other versions are heard.
+/// Numbers that are undefined for a run (an RMS over no samples) are `null`.
+#[derive(Debug, Clone, Default, Serialize, Deserialize, ToSchema)]
+pub struct ExecutionSummary {
+    /// Per planned CF, in path order (only CFs the stream reached).
+    #[serde(default)]
+    pub cfs: Vec<CfReportDoc>,
+    /// Control ticks run.
+    #[serde(default)]
+    pub ticks: u64,
+    /// Simulated time (s).
+    #[serde(default)]
+    pub sim_time: f64,
+    /// Wall-clock time of the loop (s).
+    #[serde(default)]
+    pub wall_time: f64,
+    /// Ticks with the arm stopped (watchdog or lost connection).
+    #[serde(default)]
+    pub stopped_ticks: u64,
+    /// Ticks with a guarded hold.
+    #[serde(default)]
+    pub guarded_ticks: u64,
+    /// The sequence of distinct CFs recognised (consecutive repeats and transients merged).
+    #[serde(default)]
+    pub achieved_sequence: Vec<String>,
+    /// CFs recognised only briefly, each `[label, time first seen (s)]`.
+    #[serde(default)]
+    #[schema(schema_with = label_fraction_pairs)]
+    pub transients: Vec<(String, f64)>,
+    /// Whether `achieved_sequence` is the planned CF sequence.
+    #[serde(default)]
+    pub sequence_as_planned: bool,
+    /// Deepest penetration over the run (m).
+    #[serde(default)]
+    pub max_penetration: Option<f64>,
+    /// Largest measured force (N).
+    #[serde(default)]
+    pub max_force: Option<f64>,
+    /// Whether every planned CF was reached.
+    #[serde(default)]
+    pub all_reached: bool,
+}
+
+/// One planned CF of a run summary (the JSON of `executor::CfReport`).
+#[derive(Debug, Clone, Default, Serialize, Deserialize, ToSchema)]
+#[schema(as = CfReport)]
+pub struct CfReportDoc {
+    /// Index of the planned CF.
+    #[serde(default)]
+    pub cf_index: u64,
+    /// Its label.
+    #[serde(default)]
+    pub label: String,
+    /// `dim W`.
+    #[serde(default)]
+    #[schema(minimum = 0, maximum = 6)]
+    pub dim_wrench: u64,
+    /// `dim T`.
+    #[serde(default)]
+    #[schema(minimum = 0, maximum = 6)]
+    pub dim_twist: u64,
+    /// Simulated time spent on its setpoints (s), holds included.
+    #[serde(default)]
+    pub time_in_cf: f64,
+    /// Each CF recognised during it, `[label, fraction of recognitions]`.
+    #[serde(default)]
+    #[schema(schema_with = label_fraction_pairs)]
+    pub achieved: Vec<(String, f64)>,
+    /// Whether the planned CF was recognised at some tick.
+    #[serde(default)]
+    pub reached: bool,
+    /// Fraction of recognitions that matched the planned CF.
+    #[serde(default)]
+    pub match_fraction: Option<f64>,
+    /// RMS of the force part of `P_W (w_d − w_m)` over the CF (N); `null` without samples.
+    #[serde(default)]
+    pub rms_force_error_w: Option<f64>,
+    /// RMS of the torque part (N·m); `null` without samples.
+    #[serde(default)]
+    pub rms_torque_error_w: Option<f64>,
+    /// The force RMS after settling (N); `null` without settled samples.
+    #[serde(default)]
+    pub rms_force_error_w_settled: Option<f64>,
+    /// The torque RMS after settling (N·m); `null` without settled samples.
+    #[serde(default)]
+    pub rms_torque_error_w_settled: Option<f64>,
+    /// Deepest penetration (m).
+    #[serde(default)]
+    pub max_penetration: Option<f64>,
+    /// Simulated time a guarded transition held its setpoint (s), if it did.
+    #[serde(default)]
+    pub guard_hold: Option<f64>,
+    /// Whether the guard gave up before the CF was recognised.
+    #[serde(default)]
+    pub guard_timed_out: bool,
+}
+
+/// `[[label, number], …]`: pairs of a CF label and a number.
+fn label_fraction_pairs() -> utoipa::openapi::schema::Array {
+    use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, Type};
+    let pair = ArrayBuilder::new()
+        .prefix_items([
+            ObjectBuilder::new().schema_type(Type::String).build(),
+            ObjectBuilder::new().schema_type(Type::Number).build(),
+        ])
+        .items(utoipa::openapi::schema::ArrayItems::False)
+        .min_items(Some(2))
+        .max_items(Some(2));
+    ArrayBuilder::new().items(pair).build()
+}
+
+/// One telemetry record as posted: an object with at least an integer `tick` (unique per
+/// execution; a resent tick replaces the earlier record). The executor sends `seq`, `t`, the
+/// measured pose, twist and wrench, the recognised and the planned CF and the tracking
+/// errors; other fields are kept as sent (a free-form map besides `tick`).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct TelemetryRecord {
+    /// The control tick.
+    pub tick: u64,
+    /// The record's other fields, as sent.
+    #[serde(flatten)]
+    pub rest: serde_json::Map<String, serde_json::Value>,
+}
+
+impl utoipa::PartialSchema for TelemetryRecord {
+    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        use utoipa::openapi::schema::{
+            AdditionalProperties, KnownFormat, ObjectBuilder, SchemaFormat, Type,
+        };
+        ObjectBuilder::new()
+            .schema_type(Type::Object)
+            .description(Some(
+                "A telemetry record: an integer `tick` (unique per execution; a resent tick \
+                 replaces the earlier record) and any other fields, kept as sent (the executor \
+                 sends `seq`, `t`, the measured pose, twist and wrench, the recognised and the \
+                 planned CF and the tracking errors).",
+            ))
+            .property(
+                "tick",
+                ObjectBuilder::new()
+                    .schema_type(Type::Integer)
+                    .format(Some(SchemaFormat::KnownFormat(KnownFormat::Int64)))
+                    .minimum(Some(0))
+                    .description(Some("The control tick.")),
+            )
+            .required("tick")
+            .additional_properties(Some(
+                AdditionalProperties::<utoipa::openapi::schema::Schema>::FreeForm(true),
+            ))
+            .build()
+            .into()
+    }
+}
+
+impl ToSchema for TelemetryRecord {
+    fn name() -> std::borrow::Cow<'static, str> {
+        "TelemetryRecord".into()
+    }
 }
 
 /// How many telemetry records were stored.

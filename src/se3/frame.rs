@@ -8,7 +8,7 @@ use super::Pose;
 ///
 /// cfplan's task frame is [`Frame::Environment`]: setpoints, desired and measured twists and
 /// wrenches are expressed there unless a type says otherwise.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Frame {
     /// The fixed environment (the corner, the block with the hole): the task frame.

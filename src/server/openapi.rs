@@ -13,11 +13,16 @@ use super::problem::{Problem, ProblemItem};
 use super::routes::tasks::GraphFormat;
 use super::store::TaskStatus;
 use super::views::{
-    CfSummary, Created, Health, ModelView, NormsView, PathPointBody, PathView, RobustnessView,
-    SetpointDoc, SetpointPage, TaskBody, TaskEvent, TaskModelsView, TaskPage, TaskSummary,
-    TaskView,
+    CfSummary, Created, DirectMagnitudesBody, ElementaryContactBody, ExplicitPathTaskBody,
+    GraphArcView, GraphNodeView, GraphView, Health, IndirectMagnitudesBody, MagnitudesBody,
+    ModelPairBody, ModelRefBody, ModelView, NormsView, PathPointBody, PathView, PlanningTaskBody,
+    PrincipalContactSpecBody, RobustnessView, SetpointDoc, SetpointPage, TaskBody, TaskEvent,
+    TaskModelsView, TaskPage, TaskSummary, TaskView,
 };
-use crate::api::{ExecutionFinish, ExecutionStatus, ExecutionView, TelemetryAccepted};
+use crate::api::{
+    CfReportDoc, ExecutionFinish, ExecutionStatus, ExecutionSummary, ExecutionView, PoseDoc,
+    PrincipalContactDoc, SubspacesDoc, TelemetryAccepted, TelemetryRecord, TwistDoc, WrenchDoc,
+};
 use crate::task::TaskLimits;
 use crate::task::limits::{MIN_STEP_FRACTION, Range, SettingRange};
 
@@ -38,11 +43,16 @@ use crate::task::limits::{MIN_STEP_FRACTION, Range, SettingRange};
         (name = "health", description = "Liveness"),
     ),
     components(schemas(
-        Problem, ProblemItem, TaskStatus, ExecutionStatus, TaskBody, PathPointBody, Created, TaskView, TaskSummary,
-        CfSummary, NormsView, TaskPage, SetpointDoc, SetpointPage, PathView, ModelView, TaskEvent,
-        Health, ExecutionView, ExecutionFinish, TelemetryAccepted, RobustnessView, GraphFormat,
-        TaskModelsView, crate::model::PolyhedronData
-    ))
+        Problem, ProblemItem, TaskStatus, ExecutionStatus, TaskBody, ExplicitPathTaskBody,
+        PlanningTaskBody, ModelPairBody, ModelRefBody, PrincipalContactSpecBody, MagnitudesBody,
+        IndirectMagnitudesBody, DirectMagnitudesBody, PathPointBody, ElementaryContactBody,
+        Created, TaskView, TaskSummary, CfSummary, NormsView, TaskPage, SetpointDoc, SetpointPage,
+        PoseDoc, TwistDoc, WrenchDoc, SubspacesDoc, crate::se3::Frame, PrincipalContactDoc,
+        PathView, ModelView, TaskEvent, Health, ExecutionView, ExecutionFinish, ExecutionSummary,
+        CfReportDoc, TelemetryRecord, TelemetryAccepted, RobustnessView, GraphFormat,
+        TaskModelsView, crate::model::PolyhedronData, GraphView, GraphNodeView, GraphArcView
+    )),
+    modifiers(&BearerScheme),
 )]
 pub struct ApiDoc;
 
@@ -58,7 +68,56 @@ pub fn spec_for(limits: &TaskLimits) -> OpenApi {
     let mut doc = ApiDoc::openapi();
     doc.merge(super::routes::api().into_openapi());
     add_settings(&mut doc, limits);
-    doc
+    add_security(&mut doc);
+    unsigned_formats(doc)
+}
+
+/// The document with every unsigned integer (`minimum: 0`, which utoipa writes as `int64`
+/// for `u64` and `usize`) in the format `uint64`: the parser reads them as `u64`, so values
+/// above `i64::MAX` are accepted (and negative ones refused).
+fn unsigned_formats(doc: OpenApi) -> OpenApi {
+    fn walk(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                let unsigned = m.get("type").is_some_and(|t| t == "integer")
+                    && m.get("format").is_some_and(|f| f == "int64")
+                    && m.get("minimum").and_then(|x| x.as_f64()) == Some(0.0);
+                if unsigned {
+                    m.insert("format".into(), "uint64".into());
+                }
+                m.values_mut().for_each(walk);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(walk),
+            _ => {}
+        }
+    }
+    let Ok(mut v) = serde_json::to_value(&doc) else {
+        return doc;
+    };
+    walk(&mut v);
+    serde_json::from_value(v).unwrap_or(doc)
+}
+
+/// Names the bearer scheme on every operation that documents a 401 (the requests that change
+/// state: `require_token` checks them when the server has a token).
+fn add_security(doc: &mut OpenApi) {
+    use utoipa::openapi::security::SecurityRequirement;
+    for item in doc.paths.paths.values_mut() {
+        for op in [
+            &mut item.get,
+            &mut item.put,
+            &mut item.post,
+            &mut item.delete,
+            &mut item.patch,
+        ]
+        .into_iter()
+        .flatten()
+        {
+            if op.responses.responses.contains_key("401") {
+                op.security = Some(vec![SecurityRequirement::new::<_, _, &str>(BEARER, [])]);
+            }
+        }
+    }
 }
 
 /// The full document as pretty JSON with a final newline (the form of `openapi/openapi.json`).
@@ -102,8 +161,7 @@ fn closed_object(description: &str, properties: Vec<(&str, RefOr<Schema>)>) -> S
 }
 
 /// The settings schemas (`GeneratorSettings`, `PlannerSettings`, `StepSettings`,
-/// `GraphSettings`) with the ranges of [`TaskLimits`], and `TaskBody.generator` pointing at
-/// the first.
+/// `GraphSettings`) with the ranges of [`TaskLimits`] (the task bodies refer to them).
 fn add_settings(doc: &mut OpenApi, limits: &TaskLimits) {
     let described = |s: &SettingRange| {
         format!(
@@ -216,10 +274,31 @@ fn add_settings(doc: &mut OpenApi, limits: &TaskLimits) {
     ] {
         components.schemas.insert(name.to_owned(), RefOr::T(schema));
     }
-    if let Some(RefOr::T(Schema::Object(body))) = components.schemas.get_mut("TaskBody") {
-        body.properties.insert(
-            "generator".to_owned(),
-            RefOr::Ref(Ref::from_schema_name("GeneratorSettings")),
+}
+
+/// The name of the bearer security scheme.
+pub const BEARER: &str = "bearer";
+
+/// Adds the bearer `securityScheme` (the token of `CFPLAN_TOKEN`, sent as
+/// `Authorization: Bearer <token>`); the routes that check it name it in their `security`.
+struct BearerScheme;
+
+impl utoipa::Modify for BearerScheme {
+    fn modify(&self, doc: &mut OpenApi) {
+        use utoipa::openapi::security::{HttpAuthScheme, HttpBuilder, SecurityScheme};
+        let components = doc.components.get_or_insert_with(Default::default);
+        components.add_security_scheme(
+            BEARER,
+            SecurityScheme::Http(
+                HttpBuilder::new()
+                    .scheme(HttpAuthScheme::Bearer)
+                    .description(Some(
+                        "The token the server was started with (CFPLAN_TOKEN). Needed by the \
+                         requests that change state (the operations that name this scheme), \
+                         and only when the server has a token.",
+                    ))
+                    .build(),
+            ),
         );
     }
 }

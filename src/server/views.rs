@@ -17,48 +17,265 @@ use crate::planner::TransitionBound;
 use crate::task_generator::{CompliantTask, Norms};
 
 /// A task as posted (documentation of the request body), in one of two forms recognised by
-/// their keys:
-/// - planning (`models`, `start`, `vias`, `goal`, `start_pose`, `goal_pose`, `planner`,
-///   `graph`, `magnitudes`, `generator`), exactly as `fixtures/cube_corner.json`: models inline
-///   or by id (built-in or stored with `POST /v1/models`), CFs as lists of principal contacts;
-/// - explicit path (`path`, `contact_formations`, `magnitudes`, `generator`), exactly as
-///   `fixtures/cube_corner_demonstration.json`.
-///
-/// The schema below documents the explicit-path form's fields; the planning form is accepted
-/// as documented in `fixtures/README.md`.
+/// their keys: an explicit path (has `path`, exactly as
+/// `fixtures/cube_corner_demonstration.json`) or a planning task (has `models`, `start`,
+/// `goal`, exactly as `fixtures/cube_corner.json`). Both refuse unknown fields.
 #[derive(Debug, Deserialize, Serialize, ToSchema)]
-pub struct TaskBody {
+#[serde(untagged)]
+pub enum TaskBody {
+    /// The compliant path is given; only the task generator runs.
+    ExplicitPath(Box<ExplicitPathTaskBody>),
+    /// Two models and the CFs to pass through; the whole pipeline runs.
+    Planning(Box<PlanningTaskBody>),
+}
+
+/// A task whose compliant path is given explicitly (`crate::task::ExplicitPathTask`).
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ExplicitPathTaskBody {
     /// A name for people.
-    #[schema(nullable = false)]
-    pub name: Option<String>,
+    #[serde(default)]
+    pub name: String,
     /// Free text.
-    #[schema(nullable = false)]
-    pub description: Option<String>,
-    /// Norms (§4.1): `{"indirect": {"force", "torque", "speed", "angular_speed", …}}` or
-    /// `{"direct": {"inertia", "compliance", "kinetic_energy", "potential_energy", …}}`.
-    #[schema(value_type = Object)]
-    pub magnitudes: serde_json::Value,
-    /// Generator configuration: `{"rate_hz": 100}`.
-    #[schema(value_type = Object, nullable = false)]
+    #[serde(default)]
+    pub description: String,
+    /// Norms and magnitudes (§4.1).
+    pub magnitudes: MagnitudesBody,
+    /// Rate and SVD threshold (the server's defaults for those left out).
+    #[serde(default)]
+    #[schema(schema_with = generator_settings)]
     pub generator: Option<serde_json::Value>,
     /// A label per contact formation, indexed by `cf_index`.
-    #[schema(nullable = false)]
-    pub contact_formations: Option<Vec<String>>,
+    #[serde(default)]
+    pub contact_formations: Vec<String>,
     /// The compliant path `X_1..X_n`.
     pub path: Vec<PathPointBody>,
 }
 
-/// One pose of an explicit path.
+/// A task that plans from models (`crate::task::PlanningTask`).
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlanningTaskBody {
+    /// A name for people.
+    #[serde(default)]
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// The manipulated object and the environment.
+    pub models: ModelPairBody,
+    /// The start CF: its principal contacts (feature ids or face names).
+    pub start: Vec<PrincipalContactSpecBody>,
+    /// CFs to pass through, in order.
+    #[serde(default)]
+    pub vias: Vec<Vec<PrincipalContactSpecBody>>,
+    /// The goal CF.
+    pub goal: Vec<PrincipalContactSpecBody>,
+    /// A start pose in the start CF (else the graph's witness of it).
+    #[serde(default)]
+    #[schema(value_type = Option<crate::api::PoseDoc>)]
+    pub start_pose: Option<serde_json::Value>,
+    /// A goal pose in the goal CF (else the first pose reached in it).
+    #[serde(default)]
+    #[schema(value_type = Option<crate::api::PoseDoc>)]
+    pub goal_pose: Option<serde_json::Value>,
+    /// Norms and magnitudes (§4.1).
+    pub magnitudes: MagnitudesBody,
+    /// Rate and SVD threshold (the server's defaults for those left out).
+    #[serde(default)]
+    #[schema(schema_with = generator_settings)]
+    pub generator: Option<serde_json::Value>,
+    /// Planner settings (its defaults for those left out).
+    #[serde(default)]
+    #[schema(schema_with = planner_settings)]
+    pub planner: Option<serde_json::Value>,
+    /// Contact state graph settings (its defaults for those left out).
+    #[serde(default)]
+    #[schema(schema_with = graph_settings)]
+    pub graph: Option<serde_json::Value>,
+}
+
+fn settings_ref(name: &str) -> utoipa::openapi::Ref {
+    utoipa::openapi::Ref::from_schema_name(name)
+}
+fn generator_settings() -> utoipa::openapi::Ref {
+    settings_ref("GeneratorSettings")
+}
+fn planner_settings() -> utoipa::openapi::Ref {
+    settings_ref("PlannerSettings")
+}
+fn graph_settings() -> utoipa::openapi::Ref {
+    settings_ref("GraphSettings")
+}
+
+/// The two models of a planning task: each a model id (a built-in name such as
+/// `"cube_0.25"`, or a model stored with `POST /v1/models`) or an inline model.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModelPairBody {
+    /// The manipulated object (its own frame).
+    pub moving: ModelRefBody,
+    /// The environment (the task frame).
+    pub fixed: ModelRefBody,
+}
+
+/// A model by id or inline.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(untagged)]
+pub enum ModelRefBody {
+    /// A built-in model name or a stored model's id.
+    Id(String),
+    /// The model itself.
+    Inline(crate::model::PolyhedronData),
+}
+
+/// A principal contact as written by a user: a kind and two features, each a feature id
+/// (`F3`, `E7`, `V0`) or a face name of its model (`floor`).
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = PrincipalContactSpec)]
+pub struct PrincipalContactSpecBody {
+    /// `face-face`, `edge-face`, `vertex-face`, `face-edge`, `edge-edge` or `face-vertex`.
+    pub kind: String,
+    /// The feature of the moving object.
+    pub moving: String,
+    /// The feature of the environment.
+    pub fixed: String,
+}
+
+/// The norms and magnitudes (§4.1): exactly one of `indirect` (magnitudes of the twist and
+/// wrench components, §4.1.2) or `direct` (inertia, compliance and energies, §4.1.1).
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
+#[schema(as = Magnitudes)]
+pub enum MagnitudesBody {
+    /// §4.1.2 (eqs 6–11).
+    Indirect(IndirectMagnitudesBody),
+    /// §4.1.1.
+    Direct(DirectMagnitudesBody),
+}
+
+/// Indirect specification of the norms (eqs 6–11, 45–48); every magnitude is positive.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = IndirectMagnitudes)]
+pub struct IndirectMagnitudesBody {
+    /// `f̄` (N), eq 45.
+    #[schema(exclusive_minimum = 0.0)]
+    pub force: f64,
+    /// `τ̄` (N·m) at the reference point, eq 46.
+    #[schema(exclusive_minimum = 0.0)]
+    pub torque: f64,
+    /// `v̄` (m/s) of the reference point, eq 47.
+    #[schema(exclusive_minimum = 0.0)]
+    pub speed: f64,
+    /// `ω̄` (rad/s), eq 48.
+    #[schema(exclusive_minimum = 0.0)]
+    pub angular_speed: f64,
+    /// `m` of eq 6 (kg, default 1).
+    #[serde(default)]
+    #[schema(exclusive_minimum = 0.0, nullable = false)]
+    pub mass: Option<f64>,
+    /// `c` of eq 9 (m/N, default 1).
+    #[serde(default)]
+    #[schema(exclusive_minimum = 0.0, nullable = false)]
+    pub compliance: Option<f64>,
+    /// The reference point `[x, y, z]` on the object (m, object frame; default its origin).
+    #[serde(default)]
+    #[schema(min_items = 3, max_items = 3, nullable = false)]
+    pub reference_point: Option<[f64; 3]>,
+}
+
+/// Direct specification of the norms (§4.1.1): symmetric positive definite 6×6 matrices.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[serde(deny_unknown_fields)]
+#[schema(as = DirectMagnitudes)]
+pub struct DirectMagnitudesBody {
+    /// `M` (row-major 6×6; kg, kg·m, kg·m² blocks).
+    #[schema(value_type = Vec<[f64; 6]>, min_items = 6, max_items = 6)]
+    pub inertia: Vec<[f64; 6]>,
+    /// `C` (row-major 6×6; m/N, 1/N, 1/(N·m) blocks).
+    #[schema(value_type = Vec<[f64; 6]>, min_items = 6, max_items = 6)]
+    pub compliance: Vec<[f64; 6]>,
+    /// `E_kin` (J).
+    #[schema(exclusive_minimum = 0.0)]
+    pub kinetic_energy: f64,
+    /// `E_pot` (J), per wrench-controlled direction (eq 24).
+    #[schema(exclusive_minimum = 0.0)]
+    pub potential_energy: f64,
+    /// The reference point `[x, y, z]` on the object (m, object frame; default its origin).
+    #[serde(default)]
+    #[schema(min_items = 3, max_items = 3, nullable = false)]
+    pub reference_point: Option<[f64; 3]>,
+}
+
+/// One pose of an explicit path with its contact formation and elementary contacts.
 #[derive(Debug, Deserialize, Serialize, ToSchema)]
 pub struct PathPointBody {
-    /// `{"position": [x, y, z], "orientation": [qx, qy, qz, qw]}`.
-    #[schema(value_type = Object)]
-    pub pose: serde_json::Value,
+    /// `X_i`: the object's pose in the task (environment) frame.
+    pub pose: crate::api::PoseDoc,
     /// Index into `contact_formations`.
     pub cf_index: u64,
-    /// Elementary contacts `{"point": [x, y, z], "normal": [x, y, z]}`.
-    #[schema(value_type = Vec<Object>)]
-    pub contacts: Vec<serde_json::Value>,
+    /// The elementary contacts of the CF at this pose, in the task frame.
+    pub contacts: Vec<ElementaryContactBody>,
+}
+
+/// An elementary contact: a point and the unit normal from the environment towards the
+/// object, both in the task (environment) frame.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[schema(as = ElementaryContact)]
+pub struct ElementaryContactBody {
+    /// The contact point `[x, y, z]` (m).
+    #[schema(min_items = 3, max_items = 3)]
+    pub point: [f64; 3],
+    /// The normal `[x, y, z]` (unit; from the environment towards the object).
+    #[schema(min_items = 3, max_items = 3)]
+    pub normal: [f64; 3],
+}
+
+/// The contact state graph of a planning task as JSON (the documentation of
+/// `graph::GraphJson`): the CFs generated and the arcs between them.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[schema(as = ContactStateGraph)]
+pub struct GraphView {
+    /// True when a limit (`graph.max_nodes`, `graph.max_duration_s`) stopped generation early.
+    pub partial: bool,
+    /// The nodes in index order.
+    pub nodes: Vec<GraphNodeView>,
+    /// The arcs (each joins two nodes whose CFs a motion links).
+    pub arcs: Vec<GraphArcView>,
+}
+
+/// One node of the contact state graph: a contact formation.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[schema(as = ContactStateGraphNode)]
+pub struct GraphNodeView {
+    /// Node index.
+    pub id: u64,
+    /// The CF with face names where the models give them.
+    pub label: String,
+    /// The CF's principal contacts, with feature ids.
+    pub principal_contacts: Vec<crate::api::PrincipalContactDoc>,
+    /// `dim W`.
+    #[schema(minimum = 0, maximum = 6)]
+    pub dim_wrench: u64,
+    /// `dim T`.
+    #[schema(minimum = 0, maximum = 6)]
+    pub dim_twist: u64,
+    /// A pose of the object in exactly this CF (task frame).
+    pub witness: crate::api::PoseDoc,
+}
+
+/// One arc of the contact state graph, with the motion that shows it.
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[schema(as = ContactStateGraphArc)]
+pub struct GraphArcView {
+    /// One end (a node id).
+    pub from: u64,
+    /// The other end.
+    pub to: u64,
+    /// The poses of the evidence motion (task frame).
+    pub evidence: Vec<crate::api::PoseDoc>,
 }
 
 impl TaskView {
@@ -181,10 +398,11 @@ pub struct ModelView {
     pub faces: u64,
     /// Volume (m³).
     pub volume: f64,
-    /// The model as stored (`vertices`, `faces`, `face_names`).
-    #[schema(value_type = Object)]
+    /// The model as stored.
+    #[schema(value_type = crate::model::PolyhedronData)]
     pub model: serde_json::Value,
     /// Creation time (RFC 3339, UTC).
+    #[schema(format = DateTime)]
     pub created_at: String,
 }
 

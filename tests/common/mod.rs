@@ -3,8 +3,10 @@
 
 #![allow(dead_code)]
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, OnceLock};
 use std::time::Duration;
 
 use cfplan::server::{Server, ServerConfig};
@@ -86,27 +88,38 @@ impl TestServer {
         format!("{}{path}", self.url)
     }
 
+    /// `GET path`; the answer is checked against the OpenAPI document ([`conforming`]).
     pub async fn get(&self, path: &str) -> reqwest::Response {
-        self.http.get(self.at(path)).send().await.expect("GET")
+        conforming(
+            "get",
+            path,
+            self.http.get(self.at(path)).send().await.expect("GET"),
+        )
+        .await
     }
 
+    /// `POST path` with a JSON body; the answer is checked against the OpenAPI document.
     pub async fn post_json(&self, path: &str, body: &str) -> reqwest::Response {
-        self.http
+        let r = self
+            .http
             .post(self.at(path))
             .header("content-type", "application/json")
             .body(body.to_owned())
             .send()
             .await
-            .expect("POST")
+            .expect("POST");
+        conforming("post", path, r).await
     }
 
-    /// `DELETE path`.
+    /// `DELETE path`; the answer is checked against the OpenAPI document.
     pub async fn delete(&self, path: &str) -> reqwest::Response {
-        self.http
+        let r = self
+            .http
             .delete(self.at(path))
             .send()
             .await
-            .expect("DELETE")
+            .expect("DELETE");
+        conforming("delete", path, r).await
     }
 
     /// `GET path` as JSON (any status).
@@ -121,14 +134,16 @@ impl TestServer {
         authorization: &str,
         body: &str,
     ) -> reqwest::Response {
-        self.http
+        let r = self
+            .http
             .post(self.at(path))
             .header("content-type", "application/json")
             .header("authorization", authorization)
             .body(body.to_owned())
             .send()
             .await
-            .expect("POST")
+            .expect("POST");
+        conforming("post", path, r).await
     }
 
     /// Posts the task of `case` and checks that it is refused as the case says.
@@ -199,14 +214,182 @@ pub async fn succeeded(body: &str) -> (TempDir, TestServer, String, Value) {
     (dir, s, id, task)
 }
 
-/// Reads a server-sent events body to its end and returns the JSON data of each event.
+/// Reads a server-sent events body to its end and returns the JSON data of each event; each
+/// frame (`event: status`, `data: …`) is checked against the document's `StatusEventFrame`.
 pub async fn sse_data(r: reqwest::Response) -> Vec<Value> {
     assert_eq!(r.headers()["content-type"], "text/event-stream");
     let text = r.text().await.expect("events body");
-    text.lines()
-        .filter_map(|l| l.strip_prefix("data: "))
-        .map(|d| serde_json::from_str(d).expect("event data is JSON"))
-        .collect()
+    let frame = validator(&format!("{}components/schemas/StatusEventFrame", "#/"));
+    let mut data = Vec::new();
+    for block in text.split("\n\n").filter(|b| !b.trim().is_empty()) {
+        let mut event = None;
+        let mut payload = None;
+        for line in block.lines() {
+            if let Some(e) = line.strip_prefix("event: ") {
+                event = Some(e.to_owned());
+            } else if let Some(d) = line.strip_prefix("data: ") {
+                payload = Some(serde_json::from_str::<Value>(d).expect("event data is JSON"));
+            } else {
+                assert!(
+                    line.starts_with(':'),
+                    "an SSE line the document does not name: {line:?}"
+                );
+            }
+        }
+        let Some(payload) = payload else { continue };
+        let v = serde_json::json!({"event": event, "data": payload});
+        assert_valid(&frame, &v, "an SSE frame of /v1/tasks/{id}/events");
+        data.push(payload);
+    }
+    data
+}
+
+/// The OpenAPI document the server serves (default limits), as JSON.
+pub fn spec() -> &'static Value {
+    static SPEC: OnceLock<Value> = OnceLock::new();
+    SPEC.get_or_init(|| {
+        serde_json::from_str(&cfplan::server::openapi::spec_json()).expect("the spec is JSON")
+    })
+}
+
+/// A JSON Schema validator (draft 2020-12, formats asserted) for the schema at `pointer`
+/// (`#/…`) of the OpenAPI document, its `$ref`s resolved in the document; compiled once.
+pub fn validator(pointer: &str) -> Arc<jsonschema::Validator> {
+    let schema = spec()
+        .pointer(&pointer[1..])
+        .unwrap_or_else(|| panic!("the document has {pointer}"));
+    validator_of(pointer, schema)
+}
+
+/// A validator for `schema` (a schema of the OpenAPI document, found at `pointer`), its
+/// `$ref`s resolved in the document's components; compiled once per pointer.
+pub fn validator_of(pointer: &str, schema: &Value) -> Arc<jsonschema::Validator> {
+    static CACHE: OnceLock<Mutex<HashMap<String, Arc<jsonschema::Validator>>>> = OnceLock::new();
+    let cache = CACHE.get_or_init(Default::default);
+    if let Some(v) = cache.lock().unwrap().get(pointer) {
+        return v.clone();
+    }
+    let root = serde_json::json!({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "components": spec()["components"],
+        "allOf": [schema],
+    });
+    let v = Arc::new(
+        jsonschema::options()
+            .with_draft(jsonschema::Draft::Draft202012)
+            .should_validate_formats(true)
+            .build(&root)
+            .unwrap_or_else(|e| panic!("the schema at {pointer} compiles: {e}")),
+    );
+    cache.lock().unwrap().insert(pointer.to_owned(), v.clone());
+    v
+}
+
+/// Panics with every error when `value` does not validate.
+pub fn assert_valid(v: &jsonschema::Validator, value: &Value, what: &str) {
+    let errors: Vec<String> = v
+        .iter_errors(value)
+        .map(|e| format!("{} at {}", e, e.instance_path()))
+        .collect();
+    assert!(
+        errors.is_empty(),
+        "{what} does not match the OpenAPI document:\n  {}\nvalue: {}",
+        errors.join("\n  "),
+        truncate(&value.to_string())
+    );
+}
+
+fn truncate(s: &str) -> String {
+    s.chars().take(2000).collect()
+}
+
+/// The documented operation for `method` on the concrete `path` (query removed): its JSON
+/// pointer `#/paths/<template>/<method>`.
+pub fn operation(method: &str, path: &str) -> Option<String> {
+    let path = path.split('?').next().unwrap_or(path);
+    let segments: Vec<&str> = path.split('/').collect();
+    let paths = spec()["paths"].as_object()?;
+    paths.iter().find_map(|(template, item)| {
+        let t: Vec<&str> = template.split('/').collect();
+        let fits = t.len() == segments.len()
+            && t.iter()
+                .zip(&segments)
+                .all(|(a, b)| a == b || (a.starts_with('{') && a.ends_with('}')));
+        (fits && item.get(method).is_some()).then(|| {
+            let escaped = template.replace('~', "~0").replace('/', "~1");
+            format!("#/paths/{escaped}/{method}")
+        })
+    })
+}
+
+/// Checks an answer against the OpenAPI document: its status is documented for the operation
+/// (`method`, concrete `path`), its content type is one documented for that status, and its
+/// body validates against that schema (each line of NDJSON against the line's schema). An
+/// event stream is returned unread (see [`sse_data`]); any other body is read, checked and put
+/// back into the returned response.
+pub async fn conforming(method: &str, path: &str, r: reqwest::Response) -> reqwest::Response {
+    let status = r.status().as_u16();
+    let content_type = r
+        .headers()
+        .get("content-type")
+        .and_then(|v| v.to_str().ok())
+        .map(|c| c.split(';').next().unwrap_or(c).trim().to_owned());
+    let Some(op) = operation(method, path) else {
+        // An undocumented route (a fallback): the answer must be a problem.
+        if status >= 400 {
+            assert_eq!(
+                content_type.as_deref(),
+                Some("application/problem+json"),
+                "{method} {path}"
+            );
+        }
+        return r;
+    };
+    let responses = spec()
+        .pointer(&format!("{}/responses", &op[1..]))
+        .unwrap_or_else(|| panic!("{op} has responses"));
+    let key = status.to_string();
+    assert!(
+        responses.get(&key).is_some(),
+        "{method} {path} answered {status}, which the OpenAPI document does not list for {op}"
+    );
+    if content_type.as_deref() == Some("text/event-stream") || status == 204 {
+        return r;
+    }
+    let content = &responses[&key]["content"];
+    let Some(ct) = content_type else {
+        assert!(
+            content.is_null(),
+            "{method} {path} {status}: no content type"
+        );
+        return r;
+    };
+    assert!(
+        content.get(&ct).is_some(),
+        "{method} {path} {status}: content type {ct} is not documented ({content})"
+    );
+    let pointer = format!("{op}/responses/{key}/content/{ct}/schema");
+    let v = validator_of(&pointer, &content[&ct]["schema"]);
+    let mut builder = axum::http::Response::builder().status(status);
+    for (name, value) in r.headers() {
+        builder = builder.header(name, value);
+    }
+    let body = r.bytes().await.expect("the answer's body");
+    if ct == "application/x-ndjson" {
+        for (i, line) in body.split(|b| *b == b'\n').enumerate() {
+            if line.is_empty() {
+                continue;
+            }
+            let value: Value = serde_json::from_slice(line)
+                .unwrap_or_else(|e| panic!("{method} {path}: NDJSON line {i} is not JSON: {e}"));
+            assert_valid(&v, &value, &format!("{method} {path} {status}, line {i}"));
+        }
+    } else if ct.ends_with("json") {
+        let value: Value = serde_json::from_slice(&body)
+            .unwrap_or_else(|e| panic!("{method} {path} {status}: the body is not JSON: {e}"));
+        assert_valid(&v, &value, &format!("{method} {path} {status}"));
+    }
+    reqwest::Response::from(builder.body(body).expect("a response"))
 }
 
 /// Asserts that `r` is a problem+json with `status`, returns the problem.

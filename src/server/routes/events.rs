@@ -13,11 +13,12 @@ use crate::server::{AppState, unknown_task};
 
 /// The task's status and progress as server-sent events: the current state first, then every
 /// change; the stream ends after a final state (`succeeded`, `failed`, `cancelled`). Each event
-/// is named `status` with a `TaskEvent` as data.
+/// is named `status` (`event: status`) with a `TaskEvent` as JSON data (`data: {…}`); see
+/// `StatusEventFrame`.
 #[utoipa::path(get, path = "/v1/tasks/{id}/events", tag = "tasks", operation_id = "task_events",
     params(("id" = String, Path, description = "Task id")),
     responses(
-        (status = 200, description = "A text/event-stream of `status` events, each with a TaskEvent as JSON data", body = TaskEvent, content_type = "text/event-stream"),
+        (status = 200, description = "A text/event-stream of `status` events: each frame is `event: status` and `data: <TaskEvent JSON>` (the schema describes one frame); `:` lines are keep-alives", body = crate::api::StatusEventFrame, content_type = "text/event-stream"),
         NoSuchTask,
         ServerFault,
     ))]

@@ -9,6 +9,7 @@ use axum::http::StatusCode;
 use axum::http::header::CONTENT_TYPE;
 use axum::response::Response;
 use bytes::Bytes;
+use serde::Deserialize;
 
 use crate::api::ExecutionStatus;
 pub use crate::api::{ExecutionFinish, ExecutionView, TelemetryAccepted};
@@ -100,11 +101,20 @@ pub async fn finish_execution(
     let f: ExecutionFinish = serde_json::from_slice(&body).map_err(|e| {
         Problem::bad_request("invalid-body", format!("not an ExecutionFinish: {e}"))
     })?;
-    if f.status == ExecutionStatus::Running {
+    if matches!(
+        f.status,
+        ExecutionStatus::Running | ExecutionStatus::Abandoned
+    ) {
         return Err(Problem::bad_request(
             "invalid-body",
-            "status must be succeeded or failed, not \"running\"",
+            format!(
+                "status must be succeeded or failed, not {:?} (a state only the server sets)",
+                f.status.as_str()
+            ),
         ));
+    }
+    if let Some(summary) = &f.summary {
+        check_summary(summary)?;
     }
     let summary = f.summary.as_ref().map(|s| s.to_string());
     let found = state.store.finish_execution(
@@ -119,16 +129,31 @@ pub async fn finish_execution(
     get_execution(State(state), Path(id)).await
 }
 
+/// Checks that a posted run summary is an [`ExecutionSummary`](crate::api::ExecutionSummary)
+/// (its known fields of their documented types), as the OpenAPI document says.
+fn check_summary(summary: &serde_json::Value) -> Result<(), Problem> {
+    let bad = |e: String| Problem::bad_request("invalid-body", format!("summary: {e}"));
+    if !summary.is_object() {
+        return Err(bad("is not a JSON object (an ExecutionSummary)".into()));
+    }
+    crate::api::ExecutionSummary::deserialize(summary).map_err(|e| bad(e.to_string()))?;
+    Ok(())
+}
+
 /// Appends a batch of telemetry records: NDJSON (one object per line) or a JSON array. Each
 /// record is an object with at least an integer `tick` (unique per execution; a resent tick
 /// replaces the earlier record) — the executor sends `seq`, `t`, measured pose, twist and
 /// wrench, the recognised and the planned CF and the tracking errors.
 #[utoipa::path(post, path = "/v1/executions/{id}/telemetry", tag = "executions", operation_id = "post_telemetry",
     params(("id" = String, Path, description = "Execution id")),
-    request_body(content = String, description = "Telemetry records as NDJSON or a JSON array", content_type = "application/x-ndjson"),
+    request_body(description = "At least one telemetry record: NDJSON (one record per line; the schema is that of a line) or a JSON array",
+        content(
+            (crate::api::TelemetryRecord = "application/x-ndjson"),
+            (Vec<crate::api::TelemetryRecord> = "application/json"),
+        )),
     responses(
         (status = 200, description = "Stored", body = TelemetryAccepted),
-        (status = 400, description = "A record is not a JSON object with an integer `tick`", body = Problem, content_type = "application/problem+json"),
+        (status = 400, description = "The body holds no record, or a record is not a JSON object with an integer `tick`", body = Problem, content_type = "application/problem+json"),
         TokenRequired,
         NoSuchExecution,
         ServerFault,
@@ -157,6 +182,12 @@ pub async fn post_telemetry(
             })
             .collect::<Result<_, _>>()?
     };
+    if values.is_empty() {
+        return Err(Problem::bad_request(
+            "invalid-body",
+            "the body holds no telemetry record: send at least one JSON object with an integer `tick`, as NDJSON or in a JSON array",
+        ));
+    }
     let mut rows = Vec::with_capacity(values.len());
     for (i, v) in values.iter().enumerate() {
         let tick = v.get("tick").and_then(|t| t.as_u64()).ok_or_else(|| {
@@ -179,7 +210,7 @@ pub async fn post_telemetry(
 #[utoipa::path(get, path = "/v1/executions/{id}/telemetry", tag = "executions", operation_id = "get_telemetry",
     params(("id" = String, Path, description = "Execution id")),
     responses(
-        (status = 200, description = "The records, one JSON object per line", content_type = "application/x-ndjson", body = String),
+        (status = 200, description = "The records, one JSON object per line (the schema is that of a line)", content_type = "application/x-ndjson", body = crate::api::TelemetryRecord),
         NoSuchExecution,
         ServerFault,
     ))]

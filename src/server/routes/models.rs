@@ -25,7 +25,7 @@ pub struct ModelQuery {
 /// the offending face, edge or vertex named.
 #[utoipa::path(post, path = "/v1/models", tag = "models", operation_id = "create_model",
     params(ModelQuery),
-    request_body(content = Object, description = "A polyhedron: vertices, faces (CCW seen from outside), optional face_names", content_type = "application/json"),
+    request_body(content = crate::model::PolyhedronData, description = "A polyhedron: vertices, faces (CCW seen from outside), optional face_names", content_type = "application/json"),
     responses(
         (status = 201, description = "Stored; `Location` names the model", body = Created,
             headers(("Location" = String, description = "URL of the new model"))),

@@ -196,7 +196,7 @@ pub enum GraphFormat {
     params(("id" = String, Path, description = "Task id"), GraphQuery),
     responses(
         (status = 200, description = "The contact state graph: nodes (CF, dim W/T, witness) and arcs (evidence) as JSON, or Graphviz DOT with ?format=dot",
-            content((Object = "application/json"), (String = "text/vnd.graphviz"))),
+            content((crate::server::views::GraphView = "application/json"), (String = "text/vnd.graphviz"))),
         (status = 400, description = "Unknown format", body = Problem, content_type = "application/problem+json"),
         (status = 404, description = "No such task, or the task has no graph", body = Problem, content_type = "application/problem+json"),
         (status = 409, description = "The planning task has not succeeded (yet)", body = Problem, content_type = "application/problem+json"),
