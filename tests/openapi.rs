@@ -236,6 +236,9 @@ fn every_fixture_validates_against_the_document() {
     let mut models = 0;
     for entry in std::fs::read_dir(dir.join("models")).unwrap() {
         let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "json") {
+            continue;
+        }
         let v: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         assert_valid(&model, &v, &path.display().to_string());
         models += 1;

@@ -415,8 +415,19 @@ pub struct StatusEventFrame {
     /// The event's name (its `event:` line): always `status`.
     #[schema(schema_with = status_event_name)]
     pub event: String,
-    /// The event's data (its `data:` line), as JSON.
-    pub data: TaskEvent,
+    /// The event's data (its `data:` line): a `TaskEvent` as JSON text.
+    #[schema(schema_with = status_event_data)]
+    pub data: String,
+}
+
+/// The `data:` line of a status event: JSON text holding a `TaskEvent`.
+fn status_event_data() -> utoipa::openapi::schema::Object {
+    utoipa::openapi::schema::ObjectBuilder::new()
+        .schema_type(utoipa::openapi::schema::Type::String)
+        .description(Some("A `TaskEvent` as JSON text."))
+        .content_media_type("application/json")
+        .content_schema(Some(utoipa::openapi::Ref::from_schema_name("TaskEvent")))
+        .build()
 }
 
 /// The one event name of the events stream.
@@ -591,7 +602,7 @@ fn label_fraction_pairs() -> utoipa::openapi::schema::Array {
             ObjectBuilder::new().schema_type(Type::String).build(),
             ObjectBuilder::new().schema_type(Type::Number).build(),
         ])
-        .items(utoipa::openapi::schema::ArrayItems::False)
+        .items(ObjectBuilder::new().schema_type(Type::Number))
         .min_items(Some(2))
         .max_items(Some(2));
     ArrayBuilder::new().items(pair).build()

@@ -69,7 +69,23 @@ pub fn spec_for(limits: &TaskLimits) -> OpenApi {
     doc.merge(super::routes::api().into_openapi());
     add_settings(&mut doc, limits);
     add_security(&mut doc);
+    closed_variants(&mut doc, "Magnitudes");
     unsigned_formats(doc)
+}
+
+/// Marks each one-key variant of the externally tagged enum schema `name` as closed
+/// (`additionalProperties: false`): serde refuses an object with a second key.
+fn closed_variants(doc: &mut OpenApi, name: &str) {
+    let Some(components) = doc.components.as_mut() else {
+        return;
+    };
+    if let Some(RefOr::T(Schema::OneOf(one_of))) = components.schemas.get_mut(name) {
+        for item in &mut one_of.items {
+            if let RefOr::T(Schema::Object(o)) = item {
+                o.additional_properties = Some(Box::new(AdditionalProperties::FreeForm(false)));
+            }
+        }
+    }
 }
 
 /// The document with every unsigned integer (`minimum: 0`, which utoipa writes as `int64`

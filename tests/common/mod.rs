@@ -219,16 +219,17 @@ pub async fn succeeded(body: &str) -> (TempDir, TestServer, String, Value) {
 pub async fn sse_data(r: reqwest::Response) -> Vec<Value> {
     assert_eq!(r.headers()["content-type"], "text/event-stream");
     let text = r.text().await.expect("events body");
-    let frame = validator(&format!("{}components/schemas/StatusEventFrame", "#/"));
+    let frame = validator("#/components/schemas/StatusEventFrame");
+    let content = validator("#/components/schemas/TaskEvent");
     let mut data = Vec::new();
     for block in text.split("\n\n").filter(|b| !b.trim().is_empty()) {
         let mut event = None;
-        let mut payload = None;
+        let mut raw = None;
         for line in block.lines() {
             if let Some(e) = line.strip_prefix("event: ") {
                 event = Some(e.to_owned());
             } else if let Some(d) = line.strip_prefix("data: ") {
-                payload = Some(serde_json::from_str::<Value>(d).expect("event data is JSON"));
+                raw = Some(d.to_owned());
             } else {
                 assert!(
                     line.starts_with(':'),
@@ -236,9 +237,12 @@ pub async fn sse_data(r: reqwest::Response) -> Vec<Value> {
                 );
             }
         }
-        let Some(payload) = payload else { continue };
-        let v = serde_json::json!({"event": event, "data": payload});
+        let Some(raw) = raw else { continue };
+        let v = serde_json::json!({"event": event, "data": raw});
         assert_valid(&frame, &v, "an SSE frame of /v1/tasks/{id}/events");
+        // The data's `contentSchema` (an annotation in JSON Schema, so checked here).
+        let payload: Value = serde_json::from_str(&raw).expect("event data is JSON");
+        assert_valid(&content, &payload, "the data of an SSE frame");
         data.push(payload);
     }
     data
