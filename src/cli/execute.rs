@@ -98,24 +98,33 @@ pub fn write_outputs(
     summary: &cfplan::executor::RunSummary,
     records: &[cfplan::executor::TelemetryRecord],
 ) -> Result<(), Box<dyn std::error::Error>> {
-    std::fs::create_dir_all(out)?;
-    std::fs::write(
-        out.join("summary.json"),
-        serde_json::to_string_pretty(summary)?,
-    )?;
+    let written = |path: &Path, e: std::io::Error| format!("cannot write {}: {e}", path.display());
+    std::fs::create_dir_all(out).map_err(|e| written(out, e))?;
+    let path = out.join("summary.json");
+    std::fs::write(&path, serde_json::to_string_pretty(summary)?).map_err(|e| written(&path, e))?;
+    say!("wrote {} (the summary above, as JSON)", path.display())?;
     let mut text = String::new();
     for r in records {
         text.push_str(&serde_json::to_string(r)?);
         text.push('\n');
     }
-    std::fs::write(out.join("telemetry.ndjson"), text)?;
+    let path = out.join("telemetry.ndjson");
+    std::fs::write(&path, text).map_err(|e| written(&path, e))?;
+    say!(
+        "wrote {} ({} telemetry records, one JSON object per line)",
+        path.display(),
+        records.len()
+    )?;
     for p in plots::write_plots(out, records)? {
-        println!("wrote {}", p.display());
+        say!("wrote {}", p.display())?;
     }
     Ok(())
 }
 
 pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
+    if let Some(out) = &args.out {
+        super::output::check_out_dir(out)?;
+    }
     let client = Client::with_token(&args.server, args.token.clone().filter(|t| !t.is_empty()))?;
     let scene = task_scene(
         &client,
@@ -137,8 +146,8 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         &config,
         FollowConfig::default(),
     )?;
-    println!("execution {} of task {}", run.execution, args.task);
-    print!("{}", run.summary.table());
+    say!("execution {} of task {}", run.execution, args.task)?;
+    super::output::text(&run.summary.table())?;
     if let Some(out) = &args.out {
         write_outputs(out, &run.summary, &run.records)?;
     }

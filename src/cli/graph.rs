@@ -57,8 +57,9 @@ pub fn run(
         Format::Dot => export::to_dot(&g, &scene),
     };
     match out {
-        Some(path) => std::fs::write(path, text)?,
-        None => println!("{text}"),
+        Some(path) => std::fs::write(path, text)
+            .map_err(|e| format!("cannot write the graph to {}: {e}", path.display()))?,
+        None => say!("{text}")?,
     }
     Ok(())
 }

@@ -1,10 +1,24 @@
 //! Subcommands of the `cfplan` binary. Each parses its arguments, calls the library and prints.
 
+/// `println!` that returns an `io::Result` instead of panicking on a closed stdout (see
+/// [`output::line`]); use it as `say!(...)?`.
+macro_rules! say {
+    () => {
+        $crate::cli::output::line(format_args!(""))
+    };
+    ($($arg:tt)*) => {
+        $crate::cli::output::line(format_args!($($arg)*))
+    };
+}
+
 mod demo;
 pub mod execute;
 mod graph;
+pub mod output;
 mod plan;
+mod progress;
 mod serve;
+mod simulate;
 mod summary;
 
 use std::path::PathBuf;
@@ -28,7 +42,15 @@ enum Command {
         /// Folder for the outputs (summary JSON, telemetry NDJSON, SVG plots).
         #[arg(long, default_value = "cfplan-out")]
         out: PathBuf,
+        /// Run the paper's Table 1 task (fixtures/cube_corner_table1.json: the CF sequence of
+        /// Table 1 given as vias) instead of the planned cube-corner task.
+        #[arg(long)]
+        table1: bool,
     },
+    /// Plans, streams and executes any task in process, as `demo` does for its embedded one:
+    /// an in-process server on 127.0.0.1 with a temporary database, the executor against the
+    /// simulated Kuka 361, the summary, telemetry and plots written to --out.
+    Simulate(simulate::SimulateArgs),
     /// Generates the contact state graph of a planning task and writes it (JSON or DOT).
     Graph {
         /// The task (JSON; see fixtures/cube_corner.json).
@@ -48,6 +70,10 @@ enum Command {
         /// Also write every setpoint, one JSON object per line, to this file.
         #[arg(long)]
         setpoints: Option<PathBuf>,
+        /// Print the result as one JSON object (graph size, CF sequence, per-CF spans,
+        /// setpoint count, norms) instead of the table.
+        #[arg(long)]
+        json: bool,
     },
     /// Serves the HTTP API (tasks, setpoint streams, models; OpenAPI at /openapi.json, docs at
     /// /docs). `CFPLAN_TOKEN` set: mutating requests need `Authorization: Bearer <token>`.
@@ -62,26 +88,16 @@ enum Command {
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
-        Command::Demo { out } => demo::run(&out),
-        Command::Plan { task, setpoints } => plan::run(&task, setpoints.as_deref()),
+        Command::Demo { out, table1 } => demo::run(&out, table1),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Plan {
+            task,
+            setpoints,
+            json,
+        } => plan::run(&task, setpoints.as_deref(), json),
         Command::Graph { task, format, out } => graph::run(&task, format, out.as_deref()),
         Command::Serve(args) => serve::run(args),
         Command::Execute(args) => execute::run(args),
-        Command::Openapi => {
-            print!("{}", cfplan::server::openapi::spec_json());
-            Ok(())
-        }
-    }
-}
-
-/// A progress callback that prints each pipeline stage once, with the elapsed time.
-pub fn progress_printer() -> impl FnMut(&str, f64) {
-    let started = std::time::Instant::now();
-    let mut last = String::new();
-    move |stage: &str, _fraction: f64| {
-        if stage != last {
-            eprintln!("  [{:>6.2} s] {stage}", started.elapsed().as_secs_f64());
-            last = stage.to_string();
-        }
+        Command::Openapi => Ok(output::text(&cfplan::server::openapi::spec_json())?),
     }
 }

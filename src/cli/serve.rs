@@ -111,11 +111,11 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
     let runtime = tokio::runtime::Runtime::new()?;
     runtime.block_on(async move {
         let server = Server::bind(config).await?;
-        println!(
+        say!(
             "cfplan serving on {} (docs at {}/docs)",
             server.url(),
             server.url()
-        );
+        )?;
         server.run_until(shutdown_signal()).await?;
         Ok(())
     })

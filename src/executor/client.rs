@@ -267,6 +267,11 @@ impl Client {
         }
     }
 
+    /// `GET /v1/tasks/{id}`: the task's status, progress, problem and summary.
+    pub fn task(&self, task: &str) -> Result<TaskView, ClientError> {
+        self.get_json(&format!("/v1/tasks/{task}"))
+    }
+
     /// `POST /v1/tasks` with a task's JSON; returns its id.
     pub fn submit(&self, task_json: &str) -> Result<String, ClientError> {
         let c: Option<Created> =

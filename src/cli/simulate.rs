@@ -1,0 +1,233 @@
+//! `cfplan simulate TASK.json`: plans, streams and executes any task in process, the way the
+//! demo does for its embedded task. It starts a server on 127.0.0.1:0 with a database in a
+//! temporary folder, submits the task over HTTP, follows its setpoint stream with the executor
+//! against the simulated Kuka 361 and contact, prints the summary and writes the summary,
+//! telemetry and plots into `--out`. The temporary folder is removed on every exit path,
+//! including a closed stdout.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use cfplan::api::{TaskStatus, TaskView};
+use cfplan::contact::ContactScene;
+use cfplan::executor::client::FollowConfig;
+use cfplan::executor::{Client, ExecutorConfig, execute};
+use cfplan::server::{Server, ServerConfig};
+
+use super::execute::write_outputs;
+use super::output::check_out_dir;
+use super::progress::StageProgress;
+
+/// Arguments of `cfplan simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// The task (JSON: a planning task such as fixtures/cube_corner.json, or an explicit path).
+    pub task: PathBuf,
+    /// Setpoint and control rate (Hz); replaces the task's `generator.rate_hz`. Default: the
+    /// task's own rate.
+    #[arg(long)]
+    pub rate: Option<f64>,
+    /// Hold the control rate in wall-clock time (otherwise as fast as possible).
+    #[arg(long)]
+    pub realtime: bool,
+    /// Folder for the summary (summary.json), telemetry (telemetry.ndjson) and SVG plots.
+    #[arg(long, default_value = "cfplan-out")]
+    pub out: PathBuf,
+    /// Largest measured force (N) before the run is aborted.
+    #[arg(long, default_value_t = 500.0)]
+    pub wrench_limit: f64,
+}
+
+/// How [`simulate`] runs a task.
+#[derive(Debug, Clone)]
+pub struct SimulateOptions {
+    /// Control rate override (Hz); `None` follows the task's setpoint rate.
+    pub rate: Option<f64>,
+    /// Wall-clock pacing.
+    pub realtime: bool,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Force limit (N).
+    pub wrench_limit: f64,
+}
+
+/// How long planning may take before `simulate` gives up waiting.
+const PLAN_WAIT: Duration = Duration::from_secs(600);
+
+pub fn run(args: SimulateArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string(&args.task)
+        .map_err(|e| format!("cannot read {}: {e}", args.task.display()))?;
+    let text = match args.rate {
+        Some(rate) => with_rate(&text, rate)
+            .map_err(|e| format!("{}: cannot set the rate: {e}", args.task.display()))?,
+        None => text,
+    };
+    simulate(
+        &text,
+        &args.task.display().to_string(),
+        &SimulateOptions {
+            rate: args.rate,
+            realtime: args.realtime,
+            out: args.out,
+            wrench_limit: args.wrench_limit,
+        },
+    )
+}
+
+/// The task JSON with `generator.rate_hz` set to `rate` (the server's limits still apply).
+fn with_rate(task_json: &str, rate: f64) -> Result<String, Box<dyn std::error::Error>> {
+    let mut v: serde_json::Value = serde_json::from_str(task_json)?;
+    let obj = v.as_object_mut().ok_or("the task is not a JSON object")?;
+    let generator = obj
+        .entry("generator")
+        .or_insert_with(|| serde_json::json!({}));
+    let generator = generator
+        .as_object_mut()
+        .ok_or("the task's `generator` is not an object")?;
+    generator.insert("rate_hz".into(), serde_json::json!(rate));
+    Ok(serde_json::to_string(&v)?)
+}
+
+/// A folder in the system's temporary directory, removed with its contents on drop.
+struct TempFolder(PathBuf);
+
+impl TempFolder {
+    fn new(prefix: &str) -> std::io::Result<Self> {
+        let nanos = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map(|d| d.subsec_nanos())
+            .unwrap_or_default();
+        let dir = std::env::temp_dir().join(format!("{prefix}-{}-{nanos}", std::process::id()));
+        std::fs::create_dir_all(&dir)?;
+        Ok(Self(dir))
+    }
+}
+
+impl Drop for TempFolder {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Plans, streams and executes `task_json` (named `label` in messages) in process.
+pub fn simulate(
+    task_json: &str,
+    label: &str,
+    options: &SimulateOptions,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let started = Instant::now();
+    check_out_dir(&options.out)?;
+    let tmp = TempFolder::new("cfplan-simulate")?;
+    let db = tmp.0.join("cfplan.db");
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    let server = rt.block_on(Server::bind(ServerConfig {
+        addr: ([127, 0, 0, 1], 0).into(),
+        db: db.clone(),
+        ..ServerConfig::default()
+    }))?;
+    let url = server.url();
+    let result = run_on(&url, task_json, label, options, started);
+    rt.block_on(server.shutdown())?;
+    drop(tmp);
+    result?;
+    say!("finished in {:.1} s", started.elapsed().as_secs_f64())?;
+    Ok(())
+}
+
+fn run_on(
+    url: &str,
+    task_json: &str,
+    label: &str,
+    options: &SimulateOptions,
+    started: Instant,
+) -> Result<(), Box<dyn std::error::Error>> {
+    say!("cfplan: {label} on an in-process server at {url}")?;
+    let client = Client::new(url)?;
+    let task = client.submit(task_json)?;
+    let view = wait_planned(&client, &task)?;
+    if view.status != TaskStatus::Succeeded {
+        let why = view
+            .error
+            .as_ref()
+            .and_then(|p| p.get("detail").and_then(|d| d.as_str()).map(str::to_owned))
+            .or_else(|| view.error.as_ref().map(|p| p.to_string()))
+            .unwrap_or_else(|| "no reason given".into());
+        return Err(format!("task {task} {}: {why}", view.status.as_str()).into());
+    }
+    say!(
+        "task {task} planned in {:.1} s",
+        started.elapsed().as_secs_f64()
+    )?;
+    // The executor simulates the models the server planned with.
+    let scene = match client.task_models(&task) {
+        Ok((moving, fixed)) => ContactScene::new(moving, fixed)?,
+        Err(e) => {
+            return Err(format!(
+                "task {task} carries no models to simulate ({e}); an explicit-path task needs `cfplan execute --moving/--fixed`"
+            )
+            .into());
+        }
+    };
+    let rate = match options.rate {
+        Some(r) => r,
+        None => client.planned(&task, &scene)?.1,
+    };
+    let config = ExecutorConfig {
+        rate_hz: rate,
+        realtime: options.realtime,
+        wrench_limit: options.wrench_limit,
+        ..ExecutorConfig::default()
+    };
+    let run = execute(&client, &task, &scene, &config, FollowConfig::default())?;
+    say!("execution {}:", run.execution)?;
+    super::output::text(&run.summary.table())?;
+    write_outputs(&options.out, &run.summary, &run.records)?;
+    if let Some(e) = &run.finish_error {
+        return Err(format!("the run could not be reported to the server: {e}").into());
+    }
+    if !run.summary.all_reached {
+        say!("note: not every planned CF was reached (see the table above)")?;
+    }
+    Ok(())
+}
+
+/// Polls the task until it ends (or [`PLAN_WAIT`] passes), showing its progress.
+fn wait_planned(client: &Client, task: &str) -> Result<TaskView, Box<dyn std::error::Error>> {
+    let waited = Instant::now();
+    let mut progress = StageProgress::new();
+    loop {
+        let view = client.task(task)?;
+        if view.status.is_terminal() {
+            return Ok(view);
+        }
+        if waited.elapsed() > PLAN_WAIT {
+            return Err(format!(
+                "task {task} still {} after {PLAN_WAIT:?}",
+                view.status.as_str()
+            )
+            .into());
+        }
+        progress.update(view.status.as_str(), view.progress);
+        std::thread::sleep(Duration::from_millis(50));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rate_replaces_the_tasks_generator_rate() {
+        let t = with_rate(r#"{"generator": {"rate_hz": 100.0}, "x": 1}"#, 1000.0).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+        assert_eq!(v["generator"]["rate_hz"], 1000.0);
+        assert_eq!(v["x"], 1);
+        let t = with_rate(r#"{"path": []}"#, 250.0).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+        assert_eq!(v["generator"]["rate_hz"], 250.0);
+        assert!(with_rate("[]", 1.0).is_err());
+    }
+}

@@ -1,0 +1,133 @@
+//! The `cfplan` binary as a user meets it: a closed stdout, a bad `--out`, machine-readable
+//! output and error messages (issue 17, item 3).
+
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::Duration;
+
+const BIN: &str = env!("CARGO_BIN_EXE_cfplan");
+
+fn fixture(name: &str) -> String {
+    format!("{}/fixtures/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn out_dir(tag: &str) -> std::path::PathBuf {
+    std::env::temp_dir().join(format!("cfplan-cli-test-{tag}-{}", std::process::id()))
+}
+
+#[test]
+fn a_closed_stdout_ends_the_demo_quietly_and_removes_its_database() {
+    let out = out_dir("pipe");
+    let mut child = Command::new(BIN)
+        .args(["demo", "--out"])
+        .arg(&out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id();
+    // `| head -1`: read one line, then close the pipe.
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("cfplan:"), "{first}");
+    let status = wait_with_timeout(&mut child, Duration::from_secs(120));
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut stderr).unwrap();
+    assert!(status.success(), "exit {status:?}, stderr: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    let prefix = format!("cfplan-simulate-{pid}-");
+    let left: Vec<_> = std::fs::read_dir(std::env::temp_dir())
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().starts_with(&prefix))
+        .collect();
+    assert!(left.is_empty(), "temporary folders left: {left:?}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+fn wait_with_timeout(child: &mut std::process::Child, limit: Duration) -> std::process::ExitStatus {
+    let start = std::time::Instant::now();
+    loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            return s;
+        }
+        if start.elapsed() > limit {
+            let _ = child.kill();
+            panic!("cfplan did not exit within {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+#[test]
+fn a_bad_out_folder_fails_before_the_run_and_names_the_path() {
+    let file = out_dir("badout");
+    std::fs::write(&file, b"a file where a folder should be").unwrap();
+    let bad = file.join("sub");
+    let started = std::time::Instant::now();
+    let o = Command::new(BIN)
+        .args(["demo", "--out"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_file(&file);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(stderr.contains(&bad.display().to_string()), "{stderr}");
+    // Nothing was planned: the demo's first line (the server) never came.
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(started.elapsed() < Duration::from_secs(10));
+}
+
+#[test]
+fn plan_json_is_one_object_with_the_path_and_the_stream() {
+    let o = Command::new(BIN)
+        .args(["plan", "--json"])
+        .arg(fixture("cube_corner_demonstration.json"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["kind"], "explicit-path");
+    let cfs = v["contact_formations"].as_array().unwrap();
+    assert!(!cfs.is_empty());
+    let total: f64 = cfs.iter().map(|c| c["duration_s"].as_f64().unwrap()).sum();
+    let duration = v["setpoints"]["duration_s"].as_f64().unwrap();
+    assert!(
+        (total - duration).abs() < 1e-9 * duration.max(1.0),
+        "{total} vs {duration}"
+    );
+    for c in cfs {
+        let w = c["dim_wrench"].as_u64().unwrap();
+        assert_eq!(w + c["dim_twist"].as_u64().unwrap(), 6);
+    }
+    assert!(v["setpoints"]["count"].as_u64().unwrap() > 1);
+}
+
+#[test]
+fn an_error_is_printed_once() {
+    let o = Command::new(BIN)
+        .args(["plan", "/nonexistent/task.json"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(stderr.matches("No such file").count(), 1, "{stderr}");
+    // A task whose model is unknown: the reason is given, once.
+    let task = out_dir("badmodel");
+    let text = std::fs::read_to_string(fixture("cube_corner.json"))
+        .unwrap()
+        .replace("\"cube_0.25\"", "\"no_such_model\"");
+    std::fs::write(&task, text).unwrap();
+    let o = Command::new(BIN).arg("plan").arg(&task).output().unwrap();
+    let _ = std::fs::remove_file(&task);
+    assert!(!o.status.success());
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(stderr.matches("no_such_model").count(), 1, "{stderr}");
+}
