@@ -70,7 +70,10 @@ fn positive_seconds(flag: &str, s: f64) -> Result<Duration, String> {
 /// Starts the server and serves until interrupted. `CFPLAN_TOKEN`, when set, is the bearer
 /// token mutating requests need; `RUST_LOG` sets the log filter (default `info`).
 pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
+    // Colour codes only for a person at a terminal: a container's log collector or a file
+    // gets plain text.
     tracing_subscriber::fmt()
+        .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stdout()))
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env()
                 .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
