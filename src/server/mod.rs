@@ -27,6 +27,7 @@ pub mod problem;
 mod routes;
 pub mod store;
 mod submit;
+mod viewer;
 pub mod views;
 
 pub use crate::api::{ExecutionFinish, ExecutionView, TelemetryAccepted};
@@ -444,6 +445,7 @@ fn app(state: AppState) -> axum::Router {
     let spec = openapi::spec_for(&state.config.task_limits());
     let body_limit = state.config.body_limit;
     api.merge(SwaggerUi::new("/docs").url("/openapi.json", spec))
+        .merge(viewer::router())
         .fallback(problem::not_found_fallback)
         .method_not_allowed_fallback(problem::method_not_allowed_fallback)
         .layer(middleware::from_fn_with_state(state.clone(), require_token))
