@@ -70,4 +70,4 @@ pub use sensor::{SensorConfig, WrenchSensor, low_pass_alpha};
 pub use velocity_resolution::{
     DlsParams, Resolution, ResolveError, VelocityResolver, scale_to_limits, twist_of,
 };
-pub use world::{MAX_SUBSTEPS, SimConfig, SimError, SimOutput, SimWorld};
+pub use world::{FixedOffset, MAX_SUBSTEPS, OffsetError, SimConfig, SimError, SimOutput, SimWorld};

@@ -27,6 +27,13 @@
 //! 4. The sensor low-passes the mount's wrench (read as environment on object) and the
 //!    differentiated object pose.
 //!
+//! # Geometric uncertainty
+//!
+//! [`SimConfig::fixed_offset`] places the simulated fixed model off its nominal pose
+//! ([`FixedOffset`]: a rigid motion about the fixed model's frame origin). The contact solve
+//! then runs against the moved model, while everything the controller is given (the task, the
+//! planned poses, the scene it classifies in) still assumes the nominal one.
+//!
 //! ```
 //! use cfplan::model::Polyhedron;
 //! use cfplan::se3::{Frame, Pose, Twist};
@@ -63,6 +70,9 @@ use super::velocity_resolution::ResolveError;
 use crate::model::Polyhedron;
 use crate::se3::{Frame, FrameChange, FrameError, Matrix6, Pose, Twist, Vector6, Wrench, exp, log};
 
+pub mod offset;
+pub use offset::{FixedOffset, OffsetError};
+
 /// Why a tick or a construction was refused. A refused tick leaves the world unchanged.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum SimError {
@@ -81,6 +91,10 @@ pub enum SimError {
     /// The command has a NaN or infinite coordinate.
     #[error("command twist is not finite")]
     NonFiniteCommand,
+    /// The fixed model moved by [`SimConfig::fixed_offset`] is not a valid model any more
+    /// (only possible for a model at the edge of the validation tolerances).
+    #[error("the fixed model moved by the configured offset does not validate")]
+    BadFixedOffset,
     /// The start pose is out of the arm's reach from a base centred on the workspace centre.
     #[error(
         "the start pose is {distance:.3} m from the workspace centre and the arm cannot reach it \
@@ -112,6 +126,9 @@ pub struct SimConfig {
     /// planned path's positions. `None`: the object's start position. See
     /// [`SimWorld::with_object_at`].
     pub workspace_centre: Option<Point3<f64>>,
+    /// Where the simulated fixed model really is relative to its nominal pose (none by
+    /// default). See [Geometric uncertainty](self#geometric-uncertainty).
+    pub fixed_offset: FixedOffset,
 }
 
 impl Default for SimConfig {
@@ -123,6 +140,7 @@ impl Default for SimConfig {
             sensor: SensorConfig::default(),
             solver: ContactSolverConfig::default(),
             workspace_centre: None,
+            fixed_offset: FixedOffset::default(),
         }
     }
 }
@@ -207,7 +225,8 @@ impl SimWorld {
     /// singularity at the far end of a long path: the paper leaves singular configurations out
     /// of scope (footnote 5), so the simulated robot is placed like a real cell would be. The
     /// mount offset `G` puts the object `config.mount_length` along the flange's `z` axis, with
-    /// the orientation that makes `F·G = x0` at the start configuration.
+    /// the orientation that makes `F·G = x0` at the start configuration. The environment is
+    /// simulated moved by [`SimConfig::fixed_offset`].
     pub fn with_object_at(
         object: &Polyhedron,
         environment: &Polyhedron,
@@ -237,6 +256,15 @@ impl SimWorld {
                 });
             }
         }
+        let moved;
+        let environment = if config.fixed_offset.is_zero() {
+            environment
+        } else {
+            moved = environment
+                .transformed(&config.fixed_offset.pose())
+                .map_err(|_| SimError::BadFixedOffset)?;
+            &moved
+        };
         let mut world = Self::new(
             arm,
             base,

@@ -294,3 +294,31 @@ fn bad_inputs_are_refused_and_leave_the_world_unchanged() {
     assert_eq!(*w.object_pose(), before);
     assert_eq!(w.time(), 0.0);
 }
+
+#[test]
+fn a_fixed_offset_moves_the_simulated_environment_not_the_nominal_one() {
+    // The table 1 mm higher than nominal: the cube lowered by 2 mm from 1 mm above the nominal
+    // top is pressed 2 mm into its mount (100 N) instead of 1 mm (50 N), and rests 1 mm higher.
+    let lower = |config: &SimConfig| {
+        let mut w = cube_in_with("table", at(0.0, 0.0, 0.126), config);
+        run(&mut w, &twist(-Vector3::z() * 0.01), 200);
+        run(&mut w, &twist(Vector3::zeros()), 200)
+    };
+    let nominal = lower(&SimConfig::default());
+    let raised = lower(&SimConfig {
+        fixed_offset: FixedOffset::new(Vector3::new(0.0, 0.0, 0.001), Vector3::zeros()).unwrap(),
+        ..SimConfig::default()
+    });
+    assert!((nominal.measured_wrench.force.z - 50.0).abs() < 1.0);
+    assert!((raised.measured_wrench.force.z - 100.0).abs() < 1.0);
+    let dz = raised.measured_pose.translation.z - nominal.measured_pose.translation.z;
+    assert!((dz - 0.001).abs() < 2e-5, "{dz}");
+    // A table tilted about x by 1° pushes back with a force tilted by 1°.
+    let tilted = lower(&SimConfig {
+        fixed_offset: FixedOffset::new(Vector3::zeros(), Vector3::new(1.0, 0.0, 0.0)).unwrap(),
+        ..SimConfig::default()
+    });
+    let f = tilted.measured_wrench.force;
+    assert!(f.norm() > 10.0);
+    assert!(((-f.y).atan2(f.z).to_degrees() - 1.0).abs() < 0.1, "{f}");
+}
