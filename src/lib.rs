@@ -39,6 +39,7 @@ pub mod graph;
 pub mod linalg;
 pub mod model;
 pub mod planner;
+pub mod recognition;
 pub mod se3;
 pub mod server;
 pub mod sim;

@@ -11,13 +11,15 @@ use cfplan::contact::ContactScene;
 use cfplan::executor::client::FollowConfig;
 use cfplan::executor::{Client, ExecutorConfig, execute};
 use cfplan::server::{Server, ServerConfig};
+use cfplan::sim::FixedOffset;
 
 use super::execute::write_outputs;
 
 /// The embedded default task.
 const DEMO_TASK: &str = include_str!("../../fixtures/cube_corner.json");
 
-pub fn run(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
+/// Runs the demo, simulating the fixed model moved by `perturb_fixed` (`--perturb-fixed`).
+pub fn run(out: &Path, perturb_fixed: FixedOffset) -> Result<(), Box<dyn std::error::Error>> {
     let started = Instant::now();
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
@@ -51,7 +53,7 @@ pub fn run(out: &Path) -> Result<(), Box<dyn std::error::Error>> {
             &client,
             &task,
             &scene,
-            &ExecutorConfig::default(),
+            &ExecutorConfig::default().with_fixed_offset(perturb_fixed),
             FollowConfig::default(),
         )?;
         println!("execution {}:", run.execution);

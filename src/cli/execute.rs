@@ -46,6 +46,10 @@ pub struct ExecuteArgs {
     /// below 1 N; 0 follows the stream's timing exactly.
     #[arg(long, default_value_t = 2.0)]
     pub settle_hold: f64,
+    /// Simulate the fixed model off its nominal pose: DX,DY,DZ (m), RX,RY,RZ (degrees, a
+    /// rotation vector about the fixed model's frame origin), e.g. 0.010,-0.008,0.004,0,0,5.
+    #[arg(long, allow_hyphen_values = true)]
+    pub perturb_fixed: Option<cfplan::sim::FixedOffset>,
 }
 
 /// A built-in model by name, or a model file.
@@ -129,7 +133,8 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         wrench_limit: args.wrench_limit,
         cf_end_hold: args.settle_hold,
         ..ExecutorConfig::default()
-    };
+    }
+    .with_fixed_offset(args.perturb_fixed.unwrap_or_default());
     let run = execute(
         &client,
         &args.task,

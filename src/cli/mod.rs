@@ -28,6 +28,10 @@ enum Command {
         /// Folder for the outputs (summary JSON, telemetry NDJSON, SVG plots).
         #[arg(long, default_value = "cfplan-out")]
         out: PathBuf,
+        /// Simulate the fixed model off its nominal pose: DX,DY,DZ (m), RX,RY,RZ (degrees, a
+        /// rotation vector about the fixed model's frame origin), e.g. 0.003,-0.002,0.001,0,0,1.
+        #[arg(long, allow_hyphen_values = true)]
+        perturb_fixed: Option<cfplan::sim::FixedOffset>,
     },
     /// Generates the contact state graph of a planning task and writes it (JSON or DOT).
     Graph {
@@ -62,7 +66,7 @@ enum Command {
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
-        Command::Demo { out } => demo::run(&out),
+        Command::Demo { out, perturb_fixed } => demo::run(&out, perturb_fixed.unwrap_or_default()),
         Command::Plan { task, setpoints } => plan::run(&task, setpoints.as_deref()),
         Command::Graph { task, format, out } => graph::run(&task, format, out.as_deref()),
         Command::Serve(args) => serve::run(args),

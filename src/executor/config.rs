@@ -68,6 +68,15 @@ impl Default for ExecutorConfig {
     }
 }
 
+impl ExecutorConfig {
+    /// The same configuration with the simulated fixed model moved by `offset`
+    /// ([`SimConfig::fixed_offset`]).
+    pub fn with_fixed_offset(mut self, offset: crate::sim::FixedOffset) -> Self {
+        self.sim.fixed_offset = offset;
+        self
+    }
+}
+
 /// Why a run stopped early.
 #[derive(Debug, thiserror::Error)]
 pub enum ExecError {

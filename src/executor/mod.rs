@@ -12,11 +12,13 @@
 //!   [`planned`]: the planned CFs;
 //! - [`telemetry`]: the per-tick record; [`report`]: the run summary (Table 1-like);
 //!   [`plots`]: SVG plots like the paper's Figs 10–12;
-//! - [`workspace`]: where the simulated robot stands (centred on the planned path).
+//! - [`workspace`]: where the simulated robot stands (centred on the planned path);
+//! - [`feedback`]: CF recognition from the measurements, scored against the true-pose CF.
 
 pub mod client;
 pub mod config;
 pub mod cursor;
+pub mod feedback;
 pub mod holds;
 pub mod planned;
 pub mod plots;
@@ -32,6 +34,7 @@ pub mod workspace;
 
 pub use client::{Client, ClientError, Executed, execute};
 pub use config::{ExecError, ExecutorConfig};
+pub use feedback::{CfRecognition, RECOGNITION_GRACE, RecognitionReport, TransitionLatency};
 pub use planned::PlannedCf;
 pub use report::{CfReport, RunSummary};
 pub use run::{run_loop, run_loop_with};

@@ -85,6 +85,10 @@ pub struct RunSummary {
     pub max_force: f64,
     /// Whether every planned CF was reached.
     pub all_reached: bool,
+    /// How the CF recognised from the measurements ([`super::feedback`]) compared with the CF
+    /// at the simulated true pose; `None` when the planned CFs are not formations.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub recognition: Option<super::feedback::RecognitionReport>,
 }
 
 #[derive(Debug, Default)]
@@ -315,6 +319,7 @@ impl ReportBuilder {
             max_penetration: self.max_pen,
             max_force: self.max_force,
             all_reached,
+            recognition: None,
         }
     }
 }

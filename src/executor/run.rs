@@ -145,5 +145,7 @@ pub fn run_loop_with(
             clock.sleep_until(deadline);
         }
     }
-    Ok(report.finish(clock.now().saturating_duration_since(started).as_secs_f64()))
+    let mut summary = report.finish(clock.now().saturating_duration_since(started).as_secs_f64());
+    summary.recognition = plant.feedback().report();
+    Ok(summary)
 }

@@ -6,6 +6,7 @@
 use nalgebra::Point3;
 
 use super::config::{ExecError, ExecutorConfig};
+use super::feedback::Feedback;
 use super::planned::PlannedCf;
 use super::telemetry::{TelemetryRecord, arr};
 use crate::contact::{ContactScene, classify};
@@ -42,6 +43,7 @@ pub(crate) struct Plant<'a> {
     dt: f64,
     wrench_limit: f64,
     recognise_every: u64,
+    feedback: Feedback,
 }
 
 impl<'a> Plant<'a> {
@@ -59,7 +61,9 @@ impl<'a> Plant<'a> {
         let controller = HybridController::new(config.gains, world.mount().stiffness())
             .map_err(|e| ExecError::Config(e.to_string()))?;
         let meas = world.step(&Twist::zero(Frame::Environment, Point3::origin()), dt)?;
+        let feedback = Feedback::new(scene, planned, world.mount().stiffness());
         Ok(Self {
+            feedback,
             scene,
             planned,
             controller,
@@ -69,6 +73,11 @@ impl<'a> Plant<'a> {
             wrench_limit: config.wrench_limit,
             recognise_every: config.recognise_every.max(1),
         })
+    }
+
+    /// The recogniser from measurements and its scoring ([`super::feedback`]).
+    pub(crate) fn feedback(&self) -> &Feedback {
+        &self.feedback
     }
 
     /// Simulated time (s) of the last measurement.
@@ -112,8 +121,13 @@ impl<'a> Plant<'a> {
         let (achieved, matches) = if held || tick.is_multiple_of(self.recognise_every) {
             let c = classify(self.scene, &meas.measured_pose)?;
             let m = self.planned.get(current.cf_index).map(|p| p.matches(&c.cf));
-            (Some(c.cf.label(self.scene.moving(), self.scene.fixed())), m)
+            let label = c.cf.label(self.scene.moving(), self.scene.fixed());
+            // The true-pose CF is only the ground truth the measurement-based recogniser is
+            // scored against.
+            self.feedback.observe(&meas, Some((&c.cf, &label)));
+            (Some(label), m)
         } else {
+            self.feedback.observe(&meas, None);
             (None, None)
         };
 

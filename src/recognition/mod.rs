@@ -26,7 +26,7 @@ pub mod consistency;
 pub mod hmm;
 pub mod measurement;
 
-pub use consistency::{Candidate, ConsistencyConfig, Consistency};
+pub use consistency::{Candidate, Consistency, ConsistencyConfig};
 pub use hmm::{Recogniser, RecognitionConfig};
 pub use measurement::{Measurement, estimate_pose};
 
@@ -61,3 +61,6 @@ pub enum RecognitionError {
         count: usize,
     },
 }
+
+#[cfg(test)]
+mod tests;

@@ -17,9 +17,7 @@ use crate::se3::Pose;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum OffsetError {
     /// Not six comma-separated numbers.
-    #[error(
-        "expected six comma-separated numbers DX,DY,DZ,RX,RY,RZ (metres, degrees), got {0:?}"
-    )]
+    #[error("expected six comma-separated numbers DX,DY,DZ,RX,RY,RZ (metres, degrees), got {0:?}")]
     Format(String),
     /// A coordinate is NaN or infinite.
     #[error("the offset has a non-finite coordinate")]
@@ -49,7 +47,8 @@ impl FixedOffset {
     /// The offset by `translation` (m) and rotation vector `rotation_deg` (degrees), checked:
     /// finite, at most 1 m and 180°.
     pub fn new(translation: Vector3<f64>, rotation_deg: Vector3<f64>) -> Result<Self, OffsetError> {
-        if !(translation.iter().all(|x| x.is_finite()) && rotation_deg.iter().all(|x| x.is_finite()))
+        if !(translation.iter().all(|x| x.is_finite())
+            && rotation_deg.iter().all(|x| x.is_finite()))
         {
             return Err(OffsetError::NonFinite);
         }

@@ -1,0 +1,246 @@
+//! Closed-loop feedback in the executor (issue 15): the CF is recognised from what a real
+//! controller measures ([`crate::recognition`]), not from the simulated true pose; the true-pose
+//! classification ([`crate::contact::classify`]) is kept only as the simulator's ground truth,
+//! to score the recogniser.
+//!
+//! Per tick the executor estimates the object pose from the kinematic pose `N = F·G` and the
+//! filtered wrench through the mount's compliance ([`estimate_pose`]) and updates a
+//! [`Recogniser`] over the planned CFs (with free space), whose arcs are the planned path's
+//! consecutive CFs. The run summary's [`RecognitionReport`] gives, per true CF, the fraction of
+//! ticks where the recognised CF was the true one, counted from [`RECOGNITION_GRACE`] after the
+//! true CF started, and the latency of each transition.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use super::planned::PlannedCf;
+use crate::contact::{ContactFormation, ContactScene};
+use crate::recognition::{Measurement, Recogniser, RecognitionConfig, estimate_pose};
+use crate::se3::Matrix6;
+use crate::sim::SimOutput;
+
+/// Ticks in the first this-many seconds (simulated) of a true CF are not scored: the filtered
+/// wrench needs that long to show a contact change (issue 15's counting rule).
+pub const RECOGNITION_GRACE: f64 = 0.1;
+
+/// Recognition accuracy for one true CF.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CfRecognition {
+    /// The CF's label.
+    pub label: String,
+    /// Whether it is one of the planned CFs.
+    pub planned: bool,
+    /// Ticks scored (in it for at least [`RECOGNITION_GRACE`]).
+    pub ticks: u64,
+    /// Of those, ticks where the recognised CF was the true one.
+    pub correct: u64,
+    /// `correct / ticks` (NaN-free: 0 when no tick was scored).
+    pub accuracy: f64,
+}
+
+/// One change of the true CF, and how long the recogniser took to follow it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TransitionLatency {
+    /// The CF entered.
+    pub to_cf: String,
+    /// When (s, simulated) the true CF changed.
+    pub t: f64,
+    /// Time (s) until the recogniser first reported it; `None` if it never did while the CF
+    /// lasted.
+    pub latency: Option<f64>,
+}
+
+/// How well the recogniser did over a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RecognitionReport {
+    /// The candidate CFs, in path order (free space last when not planned).
+    pub candidates: Vec<String>,
+    /// Per true CF (in order of first appearance), the accuracy.
+    pub per_cf: Vec<CfRecognition>,
+    /// Over all scored ticks.
+    pub overall_accuracy: f64,
+    /// Every change of the true CF that lasted at least [`RECOGNITION_GRACE`] (short-lived
+    /// flickers are left out).
+    pub transitions: Vec<TransitionLatency>,
+}
+
+/// The truth segment being scored.
+#[derive(Debug, Clone)]
+struct Segment {
+    cf: ContactFormation,
+    label: String,
+    since: f64,
+    latency: Option<f64>,
+    /// Whether it is a transition (not the run's first CF).
+    transition: bool,
+}
+
+/// The recogniser and its scoring. See the [module docs](self).
+#[derive(Debug)]
+pub(crate) struct Feedback {
+    recogniser: Option<Recogniser>,
+    compliance: Matrix6,
+    planned_labels: Vec<String>,
+    segment: Option<Segment>,
+    scores: BTreeMap<String, (u64, u64)>,
+    order: Vec<String>,
+    transitions: Vec<TransitionLatency>,
+}
+
+impl Feedback {
+    /// A recogniser over the planned CFs of `planned` (and free space) in `scene`, for a mount
+    /// of stiffness `stiffness` (`K_c`). Without formations (free-text labels) or with a
+    /// singular stiffness there is nothing to recognise: the report is then `None`.
+    pub(crate) fn new(scene: &ContactScene, planned: &[PlannedCf], stiffness: &Matrix6) -> Self {
+        let mut formations: Vec<ContactFormation> = Vec::new();
+        let mut arcs = Vec::new();
+        let mut prev: Option<usize> = None;
+        for p in planned {
+            let Some(f) = &p.formation else { continue };
+            let i = formations.iter().position(|g| g == f).unwrap_or_else(|| {
+                formations.push(f.clone());
+                formations.len() - 1
+            });
+            if let Some(j) = prev {
+                arcs.push((j, i));
+            }
+            prev = Some(i);
+        }
+        let initial = (!formations.is_empty()).then_some(0);
+        if !formations.is_empty() && !formations.iter().any(ContactFormation::is_free) {
+            // Free space, reachable from every single-contact CF.
+            let free = formations.len();
+            for (i, f) in formations.iter().enumerate() {
+                if f.len() == 1 {
+                    arcs.push((i, free));
+                }
+            }
+            formations.push(ContactFormation::free());
+        }
+        let compliance = stiffness.try_inverse();
+        let recogniser = compliance.and_then(|_| {
+            Recogniser::new(
+                &formations,
+                &arcs,
+                scene.moving(),
+                scene.fixed(),
+                initial,
+                RecognitionConfig::default(),
+            )
+            .map_err(|e| tracing::warn!(error = %e, "CF recognition off"))
+            .ok()
+        });
+        Self {
+            recogniser,
+            compliance: compliance.unwrap_or_else(Matrix6::zeros),
+            planned_labels: planned.iter().map(|p| p.label.clone()).collect(),
+            segment: None,
+            scores: BTreeMap::new(),
+            order: Vec::new(),
+            transitions: Vec::new(),
+        }
+    }
+
+    /// One tick: recognise from `out`'s measurements (kinematic pose, filtered wrench and
+    /// twist; not its true pose), and score against `truth` (the CF at the true pose, when it
+    /// was classified this tick, with its label).
+    pub(crate) fn observe(&mut self, out: &SimOutput, truth: Option<(&ContactFormation, &str)>) {
+        let Some(rec) = &mut self.recogniser else {
+            return;
+        };
+        let m = Measurement {
+            pose: estimate_pose(&out.nominal_pose, &out.measured_wrench, &self.compliance),
+            wrench: out.measured_wrench,
+            twist: out.measured_twist,
+        };
+        let Ok(i) = rec.update(&m) else { return };
+        let Some((cf, label)) = truth else { return };
+        let t = out.time;
+        if self.segment.as_ref().is_none_or(|s| &s.cf != cf) {
+            if let Some(old) = self.segment.take() {
+                self.close(old, t);
+            }
+            self.segment = Some(Segment {
+                cf: cf.clone(),
+                label: label.to_owned(),
+                since: t,
+                latency: None,
+                transition: !self.order.is_empty(),
+            });
+            if !self.scores.contains_key(label) {
+                self.scores.insert(label.to_owned(), (0, 0));
+                self.order.push(label.to_owned());
+            }
+        }
+        let right = self
+            .recogniser
+            .as_ref()
+            .is_some_and(|r| r.candidate(i).formation() == cf);
+        let Some(seg) = &mut self.segment else { return };
+        if right && seg.latency.is_none() {
+            seg.latency = Some(t - seg.since);
+        }
+        if t - seg.since >= RECOGNITION_GRACE - 1e-9
+            && let Some(s) = self.scores.get_mut(label)
+        {
+            s.0 += 1;
+            s.1 += u64::from(right);
+        }
+    }
+
+    /// Ends the truth segment `seg` at time `t`: a transition that lasted long enough is kept.
+    fn close(&mut self, seg: Segment, t: f64) {
+        if seg.transition && t - seg.since >= RECOGNITION_GRACE - 1e-9 {
+            self.transitions.push(TransitionLatency {
+                to_cf: seg.label,
+                t: seg.since,
+                latency: seg.latency,
+            });
+        }
+    }
+
+    /// The report so far (`None` when recognition is off).
+    pub(crate) fn report(&self) -> Option<RecognitionReport> {
+        let rec = self.recogniser.as_ref()?;
+        let mut transitions = self.transitions.clone();
+        if let Some(seg) = &self.segment
+            && seg.transition
+        {
+            transitions.push(TransitionLatency {
+                to_cf: seg.label.clone(),
+                t: seg.since,
+                latency: seg.latency,
+            });
+        }
+        let per_cf: Vec<CfRecognition> = self
+            .order
+            .iter()
+            .map(|label| {
+                let (ticks, correct) = self.scores[label];
+                CfRecognition {
+                    label: label.clone(),
+                    planned: self.planned_labels.contains(label),
+                    ticks,
+                    correct,
+                    accuracy: if ticks == 0 {
+                        0.0
+                    } else {
+                        correct as f64 / ticks as f64
+                    },
+                }
+            })
+            .collect();
+        let (n, c) = per_cf
+            .iter()
+            .fold((0, 0), |(n, c), r| (n + r.ticks, c + r.correct));
+        Some(RecognitionReport {
+            candidates: (0..rec.len())
+                .map(|i| rec.candidate(i).label().to_owned())
+                .collect(),
+            per_cf,
+            overall_accuracy: if n == 0 { 0.0 } else { c as f64 / n as f64 },
+            transitions,
+        })
+    }
+}

@@ -1,0 +1,257 @@
+//! [`Recogniser`]: a discrete Bayesian (HMM forward) filter over candidate CFs, with the
+//! consistency tests ([`super::consistency`]) as its measurement model.
+//!
+//! The hidden state is the active CF, one of the candidates. Per tick the belief `b` (kept as
+//! log-probabilities) is propagated through the transition matrix `A` and weighted by each
+//! candidate's likelihood `L_j`:
+//!
+//! ```text
+//!   log b'_j = log Σ_i exp(log b_i + log A_ij) + log L_j,   then normalised
+//! ```
+//!
+//! `A` comes from the arcs given (the contact state graph's, or the planned path's consecutive
+//! CFs), both ways: from CF `i` the filter stays with [`RecognitionConfig::stay`], moves along
+//! each arc with an equal share of the rest, and jumps to any other candidate with
+//! [`RecognitionConfig::jump`] (so an unplanned change, e.g. a push that breaks a contact, is
+//! still followed). The recognised CF is the most probable one.
+
+use nalgebra::Point3;
+
+use super::RecognitionError;
+use super::consistency::{Candidate, Consistency, ConsistencyConfig};
+use super::measurement::Measurement;
+use crate::contact::ContactFormation;
+use crate::model::Polyhedron;
+use crate::se3::{Frame, Pose, Twist, Wrench};
+
+/// The filter's settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RecognitionConfig {
+    /// The consistency tests' noise levels.
+    pub consistency: ConsistencyConfig,
+    /// Probability per update of staying in the same CF. Default 0.95.
+    pub stay: f64,
+    /// Probability per update of a jump to a candidate with no arc from the current one.
+    /// Default 1e-4.
+    pub jump: f64,
+}
+
+impl Default for RecognitionConfig {
+    fn default() -> Self {
+        Self {
+            consistency: ConsistencyConfig::default(),
+            stay: 0.95,
+            jump: 1e-4,
+        }
+    }
+}
+
+/// The filter. See the [module docs](self).
+#[derive(Debug, Clone)]
+pub struct Recogniser {
+    candidates: Vec<Candidate>,
+    /// `log A_ij`, row-major (from `i` to `j`).
+    log_transition: Vec<f64>,
+    belief: Vec<f64>,
+    scratch: Vec<f64>,
+    last: Vec<Consistency>,
+    config: RecognitionConfig,
+    fixed_inverse: Pose,
+    recognised: usize,
+}
+
+fn log_sum_exp(xs: impl Iterator<Item = f64> + Clone) -> f64 {
+    let m = xs.clone().fold(f64::NEG_INFINITY, f64::max);
+    if !m.is_finite() {
+        return m;
+    }
+    m + xs.map(|x| (x - m).exp()).sum::<f64>().ln()
+}
+
+impl Recogniser {
+    /// A filter over `formations` (between `moving` and `fixed`, the fixed model in its own
+    /// coordinates), with transitions along `arcs` (candidate index pairs, either way) and the
+    /// belief starting on `initial` (uniform when `None`).
+    pub fn new(
+        formations: &[ContactFormation],
+        arcs: &[(usize, usize)],
+        moving: &Polyhedron,
+        fixed: &Polyhedron,
+        initial: Option<usize>,
+        config: RecognitionConfig,
+    ) -> Result<Self, RecognitionError> {
+        let n = formations.len();
+        if n == 0 {
+            return Err(RecognitionError::NoCandidates);
+        }
+        config
+            .consistency
+            .validate()
+            .map_err(RecognitionError::BadConfig)?;
+        if !(config.stay > 0.0 && config.stay < 1.0) {
+            return Err(RecognitionError::BadConfig("stay"));
+        }
+        if !(config.jump > 0.0 && config.jump < 1.0) {
+            return Err(RecognitionError::BadConfig("jump"));
+        }
+        let candidates = formations
+            .iter()
+            .enumerate()
+            .map(|(index, f)| {
+                Candidate::new(f, moving, fixed)
+                    .map_err(|source| RecognitionError::Candidate { index, source })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut adjacent = vec![false; n * n];
+        for &(a, b) in arcs {
+            if a >= n || b >= n {
+                return Err(RecognitionError::BadTransition {
+                    from: a,
+                    to: b,
+                    count: n,
+                });
+            }
+            if a != b {
+                adjacent[a * n + b] = true;
+                adjacent[b * n + a] = true;
+            }
+        }
+        let mut log_transition = vec![0.0; n * n];
+        for i in 0..n {
+            let degree = (0..n).filter(|&j| adjacent[i * n + j]).count();
+            let share = if degree > 0 {
+                (1.0 - config.stay) / degree as f64
+            } else {
+                0.0
+            };
+            let row: Vec<f64> = (0..n)
+                .map(|j| {
+                    if i == j {
+                        config.stay
+                    } else if adjacent[i * n + j] {
+                        share
+                    } else {
+                        config.jump
+                    }
+                })
+                .collect();
+            let total: f64 = row.iter().sum();
+            for (j, p) in row.into_iter().enumerate() {
+                log_transition[i * n + j] = (p / total).ln();
+            }
+        }
+        let belief = match initial {
+            Some(i) if i < n => (0..n)
+                .map(|j| if j == i { 0.0 } else { f64::NEG_INFINITY })
+                .collect(),
+            _ => vec![-(n as f64).ln(); n],
+        };
+        Ok(Self {
+            recognised: initial.filter(|&i| i < n).unwrap_or(0),
+            candidates,
+            log_transition,
+            belief,
+            scratch: vec![0.0; n],
+            last: vec![Consistency::default(); n],
+            config,
+            fixed_inverse: Pose::identity(),
+        })
+    }
+
+    /// The number of candidates.
+    pub fn len(&self) -> usize {
+        self.candidates.len()
+    }
+
+    /// Whether there are no candidates (never: [`new`](Self::new) refuses that).
+    pub fn is_empty(&self) -> bool {
+        self.candidates.is_empty()
+    }
+
+    /// Candidate `i`.
+    pub fn candidate(&self, i: usize) -> &Candidate {
+        &self.candidates[i]
+    }
+
+    /// Sets the believed pose `E` of the fixed model in the environment frame (vertices
+    /// `q ↦ E·q`; identity = nominal): the tests are evaluated against the model there.
+    pub fn set_fixed_pose(&mut self, fixed_pose: &Pose) {
+        self.fixed_inverse = fixed_pose.inverse();
+    }
+
+    /// The most probable candidate after the last update (the initial one before any).
+    pub fn recognised(&self) -> usize {
+        self.recognised
+    }
+
+    /// The probability of candidate `i` after the last update.
+    pub fn probability(&self, i: usize) -> f64 {
+        self.belief.get(i).map_or(0.0, |b| b.exp())
+    }
+
+    /// The tests of candidate `i` at the last update.
+    pub fn consistency(&self, i: usize) -> Option<&Consistency> {
+        self.last.get(i)
+    }
+
+    /// One filter step with the measurement `m` (environment frame); returns the recognised
+    /// candidate. Allocates nothing.
+    pub fn update(&mut self, m: &Measurement) -> Result<usize, RecognitionError> {
+        if !m.is_finite() {
+            return Err(RecognitionError::NonFiniteMeasurement);
+        }
+        // Into the fixed model's frame: X' = E⁻¹ X̂, wrench and twist rotated by E⁻¹ and
+        // reduced to the object origin.
+        let e = &self.fixed_inverse;
+        let origin = Point3::from(m.pose.translation.vector);
+        let w = m.wrench.reduced_to(origin);
+        let t = m.twist.reduced_to(origin);
+        let pose = e * m.pose;
+        let p = Point3::from(pose.translation.vector);
+        let local = Measurement {
+            pose,
+            wrench: Wrench::new(
+                e.rotation * w.force,
+                e.rotation * w.torque,
+                Frame::Environment,
+                p,
+            ),
+            twist: Twist::new(
+                e.rotation * t.linear,
+                e.rotation * t.angular,
+                Frame::Environment,
+                p,
+            ),
+        };
+        let n = self.candidates.len();
+        for (j, c) in self.candidates.iter_mut().enumerate() {
+            self.last[j] = c
+                .evaluate(&local, &self.config.consistency)
+                .unwrap_or(Consistency {
+                    // A candidate whose constraints cannot be evaluated here (parallel edges of
+                    // an edge-edge contact) is not the active CF.
+                    log_likelihood: -1e6,
+                    ..Consistency::default()
+                });
+        }
+        for j in 0..n {
+            let prior =
+                log_sum_exp((0..n).map(|i| self.belief[i] + self.log_transition[i * n + j]));
+            self.scratch[j] = prior + self.last[j].log_likelihood;
+        }
+        let norm = log_sum_exp(self.scratch.iter().copied());
+        let mut best = 0;
+        for j in 0..n {
+            self.belief[j] = if norm.is_finite() {
+                self.scratch[j] - norm
+            } else {
+                -(n as f64).ln()
+            };
+            if self.belief[j] > self.belief[best] {
+                best = j;
+            }
+        }
+        self.recognised = best;
+        Ok(best)
+    }
+}

@@ -1,0 +1,78 @@
+//! Feedback (issue 15): the CF recognised from the measurements on the paper's cube-corner
+//! task with sensor noise, scored against the simulated true-pose CF; the simulated fixed model
+//! off its nominal pose.
+
+use std::sync::mpsc;
+
+use cfplan::contact::ContactScene;
+use cfplan::executor::{ExecutorConfig, PlannedCf, RunSummary, StreamEvent, run_loop};
+use cfplan::model::{Polyhedron, PolyhedronData};
+use cfplan::sim::{FixedOffset, SensorConfig};
+use cfplan::task::{BUILTIN_MODELS, TaskSpec};
+use cfplan::task_generator::Setpoint;
+
+const TASK: &str = include_str!("../fixtures/cube_corner.json");
+
+fn model(name: &str) -> Polyhedron {
+    let text = BUILTIN_MODELS.iter().find(|(n, _)| *n == name).unwrap().1;
+    Polyhedron::new(serde_json::from_str::<PolyhedronData>(text).unwrap()).unwrap()
+}
+
+/// A noisy sensor: 0.5 N, 0.05 N·m, 1 mm/s, 0.002 rad/s per axis (after the 30 Hz filter).
+fn noisy() -> SensorConfig {
+    SensorConfig {
+        force_noise: 0.5,
+        torque_noise: 0.05,
+        linear_noise: 1e-3,
+        angular_noise: 2e-3,
+        seed: 15,
+        ..SensorConfig::default()
+    }
+}
+
+/// Plans the paper's task (cube_corner.json) and executes it without the server, with the
+/// sensor `sensor` and the fixed model at `offset`.
+fn run(sensor: SensorConfig, offset: FixedOffset) -> RunSummary {
+    let spec = TaskSpec::from_json(TASK).unwrap();
+    let (task, labels) = spec.run_with(&|_| None).unwrap();
+    let scene = ContactScene::new(model("cube_0.25"), model("corner")).unwrap();
+    let planned: Vec<PlannedCf> = task
+        .cf_spans()
+        .iter()
+        .map(|s| PlannedCf::new(&labels[s.cf_index], s.dim_wrench, 6 - s.dim_wrench, &scene))
+        .collect();
+    let sps: Vec<Setpoint> = task.setpoints().collect();
+    let poses: Vec<_> = sps.iter().map(|s| s.pose).collect();
+    let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
+    for sp in sps {
+        tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
+    }
+    tx.send(StreamEvent::End).unwrap();
+    let mut config = ExecutorConfig::default().with_fixed_offset(offset);
+    config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
+    config.sim.sensor = sensor;
+    let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {}).unwrap();
+    eprintln!("{}", s.table());
+    eprintln!("{}", serde_json::to_string_pretty(&s.recognition).unwrap());
+    s
+}
+
+/// Deliverable 1's target: with sensor noise on, every planned CF of the paper task is
+/// recognised from the measurements on ≥ 95 % of its ticks (from 0.1 s after it starts), and
+/// every transition is followed.
+#[test]
+fn the_paper_task_is_recognised_from_noisy_measurements() {
+    let s = run(noisy(), FixedOffset::default());
+    let r = s.recognition.as_ref().expect("recognition report");
+    assert!(!r.per_cf.is_empty());
+    for c in r.per_cf.iter().filter(|c| c.planned && c.ticks > 0) {
+        assert!(
+            c.accuracy >= 0.95,
+            "{}: {:.1} % of {} ticks",
+            c.label,
+            100.0 * c.accuracy,
+            c.ticks
+        );
+    }
+    assert!(r.transitions.iter().all(|t| t.latency.is_some()), "{:?}", r.transitions);
+}
