@@ -33,6 +33,7 @@ pub mod api;
 pub mod cancel;
 pub mod contact;
 pub mod control;
+pub mod estimation;
 pub mod executor;
 pub mod geometry;
 pub mod graph;
