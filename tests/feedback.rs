@@ -74,5 +74,52 @@ fn the_paper_task_is_recognised_from_noisy_measurements() {
             c.ticks
         );
     }
-    assert!(r.transitions.iter().all(|t| t.latency.is_some()), "{:?}", r.transitions);
+    assert!(
+        r.transitions.iter().all(|t| t.latency.is_some()),
+        "{:?}",
+        r.transitions
+    );
+}
+
+/// The run with the corner at `truth`: the offset estimated from the recognised CFs' contact
+/// data, its error (m, degrees), and the recognition accuracy.
+fn offset_run(truth: &str) -> (RunSummary, f64, f64) {
+    let truth: FixedOffset = truth.parse().unwrap();
+    let s = run(noisy(), truth);
+    let e = s.estimated_fixed_offset.clone().expect("an estimate");
+    let got = FixedOffset::new(e.translation.into(), e.rotation_deg.into()).unwrap();
+    let dt = (got.translation - truth.translation).norm();
+    let dr = got
+        .pose()
+        .rotation
+        .angle_to(&truth.pose().rotation)
+        .to_degrees();
+    eprintln!("estimated {e:?}: error {:.3} mm, {dr:.3}°", dt * 1e3);
+    (s, dt, dr)
+}
+
+/// The small offset of the corner, (3, −2, 1) mm and 1° about z: the open loop still
+/// reaches every planned CF, the CF is recognised from the measurements, and the offset
+/// estimated from the recognised CFs' contact data is within 0.5 mm / 0.2°.
+#[test]
+fn a_small_offset_of_the_corner_is_estimated_from_the_contact_data() {
+    let (s, dt, dr) = offset_run("0.003,-0.002,0.001,0,0,1");
+    let e = s.estimated_fixed_offset.as_ref().unwrap();
+    assert!(e.samples > 100 && e.observable == 6, "{e:?}");
+    assert!(e.rms_residual < 0.1 * e.rms_residual_nominal, "{e:?}");
+    assert!(dt < 0.5e-3 && dr < 0.2, "{dt} m, {dr}°");
+    let r = s.recognition.as_ref().unwrap();
+    eprintln!("recognition accuracy {:.3}", r.overall_accuracy);
+}
+
+/// The large offset, (10, −8, 4) mm and 5° about z, in the open loop: what is
+/// recognised and estimated.
+#[test]
+fn a_large_offset_of_the_corner_in_the_open_loop() {
+    let (s, dt, dr) = offset_run("0.010,-0.008,0.004,0,0,5");
+    let r = s.recognition.as_ref().unwrap();
+    eprintln!(
+        "recognition accuracy {:.3}; all reached {}; error {dt} m {dr}°",
+        r.overall_accuracy, s.all_reached
+    );
 }

@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::planned::PlannedCf;
 use crate::contact::{ContactFormation, ContactScene};
+use crate::estimation::OffsetEstimator;
 use crate::recognition::{Measurement, Recogniser, RecognitionConfig, estimate_pose};
 use crate::se3::Matrix6;
 use crate::sim::SimOutput;
@@ -37,6 +38,29 @@ pub struct CfRecognition {
     pub correct: u64,
     /// `correct / ticks` (NaN-free: 0 when no tick was scored).
     pub accuracy: f64,
+}
+
+/// Contact samples are taken every this-many ticks while the recognised CF is certain.
+pub const SAMPLE_EVERY: u64 = 5;
+
+/// At most this many contact samples are kept for the offset estimate (a ring).
+pub const MAX_SAMPLES: usize = 4000;
+
+/// The fixed model's offset as estimated from the run's contact data ([`crate::estimation`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EstimatedOffset {
+    /// Translation (m), environment frame.
+    pub translation: [f64; 3],
+    /// Rotation vector (degrees) about the fixed model's frame origin.
+    pub rotation_deg: [f64; 3],
+    /// RMS contact residual (m) at the estimate.
+    pub rms_residual: f64,
+    /// RMS contact residual (m) with the nominal model.
+    pub rms_residual_nominal: f64,
+    /// How many of the six offset directions the contact data fixes.
+    pub observable: usize,
+    /// The samples used.
+    pub samples: usize,
 }
 
 /// One change of the true CF, and how long the recogniser took to follow it.
@@ -86,6 +110,8 @@ pub(crate) struct Feedback {
     scores: BTreeMap<String, (u64, u64)>,
     order: Vec<String>,
     transitions: Vec<TransitionLatency>,
+    estimator: Option<OffsetEstimator>,
+    ticks: u64,
 }
 
 impl Feedback {
@@ -118,6 +144,9 @@ impl Feedback {
             }
             formations.push(ContactFormation::free());
         }
+        let estimator =
+            OffsetEstimator::with_capacity(&formations, scene.moving(), scene.fixed(), MAX_SAMPLES)
+                .ok();
         let compliance = stiffness.try_inverse();
         let recogniser = compliance.and_then(|_| {
             Recogniser::new(
@@ -139,6 +168,8 @@ impl Feedback {
             scores: BTreeMap::new(),
             order: Vec::new(),
             transitions: Vec::new(),
+            estimator,
+            ticks: 0,
         }
     }
 
@@ -155,6 +186,13 @@ impl Feedback {
             twist: out.measured_twist,
         };
         let Ok(i) = rec.update(&m) else { return };
+        self.ticks += 1;
+        if self.ticks.is_multiple_of(SAMPLE_EVERY)
+            && rec.probability(i) > 0.99
+            && let Some(est) = &mut self.estimator
+        {
+            let _ = est.add(i, &m.pose);
+        }
         let Some((cf, label)) = truth else { return };
         let t = out.time;
         if self.segment.as_ref().is_none_or(|s| &s.cf != cf) {
@@ -198,6 +236,19 @@ impl Feedback {
                 latency: seg.latency,
             });
         }
+    }
+
+    /// The fixed model's offset fitted to the contact samples so far (`None` without samples).
+    pub(crate) fn estimated_offset(&self) -> Option<EstimatedOffset> {
+        let e = self.estimator.as_ref()?.estimate(30).ok()?;
+        Some(EstimatedOffset {
+            translation: e.translation.into(),
+            rotation_deg: e.rotation_deg.into(),
+            rms_residual: e.rms_residual,
+            rms_residual_nominal: e.rms_residual_nominal,
+            observable: e.observable,
+            samples: e.samples,
+        })
     }
 
     /// The report so far (`None` when recognition is off).

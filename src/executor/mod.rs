@@ -34,7 +34,9 @@ pub mod workspace;
 
 pub use client::{Client, ClientError, Executed, execute};
 pub use config::{ExecError, ExecutorConfig};
-pub use feedback::{CfRecognition, RECOGNITION_GRACE, RecognitionReport, TransitionLatency};
+pub use feedback::{
+    CfRecognition, EstimatedOffset, RECOGNITION_GRACE, RecognitionReport, TransitionLatency,
+};
 pub use planned::PlannedCf;
 pub use report::{CfReport, RunSummary};
 pub use run::{run_loop, run_loop_with};

@@ -89,6 +89,10 @@ pub struct RunSummary {
     /// at the simulated true pose; `None` when the planned CFs are not formations.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub recognition: Option<super::feedback::RecognitionReport>,
+    /// The fixed model's offset estimated from the recognised CFs' contact data
+    /// ([`super::feedback`]); `None` without contact samples.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimated_fixed_offset: Option<super::feedback::EstimatedOffset>,
 }
 
 #[derive(Debug, Default)]
@@ -320,6 +324,7 @@ impl ReportBuilder {
             max_force: self.max_force,
             all_reached,
             recognition: None,
+            estimated_fixed_offset: None,
         }
     }
 }

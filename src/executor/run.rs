@@ -147,5 +147,6 @@ pub fn run_loop_with(
     }
     let mut summary = report.finish(clock.now().saturating_duration_since(started).as_secs_f64());
     summary.recognition = plant.feedback().report();
+    summary.estimated_fixed_offset = plant.feedback().estimated_offset();
     Ok(summary)
 }

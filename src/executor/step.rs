@@ -44,6 +44,9 @@ pub(crate) struct Plant<'a> {
     wrench_limit: f64,
     recognise_every: u64,
     feedback: Feedback,
+    /// `E⁻¹`: the simulated fixed model's frame from the environment's (identity unless
+    /// [`crate::sim::SimConfig::fixed_offset`] is set), for the ground-truth classification.
+    truth_frame: crate::se3::Pose,
 }
 
 impl<'a> Plant<'a> {
@@ -64,6 +67,7 @@ impl<'a> Plant<'a> {
         let feedback = Feedback::new(scene, planned, world.mount().stiffness());
         Ok(Self {
             feedback,
+            truth_frame: config.sim.fixed_offset.pose().inverse(),
             scene,
             planned,
             controller,
@@ -119,7 +123,8 @@ impl<'a> Plant<'a> {
         }
 
         let (achieved, matches) = if held || tick.is_multiple_of(self.recognise_every) {
-            let c = classify(self.scene, &meas.measured_pose)?;
+            // The true CF is between the object and the fixed model where it really is.
+            let c = classify(self.scene, &(self.truth_frame * meas.measured_pose))?;
             let m = self.planned.get(current.cf_index).map(|p| p.matches(&c.cf));
             let label = c.cf.label(self.scene.moving(), self.scene.fixed());
             // The true-pose CF is only the ground truth the measurement-based recogniser is
