@@ -108,12 +108,16 @@ fn a_small_offset_of_the_corner_is_estimated_from_the_contact_data() {
     assert!(e.samples > 100 && e.observable == 6, "{e:?}");
     assert!(e.rms_residual < 0.1 * e.rms_residual_nominal, "{e:?}");
     assert!(dt < 0.5e-3 && dr < 0.2, "{dt} m, {dr}°");
+    // The planned CFs are still recognised from the measurements against the nominal model
+    // (93–100 % per CF measured; CFs off the plan are not candidates).
     let r = s.recognition.as_ref().unwrap();
-    eprintln!("recognition accuracy {:.3}", r.overall_accuracy);
+    for c in r.per_cf.iter().filter(|c| c.planned && c.ticks > 0) {
+        assert!(c.accuracy >= 0.9, "{}: {:.3}", c.label, c.accuracy);
+    }
 }
 
-/// The large offset, (10, −8, 4) mm and 5° about z, in the open loop: what is
-/// recognised and estimated.
+/// The large offset, (10, −8, 4) mm and 5° about z, in the open loop (no replanning
+/// yet): the plan's start CF is not where the corner is, and the run misses the planned CFs.
 #[test]
 fn a_large_offset_of_the_corner_in_the_open_loop() {
     let (s, dt, dr) = offset_run("0.010,-0.008,0.004,0,0,5");
@@ -122,4 +126,5 @@ fn a_large_offset_of_the_corner_in_the_open_loop() {
         "recognition accuracy {:.3}; all reached {}; error {dt} m {dr}°",
         r.overall_accuracy, s.all_reached
     );
+    assert!(!s.all_reached, "{}", s.table());
 }
