@@ -63,6 +63,7 @@ fn run(sensor: SensorConfig, offset: FixedOffset) -> RunSummary {
 #[test]
 fn the_paper_task_is_recognised_from_noisy_measurements() {
     let s = run(noisy(), FixedOffset::default());
+    assert!(s.goal_reached);
     let r = s.recognition.as_ref().expect("recognition report");
     assert!(!r.per_cf.is_empty());
     for c in r.per_cf.iter().filter(|c| c.planned && c.ticks > 0) {
@@ -126,5 +127,5 @@ fn a_large_offset_of_the_corner_in_the_open_loop() {
         "recognition accuracy {:.3}; all reached {}; error {dt} m {dr}°",
         r.overall_accuracy, s.all_reached
     );
-    assert!(!s.all_reached, "{}", s.table());
+    assert!(!s.all_reached && !s.goal_reached, "{}", s.table());
 }

@@ -89,6 +89,10 @@ pub struct RunSummary {
     /// at the simulated true pose; `None` when the planned CFs are not formations.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub recognition: Option<super::feedback::RecognitionReport>,
+    /// Whether the goal CF (the last planned one) was reached: recognised at the true pose
+    /// while the stream was on it.
+    #[serde(default)]
+    pub goal_reached: bool,
     /// The fixed model's offset estimated from the recognised CFs' contact data
     /// ([`super::feedback`]); `None` without contact samples.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -310,6 +314,11 @@ impl ReportBuilder {
             .map(|p| p.formation.as_ref().map(|_| p.label.clone()))
             .collect();
         let sequence_as_planned = planned_labels.is_some_and(|p| !p.is_empty() && p == sequence);
+        let goal_reached = self
+            .planned
+            .len()
+            .checked_sub(1)
+            .is_some_and(|goal| cfs.iter().any(|c| c.cf_index == goal && c.reached));
         RunSummary {
             transients,
             sequence_as_planned,
@@ -323,6 +332,7 @@ impl ReportBuilder {
             max_penetration: self.max_pen,
             max_force: self.max_force,
             all_reached,
+            goal_reached,
             recognition: None,
             estimated_fixed_offset: None,
         }
