@@ -6,6 +6,8 @@
 
 use std::path::Path;
 
+use cfplan::sim::FixedOffset;
+
 use super::simulate::{SimulateOptions, simulate};
 
 /// The embedded default task.
@@ -14,7 +16,12 @@ const DEMO_TASK: &str = include_str!("../../fixtures/cube_corner.json");
 /// The embedded Table 1 task.
 const TABLE1_TASK: &str = include_str!("../../fixtures/cube_corner_table1.json");
 
-pub fn run(out: &Path, table1: bool) -> Result<(), Box<dyn std::error::Error>> {
+/// Runs the demo; the simulated fixed model is moved by `perturb_fixed` (`--perturb-fixed`).
+pub fn run(
+    out: &Path,
+    table1: bool,
+    perturb_fixed: FixedOffset,
+) -> Result<(), Box<dyn std::error::Error>> {
     let (task, label) = if table1 {
         (TABLE1_TASK, "the Table 1 cube-corner task (embedded)")
     } else {
@@ -28,6 +35,7 @@ pub fn run(out: &Path, table1: bool) -> Result<(), Box<dyn std::error::Error>> {
             realtime: false,
             out: out.to_path_buf(),
             wrench_limit: 500.0,
+            perturb_fixed,
         },
     )
 }

@@ -46,6 +46,10 @@ enum Command {
         /// Table 1 given as vias) instead of the planned cube-corner task.
         #[arg(long)]
         table1: bool,
+        /// Simulate the fixed model off its nominal pose: DX,DY,DZ (m), RX,RY,RZ (degrees, a
+        /// rotation vector about the fixed model's frame origin), e.g. 0.003,-0.002,0.001,0,0,1.
+        #[arg(long, allow_hyphen_values = true)]
+        perturb_fixed: Option<cfplan::sim::FixedOffset>,
     },
     /// Plans, streams and executes any task in process, as `demo` does for its embedded one:
     /// an in-process server on 127.0.0.1 with a temporary database, the executor against the
@@ -88,7 +92,11 @@ enum Command {
 /// Runs the parsed command.
 pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     match cli.command {
-        Command::Demo { out, table1 } => demo::run(&out, table1),
+        Command::Demo {
+            out,
+            table1,
+            perturb_fixed,
+        } => demo::run(&out, table1, perturb_fixed.unwrap_or_default()),
         Command::Simulate(args) => simulate::run(args),
         Command::Plan {
             task,

@@ -13,6 +13,7 @@ use cfplan::contact::ContactScene;
 use cfplan::executor::client::FollowConfig;
 use cfplan::executor::{Client, ExecutorConfig, execute};
 use cfplan::server::{Server, ServerConfig};
+use cfplan::sim::FixedOffset;
 
 use super::execute::write_outputs;
 use super::output::check_out_dir;
@@ -36,6 +37,10 @@ pub struct SimulateArgs {
     /// Largest measured force (N) before the run is aborted.
     #[arg(long, default_value_t = 500.0)]
     pub wrench_limit: f64,
+    /// Simulate the fixed model off its nominal pose: DX,DY,DZ (m), RX,RY,RZ (degrees, a
+    /// rotation vector about the fixed model's frame origin), e.g. 0.003,-0.002,0.001,0,0,1.
+    #[arg(long, allow_hyphen_values = true)]
+    pub perturb_fixed: Option<FixedOffset>,
 }
 
 /// How [`simulate`] runs a task.
@@ -49,6 +54,8 @@ pub struct SimulateOptions {
     pub out: PathBuf,
     /// Force limit (N).
     pub wrench_limit: f64,
+    /// Where the simulated fixed model is, relative to its nominal pose.
+    pub perturb_fixed: FixedOffset,
 }
 
 /// How long planning may take before `simulate` gives up waiting.
@@ -70,6 +77,7 @@ pub fn run(args: SimulateArgs) -> Result<(), Box<dyn std::error::Error>> {
             realtime: args.realtime,
             out: args.out,
             wrench_limit: args.wrench_limit,
+            perturb_fixed: args.perturb_fixed.unwrap_or_default(),
         },
     )
 }
@@ -180,7 +188,8 @@ fn run_on(
         realtime: options.realtime,
         wrench_limit: options.wrench_limit,
         ..ExecutorConfig::default()
-    };
+    }
+    .with_fixed_offset(options.perturb_fixed);
     let run = execute(&client, &task, &scene, &config, FollowConfig::default())?;
     say!("execution {}:", run.execution)?;
     super::output::text(&run.summary.table())?;
