@@ -63,6 +63,8 @@ fn bench(c: &mut Criterion) {
         ),
         wrench: Wrench::new(Vector3::new(0.0, 0.0, 50.0), Vector3::zeros(), ENV, r),
         subspaces: s,
+        guard: None,
+        settle: None,
     };
     let sp_a = sp(s_floor);
     let sp_b = sp(s_floor_wall);

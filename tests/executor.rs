@@ -553,6 +553,8 @@ fn closed_loop(dt: f64) {
             centre,
         ),
         subspaces,
+        guard: None,
+        settle: None,
     };
     let mut out = w
         .step(&Twist::zero(Frame::Environment, centre), dt)

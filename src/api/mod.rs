@@ -237,7 +237,17 @@ pub struct TaskPage {
 }
 
 /// One setpoint (the documentation of the library's `Setpoint` JSON): desired pose, twist,
-/// wrench and the force/velocity subspaces of one controller tick.
+/// wrench and the force/velocity subspaces of one controller tick, and the holds the stream
+/// states.
+///
+/// **Clock semantics.** `t` is the planned time. A conforming executor takes each setpoint
+/// when its stream clock reaches `t`, except while a hold is open: at the end of a segment
+/// whose setpoints carry a `guard` (the object not yet in `guard.until_cf`), and at the end of
+/// a CF whose last setpoints carry a `settle` (the force error in W not yet under
+/// `settle.tolerance` for `settle.dwell_s`), it tracks the last setpoint with zero twist and
+/// holds the stream clock, until the condition holds or `max_wait_s` has passed. Everything
+/// after shifts by the hold. `seq` is the stream index: `?from=SEQ` resumes at the same
+/// setpoint whatever the holds were.
 #[derive(Debug, Serialize, Deserialize, ToSchema)]
 pub struct SetpointDoc {
     /// Sequence number, 0-based.
@@ -260,6 +270,44 @@ pub struct SetpointDoc {
     /// Subspaces `W` and `T`.
     #[schema(value_type = Object)]
     pub subspaces: serde_json::Value,
+    /// On every setpoint of a segment that makes a contact (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard: Option<GuardDoc>,
+    /// On every setpoint of a CF's last segment (absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<SettleDoc>,
+}
+
+/// A guarded segment (the library's `task_generator::Guard`): at its end, hold the stream
+/// clock until the object is in `until_cf`, at most `max_wait_s`.
+#[derive(Debug, Serialize, Deserialize, ToSchema)]
+pub struct GuardDoc {
+    /// Index of the CF the segment enters.
+    pub cf: u64,
+    /// That CF's principal contacts `{kind, moving, fixed}` (empty when the task's CFs are
+    /// only labelled; then `cf` names it).
+    #[schema(value_type = Vec<Object>)]
+    pub until_cf: Vec<serde_json::Value>,
+    /// Longest hold at the segment's end (s).
+    pub max_wait_s: f64,
+    /// Expected speed (m/s) at which the force loop closes the gap (0: not predicted).
+    pub approach_speed: f64,
+    /// Largest gap (m) to the new contact at the segment's start.
+    pub gap: f64,
+}
+
+/// The end of a CF (the library's `task_generator::Settle`): hold the stream clock until the
+/// force error in W has stayed under `tolerance` for `dwell_s`, at most `max_wait_s`.
+#[derive(Debug, Serialize, Deserialize, ToSchema)]
+pub struct SettleDoc {
+    /// Force error (N, in W) under which the wrench counts as settled.
+    pub tolerance: f64,
+    /// How long (s) it must stay under the tolerance.
+    pub dwell_s: f64,
+    /// Longest hold (s).
+    pub max_wait_s: f64,
+    /// Settle time (s) the time law expects from the CF's contact, dwell included.
+    pub expected_s: f64,
 }
 
 /// A page of setpoints (the JSON form of the stream, for generated clients).

@@ -42,10 +42,6 @@ pub struct ExecuteArgs {
     /// Largest measured force (N) before the run is aborted.
     #[arg(long, default_value_t = 500.0)]
     pub wrench_limit: f64,
-    /// Longest hold (s, simulated) at the end of each CF until the wrench error in W settles
-    /// below 1 N; 0 follows the stream's timing exactly.
-    #[arg(long, default_value_t = 2.0)]
-    pub settle_hold: f64,
 }
 
 /// A built-in model by name, or a model file.
@@ -127,7 +123,6 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         rate_hz: args.rate,
         realtime: args.realtime,
         wrench_limit: args.wrench_limit,
-        cf_end_hold: args.settle_hold,
         ..ExecutorConfig::default()
     };
     let run = execute(

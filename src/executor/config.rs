@@ -20,9 +20,7 @@ pub struct ExecutorConfig {
     /// In fast mode, how long a tick waits for its setpoint before it counts as late.
     /// Default 10 ms.
     pub fast_wait: Duration,
-    /// Longest (simulated) hold of a guarded transition (s). Default 3.
-    pub guard_timeout: f64,
-    /// Run CF recognition every n-th tick (and every tick while a guard holds). Default 1:
+    /// Run CF recognition every n-th tick (and every tick while a hold holds). Default 1:
     /// every tick.
     pub recognise_every: u64,
     /// Longest wait for the stream's first setpoint, for a lost stream to come back, and for a
@@ -35,16 +33,9 @@ pub struct ExecutorConfig {
     pub gains: ControllerGains,
     /// Time after a CF is entered that is left out of its "settled" RMS figures (s). Default 1.
     pub settle_time: f64,
-    /// Hold the last setpoint of each contact formation
-    /// ([`Setpoint::held`](crate::task_generator::Setpoint::held)) until the wrench error in W
-    /// has settled below [`settle_tolerance`](Self::settle_tolerance) (see
-    /// [`super::settle`]), for at most this long (s of simulated time), before moving on to
-    /// the next CF; 0 disables it.
-    /// Default 2: with the paper's `K_w = 3 s⁻¹` the wrench loop needs about a second to
-    /// settle, and a planner may cross a CF in a few ticks.
-    pub cf_end_hold: f64,
-    /// The wrench error (N, force part projected in W) below which a CF counts as settled.
-    /// Default 1 N.
+    /// The wrench error (N, force part projected in W) below which the run summary counts a
+    /// CF as settled (its "settled" RMS figures; the loop's holds use the stream's own
+    /// [`Settle`](crate::task_generator::Settle) tolerance). Default 1 N.
     pub settle_tolerance: f64,
 }
 
@@ -56,13 +47,11 @@ impl Default for ExecutorConfig {
             wrench_limit: 500.0,
             watchdog_ticks: 2,
             fast_wait: Duration::from_millis(10),
-            guard_timeout: 3.0,
             recognise_every: 1,
             stream_timeout: Duration::from_secs(30),
             sim: SimConfig::default(),
             gains: ControllerGains::default(),
             settle_time: 1.0,
-            cf_end_hold: 2.0,
             settle_tolerance: 1.0,
         }
     }

@@ -32,6 +32,12 @@ pub(crate) fn first_setpoint(
     }
 }
 
+/// Whether `n` continues the part of the stream `current` is in: the same segment with the same
+/// guard and settle condition.
+fn same_part(n: &Setpoint, current: &Setpoint) -> bool {
+    n.segment == current.segment && n.guard == current.guard && n.settle == current.settle
+}
+
 /// Where the stream stands at the start of a tick ([`StreamCursor::poll`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Offer {
@@ -43,6 +49,9 @@ pub(crate) struct Offer {
     pub crossing: bool,
     /// Crossing into another segment (or past the end).
     pub at_segment_end: bool,
+    /// Crossing out of the current setpoint's guard: into a setpoint without it or with another
+    /// one (or past the end). Only meaningful when the current setpoint carries a guard.
+    pub at_guard_end: bool,
     /// Crossing into another CF (or past the end).
     pub at_cf_end: bool,
 }
@@ -172,14 +181,15 @@ impl StreamCursor {
             expired,
             crossing,
             at_segment_end: crossing && next.is_none_or(|n| n.segment != self.current.segment),
+            at_guard_end: crossing && next.is_none_or(|n| n.guard != self.current.guard),
             at_cf_end: crossing && next.is_none_or(|n| n.cf_index != self.current.cf_index),
         })
     }
 
     /// Advances the stream clock and takes every setpoint now due, unless the tick is `held`;
-    /// `entering` sees each setpoint taken that starts another CF (before it becomes current).
-    /// A setpoint that starts another segment is taken only as the first of a tick, so the
-    /// holds see every segment boundary.
+    /// `taking` sees each setpoint taken with the one before it (before it becomes current).
+    /// A setpoint that starts another segment, or changes the guard or settle condition, is
+    /// taken only as the first of a tick, so the holds see every boundary the stream states.
     ///
     /// Past the current setpoint's validity the clock stalls one tick short of the successor's
     /// time, so that the stream resumes where it stopped (and the tick is not fresh: the
@@ -190,18 +200,16 @@ impl StreamCursor {
         held: bool,
         source: &mut dyn EventSource,
         clock: &dyn Clock,
-        entering: &mut dyn FnMut(&Setpoint),
+        taking: &mut dyn FnMut(&Setpoint, &Setpoint),
     ) -> Result<Advance, ExecError> {
         let (target, eps) = (offer.target, self.eps);
         let mut fresh = false;
         let mut took = 0;
         if !held {
             while let Some(next) = self.lookahead.take_if(|n| {
-                n.time <= target + eps && (took == 0 || n.segment == self.current.segment)
+                n.time <= target + eps && (took == 0 || same_part(n, &self.current))
             }) {
-                if next.cf_index != self.current.cf_index {
-                    entering(&next);
-                }
+                taking(&self.current, &next);
                 if next.time > self.current.time {
                     self.period = next.time - self.current.time;
                 }
@@ -277,6 +285,8 @@ mod tests {
             twist: Twist::zero(Frame::Environment, r),
             wrench: Wrench::zero(Frame::Environment, r),
             subspaces: Subspaces::free(Frame::Environment, r),
+            guard: None,
+            settle: None,
         }
     }
 
@@ -299,7 +309,7 @@ mod tests {
                 .poll(&mut source, &clock, clock.now(), Duration::from_secs(1))
                 .unwrap();
             let a = c
-                .advance(&offer, false, &mut source, &clock, &mut |_| {})
+                .advance(&offer, false, &mut source, &clock, &mut |_, _| {})
                 .unwrap();
             if c.finished(&offer, false, &a) {
                 return out;

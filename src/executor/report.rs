@@ -43,7 +43,30 @@ pub struct CfReport {
     pub guard_hold: Option<f64>,
     /// Whether the guard gave up (timeout) before the CF was recognised.
     pub guard_timed_out: bool,
+    /// Simulated time the stream's settle condition held the CF's last setpoint (s), if it did.
+    #[serde(default)]
+    pub settle_hold: Option<f64>,
+    /// Whether the settle hold gave up (its `max_wait_s`) before the wrench had settled.
+    #[serde(default)]
+    pub settle_timed_out: bool,
+    /// Of the CF's ticks later than [`ACCEPTANCE_WINDOW`] after the planned CF was first
+    /// recognised at the simulated pose, the fraction at which it was recognised (0 when it
+    /// never was; the recognition is the geometric classification of the simulated object
+    /// pose, the simulator's ground truth).
+    #[serde(default)]
+    pub match_after_settle: f64,
+    /// Over the same ticks, `rms |P_W (w_d − w_m)| / rms |w_d|` (6-vectors in N and N·m at
+    /// the reference point; 0 when both vanish, `null` when it cannot be formed).
+    #[serde(default)]
+    pub rms_wrench_error_rel: f64,
+    /// The number of those ticks.
+    #[serde(default)]
+    pub ticks_after_settle: u64,
 }
+
+/// The settling window (s) the acceptance figures [`CfReport::match_after_settle`] and
+/// [`CfReport::rms_wrench_error_rel`] leave out after a CF's contact is first recognised.
+pub const ACCEPTANCE_WINDOW: f64 = 0.3;
 
 /// How long (s, simulated) a CF must be recognised without interruption, from its first to its
 /// latest recognition, to enter [`RunSummary::achieved_sequence`]. Recognition runs every tick by
@@ -110,6 +133,12 @@ struct Acc {
     pen: f64,
     guard_hold: Option<f64>,
     guard_timed_out: bool,
+    settle_hold: Option<f64>,
+    settle_timed_out: bool,
+    /// When the planned CF was first recognised.
+    first_match: Option<f64>,
+    /// After the acceptance window: ticks, matching ticks, Σ|e_w|², Σ|w_d|².
+    after: (u64, u64, f64, f64),
 }
 
 /// Accumulates the records of a run.
@@ -210,7 +239,7 @@ impl ReportBuilder {
                 acc.run.0 += ef;
                 acc.run.1 += et;
                 acc.run.2 += 1;
-                if acc.dwell.settled(r.t) || r.t - start >= settle {
+                if acc.dwell.settled(r.t, super::settle::SETTLED_DWELL) || r.t - start >= settle {
                     acc.settled_at = Some(r.t);
                     acc.sf_s += acc.run.0;
                     acc.st_s += acc.run.1;
@@ -231,6 +260,18 @@ impl ReportBuilder {
             acc.n_s += 1;
         }
         acc.pen = acc.pen.max(r.penetration);
+        if r.achieved_matches == Some(true) {
+            acc.first_match.get_or_insert(r.t);
+        }
+        if let (Some(first), Some(m)) = (acc.first_match, r.achieved_matches)
+            && r.t - first >= ACCEPTANCE_WINDOW - 1e-9
+        {
+            let sq = |w: &[f64; 6]| w.iter().map(|x| x * x).sum::<f64>();
+            acc.after.0 += 1;
+            acc.after.1 += u64::from(m);
+            acc.after.2 += sq(&r.wrench_error_in_w);
+            acc.after.3 += sq(&r.desired_wrench);
+        }
         if let Some(a) = &r.achieved_cf {
             *acc.achieved.entry(a.clone()).or_default() += 1;
             acc.recognitions += 1;
@@ -246,6 +287,16 @@ impl ReportBuilder {
         let a = self.acc(cf);
         a.guard_hold = Some(hold);
         a.guard_timed_out = true;
+    }
+
+    pub(crate) fn settle_held(&mut self, cf: usize, hold: f64) {
+        self.acc(cf).settle_hold = Some(hold);
+    }
+
+    pub(crate) fn settle_timeout(&mut self, cf: usize, hold: f64) {
+        let a = self.acc(cf);
+        a.settle_hold = Some(hold);
+        a.settle_timed_out = true;
     }
 
     pub(crate) fn finish(self, wall_time: f64) -> RunSummary {
@@ -283,6 +334,19 @@ impl ReportBuilder {
                     max_penetration: a.pen,
                     guard_hold: a.guard_hold,
                     guard_timed_out: a.guard_timed_out,
+                    settle_hold: a.settle_hold,
+                    settle_timed_out: a.settle_timed_out,
+                    match_after_settle: if a.after.0 == 0 {
+                        0.0
+                    } else {
+                        a.after.1 as f64 / a.after.0 as f64
+                    },
+                    rms_wrench_error_rel: if a.after.2 == 0.0 {
+                        0.0
+                    } else {
+                        (a.after.2 / a.after.3).sqrt()
+                    },
+                    ticks_after_settle: a.after.0,
                 }
             })
             .collect();
@@ -326,7 +390,7 @@ impl RunSummary {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "{:<4} {:>5} {:>5} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8}  PCs (planned) -> achieved",
+            "{:<4} {:>5} {:>5} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8} {:>7} {:>7}  PCs (planned) -> achieved",
             "CF",
             "dimW",
             "dimT",
@@ -336,7 +400,9 @@ impl RunSummary {
             "rmsT[Nm]",
             "rmsF_s",
             "rmsT_s",
-            "pen[mm]"
+            "pen[mm]",
+            "match_s",
+            "errW_s"
         );
         for c in &self.cfs {
             let achieved: Vec<String> = c
@@ -350,9 +416,14 @@ impl RunSummary {
                 (Some(h), false) => format!(" [guard held {h:.2} s]"),
                 _ => String::new(),
             };
+            let settle = match (c.settle_hold, c.settle_timed_out) {
+                (Some(h), true) => format!(" [settle timed out after {h:.2} s]"),
+                (Some(h), false) => format!(" [settle held {h:.2} s]"),
+                _ => String::new(),
+            };
             let _ = writeln!(
                 s,
-                "{:<4} {:>5} {:>5} {:>8.2} {:>7.0} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>8.3}  {} -> {}{}{}",
+                "{:<4} {:>5} {:>5} {:>8.2} {:>7.0} {:>9.3} {:>9.3} {:>9.3} {:>9.3} {:>8.3} {:>6.1}% {:>6.1}%  {} -> {}{}{}{}",
                 format!("CF{}", c.cf_index + 1),
                 c.dim_wrench,
                 c.dim_twist,
@@ -363,10 +434,13 @@ impl RunSummary {
                 c.rms_force_error_w_settled,
                 c.rms_torque_error_w_settled,
                 c.max_penetration * 1e3,
+                c.match_after_settle * 100.0,
+                c.rms_wrench_error_rel * 100.0,
                 c.label,
                 achieved.join(", "),
                 if c.reached { "" } else { "  ** NOT REACHED **" },
                 guard,
+                settle,
             );
         }
         let _ = writeln!(

@@ -10,8 +10,13 @@
 //! - **wrench limit**: a measured force above [`ExecutorConfig::wrench_limit`] stops the arm and
 //!   aborts the run with [`ExecError::WrenchLimit`].
 //!
-//! **Holds** ([`super::holds`]): a guarded transition holds the last setpoint until a CF that
-//! adds a contact is recognised; the end-of-CF hold holds it until the wrench has settled.
+//! **Holds** ([`super::holds`]): only those the stream states — a [`Guard`] holds the last
+//! setpoint of its segment until its CF is recognised, a [`Settle`] holds a CF's last setpoint
+//! until the wrench has settled, each at most its `max_wait_s` (the clock semantics of
+//! [`Setpoint`](crate::task_generator::Setpoint)).
+//!
+//! [`Guard`]: crate::task_generator::Guard
+//! [`Settle`]: crate::task_generator::Settle
 //!
 //! The loop is three parts: the stream cursor ([`super::cursor`]: the lookahead, the
 //! connection, the stream clock), the holds, and the per-tick step ([`super::step`]: control,
@@ -77,7 +82,7 @@ pub fn run_loop_with(
     // The first setpoint places the object.
     let first = first_setpoint(source, clock, config.stream_timeout)?;
     let mut plant = Plant::new(scene, planned, config, &first, dt)?;
-    let mut holds = Holds::new(config, &first);
+    let mut holds = Holds::new(&first);
     let mut cursor = StreamCursor::new(first, dt);
     let mut report = ReportBuilder::new(planned, config.settle_time, config.settle_tolerance);
     let mut watchdog = Watchdog::new(config.watchdog_ticks);
@@ -96,9 +101,9 @@ pub fn run_loop_with(
             clock.now() + config.fast_wait
         };
         let offer = cursor.poll(source, clock, wait_until, config.stream_timeout)?;
-        let held = holds.decide(plant.time(), &offer, &mut report);
-        let advance = cursor.advance(&offer, held, source, clock, &mut |next| {
-            holds.entering(next)
+        let held = holds.decide(plant.time(), cursor.current(), &offer, &mut report);
+        let advance = cursor.advance(&offer, held, source, clock, &mut |previous, next| {
+            holds.taking(previous, next)
         })?;
         if cursor.finished(&offer, held, &advance) {
             break;
@@ -135,6 +140,7 @@ pub fn run_loop_with(
         })?;
         holds.observe(
             rec.t,
+            cursor.current(),
             force_norm(&rec.wrench_error_in_w),
             rec.achieved_matches == Some(true),
         );

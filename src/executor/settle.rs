@@ -1,15 +1,14 @@
-//! When a CF's wrench error counts as settled: one rule, shared by the end-of-CF hold of the
-//! control loop and the "settled" RMS figures of the run summary.
+//! When a CF's wrench error counts as settled: one rule, shared by the stream's settle hold
+//! (with the stream's tolerance and dwell) and the "settled" RMS figures of the run summary
+//! (with [`SETTLED_DWELL`]).
 //!
-//! The force error in `W` (N) must stay below a tolerance for [`SETTLED_DWELL`] of simulated
-//! time: the error counts as settled at the first tick whose time is at least `SETTLED_DWELL`
-//! after the first tick of the run of ticks under the tolerance (the tick times as the
-//! simulation reports them, with no slack). This is the rule the control loop's end-of-CF hold
-//! always used; the run summary used to allow half a tick of slack, so it could call a CF
-//! settled one tick before the hold let go.
+//! The force error in `W` (N) must stay below a tolerance for a dwell of simulated time: the
+//! error counts as settled at the first tick whose time is at least the dwell after the first
+//! tick of the run of ticks under the tolerance (the tick times as the simulation reports
+//! them, with no slack).
 
-/// How long (s) the force error in W must stay below the settle tolerance for a CF to count as
-/// settled (the end-of-CF hold lets go, the settled RMS figures start).
+/// How long (s) the force error in W must stay below the settle tolerance for the run summary
+/// to count a CF as settled (its settled RMS figures start).
 pub const SETTLED_DWELL: f64 = 0.25;
 
 /// Since when an error has stayed below its tolerance.
@@ -30,9 +29,10 @@ impl SettleTracker {
     }
 
     /// Whether, at the tick of simulated time `t` (s), the error has been under the tolerance
-    /// for [`SETTLED_DWELL`].
-    pub fn settled(&self, t: f64) -> bool {
-        self.since.is_some_and(|s| t - s >= SETTLED_DWELL)
+    /// for `dwell` (s): a stream's [`Settle::dwell_s`](crate::task_generator::Settle), or
+    /// [`SETTLED_DWELL`] for the run summary.
+    pub fn settled(&self, t: f64, dwell: f64) -> bool {
+        self.since.is_some_and(|s| t - s >= dwell)
     }
 }
 
@@ -56,7 +56,7 @@ mod tests {
         for k in 0..100 {
             t += dt;
             tr.observe(t, k >= 10);
-            if settled_at.is_none() && tr.settled(t) {
+            if settled_at.is_none() && tr.settled(t, SETTLED_DWELL) {
                 settled_at = Some(k);
             }
         }
@@ -68,13 +68,13 @@ mod tests {
     fn an_error_over_the_tolerance_restarts_the_dwell() {
         let mut tr = SettleTracker::default();
         tr.observe(0.0, true);
-        assert!(!tr.settled(0.2));
-        assert!(tr.settled(0.3));
+        assert!(!tr.settled(0.2, SETTLED_DWELL));
+        assert!(tr.settled(0.3, SETTLED_DWELL));
         tr.observe(0.31, false);
-        assert!(!tr.settled(0.31));
+        assert!(!tr.settled(0.31, SETTLED_DWELL));
         tr.observe(0.32, true);
-        assert!(!tr.settled(0.5));
-        assert!(tr.settled(0.58));
+        assert!(!tr.settled(0.5, SETTLED_DWELL));
+        assert!(tr.settled(0.58, SETTLED_DWELL));
     }
 
     #[test]

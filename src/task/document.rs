@@ -104,8 +104,9 @@ pub fn build_generator(
 ) -> Result<CompliantTask, TaskError> {
     document.check_cf_indices()?;
     let norms = magnitudes.resolve()?;
-    Ok(CompliantTask::with_cancel(
+    Ok(CompliantTask::with_formations(
         &document.path,
+        document.principal_contacts.as_deref(),
         &norms,
         config,
         cancel,

@@ -14,8 +14,10 @@
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
+use super::time_law::{CfContacts, ClosedLoop, Guard, MAX_GUARD_CONTACTS, Settle};
 use super::{Norms, PathPoint, Setpoint, Subspaces};
 use crate::cancel::CancelToken;
+use crate::contact::PrincipalContact;
 use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
 
 /// Tolerance on `|n| − 1` for an elementary contact's normal.
@@ -34,6 +36,12 @@ pub struct GeneratorConfig {
     pub rate_hz: f64,
     /// Relative singular value threshold ε of eq 29 on the normalised `W_CF`.
     pub singular_value_threshold: f64,
+    /// The force error (N, in `W`) under which a CF's wrench counts as settled: each CF lasts
+    /// long enough to settle to it, and its end carries a [`Settle`] condition with it.
+    /// Default 1 N.
+    pub settle_tolerance: f64,
+    /// The controller and plant the time law assumes ([`ClosedLoop`], the paper's by default).
+    pub closed_loop: ClosedLoop,
 }
 
 impl Default for GeneratorConfig {
@@ -41,6 +49,8 @@ impl Default for GeneratorConfig {
         Self {
             rate_hz: 100.0,
             singular_value_threshold: super::DEFAULT_SINGULAR_VALUE_THRESHOLD,
+            settle_tolerance: 1.0,
+            closed_loop: ClosedLoop::default(),
         }
     }
 }
@@ -68,6 +78,33 @@ pub enum TaskGeneratorError {
     InvalidThreshold {
         /// The threshold given.
         threshold: f64,
+    },
+    /// The settle tolerance is not a positive finite number of newtons.
+    #[error("the settle tolerance must be a positive number of N, got {tolerance}")]
+    InvalidSettleTolerance {
+        /// The tolerance given.
+        tolerance: f64,
+    },
+    /// A value of the closed-loop time law is out of range.
+    #[error(
+        "{field} is out of range (gains and stiffnesses positive, margins and factors ≥ 1, \
+         the dwell ≥ 0, all finite)"
+    )]
+    InvalidClosedLoop {
+        /// The offending field.
+        field: &'static str,
+    },
+    /// A CF has more principal contacts than a guard can name.
+    #[error(
+        "contact formation {cf_index} has {count} principal contacts; a guarded transition can \
+         name at most {max}",
+        max = MAX_GUARD_CONTACTS
+    )]
+    TooManyPrincipalContacts {
+        /// The CF's index.
+        cf_index: usize,
+        /// Its number of principal contacts.
+        count: usize,
     },
     /// A pose has a non-finite entry.
     #[error("pose {index} of the path has a non-finite coordinate")]
@@ -119,7 +156,8 @@ pub struct Segment {
     pub index: usize,
     /// `t_i` (s).
     pub start_time: f64,
-    /// `t_{i+1} − t_i` (s); zero when `X_i = X_{i+1}`.
+    /// `t_{i+1} − t_i` (s), positive: a pair `X_i = X_{i+1}` (up to rounding) makes no
+    /// segment (only a path with no motion at all has one still segment of zero duration).
     pub duration: f64,
     /// `X_i`.
     pub start_pose: Pose,
@@ -128,7 +166,8 @@ pub struct Segment {
     /// `t_d` in body coordinates: `s_t · log(X_i⁻¹ X_{i+1})` per second, expressed in the object
     /// frame and reduced to the object's origin (eqs 13–14).
     pub body_twist: Vector6,
-    /// `s_t` of eq 16 (with `t_{i+1} − t_i = 1` in eq 13).
+    /// `1 / (t_{i+1} − t_i)`: `s_t` of eq 16 (with `t_{i+1} − t_i = 1` in eq 13) unless the
+    /// closed-loop time law made the segment longer (then smaller); 0 for a rest.
     pub twist_scale: f64,
     /// The contact formation used (that of `X_{i+1}`).
     pub cf_index: usize,
@@ -143,8 +182,33 @@ pub struct Segment {
     pub wrench_cancelled: bool,
     /// `W` and `T` at `X_{i+1}`.
     pub subspaces: Subspaces,
+    /// The guard of a segment that makes a contact (the first of a CF that adds one).
+    pub guard: Option<Guard>,
+    /// The settle condition of a CF's last segment.
+    pub settle: Option<Settle>,
+    /// Whether this is a CF's rest: no motion, at `X_{i+1}` of the segment it follows (same
+    /// `index`), so that the wrench settles (see [`super::time_law`]).
+    pub rest: bool,
     /// Body-frame velocity of the reference point, `v + ω × o` (precomputed for the ticks).
     reference_velocity_body: Vector3<f64>,
+}
+
+impl Segment {
+    /// A rest of `duration` (s) at the end of `self`.
+    fn rest_after(&self, duration: f64) -> Self {
+        Self {
+            start_time: self.start_time + self.duration,
+            duration,
+            start_pose: self.end_pose,
+            body_twist: Vector6::zeros(),
+            twist_scale: 0.0,
+            guard: None,
+            settle: None,
+            rest: true,
+            reference_velocity_body: Vector3::zeros(),
+            ..self.clone()
+        }
+    }
 }
 
 /// A compliant task: the path turned into controller primitives, ready to stream.
@@ -159,7 +223,8 @@ pub struct CompliantTask {
     setpoint_count: u64,
 }
 
-/// The time a contact formation is held along the path, for summaries.
+/// The time a contact formation is held along the path, for summaries: its planned time, the
+/// rest it includes, the expected settle time and the guard limits.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CfSpan {
     /// The contact formation's index.
@@ -172,8 +237,15 @@ pub struct CfSpan {
     pub segment_count: usize,
     /// Start time (s).
     pub start_time: f64,
-    /// Duration (s).
+    /// Planned duration (s), its rest included.
     pub duration: f64,
+    /// Of that, the rest at its last pose for the wrench to settle (s).
+    pub rest_s: f64,
+    /// The guard of its first segment, when it makes a contact: the limits a conforming
+    /// executor holds to.
+    pub guard: Option<Guard>,
+    /// The settle condition at its end (the expected settle time in `expected_s`).
+    pub settle: Option<Settle>,
 }
 
 impl CompliantTask {
@@ -194,6 +266,20 @@ impl CompliantTask {
         config: &GeneratorConfig,
         cancel: &CancelToken,
     ) -> Result<Self, TaskGeneratorError> {
+        Self::with_formations(path, None, norms, config, cancel)
+    }
+
+    /// [`with_cancel`](Self::with_cancel) with each CF's principal contacts (indexed by
+    /// `PathPoint::cf_index`; `None` when the CFs are only labelled): a guard then names the
+    /// contacts it waits for, and a transition makes a contact when it adds a principal contact
+    /// (without them: when `dim W` grows, or a contact of the end pose starts away from it).
+    pub fn with_formations(
+        path: &[PathPoint],
+        formations: Option<&[Vec<PrincipalContact>]>,
+        norms: &Norms,
+        config: &GeneratorConfig,
+        cancel: &CancelToken,
+    ) -> Result<Self, TaskGeneratorError> {
         if path.len() < 2 {
             return Err(TaskGeneratorError::TooFewPoses { count: path.len() });
         }
@@ -206,11 +292,29 @@ impl CompliantTask {
         if !(eps > 0.0 && eps < 1.0) {
             return Err(TaskGeneratorError::InvalidThreshold { threshold: eps });
         }
+        let tol = config.settle_tolerance;
+        if !(tol.is_finite() && tol > 0.0) {
+            return Err(TaskGeneratorError::InvalidSettleTolerance { tolerance: tol });
+        }
+        let law = &config.closed_loop;
+        law.validate()
+            .map_err(|field| TaskGeneratorError::InvalidClosedLoop { field })?;
         validate_path(path)?;
+        let contacts_of = |cf_index: usize| -> Result<CfContacts, TaskGeneratorError> {
+            let pcs = formations.and_then(|f| f.get(cf_index));
+            let pcs = pcs.map_or(&[][..], |p| p.as_slice());
+            CfContacts::new(pcs).ok_or(TaskGeneratorError::TooManyPrincipalContacts {
+                cf_index,
+                count: pcs.len(),
+            })
+        };
 
         let o = norms.reference_point.coords;
         let mut segments = Vec::with_capacity(path.len() - 1);
         let mut start_time = 0.0;
+        // The CF and dim W the motion is in before each segment.
+        let mut previous_cf = path[0].cf_index;
+        let mut previous_dim = None;
         for (i, pair) in path.windows(2).enumerate() {
             if cancel.is_cancelled() {
                 return Err(TaskGeneratorError::Cancelled);
@@ -232,14 +336,16 @@ impl CompliantTask {
                 &(a.pose.rotation * (v_b + w_b.cross(&o))),
                 &(a.pose.rotation * w_b),
             );
+            if is_degenerate(&v_b, &w_b, &a.pose, norms.twist_length) {
+                // X_i = X_{i+1} up to rounding: no motion, no segment (its duration would be
+                // a rounding error and its scaled twist a stray setpoint).
+                continue;
+            }
             let energy = norms.kinetic_energy_of(&t_task);
-            let (twist_scale, duration) = if energy > 0.0 {
-                let s_t = (norms.kinetic_energy / energy).sqrt(); // eq 16
-                (s_t, 1.0 / s_t)
-            } else {
-                (0.0, 0.0)
-            };
-            let body_twist = xi * twist_scale; // eq 14
+            // Eq 16: s_t, so the E_kin-limited duration is 1/s_t; the twist of eq 14 is then
+            // `xi / duration` (smaller when the time law makes the segment longer).
+            let s_t = (norms.kinetic_energy / energy).sqrt();
+            let duration = 1.0 / s_t;
 
             // Eqs 19–29 from the contacts of X_{i+1} (§4.3).
             let r_end = b.pose * norms.reference_point;
@@ -252,24 +358,108 @@ impl CompliantTask {
             let (desired_wrench, scaled_potential_energy, wrench_cancelled) =
                 desired_wrench(&b.contacts, r_end, subspaces.dim_wrench, norms);
 
+            // The closed loop's time law: an approach lasts long enough for the force loop to
+            // close its gap; a transition that makes a contact is guarded.
+            let approach = law.approach(&a.pose, &b.pose, &b.contacts, &desired_wrench);
+            let mut duration = duration;
+            if let Some((_, t)) = approach {
+                duration = duration.max(law.approach_margin * t);
+            }
+            let entering = segments.is_empty() && b.cf_index != previous_cf
+                || segments
+                    .last()
+                    .is_some_and(|s: &Segment| s.cf_index != b.cf_index);
+            let previous_dim = previous_dim.get_or_insert_with(|| {
+                Subspaces::from_contacts(
+                    &a.contacts,
+                    a.pose * norms.reference_point,
+                    &norms.compliance_cholesky,
+                    config.singular_value_threshold,
+                )
+                .dim_wrench
+            });
+            let makes_contact = entering
+                && (approach.is_some()
+                    || match formations {
+                        Some(f) => {
+                            let before = f.get(previous_cf).map_or(&[][..], |p| p.as_slice());
+                            f.get(b.cf_index)
+                                .is_some_and(|now| now.iter().any(|pc| !before.contains(pc)))
+                        }
+                        None => subspaces.dim_wrench > *previous_dim,
+                    });
+            let guard = if makes_contact {
+                let (gap, t) = approach.unwrap_or((0.0, 0.0));
+                Some(Guard {
+                    cf: b.cf_index,
+                    until_cf: contacts_of(b.cf_index)?,
+                    max_wait_s: law.max_wait(t),
+                    approach_speed: if t > 0.0 { gap / t } else { 0.0 },
+                    gap,
+                })
+            } else {
+                None
+            };
+            *previous_dim = subspaces.dim_wrench;
+            previous_cf = b.cf_index;
+            let scale = if duration > 0.0 { 1.0 / duration } else { 0.0 };
+
             segments.push(Segment {
                 index: i,
                 start_time,
                 duration,
                 start_pose: a.pose,
                 end_pose: b.pose,
-                body_twist,
-                twist_scale,
+                body_twist: xi * scale,
+                twist_scale: scale,
                 cf_index: b.cf_index,
                 contact_count: b.contacts.len(),
                 scaled_potential_energy,
                 desired_wrench,
                 wrench_cancelled,
                 subspaces,
-                reference_velocity_body: (v_b + w_b.cross(&o)) * twist_scale,
+                guard,
+                settle: None,
+                rest: false,
+                reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
             });
             start_time += duration;
         }
+
+        if segments.is_empty() {
+            // No motion at all: one still segment at the last pose, so the stream holds it.
+            let b = &path[path.len() - 1];
+            let r_end = b.pose * norms.reference_point;
+            let subspaces = Subspaces::from_contacts(
+                &b.contacts,
+                r_end,
+                &norms.compliance_cholesky,
+                config.singular_value_threshold,
+            );
+            let (desired_wrench, scaled_potential_energy, wrench_cancelled) =
+                desired_wrench(&b.contacts, r_end, subspaces.dim_wrench, norms);
+            segments.push(Segment {
+                index: path.len() - 2,
+                start_time: 0.0,
+                duration: 0.0,
+                start_pose: b.pose,
+                end_pose: b.pose,
+                body_twist: Vector6::zeros(),
+                twist_scale: 0.0,
+                cf_index: b.cf_index,
+                contact_count: b.contacts.len(),
+                scaled_potential_energy,
+                desired_wrench,
+                wrench_cancelled,
+                subspaces,
+                guard: None,
+                settle: None,
+                rest: false,
+                reference_velocity_body: Vector3::zeros(),
+            });
+        }
+        let segments = settle_spans(segments, law, config.settle_tolerance);
+        let start_time = segments.last().map_or(0.0, |s| s.start_time + s.duration);
         let initial_cf = (
             path[0].cf_index,
             Subspaces::from_contacts(
@@ -340,22 +530,32 @@ impl CompliantTask {
                 segment_count: 0,
                 start_time: 0.0,
                 duration: 0.0,
+                rest_s: 0.0,
+                guard: None,
+                settle: None,
             });
         }
         for s in &self.segments {
+            let motion = usize::from(!s.rest);
+            let rest_s = if s.rest { s.duration } else { 0.0 };
             match spans.last_mut() {
                 Some(last) if last.cf_index == s.cf_index => {
-                    last.segment_count += 1;
+                    last.segment_count += motion;
                     last.duration += s.duration;
+                    last.rest_s += rest_s;
                     last.dim_wrench = s.subspaces.dim_wrench;
+                    last.settle = last.settle.or(s.settle);
                 }
                 _ => spans.push(CfSpan {
                     cf_index: s.cf_index,
                     dim_wrench: s.subspaces.dim_wrench,
                     first_segment: s.index,
-                    segment_count: 1,
+                    segment_count: motion,
                     start_time: s.start_time,
                     duration: s.duration,
+                    rest_s,
+                    guard: s.guard,
+                    settle: s.settle,
                 }),
             }
         }
@@ -409,6 +609,8 @@ impl CompliantTask {
                 twist: Twist::zero(Frame::Environment, last.end_pose * o),
                 wrench: last.desired_wrench,
                 subspaces: last.subspaces,
+                guard: None,
+                settle: last.settle,
             };
         }
         let tau = (t - s.start_time).clamp(0.0, s.duration);
@@ -430,6 +632,8 @@ impl CompliantTask {
             twist,
             wrench: s.desired_wrench,
             subspaces: s.subspaces,
+            guard: s.guard,
+            settle: s.settle,
         }
     }
 }
@@ -469,6 +673,51 @@ impl Iterator for Setpoints<'_> {
 }
 
 impl ExactSizeIterator for Setpoints<'_> {}
+
+/// The time law's second part (see [`super::time_law`]): each CF of `segments` (consecutive
+/// segments of one CF index) lasts at least the time its wrench needs to settle from its
+/// contact, with a rest at its last pose for what its motion lacks; its last segment carries
+/// the [`Settle`] condition. Start times are assigned in order.
+fn settle_spans(segments: Vec<Segment>, law: &ClosedLoop, tolerance: f64) -> Vec<Segment> {
+    let mut out: Vec<Segment> = Vec::with_capacity(segments.len() + segments.len() / 4 + 1);
+    let mut previous_force = Vector3::zeros();
+    let mut rest = segments.into_iter().peekable();
+    while let Some(first) = rest.next() {
+        let cf = first.cf_index;
+        let mut span = vec![first];
+        while let Some(next) = rest.next_if(|s| s.cf_index == cf) {
+            span.push(next);
+        }
+        let force = span[span.len() - 1].desired_wrench.force;
+        let expected = law.settle_time((force - previous_force).norm(), tolerance);
+        previous_force = force;
+        // The wrench settles from the contact: the end of an approach, the start otherwise.
+        let total: f64 = span.iter().map(|s| s.duration).sum();
+        let from_contact = if span[0].guard.is_some() {
+            total - span[0].duration
+        } else {
+            total
+        };
+        let lacking = expected - from_contact;
+        let settle = Settle {
+            tolerance,
+            dwell_s: law.settle_dwell_s,
+            max_wait_s: law.max_wait(expected),
+            expected_s: expected,
+        };
+        if lacking > 1e-9 {
+            let r = span[span.len() - 1].rest_after(lacking);
+            span.push(r);
+        }
+        let last = span.len() - 1;
+        span[last].settle = Some(settle);
+        for mut s in span {
+            s.start_time = out.last().map_or(0.0, |p| p.start_time + p.duration);
+            out.push(s);
+        }
+    }
+    out
+}
 
 /// `w_d` of eqs 20–24 at `ref_point`, `E'_pot`, and whether the unit wrenches cancelled.
 fn desired_wrench(
@@ -528,6 +777,18 @@ fn validate_path(path: &[PathPoint]) -> Result<(), TaskGeneratorError> {
         }
     }
     Ok(())
+}
+
+/// Relative size below which a segment's motion is a rounding error of its poses' coordinates.
+const DEGENERATE_RELATIVE: f64 = 1e-9;
+
+/// Whether the unit-time body twist `(v_b, w_b)` from `start` is zero up to rounding: its
+/// translation within [`DEGENERATE_RELATIVE`] of the pose's scale (its distance from the origin
+/// plus the twist length `l_t`, so that a path far from the origin is judged by its own
+/// coordinates' precision), and its rotation within [`DEGENERATE_RELATIVE`] rad.
+fn is_degenerate(v_b: &Vector3<f64>, w_b: &Vector3<f64>, start: &Pose, twist_length: f64) -> bool {
+    let scale = start.translation.vector.norm() + twist_length;
+    v_b.norm() <= DEGENERATE_RELATIVE * scale && w_b.norm() <= DEGENERATE_RELATIVE
 }
 
 fn split(xi: &Vector6) -> (Vector3<f64>, Vector3<f64>) {

@@ -9,6 +9,7 @@
 //! | `path.rs` | the planner primitives the generator consumes | §3.1 |
 //! | `subspaces.rs` | `W` and `T` from the elementary contacts | §4.3, eqs 25–30 |
 //! | `generator.rs` | twist, pose, wrench per segment; the tick stream | §4.2, eqs 12–24 |
+//! | `time_law.rs` | durations from the closed loop; guards and settle conditions | §6.4 |
 //! | `setpoint.rs` | the controller primitives of one tick | §3.2 |
 
 mod generator;
@@ -16,6 +17,7 @@ mod norms;
 mod path;
 mod setpoint;
 mod subspaces;
+pub mod time_law;
 
 pub use generator::{
     CfSpan, CompliantTask, GeneratorConfig, MAX_SETPOINTS, Segment, Setpoints, TaskGeneratorError,
@@ -24,6 +26,7 @@ pub use norms::{DirectSpec, IndirectSpec, MagnitudeSpec, NormError, Norms};
 pub use path::PathPoint;
 pub use setpoint::Setpoint;
 pub use subspaces::{DEFAULT_SINGULAR_VALUE_THRESHOLD, Subspaces};
+pub use time_law::{CfContacts, ClosedLoop, Guard, MAX_GUARD_CONTACTS, Settle};
 
 #[cfg(test)]
 mod invariance_tests;

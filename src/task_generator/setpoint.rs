@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::Subspaces;
+use super::{Guard, Settle, Subspaces};
 use crate::se3::{Pose, Twist, Wrench};
 
 /// The controller primitives for one control tick (paper §3.2, Fig. 4): desired pose `X_d`,
@@ -13,6 +13,18 @@ use crate::se3::{Pose, Twist, Wrench};
 /// are reduced to the object's reference point at the end pose `X_{i+1}` of the segment, where
 /// the contact information was taken (§4.3). Each carries its point, so a consumer reduces them
 /// to one common point before combining them (the controller does).
+///
+/// # Clock semantics
+///
+/// `t` is the *planned* time of the tick. A conforming executor keeps a stream clock that
+/// advances with its control period and takes each setpoint when the clock reaches its `t`,
+/// except while a hold is open: when the clock reaches the end of a segment that carries a
+/// [`Guard`] (the object not yet in its CF) or of a CF's last segment that carries a
+/// [`Settle`] (the wrench error not yet settled), the executor tracks that last setpoint
+/// [`held`](Setpoint::held) and the stream clock stands still, until the condition holds or
+/// its `max_wait_s` has passed. Everything after shifts by the hold: setpoint `k` is taken at
+/// `t_k` plus the sum of the holds before it. `seq` numbers the stream's setpoints and does not
+/// depend on the holds (resuming with `?from=SEQ` gives the same setpoints).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Setpoint {
     /// Sequence number, 0-based, one per tick.
@@ -34,6 +46,16 @@ pub struct Setpoint {
     pub wrench: Wrench,
     /// `W` and `T` (eqs 25–29).
     pub subspaces: Subspaces,
+    /// Present on every setpoint of a segment that makes a contact: at the segment's end a
+    /// conforming executor holds the stream clock until the object is in the guard's CF (at
+    /// most `max_wait_s`). See [`Guard`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guard: Option<Guard>,
+    /// Present on every setpoint of a CF's last segment: at its end a conforming executor holds
+    /// the stream clock until the wrench error in `W` has settled (at most `max_wait_s`). See
+    /// [`Settle`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settle: Option<Settle>,
 }
 
 impl Setpoint {
@@ -94,6 +116,8 @@ mod tests {
             twist: Twist::new(Vector3::x(), Vector3::y(), Frame::Environment, r),
             wrench: Wrench::new(Vector3::z(), Vector3::x(), Frame::Environment, r),
             subspaces: Subspaces::free(Frame::Environment, r),
+            guard: None,
+            settle: None,
         };
         let held = sp.held();
         assert_eq!(held.twist.to_vector(), crate::se3::Vector6::zeros());

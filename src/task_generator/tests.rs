@@ -96,9 +96,15 @@ fn desired_twist_has_the_kinetic_energy_and_wrench_the_scaled_potential_energy()
     let n = norms();
     let task = CompliantTask::new(&sample_path(), &n, &GeneratorConfig::default()).unwrap();
     let last = task.setpoint_count() - 1;
+    let mut at_full_energy = 0;
     for sp in task.setpoints().filter(|s| s.seq < last) {
+        // E_kin is the twist's energy unless the closed-loop time law slowed the segment
+        // down (an approach) or the CF rests to settle (zero twist).
         let e_kin = n.kinetic_energy_of(&sp.twist.to_vector());
-        assert_relative_eq!(e_kin, n.kinetic_energy, max_relative = 1e-9);
+        assert!(e_kin <= n.kinetic_energy * (1.0 + 1e-9), "{e_kin}");
+        if (e_kin - n.kinetic_energy).abs() <= 1e-9 * n.kinetic_energy {
+            at_full_energy += 1;
+        }
         // Eq 24: E'_pot = dim(W) E_pot.
         let e_pot = n.potential_energy_of(&sp.wrench.to_vector());
         assert_relative_eq!(
@@ -111,6 +117,7 @@ fn desired_twist_has_the_kinetic_energy_and_wrench_the_scaled_potential_energy()
         assert!((sp.twist.ref_point - sp.pose * n.reference_point).norm() < 1e-12);
         assert_eq!(sp.wrench.ref_point, sp.subspaces.ref_point);
     }
+    assert!(at_full_energy > 10, "{at_full_energy}");
 }
 
 #[test]
@@ -183,11 +190,17 @@ fn durations_follow_from_the_kinetic_energy() {
         })
         .collect();
     let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
+    let motion = task.segments()[0].duration;
+    assert_relative_eq!(motion, 0.03 / (2f64.sqrt() * 0.018), max_relative = 1e-12);
+    // The CF then rests for whatever its wrench needs beyond the motion to settle.
+    let spans = task.cf_spans();
+    let settle = spans[0].settle.unwrap();
     assert_relative_eq!(
         task.duration(),
-        0.03 / (2f64.sqrt() * 0.018),
+        motion.max(settle.expected_s),
         max_relative = 1e-12
     );
+    assert_relative_eq!(task.duration(), motion + spans[0].rest_s, max_relative = 1e-12);
     assert_eq!(
         task.setpoint_count(),
         (task.duration() * 100.0).ceil() as u64 + 1
@@ -198,17 +211,55 @@ fn durations_follow_from_the_kinetic_energy() {
 }
 
 #[test]
-fn repeated_poses_give_zero_length_segments() {
+fn repeated_poses_make_no_segment() {
     let mut path = sample_path();
     let dup = path[2].clone();
     path.insert(2, dup);
     let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
-    assert_eq!(task.segments()[2].duration, 0.0);
+    assert!(task.segments().iter().all(|s| s.index != 2));
+    assert!(task.segments().iter().all(|s| s.duration > 0.0));
     assert!(task.setpoints().all(|s| s.segment != 2));
     assert!(
         task.setpoints()
             .all(|s| s.twist.is_finite() && s.wrench.is_finite())
     );
+}
+
+/// A first pose repeated up to rounding (as a planner's projection leaves it: a zero-length
+/// first segment of 10⁻³¹ s once made tick 0 carry that segment's full-energy twist) makes no
+/// segment: the stream is the one of the path without the repeat, tick 0 included.
+#[test]
+fn a_pose_repeated_up_to_rounding_makes_no_stray_twist() {
+    let path = sample_path();
+    let mut noisy = path.clone();
+    let mut dup = path[0].clone();
+    dup.pose = Translation3::new(3e-17, -2e-17, 0.0)
+        * UnitQuaternion::from_scaled_axis(Vector3::new(0.0, 1e-16, 0.0))
+        * dup.pose;
+    noisy.insert(1, dup);
+    let config = GeneratorConfig::default();
+    let clean = CompliantTask::new(&path, &norms(), &config).unwrap();
+    let task = CompliantTask::new(&noisy, &norms(), &config).unwrap();
+    assert_eq!(task.segments().len(), clean.segments().len());
+    assert!(task.segments().iter().all(|s| s.duration > 1e-3));
+    let (a, b) = (task.setpoint(0).unwrap(), clean.setpoint(0).unwrap());
+    assert_relative_eq!(
+        a.twist.to_vector(),
+        b.twist.to_vector(),
+        epsilon = 1e-12
+    );
+    assert_eq!(task.setpoint_count(), clean.setpoint_count());
+}
+
+/// A path whose poses all coincide still streams (one still tick), it does not panic.
+#[test]
+fn a_path_without_motion_streams_one_still_tick() {
+    let p = sample_path();
+    let path = vec![p[0].clone(), p[0].clone()];
+    let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
+    let sps: Vec<_> = task.setpoints().collect();
+    assert!(!sps.is_empty());
+    assert!(sps.iter().all(|s| s.twist.to_vector().norm() == 0.0));
 }
 
 #[test]
@@ -329,7 +380,9 @@ fn a_setpoint_carried_forward_lands_on_the_next_setpoint_of_its_segment() {
     for w in sps.windows(2) {
         // (The last setpoint is the path's end pose, at rest: not on the segment's screw.)
         let last = w[1].seq + 1 == task.setpoint_count();
-        if w[0].segment != w[1].segment || w[0].twist.to_vector().norm() == 0.0 || last {
+        let rest_starts = w[0].settle != w[1].settle;
+        if w[0].segment != w[1].segment || w[0].twist.to_vector().norm() == 0.0 || last || rest_starts
+        {
             continue;
         }
         let carried = w[0].at(w[1].time);
@@ -339,4 +392,142 @@ fn a_setpoint_carried_forward_lands_on_the_next_setpoint_of_its_segment() {
         checked += 1;
     }
     assert!(checked > 10, "{checked}");
+}
+
+/// The cube 2.4 mm above the floor (free space, CF 0), then on it (CF 1): one approach.
+fn approach_path(gap: f64) -> Vec<PathPoint> {
+    let above = Translation3::new(0.3, 0.3, H + gap) * UnitQuaternion::identity();
+    let on = Translation3::new(0.3, 0.3, H) * UnitQuaternion::identity();
+    vec![
+        PathPoint {
+            pose: above,
+            cf_index: 0,
+            contacts: Vec::new(),
+        },
+        PathPoint {
+            pose: on,
+            cf_index: 1,
+            contacts: cube_corner_contacts(&on),
+        },
+    ]
+}
+
+/// The CF7: a contact 2.4 mm away was planned for 0.1 s (E_kin alone), while the
+/// paper's force loop (K_w = 3 s⁻¹ through a 50 kN/m mount) closes it at about 2 mm/s. The
+/// approach now lasts the margin times the loop's closing time, is guarded, and the CF rests
+/// until its wrench is expected to have settled.
+#[test]
+fn an_approach_lasts_long_enough_for_the_force_loop_and_is_guarded() {
+    let gap = 2.4e-3;
+    let config = GeneratorConfig::default();
+    let task = CompliantTask::new(&approach_path(gap), &norms(), &config).unwrap();
+    let s = &task.segments()[0];
+    let g = s.guard.expect("a contact-making segment is guarded");
+    assert_relative_eq!(g.gap, gap, max_relative = 1e-9);
+    let f = s.desired_wrench.force.norm();
+    let u = config.closed_loop.k_wrench * f / 50e3;
+    assert_relative_eq!(g.approach_speed, u, max_relative = 1e-9);
+    assert_relative_eq!(
+        s.duration,
+        config.closed_loop.approach_margin * gap / u,
+        max_relative = 1e-9
+    );
+    // E_kin alone gave gap / (√2 v̄) ≈ 0.09 s.
+    let e_kin_only = gap / norms().pure_translation_speed();
+    assert!(s.duration > 5.0 * e_kin_only, "{} vs {e_kin_only}", s.duration);
+    assert!(g.max_wait_s > s.duration / config.closed_loop.approach_margin);
+    assert_eq!(g.cf, 1);
+    assert!(g.until_cf.is_empty());
+    // The rest after it: at the end pose, zero twist, the CF's settle condition.
+    let rest = &task.segments()[1];
+    assert!(rest.rest && rest.guard.is_none());
+    let settle = rest.settle.unwrap();
+    assert_relative_eq!(rest.duration, settle.expected_s, max_relative = 1e-9);
+    assert_eq!(settle.tolerance, config.settle_tolerance);
+    // On the wire: every setpoint of the approach carries the guard, every one of the rest
+    // (and the final one) the settle condition.
+    for sp in task.setpoints() {
+        if sp.time < s.duration - 1e-9 {
+            assert_eq!(sp.guard, Some(g), "seq {}", sp.seq);
+            assert!(sp.settle.is_none());
+        } else {
+            assert!(sp.guard.is_none(), "seq {}", sp.seq);
+            assert_eq!(sp.settle, Some(settle));
+            assert_eq!(sp.twist.to_vector().norm(), 0.0);
+        }
+    }
+    let spans = task.cf_spans();
+    let span = spans.iter().find(|sp| sp.cf_index == 1).unwrap();
+    assert_eq!(span.guard, Some(g));
+    assert_relative_eq!(span.rest_s, rest.duration);
+}
+
+#[test]
+fn a_guard_names_the_typed_principal_contacts_and_goes_on_the_wire() {
+    use crate::contact::{PcKind, PrincipalContact};
+    use crate::model::FeatureId;
+    let pc =
+        PrincipalContact::new(PcKind::FaceFace, FeatureId::Face(4), FeatureId::Face(0)).unwrap();
+    let formations = vec![Vec::new(), vec![pc]];
+    let task = CompliantTask::with_formations(
+        &approach_path(1e-3),
+        Some(&formations),
+        &norms(),
+        &GeneratorConfig::default(),
+        &crate::cancel::CancelToken::default(),
+    )
+    .unwrap();
+    let sp = task.setpoint(0).unwrap();
+    let g = sp.guard.unwrap();
+    assert_eq!(g.until_cf.iter().collect::<Vec<_>>(), vec![pc]);
+    let json = serde_json::to_value(sp).unwrap();
+    assert_eq!(json["guard"]["until_cf"][0]["kind"], "face-face", "{json}");
+    assert!(json["guard"]["max_wait_s"].as_f64().unwrap() > 0.0);
+    assert!(json.get("settle").is_none());
+    let back: Setpoint = serde_json::from_value(json).unwrap();
+    assert_eq!(back, sp);
+    // The last setpoint carries the settle condition.
+    let last = task.setpoint(task.setpoint_count() - 1).unwrap();
+    let json = serde_json::to_value(last).unwrap();
+    assert!(json["settle"]["tolerance"].as_f64().unwrap() > 0.0, "{json}");
+}
+
+/// A CF that only leaves a contact (sliding away from a wall) is not guarded; a CF whose
+/// motion is shorter than its settle time rests for the difference.
+#[test]
+fn leaving_a_contact_is_not_guarded_and_every_cf_lasts_its_settle_time() {
+    let config = GeneratorConfig::default();
+    let task = CompliantTask::new(&sample_path(), &norms(), &config).unwrap();
+    for span in task.cf_spans().iter().filter(|s| s.segment_count > 0) {
+        let settle = span.settle.expect("every CF ends with a settle condition");
+        assert!(span.duration >= settle.expected_s - 1e-9, "{span:?}");
+    }
+    // x1 → x2 leaves wall y: no guard.
+    assert!(task.segments()[0].guard.is_none());
+}
+
+#[test]
+fn bad_time_law_settings_are_typed_errors() {
+    let path = sample_path();
+    let bad = GeneratorConfig {
+        settle_tolerance: 0.0,
+        ..GeneratorConfig::default()
+    };
+    assert!(matches!(
+        CompliantTask::new(&path, &norms(), &bad),
+        Err(TaskGeneratorError::InvalidSettleTolerance { .. })
+    ));
+    let bad = GeneratorConfig {
+        closed_loop: ClosedLoop {
+            k_wrench: f64::NAN,
+            ..ClosedLoop::default()
+        },
+        ..GeneratorConfig::default()
+    };
+    assert!(matches!(
+        CompliantTask::new(&path, &norms(), &bad),
+        Err(TaskGeneratorError::InvalidClosedLoop {
+            field: "closed_loop.k_wrench"
+        })
+    ));
 }

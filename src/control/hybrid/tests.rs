@@ -21,6 +21,8 @@ fn setpoint(pose: Pose, twist: Twist, wrench: Wrench, subspaces: Subspaces) -> S
         twist,
         wrench,
         subspaces,
+        guard: None,
+        settle: None,
     }
 }
 

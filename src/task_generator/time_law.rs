@@ -1,0 +1,323 @@
+//! The closed-loop time law and the stream's holds: how long an approach and a CF must last
+//! for the hybrid controller (gains `K_w`, mount stiffness `K_c`, contact stiffness) to follow,
+//! and the [`Guard`] and [`Settle`] conditions the stream states for a conforming executor.
+//!
+//! # The model
+//!
+//! In `W` the controller commands `t = K_w · C_c · (w_d − w_m)` (eqs 36–39, `C_c = K_c⁻¹`).
+//!
+//! * **Approach.** Before a new contact touches, `w_m` has no component along it, so the
+//!   contact point closes its gap at `u = |n · (v + ω × (p − o))|` with `(v, ω) = K_w C_c w_d`
+//!   (at the object origin `o`, task frame). A segment that starts a gap `d` away from a contact
+//!   of its end pose lasts at least [`ClosedLoop::approach_margin`]` · d / u`.
+//! * **Settling.** In contact, the force error decays like `exp(−λ t)` with
+//!   `λ = K_w · k_e / (k_c + k_e)` (mount `k_c` and contact `k_e` in series). From an initial
+//!   error `e_0` (the change of the desired force at the CF's start) to the tolerance `ε` it
+//!   takes `ln(e_0/ε)/λ`, and then [`ClosedLoop::settle_dwell_s`] under `ε`. A CF lasts at least
+//!   that long after its contact is made (its first segment's end when that segment approaches
+//!   a contact, its start otherwise); when its motion is shorter, the stream rests at the CF's
+//!   last pose for the difference (a *rest* segment: zero twist, the CF's wrench).
+
+use nalgebra::{Matrix3, Point3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::contact::{ElementaryContact, PrincipalContact};
+use crate::se3::{Pose, Wrench};
+
+/// The most principal contacts a [`Guard`] names (a CF with more cannot be guarded:
+/// [`TaskGeneratorError::TooManyPrincipalContacts`](super::TaskGeneratorError)).
+pub const MAX_GUARD_CONTACTS: usize = 8;
+
+/// A gap (m) below which an elementary contact counts as already touching.
+pub const TOUCHING_GAP: f64 = 1e-6;
+
+/// What the time law assumes about the controller and the plant (defaults: the paper's).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ClosedLoop {
+    /// `K_w` (1/s) of the hybrid controller (paper 3, eq 54).
+    pub k_wrench: f64,
+    /// Diagonal of the mount stiffness `K_c` (N/m ×3, N·m/rad ×3; object body coordinates at
+    /// the object origin; paper eq 56: `50·10³ ×3, 10³ ×3`).
+    pub mount_stiffness: [f64; 6],
+    /// Stiffness of a contact (N/m), in series with the mount. Default 10⁶ N/m.
+    pub contact_stiffness: f64,
+    /// An approach lasts this many times the force loop's closing time (≥ 1). Default 1.5.
+    pub approach_margin: f64,
+    /// How long (s) the force error must stay under the tolerance to count as settled.
+    /// Default 0.25.
+    pub settle_dwell_s: f64,
+    /// A guard or settle condition is waited for at most this many times its expected time
+    /// (plus one second) before the executor goes on. Default 2.
+    pub wait_factor: f64,
+}
+
+impl Default for ClosedLoop {
+    fn default() -> Self {
+        Self {
+            k_wrench: 3.0,
+            mount_stiffness: [50e3, 50e3, 50e3, 1e3, 1e3, 1e3],
+            contact_stiffness: 1e6,
+            approach_margin: 1.5,
+            settle_dwell_s: 0.25,
+            wait_factor: 2.0,
+        }
+    }
+}
+
+impl ClosedLoop {
+    /// Checks every value is positive and finite (the margin ≥ 1).
+    pub(crate) fn validate(&self) -> Result<(), &'static str> {
+        let ok = |x: f64| x.is_finite() && x > 0.0;
+        if !ok(self.k_wrench) {
+            return Err("closed_loop.k_wrench");
+        }
+        if !self.mount_stiffness.iter().all(|&k| ok(k)) {
+            return Err("closed_loop.mount_stiffness");
+        }
+        if !ok(self.contact_stiffness) {
+            return Err("closed_loop.contact_stiffness");
+        }
+        if !(self.approach_margin.is_finite() && self.approach_margin >= 1.0) {
+            return Err("closed_loop.approach_margin");
+        }
+        if !(self.settle_dwell_s.is_finite() && self.settle_dwell_s >= 0.0) {
+            return Err("closed_loop.settle_dwell_s");
+        }
+        if !(self.wait_factor.is_finite() && self.wait_factor >= 1.0) {
+            return Err("closed_loop.wait_factor");
+        }
+        Ok(())
+    }
+
+    /// The expected approach of the motion `start → end` under force control toward the
+    /// contacts `contacts` of `end` with desired wrench `w_d`: the largest gap (m) and the time
+    /// (s) the force loop takes to close it (`None` when every contact already touches, or the
+    /// loop does not move toward the contact that does not).
+    pub(crate) fn approach(
+        &self,
+        start: &Pose,
+        end: &Pose,
+        contacts: &[ElementaryContact],
+        w_d: &Wrench,
+    ) -> Option<(f64, f64)> {
+        let o = end * Point3::origin();
+        let w = w_d.reduced_to(o);
+        let r = end.rotation.to_rotation_matrix();
+        let c = |k: usize| {
+            Matrix3::from_diagonal(&Vector3::new(
+                1.0 / self.mount_stiffness[k],
+                1.0 / self.mount_stiffness[k + 1],
+                1.0 / self.mount_stiffness[k + 2],
+            ))
+        };
+        let (rm, rt) = (r.matrix(), r.matrix().transpose());
+        let v = rm * c(0) * rt * w.force * self.k_wrench;
+        let omega = rm * c(3) * rt * w.torque * self.k_wrench;
+        let back = start * end.inverse();
+        let mut worst: Option<(f64, f64)> = None;
+        for ec in contacts {
+            let gap = ec.normal.dot(&((back * ec.point) - ec.point));
+            if gap <= TOUCHING_GAP {
+                continue;
+            }
+            let speed = ec.normal.dot(&(v + omega.cross(&(ec.point - o)))).abs();
+            if speed <= 1e-12 {
+                continue;
+            }
+            let t = gap / speed;
+            if worst.is_none_or(|(_, tw)| t > tw) {
+                worst = Some((gap, t));
+            }
+        }
+        worst
+    }
+
+    /// `λ` (1/s): the rate at which a force error in contact decays.
+    pub(crate) fn settle_rate(&self) -> f64 {
+        let k_c = (self.mount_stiffness[0] + self.mount_stiffness[1] + self.mount_stiffness[2])
+            / 3.0;
+        self.k_wrench * self.contact_stiffness / (k_c + self.contact_stiffness)
+    }
+
+    /// The expected time (s) for a force error `e0` (N) to settle under `tolerance` (N) and
+    /// stay there for the dwell.
+    pub(crate) fn settle_time(&self, e0: f64, tolerance: f64) -> f64 {
+        let decay = if e0 > tolerance {
+            (e0 / tolerance).ln() / self.settle_rate()
+        } else {
+            0.0
+        };
+        decay + self.settle_dwell_s
+    }
+
+    /// How long (s) an executor waits for a condition expected to take `expected` s.
+    pub(crate) fn max_wait(&self, expected: f64) -> f64 {
+        self.wait_factor * expected + 1.0
+    }
+}
+
+/// The principal contacts of a CF, stored inline (at most [`MAX_GUARD_CONTACTS`]) so that a
+/// setpoint stays `Copy` and its generation allocation-free. JSON: a list of principal
+/// contacts `{kind, moving, fixed}` (empty when the task's CFs are only labelled).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CfContacts {
+    len: u8,
+    pcs: [Option<PrincipalContact>; MAX_GUARD_CONTACTS],
+}
+
+impl CfContacts {
+    /// The contacts of `pcs`, or `None` when there are more than [`MAX_GUARD_CONTACTS`].
+    pub fn new(pcs: &[PrincipalContact]) -> Option<Self> {
+        if pcs.len() > MAX_GUARD_CONTACTS {
+            return None;
+        }
+        let mut s = Self::default();
+        for (slot, pc) in s.pcs.iter_mut().zip(pcs) {
+            *slot = Some(*pc);
+        }
+        s.len = pcs.len() as u8;
+        Some(s)
+    }
+
+    /// The principal contacts, in order.
+    pub fn iter(&self) -> impl Iterator<Item = PrincipalContact> + '_ {
+        self.pcs[..self.len as usize].iter().flatten().copied()
+    }
+
+    /// Their number.
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+
+    /// Whether none are named (a task whose CFs are only labelled).
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
+impl Serialize for CfContacts {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.iter())
+    }
+}
+
+impl<'de> Deserialize<'de> for CfContacts {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let v = Vec::<PrincipalContact>::deserialize(d)?;
+        Self::new(&v).ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "a guard names at most {MAX_GUARD_CONTACTS} principal contacts, got {}",
+                v.len()
+            ))
+        })
+    }
+}
+
+/// A guarded segment: its motion makes a contact, which the force loop closes.
+///
+/// **Clock semantics.** Every setpoint of the segment carries the same guard. When the stream
+/// clock reaches the segment's end (the next setpoint carries no guard or another one, or the
+/// stream ends) and the object has not been in `until_cf` since the segment began, a
+/// conforming executor *holds*: it keeps tracking the segment's last setpoint with zero twist
+/// ([`Setpoint::held`](super::Setpoint::held)) and does not advance the stream clock, until
+/// the object is in `until_cf` or `max_wait_s` has passed (then it goes on, and should report
+/// the timeout). Every later setpoint is taken that much later than its `t`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Guard {
+    /// The CF index the segment enters (that of the setpoints' `cf`).
+    pub cf: usize,
+    /// That CF's principal contacts (empty when the task's CFs are only labelled: then `cf`
+    /// names it).
+    pub until_cf: CfContacts,
+    /// The longest hold (s) at the segment's end.
+    pub max_wait_s: f64,
+    /// The speed (m/s) at which the force loop is expected to close the gap (the slowest of
+    /// the new elementary contacts; 0 when the time law could not predict it).
+    pub approach_speed: f64,
+    /// The largest gap (m) at the segment's start between a contact of its end pose and the
+    /// environment.
+    pub gap: f64,
+}
+
+/// The end of a contact formation: the wrench must settle before the stream moves on.
+///
+/// **Clock semantics.** Every setpoint of a CF's last segment carries it. When the stream clock
+/// reaches that segment's end (the next setpoint is of another CF, or the stream ends) a
+/// conforming executor holds (as for a [`Guard`]) until the force part of the wrench error in
+/// `W`, `|P_W (w_d − w_m)|_force`, has stayed under `tolerance` for `dwell_s`, or for at most
+/// `max_wait_s`; every later setpoint shifts by the hold.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Settle {
+    /// The force error (N) in `W` under which the wrench counts as settled.
+    pub tolerance: f64,
+    /// How long (s) it must stay under the tolerance.
+    pub dwell_s: f64,
+    /// The longest hold (s).
+    pub max_wait_s: f64,
+    /// The time (s) the time law expects the wrench to take to settle, dwell included, from
+    /// the CF's contact (already allowed for in the CF's planned time).
+    pub expected_s: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::se3::Frame;
+    use nalgebra::Translation3;
+
+    #[test]
+    fn the_paper_loop_closes_a_floor_gap_at_about_two_mm_per_s() {
+        let cl = ClosedLoop::default();
+        // A floor contact under the object origin, the object 2.4 mm above it, w_d = 35 N up.
+        let end = Pose::identity();
+        let start = Translation3::new(0.0, 0.0, 2.4e-3) * end;
+        let ec = ElementaryContact::new(Point3::new(0.0, 0.0, -0.125), Vector3::z()).unwrap();
+        let w = Wrench::new(
+            Vector3::new(0.0, 0.0, 35.36),
+            Vector3::zeros(),
+            Frame::Environment,
+            Point3::origin(),
+        );
+        let (gap, t) = cl.approach(&start, &end, &[ec], &w).unwrap();
+        assert!((gap - 2.4e-3).abs() < 1e-12);
+        // u = K_w f / k = 3 · 35.36 / 5e4 ≈ 2.1 mm/s.
+        let u = gap / t;
+        assert!((u - 3.0 * 35.36 / 50e3).abs() < 1e-9, "{u}");
+        // Touching already: no approach.
+        assert!(cl.approach(&end, &end, &[ec], &w).is_none());
+    }
+
+    #[test]
+    fn settling_takes_longer_for_a_larger_error_and_a_softer_contact() {
+        let cl = ClosedLoop::default();
+        let a = cl.settle_time(35.0, 1.0);
+        assert!(a > cl.settle_time(5.0, 1.0));
+        assert!((cl.settle_time(0.5, 1.0) - cl.settle_dwell_s).abs() < 1e-12);
+        let soft = ClosedLoop {
+            contact_stiffness: 5e4,
+            ..cl
+        };
+        assert!(soft.settle_time(35.0, 1.0) > a);
+        // ln(35)/λ + dwell with λ ≈ 2.86 /s.
+        assert!((a - (35f64.ln() / cl.settle_rate() + 0.25)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn cf_contacts_round_trip_and_refuse_too_many() {
+        use crate::contact::PcKind;
+        use crate::model::FeatureId;
+        let pc = PrincipalContact::new(PcKind::FaceFace, FeatureId::Face(1), FeatureId::Face(2))
+            .unwrap();
+        let c = CfContacts::new(&[pc, pc]).unwrap();
+        let text = serde_json::to_string(&c).unwrap();
+        let back: CfContacts = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, c);
+        assert_eq!(back.len(), 2);
+        assert!(CfContacts::new(&[pc; MAX_GUARD_CONTACTS + 1]).is_none());
+        let many = serde_json::to_string(&vec![pc; MAX_GUARD_CONTACTS + 1]).unwrap();
+        assert!(serde_json::from_str::<CfContacts>(&many).is_err());
+    }
+}
