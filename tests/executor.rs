@@ -371,8 +371,9 @@ fn demonstration_fixture_end_to_end_against_the_server() {
     eprintln!("{}", summary.table());
     eprintln!("achieved: {:?}", summary.achieved_sequence);
     assert!(summary.cfs.iter().all(|c| c.reached), "{}", summary.table());
-    // Held setpoints (guards, end-of-CF settling) feed no twist forward.
-    assert!(records.iter().any(|r| r.guarded));
+    // The stream states its guards and settle conditions; held setpoints (if the stream's
+    // timing did not suffice) feed no twist forward.
+    assert!(records.iter().any(|r| r.guarded) || summary.guarded_ticks == 0);
     assert!(
         records
             .iter()
@@ -393,7 +394,9 @@ fn demonstration_fixture_end_to_end_against_the_server() {
 
 /// Plans, generates and executes a fixture task without the server (the robot centred on the
 /// path, as the client does); returns the run summary.
-fn plan_and_execute(task_json: &str) -> cfplan::executor::RunSummary {
+/// Plans `task_json` once and runs its stream at each control rate in `rates` (Hz), with no
+/// holds but those the stream states.
+fn plan_and_execute_at(task_json: &str, rates: &[f64]) -> Vec<cfplan::executor::RunSummary> {
     let spec = TaskSpec::from_json(task_json).unwrap();
     let (task, labels) = spec.run_with(&|_| None).unwrap();
     let scene = scene();
@@ -404,17 +407,65 @@ fn plan_and_execute(task_json: &str) -> cfplan::executor::RunSummary {
         .collect();
     let sps: Vec<Setpoint> = task.setpoints().collect();
     let poses: Vec<_> = sps.iter().map(|s| s.pose).collect();
-    let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
-    for sp in sps {
-        tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
+    rates
+        .iter()
+        .map(|&rate| {
+            let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
+            for sp in &sps {
+                tx.send(StreamEvent::Setpoint(Box::new(*sp))).unwrap();
+            }
+            tx.send(StreamEvent::End).unwrap();
+            let mut config = ExecutorConfig {
+                rate_hz: rate,
+                ..ExecutorConfig::default()
+            };
+            config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
+            let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {}).unwrap();
+            eprintln!("{rate} Hz:\n{}", s.table());
+            // Every planned CF has ticks of its own.
+            assert_eq!(s.cfs.len(), planned.len());
+            s
+        })
+        .collect()
+}
+
+/// The acceptance figures of issue 14 for one run: for every planned CF, the simulator's
+/// ground-truth CF (the classification of the simulated object pose) is the planned one on at
+/// least 98 % of its ticks after the 0.3 s settling window, the RMS wrench error in W after it
+/// is at most 5 % of |w_d|, the penetration at most 0.5 mm; the achieved CF sequence is the
+/// planned one.
+fn assert_accepted(s: &cfplan::executor::RunSummary, rate: f64) {
+    assert!(
+        s.sequence_as_planned,
+        "{rate} Hz: {:?}",
+        s.achieved_sequence
+    );
+    for c in &s.cfs {
+        let cf = c.cf_index + 1;
+        assert!(
+            c.ticks_after_settle > 0,
+            "{rate} Hz CF{cf}: no settled tick"
+        );
+        assert!(
+            c.match_after_settle >= 0.98,
+            "{rate} Hz CF{cf}: true CF = planned on {:.1} % of the ticks",
+            c.match_after_settle * 100.0
+        );
+        assert!(
+            c.rms_wrench_error_rel <= 0.05,
+            "{rate} Hz CF{cf}: RMS wrench error {:.1} % of |w_d|",
+            c.rms_wrench_error_rel * 100.0
+        );
+        assert!(
+            c.max_penetration <= 0.5e-3,
+            "{rate} Hz CF{cf}: {}",
+            c.max_penetration
+        );
+        assert!(
+            !c.guard_timed_out && !c.settle_timed_out,
+            "{rate} Hz CF{cf}"
+        );
     }
-    tx.send(StreamEvent::End).unwrap();
-    let mut config = ExecutorConfig::default();
-    config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
-    let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {}).unwrap();
-    eprintln!("{}", s.table());
-    assert_eq!(s.cfs.len(), planned.len());
-    s
 }
 
 /// The acceptance figures of a cube-corner run: every planned CF reached in the planned order,
@@ -450,17 +501,25 @@ fn assert_tracked(s: &cfplan::executor::RunSummary) {
 /// kept their feed-forward twist.
 #[test]
 fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
-    let s = plan_and_execute(include_str!("../fixtures/cube_corner_table1.json"));
-    assert_eq!(s.cfs.len(), 9);
-    assert_tracked(&s);
+    let rates = [100.0, 1000.0];
+    let runs = plan_and_execute_at(include_str!("../fixtures/cube_corner_table1.json"), &rates);
+    for (s, rate) in runs.iter().zip(rates) {
+        assert_eq!(s.cfs.len(), 9);
+        assert_tracked(s);
+        assert_accepted(s, rate);
+    }
 }
 
-/// The demo's task (§7.2: CF1 → CF4 → CF7 → CF9 with planner-chosen CFs between).
+/// The demo's task (§7.2: CF1 → CF4 → CF7 → CF9 with planner-chosen CFs between), at 100 Hz
+/// and at 1 kHz.
 #[test]
 fn cube_corner_task_executes_as_planned() {
-    assert_tracked(&plan_and_execute(include_str!(
-        "../fixtures/cube_corner.json"
-    )));
+    let rates = [100.0, 1000.0];
+    let runs = plan_and_execute_at(include_str!("../fixtures/cube_corner.json"), &rates);
+    for (s, rate) in runs.iter().zip(rates) {
+        assert_tracked(s);
+        assert_accepted(s, rate);
+    }
 }
 
 /// The control rate is independent of the stream's: the 100 Hz demonstration run at 1 kHz (and

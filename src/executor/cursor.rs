@@ -206,9 +206,10 @@ impl StreamCursor {
         let mut fresh = false;
         let mut took = 0;
         if !held {
-            while let Some(next) = self.lookahead.take_if(|n| {
-                n.time <= target + eps && (took == 0 || same_part(n, &self.current))
-            }) {
+            while let Some(next) = self
+                .lookahead
+                .take_if(|n| n.time <= target + eps && (took == 0 || same_part(n, &self.current)))
+            {
                 taking(&self.current, &next);
                 if next.time > self.current.time {
                     self.period = next.time - self.current.time;

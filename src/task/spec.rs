@@ -22,6 +22,9 @@ pub type ModelLookup<'a> = dyn Fn(&str) -> Option<crate::model::PolyhedronData> 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 #[non_exhaustive]
+// The explicit path's generator settings (with the closed-loop time law) are a few hundred
+// bytes; a task is built once per request, so the size does not matter.
+#[allow(clippy::large_enum_variant)]
 pub enum TaskSpec {
     /// A task with an explicit compliant path.
     ExplicitPath(ExplicitPathTask),

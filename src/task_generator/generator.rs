@@ -458,6 +458,37 @@ impl CompliantTask {
                 reference_velocity_body: Vector3::zeros(),
             });
         }
+        if segments[0].cf_index != path[0].cf_index {
+            // The start CF has no motion of its own (segment 0 already uses the contacts of
+            // X_2): it rests at X_1 with its own wrench, so that the wrench builds from the
+            // unloaded start before the first transition.
+            let a = &path[0];
+            let r_start = a.pose * norms.reference_point;
+            let subspaces = Subspaces::from_contacts(
+                &a.contacts,
+                r_start,
+                &norms.compliance_cholesky,
+                config.singular_value_threshold,
+            );
+            let (desired_wrench, scaled_potential_energy, wrench_cancelled) =
+                desired_wrench(&a.contacts, r_start, subspaces.dim_wrench, norms);
+            let start = Segment {
+                index: 0,
+                start_time: 0.0,
+                duration: 0.0,
+                start_pose: a.pose,
+                end_pose: a.pose,
+                cf_index: a.cf_index,
+                contact_count: a.contacts.len(),
+                scaled_potential_energy,
+                desired_wrench,
+                wrench_cancelled,
+                subspaces,
+                ..segments[0].clone()
+            }
+            .rest_after(0.0);
+            segments.insert(0, start);
+        }
         let segments = settle_spans(segments, law, config.settle_tolerance);
         let start_time = segments.last().map_or(0.0, |s| s.start_time + s.duration);
         let initial_cf = (
@@ -676,11 +707,13 @@ impl ExactSizeIterator for Setpoints<'_> {}
 
 /// The time law's second part (see [`super::time_law`]): each CF of `segments` (consecutive
 /// segments of one CF index) lasts at least the time its wrench needs to settle from its
-/// contact, with a rest at its last pose for what its motion lacks; its last segment carries
-/// the [`Settle`] condition. Start times are assigned in order.
+/// contact, and the time after which its RMS tracking error is expected within the target
+/// ([`ClosedLoop::tracking_time`]), with a rest at its last pose for what its motion lacks;
+/// its last segment carries the [`Settle`] condition. Start times are assigned in order.
 fn settle_spans(segments: Vec<Segment>, law: &ClosedLoop, tolerance: f64) -> Vec<Segment> {
     let mut out: Vec<Segment> = Vec::with_capacity(segments.len() + segments.len() / 4 + 1);
-    let mut previous_force = Vector3::zeros();
+    // The desired wrench before the span (the unloaded start first).
+    let mut previous: Option<Wrench> = None;
     let mut rest = segments.into_iter().peekable();
     while let Some(first) = rest.next() {
         let cf = first.cf_index;
@@ -688,9 +721,16 @@ fn settle_spans(segments: Vec<Segment>, law: &ClosedLoop, tolerance: f64) -> Vec
         while let Some(next) = rest.next_if(|s| s.cf_index == cf) {
             span.push(next);
         }
-        let force = span[span.len() - 1].desired_wrench.force;
-        let expected = law.settle_time((force - previous_force).norm(), tolerance);
-        previous_force = force;
+        let w_d = span[span.len() - 1].desired_wrench;
+        let step = match previous {
+            Some(p) => w_d.to_vector() - p.reduced_to(w_d.ref_point).to_vector(),
+            None => w_d.to_vector(),
+        };
+        previous = Some(w_d);
+        let settle_s = law.settle_time(step.fixed_rows::<3>(0).norm(), tolerance);
+        // (Force parts: their size does not depend on the unit of length.)
+        let force = |v: &Vector6| v.fixed_rows::<3>(0).norm();
+        let expected = settle_s.max(law.tracking_time(force(&step), force(&w_d.to_vector())));
         // The wrench settles from the contact: the end of an approach, the start otherwise.
         let total: f64 = span.iter().map(|s| s.duration).sum();
         let from_contact = if span[0].guard.is_some() {
@@ -702,12 +742,17 @@ fn settle_spans(segments: Vec<Segment>, law: &ClosedLoop, tolerance: f64) -> Vec
         let settle = Settle {
             tolerance,
             dwell_s: law.settle_dwell_s,
-            max_wait_s: law.max_wait(expected),
-            expected_s: expected,
+            max_wait_s: law.max_wait(settle_s),
+            expected_s: settle_s,
         };
         if lacking > 1e-9 {
-            let r = span[span.len() - 1].rest_after(lacking);
-            span.push(r);
+            let last = span.len() - 1;
+            if span[last].rest {
+                span[last].duration += lacking;
+            } else {
+                let r = span[last].rest_after(lacking);
+                span.push(r);
+            }
         }
         let last = span.len() - 1;
         span[last].settle = Some(settle);

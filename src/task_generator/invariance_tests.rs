@@ -137,7 +137,14 @@ fn millimetres_and_inches_give_the_same_physical_setpoints() {
     for unit in [1e-3, 0.0254] {
         let k = 1.0 / unit; // numbers in the new unit per metre
         let norms = paper_spec(unit).resolve().unwrap();
-        let other = CompliantTask::new(&scaled_path(&path, k), &norms, &cfg).unwrap();
+        // The time law's stiffnesses in the new unit: N/unit, N·unit/rad.
+        let mut cfg_k = cfg;
+        let m = &mut cfg_k.closed_loop.mount_stiffness;
+        for (i, x) in m.iter_mut().enumerate() {
+            *x *= if i < 3 { 1.0 / k } else { k };
+        }
+        cfg_k.closed_loop.contact_stiffness /= k;
+        let other = CompliantTask::new(&scaled_path(&path, k), &norms, &cfg_k).unwrap();
         assert_eq!(metres.setpoint_count(), other.setpoint_count());
         assert!((metres.duration() - other.duration()).abs() < 1e-9 * metres.duration());
         // Lengths back to metres: [v; ω] → [v/k; ω], [f; τ] → [f; τ/k].

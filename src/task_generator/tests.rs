@@ -157,8 +157,10 @@ fn desired_pose_follows_the_path() {
         let (dp, _) = pose_distance(&pair[0].pose, &pair[1].pose);
         assert!(dp <= vmax * dt, "{dp} at seq {}", pair[0].seq);
     }
-    // The CF index of a tick is that of the segment's end pose (§4.3).
-    for sp in &sps {
+    // The CF index of a tick is that of the segment's end pose (§4.3), after the start CF's
+    // rest at X_1.
+    let moving_from = task.segments().iter().find(|s| !s.rest).unwrap().start_time;
+    for sp in sps.iter().filter(|s| s.time >= moving_from) {
         assert_eq!(sp.cf_index, path[sp.segment + 1].cf_index);
     }
 }
@@ -195,12 +197,12 @@ fn durations_follow_from_the_kinetic_energy() {
     // The CF then rests for whatever its wrench needs beyond the motion to settle.
     let spans = task.cf_spans();
     let settle = spans[0].settle.unwrap();
+    assert!(task.duration() >= motion.max(settle.expected_s) - 1e-12);
     assert_relative_eq!(
         task.duration(),
-        motion.max(settle.expected_s),
+        motion + spans[0].rest_s,
         max_relative = 1e-12
     );
-    assert_relative_eq!(task.duration(), motion + spans[0].rest_s, max_relative = 1e-12);
     assert_eq!(
         task.setpoint_count(),
         (task.duration() * 100.0).ceil() as u64 + 1
@@ -243,11 +245,7 @@ fn a_pose_repeated_up_to_rounding_makes_no_stray_twist() {
     assert_eq!(task.segments().len(), clean.segments().len());
     assert!(task.segments().iter().all(|s| s.duration > 1e-3));
     let (a, b) = (task.setpoint(0).unwrap(), clean.setpoint(0).unwrap());
-    assert_relative_eq!(
-        a.twist.to_vector(),
-        b.twist.to_vector(),
-        epsilon = 1e-12
-    );
+    assert_relative_eq!(a.twist.to_vector(), b.twist.to_vector(), epsilon = 1e-12);
     assert_eq!(task.setpoint_count(), clean.setpoint_count());
 }
 
@@ -381,7 +379,10 @@ fn a_setpoint_carried_forward_lands_on_the_next_setpoint_of_its_segment() {
         // (The last setpoint is the path's end pose, at rest: not on the segment's screw.)
         let last = w[1].seq + 1 == task.setpoint_count();
         let rest_starts = w[0].settle != w[1].settle;
-        if w[0].segment != w[1].segment || w[0].twist.to_vector().norm() == 0.0 || last || rest_starts
+        if w[0].segment != w[1].segment
+            || w[0].twist.to_vector().norm() == 0.0
+            || last
+            || rest_starts
         {
             continue;
         }
@@ -421,7 +422,11 @@ fn an_approach_lasts_long_enough_for_the_force_loop_and_is_guarded() {
     let gap = 2.4e-3;
     let config = GeneratorConfig::default();
     let task = CompliantTask::new(&approach_path(gap), &norms(), &config).unwrap();
-    let s = &task.segments()[0];
+    // The start CF (free space) rests first: nothing to settle but the dwell.
+    let start = &task.segments()[0];
+    assert!(start.rest && start.guard.is_none() && start.cf_index == 0);
+    assert_relative_eq!(start.duration, config.closed_loop.settle_dwell_s);
+    let s = &task.segments()[1];
     let g = s.guard.expect("a contact-making segment is guarded");
     assert_relative_eq!(g.gap, gap, max_relative = 1e-9);
     let f = s.desired_wrench.force.norm();
@@ -434,20 +439,25 @@ fn an_approach_lasts_long_enough_for_the_force_loop_and_is_guarded() {
     );
     // E_kin alone gave gap / (√2 v̄) ≈ 0.09 s.
     let e_kin_only = gap / norms().pure_translation_speed();
-    assert!(s.duration > 5.0 * e_kin_only, "{} vs {e_kin_only}", s.duration);
+    assert!(
+        s.duration > 5.0 * e_kin_only,
+        "{} vs {e_kin_only}",
+        s.duration
+    );
     assert!(g.max_wait_s > s.duration / config.closed_loop.approach_margin);
     assert_eq!(g.cf, 1);
     assert!(g.until_cf.is_empty());
     // The rest after it: at the end pose, zero twist, the CF's settle condition.
-    let rest = &task.segments()[1];
+    let rest = &task.segments()[2];
     assert!(rest.rest && rest.guard.is_none());
     let settle = rest.settle.unwrap();
-    assert_relative_eq!(rest.duration, settle.expected_s, max_relative = 1e-9);
+    // At least the expected settle time after the contact (and the tracking time).
+    assert!(rest.duration >= settle.expected_s - 1e-9);
     assert_eq!(settle.tolerance, config.settle_tolerance);
     // On the wire: every setpoint of the approach carries the guard, every one of the rest
     // (and the final one) the settle condition.
-    for sp in task.setpoints() {
-        if sp.time < s.duration - 1e-9 {
+    for sp in task.setpoints().filter(|sp| sp.time >= s.start_time) {
+        if sp.time < s.start_time + s.duration - 1e-9 {
             assert_eq!(sp.guard, Some(g), "seq {}", sp.seq);
             assert!(sp.settle.is_none());
         } else {
@@ -477,7 +487,7 @@ fn a_guard_names_the_typed_principal_contacts_and_goes_on_the_wire() {
         &crate::cancel::CancelToken::default(),
     )
     .unwrap();
-    let sp = task.setpoint(0).unwrap();
+    let sp = task.setpoints().find(|s| s.guard.is_some()).unwrap();
     let g = sp.guard.unwrap();
     assert_eq!(g.until_cf.iter().collect::<Vec<_>>(), vec![pc]);
     let json = serde_json::to_value(sp).unwrap();
@@ -489,7 +499,10 @@ fn a_guard_names_the_typed_principal_contacts_and_goes_on_the_wire() {
     // The last setpoint carries the settle condition.
     let last = task.setpoint(task.setpoint_count() - 1).unwrap();
     let json = serde_json::to_value(last).unwrap();
-    assert!(json["settle"]["tolerance"].as_f64().unwrap() > 0.0, "{json}");
+    assert!(
+        json["settle"]["tolerance"].as_f64().unwrap() > 0.0,
+        "{json}"
+    );
 }
 
 /// A CF that only leaves a contact (sliding away from a wall) is not guarded; a CF whose

@@ -17,6 +17,9 @@
 //!   that long after its contact is made (its first segment's end when that segment approaches
 //!   a contact, its start otherwise); when its motion is shorter, the stream rests at the CF's
 //!   last pose for the difference (a *rest* segment: zero twist, the CF's wrench).
+//! * **Tracking.** After the settling window `w` the RMS of that decaying error over the rest
+//!   of the CF should stay within `ρ·|w_d|` ([`ClosedLoop::rms_target`]): the CF lasts at least
+//!   `w + e_0² e^{−2λw} / (2λ ρ² |w_d|²)` after its contact ([`ClosedLoop::tracking_time`]).
 
 use nalgebra::{Matrix3, Point3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -50,6 +53,15 @@ pub struct ClosedLoop {
     /// A guard or settle condition is waited for at most this many times its expected time
     /// (plus one second) before the executor goes on. Default 2.
     pub wait_factor: f64,
+    /// The settling window (s) after a CF's contact that its tracking figure leaves out.
+    /// Default 0.3.
+    pub settle_window_s: f64,
+    /// The RMS wrench error in `W` after the window, as a fraction of `|w_d|`, that a CF should
+    /// stay within: it lasts long enough for its initial transient to average down to it.
+    /// Default 0.04.
+    pub rms_target: f64,
+    /// The longest a CF is made to last for that (s). Default 12.
+    pub max_tracking_s: f64,
 }
 
 impl Default for ClosedLoop {
@@ -61,6 +73,9 @@ impl Default for ClosedLoop {
             approach_margin: 1.5,
             settle_dwell_s: 0.25,
             wait_factor: 2.0,
+            settle_window_s: 0.3,
+            rms_target: 0.04,
+            max_tracking_s: 12.0,
         }
     }
 }
@@ -86,6 +101,15 @@ impl ClosedLoop {
         }
         if !(self.wait_factor.is_finite() && self.wait_factor >= 1.0) {
             return Err("closed_loop.wait_factor");
+        }
+        if !(self.settle_window_s.is_finite() && self.settle_window_s >= 0.0) {
+            return Err("closed_loop.settle_window_s");
+        }
+        if !ok(self.rms_target) {
+            return Err("closed_loop.rms_target");
+        }
+        if !(self.max_tracking_s.is_finite() && self.max_tracking_s >= 0.0) {
+            return Err("closed_loop.max_tracking_s");
         }
         Ok(())
     }
@@ -135,8 +159,8 @@ impl ClosedLoop {
 
     /// `λ` (1/s): the rate at which a force error in contact decays.
     pub(crate) fn settle_rate(&self) -> f64 {
-        let k_c = (self.mount_stiffness[0] + self.mount_stiffness[1] + self.mount_stiffness[2])
-            / 3.0;
+        let k_c =
+            (self.mount_stiffness[0] + self.mount_stiffness[1] + self.mount_stiffness[2]) / 3.0;
         self.k_wrench * self.contact_stiffness / (k_c + self.contact_stiffness)
     }
 
@@ -149,6 +173,20 @@ impl ClosedLoop {
             0.0
         };
         decay + self.settle_dwell_s
+    }
+
+    /// How long (s) after its contact a CF whose desired wrench `|w_d|` steps by `step` must
+    /// last for the RMS of the decaying error `step · exp(−λ t)` over the rest of the CF after
+    /// the settling window to be within [`rms_target`](Self::rms_target)` · |w_d|`: the window
+    /// plus `step² e^{−2λw} / (2λ ρ² |w_d|²)`, at most the window plus
+    /// [`max_tracking_s`](Self::max_tracking_s) (0 when `w_d` vanishes).
+    pub(crate) fn tracking_time(&self, step: f64, w_d: f64) -> f64 {
+        if w_d <= 0.0 || step <= 0.0 {
+            return 0.0;
+        }
+        let (lambda, w, rho) = (self.settle_rate(), self.settle_window_s, self.rms_target);
+        let tail = step * step * (-2.0 * lambda * w).exp() / (2.0 * lambda * rho * rho * w_d * w_d);
+        w + tail.min(self.max_tracking_s)
     }
 
     /// How long (s) an executor waits for a condition expected to take `expected` s.
