@@ -6,20 +6,42 @@ use std::path::Path;
 
 use cfplan::task_generator::CompliantTask;
 
-/// The summary table: one row per contact formation of the path, in path order; `labels`
-/// are indexed by CF index.
+/// The summary table: one row per contact formation of the path, in path order, with its
+/// planned time, the rest it includes, the expected settle time and the guard's limits;
+/// `labels` are indexed by CF index.
 pub fn table_with_labels(labels: &[String], ctg: &CompliantTask) -> String {
     let mut s = String::new();
     let n = ctg.norms();
     let _ = writeln!(
         s,
-        "{:<4} {:<66} {:>6} {:>6} {:>9} {:>9}",
-        "CF", "principal contacts", "dim W", "dim T", "segments", "time (s)"
+        "{:<4} {:<66} {:>6} {:>6} {:>9} {:>9} {:>8} {:>9} {:>9} {:>10}",
+        "CF",
+        "principal contacts",
+        "dim W",
+        "dim T",
+        "segments",
+        "time (s)",
+        "rest (s)",
+        "settle(s)",
+        "guard (s)",
+        "approach"
     );
     for span in ctg.cf_spans() {
+        let settle = span
+            .settle
+            .map_or_else(|| "-".to_owned(), |x| format!("{:.2}", x.expected_s));
+        let (guard, approach) = span.guard.map_or_else(
+            || ("-".to_owned(), "-".to_owned()),
+            |g| {
+                (
+                    format!("≤{:.2}", g.max_wait_s),
+                    format!("{:.1}mm/s", g.approach_speed * 1e3),
+                )
+            },
+        );
         let _ = writeln!(
             s,
-            "{:<4} {:<66} {:>6} {:>6} {:>9} {:>9.2}",
+            "{:<4} {:<66} {:>6} {:>6} {:>9} {:>9.2} {:>8.2} {:>9} {:>9} {:>10}",
             format!("CF{}", span.cf_index + 1),
             labels
                 .get(span.cf_index)
@@ -28,7 +50,11 @@ pub fn table_with_labels(labels: &[String], ctg: &CompliantTask) -> String {
             span.dim_wrench,
             6 - span.dim_wrench,
             span.segment_count,
-            span.duration
+            span.duration,
+            span.rest_s,
+            settle,
+            guard,
+            approach
         );
     }
     let _ = writeln!(
