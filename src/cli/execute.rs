@@ -42,10 +42,6 @@ pub struct ExecuteArgs {
     /// Largest measured force (N) before the run is aborted.
     #[arg(long, default_value_t = 500.0)]
     pub wrench_limit: f64,
-    /// Longest hold (s, simulated) at the end of each CF until the wrench error in W settles
-    /// below 1 N; 0 follows the stream's timing exactly.
-    #[arg(long, default_value_t = 2.0)]
-    pub settle_hold: f64,
     /// Simulate the fixed model off its nominal pose: DX,DY,DZ (m), RX,RY,RZ (degrees, a
     /// rotation vector about the fixed model's frame origin), e.g. 0.010,-0.008,0.004,0,0,5.
     #[arg(long, allow_hyphen_values = true)]
@@ -140,7 +136,6 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         rate_hz: args.rate,
         realtime: args.realtime,
         wrench_limit: args.wrench_limit,
-        cf_end_hold: args.settle_hold,
         ..ExecutorConfig::default()
     }
     .with_fixed_offset(args.perturb_fixed.unwrap_or_default());
