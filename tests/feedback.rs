@@ -5,7 +5,7 @@
 use std::sync::mpsc;
 
 use cfplan::contact::ContactScene;
-use cfplan::executor::{ExecutorConfig, PlannedCf, RunSummary, StreamEvent, run_loop};
+use cfplan::executor::{ExecError, ExecutorConfig, PlannedCf, RunSummary, StreamEvent, run_loop};
 use cfplan::model::{Polyhedron, PolyhedronData};
 use cfplan::sim::{FixedOffset, SensorConfig};
 use cfplan::task::{BUILTIN_MODELS, TaskSpec};
@@ -33,6 +33,11 @@ fn noisy() -> SensorConfig {
 /// Plans the paper's task (cube_corner.json) and executes it without the server, with the
 /// sensor `sensor` and the fixed model at `offset`.
 fn run(sensor: SensorConfig, offset: FixedOffset) -> RunSummary {
+    try_run(sensor, offset).unwrap()
+}
+
+/// [`run`], keeping the executor's error (a wrench limit, say).
+fn try_run(sensor: SensorConfig, offset: FixedOffset) -> Result<RunSummary, ExecError> {
     let spec = TaskSpec::from_json(TASK).unwrap();
     let (task, labels) = spec.run_with(&|_| None).unwrap();
     let scene = ContactScene::new(model("cube_0.25"), model("corner")).unwrap();
@@ -51,10 +56,10 @@ fn run(sensor: SensorConfig, offset: FixedOffset) -> RunSummary {
     let mut config = ExecutorConfig::default().with_fixed_offset(offset);
     config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
     config.sim.sensor = sensor;
-    let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {}).unwrap();
+    let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {})?;
     eprintln!("{}", s.table());
     eprintln!("{}", serde_json::to_string_pretty(&s.recognition).unwrap());
-    s
+    Ok(s)
 }
 
 /// Deliverable 1's target: with sensor noise on, every planned CF of the paper task is
@@ -118,14 +123,22 @@ fn a_small_offset_of_the_corner_is_estimated_from_the_contact_data() {
 }
 
 /// The issue's large offset, (10, −8, 4) mm and 5° about z, in the open loop (no replanning
-/// yet): the plan's start CF is not where the corner is, and the run misses the planned CFs.
+/// yet): the plan's start CF is not where the corner is, and the run either misses the planned
+/// CFs or stops at the wrench limit (the issue accepts both; which one depends on how long the
+/// time law lets the force loop push against the misplaced wall).
 #[test]
 fn a_large_offset_of_the_corner_in_the_open_loop() {
-    let (s, dt, dr) = offset_run("0.010,-0.008,0.004,0,0,5");
-    let r = s.recognition.as_ref().unwrap();
-    eprintln!(
-        "recognition accuracy {:.3}; all reached {}; error {dt} m {dr}°",
-        r.overall_accuracy, s.all_reached
-    );
-    assert!(!s.all_reached && !s.goal_reached, "{}", s.table());
+    let truth: FixedOffset = "0.010,-0.008,0.004,0,0,5".parse().unwrap();
+    match try_run(noisy(), truth) {
+        Ok(s) => {
+            let r = s.recognition.as_ref().unwrap();
+            eprintln!(
+                "recognition accuracy {:.3}; all reached {}",
+                r.overall_accuracy, s.all_reached
+            );
+            assert!(!s.all_reached && !s.goal_reached, "{}", s.table());
+        }
+        Err(ExecError::WrenchLimit { force, limit, .. }) => assert!(force >= limit),
+        Err(e) => panic!("the open loop failed otherwise: {e}"),
+    }
 }
