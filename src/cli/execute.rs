@@ -4,7 +4,10 @@ use std::path::{Path, PathBuf};
 
 use cfplan::contact::ContactScene;
 use cfplan::executor::client::FollowConfig;
-use cfplan::executor::{Client, ClientError, ExecutorConfig, execute, plots};
+use cfplan::executor::{
+    Checkpoint, Client, ClientError, ExecutorConfig, ModelOverrides, ResumeError, execute,
+    execute_checkpointed, plots, resume,
+};
 use cfplan::model::{Polyhedron, PolyhedronData};
 use cfplan::task::BUILTIN_MODELS;
 
@@ -18,16 +21,28 @@ pub struct ExecuteArgs {
     /// `CFPLAN_TOKEN`).
     #[arg(long, env = "CFPLAN_TOKEN", hide_env_values = true)]
     pub token: Option<String>,
-    /// The task id (a succeeded task).
-    #[arg(long)]
-    pub task: String,
+    /// The task id (a succeeded task). Not needed with --resume (the checkpoint names it).
+    #[arg(long, required_unless_present = "resume")]
+    pub task: Option<String>,
+    /// Continue execution EXECUTION_ID after this executor's own crash, from the checkpoint
+    /// in --out (required): the run goes on after the last telemetry record the server holds,
+    /// with the simulated object restored at that record's measured pose. The checkpoint's
+    /// settings (rate, real time, wrench limit, settle hold, models) are used.
+    #[arg(
+        long,
+        value_name = "EXECUTION_ID",
+        requires = "out",
+        conflicts_with = "task"
+    )]
+    pub resume: Option<String>,
     /// Control rate (Hz).
     #[arg(long, default_value_t = 100.0)]
     pub rate: f64,
     /// Hold the rate in wall-clock time (otherwise as fast as possible).
     #[arg(long)]
     pub realtime: bool,
-    /// Folder for the summary, telemetry and plots.
+    /// Folder for the summary, telemetry and plots, and for the checkpoint (`checkpoint.json`,
+    /// kept up to date while the run goes on) that --resume continues from.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Override of the moving model simulated: a built-in name or a model JSON file. By
@@ -98,6 +113,16 @@ pub fn write_outputs(
     summary: &cfplan::executor::RunSummary,
     records: &[cfplan::executor::TelemetryRecord],
 ) -> Result<(), Box<dyn std::error::Error>> {
+    write_outputs_document(out, &serde_json::to_value(summary)?, records)
+}
+
+/// [`write_outputs`] with the summary as a JSON document (e.g. with the telemetry's
+/// delivery, [`cfplan::executor::summary_document`]).
+pub fn write_outputs_document(
+    out: &Path,
+    summary: &serde_json::Value,
+    records: &[cfplan::executor::TelemetryRecord],
+) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(out)?;
     std::fs::write(
         out.join("summary.json"),
@@ -115,32 +140,85 @@ pub fn write_outputs(
     Ok(())
 }
 
+/// Runs `cfplan execute`: a new execution of `--task`, or (`--resume`) the continuation of
+/// one after this executor's crash.
 pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
     let client = Client::with_token(&args.server, args.token.clone().filter(|t| !t.is_empty()))?;
-    let scene = task_scene(
-        &client,
-        &args.task,
-        args.moving.as_deref(),
-        args.fixed.as_deref(),
-    )?;
-    let config = ExecutorConfig {
+    let base = ExecutorConfig {
         rate_hz: args.rate,
         realtime: args.realtime,
         wrench_limit: args.wrench_limit,
         cf_end_hold: args.settle_hold,
         ..ExecutorConfig::default()
     };
-    let run = execute(
-        &client,
-        &args.task,
-        &scene,
-        &config,
-        FollowConfig::default(),
-    )?;
-    println!("execution {} of task {}", run.execution, args.task);
+    let (task, run) = match (&args.resume, &args.task) {
+        (Some(execution), _) => {
+            let out = args.out.as_deref().ok_or("--resume needs --out")?;
+            let path = Checkpoint::path_in(out);
+            let checkpoint = Checkpoint::read(&path)?;
+            if checkpoint.execution != *execution {
+                return Err(Box::new(ResumeError::OtherExecution {
+                    path,
+                    found: checkpoint.execution,
+                    wanted: execution.clone(),
+                }));
+            }
+            let scene = task_scene(
+                &client,
+                &checkpoint.task,
+                checkpoint.settings.moving.as_deref(),
+                checkpoint.settings.fixed.as_deref(),
+            )?;
+            eprintln!(
+                "resuming execution {execution} of task {} from {}",
+                checkpoint.task,
+                path.display()
+            );
+            let run = resume(
+                &client,
+                &checkpoint,
+                &path,
+                &scene,
+                &base,
+                FollowConfig::default(),
+            )?;
+            (checkpoint.task, run)
+        }
+        (None, Some(task)) => {
+            let scene = task_scene(&client, task, args.moving.as_deref(), args.fixed.as_deref())?;
+            let run = match &args.out {
+                Some(out) => {
+                    std::fs::create_dir_all(out).map_err(|e| {
+                        format!("cannot create the --out folder {}: {e}", out.display())
+                    })?;
+                    execute_checkpointed(
+                        &client,
+                        task,
+                        &scene,
+                        &base,
+                        FollowConfig::default(),
+                        &Checkpoint::path_in(out),
+                        ModelOverrides {
+                            moving: args.moving.clone(),
+                            fixed: args.fixed.clone(),
+                        },
+                    )?
+                }
+                None => execute(&client, task, &scene, &base, FollowConfig::default())?,
+            };
+            (task.clone(), run)
+        }
+        (None, None) => return Err("give --task (or --resume)".into()),
+    };
+    println!("execution {} of task {task}", run.execution);
     print!("{}", run.summary.table());
+    let d = &run.delivery;
+    println!(
+        "telemetry: {} records sent, {} dropped (buffer of {} full), {} refused, {} unsent",
+        d.sent, d.dropped, d.capacity, d.refused, d.unsent
+    );
     if let Some(out) = &args.out {
-        write_outputs(out, &run.summary, &run.records)?;
+        write_outputs_document(out, &run.summary_document(), &run.records)?;
     }
     match run.finish_error {
         Some(reason) => Err(Box::new(Unreported {

@@ -17,10 +17,11 @@ use super::report::RunSummary;
 use super::retry::{Retry, http_client, send_with_retries};
 use super::run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 use super::telemetry::TelemetryRecord;
+use super::uplink::{AckHook, BATCH, Delivery, Uplink, UplinkConfig};
 use super::workspace::workspace_centre;
 use crate::api::{
-    CfSummary, Created, ExecutionFinish, ExecutionStatus, PathView, Setpoint, TaskModelsView,
-    TaskStatus, TaskView,
+    CfSummary, Created, ExecutionFinish, ExecutionStatus, ExecutionView, PathView, Setpoint,
+    TaskModelsView, TaskStatus, TaskView,
 };
 use crate::contact::ContactScene;
 use crate::model::{Polyhedron, PolyhedronData};
@@ -74,6 +75,8 @@ pub struct FollowConfig {
     pub reconnect_delay: Duration,
     /// Setpoints buffered ahead of the control loop.
     pub buffer: usize,
+    /// How telemetry is buffered across an outage ([`super::uplink`]).
+    pub uplink: UplinkConfig,
 }
 
 impl Default for FollowConfig {
@@ -82,6 +85,7 @@ impl Default for FollowConfig {
             max_reconnects: 10,
             reconnect_delay: Duration::from_millis(100),
             buffer: 1024,
+            uplink: UplinkConfig::default(),
         }
     }
 }
@@ -293,6 +297,21 @@ impl Client {
         error: Option<&str>,
         summary: Option<&RunSummary>,
     ) -> Result<(), ClientError> {
+        let summary = summary
+            .map(serde_json::to_value)
+            .transpose()
+            .map_err(|e| ClientError::Task(format!("the run summary is not JSON: {e}")))?;
+        self.finish_document(execution, error, summary)
+    }
+
+    /// `POST /v1/executions/{id}/finish` with the summary as a JSON document (e.g.
+    /// [`summary_document`]: the summary with the telemetry's delivery).
+    pub fn finish_document(
+        &self,
+        execution: &str,
+        error: Option<&str>,
+        summary: Option<serde_json::Value>,
+    ) -> Result<(), ClientError> {
         let body = ExecutionFinish {
             status: if error.is_some() {
                 ExecutionStatus::Failed
@@ -300,10 +319,7 @@ impl Client {
                 ExecutionStatus::Succeeded
             },
             error: error.map(str::to_owned),
-            summary: summary
-                .map(serde_json::to_value)
-                .transpose()
-                .map_err(|e| ClientError::Task(format!("the run summary is not JSON: {e}")))?,
+            summary,
         };
         let body = serde_json::to_string(&body)
             .map_err(|e| ClientError::Task(format!("the finish body is not JSON: {e}")))?;
@@ -314,6 +330,11 @@ impl Client {
             Retry::Always,
         )
         .map(|_| ())
+    }
+
+    /// `GET /v1/executions/{id}`.
+    pub fn execution(&self, execution: &str) -> Result<ExecutionView, ClientError> {
+        self.get_json(&format!("/v1/executions/{execution}"))
     }
 
     /// `GET /v1/executions/{id}/telemetry`, parsed.
@@ -341,6 +362,17 @@ pub fn follow(
     token: Option<&str>,
     config: FollowConfig,
 ) -> (Receiver<StreamEvent>, JoinHandle<()>) {
+    follow_from(base, task, token, config, 0)
+}
+
+/// [`follow`] from setpoint `from` on (`?from=SEQ`): a resumed run's stream.
+pub fn follow_from(
+    base: &str,
+    task: &str,
+    token: Option<&str>,
+    config: FollowConfig,
+    from: u64,
+) -> (Receiver<StreamEvent>, JoinHandle<()>) {
     let token = token.map(str::to_owned);
     let (tx, rx) = mpsc::sync_channel(config.buffer.max(1));
     let url = format!("{}/v1/tasks/{task}/setpoints", base.trim_end_matches('/'));
@@ -362,7 +394,7 @@ pub fn follow(
                 return;
             }
         };
-        rt.block_on(follow_async(http, url, tx, config));
+        rt.block_on(follow_async(http, url, tx, config, from));
     });
     (rx, h)
 }
@@ -372,8 +404,9 @@ async fn follow_async(
     url: String,
     tx: SyncSender<StreamEvent>,
     config: FollowConfig,
+    from: u64,
 ) {
-    let mut next: u64 = 0;
+    let mut next: u64 = from;
     let mut total: Option<u64> = None;
     let mut failures: u32 = 0;
     let mut lost = false;
@@ -469,62 +502,6 @@ async fn follow_async(
     }
 }
 
-/// Sends telemetry batches on a thread of its own; returns the sender and the thread (which
-/// returns the first error, if any, once the sender is dropped).
-fn telemetry_sender(
-    base: &str,
-    execution: &str,
-    token: Option<&str>,
-) -> (
-    mpsc::Sender<Vec<TelemetryRecord>>,
-    JoinHandle<Result<(), String>>,
-) {
-    let (tx, rx) = mpsc::channel::<Vec<TelemetryRecord>>();
-    let url = format!(
-        "{}/v1/executions/{execution}/telemetry",
-        base.trim_end_matches('/')
-    );
-    let token = token.map(str::to_owned);
-    let h = std::thread::spawn(move || {
-        let rt = tokio::runtime::Builder::new_current_thread()
-            .enable_all()
-            .build()
-            .map_err(|e| e.to_string())?;
-        let http = http_client(token.as_deref()).map_err(|e| e.to_string())?;
-        let mut first_error = None;
-        for batch in rx {
-            let mut body = Vec::with_capacity(batch.len() * 900);
-            for r in &batch {
-                if serde_json::to_writer(&mut body, r).is_ok() {
-                    body.push(b'\n');
-                }
-            }
-            // A resent batch replaces the records of its ticks: safe to retry.
-            let body = bytes::Bytes::from(body);
-            let res = rt.block_on(async {
-                let request = || {
-                    http.post(&url)
-                        .header("content-type", "application/x-ndjson")
-                        .body(body.clone())
-                };
-                let r = send_with_retries(request, Retry::Always)
-                    .await
-                    .map_err(|e| e.to_string())?;
-                check(r).await.map(|_| ()).map_err(|e| e.to_string())
-            });
-            if let Err(e) = res {
-                tracing::warn!(error = %e, "telemetry batch not stored");
-                first_error.get_or_insert(e);
-            }
-        }
-        first_error.map_or(Ok(()), Err)
-    });
-    (tx, h)
-}
-
-/// Records per telemetry batch.
-const BATCH: usize = 500;
-
 /// A finished run: what [`execute`] hands back even when the server could not be told.
 #[derive(Debug)]
 pub struct Executed {
@@ -537,13 +514,40 @@ pub struct Executed {
     /// Why `POST /v1/executions/{id}/finish` could not be delivered after its retries, if it
     /// could not (the summary and records are still here, so they can be written locally).
     pub finish_error: Option<String>,
+    /// What became of the telemetry (sent, dropped from the outage buffer, refused, unsent);
+    /// see [`super::uplink`].
+    pub delivery: Delivery,
 }
+
+impl Executed {
+    /// The summary as it is sent to the server and written to `summary.json`: see
+    /// [`summary_document`].
+    pub fn summary_document(&self) -> serde_json::Value {
+        summary_document(&self.summary, &self.delivery)
+    }
+}
+
+/// The run summary's fields plus `telemetry`: the [`Delivery`] of the run's telemetry (how
+/// many records were sent, dropped on a buffer overflow, refused or left unsent).
+pub fn summary_document(summary: &RunSummary, delivery: &Delivery) -> serde_json::Value {
+    let mut v = serde_json::to_value(summary).unwrap_or(serde_json::Value::Null);
+    if let (Some(map), Ok(d)) = (v.as_object_mut(), serde_json::to_value(delivery)) {
+        map.insert("telemetry".into(), d);
+    }
+    v
+}
+
+/// How often (wall clock) the records of a run are handed to the uplink even when a batch is
+/// not full: the server sees a real-time run at least this often (telemetry is the executor's
+/// sign of life).
+const FLUSH_EVERY: Duration = Duration::from_millis(250);
 
 /// The whole executor: creates an execution of `task` on the server at `base`, follows the
 /// setpoint stream, runs the loop ([`run_loop`]) against a simulated world built from `scene`,
-/// sends telemetry in batches, and finishes the execution with its summary (or its error).
-/// Returns the execution id, the summary and every telemetry record; a run whose finish
-/// cannot be delivered is still returned, with [`Executed::finish_error`] saying why.
+/// sends telemetry through the [`Uplink`] (buffered across a server outage), and finishes the
+/// execution with its summary (or its error). Returns the execution id, the summary and every
+/// telemetry record; a run whose finish cannot be delivered is still returned, with
+/// [`Executed::finish_error`] saying why.
 pub fn execute(
     client: &Client,
     task: &str,
@@ -551,42 +555,134 @@ pub fn execute(
     config: &ExecutorConfig,
     follow_config: FollowConfig,
 ) -> Result<Executed, ClientError> {
-    let (base, token) = (client.base(), client.token.as_deref());
     let (planned, _rate) = client.planned(task, scene)?;
     // Stand the simulated robot in the middle of the planned motion (unless told where).
     let mut config = config.clone();
     if config.sim.workspace_centre.is_none() {
         config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
     }
-    let config = &config;
     let execution = client.create_execution(task)?;
-    let (events, follower) = follow(base, task, token, follow_config);
-    let (tel, sender) = telemetry_sender(base, &execution, token);
-    let mut all = Vec::new();
+    run_execution(
+        client,
+        task,
+        execution,
+        scene,
+        &planned,
+        &config,
+        follow_config,
+        Start::default(),
+        None,
+    )
+}
+
+/// [`execute`] for an execution of `task` already created
+/// ([`Client::create_execution`]), run from its start.
+pub fn execute_created(
+    client: &Client,
+    task: &str,
+    execution: &str,
+    scene: &ContactScene,
+    config: &ExecutorConfig,
+    follow_config: FollowConfig,
+) -> Result<Executed, ClientError> {
+    let (planned, _rate) = client.planned(task, scene)?;
+    let mut config = config.clone();
+    if config.sim.workspace_centre.is_none() {
+        config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
+    }
+    run_execution(
+        client,
+        task,
+        execution.to_owned(),
+        scene,
+        &planned,
+        &config,
+        follow_config,
+        Start::default(),
+        None,
+    )
+}
+
+/// Where a run starts in its stream and its telemetry: at the beginning, or (a resumed run)
+/// after the records the server already holds.
+#[derive(Debug, Default)]
+pub(crate) struct Start {
+    /// The first setpoint to follow.
+    pub from_seq: u64,
+    /// The records of the run so far (ticks `0..tick0`), for the summary and the files.
+    pub prefix: Vec<TelemetryRecord>,
+    /// Added to the loop's tick numbers and simulated times, so that the run's telemetry is
+    /// one sequence.
+    pub tick0: u64,
+    /// The simulated time (s) the first record of this run must have (the last record's
+    /// before the restart plus one period); `None` from the start.
+    pub t_first: Option<f64>,
+}
+
+/// Runs execution `execution` of `task` from `start`: follows the stream, runs the loop,
+/// sends the telemetry, finishes the execution. `on_ack` is told each record the server
+/// acknowledged (the checkpoint).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run_execution(
+    client: &Client,
+    task: &str,
+    execution: String,
+    scene: &ContactScene,
+    planned: &[PlannedCf],
+    config: &ExecutorConfig,
+    follow_config: FollowConfig,
+    start: Start,
+    on_ack: Option<AckHook>,
+) -> Result<Executed, ClientError> {
+    let (base, token) = (client.base(), client.token.as_deref());
+    let (events, follower) = follow_from(base, task, token, follow_config, start.from_seq);
+    let uplink = Uplink::start(base, &execution, token, follow_config.uplink, on_ack);
+    let resumed = !start.prefix.is_empty();
+    let mut all = start.prefix;
+    let tick0 = start.tick0;
+    // The loop's simulated clock starts afresh: shift it to continue the run's.
+    let mut t_shift: Option<f64> = start.t_first.is_none().then_some(0.0);
     let mut batch = Vec::with_capacity(BATCH);
-    let result = run_loop(&events, scene, &planned, config, &mut |r| {
+    let mut flushed = std::time::Instant::now();
+    let result = run_loop(&events, scene, planned, config, &mut |mut r| {
+        r.tick += tick0;
+        let shift = *t_shift.get_or_insert_with(|| start.t_first.unwrap_or(r.t) - r.t);
+        r.t += shift;
         batch.push(r.clone());
         all.push(r);
-        if batch.len() >= BATCH {
-            let _ = tel.send(std::mem::take(&mut batch));
+        if batch.len() >= BATCH || flushed.elapsed() >= FLUSH_EVERY {
+            uplink.push(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
+            flushed = std::time::Instant::now();
         }
     });
-    if !batch.is_empty() {
-        let _ = tel.send(batch);
-    }
-    drop(tel);
+    uplink.push(batch);
     drop(events);
-    let tel_result = sender
-        .join()
-        .unwrap_or_else(|_| Err("telemetry thread panicked".into()));
+    let delivery = uplink.finish().unwrap_or_else(|e| {
+        tracing::warn!(error = %e, "the telemetry uplink failed");
+        Delivery {
+            unsent: all.len() as u64,
+            ..Delivery::default()
+        }
+    });
     let _ = follower.join();
+    if !delivery.complete() {
+        tracing::warn!(?delivery, "some telemetry was not stored");
+    }
     match result {
         Ok(summary) => {
-            if let Err(e) = tel_result {
-                tracing::warn!(error = %e, "some telemetry was not stored");
-            }
+            // A resumed run's summary covers the whole run: every record, before and after
+            // the restart.
+            let summary = if resumed {
+                super::checkpoint::resumed_summary(planned, config, &all, &summary)
+            } else {
+                summary
+            };
             let finish_error = client
-                .finish(&execution, None, Some(&summary))
+                .finish_document(
+                    &execution,
+                    None,
+                    Some(summary_document(&summary, &delivery)),
+                )
                 .err()
                 .map(|e| e.to_string());
             Ok(Executed {
@@ -594,10 +690,11 @@ pub fn execute(
                 summary,
                 records: all,
                 finish_error,
+                delivery,
             })
         }
         Err(source) => {
-            let _ = client.finish(&execution, Some(&source.to_string()), None);
+            let _ = client.finish_document(&execution, Some(&source.to_string()), None);
             Err(ClientError::Run { execution, source })
         }
     }

@@ -46,6 +46,10 @@ pub struct ExecutorConfig {
     /// The wrench error (N, force part projected in W) below which a CF counts as settled.
     /// Default 1 N.
     pub settle_tolerance: f64,
+    /// Where the simulated object starts (environment frame, the object's reference point):
+    /// `None` (the default) places it at the first setpoint's pose; a resumed run
+    /// ([`super::checkpoint`]) places it at the last measured pose before the crash.
+    pub start_pose: Option<crate::se3::Pose>,
 }
 
 impl Default for ExecutorConfig {
@@ -64,6 +68,7 @@ impl Default for ExecutorConfig {
             settle_time: 1.0,
             cf_end_hold: 2.0,
             settle_tolerance: 1.0,
+            start_pose: None,
         }
     }
 }

@@ -12,8 +12,11 @@
 //!   [`planned`]: the planned CFs;
 //! - [`telemetry`]: the per-tick record; [`report`]: the run summary (Table 1-like);
 //!   [`plots`]: SVG plots like the paper's Figs 10–12;
+//! - [`uplink`]: telemetry buffered (bounded) across a server outage; [`checkpoint`]: the
+//!   checkpoint file and `resume` after the executor's own crash;
 //! - [`workspace`]: where the simulated robot stands (centred on the planned path).
 
+pub mod checkpoint;
 pub mod client;
 pub mod config;
 pub mod cursor;
@@ -27,10 +30,12 @@ pub mod settle;
 pub mod source;
 pub mod step;
 pub mod telemetry;
+pub mod uplink;
 pub mod watchdog;
 pub mod workspace;
 
-pub use client::{Client, ClientError, Executed, execute};
+pub use checkpoint::{Checkpoint, ModelOverrides, ResumeError, execute_checkpointed, resume};
+pub use client::{Client, ClientError, Executed, execute, execute_created, summary_document};
 pub use config::{ExecError, ExecutorConfig};
 pub use planned::PlannedCf;
 pub use report::{CfReport, RunSummary};
@@ -38,5 +43,6 @@ pub use run::{run_loop, run_loop_with};
 pub use settle::{SETTLED_DWELL, SettleTracker};
 pub use source::{Clock, EventSource, StreamEvent, WallClock};
 pub use telemetry::TelemetryRecord;
+pub use uplink::{Delivery, Uplink, UplinkConfig};
 pub use watchdog::Watchdog;
 pub use workspace::workspace_centre;

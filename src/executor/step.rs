@@ -45,7 +45,8 @@ pub(crate) struct Plant<'a> {
 }
 
 impl<'a> Plant<'a> {
-    /// The world of `config.sim` with the object at `first`'s pose, one still tick of `dt` (s)
+    /// The world of `config.sim` with the object at `first`'s pose (or at
+    /// `config.start_pose`, a resumed run's), one still tick of `dt` (s)
     /// run, and a controller with `config.gains` working through the simulated mount's `K_c`.
     pub(crate) fn new(
         scene: &'a ContactScene,
@@ -54,8 +55,12 @@ impl<'a> Plant<'a> {
         first: &Setpoint,
         dt: f64,
     ) -> Result<Self, ExecError> {
-        let mut world =
-            SimWorld::with_object_at(scene.moving(), scene.fixed(), first.pose, &config.sim)?;
+        let mut world = SimWorld::with_object_at(
+            scene.moving(),
+            scene.fixed(),
+            config.start_pose.unwrap_or(first.pose),
+            &config.sim,
+        )?;
         let controller = HybridController::new(config.gains, world.mount().stiffness())
             .map_err(|e| ExecError::Config(e.to_string()))?;
         let meas = world.step(&Twist::zero(Frame::Environment, Point3::origin()), dt)?;

@@ -58,3 +58,31 @@ pub struct TelemetryRecord {
 pub(crate) fn arr(v: &nalgebra::Vector6<f64>) -> [f64; 6] {
     [v[0], v[1], v[2], v[3], v[4], v[5]]
 }
+
+/// A record of tick `tick` (setpoint `tick`, at `0.01 tick` s), at rest at the identity pose.
+#[cfg(test)]
+pub(crate) fn test_record(tick: u64) -> TelemetryRecord {
+    TelemetryRecord {
+        tick,
+        seq: tick,
+        t: tick as f64 * 0.01,
+        setpoint_t: tick as f64 * 0.01,
+        planned_cf: 0,
+        achieved_cf: None,
+        achieved_matches: None,
+        pose: Pose::identity(),
+        twist: [0.0; 6],
+        wrench: [0.0; 6],
+        desired_wrench: [0.0; 6],
+        wrench_in_w: [0.0; 6],
+        wrench_error_in_w: [0.0; 6],
+        desired_twist: [0.0; 6],
+        pose_error: [0.0; 6],
+        command: [0.0; 6],
+        penetration: 0.0,
+        contact_count: 0,
+        stopped: false,
+        guarded: false,
+        connected: true,
+    }
+}
