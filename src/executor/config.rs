@@ -37,6 +37,10 @@ pub struct ExecutorConfig {
     /// CF as settled (its "settled" RMS figures; the loop's holds use the stream's own
     /// [`Settle`](crate::task_generator::Settle) tolerance). Default 1 N.
     pub settle_tolerance: f64,
+    /// Where the simulated object starts (environment frame, the object's reference point):
+    /// `None` (the default) places it at the first setpoint's pose; a resumed run
+    /// ([`super::checkpoint`]) places it at the last measured pose before the crash.
+    pub start_pose: Option<crate::se3::Pose>,
 }
 
 impl Default for ExecutorConfig {
@@ -53,6 +57,7 @@ impl Default for ExecutorConfig {
             gains: ControllerGains::default(),
             settle_time: 1.0,
             settle_tolerance: 1.0,
+            start_pose: None,
         }
     }
 }
