@@ -20,6 +20,30 @@ fn model(name: &str) -> Polyhedron {
     Polyhedron::from_json_str(text).unwrap()
 }
 
+/// A right prism over the regular `n`-gon (circumradius 0.125 m, height 0.25 m), centred at its
+/// origin, with side faces facing −x and −y when `n` is a multiple of 4.
+fn ngon_prism(n: usize) -> Polyhedron {
+    let (r, h) = (0.125, 0.25);
+    let angle = |k: usize| (2 * k + 1) as f64 * std::f64::consts::PI / n as f64;
+    let mut vertices = Vec::with_capacity(2 * n);
+    for z in [-h / 2.0, h / 2.0] {
+        for k in 0..n {
+            vertices.push([r * angle(k).cos(), r * angle(k).sin(), z]);
+        }
+    }
+    let mut faces = vec![(0..n).rev().collect::<Vec<_>>(), (n..2 * n).collect()];
+    for k in 0..n {
+        let k1 = (k + 1) % n;
+        faces.push(vec![k, k1, n + k1, n + k]);
+    }
+    Polyhedron::new(cfplan::model::PolyhedronData {
+        vertices,
+        faces,
+        face_names: Default::default(),
+    })
+    .unwrap()
+}
+
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("graph");
     g.sample_size(10);
@@ -79,6 +103,29 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
+
+    // The n-gon prism seated in the corner (bottom on the floor, a side on each wall): how the
+    // cost grows with the face count.
+    let mut prisms = c.benchmark_group("graph/prism_corner");
+    prisms.sample_size(10);
+    for n in [4usize, 8, 12, 24, 48] {
+        let scene = ContactScene::new(ngon_prism(n), model("corner")).unwrap();
+        let apothem = 0.125 * (std::f64::consts::PI / n as f64).cos();
+        let seated = Pose::translation(apothem, apothem, 0.125);
+        prisms.bench_function(format!("{n}"), |b| {
+            b.iter(|| {
+                let graph = generate(
+                    &scene,
+                    &[Seed::Pose(seated)],
+                    &GraphOptions::default(),
+                    &mut |_| {},
+                )
+                .unwrap();
+                black_box(graph.node_count())
+            })
+        });
+    }
+    prisms.finish();
 
     let mut p = c.benchmark_group("plan");
     p.sample_size(10);

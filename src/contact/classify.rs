@@ -90,10 +90,30 @@ pub fn touching_formation(
     scene: &ContactScene,
     pose: &Pose,
 ) -> Result<(ContactFormation, Vec<DegenerateContact>), SceneError> {
+    touching_formation_with(
+        scene,
+        pose,
+        scene.distance_tolerance(),
+        scene.angle_tolerance(),
+    )
+}
+
+/// [`touching_formation`] with the distance tolerance `tol` (m) and the angle tolerance `angle`
+/// (rad) given instead of the scene's. With a tolerance larger than the scene's it answers
+/// "which CF holds if every pair closer than `tol` counts as touching?": a pose is a *robust*
+/// pose of its CF when the answer is still that CF at a tolerance well above the scene's (every
+/// pair not in the CF is clear by more than `tol`, every PC touches through interiors farther
+/// than `tol` from their boundaries). Fails only on a non-finite pose.
+pub fn touching_formation_with(
+    scene: &ContactScene,
+    pose: &Pose,
+    tol: f64,
+    angle: f64,
+) -> Result<(ContactFormation, Vec<DegenerateContact>), SceneError> {
     check_pose(pose)?;
     let a = Placed::new(scene.moving(), pose);
     let b = Placed::new(scene.fixed(), &Pose::identity());
-    let pairs = touching_pairs(&a, &b, scene.distance_tolerance(), scene.angle_tolerance());
+    let pairs = touching_pairs(&a, &b, tol, angle);
     let (cl_a, cl_b) = scene.closures();
     let kept = reduce(cl_a, cl_b, &pairs);
     let mut pcs = Vec::new();

@@ -43,6 +43,7 @@ mod test_models;
 pub use area::{AreaError, AreaShape, ContactArea};
 pub use classify::{
     Classification, DegenerateContact, DegenerateKind, PcFailure, classify, touching_formation,
+    touching_formation_with,
 };
 pub use constraint::{Constraints, perturb};
 pub use elementary::ElementaryContact;

@@ -9,11 +9,24 @@ use super::ContactStateGraph;
 use super::oracle::ContactOracle;
 use crate::se3::PoseJson;
 
+/// The guarantee of a generated graph, as the JSON states it.
+pub const GUARANTEE: &str = "Every node has a robust witness: a pose Newton-projected onto its CF's \
+constraints, classified as exactly that CF, with every feature pair not in the CF clear by at \
+least max(100 x the classification tolerance, 1e-4 x the object's size) (witness_margin). Every \
+arc has evidence: a motion between robust poses of its two CFs through poses of those two CFs \
+only. Each node is expanded from its witness and from robust poses spread over its manifold, \
+relaxing up to max_simultaneous_relaxations PCs in one motion; CFs whose witnesses lie farther \
+than reach x the object's size from every seed are not explored. Unless partial, this is the \
+relaxation closure of the seeds found by that sampling; completeness is tested against a \
+brute-force enumeration on the cube-in-corner scene.";
+
 /// The JSON form of a graph: nodes (id, label, PCs, dims, witness) and arcs (ends, evidence).
 #[derive(Debug, Clone, Serialize)]
 pub struct GraphJson {
     /// True when a limit stopped generation early.
     pub partial: bool,
+    /// What the node and arc sets are guaranteed to be ([`GUARANTEE`]).
+    pub guarantee: &'static str,
     /// The nodes in index order.
     pub nodes: Vec<NodeJson>,
     /// The arcs.
@@ -33,8 +46,11 @@ pub struct NodeJson {
     pub dim_wrench: usize,
     /// `dim(T)`.
     pub dim_twist: usize,
-    /// A pose of exactly this CF.
+    /// A robust pose of exactly this CF.
     pub witness: PoseJson,
+    /// The witness's clearance (m): every feature pair not in the CF is farther apart than
+    /// this, every PC touches at least this far inside its features (capped at `0.05 L`).
+    pub witness_margin: f64,
 }
 
 /// One arc of [`GraphJson`].
@@ -53,6 +69,7 @@ pub fn to_json(graph: &ContactStateGraph, oracle: &dyn ContactOracle) -> GraphJs
     let g = graph.graph();
     GraphJson {
         partial: graph.is_partial(),
+        guarantee: GUARANTEE,
         nodes: graph
             .nodes()
             .map(|(i, n)| NodeJson {
@@ -62,6 +79,7 @@ pub fn to_json(graph: &ContactStateGraph, oracle: &dyn ContactOracle) -> GraphJs
                 dim_wrench: n.dim_wrench(),
                 dim_twist: n.dim_twist,
                 witness: PoseJson::from(&n.witness),
+                witness_margin: n.witness_margin,
             })
             .collect(),
         arcs: g

@@ -9,8 +9,11 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::ContactOracle;
-use super::relaxation::candidates;
-use super::witness::{RelaxFrom, SearchOptions, Transition, find_witness, relax_into};
+use super::relaxation::{candidates, is_relaxation_of};
+use super::witness::{
+    RelaxFrom, SearchOptions, Transition, find_witness, relax_into, spread_witnesses,
+    witness_margin,
+};
 use crate::cancel::CancelToken;
 use crate::contact::{Constraints, ContactFormation, ElementaryContact};
 use crate::se3::Pose;
@@ -50,6 +53,11 @@ pub struct GraphOptions {
     /// Witness search tuning. Not part of the JSON form.
     #[serde(skip)]
     pub search: SearchOptions,
+    /// The region explored, as a fraction of the oracle's length `L`: every witness (and every
+    /// pose a node is expanded from) has its translation within `reach · L` of a seed's. Not
+    /// part of the JSON form.
+    #[serde(skip)]
+    pub reach: f64,
     /// Starting poses tried for a seed CF given without a usable pose. Not part of the JSON
     /// form.
     #[serde(skip)]
@@ -69,6 +77,7 @@ impl Default for GraphOptions {
             max_simultaneous_relaxations: 3,
             include_free_space: true,
             search: SearchOptions::default(),
+            reach: 1.0,
             seed_tries: 64,
             cancel: CancelToken::default(),
         }
@@ -120,9 +129,13 @@ pub enum GraphError {
 pub struct CfNode {
     /// The contact formation.
     pub cf: ContactFormation,
-    /// A pose the oracle classifies as exactly `cf`.
+    /// A robust pose of `cf` ([`super::witness::robust_witness`]): classified as exactly `cf`,
+    /// every other feature pair clear by at least [`witness_margin`](Self::witness_margin).
     #[serde(with = "crate::se3::pose_serde")]
     pub witness: Pose,
+    /// The clearance of the witness (m, [`super::witness::witness_margin`]): the largest
+    /// distance tolerance at which it still touches as exactly `cf` (capped at `0.05 L`).
+    pub witness_margin: f64,
     /// `dim(T) = 6 − rank` of the constraint Jacobian at the witness.
     pub dim_twist: usize,
 }
@@ -203,18 +216,22 @@ impl ContactStateGraph {
 
 /// Generates the contact state graph reachable from `seeds` by relaxing contact constraints.
 ///
-/// **What the graph is complete for.** Starting from the seeds' CFs, every CF reachable by a
-/// chain of relaxing motions — each relaxing up to `max_simultaneous_relaxations` PCs of the
-/// current CF at once, per the relaxation lattice of [`super::relaxation`] — is a node *if* the
-/// witness search finds a pose of it near the parent's witness. The search tries systematic
-/// directions first (the shortest motion separating the parent's elementary contacts that the
-/// candidate does not keep, then the least-squares opening of its constraints), then seeded
-/// random tangent directions, so a CF whose set of poses near the parent witness is very small
-/// can still be missed;
-/// CFs not reachable from the seeds by relaxation (e.g. contacts on the far side of the
-/// environment) are not generated — give more seeds for them. CFs met on the way during a
-/// search (a motion that lands in a CF other than the one aimed at) are added with their
-/// evidence too. Deterministic for a given `options.seed`.
+/// **What the graph is complete for.** Starting from the seeds' CFs, each node is expanded
+/// from its witness and from up to [`SearchOptions::spread_witnesses`] robust poses spread over
+/// its manifold (seeded moves along its free twist directions, each pushed as far as it stays
+/// robust, within [`GraphOptions::reach`] of a seed). From each such pose every candidate
+/// relaxation — up to `max_simultaneous_relaxations` PCs relaxed at once, per the lattice of
+/// [`super::relaxation`], whose features touch at that pose — is searched (systematic
+/// directions at three step lengths, then seeded random ones). A CF becomes a node only with a
+/// robust witness ([`super::witness::robust_witness`]), an arc only with evidence: a motion
+/// from a robust pose of the parent to a robust pose of the child through poses of those two
+/// CFs only. CFs met on the way that are relaxations of the node are added with their evidence
+/// too; a motion that makes a new contact is not followed. So the graph is the relaxation
+/// closure of the seeds as far as this sampling reaches it; on the cube in the corner it is
+/// exactly the closure of a brute-force enumeration (tested). CFs not reachable from the seeds
+/// by relaxation (e.g. contacts on the far side of the environment) are not generated — give
+/// more seeds for them. Deterministic for a given `options.seed`; every length is a fraction
+/// of the oracle's length, so the graph does not depend on the unit or the frame.
 pub fn generate(
     oracle: &dyn ContactOracle,
     seeds: &[Seed],
@@ -242,10 +259,19 @@ pub fn generate(
         }
         let mut rng = ChaCha8Rng::seed_from_u64(mix(options.seed, index as u64, u64::MAX));
         let found = match seed {
+            // A seed pose's CF; the witness is a robust pose of it (the seed itself when it is
+            // one, else one found from it).
             Seed::Pose(x) => oracle
                 .classify(x)
-                .map(|cf| (cf, *x))
-                .ok_or(GraphError::SeedPoseInvalid { index }),
+                .ok_or(GraphError::SeedPoseInvalid { index })
+                .and_then(|cf| {
+                    find_witness(oracle, &cf, Some(x), &mut rng, options.seed_tries)
+                        .map(|w| (cf.clone(), w))
+                        .ok_or_else(|| GraphError::SeedInfeasible {
+                            index,
+                            cf: cf.label(oracle.moving(), oracle.fixed()),
+                        })
+                }),
             Seed::Formation(cf, hint) => {
                 find_witness(oracle, cf, hint.as_ref(), &mut rng, options.seed_tries)
                     .map(|w| (cf.clone(), w))
@@ -280,78 +306,117 @@ pub fn generate(
     };
     report(&g, queue.len());
 
+    let anchors: Vec<Pose> = g.graph.node_weights().map(|n| n.witness).collect();
+    let reach = options.reach * oracle.length();
     'explore: while let Some(n) = queue.pop_front() {
-        let (cf, witness) = (g.graph[n].cf.clone(), g.graph[n].witness);
-        let by_pc = oracle.elementary_contacts(&cf, &witness);
-        let list = candidates(
-            &cf,
+        let (cf, root) = (g.graph[n].cf.clone(), g.graph[n].witness);
+        // The node is expanded from its witness and from robust poses spread over its manifold.
+        let mut rng = ChaCha8Rng::seed_from_u64(mix(options.seed, n.index() as u64, u64::MAX - 1));
+        let mut starts = vec![root];
+        starts.extend(spread_witnesses(
             oracle,
-            &witness,
-            by_pc.as_deref(),
-            options.max_simultaneous_relaxations,
-        );
-        let ecs: Vec<ElementaryContact> = by_pc
-            .iter()
-            .flatten()
-            .flat_map(|(_, list)| list.iter().copied())
-            .collect();
-        for (k, target) in list.iter().enumerate() {
-            if options.cancel.is_cancelled() {
-                return Err(GraphError::Cancelled);
-            }
-            if g.graph.node_count() >= options.max_nodes || started.elapsed() >= max_duration {
-                g.partial = true;
-                break 'explore;
-            }
-            if target.is_free() && !options.include_free_space {
-                continue;
-            }
-            // A CF that is already a node only needs evidence of this adjacency: the
-            // opening direction alone is tried. A new CF gets the full search.
-            let known = g.index.get(target).copied();
-            if known.is_some_and(|m| g.graph.contains_edge(n, m)) {
-                continue;
-            }
-            let search = SearchOptions {
-                random_directions: if known.is_some() {
-                    0
-                } else {
-                    options.search.random_directions
-                },
-                ..options.search
-            };
-            let mut rng = ChaCha8Rng::seed_from_u64(mix(options.seed, n.index() as u64, k as u64));
-            let mut others: Vec<Transition> = Vec::new();
-            let from = RelaxFrom {
-                cf: &cf,
-                pose: &witness,
-                ecs: &ecs,
-            };
-            let found = relax_into(
+            &cf,
+            &root,
+            &mut rng,
+            options.search.spread_witnesses,
+            options.search.spread_fraction,
+            &anchors,
+            reach,
+        ));
+        for (j, witness) in starts.iter().enumerate() {
+            let witness = *witness;
+            let by_pc = oracle.elementary_contacts(&cf, &witness);
+            let list = candidates(
+                &cf,
                 oracle,
-                from,
-                target,
-                &mut rng,
-                &search,
-                &|c| g.index.get(c).is_some_and(|&m| g.graph.contains_edge(n, m)),
-                &mut others,
+                &witness,
+                by_pc.as_deref(),
+                options.max_simultaneous_relaxations,
             );
-            for t in found.into_iter().chain(others) {
-                if t.cf.is_free() && !options.include_free_space {
+            let ecs: Vec<ElementaryContact> = by_pc
+                .iter()
+                .flatten()
+                .flat_map(|(_, list)| list.iter().copied())
+                .collect();
+            for (k, target) in list.iter().enumerate() {
+                if options.cancel.is_cancelled() {
+                    return Err(GraphError::Cancelled);
+                }
+                if g.graph.node_count() >= options.max_nodes || started.elapsed() >= max_duration {
+                    g.partial = true;
+                    break 'explore;
+                }
+                if target.is_free() && !options.include_free_space {
                     continue;
                 }
-                let (m, new) = add_node(&mut g, oracle, t.cf.clone(), t.witness);
-                if new {
-                    queue.push_back(m);
+                // A CF already adjacent to the node needs nothing more; any other candidate
+                // (a node already or not) gets the full search, so that an arc is not missed
+                // only because its child was found first from elsewhere.
+                let known = g.index.get(target).copied();
+                if known.is_some_and(|m| g.graph.contains_edge(n, m)) {
+                    continue;
                 }
-                if !g.graph.contains_edge(n, m) {
-                    g.graph.add_edge(
-                        n,
-                        m,
-                        CfArc {
-                            evidence: t.evidence.iter().map(crate::se3::PoseJson::from).collect(),
-                        },
-                    );
+                let search = options.search;
+                let mut rng = ChaCha8Rng::seed_from_u64(mix(
+                    options.seed,
+                    n.index() as u64,
+                    ((j as u64) << 32) | k as u64,
+                ));
+                let mut others: Vec<Transition> = Vec::new();
+                let from = RelaxFrom {
+                    cf: &cf,
+                    pose: &witness,
+                    ecs: &ecs,
+                };
+                let found = relax_into(
+                    oracle,
+                    from,
+                    target,
+                    &mut rng,
+                    &search,
+                    &|c| g.index.get(c).is_some_and(|&m| g.graph.contains_edge(n, m)),
+                    &mut others,
+                );
+                for t in found.into_iter().chain(others) {
+                    if t.cf.is_free() && !options.include_free_space {
+                        continue;
+                    }
+                    // Only relaxations of the node are its children (a motion that makes a
+                    // new contact on the way is not a relaxation).
+                    if &t.cf != target
+                        && !is_relaxation_of(
+                            &t.cf,
+                            &cf,
+                            oracle.moving(),
+                            oracle.fixed(),
+                            options.max_simultaneous_relaxations,
+                        )
+                    {
+                        continue;
+                    }
+                    let outside = !anchors.iter().any(|a| {
+                        (t.witness.translation.vector - a.translation.vector).norm() <= reach
+                    });
+                    if outside && !g.index.contains_key(&t.cf) {
+                        continue;
+                    }
+                    let (m, new) = add_node(&mut g, oracle, t.cf.clone(), t.witness);
+                    if new {
+                        queue.push_back(m);
+                    }
+                    if !g.graph.contains_edge(n, m) {
+                        g.graph.add_edge(
+                            n,
+                            m,
+                            CfArc {
+                                evidence: t
+                                    .evidence
+                                    .iter()
+                                    .map(crate::se3::PoseJson::from)
+                                    .collect(),
+                            },
+                        );
+                    }
                 }
             }
         }
@@ -376,9 +441,11 @@ fn add_node(
     let dim_twist = Constraints::new(&cf, oracle.moving(), oracle.fixed())
         .and_then(|c| c.manifold_dimension(&witness))
         .unwrap_or(6);
+    let witness_margin = witness_margin(oracle, &cf, &witness);
     let n = g.graph.add_node(CfNode {
         cf: cf.clone(),
         witness,
+        witness_margin,
         dim_twist,
     });
     g.index.insert(cf, n);

@@ -8,11 +8,19 @@
 //! by name) and relaxes contact constraints ([`relaxation`]): a face-face contact becomes an
 //! edge-face or face-edge contact on a boundary edge, an edge contact a vertex or edge-edge
 //! contact, and any contact may be removed — several at once, since one motion can relax more
-//! than one PC. A candidate is a node only when a witness is found near the parent's witness
-//! ([`witness`]); the graph is stored with petgraph and exported as JSON or DOT ([`export`]).
+//! than one PC. A candidate is a node only with a *robust* witness found from the parent
+//! ([`witness::robust_witness`]: projected exactly onto its constraints, every feature pair not
+//! in the CF clear by `max(100 ε, 1e-4 L)`), and an arc only with evidence between robust poses;
+//! each node is expanded from its witness and from robust poses spread over its manifold
+//! ([`witness::spread_witnesses`]). Every length is a fraction of the object's size, so the
+//! graph is the same in any unit and frame. The graph is stored with petgraph and exported as
+//! JSON (with each node's witness margin and the guarantee, [`export::GUARANTEE`]) or DOT
+//! ([`export`]).
 //!
 //! The geometry is behind [`ContactOracle`], implemented by the contact model.
 
+#[cfg(test)]
+mod brute_force;
 pub mod export;
 mod generate;
 mod oracle;

@@ -32,9 +32,22 @@ pub trait ContactOracle {
     }
 
     /// A length that sets the scale of motions (m): the moving object's size by default.
+    /// Every tolerance and step of graph generation is a fraction of it, so the graph does not
+    /// depend on the unit of length.
     fn length(&self) -> f64 {
         self.moving().size()
     }
+
+    /// The distance (m) below which two features count as touching in
+    /// [`classify`](Self::classify).
+    fn distance_tolerance(&self) -> f64;
+
+    /// The PCs touching at `pose` when every pair of features closer than `tolerance` (m)
+    /// counts as touching (boundary-element rule applied; no penetration test); `None` when a
+    /// degenerate contact touches at that tolerance. At a tolerance above
+    /// [`distance_tolerance`](Self::distance_tolerance) this decides whether a pose is a
+    /// *robust* pose of its CF ([`super::witness::robust_witness`]).
+    fn touching_within(&self, pose: &Pose, tolerance: f64) -> Option<ContactFormation>;
 
     /// The elementary contacts of each PC of `cf` at `pose` (one per boundary point of its
     /// contacting area, with the normal from the environment towards the object), environment
@@ -72,6 +85,23 @@ impl ContactOracle for crate::contact::ContactScene {
     ) -> Option<ContactFormation> {
         let (cf, degenerate) = crate::contact::touching_formation(self, pose).ok()?;
         (degenerate.is_empty() && wanted(&cf) && !self.penetration(pose).penetrates).then_some(cf)
+    }
+
+    fn distance_tolerance(&self) -> f64 {
+        crate::contact::ContactScene::distance_tolerance(self)
+    }
+
+    /// The angle tolerance grows with the distance tolerance (`tolerance / L`, at least the
+    /// scene's): two edges nearly parallel over the object's size are within `tolerance` of
+    /// each other along it.
+    fn touching_within(&self, pose: &Pose, tolerance: f64) -> Option<ContactFormation> {
+        let angle = self
+            .angle_tolerance()
+            .max(tolerance / ContactOracle::length(self))
+            .min(1.0);
+        let (cf, degenerate) =
+            crate::contact::touching_formation_with(self, pose, tolerance, angle).ok()?;
+        degenerate.is_empty().then_some(cf)
     }
 
     fn elementary_contacts(

@@ -77,6 +77,69 @@ pub fn relaxations(
     out
 }
 
+/// Whether `child` is a relaxation of `parent` by one motion: every PC of `parent` kept,
+/// replaced by one of its [`relaxations`] or removed, at most `max_subset` of them changed, and
+/// `child` not `parent` itself.
+pub fn is_relaxation_of(
+    child: &ContactFormation,
+    parent: &ContactFormation,
+    moving: &Polyhedron,
+    fixed: &Polyhedron,
+    max_subset: usize,
+) -> bool {
+    fn assign(
+        i: usize,
+        options: &[Vec<Option<PrincipalContact>>],
+        kept: &[PrincipalContact],
+        left: &mut Vec<PrincipalContact>,
+        changes: usize,
+        max: usize,
+    ) -> bool {
+        if changes > max {
+            return false;
+        }
+        if i == options.len() {
+            return left.is_empty() && changes > 0;
+        }
+        // Kept unchanged.
+        if let Some(k) = left.iter().position(|p| *p == kept[i])
+            && {
+                let p = left.swap_remove(k);
+                let ok = assign(i + 1, options, kept, left, changes, max);
+                left.push(p);
+                ok
+            }
+        {
+            return true;
+        }
+        for o in &options[i] {
+            let ok = match o {
+                None => assign(i + 1, options, kept, left, changes + 1, max),
+                Some(r) => match left.iter().position(|p| p == r) {
+                    Some(k) => {
+                        let p = left.swap_remove(k);
+                        let ok = assign(i + 1, options, kept, left, changes + 1, max);
+                        left.push(p);
+                        ok
+                    }
+                    None => false,
+                },
+            };
+            if ok {
+                return true;
+            }
+        }
+        false
+    }
+    let kept: Vec<PrincipalContact> = parent.iter().copied().collect();
+    let options: Vec<Vec<Option<PrincipalContact>>> = kept
+        .iter()
+        .map(|pc| relaxations(pc, moving, fixed))
+        .collect();
+    let mut left: Vec<PrincipalContact> = child.iter().copied().collect();
+    assign(0, &options, &kept, &mut left, 0, max_subset)
+}
+
 /// The relaxations of `pc` that a small motion from `pose` can reach: removal, and each
 /// replacement whose contacting area is already part of the boundary of `pc`'s contacting
 /// area at `pose` — at least one of `points` (the boundary points of `pc`'s area) on the new
@@ -237,6 +300,35 @@ mod tests {
                 .edges()
                 .len()
         );
+    }
+
+    #[test]
+    fn relaxations_of_a_cf_are_recognised() {
+        let (cube, corner) = models();
+        let pc = |k: PcKind, m: &str, f: &str| {
+            PrincipalContact::new(k, cube.feature(m).unwrap(), corner.feature(f).unwrap()).unwrap()
+        };
+        let ff = pc(PcKind::FaceFace, "bottom", "floor");
+        let wall = pc(PcKind::FaceFace, "side_nx", "wall_x");
+        let ef = pc(PcKind::EdgeFace, "bottom/side_nx", "floor");
+        let vf = pc(PcKind::VertexFace, "bottom/side_nx/side_ny", "floor");
+        let parent = ContactFormation::new([ff, wall]);
+        let is = |c: &[PrincipalContact], max| {
+            is_relaxation_of(
+                &ContactFormation::new(c.iter().copied()),
+                &parent,
+                &cube,
+                &corner,
+                max,
+            )
+        };
+        assert!(is(&[ef, wall], 1));
+        assert!(is(&[wall], 1));
+        assert!(is(&[], 2));
+        assert!(!is(&[], 1), "two PCs changed");
+        assert!(!is(&[ff, wall], 3), "the parent itself");
+        assert!(!is(&[vf, wall], 3), "two lattice steps of one PC");
+        assert!(!is(&[ff, wall, vf], 3), "a contact added");
     }
 
     #[test]

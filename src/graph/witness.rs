@@ -15,6 +15,16 @@
 //! symmetric motions), then the least-squares opening of CF's constraint rows; then seeded
 //! random tangent directions at the first step length.
 //! [`find_witness`] finds a first pose of a CF named by the user, from scratch.
+//!
+//! **Robust witnesses.** Every witness and every end of an evidence motion is a *robust* pose
+//! of its CF ([`robust_witness`]): Newton-projected onto the CF's own constraints (residual
+//! below `1e-10·L`), classified as exactly that CF, and still exactly that CF when every pair
+//! of features closer than [`required_margin`] — `max(100 ε, 1e-4 L)` with `ε` the
+//! classification tolerance and `L` the oracle's length — counts as touching. So every feature
+//! pair that is not a PC of the CF is clear by at least that margin, and every PC touches
+//! through interiors at least that far from their boundaries: the pose lies in the relative
+//! interior of the CF's manifold, not in a sliver next to another CF. [`spread_witnesses`]
+//! samples further robust poses over a CF's manifold, from which a node is expanded too.
 
 use nalgebra::{DMatrix, DVector, Unit, UnitQuaternion, Vector3};
 use rand::Rng;
@@ -43,7 +53,7 @@ pub struct Transition {
     pub evidence: Vec<Pose>,
 }
 
-/// Tuning of the witness search.
+/// Tuning of the witness search. Every length is a fraction of the oracle's length `L`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchOptions {
     /// Random tangent directions tried after the least-squares one (at the first step length
@@ -51,19 +61,151 @@ pub struct SearchOptions {
     pub random_directions: usize,
     /// Step lengths as fractions of the oracle's length (the translation of the step, or the
     /// arc length `L·θ` of its rotation).
-    pub step_fractions: [f64; 2],
+    pub step_fractions: [f64; 3],
     /// Poses of evidence per transition (besides its two ends).
     pub evidence_steps: usize,
+    /// Robust poses sampled over a node's manifold ([`spread_witnesses`]) besides its witness;
+    /// the node is expanded from each.
+    pub spread_witnesses: usize,
+    /// The longest sampling move over a node's manifold, as a fraction of `L`.
+    pub spread_fraction: f64,
 }
 
 impl Default for SearchOptions {
     fn default() -> Self {
         Self {
             random_directions: 3,
-            step_fractions: [0.004, 0.02],
+            step_fractions: [0.004, 0.02, 0.08],
             evidence_steps: 3,
+            spread_witnesses: 6,
+            spread_fraction: 0.3,
         }
     }
+}
+
+/// The clearance (m) a robust witness needs: `max(100 ε, 1e-4 L)`, with `ε` the oracle's
+/// distance tolerance and `L` its length.
+pub fn required_margin(oracle: &dyn ContactOracle) -> f64 {
+    (100.0 * oracle.distance_tolerance()).max(1e-4 * oracle.length())
+}
+
+/// The largest margin [`witness_margin`] reports, as a fraction of `L`.
+const MARGIN_CAP: f64 = 0.05;
+
+/// `pose` Newton-projected onto `constraints` (the constraints of `cf`), if the projection is a
+/// robust pose of `cf` (module docs): classified as exactly `cf` (no penetration, no
+/// degenerate contact) and still exactly `cf` at the tolerance [`required_margin`].
+pub fn robust_witness(
+    oracle: &dyn ContactOracle,
+    cf: &ContactFormation,
+    constraints: &Constraints,
+    pose: &Pose,
+) -> Option<Pose> {
+    let p = if constraints.is_empty() {
+        *pose
+    } else {
+        project(constraints, pose, &ProjectionOptions::default())
+            .ok()?
+            .pose
+    };
+    is_robust(oracle, cf, &p).then_some(p)
+}
+
+/// Whether `pose` (already on `cf`'s manifold) is a robust pose of `cf`.
+fn is_robust(oracle: &dyn ContactOracle, cf: &ContactFormation, pose: &Pose) -> bool {
+    oracle
+        .touching_within(pose, required_margin(oracle))
+        .is_some_and(|c| &c == cf)
+        && oracle.classify_where(pose, &|c| c == cf).is_some()
+}
+
+/// The clearance (m) of a robust pose of `cf`: the largest tolerance at which `pose` still
+/// touches as exactly `cf` (to within 3 %, found by bisection between [`required_margin`] and
+/// `0.05 L`, the largest value reported).
+pub fn witness_margin(oracle: &dyn ContactOracle, cf: &ContactFormation, pose: &Pose) -> f64 {
+    let holds = |t: f64| oracle.touching_within(pose, t).is_some_and(|c| &c == cf);
+    let (mut lo, mut hi) = (required_margin(oracle), MARGIN_CAP * oracle.length());
+    if holds(hi) {
+        return hi;
+    }
+    while hi / lo > 1.03 {
+        let mid = (lo * hi).sqrt();
+        if holds(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// Up to `count` robust poses of `cf` spread over its manifold around `pose` (a robust pose of
+/// it): moves along seeded random directions of the manifold's tangent space, projected back
+/// onto it, each pushed as far as it stays robust (doubling the step up to
+/// `spread_fraction · L`: towards the extremes of the contacting areas). A pose is kept when it
+/// is robust, its translation within `reach` (m) of one of `anchors`' translations, and it is
+/// not within `0.01 L` of a pose already kept.
+#[allow(clippy::too_many_arguments)]
+pub fn spread_witnesses(
+    oracle: &dyn ContactOracle,
+    cf: &ContactFormation,
+    pose: &Pose,
+    rng: &mut ChaCha8Rng,
+    count: usize,
+    spread_fraction: f64,
+    anchors: &[Pose],
+    reach: f64,
+) -> Vec<Pose> {
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let length = oracle.length();
+    let mut out: Vec<Pose> = Vec::with_capacity(count);
+    let Ok(constraints) = Constraints::new(cf, moving, fixed) else {
+        return out;
+    };
+    let Some(null) = tangent_basis(&constraints, pose, length) else {
+        return out;
+    };
+    if null.ncols() == 0 || count == 0 {
+        return out;
+    }
+    let near_anchor = |x: &Pose| {
+        anchors
+            .iter()
+            .any(|a| (x.translation.vector - a.translation.vector).norm() <= reach)
+    };
+    let apart = |x: &Pose, kept: &[Pose]| {
+        kept.iter().chain(std::iter::once(pose)).all(|k| {
+            let dp = (x.translation.vector - k.translation.vector).norm();
+            let dr = x.rotation.angle_to(&k.rotation) * length;
+            dp + dr > 0.01 * length
+        })
+    };
+    for _ in 0..count * 2 {
+        if out.len() >= count {
+            break;
+        }
+        let z = DVector::from_fn(null.ncols(), |_, _| rng.random_range(-1.0..1.0));
+        let d: DVector<f64> = &null * z;
+        if d.norm() < 1e-9 {
+            continue;
+        }
+        let d = unscale(&d.normalize(), length);
+        let mut best = None;
+        let mut step = 0.03 * length;
+        while step <= spread_fraction * length * 1.0001 {
+            match robust_witness(oracle, cf, &constraints, &perturb(pose, &(d * step))) {
+                Some(x) if near_anchor(&x) => best = Some(x),
+                _ => break,
+            }
+            step *= 2.0;
+        }
+        if let Some(x) = best
+            && apart(&x, &out)
+        {
+            out.push(x);
+        }
+    }
+    out
 }
 
 /// Where a relaxation starts: a CF, a pose of it, and its elementary contacts there.
@@ -132,11 +274,11 @@ pub fn relax_into(
         }
     }
     for (i, d) in directions.iter().enumerate() {
-        // Systematic directions are tried at every step length, random ones at the first only.
+        // Systematic directions are tried at every step length, random ones at the first two.
         let fractions = if i < systematic {
             &options.step_fractions[..]
         } else {
-            &options.step_fractions[..1]
+            &options.step_fractions[..2]
         };
         for &fraction in fractions {
             let step = length * fraction;
@@ -160,12 +302,15 @@ pub fn relax_into(
                 Constraints::new(&reached, moving, fixed).ok()
             };
             let along = constraints.as_ref().unwrap_or(&child);
-            let end = constraints.is_none().then_some(p.pose);
+            // A landing counts only at a robust pose of the CF reached.
+            let Some(end) = robust_witness(oracle, &reached, along, &p.pose) else {
+                continue;
+            };
             let motion = Motion {
                 start,
                 delta: &delta,
                 along,
-                end,
+                end: Some(end),
             };
             let Some(evidence) = evidence(oracle, from, &reached, &motion, options.evidence_steps)
             else {
@@ -173,7 +318,7 @@ pub fn relax_into(
             };
             let t = Transition {
                 cf: reached.clone(),
-                witness: p.pose,
+                witness: end,
                 evidence,
             };
             if &reached == target {
@@ -342,7 +487,7 @@ fn unscale(d: &DVector<f64>, length: f64) -> Vector6 {
     )
 }
 
-/// Finds a pose classified as exactly `cf`, from scratch (for a CF named by the user without
+/// Finds a robust pose of `cf` ([`robust_witness`]), from scratch (for a CF named by the user without
 /// a pose). Starting poses put the first face-face (else any) PC's moving feature on its fixed
 /// feature with the faces' normals opposed, at several yaws, then random ones; each is projected
 /// onto `cf` and classified.
@@ -355,10 +500,7 @@ pub fn find_witness(
 ) -> Option<Pose> {
     let (moving, fixed) = (oracle.moving(), oracle.fixed());
     let constraints = Constraints::new(cf, moving, fixed).ok()?;
-    let check = |x: &Pose| -> Option<Pose> {
-        let p = project(&constraints, x, &ProjectionOptions::default()).ok()?;
-        oracle.classify_where(&p.pose, &|c| c == cf).map(|_| p.pose)
-    };
+    let check = |x: &Pose| robust_witness(oracle, cf, &constraints, x);
     if let Some(x) = hint.and_then(&check) {
         return Some(x);
     }
