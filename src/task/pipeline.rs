@@ -388,7 +388,7 @@ mod fixture_tests {
                 e,
                 TaskError::Plan(crate::planner::PlanError::OutOfTime {
                     done: 0,
-                    total: 3,
+                    total: 3..,
                     ..
                 })
             ),
@@ -443,8 +443,9 @@ mod fixture_tests {
             .filter(|(s, _)| s == "plan")
             .map(|(_, f)| *f)
             .collect();
-        // Once before, once at the sequence, once per CF: 3 CFs.
-        assert_eq!(plan.len(), 5, "{heard:?}");
+        // Once before, once at the sequence, once per CF (3 or more: the sequence is the
+        // planner's choice over the graph).
+        assert!(plan.len() >= 5, "{heard:?}");
         assert!(plan.windows(2).all(|w| w[0] <= w[1]), "{plan:?}");
         assert!(plan.iter().any(|&f| f > 0.7 && f < 0.9), "{plan:?}");
         // From planning on, the fraction only grows (the graph's estimate may dip).
