@@ -14,6 +14,10 @@ use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
 use crate::se3::{Pose, PoseJson, pose_distance};
 
+/// Two poses closer than this times the object's size (translation + size · rotation) are
+/// the same pose of the path.
+pub const SAME_POSE_RELATIVE: f64 = 1e-10;
+
 /// Why no path was planned.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
@@ -39,8 +43,13 @@ pub enum PlanError {
         /// Label of the CF it should reach.
         to: String,
     },
-    /// The start or goal pose is not in its CF.
-    #[error("the {role} pose is classified as {found}, not as the {role} contact formation {cf}")]
+    /// The start or goal pose is not in its CF: by how much it misses it, and which contact
+    /// fails.
+    #[error(
+        "the {role} pose is classified as {found}, not as the {role} contact formation {cf}: \
+         {failing}; the nearest pose that makes the contacts' equations hold is {miss_m:.3e} m \
+         and {miss_rad:.3e} rad away"
+    )]
     PoseNotInCf {
         /// "start" or "goal".
         role: &'static str,
@@ -48,6 +57,15 @@ pub enum PlanError {
         found: String,
         /// What it should be.
         cf: String,
+        /// Translation (m) from the pose to its Newton projection onto the CF's contact
+        /// equations (NaN when the projection does not converge).
+        miss_m: f64,
+        /// Rotation (rad) from the pose to that projection (NaN likewise).
+        miss_rad: f64,
+        /// Which contact fails, in words: the PC of the CF whose equations the pose misses
+        /// most (with the distance), or the contacts it makes that the CF does not, or that
+        /// the object penetrates or touches degenerately.
+        failing: String,
     },
     /// The graph has no evidence for a transition (should not happen for generated graphs).
     #[error("no transition motion from {from} to {to} in the graph")]
@@ -57,16 +75,29 @@ pub enum PlanError {
         /// To.
         to: String,
     },
-    /// The PRM used all its samples without a compliant motion within a CF.
+    /// The PRM used all its samples without a compliant motion within a CF: the leg, how
+    /// far apart the two pieces of the roadmap stayed, and what to change.
     #[error(
-        "no compliant motion found within contact formation {cf} with {samples} PRM samples; \
-         raise the PRM sample count"
+        "no compliant motion found within contact formation {cf} on the leg {leg}: the \
+         roadmap ({roadmap} poses) grown from the leg's first pose came no nearer than {gap:.3e} \
+         m (translation + object size · rotation) to the part grown from its last pose, and \
+         {rejected} of {samples} samples left {cf} (met another contact, or penetrated); the \
+         passage is narrower than the samples reach: name a via contact formation that makes \
+         contact through it, give start/goal poses, or raise the PRM sample count"
     )]
     NoMotionInCf {
         /// The CF's label.
         cf: String,
+        /// The leg, in words: "from the start pose to the transition into {…}", ….
+        leg: String,
         /// The PRM's sample count.
         samples: usize,
+        /// See [`InCfFailure::Exhausted`]: the distance between the two roadmap pieces (m).
+        gap: f64,
+        /// Poses in the roadmap.
+        roadmap: usize,
+        /// Samples that left the CF.
+        rejected: usize,
     },
     /// The time budget ran out before the path was complete.
     #[error(
@@ -252,10 +283,16 @@ pub fn plan(
         if found.as_ref() == Some(cf) {
             Ok(())
         } else {
+            let (miss_m, miss_rad, failing) = pose_miss(oracle, x, cf, found.as_ref());
             Err(PlanError::PoseNotInCf {
                 role,
-                found: found.map_or("a penetrating or degenerate pose".into(), |f| label(&f)),
+                found: found
+                    .as_ref()
+                    .map_or("a penetrating or degenerate pose".into(), |f| label(f)),
                 cf: label(cf),
+                miss_m,
+                miss_rad,
+                failing,
             })
         }
     };
@@ -283,9 +320,29 @@ pub fn plan(
     let in_cf = |j: usize, e: InCfFailure| match e {
         InCfFailure::Deadline => out_of_time(j),
         InCfFailure::Cancelled => PlanError::Cancelled,
-        InCfFailure::Exhausted => PlanError::NoMotionInCf {
+        InCfFailure::Exhausted {
+            gap,
+            roadmap,
+            rejected,
+        } => PlanError::NoMotionInCf {
             cf: label(&sequence[j]),
+            leg: format!(
+                "from {} to {}",
+                if j == 0 {
+                    "the start pose".to_string()
+                } else {
+                    format!("the transition from {}", label(&sequence[j - 1]))
+                },
+                if j + 1 < total {
+                    format!("the transition into {}", label(&sequence[j + 1]))
+                } else {
+                    "the goal pose".to_string()
+                }
+            ),
             samples: options.prm_samples,
+            gap,
+            roadmap,
+            rejected,
         },
         InCfFailure::Constraints => PlanError::BadConstraints {
             cf: label(&sequence[j]),
@@ -376,7 +433,11 @@ pub fn plan(
         let ends = EndDirections { leave, retreat };
         let within = motion_within(j, &current, &entry, &ends, &mut rng, &mut shortcut_rng)?;
         for x in within {
-            if pose_distance(&x, poses.last().unwrap()) != (0.0, 0.0) {
+            // A repeat of the last pose (the motion to an entry already reached) is dropped;
+            // "the same" to a relative tolerance, as the rotation angle of two equal poses
+            // is not exactly zero in every frame.
+            let (dp, dr) = pose_distance(&x, poses.last().unwrap());
+            if dp + oracle.length() * dr > SAME_POSE_RELATIVE * oracle.length() {
                 poses.push(x);
                 cf_of_pose.push(j);
             }
@@ -430,6 +491,69 @@ pub fn plan(
         cf_of_pose,
         bounds,
     })
+}
+
+/// How far `x` is from `cf` (translation, rotation to its Newton projection onto the CF's
+/// equations; NaN when that does not converge) and which contact fails, in words
+/// ([`PlanError::PoseNotInCf`]); `found` is the CF `x` is classified as, if any.
+fn pose_miss(
+    oracle: &dyn ContactOracle,
+    x: &Pose,
+    cf: &ContactFormation,
+    found: Option<&ContactFormation>,
+) -> (f64, f64, String) {
+    use crate::contact::{Constraints, ProjectionOptions, project};
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let Ok(constraints) = Constraints::new(cf, moving, fixed) else {
+        return (
+            f64::NAN,
+            f64::NAN,
+            "the contact formation's equations cannot be built".into(),
+        );
+    };
+    let (miss_m, miss_rad) = project(&constraints, x, &ProjectionOptions::default())
+        .map_or((f64::NAN, f64::NAN), |p| pose_distance(x, &p.pose));
+    // The PC whose rows the pose misses most.
+    let worst = constraints.residual(x).ok().and_then(|r| {
+        cf.iter()
+            .filter_map(|pc| {
+                let rows = constraints.rows_of(pc)?;
+                let off = rows.map(|i| r[i].abs()).fold(0.0, f64::max);
+                Some((off, pc))
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+    });
+    let tolerance = 1e-6 * oracle.length();
+    let failing = match (worst, found) {
+        (Some((off, pc)), _) if off > tolerance => {
+            format!("contact {} is off by {off:.3e} m", pc.label(moving, fixed))
+        }
+        (_, Some(f)) => {
+            let extra: Vec<String> = f
+                .iter()
+                .filter(|pc| !cf.contains(pc))
+                .map(|pc| pc.label(moving, fixed))
+                .collect();
+            let missing: Vec<String> = cf
+                .iter()
+                .filter(|pc| !f.contains(pc))
+                .map(|pc| pc.label(moving, fixed))
+                .collect();
+            match (extra.is_empty(), missing.is_empty()) {
+                (false, _) => format!("the pose also makes contact {}", extra.join(", ")),
+                (true, false) => format!(
+                    "contact {} holds its equations but not within both features (its \
+                     contact lies outside a face or past an edge's end)",
+                    missing.join(", ")
+                ),
+                (true, true) => "the classification differs".into(),
+            }
+        }
+        (_, None) => "the object penetrates the environment or touches it degenerately \
+                      (vertex-vertex, vertex-edge)"
+            .into(),
+    };
+    (miss_m, miss_rad, failing)
 }
 
 /// One transition of [`plan`]'s CF sequence: from CF_j (`cfs.0`) to CF_{j+1} (`cfs.1`), with
@@ -575,9 +699,18 @@ fn separating_step(
             e[r] = 1.0;
         }
     }
-    let pinv = jac.clone().pseudo_inverse(1e-9).ok()?;
-    let d = pinv * e;
+    // Least squares in the scaled metric (rotation as an arc at the object's size), so that
+    // the step does not depend on the unit of length.
     let length = oracle.length();
+    let mut scaled = jac.clone();
+    for c in 3..6 {
+        scaled.column_mut(c).scale_mut(1.0 / length);
+    }
+    let pinv = scaled.pseudo_inverse(1e-9).ok()?;
+    let mut d = pinv * e;
+    for c in 3..6 {
+        d[c] /= length;
+    }
     let size = d.rows(0, 3).norm() + length * d.rows(3, 3).norm();
     if size <= 1e-12 {
         return None;

@@ -17,7 +17,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::cancel::CancelToken;
-use crate::contact::{Constraints, ContactFormation, ProjectionOptions, perturb, project};
+use crate::contact::{Constraints, ContactFormation, ProjectionOptions, project};
 use crate::graph::ContactOracle;
 use crate::se3::{self, Pose, Vector6, pose_distance};
 
@@ -161,15 +161,43 @@ pub fn connect(
     None
 }
 
+/// `pose` moved by the unit-free draw `unit = [u; w]` (each component in [−1, 1]), drawn
+/// *frame-free*: in the object's own frame, about its origin, a translation `spread · u` (m)
+/// and a rotation `spread / length · w` (rad, i.e. an arc of `spread` at the object's size
+/// `length`): `pose · (Trans(spread · u) · Rot(exp(spread / length · w)))`.
+///
+/// A rigid transform `T` of the environment maps the result for `pose` to `T ·` the result,
+/// and a scale `s` of the whole scene (with `spread` and `length` scaled by `s`) scales its
+/// translation by `s` and leaves its rotation alone: the same seed draws the transformed
+/// sample (the covariance the planner promises, unlike a draw along the environment's axes).
+pub fn perturb_in_object_frame(pose: &Pose, unit: &Vector6, spread: f64, length: f64) -> Pose {
+    let dp = nalgebra::Vector3::new(unit[0], unit[1], unit[2]) * spread;
+    let dth = nalgebra::Vector3::new(unit[3], unit[4], unit[5]) * (spread / length);
+    pose * nalgebra::Isometry3::from_parts(
+        nalgebra::Translation3::from(dp),
+        crate::se3::so3::exp(&dth),
+    )
+}
+
 /// Why [`plan_in_cf`] found no motion.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum InCfFailure {
     /// The deadline passed first.
     Deadline,
     /// The caller cancelled the plan.
     Cancelled,
     /// All PRM samples were used without joining the two poses.
-    Exhausted,
+    Exhausted {
+        /// The smallest distance (m; translation + object size · rotation) between a pose of
+        /// the roadmap reached from the motion's first pose and one of the roadmap reached
+        /// from its last: how far apart the two pieces stayed.
+        gap: f64,
+        /// Poses in the roadmap.
+        roadmap: usize,
+        /// Samples that did not project onto the CF or were classified as another CF (the
+        /// motion they stood for would leave the CF: another contact, or penetration).
+        rejected: usize,
+    },
     /// The CF's constraints cannot be built (e.g. parallel edges of an edge-edge PC).
     Constraints,
 }
@@ -340,6 +368,7 @@ pub fn plan_in_cf(
     let xi = se3::log(&(a.inverse() * b));
     let k_nearest = 8;
     let mut left = samples;
+    let mut rejected = 0;
     while found.is_none() && left > 0 {
         left -= 1;
         if let Some(why) = stop.reached() {
@@ -348,22 +377,17 @@ pub fn plan_in_cf(
         // A point along the geodesic, perturbed by up to the a–b distance.
         let s: f64 = rng.random_range(-0.25..1.25);
         let around = a * se3::exp(&(xi * s));
-        let delta = Vector6::from_fn(|i, _| {
-            let r: f64 = rng.random_range(-1.0..1.0);
-            if i < 3 {
-                r * spread
-            } else {
-                r * spread / length
-            }
-        });
+        let delta = Vector6::from_fn(|_, _| rng.random_range(-1.0..1.0));
         let Ok(p) = project(
             &constraints,
-            &perturb(&around, &delta),
+            &perturb_in_object_frame(&around, &delta, spread, length),
             &ProjectionOptions::default(),
         ) else {
+            rejected += 1;
             continue;
         };
         if oracle.classify(&p.pose).as_ref() != Some(cf) {
+            rejected += 1;
             continue;
         }
         let n = roadmap.add_node(p.pose);
@@ -384,15 +408,46 @@ pub fn plan_in_cf(
             found = route(&roadmap);
         }
     }
-    let route = found.ok_or_else(|| stop.reached().unwrap_or(InCfFailure::Exhausted))?;
+    let exhausted = |roadmap: &UnGraph<Pose, f64>| InCfFailure::Exhausted {
+        gap: component_gap(roadmap, na, nb, &metric),
+        roadmap: roadmap.node_count(),
+        rejected,
+    };
+    let route = found.ok_or_else(|| stop.reached().unwrap_or_else(|| exhausted(&roadmap)))?;
     // Re-create the fine motion along the route.
     let mut out = Vec::new();
     for pair in route.windows(2) {
         let seg = connect(within, &constraints, &roadmap[pair[0]], &roadmap[pair[1]])
-            .ok_or_else(|| stop.reached().unwrap_or(InCfFailure::Exhausted))?;
+            .ok_or_else(|| stop.reached().unwrap_or_else(|| exhausted(&roadmap)))?;
         out.extend(seg);
     }
     Ok(out)
+}
+
+/// The smallest `metric` distance between a node connected to `a` and one connected to `b`
+/// in `roadmap` (0 when they are connected).
+fn component_gap(
+    roadmap: &UnGraph<Pose, f64>,
+    a: NodeIndex,
+    b: NodeIndex,
+    metric: &dyn Fn(&Pose, &Pose) -> f64,
+) -> f64 {
+    let reach = |from: NodeIndex| {
+        let mut seen = vec![false; roadmap.node_count()];
+        let mut dfs = petgraph::visit::Dfs::new(roadmap, from);
+        while let Some(n) = dfs.next(roadmap) {
+            seen[n.index()] = true;
+        }
+        seen
+    };
+    let (ra, rb) = (reach(a), reach(b));
+    let mut gap = f64::INFINITY;
+    for i in roadmap.node_indices().filter(|i| ra[i.index()]) {
+        for j in roadmap.node_indices().filter(|j| rb[j.index()]) {
+            gap = gap.min(metric(&roadmap[i], &roadmap[j]));
+        }
+    }
+    gap
 }
 
 /// Shortens a CF-compliant motion `poses` (first and last fixed) by random shortcuts: pick

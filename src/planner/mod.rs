@@ -13,8 +13,12 @@
 //!   bound of every transition into a more constrained CF and a [`PlanProgress`] per CF.
 
 pub mod compliant_path;
+#[cfg(test)]
+mod covariance_tests;
 pub mod manifold;
 mod options;
+#[cfg(test)]
+mod request_tests;
 pub mod sequence;
 
 pub use compliant_path::{

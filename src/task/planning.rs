@@ -39,10 +39,16 @@ pub struct PlanningTask {
     pub vias: Vec<Vec<PrincipalContactSpec>>,
     /// The goal CF.
     pub goal: Vec<PrincipalContactSpec>,
-    /// A start pose in the start CF (else the graph's witness of it).
+    /// A start pose in the start CF (task frame: the fixed model's). Without it the path
+    /// starts at the contact state graph's witness of the start CF: the first pose graph
+    /// generation found that classifies as exactly that CF (seeded: the same task gives the
+    /// same witness). Give the pose when it matters where in the CF the object starts. A pose
+    /// outside the start CF is refused (422 `pose-not-in-contact-formation`) with the
+    /// distance and angle by which it misses the CF and the contact that fails.
     #[serde(default)]
     pub start_pose: Option<PoseJson>,
-    /// A goal pose in the goal CF (else the first pose reached in it).
+    /// A goal pose in the goal CF (task frame). Without it the path ends at the first pose
+    /// reached in the goal CF (the transition into it). Checked like `start_pose`.
     #[serde(default)]
     pub goal_pose: Option<PoseJson>,
     /// Norms and magnitudes (§4.1).
