@@ -394,6 +394,27 @@ fn mix(seed: u64, a: u64, b: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+impl ContactStateGraph {
+    /// The same graph with every witness and every evidence pose mapped by `f` (CFs, arcs
+    /// and dimensions unchanged). For a map that is a rigid transform of the environment, or
+    /// a rescaling of the whole scene, this is the graph of the transformed scene: the
+    /// planner's covariance tests use it (issue 13). Added by the planner (assembly13).
+    pub fn map_poses(&self, f: &dyn Fn(&Pose) -> Pose) -> Self {
+        let mut out = self.clone();
+        for node in out.graph.node_weights_mut() {
+            node.witness = f(&node.witness);
+        }
+        for arc in out.graph.edge_weights_mut() {
+            for p in &mut arc.evidence {
+                if let Ok(x) = p.to_pose() {
+                    *p = crate::se3::PoseJson::from(&f(&x));
+                }
+            }
+        }
+        out
+    }
+}
+
 #[cfg(test)]
 mod options_tests {
     use super::GraphOptions;
@@ -416,26 +437,5 @@ mod options_tests {
             ..GraphOptions::default()
         };
         assert_eq!(unbounded.max_duration(), std::time::Duration::MAX);
-    }
-}
-
-impl ContactStateGraph {
-    /// The same graph with every witness and every evidence pose mapped by `f` (CFs, arcs
-    /// and dimensions unchanged). For a map that is a rigid transform of the environment, or
-    /// a rescaling of the whole scene, this is the graph of the transformed scene: the
-    /// planner's covariance tests use it (issue 13). Added by the planner (assembly13).
-    pub fn map_poses(&self, f: &dyn Fn(&Pose) -> Pose) -> Self {
-        let mut out = self.clone();
-        for node in out.graph.node_weights_mut() {
-            node.witness = f(&node.witness);
-        }
-        for arc in out.graph.edge_weights_mut() {
-            for p in &mut arc.evidence {
-                if let Ok(x) = p.to_pose() {
-                    *p = crate::se3::PoseJson::from(&f(&x));
-                }
-            }
-        }
-        out
     }
 }

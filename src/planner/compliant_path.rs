@@ -288,7 +288,7 @@ pub fn plan(
                 role,
                 found: found
                     .as_ref()
-                    .map_or("a penetrating or degenerate pose".into(), |f| label(f)),
+                    .map_or("a penetrating or degenerate pose".into(), &label),
                 cf: label(cf),
                 miss_m,
                 miss_rad,
