@@ -117,6 +117,53 @@ pub const BUILTIN_MODELS: &[(&str, &str)] = &[
     ("slot", include_str!("../../fixtures/models/slot.json")),
     ("prism", include_str!("../../fixtures/models/prism.json")),
     ("table", include_str!("../../fixtures/models/table.json")),
+    (
+        "block_hex_hole",
+        include_str!("../../fixtures/models/block_hex_hole.json"),
+    ),
+    (
+        "peg_hex",
+        include_str!("../../fixtures/models/peg_hex.json"),
+    ),
+    (
+        "peg_hex_0.2",
+        include_str!("../../fixtures/models/peg_hex_0.2.json"),
+    ),
+    (
+        "block_16gon_hole",
+        include_str!("../../fixtures/models/block_16gon_hole.json"),
+    ),
+    (
+        "peg_16gon",
+        include_str!("../../fixtures/models/peg_16gon.json"),
+    ),
+];
+
+/// The assembly tasks of issue 13 (`fixtures/assembly/`): each with its start and goal pose.
+/// Their CFs and poses are checked here; planning them needs contact-making transitions
+/// between the start's and the goal's families (issue 13, deliverable 1: not done yet), so
+/// they are not among the fixture tasks every test plans (`fixtures/*.json`).
+pub const ASSEMBLY_TASKS: &[(&str, &str)] = &[
+    (
+        "square_peg_top_to_hole",
+        include_str!("../../fixtures/assembly/square_peg_top_to_hole.json"),
+    ),
+    (
+        "hex_peg_top_to_hole_1mm",
+        include_str!("../../fixtures/assembly/hex_peg_top_to_hole_1mm.json"),
+    ),
+    (
+        "hex_peg_top_to_hole_0.2mm",
+        include_str!("../../fixtures/assembly/hex_peg_top_to_hole_0.2mm.json"),
+    ),
+    (
+        "16gon_peg_top_to_hole",
+        include_str!("../../fixtures/assembly/16gon_peg_top_to_hole.json"),
+    ),
+    (
+        "box_floor_to_corner",
+        include_str!("../../fixtures/assembly/box_floor_to_corner.json"),
+    ),
 ];
 
 /// Why a planning task's models or CFs cannot be resolved.
@@ -219,5 +266,41 @@ impl PlanningTask {
             .collect::<Result<Vec<_>, _>>()?;
         let goal = one("goal".into(), &self.goal)?;
         Ok((start, vias, goal))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::ContactScene;
+    use crate::graph::ContactOracle;
+
+    /// Every built-in model is a valid polyhedron that a scene accepts.
+    #[test]
+    fn the_builtin_models_are_valid() {
+        for (name, text) in BUILTIN_MODELS {
+            let m = Polyhedron::from_json_str(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            ContactScene::new(m.clone(), m).unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+    }
+
+    /// Each assembly task resolves, and its start and goal poses are exactly in its start and
+    /// goal CFs (the fixtures' geometry is what their descriptions say).
+    #[test]
+    fn the_assembly_tasks_poses_are_in_their_cfs() {
+        for (name, text) in ASSEMBLY_TASKS {
+            let task: PlanningTask = serde_json::from_str(text).unwrap();
+            let (m, f) = task.resolve_models(&|_| None).unwrap();
+            let (start, _, goal) = task.resolve_formations(&m, &f).unwrap();
+            let scene = ContactScene::new(m, f).unwrap();
+            for (role, pose, cf) in [
+                ("start", &task.start_pose, &start),
+                ("goal", &task.goal_pose, &goal),
+            ] {
+                let x = pose.unwrap().to_pose().unwrap();
+                let found = scene.classify(&x);
+                assert_eq!(found.as_ref(), Some(cf), "{name}: {role}");
+            }
+        }
     }
 }
