@@ -6,6 +6,7 @@
 use nalgebra::Point3;
 
 use super::config::{ExecError, ExecutorConfig};
+use super::feedback::Feedback;
 use super::planned::PlannedCf;
 use super::telemetry::{TelemetryRecord, arr};
 use crate::contact::{ContactScene, classify};
@@ -42,10 +43,15 @@ pub(crate) struct Plant<'a> {
     dt: f64,
     wrench_limit: f64,
     recognise_every: u64,
+    feedback: Feedback,
+    /// `E⁻¹`: the simulated fixed model's frame from the environment's (identity unless
+    /// [`crate::sim::SimConfig::fixed_offset`] is set), for the ground-truth classification.
+    truth_frame: crate::se3::Pose,
 }
 
 impl<'a> Plant<'a> {
-    /// The world of `config.sim` with the object at `first`'s pose, one still tick of `dt` (s)
+    /// The world of `config.sim` with the object at `first`'s pose (or at
+    /// `config.start_pose`, a resumed run's), one still tick of `dt` (s)
     /// run, and a controller with `config.gains` working through the simulated mount's `K_c`.
     pub(crate) fn new(
         scene: &'a ContactScene,
@@ -54,12 +60,19 @@ impl<'a> Plant<'a> {
         first: &Setpoint,
         dt: f64,
     ) -> Result<Self, ExecError> {
-        let mut world =
-            SimWorld::with_object_at(scene.moving(), scene.fixed(), first.pose, &config.sim)?;
+        let mut world = SimWorld::with_object_at(
+            scene.moving(),
+            scene.fixed(),
+            config.start_pose.unwrap_or(first.pose),
+            &config.sim,
+        )?;
         let controller = HybridController::new(config.gains, world.mount().stiffness())
             .map_err(|e| ExecError::Config(e.to_string()))?;
         let meas = world.step(&Twist::zero(Frame::Environment, Point3::origin()), dt)?;
+        let feedback = Feedback::new(scene, planned, world.mount().stiffness());
         Ok(Self {
+            feedback,
+            truth_frame: config.sim.fixed_offset.pose().inverse(),
             scene,
             planned,
             controller,
@@ -69,6 +82,11 @@ impl<'a> Plant<'a> {
             wrench_limit: config.wrench_limit,
             recognise_every: config.recognise_every.max(1),
         })
+    }
+
+    /// The recogniser from measurements and its scoring ([`super::feedback`]).
+    pub(crate) fn feedback(&self) -> &Feedback {
+        &self.feedback
     }
 
     /// Simulated time (s) of the last measurement.
@@ -110,10 +128,16 @@ impl<'a> Plant<'a> {
         }
 
         let (achieved, matches) = if held || tick.is_multiple_of(self.recognise_every) {
-            let c = classify(self.scene, &meas.measured_pose)?;
+            // The true CF is between the object and the fixed model where it really is.
+            let c = classify(self.scene, &(self.truth_frame * meas.measured_pose))?;
             let m = self.planned.get(current.cf_index).map(|p| p.matches(&c.cf));
-            (Some(c.cf.label(self.scene.moving(), self.scene.fixed())), m)
+            let label = c.cf.label(self.scene.moving(), self.scene.fixed());
+            // The true-pose CF is only the ground truth the measurement-based recogniser is
+            // scored against.
+            self.feedback.observe(&meas, Some((&c.cf, &label)));
+            (Some(label), m)
         } else {
+            self.feedback.observe(&meas, None);
             (None, None)
         };
 

@@ -100,6 +100,8 @@ fn unsigned_formats(doc: OpenApi) -> OpenApi {
                     && m.get("minimum").and_then(|x| x.as_f64()) == Some(0.0);
                 if unsigned {
                     m.insert("format".into(), "uint64".into());
+                    // The parser takes any u64: say so, or a client may send more.
+                    m.entry("maximum").or_insert_with(|| u64::MAX.into());
                 }
                 m.values_mut().for_each(walk);
             }

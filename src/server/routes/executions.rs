@@ -98,7 +98,7 @@ pub async fn finish_execution(
     Path(id): Path<String>,
     body: Bytes,
 ) -> Result<Json<ExecutionView>, Problem> {
-    let f: ExecutionFinish = serde_json::from_slice(&body).map_err(|e| {
+    let mut f: ExecutionFinish = serde_json::from_slice(&body).map_err(|e| {
         Problem::bad_request("invalid-body", format!("not an ExecutionFinish: {e}"))
     })?;
     if matches!(
@@ -113,7 +113,8 @@ pub async fn finish_execution(
             ),
         ));
     }
-    if let Some(summary) = &f.summary {
+    if let Some(summary) = &mut f.summary {
+        integral_numbers_as_integers(summary);
         check_summary(summary)?;
     }
     let summary = f.summary.as_ref().map(|s| s.to_string());
@@ -127,6 +128,26 @@ pub async fn finish_execution(
         return Err(unknown_execution(&id));
     }
     get_execution(State(state), Path(id)).await
+}
+
+/// Writes every number of `v` that is an integer written with a fraction (`1.0`) as that
+/// integer. JSON Schema's `integer` includes `1.0`, so a client that writes its counts as
+/// floats conforms to the document, and serde's integer fields would refuse them; a float
+/// field reads an integer as well, so nothing else changes.
+fn integral_numbers_as_integers(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Number(n) => {
+            if let Some(x) = n.as_f64().filter(|_| n.is_f64())
+                && x.fract() == 0.0
+                && x.abs() < 9.007_199_254_740_992e15
+            {
+                *n = serde_json::Number::from(x as i64);
+            }
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(integral_numbers_as_integers),
+        serde_json::Value::Object(m) => m.values_mut().for_each(integral_numbers_as_integers),
+        _ => {}
+    }
 }
 
 /// Checks that a posted run summary is an [`ExecutionSummary`](crate::api::ExecutionSummary)
