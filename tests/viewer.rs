@@ -103,7 +103,7 @@ fn the_viewer_shows_a_planned_task_and_its_execution_in_a_browser() {
     assert_eq!(timeline.len(), summary.contact_formations.len());
     for (item, cf) in timeline.iter().zip(&summary.contact_formations) {
         let text = item["text"].as_str().unwrap();
-        assert_eq!(item["cf_index"].as_u64(), Some(cf.cf_index as u64));
+        assert_eq!(item["cf_index"].as_u64(), Some(cf.cf_index));
         assert!(text.contains(&format!("CF{}", cf.cf_index + 1)), "{text}");
         assert!(text.contains(&cf.label), "{text} lacks {}", cf.label);
         assert!(
