@@ -98,7 +98,7 @@ pub async fn finish_execution(
     Path(id): Path<String>,
     body: Bytes,
 ) -> Result<Json<ExecutionView>, Problem> {
-    let mut f: ExecutionFinish = serde_json::from_slice(&body).map_err(|e| {
+    let f: ExecutionFinish = serde_json::from_slice(&body).map_err(|e| {
         Problem::bad_request("invalid-body", format!("not an ExecutionFinish: {e}"))
     })?;
     if matches!(
@@ -113,9 +113,11 @@ pub async fn finish_execution(
             ),
         ));
     }
-    if let Some(summary) = &mut f.summary {
-        integral_numbers_as_integers(summary);
-        check_summary(summary)?;
+    if let Some(summary) = &f.summary {
+        // Checked as the document types it; stored as it was sent.
+        let mut typed = summary.clone();
+        integral_numbers_as_integers(&mut typed);
+        check_summary(&typed)?;
     }
     let summary = f.summary.as_ref().map(|s| s.to_string());
     let found = state.store.finish_execution(
@@ -133,7 +135,7 @@ pub async fn finish_execution(
 /// Writes every number of `v` that is an integer written with a fraction (`1.0`) as that
 /// integer. JSON Schema's `integer` includes `1.0`, so a client that writes its counts as
 /// floats conforms to the document, and serde's integer fields would refuse them; a float
-/// field reads an integer as well, so nothing else changes.
+/// field reads an integer as well. Only the copy that is checked is changed.
 fn integral_numbers_as_integers(v: &mut serde_json::Value) {
     match v {
         serde_json::Value::Number(n) => {
