@@ -15,6 +15,12 @@ use crate::task_generator::PathPoint;
 /// generator makes it and the executor reads it.
 pub use crate::task_generator::Setpoint;
 
+mod setpoint_doc;
+pub use setpoint_doc::{
+    GuardDoc, PoseDoc, PrincipalContactDoc, SetpointDoc, SettleDoc, SubspacesDoc, TwistDoc,
+    WrenchDoc,
+};
+
 /// A task's lifecycle state.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, ToSchema)]
 #[serde(rename_all = "lowercase")]
@@ -237,167 +243,6 @@ pub struct TaskPage {
     pub limit: u64,
     /// Number of tasks in all.
     pub total: u64,
-}
-
-/// One setpoint (the documentation of the library's `Setpoint` JSON): desired pose, twist,
-/// wrench and the force/velocity subspaces of one controller tick, and the holds the stream
-/// states. Everything is expressed in the task (environment) frame; each screw carries its
-/// reference point.
-///
-/// **Clock semantics.** `t` is the planned time. A conforming executor takes each setpoint
-/// when its stream clock reaches `t`, except while a hold is open: at the end of a segment
-/// whose setpoints carry a `guard` (the object not yet in `guard.until_cf`), and at the end of
-/// a CF whose last setpoints carry a `settle` (the force error in W not yet under
-/// `settle.tolerance` for `settle.dwell_s`), it tracks the last setpoint with zero twist and
-/// holds the stream clock, until the condition holds or `max_wait_s` has passed. Everything
-/// after shifts by the hold. `seq` is the stream index: `?from=SEQ` resumes at the same
-/// setpoint whatever the holds were.
-#[derive(Debug, Serialize, Deserialize, ToSchema)]
-#[schema(as = Setpoint)]
-pub struct SetpointDoc {
-    /// Sequence number, 0-based.
-    pub seq: u64,
-    /// Time since the start (s).
-    pub t: f64,
-    /// Path segment index `i` (the segment `X_i → X_{i+1}`).
-    pub segment: u64,
-    /// Contact formation index (that of `X_{i+1}`).
-    pub cf: u64,
-    /// Desired pose `X_d` (eq 17): the object frame in the task frame.
-    pub pose: PoseDoc,
-    /// Desired twist `t_d` (eq 14), reduced to the object's reference point at `X_d`.
-    pub twist: TwistDoc,
-    /// Desired wrench `w_d` (eq 21), exerted by the environment on the object, reduced to the
-    /// object's reference point at the segment's end pose.
-    pub wrench: WrenchDoc,
-    /// Subspaces `W` and `T` (eqs 25–29).
-    pub subspaces: SubspacesDoc,
-    /// On every setpoint of a segment that makes a contact (absent otherwise).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub guard: Option<GuardDoc>,
-    /// On every setpoint of a CF's last segment (absent otherwise).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub settle: Option<SettleDoc>,
-}
-
-/// A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
-/// (environment) frame.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[schema(as = Pose)]
-pub struct PoseDoc {
-    /// Position `p = [x, y, z]` (m) of the object frame's origin, task frame.
-    #[schema(min_items = 3, max_items = 3)]
-    pub position: [f64; 3],
-    /// Orientation `R` as a unit quaternion in the order `[qx, qy, qz, qw]` (vector part
-    /// first, scalar last, as ROS); its norm must be 1 within 1e-6.
-    #[schema(min_items = 4, max_items = 4)]
-    pub orientation: [f64; 4],
-}
-
-/// A twist `t = [v; ω]` (paper eq 3) with its frame and reference point.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[schema(as = Twist)]
-pub struct TwistDoc {
-    /// `v` (m/s): the velocity of the body point at `ref_point`, in `frame`.
-    #[schema(min_items = 3, max_items = 3)]
-    pub linear: [f64; 3],
-    /// `ω` (rad/s), in `frame`.
-    #[schema(min_items = 3, max_items = 3)]
-    pub angular: [f64; 3],
-    /// The frame both vectors and `ref_point` are expressed in.
-    pub frame: crate::se3::Frame,
-    /// The reference point `[x, y, z]` (m), in `frame` coordinates.
-    #[schema(min_items = 3, max_items = 3)]
-    pub ref_point: [f64; 3],
-}
-
-/// A wrench `w = [f; τ]` (paper eq 2) with its frame and reference point.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[schema(as = Wrench)]
-pub struct WrenchDoc {
-    /// `f` (N), in `frame`.
-    #[schema(min_items = 3, max_items = 3)]
-    pub force: [f64; 3],
-    /// `τ` (N·m), the moment about `ref_point`, in `frame`.
-    #[schema(min_items = 3, max_items = 3)]
-    pub torque: [f64; 3],
-    /// The frame both vectors and `ref_point` are expressed in.
-    pub frame: crate::se3::Frame,
-    /// The reference point `[x, y, z]` (m), in `frame` coordinates.
-    #[schema(min_items = 3, max_items = 3)]
-    pub ref_point: [f64; 3],
-}
-
-/// The wrench-controlled subspace `W` and the twist-controlled subspace `T` (eqs 25–30):
-/// `dim_wrench` wrench directions `[f; τ]` and `dim_twist = 6 − dim_wrench` twist directions
-/// `[v; ω]`, expressed in `frame` and reduced to `ref_point`.
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[schema(as = Subspaces)]
-pub struct SubspacesDoc {
-    /// `h = dim W`, the contact strength (eq 24).
-    #[schema(minimum = 0, maximum = 6)]
-    pub dim_wrench: u64,
-    /// `dim T = 6 − dim W`.
-    #[schema(minimum = 0, maximum = 6)]
-    pub dim_twist: u64,
-    /// The frame of both bases and of `ref_point`.
-    pub frame: crate::se3::Frame,
-    /// The reference point `[x, y, z]` (m) both bases are reduced to, in `frame` coordinates.
-    #[schema(min_items = 3, max_items = 3)]
-    pub ref_point: [f64; 3],
-    /// The basis of `W`: `dim_wrench` wrenches `[fx, fy, fz, τx, τy, τz]`.
-    #[schema(value_type = Vec<[f64; 6]>, max_items = 6)]
-    pub wrench_basis: Vec<[f64; 6]>,
-    /// The basis of `T`: `dim_twist` twists `[vx, vy, vz, ωx, ωy, ωz]`.
-    #[schema(value_type = Vec<[f64; 6]>, max_items = 6)]
-    pub twist_basis: Vec<[f64; 6]>,
-}
-
-/// A principal contact `{kind, moving, fixed}` with feature ids (`F3`, `E7`, `V0`).
-#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
-#[schema(as = PrincipalContact)]
-pub struct PrincipalContactDoc {
-    /// The kind: the features' dimensions, moving first (`face-face`, `edge-face`,
-    /// `vertex-face`, `face-edge`, `edge-edge`, `face-vertex`).
-    #[schema(example = "face-face")]
-    pub kind: String,
-    /// A feature id of the manipulated object (`F<n>`, `E<n>`, `V<n>`).
-    #[schema(pattern = "^[FEV](0|[1-9][0-9]*)$")]
-    pub moving: String,
-    /// A feature id of the environment.
-    #[schema(pattern = "^[FEV](0|[1-9][0-9]*)$")]
-    pub fixed: String,
-}
-
-/// A guarded segment (the library's `task_generator::Guard`): at its end, hold the stream
-/// clock until the object is in `until_cf`, at most `max_wait_s`.
-#[derive(Debug, Serialize, Deserialize, ToSchema)]
-pub struct GuardDoc {
-    /// Index of the CF the segment enters.
-    pub cf: u64,
-    /// That CF's principal contacts `{kind, moving, fixed}` (empty when the task's CFs are
-    /// only labelled; then `cf` names it).
-    pub until_cf: Vec<PrincipalContactDoc>,
-    /// Longest hold at the segment's end (s).
-    pub max_wait_s: f64,
-    /// Expected speed (m/s) at which the force loop closes the gap (0: not predicted).
-    pub approach_speed: f64,
-    /// Largest gap (m) to the new contact at the segment's start.
-    pub gap: f64,
-}
-
-/// The end of a CF (the library's `task_generator::Settle`): hold the stream clock until the
-/// force error in W has stayed under `tolerance` for `dwell_s`, at most `max_wait_s`.
-#[derive(Debug, Serialize, Deserialize, ToSchema)]
-pub struct SettleDoc {
-    /// Force error (N, in W) under which the wrench counts as settled.
-    pub tolerance: f64,
-    /// How long (s) it must stay under the tolerance.
-    pub dwell_s: f64,
-    /// Longest hold (s).
-    pub max_wait_s: f64,
-    /// Settle time (s) the time law expects from the CF's contact, dwell included.
-    pub expected_s: f64,
 }
 
 /// A page of setpoints (the JSON form of the stream, for generated clients).

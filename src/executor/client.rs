@@ -13,58 +13,20 @@ use std::time::Duration;
 use futures_util::StreamExt;
 use serde::Deserialize;
 
+pub use super::client_error::ClientError;
+pub use super::executed::{Executed, summary_document};
 use super::report::RunSummary;
 use super::retry::{Retry, http_client, send_with_retries};
-use super::run::{ExecError, ExecutorConfig, PlannedCf, StreamEvent, run_loop};
+use super::run::{ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 use super::telemetry::TelemetryRecord;
 use super::uplink::{AckHook, BATCH, Delivery, Uplink, UplinkConfig};
 use super::workspace::workspace_centre;
 use crate::api::{
-    CfSummary, Created, ExecutionFinish, ExecutionStatus, ExecutionView, PathView, Setpoint,
-    TaskModelsView, TaskStatus, TaskView,
+    Created, ExecutionFinish, ExecutionStatus, ExecutionView, PathView, Setpoint, TaskModelsView,
+    TaskStatus, TaskView,
 };
 use crate::contact::ContactScene;
 use crate::model::{Polyhedron, PolyhedronData};
-
-/// Why talking to the server failed.
-#[derive(Debug, thiserror::Error)]
-pub enum ClientError {
-    /// A request failed.
-    #[error("HTTP: {0}")]
-    Http(#[from] reqwest::Error),
-    /// The server answered with an error.
-    #[error("server answered {status}: {body}")]
-    Status {
-        /// HTTP status.
-        status: u16,
-        /// The body (problem+json).
-        body: String,
-    },
-    /// The runtime could not start.
-    #[error("runtime: {0}")]
-    Io(#[from] std::io::Error),
-    /// The bearer token cannot be sent in an HTTP header (it holds control characters).
-    #[error("the token is not usable in an Authorization header (control characters?)")]
-    Token,
-    /// The task is not usable.
-    #[error("task: {0}")]
-    Task(String),
-    /// The task carries no models (an explicit-path task: `GET /v1/tasks/{id}/models` answers
-    /// 404 `urn:cfplan:problem:no-models`); the models to simulate must come from elsewhere.
-    #[error("task {task} carries no models (an explicit-path task)")]
-    NoModels {
-        /// The task id.
-        task: String,
-    },
-    /// The run was aborted (the execution is recorded as failed).
-    #[error("execution {execution} failed: {source}")]
-    Run {
-        /// The execution id.
-        execution: String,
-        /// Why.
-        source: ExecError,
-    },
-}
 
 /// Stream follower settings.
 #[derive(Debug, Clone, Copy)]
@@ -104,25 +66,6 @@ pub struct Client {
 struct ProblemBody {
     #[serde(rename = "type")]
     kind: String,
-}
-
-impl PlannedCf {
-    /// The planned CF of a task summary's entry: the CF itself when the summary carries its
-    /// typed principal contacts (planning tasks), else — an explicit path's CFs are only
-    /// labelled — the CF matched by its label against the scene, or by its number of PCs.
-    pub fn from_summary(cf: &CfSummary, scene: &ContactScene) -> Self {
-        let (dim_wrench, dim_twist) = (cf.dim_wrench as usize, cf.dim_twist as usize);
-        match cf.formation() {
-            Some(formation) => Self {
-                label: cf.label.clone(),
-                dim_wrench,
-                dim_twist,
-                pc_count: formation.len(),
-                formation: Some(formation),
-            },
-            None => Self::new(&cf.label, dim_wrench, dim_twist, scene),
-        }
-    }
 }
 
 async fn check(r: reqwest::Response) -> Result<reqwest::Response, ClientError> {
@@ -507,41 +450,6 @@ async fn follow_async(
     }
 }
 
-/// A finished run: what [`execute`] hands back even when the server could not be told.
-#[derive(Debug)]
-pub struct Executed {
-    /// The execution id.
-    pub execution: String,
-    /// The run summary.
-    pub summary: RunSummary,
-    /// Every telemetry record of the run, in tick order.
-    pub records: Vec<TelemetryRecord>,
-    /// Why `POST /v1/executions/{id}/finish` could not be delivered after its retries, if it
-    /// could not (the summary and records are still here, so they can be written locally).
-    pub finish_error: Option<String>,
-    /// What became of the telemetry (sent, dropped from the outage buffer, refused, unsent);
-    /// see [`super::uplink`].
-    pub delivery: Delivery,
-}
-
-impl Executed {
-    /// The summary as it is sent to the server and written to `summary.json`: see
-    /// [`summary_document`].
-    pub fn summary_document(&self) -> serde_json::Value {
-        summary_document(&self.summary, &self.delivery)
-    }
-}
-
-/// The run summary's fields plus `telemetry`: the [`Delivery`] of the run's telemetry (how
-/// many records were sent, dropped on a buffer overflow, refused or left unsent).
-pub fn summary_document(summary: &RunSummary, delivery: &Delivery) -> serde_json::Value {
-    let mut v = serde_json::to_value(summary).unwrap_or(serde_json::Value::Null);
-    if let (Some(map), Ok(d)) = (v.as_object_mut(), serde_json::to_value(delivery)) {
-        map.insert("telemetry".into(), d);
-    }
-    v
-}
-
 /// How often (wall clock) the records of a run are handed to the uplink even when a batch is
 /// not full: the server sees a real-time run at least this often (telemetry is the executor's
 /// sign of life).
@@ -708,6 +616,7 @@ pub(crate) fn run_execution(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::api::CfSummary;
     use crate::contact::{ContactFormation, PcKind, PrincipalContact};
     use crate::model::FeatureId;
 

@@ -19,8 +19,10 @@
 
 pub mod checkpoint;
 pub mod client;
+mod client_error;
 pub mod config;
 pub mod cursor;
+mod executed;
 pub mod feedback;
 pub mod holds;
 pub mod planned;

@@ -1,6 +1,7 @@
 //! [`PlannedCf`]: a planned contact formation as the executor knows it, and how a recognised CF
 //! is matched against it.
 
+use crate::api::CfSummary;
 use crate::contact::{ContactFormation, ContactScene};
 
 /// A planned CF as the executor knows it (from the task's summary).
@@ -42,6 +43,25 @@ impl PlannedCf {
         match &self.formation {
             Some(f) => f == achieved,
             None => self.pc_count == achieved.len(),
+        }
+    }
+}
+
+impl PlannedCf {
+    /// The planned CF of a task summary's entry: the CF itself when the summary carries its
+    /// typed principal contacts (planning tasks), else — an explicit path's CFs are only
+    /// labelled — the CF matched by its label against the scene, or by its number of PCs.
+    pub fn from_summary(cf: &CfSummary, scene: &ContactScene) -> Self {
+        let (dim_wrench, dim_twist) = (cf.dim_wrench as usize, cf.dim_twist as usize);
+        match cf.formation() {
+            Some(formation) => Self {
+                label: cf.label.clone(),
+                dim_wrench,
+                dim_twist,
+                pc_count: formation.len(),
+                formation: Some(formation),
+            },
+            None => Self::new(&cf.label, dim_wrench, dim_twist, scene),
         }
     }
 }

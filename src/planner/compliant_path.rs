@@ -9,6 +9,7 @@ use serde::Serialize;
 
 use super::manifold::{EndDirections, InCfFailure, Stop, WithinCf, plan_in_cf, shortcut};
 use super::options::PlannerOptions;
+pub use super::plan_error::PlanError;
 use super::sequence::cf_sequence;
 use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
@@ -17,122 +18,6 @@ use crate::se3::{Pose, PoseJson, pose_distance};
 /// Two poses closer than this times the object's size (translation + size · rotation) are
 /// the same pose of the path.
 pub const SAME_POSE_RELATIVE: f64 = 1e-10;
-
-/// Why no path was planned.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PlanError {
-    /// The plan was cancelled through [`PlannerOptions::cancel`].
-    #[error("the planning was cancelled")]
-    Cancelled,
-    /// A CF the user named is not a node of the contact state graph.
-    #[error(
-        "{role} contact formation {cf} is not in the contact state graph (infeasible, or not \
-         reachable by relaxation from the graph's seeds)"
-    )]
-    NotInGraph {
-        /// "start", "via 2", "goal".
-        role: String,
-        /// The CF's label.
-        cf: String,
-    },
-    /// Two consecutive named CFs are not connected in the graph.
-    #[error("no sequence of adjacent contact formations leads from {from} to {to}")]
-    Unreachable {
-        /// Label of the CF the leg starts at.
-        from: String,
-        /// Label of the CF it should reach.
-        to: String,
-    },
-    /// The start or goal pose is not in its CF: by how much it misses it, and which contact
-    /// fails.
-    #[error(
-        "the {role} pose is classified as {found}, not as the {role} contact formation {cf}: \
-         {failing}; the nearest pose that makes the contacts' equations hold is {miss_m:.3e} m \
-         and {miss_rad:.3e} rad away"
-    )]
-    PoseNotInCf {
-        /// "start" or "goal".
-        role: &'static str,
-        /// What the pose is.
-        found: String,
-        /// What it should be.
-        cf: String,
-        /// Translation (m) from the pose to its Newton projection onto the CF's contact
-        /// equations (NaN when the projection does not converge).
-        miss_m: f64,
-        /// Rotation (rad) from the pose to that projection (NaN likewise).
-        miss_rad: f64,
-        /// Which contact fails, in words: the PC of the CF whose equations the pose misses
-        /// most (with the distance), or the contacts it makes that the CF does not, or that
-        /// the object penetrates or touches degenerately.
-        failing: String,
-    },
-    /// The graph has no evidence for a transition (should not happen for generated graphs).
-    #[error("no transition motion from {from} to {to} in the graph")]
-    NoTransition {
-        /// From.
-        from: String,
-        /// To.
-        to: String,
-    },
-    /// The PRM used all its samples without a compliant motion within a CF: the leg, how
-    /// far apart the two pieces of the roadmap stayed, and what to change.
-    #[error(
-        "no compliant motion found within contact formation {cf} on the leg {leg}: the \
-         roadmap ({roadmap} poses) grown from the leg's first pose came no nearer than {gap:.3e} \
-         m (translation + object size · rotation) to the part grown from its last pose, and \
-         {rejected} of {samples} samples left {cf} (met another contact, or penetrated); the \
-         passage is narrower than the samples reach: name a via contact formation that makes \
-         contact through it, give start/goal poses, or raise the PRM sample count"
-    )]
-    NoMotionInCf {
-        /// The CF's label.
-        cf: String,
-        /// The leg, in words: "from the start pose to the transition into {…}", ….
-        leg: String,
-        /// The PRM's sample count.
-        samples: usize,
-        /// See [`InCfFailure::Exhausted`]: the distance between the two roadmap pieces (m).
-        gap: f64,
-        /// Poses in the roadmap.
-        roadmap: usize,
-        /// Samples that left the CF.
-        rejected: usize,
-    },
-    /// The time budget ran out before the path was complete.
-    #[error(
-        "no compliant path found within the time budget of {budget_s} s (stopped while \
-         planning the motion within contact formation {cf}, {done} of {total} CFs done); \
-         raise the time budget"
-    )]
-    OutOfTime {
-        /// The budget (s).
-        budget_s: f64,
-        /// The label of the CF being planned.
-        cf: String,
-        /// CFs of the sequence whose motion was complete.
-        done: usize,
-        /// CFs in the sequence.
-        total: usize,
-    },
-    /// A CF's constraint equations cannot be built.
-    #[error("the constraints of contact formation {cf} cannot be built")]
-    BadConstraints {
-        /// The CF's label.
-        cf: String,
-    },
-    /// The step limits are not positive finite numbers.
-    #[error(
-        "the planner's step limits must be positive finite numbers, got translation {translation} \
-         and rotation {rotation}"
-    )]
-    InvalidSteps {
-        /// Δtrans given (m).
-        translation: f64,
-        /// Δrot given (rad).
-        rotation: f64,
-    },
-}
 
 /// Progress of [`plan`]: reported once the CF sequence is known (`done = 0`) and after the
 /// motion within each CF of it is planned.

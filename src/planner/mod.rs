@@ -17,6 +17,7 @@ pub mod compliant_path;
 mod covariance_tests;
 pub mod manifold;
 mod options;
+mod plan_error;
 #[cfg(test)]
 mod request_tests;
 pub mod sequence;

@@ -14,8 +14,8 @@
 use nalgebra::{Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
-use super::time_law::{CfContacts, ClosedLoop, Guard, MAX_GUARD_CONTACTS, Settle};
-use super::{Norms, PathPoint, Setpoint, Subspaces};
+use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
+use super::{Norms, PathPoint, Setpoint, Subspaces, TaskGeneratorError};
 use crate::cancel::CancelToken;
 use crate::contact::PrincipalContact;
 use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
@@ -53,100 +53,6 @@ impl Default for GeneratorConfig {
             closed_loop: ClosedLoop::default(),
         }
     }
-}
-
-/// Why a path cannot be turned into setpoints.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum TaskGeneratorError {
-    /// The setup was cancelled ([`CompliantTask::with_cancel`]).
-    #[error("the task generator's setup was cancelled")]
-    Cancelled,
-    /// Fewer than two poses: there is no motion to generate.
-    #[error("a compliant path needs at least two poses, got {count}")]
-    TooFewPoses {
-        /// The number of poses given.
-        count: usize,
-    },
-    /// The rate is not a positive finite number.
-    #[error("the setpoint rate must be a positive number of Hz, got {rate}")]
-    InvalidRate {
-        /// The rate given.
-        rate: f64,
-    },
-    /// The singular value threshold is outside (0, 1).
-    #[error("the singular value threshold must lie in (0, 1), got {threshold}")]
-    InvalidThreshold {
-        /// The threshold given.
-        threshold: f64,
-    },
-    /// The settle tolerance is not a positive finite number of newtons.
-    #[error("the settle tolerance must be a positive number of N, got {tolerance}")]
-    InvalidSettleTolerance {
-        /// The tolerance given.
-        tolerance: f64,
-    },
-    /// A value of the closed-loop time law is out of range.
-    #[error(
-        "{field} is out of range (gains and stiffnesses positive, margins and factors ≥ 1, \
-         the dwell ≥ 0, all finite)"
-    )]
-    InvalidClosedLoop {
-        /// The offending field.
-        field: &'static str,
-    },
-    /// A CF has more principal contacts than a guard can name.
-    #[error(
-        "contact formation {cf_index} has {count} principal contacts; a guarded transition can \
-         name at most {max}",
-        max = MAX_GUARD_CONTACTS
-    )]
-    TooManyPrincipalContacts {
-        /// The CF's index.
-        cf_index: usize,
-        /// Its number of principal contacts.
-        count: usize,
-    },
-    /// A pose has a non-finite entry.
-    #[error("pose {index} of the path has a non-finite coordinate")]
-    NonFinitePose {
-        /// Index of the pose in the path.
-        index: usize,
-    },
-    /// Two consecutive poses are half a turn apart: the interpolating twist is ambiguous.
-    #[error(
-        "poses {index} and {next} are {angle_deg:.1}° apart; consecutive poses must differ by less \
-         than 180° (the planner's Δrot is 5°)",
-        next = index + 1
-    )]
-    StepTooLarge {
-        /// Index of the first pose of the segment.
-        index: usize,
-        /// The rotation angle between the two poses (degrees).
-        angle_deg: f64,
-    },
-    /// The path's duration at the rate gives no countable number of setpoints (non-finite, or
-    /// beyond [`MAX_SETPOINTS`]): coordinates or a rate far outside any task's.
-    #[error(
-        "the path lasts {duration_s} s, which at {rate_hz} Hz is not a usable number of setpoints \
-         (at most {max}); check the path's coordinates and the rate",
-        max = MAX_SETPOINTS
-    )]
-    TooManySetpoints {
-        /// The path's duration (s).
-        duration_s: f64,
-        /// The rate (Hz).
-        rate_hz: f64,
-    },
-    /// An elementary contact is not finite or its normal is not unit.
-    #[error("elementary contact {contact} of pose {pose}: {reason}")]
-    InvalidContact {
-        /// Index of the pose.
-        pose: usize,
-        /// Index of the contact in the pose's list.
-        contact: usize,
-        /// What is wrong.
-        reason: String,
-    },
 }
 
 /// One segment `X_i → X_{i+1}` of the path with everything that is constant along it.
@@ -195,7 +101,7 @@ pub struct Segment {
 
 impl Segment {
     /// A rest of `duration` (s) at the end of `self`.
-    fn rest_after(&self, duration: f64) -> Self {
+    pub(super) fn rest_after(&self, duration: f64) -> Self {
         Self {
             start_time: self.start_time + self.duration,
             duration,
@@ -704,65 +610,6 @@ impl Iterator for Setpoints<'_> {
 }
 
 impl ExactSizeIterator for Setpoints<'_> {}
-
-/// The time law's second part (see [`super::time_law`]): each CF of `segments` (consecutive
-/// segments of one CF index) lasts at least the time its wrench needs to settle from its
-/// contact, and the time after which its RMS tracking error is expected within the target
-/// ([`ClosedLoop::tracking_time`]), with a rest at its last pose for what its motion lacks;
-/// its last segment carries the [`Settle`] condition. Start times are assigned in order.
-fn settle_spans(segments: Vec<Segment>, law: &ClosedLoop, tolerance: f64) -> Vec<Segment> {
-    let mut out: Vec<Segment> = Vec::with_capacity(segments.len() + segments.len() / 4 + 1);
-    // The desired wrench before the span (the unloaded start first).
-    let mut previous: Option<Wrench> = None;
-    let mut rest = segments.into_iter().peekable();
-    while let Some(first) = rest.next() {
-        let cf = first.cf_index;
-        let mut span = vec![first];
-        while let Some(next) = rest.next_if(|s| s.cf_index == cf) {
-            span.push(next);
-        }
-        let w_d = span[span.len() - 1].desired_wrench;
-        let step = match previous {
-            Some(p) => w_d.to_vector() - p.reduced_to(w_d.ref_point).to_vector(),
-            None => w_d.to_vector(),
-        };
-        previous = Some(w_d);
-        let settle_s = law.settle_time(step.fixed_rows::<3>(0).norm(), tolerance);
-        // (Force parts: their size does not depend on the unit of length.)
-        let force = |v: &Vector6| v.fixed_rows::<3>(0).norm();
-        let expected = settle_s.max(law.tracking_time(force(&step), force(&w_d.to_vector())));
-        // The wrench settles from the contact: the end of an approach, the start otherwise.
-        let total: f64 = span.iter().map(|s| s.duration).sum();
-        let from_contact = if span[0].guard.is_some() {
-            total - span[0].duration
-        } else {
-            total
-        };
-        let lacking = expected - from_contact;
-        let settle = Settle {
-            tolerance,
-            dwell_s: law.settle_dwell_s,
-            max_wait_s: law.max_wait(settle_s),
-            expected_s: settle_s,
-        };
-        if lacking > 1e-9 {
-            let last = span.len() - 1;
-            if span[last].rest {
-                span[last].duration += lacking;
-            } else {
-                let r = span[last].rest_after(lacking);
-                span.push(r);
-            }
-        }
-        let last = span.len() - 1;
-        span[last].settle = Some(settle);
-        for mut s in span {
-            s.start_time = out.last().map_or(0.0, |p| p.start_time + p.duration);
-            out.push(s);
-        }
-    }
-    out
-}
 
 /// `w_d` of eqs 20–24 at `ref_point`, `E'_pot`, and whether the unit wrenches cancelled.
 fn desired_wrench(

@@ -12,6 +12,7 @@
 //! | `time_law.rs` | durations from the closed loop; guards and settle conditions | §6.4 |
 //! | `setpoint.rs` | the controller primitives of one tick | §3.2 |
 
+mod error;
 mod generator;
 mod norms;
 mod path;
@@ -19,9 +20,8 @@ mod setpoint;
 mod subspaces;
 pub mod time_law;
 
-pub use generator::{
-    CfSpan, CompliantTask, GeneratorConfig, MAX_SETPOINTS, Segment, Setpoints, TaskGeneratorError,
-};
+pub use error::TaskGeneratorError;
+pub use generator::{CfSpan, CompliantTask, GeneratorConfig, MAX_SETPOINTS, Segment, Setpoints};
 pub use norms::{DirectSpec, IndirectSpec, MagnitudeSpec, NormError, Norms};
 pub use path::PathPoint;
 pub use setpoint::Setpoint;

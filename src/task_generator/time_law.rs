@@ -21,11 +21,12 @@
 //!   of the CF should stay within `ρ·|w_d|` ([`ClosedLoop::rms_target`]): the CF lasts at least
 //!   `w + e_0² e^{−2λw} / (2λ ρ² |w_d|²)` after its contact ([`ClosedLoop::tracking_time`]).
 
+use super::Segment;
 use nalgebra::{Matrix3, Point3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::contact::{ElementaryContact, PrincipalContact};
-use crate::se3::{Pose, Wrench};
+use crate::se3::{Pose, Vector6, Wrench};
 
 /// The most principal contacts a [`Guard`] names (a CF with more cannot be guarded:
 /// [`TaskGeneratorError::TooManyPrincipalContacts`](super::TaskGeneratorError)).
@@ -298,6 +299,69 @@ pub struct Settle {
     /// The time (s) the time law expects the wrench to take to settle, dwell included, from
     /// the CF's contact (already allowed for in the CF's planned time).
     pub expected_s: f64,
+}
+
+/// The time law's second part (see [`super::time_law`]): each CF of `segments` (consecutive
+/// segments of one CF index) lasts at least the time its wrench needs to settle from its
+/// contact, and the time after which its RMS tracking error is expected within the target
+/// ([`ClosedLoop::tracking_time`]), with a rest at its last pose for what its motion lacks;
+/// its last segment carries the [`Settle`] condition. Start times are assigned in order.
+pub(super) fn settle_spans(
+    segments: Vec<Segment>,
+    law: &ClosedLoop,
+    tolerance: f64,
+) -> Vec<Segment> {
+    let mut out: Vec<Segment> = Vec::with_capacity(segments.len() + segments.len() / 4 + 1);
+    // The desired wrench before the span (the unloaded start first).
+    let mut previous: Option<Wrench> = None;
+    let mut rest = segments.into_iter().peekable();
+    while let Some(first) = rest.next() {
+        let cf = first.cf_index;
+        let mut span = vec![first];
+        while let Some(next) = rest.next_if(|s| s.cf_index == cf) {
+            span.push(next);
+        }
+        let w_d = span[span.len() - 1].desired_wrench;
+        let step = match previous {
+            Some(p) => w_d.to_vector() - p.reduced_to(w_d.ref_point).to_vector(),
+            None => w_d.to_vector(),
+        };
+        previous = Some(w_d);
+        let settle_s = law.settle_time(step.fixed_rows::<3>(0).norm(), tolerance);
+        // (Force parts: their size does not depend on the unit of length.)
+        let force = |v: &Vector6| v.fixed_rows::<3>(0).norm();
+        let expected = settle_s.max(law.tracking_time(force(&step), force(&w_d.to_vector())));
+        // The wrench settles from the contact: the end of an approach, the start otherwise.
+        let total: f64 = span.iter().map(|s| s.duration).sum();
+        let from_contact = if span[0].guard.is_some() {
+            total - span[0].duration
+        } else {
+            total
+        };
+        let lacking = expected - from_contact;
+        let settle = Settle {
+            tolerance,
+            dwell_s: law.settle_dwell_s,
+            max_wait_s: law.max_wait(settle_s),
+            expected_s: settle_s,
+        };
+        if lacking > 1e-9 {
+            let last = span.len() - 1;
+            if span[last].rest {
+                span[last].duration += lacking;
+            } else {
+                let r = span[last].rest_after(lacking);
+                span.push(r);
+            }
+        }
+        let last = span.len() - 1;
+        span[last].settle = Some(settle);
+        for mut s in span {
+            s.start_time = out.last().map_or(0.0, |p| p.start_time + p.duration);
+            out.push(s);
+        }
+    }
+    out
 }
 
 #[cfg(test)]
