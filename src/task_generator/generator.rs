@@ -254,15 +254,8 @@ impl CompliantTask {
             let duration = 1.0 / s_t;
 
             // Eqs 19–29 from the contacts of X_{i+1} (§4.3).
-            let r_end = b.pose * norms.reference_point;
-            let subspaces = Subspaces::from_contacts(
-                &b.contacts,
-                r_end,
-                &norms.compliance_cholesky,
-                config.singular_value_threshold,
-            );
-            let (desired_wrench, scaled_potential_energy, wrench_cancelled) =
-                desired_wrench(&b.contacts, r_end, subspaces.dim_wrench, norms);
+            let (subspaces, (desired_wrench, scaled_potential_energy, wrench_cancelled)) =
+                end_primitives(b, norms, config);
 
             // The closed loop's time law: an approach lasts long enough for the force loop to
             // close its gap; a transition that makes a contact is guarded.
@@ -335,15 +328,8 @@ impl CompliantTask {
         if segments.is_empty() {
             // No motion at all: one still segment at the last pose, so the stream holds it.
             let b = &path[path.len() - 1];
-            let r_end = b.pose * norms.reference_point;
-            let subspaces = Subspaces::from_contacts(
-                &b.contacts,
-                r_end,
-                &norms.compliance_cholesky,
-                config.singular_value_threshold,
-            );
-            let (desired_wrench, scaled_potential_energy, wrench_cancelled) =
-                desired_wrench(&b.contacts, r_end, subspaces.dim_wrench, norms);
+            let (subspaces, (desired_wrench, scaled_potential_energy, wrench_cancelled)) =
+                end_primitives(b, norms, config);
             segments.push(Segment {
                 index: path.len() - 2,
                 start_time: 0.0,
@@ -610,6 +596,25 @@ impl Iterator for Setpoints<'_> {
 }
 
 impl ExactSizeIterator for Setpoints<'_> {}
+
+/// The primitives the contacts of `b` fix (§4.3), at the reference point of `b.pose`: the
+/// subspaces (eqs 25–29) and `w_d`, `E'_pot` and whether the unit wrenches cancelled
+/// ([`desired_wrench`]).
+fn end_primitives(
+    b: &PathPoint,
+    norms: &Norms,
+    config: &GeneratorConfig,
+) -> (Subspaces, (Wrench, f64, bool)) {
+    let r_end = b.pose * norms.reference_point;
+    let subspaces = Subspaces::from_contacts(
+        &b.contacts,
+        r_end,
+        &norms.compliance_cholesky,
+        config.singular_value_threshold,
+    );
+    let wrench = desired_wrench(&b.contacts, r_end, subspaces.dim_wrench, norms);
+    (subspaces, wrench)
+}
 
 /// `w_d` of eqs 20–24 at `ref_point`, `E'_pot`, and whether the unit wrenches cancelled.
 fn desired_wrench(
