@@ -1,11 +1,11 @@
-//! The committed OpenAPI document matches the code, and a client generated from it works.
+//! The committed OpenAPI document matches the code and is exact. The clients generated from it
+//! are tested against the live server in `tests/clients.rs`.
 
 mod common;
 
 use std::path::PathBuf;
-use std::process::Command;
 
-use common::{FIXTURE, TempDir, TestServer, assert_valid, config, spec, validator};
+use common::{assert_valid, spec, validator};
 use serde_json::Value;
 
 fn committed_path() -> PathBuf {
@@ -267,129 +267,4 @@ fn the_routes_that_check_the_token_name_the_bearer_scheme() {
         }
     }
     assert!(secured >= 6, "{secured}");
-}
-
-const CLIENT_SCRIPT: &str = r#"
-import json, sys, time
-sys.path.insert(0, sys.argv[1])
-from cfplan_client import Client
-from cfplan_client.api.tasks import create_task, get_task
-from cfplan_client.api.setpoints import get_setpoints
-from cfplan_client.models import ExplicitPathTaskBody, TaskStatus
-
-client = Client(base_url=sys.argv[2], raise_on_unexpected_status=True)
-with open(sys.argv[3]) as f:
-    body = ExplicitPathTaskBody.from_dict(json.load(f))
-created = create_task.sync_detailed(client=client, body=body)
-assert created.status_code == 202, created
-task_id = created.parsed.id
-for _ in range(500):
-    task = get_task.sync(task_id, client=client)
-    if task.status in (TaskStatus.SUCCEEDED, TaskStatus.FAILED, TaskStatus.CANCELLED):
-        break
-    time.sleep(0.01)
-assert task.status == TaskStatus.SUCCEEDED, task
-dims = [cf.dim_wrench for cf in task.summary.contact_formations]
-assert dims == [6, 5, 3, 2, 3], dims
-count = task.summary.setpoint_count
-seen = 0
-while seen < count:
-    page = get_setpoints.sync(task_id, client=client, offset=seen, limit=500)
-    assert page.total == count
-    assert page.items[0].seq == seen
-    seen += len(page.items)
-assert seen == count
-print("python client ok:", task_id, count, "setpoints")
-"#;
-
-/// The Python that has openapi-python-client and the generated client's dependencies:
-/// `CFPLAN_PYTHON` (set by `.ci/run` to its virtual environment's), else the venv `.ci/run`
-/// makes (`target/ci-venv`) when it exists, else `python3`.
-fn python() -> std::ffi::OsString {
-    if let Some(p) = std::env::var_os("CFPLAN_PYTHON") {
-        return p;
-    }
-    let venv = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/ci-venv/bin/python");
-    if venv.exists() {
-        return venv.into_os_string();
-    }
-    "python3".into()
-}
-
-/// How to run openapi-python-client here: the module through [`python`], or its script on
-/// `PATH`; `None` when neither runs.
-fn client_generator() -> Option<Command> {
-    let runs = |mut c: Command| {
-        c.arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    let module = || {
-        let mut c = Command::new(python());
-        c.args(["-m", "openapi_python_client"]);
-        c
-    };
-    if runs(module()) {
-        return Some(module());
-    }
-    runs(Command::new("openapi-python-client")).then(|| Command::new("openapi-python-client"))
-}
-
-/// Generates a Python client with openapi-python-client and uses it against the live server:
-/// POST the fixture task, poll it, read all setpoints page by page. Fails (never skips) when
-/// the generator is missing, saying how to install it; `.ci/run` installs it.
-#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
-async fn a_generated_python_client_drives_the_server() {
-    let Some(mut generator) = client_generator() else {
-        panic!(
-            "openapi-python-client is not installed, and this test needs it. Install it with\n\n    \
-             python3 -m venv target/ci-venv && target/ci-venv/bin/pip install openapi-python-client httpx attrs python-dateutil\n\n\
-             (what .ci/run does; or point CFPLAN_PYTHON at a Python that has it), then run the tests again."
-        );
-    };
-    let dir = TempDir::new();
-    let out = dir.path().join("pkg").join("cfplan_client");
-    std::fs::create_dir_all(out.parent().unwrap()).unwrap();
-    let generated = generator
-        .arg("generate")
-        .arg("--path")
-        .arg(committed_path())
-        .arg("--output-path")
-        .arg(&out)
-        .args(["--meta", "none", "--overwrite"])
-        .output()
-        .expect("run openapi-python-client");
-    assert!(
-        generated.status.success(),
-        "openapi-python-client failed:\n{}\n{}",
-        String::from_utf8_lossy(&generated.stdout),
-        String::from_utf8_lossy(&generated.stderr)
-    );
-    let fixture = dir.path().join("task.json");
-    std::fs::write(&fixture, FIXTURE).unwrap();
-    let script = dir.path().join("drive.py");
-    std::fs::write(&script, CLIENT_SCRIPT).unwrap();
-
-    let s = TestServer::start(config(dir.db())).await;
-    let url = s.url.clone();
-    let pkg = dir.path().join("pkg");
-    let run = tokio::task::spawn_blocking(move || {
-        Command::new(python())
-            .arg(&script)
-            .arg(&pkg)
-            .arg(&url)
-            .arg(&fixture)
-            .output()
-            .expect("run python3")
-    })
-    .await
-    .unwrap();
-    s.stop().await;
-    let stdout = String::from_utf8_lossy(&run.stdout);
-    assert!(
-        run.status.success(),
-        "the generated client failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&run.stderr)
-    );
-    assert!(stdout.contains("python client ok"), "{stdout}");
 }

@@ -403,6 +403,12 @@ impl ReportBuilder {
     }
 }
 
+/// The one line under [`RunSummary::table`]'s header that says what its columns hold.
+pub const TABLE_LEGEND: &str = "legend: dimW/dimT dim W / dim T; time[s] time in the CF; match% ticks whose true CF \
+     is the planned one; rmsF[N]/rmsT[Nm] RMS force/torque error in W; rmsF_s/rmsT_s the same \
+     after the 0.3 s settling window; pen[mm] deepest penetration; match_s/errW_s match% and RMS \
+     wrench error / |w_d| after that window";
+
 impl RunSummary {
     /// The Table 1-like text: CF, PCs, dim(W), dim(T), planned vs achieved, time in CF, RMS
     /// wrench error in W (all and settled).
@@ -424,6 +430,7 @@ impl RunSummary {
             "match_s",
             "errW_s"
         );
+        let _ = writeln!(s, "{TABLE_LEGEND}");
         for c in &self.cfs {
             let achieved: Vec<String> = c
                 .achieved
@@ -491,5 +498,35 @@ impl RunSummary {
             }
         );
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The table's second line is the legend, and it names every column of the header.
+    #[test]
+    fn the_table_has_a_legend_naming_every_column() {
+        let summary: RunSummary = serde_json::from_value(serde_json::json!({
+            "cfs": [], "ticks": 0, "sim_time": 0.0, "wall_time": 0.0, "stopped_ticks": 0,
+            "guarded_ticks": 0, "achieved_sequence": [], "max_penetration": 0.0,
+            "max_force": 0.0, "all_reached": false
+        }))
+        .unwrap();
+        let table = summary.table();
+        let mut lines = table.lines();
+        let header = lines.next().unwrap();
+        let legend = lines.next().unwrap();
+        assert_eq!(legend, TABLE_LEGEND);
+        let columns: Vec<&str> = header
+            .split_whitespace()
+            .take_while(|c| *c != "PCs")
+            .skip(1) // CF
+            .collect();
+        assert_eq!(columns.len(), 11, "{header}");
+        for c in columns {
+            assert!(legend.contains(c), "the legend lacks {c}: {legend}");
+        }
     }
 }

@@ -1,0 +1,115 @@
+""" Contains all the data models used in inputs/outputs """
+
+from .cf_report import CfReport
+from .cf_summary import CfSummary
+from .contact_state_graph import ContactStateGraph
+from .contact_state_graph_arc import ContactStateGraphArc
+from .contact_state_graph_node import ContactStateGraphNode
+from .created import Created
+from .direct_magnitudes import DirectMagnitudes
+from .elementary_contact import ElementaryContact
+from .execution_finish import ExecutionFinish
+from .execution_finish_status import ExecutionFinishStatus
+from .execution_status import ExecutionStatus
+from .execution_summary import ExecutionSummary
+from .execution_view import ExecutionView
+from .explicit_path_task_body import ExplicitPathTaskBody
+from .frame import Frame
+from .generator_settings import GeneratorSettings
+from .graph_format import GraphFormat
+from .graph_settings import GraphSettings
+from .guard_doc import GuardDoc
+from .health import Health
+from .indirect_magnitudes import IndirectMagnitudes
+from .magnitudes_type_0 import MagnitudesType0
+from .magnitudes_type_1 import MagnitudesType1
+from .model_pair_body import ModelPairBody
+from .model_view import ModelView
+from .norms_view import NormsView
+from .path_point_body import PathPointBody
+from .path_view import PathView
+from .planner_settings import PlannerSettings
+from .planning_task_body import PlanningTaskBody
+from .polyhedron_data import PolyhedronData
+from .polyhedron_data_face_names import PolyhedronDataFaceNames
+from .pose import Pose
+from .principal_contact import PrincipalContact
+from .principal_contact_spec import PrincipalContactSpec
+from .problem import Problem
+from .problem_item import ProblemItem
+from .robustness_view import RobustnessView
+from .setpoint import Setpoint
+from .setpoint_page import SetpointPage
+from .settle_doc import SettleDoc
+from .status_event_frame import StatusEventFrame
+from .status_event_frame_event import StatusEventFrameEvent
+from .step_settings import StepSettings
+from .subspaces import Subspaces
+from .task_event import TaskEvent
+from .task_models_view import TaskModelsView
+from .task_page import TaskPage
+from .task_status import TaskStatus
+from .task_summary import TaskSummary
+from .task_view import TaskView
+from .telemetry_accepted import TelemetryAccepted
+from .telemetry_record import TelemetryRecord
+from .twist import Twist
+from .wrench import Wrench
+
+__all__ = (
+    "CfReport",
+    "CfSummary",
+    "ContactStateGraph",
+    "ContactStateGraphArc",
+    "ContactStateGraphNode",
+    "Created",
+    "DirectMagnitudes",
+    "ElementaryContact",
+    "ExecutionFinish",
+    "ExecutionFinishStatus",
+    "ExecutionStatus",
+    "ExecutionSummary",
+    "ExecutionView",
+    "ExplicitPathTaskBody",
+    "Frame",
+    "GeneratorSettings",
+    "GraphFormat",
+    "GraphSettings",
+    "GuardDoc",
+    "Health",
+    "IndirectMagnitudes",
+    "MagnitudesType0",
+    "MagnitudesType1",
+    "ModelPairBody",
+    "ModelView",
+    "NormsView",
+    "PathPointBody",
+    "PathView",
+    "PlannerSettings",
+    "PlanningTaskBody",
+    "PolyhedronData",
+    "PolyhedronDataFaceNames",
+    "Pose",
+    "PrincipalContact",
+    "PrincipalContactSpec",
+    "Problem",
+    "ProblemItem",
+    "RobustnessView",
+    "Setpoint",
+    "SetpointPage",
+    "SettleDoc",
+    "StatusEventFrame",
+    "StatusEventFrameEvent",
+    "StepSettings",
+    "Subspaces",
+    "TaskEvent",
+    "TaskModelsView",
+    "TaskPage",
+    "TaskStatus",
+    "TaskSummary",
+    "TaskView",
+    "TelemetryAccepted",
+    "TelemetryRecord",
+    "Twist",
+    "Wrench",
+)
