@@ -89,6 +89,7 @@ fn run(cmd: &mut Command, what: &str, limit: Duration) -> Output {
         }
         std::thread::sleep(Duration::from_millis(20));
     };
+    eprintln!("{what}: {:.1} s", started.elapsed().as_secs_f64());
     Output {
         status,
         stdout: out.join().unwrap(),
@@ -168,6 +169,56 @@ impl Drop for Serve {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
+}
+
+/// `GET url` as JSON, read here with reqwest (not through a generated client).
+fn get_json(url: &str) -> serde_json::Value {
+    let rt = tokio::runtime::Builder::new_current_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    rt.block_on(async {
+        let r = reqwest::get(url).await.expect("GET");
+        assert_eq!(r.status(), 200, "GET {url}");
+        r.json().await.expect("a JSON body")
+    })
+}
+
+/// What a client's user story reported (`found`: its task, the CFs' labels and dims, the
+/// setpoint count, the graph's size, the path's length, the events seen) is what the server
+/// holds for that task, read here without a generated client.
+fn agrees_with_the_server(url: &str, found: &serde_json::Value) {
+    let id = found["task"].as_str().expect("the story names its task");
+    let task = get_json(&format!("{url}/v1/tasks/{id}"));
+    assert_eq!(task["status"], "succeeded", "{task}");
+    let cfs = task["summary"]["contact_formations"].as_array().unwrap();
+    let labels: Vec<&serde_json::Value> = cfs.iter().map(|c| &c["label"]).collect();
+    let dims: Vec<serde_json::Value> = cfs
+        .iter()
+        .map(|c| serde_json::json!([c["dim_wrench"], c["dim_twist"]]))
+        .collect();
+    assert_eq!(
+        found["cfs"].as_array().unwrap().iter().collect::<Vec<_>>(),
+        labels
+    );
+    assert_eq!(found["dims"].as_array().unwrap(), &dims);
+    assert_eq!(found["setpoints"], task["summary"]["setpoint_count"]);
+    let graph = get_json(&format!("{url}/v1/tasks/{id}/graph"));
+    assert_eq!(
+        found["graph_nodes"].as_u64().unwrap() as usize,
+        graph["nodes"].as_array().unwrap().len()
+    );
+    assert_eq!(
+        found["graph_arcs"].as_u64().unwrap() as usize,
+        graph["arcs"].as_array().unwrap().len()
+    );
+    let path = get_json(&format!("{url}/v1/tasks/{id}/path"));
+    assert_eq!(
+        found["path_points"].as_u64().unwrap() as usize,
+        path["path"].as_array().unwrap().len()
+    );
+    // At least the state the stream opened on and the final one.
+    assert!(found["events"].as_u64().unwrap() >= 2, "{found}");
 }
 
 /// openapi-python-client through [`python`], checked to be the pinned version.
@@ -341,8 +392,7 @@ fn the_python_package_installs_and_runs_the_user_story_and_the_readme_example() 
         .find_map(|l| l.strip_prefix("python user story ok: "))
         .unwrap_or_else(|| panic!("no success line: {story}"));
     let found: serde_json::Value = serde_json::from_str(line).unwrap();
-    assert_eq!(found["cfs"].as_array().unwrap().len(), 5, "{found}");
-    assert!(found["events"].as_u64().unwrap() >= 2, "{found}");
+    agrees_with_the_server(&server.url, &found);
 
     // The README's example, run from the repository (it opens fixtures/cube_corner.json).
     let out = run_ok(
@@ -433,6 +483,5 @@ fn a_typescript_client_type_checks_and_runs_the_user_story() {
         .find_map(|l| l.strip_prefix("typescript user story ok: "))
         .unwrap_or_else(|| panic!("no success line: {story}"));
     let found: serde_json::Value = serde_json::from_str(line).unwrap();
-    assert_eq!(found["cfs"].as_array().unwrap().len(), 5, "{found}");
-    assert!(found["graph_nodes"].as_u64().unwrap() > 5, "{found}");
+    agrees_with_the_server(&server.url, &found);
 }

@@ -2,8 +2,8 @@
 //
 //     node user_story.js URL
 //
-// The types come from the OpenAPI document (openapi-typescript writes `schema.d.ts` beside
-// this file); calls go through openapi-fetch; the test compiles this with `tsc --strict`. The
+// The types come from the OpenAPI document (openapi-typescript writes `schema.ts` beside this
+// file, a source that tsc checks too); calls go through openapi-fetch; the test compiles this with `tsc --strict`. The
 // task is `task.ts` (the fixture `cube_corner.json`, written there by the test as a typed
 // literal, so tsc checks the fixture against the document's `PlanningTaskBody`).
 //

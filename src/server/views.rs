@@ -240,6 +240,8 @@ pub struct ElementaryContactBody {
 pub struct GraphView {
     /// True when a limit (`graph.max_nodes`, `graph.max_duration_s`) stopped generation early.
     pub partial: bool,
+    /// What the node and arc sets are guaranteed to be (`graph::export::GUARANTEE`).
+    pub guarantee: String,
     /// The nodes in index order.
     pub nodes: Vec<GraphNodeView>,
     /// The arcs (each joins two nodes whose CFs a motion links).
@@ -264,6 +266,10 @@ pub struct GraphNodeView {
     pub dim_twist: u64,
     /// A pose of the object in exactly this CF (task frame).
     pub witness: crate::api::PoseDoc,
+    /// The witness's clearance (m): every feature pair not in the CF is farther apart than
+    /// this, every PC touches at least this far inside its features (capped at `0.05 L`).
+    #[schema(minimum = 0)]
+    pub witness_margin: f64,
 }
 
 /// One arc of the contact state graph, with the motion that shows it.

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import sys
+import time
 from typing import Any
 
 import attrs
@@ -34,12 +35,15 @@ def undocumented(value: Any, at: str = "$") -> list[str]:
     does not name: the generated models keep those in `additional_properties`."""
     found: list[str] = []
     if attrs.has(type(value)):
+        names = [f.name for f in attrs.fields(type(value))]
         extra = getattr(value, "additional_properties", None)
-        if extra:
+        # A class with no field but `additional_properties` is a map the document declares
+        # (`additionalProperties: {schema}`, e.g. `face_names`): its entries are its content.
+        if extra and names != ["additional_properties"]:
             found.append(f"{at}: {sorted(extra)}")
-        for f in attrs.fields(type(value)):
-            if f.name != "additional_properties":
-                found += undocumented(getattr(value, f.name), f"{at}.{f.name}")
+        for name in names:
+            if name != "additional_properties":
+                found += undocumented(getattr(value, name), f"{at}.{name}")
     elif isinstance(value, list):
         for i, item in enumerate(value):
             found += undocumented(item, f"{at}[{i}]")
@@ -94,6 +98,14 @@ class CutOnce(httpx.BaseTransport):
         return httpx.Response(response.status_code, headers=response.headers, stream=Broken())
 
 
+START = time.monotonic()
+
+
+def phase(name: str) -> None:
+    """Notes on stderr how long the story has run when `name` is done."""
+    print(f"{time.monotonic() - START:6.2f} s  {name}", file=sys.stderr)
+
+
 def main(url: str, task_file: str) -> None:
     with open(task_file) as f:
         task_text = f.read()
@@ -110,6 +122,7 @@ def main(url: str, task_file: str) -> None:
     assert all(e.id == task_id for e in events)
     for e in events:
         strictly(e, "an event")
+    phase("submitted and followed to its end by SSE")
 
     view = strictly(api.task(task_id), "the task")
     assert view.status == TaskStatus.SUCCEEDED, view
@@ -135,24 +148,26 @@ def main(url: str, task_file: str) -> None:
         strictly(paged[i], f"setpoint {i} of a page")
     assert [s.t for s in paged] == sorted(s.t for s in paged), "time goes backwards"
     assert {s.cf for s in paged} <= {cf.cf_index for cf in cfs}
+    phase("setpoints paged")
 
     # Stream them (NDJSON): the same setpoints as the pages, field for field.
     streamed = list(api.stream_setpoints(task_id))
     assert len(streamed) == count, (len(streamed), count)
-    assert [s.to_dict() for s in streamed] == [s.to_dict() for s in paged]
+    assert streamed == paged, "the stream differs from the pages"
 
     # Resume from a sequence number.
-    k = count - count // 3
+    k = count - count // 10
     resumed = list(api.stream_setpoints(task_id, from_seq=k))
     assert [s.seq for s in resumed] == list(range(k, count))
-    assert resumed[0].to_dict() == paged[k].to_dict()
+    assert resumed == paged[k:]
 
     # A connection that breaks mid-stream: the iterator asks again from where it was.
-    cut = CutOnce(after=count // 4)
+    start, cut_after = max(count - 600, 0), min(300, count // 2)
+    cut = CutOnce(after=cut_after)
     with Cfplan(url, transport=cut) as flaky:
-        again = list(flaky.stream_setpoints(task_id))
-    assert cut.froms == [0, count // 4], cut.froms
-    assert [s.to_dict() for s in again] == [s.to_dict() for s in paged]
+        again = list(flaky.stream_setpoints(task_id, from_seq=start))
+    assert cut.froms == [start, start + cut_after], cut.froms
+    assert again == paged[start:], "the resumed stream differs from the pages"
 
     # One that never comes back gives up, saying where to resume.
     with Cfplan("http://127.0.0.1:9", retries=2) as nowhere:
@@ -161,6 +176,8 @@ def main(url: str, task_file: str) -> None:
             raise AssertionError("a stream from a closed port delivered a setpoint")
         except StreamBroken as e:
             assert e.next_seq == 5 and e.attempts == 3, e
+
+    phase("setpoints streamed (whole, resumed, cut)")
 
     # The path, the graph (JSON and DOT) and the models.
     path: PathView = strictly(api.path(task_id), "the path")
@@ -189,6 +206,7 @@ def main(url: str, task_file: str) -> None:
         assert e.problem.type_ == "urn:cfplan:problem:not-found", e.problem
 
     api.close()
+    phase("path, graph, models, problem")
     print(
         "python user story ok:",
         json.dumps(

@@ -29,11 +29,13 @@ class ContactStateGraph:
 
         Attributes:
             arcs (list[ContactStateGraphArc]): The arcs (each joins two nodes whose CFs a motion links).
+            guarantee (str): What the node and arc sets are guaranteed to be (`graph::export::GUARANTEE`).
             nodes (list[ContactStateGraphNode]): The nodes in index order.
             partial (bool): True when a limit (`graph.max_nodes`, `graph.max_duration_s`) stopped generation early.
      """
 
     arcs: list[ContactStateGraphArc]
+    guarantee: str
     nodes: list[ContactStateGraphNode]
     partial: bool
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -52,6 +54,8 @@ class ContactStateGraph:
 
 
 
+        guarantee = self.guarantee
+
         nodes = []
         for nodes_item_data in self.nodes:
             nodes_item = nodes_item_data.to_dict()
@@ -66,6 +70,7 @@ class ContactStateGraph:
         field_dict.update(self.additional_properties)
         field_dict.update({
             "arcs": arcs,
+            "guarantee": guarantee,
             "nodes": nodes,
             "partial": partial,
         })
@@ -89,6 +94,8 @@ class ContactStateGraph:
             arcs.append(arcs_item)
 
 
+        guarantee = d.pop("guarantee")
+
         nodes = []
         _nodes = d.pop("nodes")
         for nodes_item_data in (_nodes):
@@ -103,6 +110,7 @@ class ContactStateGraph:
 
         contact_state_graph = cls(
             arcs=arcs,
+            guarantee=guarantee,
             nodes=nodes,
             partial=partial,
         )

@@ -34,6 +34,8 @@ class ContactStateGraphNode:
             principal_contacts (list[PrincipalContact]): The CF's principal contacts, with feature ids.
             witness (Pose): A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
                 (environment) frame.
+            witness_margin (float): The witness's clearance (m): every feature pair not in the CF is farther apart than
+                this, every PC touches at least this far inside its features (capped at `0.05 L`).
      """
 
     dim_twist: int
@@ -42,6 +44,7 @@ class ContactStateGraphNode:
     label: str
     principal_contacts: list[PrincipalContact]
     witness: Pose
+    witness_margin: float
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -68,6 +71,8 @@ class ContactStateGraphNode:
 
         witness = self.witness.to_dict()
 
+        witness_margin = self.witness_margin
+
 
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
@@ -78,6 +83,7 @@ class ContactStateGraphNode:
             "label": label,
             "principal_contacts": principal_contacts,
             "witness": witness,
+            "witness_margin": witness_margin,
         })
 
         return field_dict
@@ -112,6 +118,8 @@ class ContactStateGraphNode:
 
 
 
+        witness_margin = d.pop("witness_margin")
+
         contact_state_graph_node = cls(
             dim_twist=dim_twist,
             dim_wrench=dim_wrench,
@@ -119,6 +127,7 @@ class ContactStateGraphNode:
             label=label,
             principal_contacts=principal_contacts,
             witness=witness,
+            witness_margin=witness_margin,
         )
 
 
