@@ -124,7 +124,7 @@ def main(url: str, task_file: str) -> None:
         strictly(e, "an event")
     phase("submitted and followed to its end by SSE")
 
-    view = strictly(api.task(task_id), "the task")
+    view = strictly(api.wait(task_id), "the task")  # final already: one event, then the view
     assert view.status == TaskStatus.SUCCEEDED, view
     summary = view.summary
     assert not isinstance(summary, Unset), "a succeeded task has a summary"
