@@ -136,6 +136,10 @@ pub struct PenetrationSolid {
     mesh: OrientedMesh,
     /// The bounding box of the vertices.
     bounds: Aabb,
+    /// Whether the solid is convex (every vertex behind or on every face's plane): the depth
+    /// of a point is then the smallest of its distances behind the face planes, with no mesh
+    /// query.
+    convex: bool,
 }
 
 impl PenetrationSolid {
@@ -221,6 +225,12 @@ impl PenetrationSolid {
         }
         let mesh = OrientedMesh::new(&vertices, triangles).map_err(SolidError::Mesh)?;
         let bounds = Aabb::of_points(&vertices);
+        let size = (bounds.max - bounds.min).norm();
+        let convex = face_data.iter().all(|f| {
+            vertices
+                .iter()
+                .all(|v| f.normal.dot(&v.coords) - f.offset <= 1e-12 * size)
+        });
         Ok(Self {
             vertices,
             faces: face_data,
@@ -229,6 +239,7 @@ impl PenetrationSolid {
             triangle_face,
             mesh,
             bounds,
+            convex,
         })
     }
 
@@ -249,6 +260,16 @@ impl PenetrationSolid {
 
     /// How deep `p` (own frame) lies inside the solid (0 outside or on the surface).
     pub fn depth_of(&self, p: &Point3<f64>) -> f64 {
+        if self.convex {
+            // Inside a convex polyhedron the nearest surface point lies on the nearest face
+            // plane (the same distance the mesh projection gives, without its BVH search).
+            let depth = self
+                .faces
+                .iter()
+                .map(|f| f.offset - f.normal.dot(&p.coords))
+                .fold(f64::INFINITY, f64::min);
+            return depth.max(0.0);
+        }
         self.mesh.depth_inside(p)
     }
 

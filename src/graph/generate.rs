@@ -9,10 +9,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::ContactOracle;
-use super::relaxation::{candidates, is_relaxation_of};
+use super::relaxation::{RelaxationOptions, candidates, is_relaxation_of, is_relaxation_with};
 use super::witness::{
-    RelaxFrom, SearchOptions, Transition, find_witness, relax_into, spread_witnesses,
-    witness_margin,
+    RelaxFrom, SearchOptions, Transition, arc_from_child, find_witness, relax_into,
+    spread_witnesses, witness_margin,
 };
 use crate::cancel::CancelToken;
 use crate::contact::{Constraints, ContactFormation, ElementaryContact};
@@ -308,6 +308,8 @@ pub fn generate(
 
     let anchors: Vec<Pose> = g.graph.node_weights().map(|n| n.witness).collect();
     let reach = options.reach * oracle.length();
+    // The poses each node was expanded from (by node index), for the closing pass.
+    let mut expanded: Vec<Vec<Pose>> = Vec::new();
     'explore: while let Some(n) = queue.pop_front() {
         let (cf, root) = (g.graph[n].cf.clone(), g.graph[n].witness);
         // The node is expanded from its witness and from robust poses spread over its manifold.
@@ -323,6 +325,10 @@ pub fn generate(
             &anchors,
             reach,
         ));
+        if expanded.len() <= n.index() {
+            expanded.resize(n.index() + 1, Vec::new());
+        }
+        expanded[n.index()].clone_from(&starts);
         for (j, witness) in starts.iter().enumerate() {
             let witness = *witness;
             let by_pc = oracle.elementary_contacts(&cf, &witness);
@@ -422,9 +428,79 @@ pub fn generate(
         }
         report(&g, queue.len());
     }
+    if !g.partial {
+        close_arcs(&mut g, oracle, options, &expanded, started)?;
+    }
     g.elapsed = started.elapsed();
     report(&g, queue.len());
     Ok(g)
+}
+
+/// The closing pass: for every pair of nodes not yet adjacent whose second is a relaxation of
+/// the first (at most `max_simultaneous_relaxations` PCs changed), the arc is searched from the
+/// child's side ([`arc_from_child`]) from each pose the child was expanded from, within the
+/// longest relaxation step (× 1.25) of the parent's manifold. A relaxing motion that the
+/// forward search missed from the parent's poses (a thin region of the parent's manifold next
+/// to other contacts) is found this way when the child's robust poses lie near the parent.
+fn close_arcs(
+    g: &mut ContactStateGraph,
+    oracle: &dyn ContactOracle,
+    options: &GraphOptions,
+    expanded: &[Vec<Pose>],
+    started: Instant,
+) -> Result<(), GraphError> {
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let longest = options
+        .search
+        .step_fractions
+        .iter()
+        .fold(0.0, |a: f64, &b| a.max(b));
+    let max_length = 1.25 * longest * oracle.length();
+    let nodes: Vec<NodeIndex> = g.graph.node_indices().collect();
+    for &n in &nodes {
+        let parent = g.graph[n].cf.clone();
+        let relax = RelaxationOptions::new(&parent, moving, fixed);
+        for &m in &nodes {
+            if m == n || g.graph.contains_edge(n, m) {
+                continue;
+            }
+            let child = &g.graph[m].cf;
+            if (child.is_free() && !options.include_free_space)
+                || !is_relaxation_with(child, &relax, options.max_simultaneous_relaxations)
+            {
+                continue;
+            }
+            if options.cancel.is_cancelled() {
+                return Err(GraphError::Cancelled);
+            }
+            if started.elapsed() >= options.max_duration() {
+                g.partial = true;
+                return Ok(());
+            }
+            let child = child.clone();
+            let poses = expanded.get(m.index()).map_or(&[][..], |p| p.as_slice());
+            let found = poses.iter().find_map(|x| {
+                arc_from_child(
+                    oracle,
+                    &parent,
+                    &child,
+                    x,
+                    max_length,
+                    options.search.evidence_steps,
+                )
+            });
+            if let Some(evidence) = found {
+                g.graph.add_edge(
+                    n,
+                    m,
+                    CfArc {
+                        evidence: evidence.iter().map(crate::se3::PoseJson::from).collect(),
+                    },
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Adds `cf` with `witness` unless it is already a node; returns its index and whether it is

@@ -87,6 +87,38 @@ pub fn is_relaxation_of(
     fixed: &Polyhedron,
     max_subset: usize,
 ) -> bool {
+    is_relaxation_with(
+        child,
+        &RelaxationOptions::new(parent, moving, fixed),
+        max_subset,
+    )
+}
+
+/// A parent CF's PCs with the [`relaxations`] of each, computed once for testing many
+/// children ([`is_relaxation_with`]).
+pub struct RelaxationOptions {
+    kept: Vec<PrincipalContact>,
+    options: Vec<Vec<Option<PrincipalContact>>>,
+}
+
+impl RelaxationOptions {
+    /// The options of `parent`'s PCs.
+    pub fn new(parent: &ContactFormation, moving: &Polyhedron, fixed: &Polyhedron) -> Self {
+        let kept: Vec<PrincipalContact> = parent.iter().copied().collect();
+        let options = kept
+            .iter()
+            .map(|pc| relaxations(pc, moving, fixed))
+            .collect();
+        Self { kept, options }
+    }
+}
+
+/// [`is_relaxation_of`] with the parent's options computed beforehand.
+pub fn is_relaxation_with(
+    child: &ContactFormation,
+    parent: &RelaxationOptions,
+    max_subset: usize,
+) -> bool {
     fn assign(
         i: usize,
         options: &[Vec<Option<PrincipalContact>>],
@@ -131,13 +163,11 @@ pub fn is_relaxation_of(
         }
         false
     }
-    let kept: Vec<PrincipalContact> = parent.iter().copied().collect();
-    let options: Vec<Vec<Option<PrincipalContact>>> = kept
-        .iter()
-        .map(|pc| relaxations(pc, moving, fixed))
-        .collect();
+    if child.len() > parent.kept.len() {
+        return false;
+    }
     let mut left: Vec<PrincipalContact> = child.iter().copied().collect();
-    assign(0, &options, &kept, &mut left, 0, max_subset)
+    assign(0, &parent.options, &parent.kept, &mut left, 0, max_subset)
 }
 
 /// The relaxations of `pc` that a small motion from `pose` can reach: removal, and each

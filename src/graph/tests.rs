@@ -381,13 +381,11 @@ fn cube_corner_graph_is_the_brute_force_enumeration() {
         extra_nodes.is_empty() && missing_nodes.is_empty(),
         "generator-only nodes {extra_nodes:#?}\nmissing nodes {missing_nodes:#?}"
     );
-    // Every arc of the generator is confirmed by the enumeration. Known gap (issue 12): 4 of
-    // the enumeration's 1557 arcs (two-PC relaxations next to a vertex-face contact) are not
-    // found by the generator yet; more would be a regression (the generator before issue 12
-    // had 97 arcs outside the enumeration and missed 156, with 12 impossible nodes and 12
-    // nodes missing).
+    // Every arc of the generator is confirmed by the enumeration, and every arc of the
+    // enumeration is found (the generator before issue 12 had 97 arcs outside the enumeration
+    // and missed 156, with 12 impossible nodes and 12 nodes missing).
     assert!(
-        extra_arcs.is_empty() && missing_arcs.len() <= 4,
+        extra_arcs.is_empty() && missing_arcs.is_empty(),
         "generator-only arcs {extra_arcs:#?}\nmissing arcs {missing_arcs:#?}"
     );
 }
@@ -451,11 +449,9 @@ mod invariance {
         let nodes_b: Vec<_> = b.0.iter().filter(|(c, d)| a.0.get(*c) != Some(d)).collect();
         let arcs_a = a.1.difference(&b.1).count();
         let arcs_b = b.1.difference(&a.1).count();
-        // Nodes and dims exactly; arcs up to a known gap of a few of ~1550 (the arc search is
-        // seeded sampling, and a handful of arcs — the ones the brute-force test lists as
-        // missing — are found in some frames only).
+        // Nodes, dims and arcs exactly.
         assert!(
-            nodes_a.is_empty() && nodes_b.is_empty() && arcs_a + arcs_b <= 6,
+            nodes_a.is_empty() && nodes_b.is_empty() && arcs_a + arcs_b == 0,
             "{} / {} nodes, {} / {} arcs: nodes (or dims) only here {}, only in the reference {}; \
              arcs only here {arcs_a}, only in the reference {arcs_b}",
             a.0.len(),

@@ -249,6 +249,7 @@ pub fn relax_into(
     if null.ncols() == 0 {
         return None;
     }
+    let margin = required_margin(oracle);
     // Systematic directions first, each at every step length: the shortest tangent motion that
     // separates every elementary contact of `from` not kept by `target` (a small QP on the
     // first-order gaps), then the least-squares opening of `from`'s constraint rows.
@@ -290,22 +291,34 @@ pub fn relax_into(
             ) else {
                 continue;
             };
+            // A landing counts only at a robust pose of the CF reached. The projection is
+            // already on the target's manifold (projecting it again is the identity), so a
+            // target landing is robust when it still touches as the target at the margin:
+            // checked here, before the oracle's penetration test, so that the pose is
+            // classified once (the same answer as `robust_witness` after the landing).
             let wanted = |c: &ContactFormation| {
-                c == target || (c != from && !known(c) && !others.iter().any(|o| &o.cf == c))
+                if c == target {
+                    oracle
+                        .touching_within(&p.pose, margin)
+                        .is_some_and(|r| &r == c)
+                } else {
+                    c != from && !known(c) && !others.iter().any(|o| &o.cf == c)
+                }
             };
             let Some(reached) = oracle.classify_where(&p.pose, &wanted) else {
                 continue;
             };
-            let constraints = if &reached == target {
-                None
+            let (end, constraints) = if &reached == target {
+                (p.pose, None)
             } else {
-                Constraints::new(&reached, moving, fixed).ok()
+                let c = Constraints::new(&reached, moving, fixed).ok();
+                let along = c.as_ref().unwrap_or(&child);
+                let Some(end) = robust_witness(oracle, &reached, along, &p.pose) else {
+                    continue;
+                };
+                (end, c)
             };
             let along = constraints.as_ref().unwrap_or(&child);
-            // A landing counts only at a robust pose of the CF reached.
-            let Some(end) = robust_witness(oracle, &reached, along, &p.pose) else {
-                continue;
-            };
             let motion = Motion {
                 start,
                 delta: &delta,
@@ -328,6 +341,40 @@ pub fn relax_into(
         }
     }
     None
+}
+
+/// An arc found from the child's side (the closing pass of [`super::generate`]): `child_pose`,
+/// a robust pose of `child` (a relaxation of `parent`), projected onto `parent`'s constraints.
+/// When that projection is a robust pose of `parent` within `max_length` (m, as `‖δp‖ + L·‖δθ‖`)
+/// of `child_pose`, the straight motion from it back to `child_pose` along `child`'s manifold
+/// is checked like any evidence ([`relax_into`]'s): the poses from the parent's robust pose to
+/// the child's, each classified as one of the two CFs.
+pub fn arc_from_child(
+    oracle: &dyn ContactOracle,
+    parent: &ContactFormation,
+    child: &ContactFormation,
+    child_pose: &Pose,
+    max_length: f64,
+    steps: usize,
+) -> Option<Vec<Pose>> {
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let length = oracle.length();
+    let along = Constraints::new(child, moving, fixed).ok()?;
+    let on_parent = Constraints::new(parent, moving, fixed).ok()?;
+    let start = robust_witness(oracle, parent, &on_parent, child_pose)?;
+    let dp = child_pose.translation.vector - start.translation.vector;
+    let dth = (child_pose.rotation * start.rotation.inverse()).scaled_axis();
+    if dp.norm() + length * dth.norm() > max_length {
+        return None;
+    }
+    let delta = Vector6::new(dp.x, dp.y, dp.z, dth.x, dth.y, dth.z);
+    let motion = Motion {
+        start: &start,
+        delta: &delta,
+        along: &along,
+        end: Some(*child_pose),
+    };
+    evidence(oracle, parent, child, &motion, steps)
 }
 
 /// A motion of the evidence: `start ⊕ s·delta` for `s` in `[0, 1]`, projected onto `along`;
