@@ -16,7 +16,9 @@ least max(100 x the classification tolerance, 1e-4 x the object's size) (witness
 arc has evidence: a motion between robust poses of its two CFs through poses of those two CFs \
 only. Each node is expanded from its witness and from robust poses spread over its manifold, \
 relaxing up to max_simultaneous_relaxations PCs in one motion; CFs whose witnesses lie farther \
-than reach x the object's size from every seed are not explored. Unless partial, this is the \
+than reach x the object's size from every seed are not explored. Pairs of nodes not yet adjacent, \
+one a relaxation of the other, are then searched from the child's poses (closing pass). Unless \
+partial, this is the \
 relaxation closure of the seeds found by that sampling; completeness is tested against a \
 brute-force enumeration on the cube-in-corner scene.";
 

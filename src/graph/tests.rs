@@ -447,8 +447,14 @@ mod invariance {
     fn assert_same(a: &Shape, b: &Shape) {
         let nodes_a: Vec<_> = a.0.iter().filter(|(c, d)| b.0.get(*c) != Some(d)).collect();
         let nodes_b: Vec<_> = b.0.iter().filter(|(c, d)| a.0.get(*c) != Some(d)).collect();
-        let arcs_a = a.1.difference(&b.1).count();
-        let arcs_b = b.1.difference(&a.1).count();
+        let (only_a, only_b): (Vec<_>, Vec<_>) = (
+            a.1.difference(&b.1).collect(),
+            b.1.difference(&a.1).collect(),
+        );
+        let (arcs_a, arcs_b) = (only_a.len(), only_b.len());
+        if arcs_a + arcs_b > 0 {
+            eprintln!("arcs only here {only_a:?}\narcs only in the reference {only_b:?}");
+        }
         // Nodes, dims and arcs exactly.
         assert!(
             nodes_a.is_empty() && nodes_b.is_empty() && arcs_a + arcs_b == 0,

@@ -184,8 +184,7 @@ pub fn spread_witnesses(
         if out.len() >= count {
             break;
         }
-        let z = DVector::from_fn(null.ncols(), |_, _| rng.random_range(-1.0..1.0));
-        let d: DVector<f64> = &null * z;
+        let d = random_tangent(&null, pose, rng);
         if d.norm() < 1e-9 {
             continue;
         }
@@ -268,8 +267,7 @@ pub fn relax_into(
         }
     }
     for _ in 0..options.random_directions {
-        let z = DVector::from_fn(null.ncols(), |_, _| rng.random_range(-1.0..1.0));
-        let d: DVector<f64> = &null * z;
+        let d = random_tangent(&null, start, rng);
         if d.norm() > 1e-9 {
             directions.push(d.normalize());
         }
@@ -520,6 +518,19 @@ fn separating_direction(
     }
     let d = null * z;
     (d.norm() > 1e-12).then(|| d.normalize())
+}
+
+/// A seeded random tangent direction (scaled coordinates, not normalised) that does not depend
+/// on the frame or the unit: a random `[δp; L·δθ]` drawn in the object's frame, rotated into the
+/// environment frame by `pose`'s rotation and projected onto the tangent space spanned by the
+/// orthonormal columns of `null` (`N Nᵀ r`: the same for any basis of that space, so the graph
+/// is the same under a rigid transform of the scene, where the basis the SVD picks is not).
+fn random_tangent(null: &DMatrix<f64>, pose: &Pose, rng: &mut ChaCha8Rng) -> DVector<f64> {
+    let r = Vector6::from_fn(|_, _| rng.random_range(-1.0..1.0));
+    let p = pose.rotation * Vector3::new(r[0], r[1], r[2]);
+    let t = pose.rotation * Vector3::new(r[3], r[4], r[5]);
+    let w = DVector::from_column_slice(&[p.x, p.y, p.z, t.x, t.y, t.z]);
+    null * (null.transpose() * w)
 }
 
 /// Scaled `[δp; L·δθ]` back to `[δp; δθ]`.
