@@ -226,7 +226,9 @@ impl ContactStateGraph {
 /// robust witness ([`super::witness::robust_witness`]), an arc only with evidence: a motion
 /// from a robust pose of the parent to a robust pose of the child through poses of those two
 /// CFs only. CFs met on the way that are relaxations of the node are added with their evidence
-/// too; a motion that makes a new contact is not followed. So the graph is the relaxation
+/// too; a motion that makes a new contact is not followed. A closing pass then searches every
+/// pair of nodes not yet adjacent, one a relaxation of the other, from the child's expansion
+/// poses (projected onto the parent's constraints, [`arc_from_child`]). So the graph is the relaxation
 /// closure of the seeds as far as this sampling reaches it; on the cube in the corner it is
 /// exactly the closure of a brute-force enumeration (tested). CFs not reachable from the seeds
 /// by relaxation (e.g. contacts on the far side of the environment) are not generated — give
