@@ -9,10 +9,10 @@ use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
 use super::ContactOracle;
-use super::relaxation::{candidates, is_relaxation_of};
+use super::relaxation::{RelaxationOptions, candidates, is_relaxation_of, is_relaxation_with};
 use super::witness::{
-    RelaxFrom, SearchOptions, Transition, find_witness, relax_into, spread_witnesses,
-    witness_margin,
+    RelaxFrom, SearchOptions, Transition, arc_from_child, find_witness, relax_into,
+    spread_witnesses, witness_margin,
 };
 use crate::cancel::CancelToken;
 use crate::contact::{Constraints, ContactFormation, ElementaryContact};
@@ -226,7 +226,9 @@ impl ContactStateGraph {
 /// robust witness ([`super::witness::robust_witness`]), an arc only with evidence: a motion
 /// from a robust pose of the parent to a robust pose of the child through poses of those two
 /// CFs only. CFs met on the way that are relaxations of the node are added with their evidence
-/// too; a motion that makes a new contact is not followed. So the graph is the relaxation
+/// too; a motion that makes a new contact is not followed. A closing pass then searches every
+/// pair of nodes not yet adjacent, one a relaxation of the other, from the child's expansion
+/// poses (projected onto the parent's constraints, [`arc_from_child`]). So the graph is the relaxation
 /// closure of the seeds as far as this sampling reaches it; on the cube in the corner it is
 /// exactly the closure of a brute-force enumeration (tested). CFs not reachable from the seeds
 /// by relaxation (e.g. contacts on the far side of the environment) are not generated — give
@@ -308,6 +310,8 @@ pub fn generate(
 
     let anchors: Vec<Pose> = g.graph.node_weights().map(|n| n.witness).collect();
     let reach = options.reach * oracle.length();
+    // The poses each node was expanded from (by node index), for the closing pass.
+    let mut expanded: Vec<Vec<Pose>> = Vec::new();
     'explore: while let Some(n) = queue.pop_front() {
         let (cf, root) = (g.graph[n].cf.clone(), g.graph[n].witness);
         // The node is expanded from its witness and from robust poses spread over its manifold.
@@ -323,6 +327,10 @@ pub fn generate(
             &anchors,
             reach,
         ));
+        if expanded.len() <= n.index() {
+            expanded.resize(n.index() + 1, Vec::new());
+        }
+        expanded[n.index()].clone_from(&starts);
         for (j, witness) in starts.iter().enumerate() {
             let witness = *witness;
             let by_pc = oracle.elementary_contacts(&cf, &witness);
@@ -422,9 +430,79 @@ pub fn generate(
         }
         report(&g, queue.len());
     }
+    if !g.partial {
+        close_arcs(&mut g, oracle, options, &expanded, started)?;
+    }
     g.elapsed = started.elapsed();
     report(&g, queue.len());
     Ok(g)
+}
+
+/// The closing pass: for every pair of nodes not yet adjacent whose second is a relaxation of
+/// the first (at most `max_simultaneous_relaxations` PCs changed), the arc is searched from the
+/// child's side ([`arc_from_child`]) from each pose the child was expanded from, within the
+/// longest relaxation step (× 1.25) of the parent's manifold. A relaxing motion that the
+/// forward search missed from the parent's poses (a thin region of the parent's manifold next
+/// to other contacts) is found this way when the child's robust poses lie near the parent.
+fn close_arcs(
+    g: &mut ContactStateGraph,
+    oracle: &dyn ContactOracle,
+    options: &GraphOptions,
+    expanded: &[Vec<Pose>],
+    started: Instant,
+) -> Result<(), GraphError> {
+    let (moving, fixed) = (oracle.moving(), oracle.fixed());
+    let longest = options
+        .search
+        .step_fractions
+        .iter()
+        .fold(0.0, |a: f64, &b| a.max(b));
+    let max_length = 1.25 * longest * oracle.length();
+    let nodes: Vec<NodeIndex> = g.graph.node_indices().collect();
+    for &n in &nodes {
+        let parent = g.graph[n].cf.clone();
+        let relax = RelaxationOptions::new(&parent, moving, fixed);
+        for &m in &nodes {
+            if m == n || g.graph.contains_edge(n, m) {
+                continue;
+            }
+            let child = &g.graph[m].cf;
+            if (child.is_free() && !options.include_free_space)
+                || !is_relaxation_with(child, &relax, options.max_simultaneous_relaxations)
+            {
+                continue;
+            }
+            if options.cancel.is_cancelled() {
+                return Err(GraphError::Cancelled);
+            }
+            if started.elapsed() >= options.max_duration() {
+                g.partial = true;
+                return Ok(());
+            }
+            let child = child.clone();
+            let poses = expanded.get(m.index()).map_or(&[][..], |p| p.as_slice());
+            let found = poses.iter().find_map(|x| {
+                arc_from_child(
+                    oracle,
+                    &parent,
+                    &child,
+                    x,
+                    max_length,
+                    options.search.evidence_steps,
+                )
+            });
+            if let Some(evidence) = found {
+                g.graph.add_edge(
+                    n,
+                    m,
+                    CfArc {
+                        evidence: evidence.iter().map(crate::se3::PoseJson::from).collect(),
+                    },
+                );
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Adds `cf` with `witness` unless it is already a node; returns its index and whether it is
