@@ -3,6 +3,8 @@
 //! the simulated plant, and an end-to-end run of the demonstration fixture against the real
 //! server.
 
+mod common;
+
 use std::cell::Cell;
 use std::collections::VecDeque;
 use std::sync::mpsc::{self, RecvTimeoutError};
@@ -392,38 +394,18 @@ fn demonstration_fixture_end_to_end_against_the_server() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Plans, generates and executes a fixture task without the server (the robot centred on the
-/// path, as the client does); returns the run summary.
-/// Plans `task_json` once and runs its stream at each control rate in `rates` (Hz), with no
+/// Plans `task_json` once (without the server, the robot centred on the path as the client
+/// does) and runs its stream at each control rate in `rates` (Hz), with no
 /// holds but those the stream states.
 fn plan_and_execute_at(task_json: &str, rates: &[f64]) -> Vec<cfplan::executor::RunSummary> {
-    let spec = TaskSpec::from_json(task_json).unwrap();
-    let (task, labels) = spec.run_with(&|_| None).unwrap();
-    let scene = scene();
-    let planned: Vec<PlannedCf> = task
-        .cf_spans()
-        .iter()
-        .map(|s| PlannedCf::new(&labels[s.cf_index], s.dim_wrench, 6 - s.dim_wrench, &scene))
-        .collect();
-    let sps: Vec<Setpoint> = task.setpoints().collect();
-    let poses: Vec<_> = sps.iter().map(|s| s.pose).collect();
+    let stream = common::planned_run::PlannedStream::of(task_json);
     rates
         .iter()
         .map(|&rate| {
-            let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
-            for sp in &sps {
-                tx.send(StreamEvent::Setpoint(Box::new(*sp))).unwrap();
-            }
-            tx.send(StreamEvent::End).unwrap();
-            let mut config = ExecutorConfig {
-                rate_hz: rate,
-                ..ExecutorConfig::default()
-            };
-            config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
-            let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {}).unwrap();
+            let s = stream.run(&stream.config(rate)).unwrap();
             eprintln!("{rate} Hz:\n{}", s.table());
             // Every planned CF has ticks of its own.
-            assert_eq!(s.cfs.len(), planned.len());
+            assert_eq!(s.cfs.len(), stream.planned.len());
             s
         })
         .collect()

@@ -2,21 +2,14 @@
 //! task with sensor noise, scored against the simulated true-pose CF; the simulated fixed model
 //! off its nominal pose.
 
-use std::sync::mpsc;
+mod common;
 
-use cfplan::contact::ContactScene;
-use cfplan::executor::{ExecError, ExecutorConfig, PlannedCf, RunSummary, StreamEvent, run_loop};
-use cfplan::model::{Polyhedron, PolyhedronData};
+use common::planned_run::PlannedStream;
+
+use cfplan::executor::{ExecError, RunSummary};
 use cfplan::sim::{FixedOffset, SensorConfig};
-use cfplan::task::{BUILTIN_MODELS, TaskSpec};
-use cfplan::task_generator::Setpoint;
 
 const TASK: &str = include_str!("../fixtures/cube_corner.json");
-
-fn model(name: &str) -> Polyhedron {
-    let text = BUILTIN_MODELS.iter().find(|(n, _)| *n == name).unwrap().1;
-    Polyhedron::new(serde_json::from_str::<PolyhedronData>(text).unwrap()).unwrap()
-}
 
 /// A noisy sensor: 0.5 N, 0.05 N·m, 1 mm/s, 0.002 rad/s per axis (after the 30 Hz filter).
 fn noisy() -> SensorConfig {
@@ -38,25 +31,10 @@ fn run(sensor: SensorConfig, offset: FixedOffset) -> RunSummary {
 
 /// [`run`], keeping the executor's error (a wrench limit, say).
 fn try_run(sensor: SensorConfig, offset: FixedOffset) -> Result<RunSummary, ExecError> {
-    let spec = TaskSpec::from_json(TASK).unwrap();
-    let (task, labels) = spec.run_with(&|_| None).unwrap();
-    let scene = ContactScene::new(model("cube_0.25"), model("corner")).unwrap();
-    let planned: Vec<PlannedCf> = task
-        .cf_spans()
-        .iter()
-        .map(|s| PlannedCf::new(&labels[s.cf_index], s.dim_wrench, 6 - s.dim_wrench, &scene))
-        .collect();
-    let sps: Vec<Setpoint> = task.setpoints().collect();
-    let poses: Vec<_> = sps.iter().map(|s| s.pose).collect();
-    let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
-    for sp in sps {
-        tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
-    }
-    tx.send(StreamEvent::End).unwrap();
-    let mut config = ExecutorConfig::default().with_fixed_offset(offset);
-    config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
+    let stream = PlannedStream::of(TASK);
+    let mut config = stream.config(100.0).with_fixed_offset(offset);
     config.sim.sensor = sensor;
-    let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {})?;
+    let s = stream.run(&config)?;
     eprintln!("{}", s.table());
     eprintln!("{}", serde_json::to_string_pretty(&s.recognition).unwrap());
     Ok(s)
@@ -141,4 +119,87 @@ fn a_large_offset_of_the_corner_in_the_open_loop() {
         Err(ExecError::WrenchLimit { force, limit, .. }) => assert!(force >= limit),
         Err(e) => panic!("the open loop failed otherwise: {e}"),
     }
+}
+
+/// The paper task with the corner at `truth`, replanning in process (as the server would)
+/// when the executor deviates: the summary, and the estimate's error (m, degrees).
+fn replanning_run(truth: &str) -> Result<(RunSummary, f64, f64), ExecError> {
+    let truth: FixedOffset = truth.parse().unwrap();
+    let stream = PlannedStream::of(TASK);
+    let spec = cfplan::task::TaskSpec::from_json(TASK).unwrap();
+    let mut config = stream.config(100.0).with_fixed_offset(truth);
+    config.sim.sensor = noisy();
+    let s = stream.run_replanning(&spec, &config)?;
+    eprintln!("{}", s.table());
+    eprintln!("replans: {:?}", s.replans);
+    let e = s.estimated_fixed_offset.clone().expect("an estimate");
+    let got = FixedOffset::new(e.translation.into(), e.rotation_deg.into()).unwrap();
+    let dt = (got.translation - truth.translation).norm();
+    let dr = got
+        .pose()
+        .rotation
+        .angle_to(&truth.pose().rotation)
+        .to_degrees();
+    eprintln!("estimated {e:?}: error {:.3} mm, {dr:.3}°", dt * 1e3);
+    Ok((s, dt, dr))
+}
+
+/// Issue 15's small offset with replanning on: the goal CF is reached, every replan (if the
+/// executor needed one) was answered, the offset is estimated within 0.5 mm / 0.2°.
+#[test]
+fn the_small_offset_reaches_the_goal_with_replanning_on() {
+    let (s, dt, dr) = replanning_run("0.003,-0.002,0.001,0,0,1").unwrap();
+    assert!(s.goal_reached, "{}", s.table());
+    assert!(
+        s.replans.iter().all(|r| r.task_id.is_some()),
+        "{:?}",
+        s.replans
+    );
+    assert!(dt < 0.5e-3 && dr < 0.2, "{dt} m, {dr}°");
+    assert!(s.recognition.is_some());
+}
+
+/// Issue 15's large offset with replanning on: where the open loop misses the goal or stops
+/// at the wrench limit (`a_large_offset_of_the_corner_in_the_open_loop`), the executor
+/// replans from the recognised CF with the estimated corner and reaches the goal CF.
+#[test]
+fn the_large_offset_reaches_the_goal_by_replanning() {
+    let (s, dt, dr) = replanning_run("0.010,-0.008,0.004,0,0,5").unwrap();
+    assert!(!s.replans.is_empty(), "no replan: {}", s.table());
+    assert!(
+        s.replans.iter().any(|r| r.task_id.is_some()),
+        "{:?}",
+        s.replans
+    );
+    assert!(s.goal_reached, "{}", s.table());
+    assert!(dt < 0.5e-3 && dr < 0.2, "{dt} m, {dr}°");
+}
+
+/// Issue 15's unplanned push: 30 s into the paper task the flange is moved up by 10 mm in
+/// 0.2 s (a wrench pulse on the object through the mount), which lifts the cube off the floor;
+/// the executor recovers (replanning when the recognised CF is off the plan) and reaches the
+/// goal CF.
+#[test]
+fn an_unplanned_push_that_breaks_a_contact_is_recovered() {
+    let stream = PlannedStream::of(TASK);
+    let spec = cfplan::task::TaskSpec::from_json(TASK).unwrap();
+    let mut config = stream.config(100.0);
+    config.sim.sensor = noisy();
+    config.push = Some(cfplan::executor::Push {
+        t: 30.0,
+        duration: 0.2,
+        twist: [0.0, 0.0, 0.05, 0.0, 0.0, 0.0],
+    });
+    let s = stream.run_replanning(&spec, &config).unwrap();
+    eprintln!("{}", s.table());
+    eprintln!("replans: {:?}", s.replans);
+    // The push broke a contact: the true CF left the plan (a CF off the first plan, or a
+    // replan from one: its CFs are planned then).
+    let r = s.recognition.as_ref().unwrap();
+    assert!(
+        r.per_cf.iter().any(|c| !c.planned) || !s.replans.is_empty(),
+        "{:?}",
+        r.per_cf
+    );
+    assert!(s.goal_reached, "{}", s.table());
 }

@@ -15,6 +15,8 @@ use crate::task_generator::PathPoint;
 /// generator makes it and the executor reads it.
 pub use crate::task_generator::Setpoint;
 
+mod replan;
+pub use replan::{ReplanReason, ReplanRecord, ReplanRequest};
 mod setpoint_doc;
 pub use setpoint_doc::{
     GuardDoc, PoseDoc, PrincipalContactDoc, SetpointDoc, SettleDoc, SubspacesDoc, TwistDoc,
@@ -360,6 +362,9 @@ pub struct ExecutionView {
     /// Last change (RFC 3339, UTC).
     #[schema(format = DateTime)]
     pub updated_at: String,
+    /// Its replans (`POST /v1/executions/{id}/replan`), oldest first.
+    #[serde(default)]
+    pub replans: Vec<ReplanRecord>,
 }
 
 /// How an execution ended, posted by the executor.
@@ -430,6 +435,30 @@ pub struct ExecutionSummary {
     /// Whether every planned CF was reached.
     #[serde(default)]
     pub all_reached: bool,
+    /// Whether the goal CF (the last planned one, of the last plan followed) was reached.
+    #[serde(default)]
+    pub goal_reached: bool,
+    /// The replans of the run, in order.
+    #[serde(default)]
+    pub replans: Vec<ReplanDoc>,
+}
+
+/// One replan of a run summary (the JSON of `executor::ReplanEvent`).
+#[derive(Debug, Clone, Default, Serialize, Deserialize, ToSchema)]
+#[schema(as = RunReplan)]
+pub struct ReplanDoc {
+    /// The run's simulated time of the replan (s).
+    #[serde(default)]
+    pub t: f64,
+    /// Why (`deviation`, `guard-timeout`, `wrench-limit`, `manual`).
+    #[serde(default)]
+    pub reason: String,
+    /// The recognised CF planned from (its label).
+    #[serde(default)]
+    pub from_cf: String,
+    /// The new task's id (`null` when the server refused the replan).
+    #[serde(default)]
+    pub task_id: Option<String>,
 }
 
 /// One planned CF of a run summary (the JSON of `executor::CfReport`).

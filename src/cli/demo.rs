@@ -16,11 +16,13 @@ const DEMO_TASK: &str = include_str!("../../fixtures/cube_corner.json");
 /// The embedded Table 1 task.
 const TABLE1_TASK: &str = include_str!("../../fixtures/cube_corner_table1.json");
 
-/// Runs the demo; the simulated fixed model is moved by `perturb_fixed` (`--perturb-fixed`).
+/// Runs the demo; the simulated fixed model is moved by `perturb_fixed` (`--perturb-fixed`);
+/// the executor replans unless `replan` is false (`--no-replan`).
 pub fn run(
     out: &Path,
     table1: bool,
     perturb_fixed: FixedOffset,
+    replan: bool,
 ) -> Result<(), Box<dyn std::error::Error>> {
     let (task, label) = if table1 {
         (TABLE1_TASK, "the Table 1 cube-corner task (embedded)")
@@ -36,6 +38,7 @@ pub fn run(
             out: out.to_path_buf(),
             wrench_limit: 500.0,
             perturb_fixed,
+            replan,
         },
     )
 }

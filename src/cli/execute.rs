@@ -61,6 +61,9 @@ pub struct ExecuteArgs {
     /// rotation vector about the fixed model's frame origin), e.g. 0.010,-0.008,0.004,0,0,5.
     #[arg(long, allow_hyphen_values = true)]
     pub perturb_fixed: Option<cfplan::sim::FixedOffset>,
+    /// Turn the feedback to the planner off: never replan (the open loop, for comparison).
+    #[arg(long)]
+    pub no_replan: bool,
 }
 
 /// A built-in model by name, or a model file.
@@ -159,7 +162,8 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
         wrench_limit: args.wrench_limit,
         ..ExecutorConfig::default()
     }
-    .with_fixed_offset(args.perturb_fixed.unwrap_or_default());
+    .with_fixed_offset(args.perturb_fixed.unwrap_or_default())
+    .with_replanning(!args.no_replan);
     let (task, run) = match (&args.resume, &args.task) {
         (Some(execution), _) => {
             let out = args.out.as_deref().ok_or("--resume needs --out")?;

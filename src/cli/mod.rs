@@ -50,6 +50,9 @@ enum Command {
         /// rotation vector about the fixed model's frame origin), e.g. 0.003,-0.002,0.001,0,0,1.
         #[arg(long, allow_hyphen_values = true)]
         perturb_fixed: Option<cfplan::sim::FixedOffset>,
+        /// Turn the feedback to the planner off: never replan (the open loop, for comparison).
+        #[arg(long)]
+        no_replan: bool,
     },
     /// Plans, streams and executes any task in process, as `demo` does for its embedded one:
     /// an in-process server on 127.0.0.1 with a temporary database, the executor against the
@@ -96,7 +99,8 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             out,
             table1,
             perturb_fixed,
-        } => demo::run(&out, table1, perturb_fixed.unwrap_or_default()),
+            no_replan,
+        } => demo::run(&out, table1, perturb_fixed.unwrap_or_default(), !no_replan),
         Command::Simulate(args) => simulate::run(args),
         Command::Plan {
             task,

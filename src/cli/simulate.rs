@@ -41,6 +41,9 @@ pub struct SimulateArgs {
     /// rotation vector about the fixed model's frame origin), e.g. 0.003,-0.002,0.001,0,0,1.
     #[arg(long, allow_hyphen_values = true)]
     pub perturb_fixed: Option<FixedOffset>,
+    /// Turn the feedback to the planner off: never replan (the open loop, for comparison).
+    #[arg(long)]
+    pub no_replan: bool,
 }
 
 /// How [`simulate`] runs a task.
@@ -56,6 +59,8 @@ pub struct SimulateOptions {
     pub wrench_limit: f64,
     /// Where the simulated fixed model is, relative to its nominal pose.
     pub perturb_fixed: FixedOffset,
+    /// Whether the executor replans (off: `--no-replan`).
+    pub replan: bool,
 }
 
 /// How long planning may take before `simulate` gives up waiting.
@@ -78,6 +83,7 @@ pub fn run(args: SimulateArgs) -> Result<(), Box<dyn std::error::Error>> {
             out: args.out,
             wrench_limit: args.wrench_limit,
             perturb_fixed: args.perturb_fixed.unwrap_or_default(),
+            replan: !args.no_replan,
         },
     )
 }
@@ -179,9 +185,11 @@ fn run_on(
             .into());
         }
     };
-    let rate = match options.rate {
-        Some(r) => r,
-        None => client.planned(&task, &scene)?.1,
+    // The task's rate, from the view already read (the executor reads the planned CFs).
+    let rate = match (options.rate, &view.summary) {
+        (Some(r), _) => r,
+        (None, Some(s)) => s.rate_hz,
+        (None, None) => client.planned(&task, &scene)?.1,
     };
     let config = ExecutorConfig {
         rate_hz: rate,
@@ -189,7 +197,8 @@ fn run_on(
         wrench_limit: options.wrench_limit,
         ..ExecutorConfig::default()
     }
-    .with_fixed_offset(options.perturb_fixed);
+    .with_fixed_offset(options.perturb_fixed)
+    .with_replanning(options.replan);
     let run = execute(&client, &task, &scene, &config, FollowConfig::default())?;
     say!("execution {}:", run.execution)?;
     super::output::text(&run.summary.table())?;

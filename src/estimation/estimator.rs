@@ -94,6 +94,27 @@ impl OffsetEstimator {
         })
     }
 
+    /// Adds the CFs `more` after the estimator's own (their indices follow on); the samples
+    /// are kept.
+    pub fn extend(
+        &mut self,
+        more: &[ContactFormation],
+        moving: &Polyhedron,
+        fixed: &Polyhedron,
+    ) -> Result<(), EstimationError> {
+        let first = self.constraints.len();
+        for (k, f) in more.iter().enumerate() {
+            let c = Constraints::new(f, moving, fixed).map_err(|source| {
+                EstimationError::Candidate {
+                    index: first + k,
+                    source,
+                }
+            })?;
+            self.constraints.push(c);
+        }
+        Ok(())
+    }
+
     /// The samples held.
     pub fn len(&self) -> usize {
         self.samples.len()

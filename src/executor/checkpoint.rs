@@ -245,11 +245,7 @@ pub fn execute_checkpointed(
     checkpoint: &Path,
     models: ModelOverrides,
 ) -> Result<Executed, ResumeError> {
-    let (planned, _rate) = client.planned(task, scene)?;
-    let mut config = config.clone();
-    if config.sim.workspace_centre.is_none() {
-        config.sim.workspace_centre = super::workspace_centre(&client.path_poses(task)?);
-    }
+    let (planned, config) = super::client::prepare_run(client, task, scene, config)?;
     let execution = client.create_execution(task)?;
     let c = Checkpoint {
         version: CHECKPOINT_VERSION,

@@ -15,9 +15,11 @@ use serde::Deserialize;
 
 pub use super::client_error::ClientError;
 pub use super::executed::{Executed, summary_document};
+use super::replanning::Replanner;
 use super::report::RunSummary;
 use super::retry::{Retry, http_client, send_with_retries};
-use super::run::{ExecutorConfig, PlannedCf, StreamEvent, run_loop};
+use super::run::{ExecutorConfig, PlannedCf, StreamEvent, run_loop_replanning};
+use super::source::WallClock;
 use super::telemetry::TelemetryRecord;
 use super::uplink::{AckHook, BATCH, Delivery, Uplink, UplinkConfig};
 use super::workspace::workspace_centre;
@@ -56,7 +58,7 @@ impl Default for FollowConfig {
 #[derive(Debug)]
 pub struct Client {
     base: String,
-    token: Option<String>,
+    pub(super) token: Option<String>,
     http: reqwest::Client,
     rt: tokio::runtime::Runtime,
 }
@@ -115,7 +117,7 @@ impl Client {
 
     /// `POST {path}` with a JSON body (none when `body` is `None`), the answer parsed as JSON
     /// (`()` ignores it).
-    fn post_json<T: serde::de::DeserializeOwned>(
+    pub(super) fn post_json<T: serde::de::DeserializeOwned>(
         &self,
         path: &str,
         body: Option<String>,
@@ -456,7 +458,7 @@ async fn follow_async(
 const FLUSH_EVERY: Duration = Duration::from_millis(250);
 
 /// The whole executor: creates an execution of `task` on the server at `base`, follows the
-/// setpoint stream, runs the loop ([`run_loop`]) against a simulated world built from `scene`,
+/// setpoint stream, runs the loop ([`run_loop_replanning`]) against a simulated world built from `scene`,
 /// sends telemetry through the [`Uplink`] (buffered across a server outage), and finishes the
 /// execution with its summary (or its error). Returns the execution id, the summary and every
 /// telemetry record; a run whose finish cannot be delivered is still returned, with
@@ -468,12 +470,7 @@ pub fn execute(
     config: &ExecutorConfig,
     follow_config: FollowConfig,
 ) -> Result<Executed, ClientError> {
-    let (planned, _rate) = client.planned(task, scene)?;
-    // Stand the simulated robot in the middle of the planned motion (unless told where).
-    let mut config = config.clone();
-    if config.sim.workspace_centre.is_none() {
-        config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
-    }
+    let (planned, config) = prepare_run(client, task, scene, config)?;
     let execution = client.create_execution(task)?;
     run_execution(
         client,
@@ -488,6 +485,22 @@ pub fn execute(
     )
 }
 
+/// What every run of `task` needs before its first tick: the planned CFs, and `config` with
+/// the simulated robot stood in the middle of the planned motion (unless it says where).
+pub(crate) fn prepare_run(
+    client: &Client,
+    task: &str,
+    scene: &ContactScene,
+    config: &ExecutorConfig,
+) -> Result<(Vec<PlannedCf>, ExecutorConfig), ClientError> {
+    let (planned, _rate) = client.planned(task, scene)?;
+    let mut config = config.clone();
+    if config.sim.workspace_centre.is_none() {
+        config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
+    }
+    Ok((planned, config))
+}
+
 /// [`execute`] for an execution of `task` already created
 /// ([`Client::create_execution`]), run from its start.
 pub fn execute_created(
@@ -498,11 +511,7 @@ pub fn execute_created(
     config: &ExecutorConfig,
     follow_config: FollowConfig,
 ) -> Result<Executed, ClientError> {
-    let (planned, _rate) = client.planned(task, scene)?;
-    let mut config = config.clone();
-    if config.sim.workspace_centre.is_none() {
-        config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
-    }
+    let (planned, config) = prepare_run(client, task, scene, config)?;
     run_execution(
         client,
         task,
@@ -557,17 +566,31 @@ pub(crate) fn run_execution(
     let mut t_shift: Option<f64> = start.t_first.is_none().then_some(0.0);
     let mut batch = Vec::with_capacity(BATCH);
     let mut flushed = std::time::Instant::now();
-    let result = run_loop(&events, scene, planned, config, &mut |mut r| {
-        r.tick += tick0;
-        let shift = *t_shift.get_or_insert_with(|| start.t_first.unwrap_or(r.t) - r.t);
-        r.t += shift;
-        batch.push(r.clone());
-        all.push(r);
-        if batch.len() >= BATCH || flushed.elapsed() >= FLUSH_EVERY {
-            uplink.push(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
-            flushed = std::time::Instant::now();
-        }
-    });
+    let mut replanner =
+        super::replan::ServerReplanner::new(client, &execution, scene, follow_config);
+    let replanning = config
+        .replan
+        .enabled
+        .then_some(&mut replanner as &mut dyn Replanner);
+    let result = run_loop_replanning(
+        &mut &events,
+        &WallClock,
+        scene,
+        planned,
+        config,
+        replanning,
+        &mut |mut r| {
+            r.tick += tick0;
+            let shift = *t_shift.get_or_insert_with(|| start.t_first.unwrap_or(r.t) - r.t);
+            r.t += shift;
+            batch.push(r.clone());
+            all.push(r);
+            if batch.len() >= BATCH || flushed.elapsed() >= FLUSH_EVERY {
+                uplink.push(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
+                flushed = std::time::Instant::now();
+            }
+        },
+    );
     uplink.push(batch);
     drop(events);
     let delivery = uplink.finish().unwrap_or_else(|e| {
@@ -578,6 +601,7 @@ pub(crate) fn run_execution(
         }
     });
     let _ = follower.join();
+    replanner.join();
     if !delivery.complete() {
         tracing::warn!(?delivery, "some telemetry was not stored");
     }

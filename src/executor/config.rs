@@ -41,6 +41,23 @@ pub struct ExecutorConfig {
     /// `None` (the default) places it at the first setpoint's pose; a resumed run
     /// ([`super::checkpoint`]) places it at the last measured pose before the crash.
     pub start_pose: Option<crate::se3::Pose>,
+    /// When to replan ([`super::replanning`]); only a loop given a replanner replans.
+    pub replan: super::replanning::ReplanPolicy,
+    /// An unplanned push during the run (none by default): a test of the recovery.
+    pub push: Option<Push>,
+}
+
+/// An unplanned push: from `t` for `duration` (s, simulated) the flange is moved by `twist`
+/// on top of the commanded motion — what a wrench pulse on the object does through the
+/// mount's stiffness — and the controller is not told.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Push {
+    /// Start (s, simulated).
+    pub t: f64,
+    /// Length (s).
+    pub duration: f64,
+    /// `[v; ω]` (m/s, rad/s), environment frame, at the object's origin.
+    pub twist: [f64; 6],
 }
 
 impl Default for ExecutorConfig {
@@ -58,6 +75,8 @@ impl Default for ExecutorConfig {
             settle_time: 1.0,
             settle_tolerance: 1.0,
             start_pose: None,
+            replan: super::replanning::ReplanPolicy::default(),
+            push: None,
         }
     }
 }
@@ -67,6 +86,14 @@ impl ExecutorConfig {
     /// ([`SimConfig::fixed_offset`]).
     pub fn with_fixed_offset(mut self, offset: crate::sim::FixedOffset) -> Self {
         self.sim.fixed_offset = offset;
+        self
+    }
+
+    /// The same configuration with replanning on or off ([`ReplanPolicy::enabled`]).
+    ///
+    /// [`ReplanPolicy::enabled`]: super::replanning::ReplanPolicy::enabled
+    pub fn with_replanning(mut self, on: bool) -> Self {
+        self.replan.enabled = on;
         self
     }
 }

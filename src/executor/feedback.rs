@@ -18,7 +18,7 @@ use super::planned::PlannedCf;
 use crate::contact::{ContactFormation, ContactScene};
 use crate::estimation::OffsetEstimator;
 use crate::recognition::{Measurement, Recogniser, RecognitionConfig, estimate_pose};
-use crate::se3::Matrix6;
+use crate::se3::{Matrix6, Pose};
 use crate::sim::SimOutput;
 
 /// Ticks in the first this-many seconds (simulated) of a true CF are not scored: the filtered
@@ -89,6 +89,29 @@ pub struct RecognitionReport {
     pub transitions: Vec<TransitionLatency>,
 }
 
+/// Contact samples needed before the fitted fixed-model pose is used for a replan.
+pub const MIN_CORRECTION_SAMPLES: usize = 100;
+
+/// The recogniser over `formations` with `arcs`, starting on `initial` (`None`, logged, when
+/// it cannot be built).
+fn recogniser(
+    scene: &ContactScene,
+    formations: &[ContactFormation],
+    arcs: &[(usize, usize)],
+    initial: Option<usize>,
+) -> Option<Recogniser> {
+    Recogniser::new(
+        formations,
+        arcs,
+        scene.moving(),
+        scene.fixed(),
+        initial,
+        RecognitionConfig::default(),
+    )
+    .map_err(|e| tracing::warn!(error = %e, "CF recognition off"))
+    .ok()
+}
+
 /// The truth segment being scored.
 #[derive(Debug, Clone)]
 struct Segment {
@@ -112,6 +135,11 @@ pub(crate) struct Feedback {
     transitions: Vec<TransitionLatency>,
     estimator: Option<OffsetEstimator>,
     ticks: u64,
+    /// The candidates and the arcs between them (kept to extend them on a replan).
+    formations: Vec<ContactFormation>,
+    arcs: Vec<(usize, usize)>,
+    /// The object pose estimated from the last measurement.
+    last_pose: Option<Pose>,
 }
 
 impl Feedback {
@@ -148,19 +176,11 @@ impl Feedback {
             OffsetEstimator::with_capacity(&formations, scene.moving(), scene.fixed(), MAX_SAMPLES)
                 .ok();
         let compliance = stiffness.try_inverse();
-        let recogniser = compliance.and_then(|_| {
-            Recogniser::new(
-                &formations,
-                &arcs,
-                scene.moving(),
-                scene.fixed(),
-                initial,
-                RecognitionConfig::default(),
-            )
-            .map_err(|e| tracing::warn!(error = %e, "CF recognition off"))
-            .ok()
-        });
+        let recogniser = compliance.and_then(|_| recogniser(scene, &formations, &arcs, initial));
         Self {
+            formations,
+            arcs,
+            last_pose: None,
             recogniser,
             compliance: compliance.unwrap_or_else(Matrix6::zeros),
             planned_labels: planned.iter().map(|p| p.label.clone()).collect(),
@@ -185,6 +205,7 @@ impl Feedback {
             wrench: out.measured_wrench,
             twist: out.measured_twist,
         };
+        self.last_pose = Some(m.pose);
         let Ok(i) = rec.update(&m) else { return };
         self.ticks += 1;
         if self.ticks.is_multiple_of(SAMPLE_EVERY)
@@ -235,6 +256,82 @@ impl Feedback {
                 t: seg.since,
                 latency: seg.latency,
             });
+        }
+    }
+
+    /// The CF recognised at the last measurement (`None` when recognition is off).
+    pub(crate) fn recognised(&self) -> Option<&ContactFormation> {
+        let rec = self.recogniser.as_ref()?;
+        Some(rec.candidate(rec.recognised()).formation())
+    }
+
+    /// The object pose estimated from the last measurement.
+    pub(crate) fn last_pose(&self) -> Option<Pose> {
+        self.last_pose
+    }
+
+    /// The fixed model's pose `E` fitted to the contact samples so far, when the samples fix
+    /// all six directions and fit better than the nominal model (else `None`: plan with the
+    /// nominal model).
+    pub(crate) fn fixed_correction(&self) -> Option<Pose> {
+        let e = self.estimator.as_ref()?.estimate(30).ok()?;
+        (e.observable == 6
+            && e.samples >= MIN_CORRECTION_SAMPLES
+            && e.rms_residual < e.rms_residual_nominal)
+            .then_some(e.pose)
+    }
+
+    /// Takes a new plan: its CFs (`planned`, the run's CFs of every plan, the new plan's from
+    /// `from` on) become candidates too, with arcs along the new plan and from the CF
+    /// recognised now to its first; the recogniser keeps its belief on the CF recognised now
+    /// and tests against the fixed model at `fixed_pose` (the corrected model the new plan was
+    /// made with). The scores and the contact samples are kept.
+    pub(crate) fn extend_plan(
+        &mut self,
+        scene: &ContactScene,
+        planned: &[PlannedCf],
+        from: usize,
+        fixed_pose: Option<&Pose>,
+    ) {
+        let Some(rec) = &self.recogniser else { return };
+        let now = rec.recognised();
+        let before = self.formations.len();
+        let mut prev = Some(now);
+        for p in &planned[from.min(planned.len())..] {
+            let Some(f) = &p.formation else { continue };
+            let i = self
+                .formations
+                .iter()
+                .position(|g| g == f)
+                .unwrap_or_else(|| {
+                    self.formations.push(f.clone());
+                    self.formations.len() - 1
+                });
+            if let Some(j) = prev {
+                self.arcs.push((j, i));
+            }
+            prev = Some(i);
+        }
+        if let Some(free) = self.formations.iter().position(ContactFormation::is_free) {
+            for i in before..self.formations.len() {
+                if self.formations[i].len() == 1 {
+                    self.arcs.push((i, free));
+                }
+            }
+        }
+        self.planned_labels = planned.iter().map(|p| p.label.clone()).collect();
+        if let Some(est) = &mut self.estimator
+            && est
+                .extend(&self.formations[before..], scene.moving(), scene.fixed())
+                .is_err()
+        {
+            self.estimator = None;
+        }
+        if let Some(mut r) = recogniser(scene, &self.formations, &self.arcs, Some(now)) {
+            if let Some(e) = fixed_pose {
+                r.set_fixed_pose(e);
+            }
+            self.recogniser = Some(r);
         }
     }
 

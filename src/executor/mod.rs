@@ -15,7 +15,8 @@
 //! - [`uplink`]: telemetry buffered (bounded) across a server outage; [`checkpoint`]: the
 //!   checkpoint file and `resume` after the executor's own crash;
 //! - [`workspace`]: where the simulated robot stands (centred on the planned path);
-//! - [`feedback`]: CF recognition from the measurements, scored against the true-pose CF.
+//! - [`feedback`]: CF recognition from the measurements, scored against the true-pose CF;
+//!   [`replan`]: asking the server for a plan from where the run really is.
 
 pub mod checkpoint;
 pub mod client;
@@ -27,6 +28,8 @@ pub mod feedback;
 pub mod holds;
 pub mod planned;
 pub mod plots;
+pub mod replan;
+pub mod replanning;
 pub mod report;
 mod retry;
 pub mod run;
@@ -40,13 +43,15 @@ pub mod workspace;
 
 pub use checkpoint::{Checkpoint, ModelOverrides, ResumeError, execute_checkpointed, resume};
 pub use client::{Client, ClientError, Executed, execute, execute_created, summary_document};
-pub use config::{ExecError, ExecutorConfig};
+pub use config::{ExecError, ExecutorConfig, Push};
 pub use feedback::{
     CfRecognition, EstimatedOffset, RECOGNITION_GRACE, RecognitionReport, TransitionLatency,
 };
 pub use planned::PlannedCf;
+pub use replan::ReplanEvent;
+pub use replanning::{NewPlan, ReplanPolicy, Replanner};
 pub use report::{CfReport, RunSummary};
-pub use run::{run_loop, run_loop_with};
+pub use run::{run_loop, run_loop_replanning, run_loop_with};
 pub use settle::{SETTLED_DWELL, SettleTracker};
 pub use source::{Clock, EventSource, StreamEvent, WallClock};
 pub use telemetry::TelemetryRecord;

@@ -120,6 +120,9 @@ pub struct RunSummary {
     /// ([`super::feedback`]); `None` without contact samples.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub estimated_fixed_offset: Option<super::feedback::EstimatedOffset>,
+    /// The replans of the run, in order ([`super::replan`]).
+    #[serde(default)]
+    pub replans: Vec<super::replan::ReplanEvent>,
 }
 
 #[derive(Debug, Default)]
@@ -171,6 +174,10 @@ pub(crate) struct ReportBuilder {
     transients: Vec<(String, f64)>,
     max_pen: f64,
     max_force: f64,
+    /// Guarded holds that timed out so far (a replan trigger).
+    guard_timeouts: u64,
+    /// The first planned CF of the plan followed last (0 without replans).
+    plan_start: usize,
 }
 
 impl ReportBuilder {
@@ -192,7 +199,21 @@ impl ReportBuilder {
             transients: Vec::new(),
             max_pen: 0.0,
             max_force: 0.0,
+            guard_timeouts: 0,
+            plan_start: 0,
         }
+    }
+
+    /// Guarded holds that timed out so far.
+    pub(crate) fn guard_timeouts(&self) -> u64 {
+        self.guard_timeouts
+    }
+
+    /// Takes a new plan: `planned` is the run's CFs of every plan, the new one's from `from`
+    /// on; "all reached" is then about the new plan's CFs, and its last CF is the goal.
+    pub(crate) fn extend_plan(&mut self, planned: &[PlannedCf], from: usize) {
+        self.planned = planned.to_vec();
+        self.plan_start = from;
     }
 
     fn acc(&mut self, cf: usize) -> &mut Acc {
@@ -299,6 +320,7 @@ impl ReportBuilder {
         let a = self.acc(cf);
         a.guard_hold = Some(hold);
         a.guard_timed_out = true;
+        self.guard_timeouts += 1;
     }
 
     pub(crate) fn settle_held(&mut self, cf: usize, hold: f64) {
@@ -363,8 +385,15 @@ impl ReportBuilder {
             })
             .collect();
         // The start CF (the first setpoint, which places the object) may have no tick of its own.
-        let all_reached = cfs.iter().all(|c| c.reached)
-            && (0..self.planned.len()).all(|i| i == 0 || cfs.iter().any(|c| c.cf_index == i));
+        // After a replan, the CFs of the plan followed last (the new start CF is where the
+        // run already is).
+        let start = self.plan_start;
+        let all_reached = cfs
+            .iter()
+            .filter(|c| c.cf_index >= start)
+            .all(|c| c.reached)
+            && (start..self.planned.len())
+                .all(|i| i == start || cfs.iter().any(|c| c.cf_index == i));
         let sequence = self.sequence;
         let mut transients = self.transients;
         if let Some((c, false, t)) = self.candidate
@@ -399,6 +428,7 @@ impl ReportBuilder {
             goal_reached,
             recognition: None,
             estimated_fixed_offset: None,
+            replans: Vec::new(),
         }
     }
 }

@@ -35,6 +35,8 @@ pub use super::config::{ExecError, ExecutorConfig};
 use super::cursor::{StreamCursor, first_setpoint};
 use super::holds::Holds;
 pub use super::planned::PlannedCf;
+use super::replan::ReplanEvent;
+use super::replanning::{NewPlan, Replanner, ShiftedSource, TickState, Triggers, replan_request};
 use super::report::ReportBuilder;
 pub use super::settle::SETTLED_DWELL;
 use super::settle::force_norm;
@@ -43,6 +45,7 @@ use super::source::{Clock, EventSource, WallClock};
 use super::step::{Plant, TickInput};
 use super::telemetry::TelemetryRecord;
 use super::watchdog::Watchdog;
+use crate::api::ReplanReason;
 use crate::contact::ContactScene;
 
 /// Runs the loop over `events` on the wall clock until the stream ends; `sink` receives each
@@ -68,6 +71,24 @@ pub fn run_loop_with(
     config: &ExecutorConfig,
     sink: &mut dyn FnMut(TelemetryRecord),
 ) -> Result<RunSummary, ExecError> {
+    run_loop_replanning(source, clock, scene, planned, config, None, sink)
+}
+
+/// [`run_loop_with`] that replans through `replanner` when [`ExecutorConfig::replan`] says so
+/// ([`super::replanning`]): the loop asks for a plan from the recognised CF and the estimated
+/// pose (with the estimated fixed-model pose), and on an answer switches to the new stream at
+/// once — its first setpoint is the pose the arm is at, so the arm is not stopped. While the
+/// replanner works the simulated world waits with the loop (no simulated time passes). A
+/// refused replan is listed in the summary and the run goes on with the plan it has.
+pub fn run_loop_replanning(
+    source: &mut dyn EventSource,
+    clock: &dyn Clock,
+    scene: &ContactScene,
+    planned: &[PlannedCf],
+    config: &ExecutorConfig,
+    mut replanner: Option<&mut dyn Replanner>,
+    sink: &mut dyn FnMut(TelemetryRecord),
+) -> Result<RunSummary, ExecError> {
     if !(config.rate_hz.is_finite() && config.rate_hz > 0.0) {
         return Err(ExecError::Config(format!("bad rate {} Hz", config.rate_hz)));
     }
@@ -88,8 +109,19 @@ pub fn run_loop_with(
     let mut watchdog = Watchdog::new(config.watchdog_ticks);
     // Since when (wall clock) no setpoint has been valid.
     let mut starved_since = None;
+    // Replanning: the run's planned CFs (every plan's), where the plan followed starts, the
+    // stream of the last new plan (`None`: `source`), the replans.
+    let mut plan: Vec<PlannedCf> = planned.to_vec();
+    let mut plan_start = 0;
+    let mut switched: Option<ShiftedSource> = None;
+    let mut triggers = Triggers::default();
+    let mut replans: Vec<ReplanEvent> = Vec::new();
 
     for tick in 0u64.. {
+        let source: &mut dyn EventSource = match &mut switched {
+            Some(s) => s,
+            None => &mut *source,
+        };
         let deadline = started + period.mul_f64(tick as f64 + 1.0);
         // Wait for the next setpoint (until the tick's deadline, or `fast_wait` in fast mode)
         // only when it is due this tick; otherwise just look.
@@ -145,7 +177,40 @@ pub fn run_loop_with(
             rec.achieved_matches == Some(true),
         );
         report.record(&rec, dt);
+        let state = TickState {
+            t: rec.t,
+            recognised: plant.feedback().recognised(),
+            planned: &plan,
+            plan_start,
+            current_cf: rec.planned_cf,
+            force: force_norm(&rec.wrench),
+            limit: config.wrench_limit,
+            guard_timeouts: report.guard_timeouts(),
+        };
+        let reason = match replanner {
+            Some(_) => triggers.check(&config.replan, state),
+            None => None,
+        };
         sink(rec);
+        if let (Some(reason), Some(r)) = (reason, replanner.as_deref_mut()) {
+            let t = plant.time();
+            if let Some((new, fixed_pose)) = replan(r, scene, &plant, reason, t, &mut replans) {
+                let from = plan.len();
+                plan.extend(new.planned);
+                plan_start = from;
+                plant.extend_plan(&plan, from, fixed_pose.as_ref());
+                report.extend_plan(&plan, from);
+                let mut s = ShiftedSource {
+                    inner: new.source,
+                    offset: from,
+                };
+                let first = first_setpoint(&mut s, clock, config.stream_timeout)?;
+                holds = Holds::new(&first);
+                cursor = StreamCursor::new(first, dt);
+                watchdog = Watchdog::new(config.watchdog_ticks);
+                switched = Some(s);
+            }
+        }
 
         if config.realtime {
             clock.sleep_until(deadline);
@@ -154,5 +219,45 @@ pub fn run_loop_with(
     let mut summary = report.finish(clock.now().saturating_duration_since(started).as_secs_f64());
     summary.recognition = plant.feedback().report();
     summary.estimated_fixed_offset = plant.feedback().estimated_offset();
+    summary.replans = replans;
     Ok(summary)
+}
+
+/// Asks `replanner` for a plan from where the run is (the CF recognised now, the estimated
+/// pose, the estimated fixed-model pose) and lists the replan in `replans`; the new plan and
+/// the fixed-model pose it was made with, or `None` (nothing to plan from, or refused).
+fn replan(
+    replanner: &mut dyn Replanner,
+    scene: &ContactScene,
+    plant: &Plant<'_>,
+    reason: ReplanReason,
+    t: f64,
+    replans: &mut Vec<ReplanEvent>,
+) -> Option<(NewPlan, Option<crate::se3::Pose>)> {
+    let feedback = plant.feedback();
+    let cf = feedback.recognised()?;
+    let pose = feedback.last_pose()?;
+    let fixed_pose = feedback.fixed_correction();
+    let from_cf = cf.label(scene.moving(), scene.fixed());
+    let Some(request) = replan_request(scene, cf, &pose, fixed_pose.as_ref(), reason, t) else {
+        tracing::warn!(%from_cf, ?reason, "no replan: the pose cannot be put on the recognised CF");
+        return None;
+    };
+    let answer = replanner.replan(&request);
+    replans.push(ReplanEvent {
+        t,
+        reason,
+        from_cf: from_cf.clone(),
+        task_id: answer.as_ref().ok().map(|n| n.task_id.clone()),
+    });
+    match answer {
+        Ok(new) => {
+            tracing::info!(task = %new.task_id, %from_cf, ?reason, t, "replanned");
+            Some((new, fixed_pose))
+        }
+        Err(why) => {
+            tracing::warn!(%from_cf, ?reason, %why, "the replan was refused; going on");
+            None
+        }
+    }
 }

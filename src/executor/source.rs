@@ -68,3 +68,13 @@ impl EventSource for &Receiver<StreamEvent> {
         self.recv_timeout(until.saturating_duration_since(clock.now()))
     }
 }
+
+impl EventSource for Receiver<StreamEvent> {
+    fn next_event(
+        &mut self,
+        until: Instant,
+        clock: &dyn Clock,
+    ) -> Result<StreamEvent, RecvTimeoutError> {
+        self.recv_timeout(until.saturating_duration_since(clock.now()))
+    }
+}

@@ -36,12 +36,14 @@ pub(crate) struct TickInput<'a> {
 #[derive(Debug)]
 pub(crate) struct Plant<'a> {
     scene: &'a ContactScene,
-    planned: &'a [PlannedCf],
+    /// The run's planned CFs (every plan's, after a replan).
+    planned: Vec<PlannedCf>,
     controller: HybridController,
     world: SimWorld,
     meas: SimOutput,
     dt: f64,
     wrench_limit: f64,
+    push: Option<super::config::Push>,
     recognise_every: u64,
     feedback: Feedback,
     /// `E⁻¹`: the simulated fixed model's frame from the environment's (identity unless
@@ -74,12 +76,13 @@ impl<'a> Plant<'a> {
             feedback,
             truth_frame: config.sim.fixed_offset.pose().inverse(),
             scene,
-            planned,
+            planned: planned.to_vec(),
             controller,
             world,
             meas,
             dt,
             wrench_limit: config.wrench_limit,
+            push: config.push,
             recognise_every: config.recognise_every.max(1),
         })
     }
@@ -87,6 +90,19 @@ impl<'a> Plant<'a> {
     /// The recogniser from measurements and its scoring ([`super::feedback`]).
     pub(crate) fn feedback(&self) -> &Feedback {
         &self.feedback
+    }
+
+    /// Takes a new plan: `planned` (the run's CFs, the new plan's from `from` on) for the
+    /// matching and the recogniser, which tests against the fixed model at `fixed_pose`.
+    pub(crate) fn extend_plan(
+        &mut self,
+        planned: &[PlannedCf],
+        from: usize,
+        fixed_pose: Option<&crate::se3::Pose>,
+    ) {
+        self.planned = planned.to_vec();
+        self.feedback
+            .extend_plan(self.scene, planned, from, fixed_pose);
     }
 
     /// Simulated time (s) of the last measurement.
@@ -113,7 +129,20 @@ impl<'a> Plant<'a> {
         )?;
         let zero = Twist::zero(Frame::Environment, out.twist.ref_point);
         let command = if stopped { zero } else { out.twist };
-        let meas = self.world.step(&command, self.dt)?;
+        let meas = match self.push.filter(|p| {
+            let t = self.meas.time;
+            t >= p.t && t < p.t + p.duration
+        }) {
+            // The push moves the flange on top of the command (the record keeps the command).
+            Some(p) => {
+                let at = Point3::from(self.meas.measured_pose.translation.vector);
+                let total = command.reduced_to(at).to_vector()
+                    + crate::se3::Vector6::from_row_slice(&p.twist);
+                let pushed = Twist::from_vector(&total, Frame::Environment, at);
+                self.world.step(&pushed, self.dt)?
+            }
+            None => self.world.step(&command, self.dt)?,
+        };
         self.meas = meas;
 
         let force = meas.measured_wrench.force.norm();

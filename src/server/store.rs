@@ -16,6 +16,8 @@
 //!        created_at TEXT, updated_at TEXT)
 //! telemetry (execution_id TEXT, tick INTEGER, record TEXT, -- one JSON record per control tick
 //!        PRIMARY KEY (execution_id, tick))
+//! replans (execution_id TEXT, seq INTEGER, task_id TEXT, -- the replans of an execution
+//!        t REAL, reason TEXT, from_cf TEXT, created_at TEXT, PRIMARY KEY (execution_id, seq))
 //! task_results (task_id TEXT PRIMARY KEY,                 -- what a succeeded planning task produced
 //!        path TEXT,                                       -- the path document (task::PathDocument) JSON
 //!        graph TEXT, graph_dot TEXT)                      -- the contact state graph, JSON and DOT
@@ -33,6 +35,9 @@ use std::path::Path;
 use std::sync::Mutex;
 
 use rusqlite::{Connection, OptionalExtension, params};
+
+mod replans;
+pub use replans::ReplanRow;
 
 pub use crate::api::TaskStatus;
 
@@ -149,6 +154,15 @@ impl Store {
                  tick INTEGER NOT NULL,
                  record TEXT NOT NULL,
                  PRIMARY KEY (execution_id, tick));
+             CREATE TABLE IF NOT EXISTS replans (
+                 execution_id TEXT NOT NULL,
+                 seq INTEGER NOT NULL,
+                 task_id TEXT NOT NULL,
+                 t REAL NOT NULL,
+                 reason TEXT NOT NULL,
+                 from_cf TEXT NOT NULL,
+                 created_at TEXT NOT NULL,
+                 PRIMARY KEY (execution_id, seq));
              CREATE TABLE IF NOT EXISTS task_results (
                  task_id TEXT PRIMARY KEY,
                  path TEXT NOT NULL,

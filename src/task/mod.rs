@@ -17,6 +17,7 @@ mod explicit_path;
 pub mod limits;
 mod pipeline;
 mod planning;
+mod replanning;
 mod spec;
 
 pub use document::{PathDocument, build_generator};
@@ -26,4 +27,5 @@ pub use pipeline::{PlanOutcome, PlannedPath, graph_seeds, plan_path, run_plannin
 pub use planning::{
     ASSEMBLY_TASKS, BUILTIN_MODELS, ModelPair, ModelRef, PlanningTask, ResolveError,
 };
+pub use replanning::{ReplanError, ReplanStart};
 pub use spec::{ModelLookup, Planned, TaskKind, TaskSpec};

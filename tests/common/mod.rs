@@ -3,6 +3,8 @@
 
 #![allow(dead_code)]
 
+pub mod planned_run;
+
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};

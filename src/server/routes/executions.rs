@@ -19,8 +19,9 @@ use crate::server::views::Created;
 use crate::server::{AppState, new_id};
 
 /// The view of a stored execution (an unknown status text reads as `failed`).
-fn execution_view(r: ExecutionRow) -> ExecutionView {
+fn execution_view(r: ExecutionRow, replans: Vec<crate::api::ReplanRecord>) -> ExecutionView {
     ExecutionView {
+        replans,
         id: r.id,
         task_id: r.task_id,
         status: ExecutionStatus::parse(&r.status).unwrap_or(ExecutionStatus::Failed),
@@ -79,7 +80,8 @@ pub async fn get_execution(
         .store
         .execution(&id)?
         .ok_or_else(|| unknown_execution(&id))?;
-    Ok(Json(execution_view(row)))
+    let replans = super::replan::replan_records(state.store.replans(&id)?);
+    Ok(Json(execution_view(row, replans)))
 }
 
 /// Ends an execution with its status and summary (the executor's last call).

@@ -4,6 +4,7 @@ pub mod events;
 pub mod executions;
 pub mod health;
 pub mod models;
+pub mod replan;
 pub mod setpoints;
 pub mod tasks;
 
@@ -39,6 +40,7 @@ pub fn api() -> OpenApiRouter<AppState> {
         .routes(routes!(executions::create_execution))
         .routes(routes!(executions::get_execution))
         .routes(routes!(executions::finish_execution))
+        .routes(routes!(replan::replan_execution))
         .routes(routes!(
             executions::post_telemetry,
             executions::get_telemetry

@@ -1,0 +1,335 @@
+//! Online replanning in the control loop (issue 15): when to replan ([`ReplanPolicy`],
+//! `Triggers`), what to ask for (`replan_request`: the recognised CF, the estimated pose
+//! projected onto it, the estimated fixed-model pose), and the [`Replanner`] that answers with
+//! the new plan's stream, which the loop switches to without stopping the arm.
+//!
+//! The three triggers, each at most once per [`ReplanPolicy::min_interval_s`]:
+//! - **deviation**: the CF recognised from the measurements is neither the planned one nor
+//!   one of its neighbours on the planned path for [`ReplanPolicy::deviation_s`];
+//! - **guard timeout**: a guarded transition waited its whole `max_wait_s`;
+//! - **wrench limit approached**: the measured force passed
+//!   [`ReplanPolicy::wrench_fraction`] of the wrench limit.
+//!
+//! The new plan's CFs are appended to the run's planned CFs (its setpoints' `cf_index` are
+//! shifted by the count before it), so that the run summary covers both and its goal is the
+//! new plan's.
+
+use std::sync::mpsc::RecvTimeoutError;
+use std::time::Instant;
+
+use super::planned::PlannedCf;
+use super::source::{Clock, EventSource, StreamEvent};
+use crate::api::{ReplanReason, ReplanRequest};
+use crate::contact::{Constraints, ContactFormation, ContactScene, ProjectionOptions, project};
+use crate::se3::{Pose, PoseJson};
+
+/// When the executor replans. Only a loop given a [`Replanner`] replans.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReplanPolicy {
+    /// Replanning on (`--no-replan` turns it off). Default on.
+    pub enabled: bool,
+    /// How long (s, simulated) the recognised CF may be off the plan before a replan.
+    /// Default 0.5.
+    pub deviation_s: f64,
+    /// The fraction of the wrench limit at which a replan is asked for. Default 0.8.
+    pub wrench_fraction: f64,
+    /// Most replans per run. Default 4.
+    pub max_replans: usize,
+    /// Least time (s, simulated) between two replans (and from the start to the first).
+    /// Default 2.
+    pub min_interval_s: f64,
+}
+
+impl Default for ReplanPolicy {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            deviation_s: 0.5,
+            wrench_fraction: 0.8,
+            max_replans: 4,
+            min_interval_s: 2.0,
+        }
+    }
+}
+
+/// A new plan: its task, its planned CFs and its setpoint stream (from its first setpoint).
+pub struct NewPlan {
+    /// The new task's id.
+    pub task_id: String,
+    /// Its planned CFs, in path order.
+    pub planned: Vec<PlannedCf>,
+    /// Its setpoints.
+    pub source: Box<dyn EventSource>,
+}
+
+impl std::fmt::Debug for NewPlan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("NewPlan")
+            .field("task_id", &self.task_id)
+            .field("planned", &self.planned.len())
+            .finish_non_exhaustive()
+    }
+}
+
+/// Answers a replan request with a new plan (the server: `POST /v1/executions/{id}/replan`,
+/// then the new task's stream; a test: the pipeline in process).
+pub trait Replanner {
+    /// The plan from `request`'s CF and pose to the task's goal; the error says why there is
+    /// none (the run goes on with the plan it has).
+    fn replan(&mut self, request: &ReplanRequest) -> Result<NewPlan, String>;
+}
+
+/// The deviation, guard and wrench triggers. See the [module docs](self).
+#[derive(Debug, Default)]
+pub(crate) struct Triggers {
+    off_plan_since: Option<f64>,
+    last: Option<f64>,
+    count: usize,
+    guard_timeouts_seen: u64,
+}
+
+/// What the loop knows at the end of a tick, for [`Triggers::check`].
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TickState<'a> {
+    /// Simulated time (s).
+    pub t: f64,
+    /// The CF recognised from the measurements.
+    pub recognised: Option<&'a ContactFormation>,
+    /// The run's planned CFs (every plan's).
+    pub planned: &'a [PlannedCf],
+    /// The first planned CF of the plan being followed.
+    pub plan_start: usize,
+    /// The planned CF of the setpoint in use.
+    pub current_cf: usize,
+    /// |f| measured (N).
+    pub force: f64,
+    /// The wrench limit (N).
+    pub limit: f64,
+    /// Guard timeouts so far.
+    pub guard_timeouts: u64,
+}
+
+impl Triggers {
+    /// Whether to replan now, and why.
+    pub(crate) fn check(
+        &mut self,
+        policy: &ReplanPolicy,
+        s: TickState<'_>,
+    ) -> Option<ReplanReason> {
+        let reason = self.reason(policy, &s)?;
+        let allowed = policy.enabled
+            && self.count < policy.max_replans
+            && s.t - self.last.unwrap_or(0.0) >= policy.min_interval_s;
+        allowed.then(|| {
+            self.count += 1;
+            self.last = Some(s.t);
+            self.off_plan_since = None;
+            reason
+        })
+    }
+
+    fn reason(&mut self, policy: &ReplanPolicy, s: &TickState<'_>) -> Option<ReplanReason> {
+        if s.guard_timeouts > self.guard_timeouts_seen {
+            self.guard_timeouts_seen = s.guard_timeouts;
+            return Some(ReplanReason::GuardTimeout);
+        }
+        if s.force >= policy.wrench_fraction * s.limit {
+            return Some(ReplanReason::WrenchLimit);
+        }
+        // The planned CF in use and its neighbours on the plan being followed (no allocation:
+        // this runs every tick).
+        let Some(r) = s.recognised else {
+            self.off_plan_since = None;
+            return None;
+        };
+        let (mut untyped, mut on_plan) = (false, false);
+        let near = [
+            s.current_cf.checked_sub(1),
+            Some(s.current_cf),
+            Some(s.current_cf + 1),
+        ];
+        for i in near.into_iter().flatten().filter(|&i| i >= s.plan_start) {
+            match s.planned.get(i).map(|p| p.formation.as_ref()) {
+                Some(Some(f)) => on_plan |= f == r,
+                Some(None) => untyped = true,
+                None => {}
+            }
+        }
+        // Without typed planned CFs there is nothing to compare with.
+        if untyped || on_plan {
+            self.off_plan_since = None;
+            return None;
+        }
+        let since = *self.off_plan_since.get_or_insert(s.t);
+        (s.t - since >= policy.deviation_s).then_some(ReplanReason::Deviation)
+    }
+}
+
+/// The request for a replan at `t` for `reason`: the recognised CF `cf`, the estimated object
+/// pose `pose` projected onto it (against the fixed model at `fixed_pose`, the estimated one,
+/// or the nominal), typed by feature ids. `None` when there is nothing to plan from (free
+/// space) or the pose cannot be brought onto the CF.
+pub(crate) fn replan_request(
+    scene: &ContactScene,
+    cf: &ContactFormation,
+    pose: &Pose,
+    fixed_pose: Option<&Pose>,
+    reason: ReplanReason,
+    t: f64,
+) -> Option<ReplanRequest> {
+    if cf.is_free() {
+        return None;
+    }
+    let moved;
+    let fixed = match fixed_pose {
+        Some(e) => {
+            moved = scene.fixed().transformed(e).ok()?;
+            &moved
+        }
+        None => scene.fixed(),
+    };
+    let constraints = Constraints::new(cf, scene.moving(), fixed).ok()?;
+    let on = project(&constraints, pose, &ProjectionOptions::default()).ok()?;
+    Some(ReplanRequest {
+        cf: cf.iter().map(|pc| pc.to_spec()).collect(),
+        pose: PoseJson::from(&on.pose),
+        fixed_pose: fixed_pose.map(PoseJson::from),
+        reason: Some(reason),
+        t: Some(t),
+    })
+}
+
+/// A new plan's stream with its setpoints' `cf_index` shifted by `offset` (the planned CFs
+/// of the plans before it).
+pub(crate) struct ShiftedSource {
+    /// The new plan's stream.
+    pub inner: Box<dyn EventSource>,
+    /// Added to every setpoint's `cf_index`.
+    pub offset: usize,
+}
+
+impl EventSource for ShiftedSource {
+    fn next_event(
+        &mut self,
+        until: Instant,
+        clock: &dyn Clock,
+    ) -> Result<StreamEvent, RecvTimeoutError> {
+        let mut e = self.inner.next_event(until, clock)?;
+        if let StreamEvent::Setpoint(sp) = &mut e {
+            sp.cf_index += self.offset;
+        }
+        Ok(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{PcKind, PrincipalContact};
+    use crate::model::FeatureId;
+
+    fn cf(faces: &[usize]) -> ContactFormation {
+        ContactFormation::new(faces.iter().map(|&f| {
+            PrincipalContact::new(PcKind::FaceFace, FeatureId::Face(f), FeatureId::Face(f)).unwrap()
+        }))
+    }
+
+    fn planned(f: ContactFormation) -> PlannedCf {
+        PlannedCf {
+            label: format!("{f:?}"),
+            dim_wrench: 3,
+            dim_twist: 3,
+            pc_count: f.len(),
+            formation: Some(f),
+        }
+    }
+
+    fn state<'a>(t: f64, r: &'a ContactFormation, p: &'a [PlannedCf], cur: usize) -> TickState<'a> {
+        TickState {
+            t,
+            recognised: Some(r),
+            planned: p,
+            plan_start: 0,
+            current_cf: cur,
+            force: 10.0,
+            limit: 500.0,
+            guard_timeouts: 0,
+        }
+    }
+
+    #[test]
+    fn a_deviation_replans_only_after_its_threshold_and_not_next_to_the_plan() {
+        let p = vec![
+            planned(cf(&[0, 1, 2])),
+            planned(cf(&[0, 1])),
+            planned(cf(&[1])),
+        ];
+        let policy = ReplanPolicy::default();
+        let mut tr = Triggers::default();
+        // The next planned CF is not a deviation.
+        for k in 0..300 {
+            assert_eq!(
+                tr.check(
+                    &policy,
+                    state(
+                        3.0 + k as f64 * 0.01,
+                        &p[1].formation.clone().unwrap(),
+                        &p,
+                        0
+                    )
+                ),
+                None
+            );
+        }
+        let off = cf(&[3]);
+        let mut fired = None;
+        for k in 0..100 {
+            let t = 10.0 + k as f64 * 0.01;
+            if let Some(r) = tr.check(&policy, state(t, &off, &p, 0)) {
+                fired = Some((t, r));
+                break;
+            }
+        }
+        let (t, r) = fired.expect("a replan");
+        assert_eq!(r, ReplanReason::Deviation);
+        assert!((t - 10.0 - policy.deviation_s).abs() < 0.011, "{t}");
+        // Not again within the interval.
+        assert_eq!(tr.check(&policy, state(t + 1.0, &off, &p, 0)), None);
+        // Off: never.
+        let off_policy = ReplanPolicy {
+            enabled: false,
+            ..policy
+        };
+        let mut tr = Triggers::default();
+        for k in 0..300 {
+            assert_eq!(
+                tr.check(&off_policy, state(10.0 + k as f64 * 0.01, &off, &p, 0)),
+                None
+            );
+        }
+    }
+
+    #[test]
+    fn the_wrench_and_guard_triggers_fire_at_once() {
+        let p = vec![planned(cf(&[0]))];
+        let policy = ReplanPolicy::default();
+        let mut tr = Triggers::default();
+        let r = p[0].formation.clone().unwrap();
+        let s = TickState {
+            force: 0.85 * 500.0,
+            ..state(5.0, &r, &p, 0)
+        };
+        assert_eq!(tr.check(&policy, s), Some(ReplanReason::WrenchLimit));
+        let s = TickState {
+            guard_timeouts: 1,
+            ..state(8.0, &r, &p, 0)
+        };
+        assert_eq!(tr.check(&policy, s), Some(ReplanReason::GuardTimeout));
+        // The same timeout is not counted twice.
+        let s = TickState {
+            guard_timeouts: 1,
+            ..state(11.0, &r, &p, 0)
+        };
+        assert_eq!(tr.check(&policy, s), None);
+    }
+}
