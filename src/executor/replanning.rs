@@ -79,12 +79,16 @@ pub trait Replanner {
     fn replan(&mut self, request: &ReplanRequest) -> Result<NewPlan, String>;
 }
 
+/// How many refused replans a run tolerates per allowed replan (then it stops asking).
+pub const REFUSALS_PER_REPLAN: usize = 5;
+
 /// The deviation, guard and wrench triggers. See the [module docs](self).
 #[derive(Debug, Default)]
 pub(crate) struct Triggers {
     off_plan_since: Option<f64>,
     last: Option<f64>,
     count: usize,
+    refusals: usize,
     guard_timeouts_seen: u64,
 }
 
@@ -119,6 +123,7 @@ impl Triggers {
         let reason = self.reason(policy, &s)?;
         let allowed = policy.enabled
             && self.count < policy.max_replans
+            && self.refusals < REFUSALS_PER_REPLAN * policy.max_replans.max(1)
             && s.t - self.last.unwrap_or(0.0) >= policy.min_interval_s;
         allowed.then(|| {
             self.count += 1;
@@ -126,6 +131,14 @@ impl Triggers {
             self.off_plan_since = None;
             reason
         })
+    }
+
+    /// The replan asked for last was not made (refused, or nothing to plan from): it does
+    /// not count against [`ReplanPolicy::max_replans`], but against the refusals allowed
+    /// ([`REFUSALS_PER_REPLAN`] per replan).
+    pub(crate) fn refused(&mut self) {
+        self.count = self.count.saturating_sub(1);
+        self.refusals += 1;
     }
 
     fn reason(&mut self, policy: &ReplanPolicy, s: &TickState<'_>) -> Option<ReplanReason> {

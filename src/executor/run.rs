@@ -209,6 +209,8 @@ pub fn run_loop_replanning(
                 cursor = StreamCursor::new(first, dt);
                 watchdog = Watchdog::new(config.watchdog_ticks);
                 switched = Some(s);
+            } else {
+                triggers.refused();
             }
         }
 

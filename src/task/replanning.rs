@@ -113,7 +113,7 @@ mod tests {
 
     fn paper_task() -> PlanningTask {
         match TaskSpec::from_json(include_str!("../../fixtures/cube_corner.json")).unwrap() {
-            TaskSpec::Planning(t) => t,
+            TaskSpec::Planning(t) => *t,
             _ => unreachable!("the paper task plans"),
         }
     }
@@ -150,7 +150,7 @@ mod tests {
         let moved = e * nalgebra::Point3::from(q);
         assert!((nalgebra::Point3::from(d.vertices[1]) - moved).norm() < 1e-12);
         // The replanned task is a valid task of its own.
-        TaskSpec::Planning(r).check().unwrap();
+        TaskSpec::Planning(Box::new(r)).check().unwrap();
     }
 
     #[test]

@@ -95,7 +95,9 @@ impl PlannedStream {
         let TaskSpec::Planning(task) = task else {
             panic!("only a planning task replans")
         };
-        let mut replanner = InProcessReplanner { task: task.clone() };
+        let mut replanner = InProcessReplanner {
+            task: (**task).clone(),
+        };
         run_loop_replanning(
             &mut &self.events(),
             &WallClock,
@@ -123,11 +125,18 @@ impl Replanner for InProcessReplanner {
             pose: pose(&request.pose)?,
             fixed_pose: request.fixed_pose.as_ref().map(pose).transpose()?,
         };
+        let said = |e: String| {
+            eprintln!(
+                "replan refused ({:?} at {:?} s): {e}",
+                request.reason, request.t
+            );
+            e
+        };
         let (task, label) = self
             .task
             .replanned(&from, &|_| None)
-            .map_err(|e| e.to_string())?;
-        let stream = PlannedStream::of_spec(&TaskSpec::Planning(task))?;
+            .map_err(|e| said(e.to_string()))?;
+        let stream = PlannedStream::of_spec(&TaskSpec::Planning(Box::new(task))).map_err(said)?;
         eprintln!(
             "replanned from {label} ({:?} at {:?} s): {} CFs",
             request.reason,
