@@ -154,21 +154,13 @@ impl Store {
                  tick INTEGER NOT NULL,
                  record TEXT NOT NULL,
                  PRIMARY KEY (execution_id, tick));
-             CREATE TABLE IF NOT EXISTS replans (
-                 execution_id TEXT NOT NULL,
-                 seq INTEGER NOT NULL,
-                 task_id TEXT NOT NULL,
-                 t REAL NOT NULL,
-                 reason TEXT NOT NULL,
-                 from_cf TEXT NOT NULL,
-                 created_at TEXT NOT NULL,
-                 PRIMARY KEY (execution_id, seq));
              CREATE TABLE IF NOT EXISTS task_results (
                  task_id TEXT PRIMARY KEY,
                  path TEXT NOT NULL,
                  graph TEXT NOT NULL,
                  graph_dot TEXT NOT NULL);",
         )?;
+        replans::create_table(&conn)?;
         add_kind_column(&conn)?;
         migrate_interruptions(&conn)?;
         Ok(Self {

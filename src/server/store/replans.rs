@@ -20,6 +20,21 @@ pub struct ReplanRow {
     pub created_at: String,
 }
 
+/// Creates the table when missing.
+pub(super) fn create_table(conn: &rusqlite::Connection) -> Result<(), StoreError> {
+    conn.execute_batch(
+        "CREATE TABLE IF NOT EXISTS replans (
+             execution_id TEXT NOT NULL,
+             seq INTEGER NOT NULL,
+             task_id TEXT NOT NULL,
+             t REAL NOT NULL,
+             reason TEXT NOT NULL,
+             from_cf TEXT NOT NULL,
+             created_at TEXT NOT NULL,
+             PRIMARY KEY (execution_id, seq));",
+    )
+}
+
 impl Store {
     /// Records a replan of execution `execution` that created task `row.task_id`, after the
     /// execution's earlier ones, if the execution is still running; returns whether it was
