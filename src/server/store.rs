@@ -16,6 +16,8 @@
 //!        created_at TEXT, updated_at TEXT)
 //! telemetry (execution_id TEXT, tick INTEGER, record TEXT, -- one JSON record per control tick
 //!        PRIMARY KEY (execution_id, tick))
+//! replans (execution_id TEXT, seq INTEGER, task_id TEXT, -- the replans of an execution
+//!        t REAL, reason TEXT, from_cf TEXT, created_at TEXT, PRIMARY KEY (execution_id, seq))
 //! task_results (task_id TEXT PRIMARY KEY,                 -- what a succeeded planning task produced
 //!        path TEXT,                                       -- the path document (task::PathDocument) JSON
 //!        graph TEXT, graph_dot TEXT)                      -- the contact state graph, JSON and DOT
@@ -33,6 +35,9 @@ use std::path::Path;
 use std::sync::Mutex;
 
 use rusqlite::{Connection, OptionalExtension, params};
+
+mod replans;
+pub use replans::ReplanRow;
 
 pub use crate::api::TaskStatus;
 
@@ -155,6 +160,7 @@ impl Store {
                  graph TEXT NOT NULL,
                  graph_dot TEXT NOT NULL);",
         )?;
+        replans::create_table(&conn)?;
         add_kind_column(&conn)?;
         migrate_interruptions(&conn)?;
         Ok(Self {
