@@ -65,6 +65,7 @@ fn bench(c: &mut Criterion) {
         subspaces: s,
         guard: None,
         settle: None,
+        blend: None,
     };
     let sp_a = sp(s_floor);
     let sp_b = sp(s_floor_wall);

@@ -36,6 +36,29 @@ fn bench(c: &mut Criterion) {
             black_box(acc)
         })
     });
+    // The stream as NDJSON: serde per setpoint (guard and settle serialised on every line)
+    // against the writer that renders each segment's guard and settle once.
+    let mut buf = Vec::with_capacity(1 << 20);
+    g.bench_function("ndjson_serde_per_setpoint", |b| {
+        b.iter(|| {
+            buf.clear();
+            for sp in ctg.setpoints() {
+                serde_json::to_writer(&mut buf, &sp).unwrap();
+                buf.push(b'\n');
+            }
+            black_box(buf.len())
+        })
+    });
+    g.bench_function("ndjson_write_ndjson", |b| {
+        b.iter(|| {
+            buf.clear();
+            let mut seq = 0;
+            while seq < n {
+                seq = ctg.write_ndjson(seq, 256, &mut buf).unwrap();
+            }
+            black_box(buf.len())
+        })
+    });
     g.finish();
 
     let mut g = c.benchmark_group("task_generator_setup");

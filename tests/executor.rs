@@ -614,6 +614,7 @@ fn closed_loop(dt: f64) {
         subspaces,
         guard: None,
         settle: None,
+        blend: None,
     };
     let mut out = w
         .step(&Twist::zero(Frame::Environment, centre), dt)

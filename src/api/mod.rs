@@ -17,8 +17,8 @@ pub use crate::task_generator::Setpoint;
 
 mod setpoint_doc;
 pub use setpoint_doc::{
-    GuardDoc, PoseDoc, PrincipalContactDoc, SetpointDoc, SettleDoc, SubspacesDoc, TwistDoc,
-    WrenchDoc,
+    BlendDoc, GuardDoc, PoseDoc, PrincipalContactDoc, SetpointDoc, SettleDoc, SubspacesDoc,
+    TwistDoc, WrenchDoc,
 };
 
 /// A task's lifecycle state.
@@ -199,8 +199,35 @@ pub struct CfSummary {
     pub segment_count: u64,
     /// When it starts (s).
     pub start_time: f64,
-    /// Time spent in it (s).
+    /// Time spent in it (s): its planned time, the rest below included.
     pub duration: f64,
+    /// Of that, the rest at its last pose for the wrench to settle (s).
+    #[serde(default)]
+    pub rest_s: f64,
+    /// The time (s) the time law expects its wrench to take to settle, dwell included, from
+    /// its contact (already allowed for in `duration`; absent for the start CF's empty span).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub expected_settle_s: Option<f64>,
+    /// The longest settle hold (s) its end's `settle` condition allows.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub settle_max_wait_s: Option<f64>,
+    /// The limits of the guard of its first segment, when entering it makes a contact.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(nullable = false)]
+    pub guard: Option<GuardLimits>,
+}
+
+/// The limits of a CF's guarded entry (the stream's `guard` without its contacts).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, ToSchema)]
+pub struct GuardLimits {
+    /// Longest hold (s) at the guarded segment's end.
+    pub max_wait_s: f64,
+    /// Expected speed (m/s) at which the force loop closes the gap (0: not predicted).
+    pub approach_speed: f64,
+    /// Largest gap (m) to the new contact at the segment's start.
+    pub gap: f64,
 }
 
 impl CfSummary {

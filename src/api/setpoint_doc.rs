@@ -18,6 +18,10 @@ use utoipa::ToSchema;
 /// holds the stream clock, until the condition holds or `max_wait_s` has passed. Everything
 /// after shifts by the hold. `seq` is the stream index: `?from=SEQ` resumes at the same
 /// setpoint whatever the holds were.
+///
+/// **Smoothness.** Within a segment the pose follows the segment's screw with the
+/// minimum-jerk profile `s(u) = 10u³ − 15u⁴ + 6u⁵`: `twist` is zero at every planned pose and
+/// continuous, with bounded jerk; at a CF transition the first setpoints carry a `blend`.
 #[derive(Debug, Serialize, Deserialize, ToSchema)]
 #[schema(as = Setpoint)]
 pub struct SetpointDoc {
@@ -44,6 +48,27 @@ pub struct SetpointDoc {
     /// On every setpoint of a CF's last segment (absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<SettleDoc>,
+    /// On a CF's first setpoints (its first `min(blend_s, D_CF/2)` seconds; absent
+    /// otherwise): blend the previous CF's strategy into this one's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blend: Option<BlendDoc>,
+}
+
+/// The blend of the controller's strategies at a CF transition (the library's
+/// `task_generator::Blend`, paper ref [11]). A conforming controller commands
+/// `t_c = weight · t_c(setpoint's subspaces, wrench) + (1 − weight) · t_c(blend's subspaces,
+/// wrench)`, both by the hybrid control law with the setpoint's pose and twist and the same
+/// measurements. `weight` rises smoothly from 0 at the CF's start to 1 at the window's end
+/// (`s(u) = 10u³ − 15u⁴ + 6u⁵`), so the commanded twist does not step at the transition.
+#[derive(Debug, Serialize, Deserialize, ToSchema)]
+pub struct BlendDoc {
+    /// Weight `α` of the setpoint's own subspaces and wrench.
+    #[schema(minimum = 0, maximum = 1)]
+    pub weight: f64,
+    /// The previous CF's `W` and `T` (at its own reference point).
+    pub subspaces: SubspacesDoc,
+    /// The previous CF's desired wrench `w_d` (at its own reference point).
+    pub wrench: WrenchDoc,
 }
 
 /// A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task

@@ -95,6 +95,14 @@ fn json_summary(
                 "segments": span.segment_count,
                 "start_time_s": span.start_time,
                 "duration_s": span.duration,
+                "rest_s": span.rest_s,
+                "expected_settle_s": span.settle.map(|x| x.expected_s),
+                "settle_max_wait_s": span.settle.map(|x| x.max_wait_s),
+                "guard": span.guard.map(|g| json!({
+                    "max_wait_s": g.max_wait_s,
+                    "approach_speed_m_s": g.approach_speed,
+                    "gap_m": g.gap,
+                })),
             })
         })
         .collect();

@@ -56,6 +56,12 @@ pub enum ControlError {
         /// Which input.
         quantity: &'static str,
     },
+    /// A blend's weight is not a number in `[0, 1]`.
+    #[error("the blend weight must be in [0, 1], got {weight}")]
+    InvalidBlendWeight {
+        /// The weight given.
+        weight: f64,
+    },
     /// `dim_wrench` is larger than 6.
     #[error("subspaces declare dim(W) = {dim_wrench}, at most 6 is possible")]
     InvalidDimension {
@@ -102,6 +108,9 @@ pub struct HybridController {
     weights: Weights,
     cached: Option<Subspaces>,
     ops: SubspaceOperators,
+    /// The subspaces a [`Blend`](crate::task_generator::Blend) blends from, and their operators.
+    cached_blend: Option<Subspaces>,
+    ops_blend: SubspaceOperators,
     updates: u64,
 }
 
@@ -119,20 +128,23 @@ impl HybridController {
             },
         )?;
         let zero = Matrix6::zeros();
+        let none = SubspaceOperators {
+            twist_pinv: zero,
+            twist_projector: zero,
+            wrench_pinv: zero,
+            wrench_projector: zero,
+            wrench_to_twist: zero,
+            rank_twist: 0,
+            rank_wrench: 0,
+        };
         Ok(Self {
             gains,
             mount_stiffness: *mount_stiffness,
             weights,
             cached: None,
-            ops: SubspaceOperators {
-                twist_pinv: zero,
-                twist_projector: zero,
-                wrench_pinv: zero,
-                wrench_projector: zero,
-                wrench_to_twist: zero,
-                rank_twist: 0,
-                rank_wrench: 0,
-            },
+            ops: none,
+            cached_blend: None,
+            ops_blend: none,
             updates: 0,
         })
     }
@@ -170,6 +182,13 @@ impl HybridController {
     /// All inputs are reduced to the working point `r = setpoint.subspaces.ref_point`; the
     /// setpoint's twist, wrench and subspaces and the measured wrench must be expressed in
     /// [`Frame::Environment`] and finite.
+    ///
+    /// **Blend.** When the setpoint carries a [`Blend`](crate::task_generator::Blend) of weight
+    /// `α` (a CF's first setpoints), every output twist is `α · (this setpoint's strategy) +
+    /// (1 − α) · (the blend's strategy)`, the latter being eqs 31–41 with the blend's subspaces
+    /// and wrench (at their own reference point, then reduced to `r`) and the same `X_d`, `t_d`,
+    /// `X_m`, `w_m`. `wrench_error_in_w` stays that of the setpoint's own `W`. Both sets of
+    /// operators are cached, so a blending tick allocates nothing either.
     pub fn step(
         &mut self,
         setpoint: &Setpoint,
@@ -185,8 +204,31 @@ impl HybridController {
         check_finite("setpoint wrench", setpoint.wrench.is_finite())?;
         check_finite("measured pose", pose_is_finite(measured_pose))?;
         check_finite("measured wrench", measured_wrench.is_finite())?;
+        if let Some(b) = &setpoint.blend {
+            check_frame("blend subspaces", b.subspaces.frame)?;
+            check_frame("blend wrench", b.wrench.frame)?;
+            check_finite("blend wrench", b.wrench.is_finite())?;
+            if !(0.0..=1.0).contains(&b.weight) {
+                return Err(ControlError::InvalidBlendWeight { weight: b.weight });
+            }
+            if self.cached_blend.as_ref() != Some(&b.subspaces) {
+                let ops = if self.cached.as_ref() == Some(&b.subspaces) {
+                    self.ops
+                } else {
+                    self.compute_operators(&b.subspaces)?
+                };
+                self.ops_blend = ops;
+                self.cached_blend = Some(b.subspaces);
+            }
+        }
         if self.cached.as_ref() != Some(&setpoint.subspaces) {
-            self.update_operators(&setpoint.subspaces)?;
+            let ops = if self.cached_blend.as_ref() == Some(&setpoint.subspaces) {
+                self.ops_blend
+            } else {
+                self.compute_operators(&setpoint.subspaces)?
+            };
+            self.ops = ops;
+            self.cached = Some(setpoint.subspaces);
         }
 
         let r = setpoint.subspaces.ref_point;
@@ -207,16 +249,31 @@ impl HybridController {
         )
         .reduced_to(r);
 
-        // w_d − w_m at the working point (eq 36's input).
-        let e: Vector6 =
-            setpoint.wrench.reduced_to(r).to_vector() - measured_wrench.reduced_to(r).to_vector();
-
-        // eqs 31, 32, 38: t_c^t = T (u_t + u_X) = P_T (t_d + K_X t_Δ).
-        let tt = self.ops.twist_projector * (t_d + pose_error.to_vector() * self.gains.k_pose);
-        // eqs 36, 39 with the sign for w = "environment on object":
-        // t_c^w = −C_c W u_w = −K_w Q_W (w_d − w_m).
-        let tw = self.ops.wrench_to_twist * e * (-self.gains.k_wrench);
-        let e_w = self.ops.wrench_projector * e;
+        let (mut tt, mut tw, e_w) = self.strategy(
+            &self.ops,
+            r,
+            t_d,
+            &pose_error,
+            &setpoint.wrench,
+            measured_wrench,
+        );
+        if let Some(b) = &setpoint.blend {
+            // The previous CF's strategy at its own point, its twists then moved to r.
+            let rb = b.subspaces.ref_point;
+            let t_d_b = setpoint.twist.reduced_to(rb).to_vector();
+            let (ttb, twb, _) = self.strategy(
+                &self.ops_blend,
+                rb,
+                t_d_b,
+                &pose_error,
+                &b.wrench,
+                measured_wrench,
+            );
+            let at_r = |v: &Vector6| Twist::from_vector(v, frame, rb).reduced_to(r).to_vector();
+            let a = b.weight;
+            tt = tt * a + at_r(&ttb) * (1.0 - a);
+            tw = tw * a + at_r(&twb) * (1.0 - a);
+        }
 
         Ok(ControlOutput {
             twist: Twist::from_vector(&(tt + tw), frame, r),
@@ -227,9 +284,30 @@ impl HybridController {
         })
     }
 
-    /// Recomputes and caches the operators for `s` after checking it; on error the cache is
-    /// left unchanged.
-    fn update_operators(&mut self, s: &Subspaces) -> Result<(), ControlError> {
+    /// One strategy (eqs 31–41) at the point `r` its operators `ops` are for: `t_c^t`, `t_c^w`
+    /// and `P_W (w_d − w_m)`, all at `r`. `t_d` is the desired twist at `r`.
+    fn strategy(
+        &self,
+        ops: &SubspaceOperators,
+        r: Point3<f64>,
+        t_d: Vector6,
+        pose_error: &Twist,
+        w_d: &Wrench,
+        w_m: &Wrench,
+    ) -> (Vector6, Vector6, Vector6) {
+        // w_d − w_m at the working point (eq 36's input).
+        let e: Vector6 = w_d.reduced_to(r).to_vector() - w_m.reduced_to(r).to_vector();
+        // eqs 31, 32, 38: t_c^t = T (u_t + u_X) = P_T (t_d + K_X t_Δ).
+        let tt =
+            ops.twist_projector * (t_d + pose_error.reduced_to(r).to_vector() * self.gains.k_pose);
+        // eqs 36, 39 with the sign for w = "environment on object":
+        // t_c^w = −C_c W u_w = −K_w Q_W (w_d − w_m).
+        let tw = ops.wrench_to_twist * e * (-self.gains.k_wrench);
+        (tt, tw, ops.wrench_projector * e)
+    }
+
+    /// Checks `s` and computes its operators (counted in [`operator_updates`](Self::operator_updates)).
+    fn compute_operators(&mut self, s: &Subspaces) -> Result<SubspaceOperators, ControlError> {
         if s.dim_wrench > 6 {
             return Err(ControlError::InvalidDimension {
                 dim_wrench: s.dim_wrench,
@@ -265,10 +343,8 @@ impl HybridController {
                 }
             }
         }
-        self.ops = ops;
-        self.cached = Some(*s);
         self.updates += 1;
-        Ok(())
+        Ok(ops)
     }
 }
 

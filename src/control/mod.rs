@@ -78,7 +78,7 @@
 //!     twist: Twist::zero(Frame::Environment, r),
 //!     wrench: Wrench::zero(Frame::Environment, r),
 //!     subspaces: Subspaces::free(Frame::Environment, r),
-//!     guard: None, settle: None,
+//!     guard: None, settle: None, blend: None,
 //! };
 //! let k_c = cfplan::sim::eq56_stiffness();
 //! let mut controller = HybridController::new(ControllerGains::default(), &k_c).unwrap();

@@ -643,6 +643,10 @@ mod tests {
             segment_count: 1,
             start_time: 0.0,
             duration: 1.0,
+            rest_s: 0.0,
+            expected_settle_s: None,
+            settle_max_wait_s: None,
+            guard: None,
         }
     }
 

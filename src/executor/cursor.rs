@@ -288,6 +288,7 @@ mod tests {
             subspaces: Subspaces::free(Frame::Environment, r),
             guard: None,
             settle: None,
+            blend: None,
         }
     }
 

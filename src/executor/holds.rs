@@ -136,6 +136,7 @@ mod tests {
             subspaces: Subspaces::free(Frame::Environment, r),
             guard: None,
             settle: None,
+            blend: None,
         }
     }
 

@@ -372,6 +372,14 @@ impl TaskSummary {
                     segment_count: s.segment_count as u64,
                     start_time: s.start_time,
                     duration: s.duration,
+                    rest_s: s.rest_s,
+                    expected_settle_s: s.settle.map(|x| x.expected_s),
+                    settle_max_wait_s: s.settle.map(|x| x.max_wait_s),
+                    guard: s.guard.map(|g| crate::api::GuardLimits {
+                        max_wait_s: g.max_wait_s,
+                        approach_speed: g.approach_speed,
+                        gap: g.gap,
+                    }),
                 })
                 .collect(),
             norms: NormsView::from(ctg.norms()),

@@ -32,6 +32,15 @@ pub enum TaskGeneratorError {
         /// The tolerance given.
         tolerance: f64,
     },
+    /// A time of the smooth profile (`blend_s`, `min_segment_s`) is not a finite number of
+    /// seconds ≥ 0.
+    #[error("generator.{field} must be a number of seconds ≥ 0, got {value}")]
+    InvalidProfile {
+        /// The setting.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// A value of the closed-loop time law is out of range.
     #[error(
         "{field} is out of range (gains and stiffnesses positive, margins and factors ≥ 1, \

@@ -7,21 +7,23 @@
 //! [`CompliantTask::setpoint`] (random access, for resuming a stream at a sequence number).
 //! Producing one tick is one SE(3) exponential (eq 17) and a few rotations.
 //!
-//! Timing: the scaled twist of segment `i` covers `log(X_i⁻¹ X_{i+1})` in `1/s_t` seconds, so
-//! segment durations follow from `E_kin`. Ticks are at `t_k = k / rate`; after the last tick
+//! Timing: segment `i` covers `log(X_i⁻¹ X_{i+1})` along its screw with the smooth profile of
+//! [`super::profile`] in `(15/8)/s_t` seconds (the profile's peak twist has energy `E_kin`),
+//! or longer where the closed-loop time law needs it. Ticks are at `t_k = k / rate`; after the last tick
 //! before the end comes one final tick that holds `X_n` with zero twist.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::primitives::{
+    desired_wrench, end_primitives, is_degenerate, join, split, validate_path,
+};
+use super::profile::{self, BlendFrom, JerkBound};
 use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
 use super::{Norms, PathPoint, Setpoint, Subspaces, TaskGeneratorError};
 use crate::cancel::CancelToken;
 use crate::contact::PrincipalContact;
 use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
-
-/// Tolerance on `|n| − 1` for an elementary contact's normal.
-const NORMAL_TOLERANCE: f64 = 1e-6;
 
 /// The most setpoints one task may have, whatever the caller's own limit: a count beyond it
 /// (2^53, the last integer an `f64` tick time holds exactly) means a path or a rate far
@@ -42,6 +44,15 @@ pub struct GeneratorConfig {
     pub settle_tolerance: f64,
     /// The controller and plant the time law assumes ([`ClosedLoop`], the paper's by default).
     pub closed_loop: ClosedLoop,
+    /// The longest window (s) over which the controller's strategies blend at a CF
+    /// transition (a [`Blend`](super::Blend) on the new CF's first setpoints; at most half
+    /// the CF's planned time; 0: no blend). Default 0.2.
+    pub blend_s: f64,
+    /// The shortest a motion segment lasts (s): it bounds the profile's acceleration and jerk
+    /// on short segments (a segment of length `L` would otherwise last `∝ L` and its jerk grow
+    /// like `1/L²`). With it, the jerk of a pure translation is at most
+    /// `32 · v_peak / min_segment_s²` (see [`super::profile`]). Default 0.5.
+    pub min_segment_s: f64,
 }
 
 impl Default for GeneratorConfig {
@@ -51,6 +62,8 @@ impl Default for GeneratorConfig {
             singular_value_threshold: super::DEFAULT_SINGULAR_VALUE_THRESHOLD,
             settle_tolerance: 1.0,
             closed_loop: ClosedLoop::default(),
+            blend_s: 0.2,
+            min_segment_s: 0.5,
         }
     }
 }
@@ -69,11 +82,14 @@ pub struct Segment {
     pub start_pose: Pose,
     /// `X_{i+1}`.
     pub end_pose: Pose,
-    /// `t_d` in body coordinates: `s_t · log(X_i⁻¹ X_{i+1})` per second, expressed in the object
-    /// frame and reduced to the object's origin (eqs 13–14).
+    /// The segment's mean twist in body coordinates: `log(X_i⁻¹ X_{i+1}) / (t_{i+1} − t_i)`,
+    /// expressed in the object frame and reduced to the object's origin (eqs 13–14). The
+    /// ticks follow it with the smooth profile of [`super::profile`]: `t_d = body_twist ·
+    /// s'(u)`, peaking at `15/8` of it mid-segment.
     pub body_twist: Vector6,
-    /// `1 / (t_{i+1} − t_i)`: `s_t` of eq 16 (with `t_{i+1} − t_i = 1` in eq 13) unless the
-    /// closed-loop time law made the segment longer (then smaller); 0 for a rest.
+    /// `1 / (t_{i+1} − t_i)`: `s_t / (15/8)` (eq 16 with `t_{i+1} − t_i = 1` in eq 13, the
+    /// profile's peak at `E_kin`) unless the closed-loop time law made the segment longer
+    /// (then smaller); 0 for a rest.
     pub twist_scale: f64,
     /// The contact formation used (that of `X_{i+1}`).
     pub cf_index: usize,
@@ -92,6 +108,8 @@ pub struct Segment {
     pub guard: Option<Guard>,
     /// The settle condition of a CF's last segment.
     pub settle: Option<Settle>,
+    /// At a CF's first setpoints: the previous CF the controller's strategies blend from.
+    pub blend_from: Option<BlendFrom>,
     /// Whether this is a CF's rest: no motion, at `X_{i+1}` of the segment it follows (same
     /// `index`), so that the wrench settles (see [`super::time_law`]).
     pub rest: bool,
@@ -202,6 +220,14 @@ impl CompliantTask {
         if !(tol.is_finite() && tol > 0.0) {
             return Err(TaskGeneratorError::InvalidSettleTolerance { tolerance: tol });
         }
+        for (field, value) in [
+            ("blend_s", config.blend_s),
+            ("min_segment_s", config.min_segment_s),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(TaskGeneratorError::InvalidProfile { field, value });
+            }
+        }
         let law = &config.closed_loop;
         law.validate()
             .map_err(|field| TaskGeneratorError::InvalidClosedLoop { field })?;
@@ -251,7 +277,8 @@ impl CompliantTask {
             // Eq 16: s_t, so the E_kin-limited duration is 1/s_t; the twist of eq 14 is then
             // `xi / duration` (smaller when the time law makes the segment longer).
             let s_t = (norms.kinetic_energy / energy).sqrt();
-            let duration = 1.0 / s_t;
+            // The smooth profile peaks at 15/8 of the mean twist: E_kin is its peak's energy.
+            let duration = profile::PEAK_RATE / s_t;
 
             // Eqs 19–29 from the contacts of X_{i+1} (§4.3).
             let (subspaces, (desired_wrench, scaled_potential_energy, wrench_cancelled)) =
@@ -264,6 +291,7 @@ impl CompliantTask {
             if let Some((_, t)) = approach {
                 duration = duration.max(law.approach_margin * t);
             }
+            duration = duration.max(config.min_segment_s);
             let entering = segments.is_empty() && b.cf_index != previous_cf
                 || segments
                     .last()
@@ -319,6 +347,7 @@ impl CompliantTask {
                 subspaces,
                 guard,
                 settle: None,
+                blend_from: None,
                 rest: false,
                 reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
             });
@@ -346,6 +375,7 @@ impl CompliantTask {
                 subspaces,
                 guard: None,
                 settle: None,
+                blend_from: None,
                 rest: false,
                 reference_velocity_body: Vector3::zeros(),
             });
@@ -381,7 +411,8 @@ impl CompliantTask {
             .rest_after(0.0);
             segments.insert(0, start);
         }
-        let segments = settle_spans(segments, law, config.settle_tolerance);
+        let mut segments = settle_spans(segments, law, config.settle_tolerance);
+        blend_transitions(&mut segments, config.blend_s);
         let start_time = segments.last().map_or(0.0, |s| s.start_time + s.duration);
         let initial_cf = (
             path[0].cf_index,
@@ -534,15 +565,22 @@ impl CompliantTask {
                 subspaces: last.subspaces,
                 guard: None,
                 settle: last.settle,
+                blend: None,
             };
         }
-        let tau = (t - s.start_time).clamp(0.0, s.duration);
-        let pose = s.start_pose * se3::exp(&(s.body_twist * tau)); // eq 17
+        // Eq 17 along the segment's screw, timed by the smooth profile (see `profile`).
+        let u = if s.duration > 0.0 {
+            (t - s.start_time) / s.duration
+        } else {
+            1.0
+        };
+        let pose = s.start_pose * se3::exp(&(s.body_twist * (s.duration * profile::position(u))));
         let rotation = pose.rotation;
+        let rate = profile::rate(u);
         let angular = Vector3::new(s.body_twist[3], s.body_twist[4], s.body_twist[5]);
         let twist = Twist::new(
-            rotation * s.reference_velocity_body,
-            rotation * angular,
+            rotation * s.reference_velocity_body * rate,
+            rotation * angular * rate,
             Frame::Environment,
             pose * o,
         );
@@ -557,7 +595,58 @@ impl CompliantTask {
             subspaces: s.subspaces,
             guard: s.guard,
             settle: s.settle,
+            blend: s.blend_from.and_then(|b| b.at(t)),
         }
+    }
+
+    /// The bound on the setpoint jerk over the whole stream (the largest of its segments'
+    /// [`JerkBound::of_segment`]; see [`super::profile`]).
+    pub fn jerk_bound(&self) -> JerkBound {
+        self.segments.iter().fold(JerkBound::default(), |acc, s| {
+            let angular = Vector3::new(s.body_twist[3], s.body_twist[4], s.body_twist[5]);
+            acc.max(JerkBound::of_segment(
+                s.reference_velocity_body.norm() * s.duration,
+                angular.norm() * s.duration,
+                s.duration,
+            ))
+        })
+    }
+}
+
+/// Marks the first `min(blend_s, D_CF / 2)` seconds of every CF after the first with the
+/// previous CF's subspaces and desired wrench, for the controller to blend from (see
+/// [`super::profile`]).
+fn blend_transitions(segments: &mut [Segment], blend_s: f64) {
+    let mut k = 1;
+    while k < segments.len() {
+        let previous = &segments[k - 1];
+        if previous.cf_index == segments[k].cf_index {
+            k += 1;
+            continue;
+        }
+        let (subspaces, wrench) = (previous.subspaces, previous.desired_wrench);
+        let cf = segments[k].cf_index;
+        let end = segments[k..]
+            .iter()
+            .position(|s| s.cf_index != cf)
+            .map_or(segments.len(), |n| k + n);
+        let start_s = segments[k].start_time;
+        let span: f64 = segments[k..end].iter().map(|s| s.duration).sum();
+        let window_s = blend_s.min(0.5 * span);
+        if window_s > 0.0 {
+            let from = BlendFrom {
+                start_s,
+                window_s,
+                subspaces,
+                wrench,
+            };
+            for s in &mut segments[k..end] {
+                if s.start_time < start_s + window_s {
+                    s.blend_from = Some(from);
+                }
+            }
+        }
+        k = end;
     }
 }
 
@@ -596,105 +685,3 @@ impl Iterator for Setpoints<'_> {
 }
 
 impl ExactSizeIterator for Setpoints<'_> {}
-
-/// The primitives the contacts of `b` fix (§4.3), at the reference point of `b.pose`: the
-/// subspaces (eqs 25–29) and `w_d`, `E'_pot` and whether the unit wrenches cancelled
-/// ([`desired_wrench`]).
-fn end_primitives(
-    b: &PathPoint,
-    norms: &Norms,
-    config: &GeneratorConfig,
-) -> (Subspaces, (Wrench, f64, bool)) {
-    let r_end = b.pose * norms.reference_point;
-    let subspaces = Subspaces::from_contacts(
-        &b.contacts,
-        r_end,
-        &norms.compliance_cholesky,
-        config.singular_value_threshold,
-    );
-    let wrench = desired_wrench(&b.contacts, r_end, subspaces.dim_wrench, norms);
-    (subspaces, wrench)
-}
-
-/// `w_d` of eqs 20–24 at `ref_point`, `E'_pot`, and whether the unit wrenches cancelled.
-fn desired_wrench(
-    contacts: &[crate::contact::ElementaryContact],
-    ref_point: Point3<f64>,
-    dim_wrench: usize,
-    norms: &Norms,
-) -> (Wrench, f64, bool) {
-    let mut sum = Vector6::zeros();
-    let mut parts = 0.0;
-    for ec in contacts {
-        let w = ec.unit_wrench(ref_point).to_vector();
-        parts += w.dot(&(norms.compliance * w));
-        sum += w; // eq 20
-    }
-    let e_pot = dim_wrench as f64 * norms.potential_energy; // eq 24
-    let q = sum.dot(&(norms.compliance * sum));
-    let zero = Wrench::zero(Frame::Environment, ref_point);
-    if dim_wrench == 0 {
-        return (zero, e_pot, false);
-    }
-    if q <= 1e-18 * parts {
-        return (zero, e_pot, true);
-    }
-    let s_w = (2.0 * e_pot / q).sqrt(); // eq 23
-    (
-        Wrench::from_vector(&(sum * s_w), Frame::Environment, ref_point),
-        e_pot,
-        false,
-    )
-}
-
-fn validate_path(path: &[PathPoint]) -> Result<(), TaskGeneratorError> {
-    for (index, p) in path.iter().enumerate() {
-        let h = p.pose.to_homogeneous();
-        if !h.iter().all(|x| x.is_finite()) {
-            return Err(TaskGeneratorError::NonFinitePose { index });
-        }
-        for (k, ec) in p.contacts.iter().enumerate() {
-            let invalid = |reason: String| TaskGeneratorError::InvalidContact {
-                pose: index,
-                contact: k,
-                reason,
-            };
-            if !ec
-                .point
-                .iter()
-                .chain(ec.normal.iter())
-                .all(|x| x.is_finite())
-            {
-                return Err(invalid("non-finite point or normal".into()));
-            }
-            let norm = ec.normal.norm();
-            if (norm - 1.0).abs() > NORMAL_TOLERANCE {
-                return Err(invalid(format!("normal has length {norm}, not 1")));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Relative size below which a segment's motion is a rounding error of its poses' coordinates.
-const DEGENERATE_RELATIVE: f64 = 1e-9;
-
-/// Whether the unit-time body twist `(v_b, w_b)` from `start` is zero up to rounding: its
-/// translation within [`DEGENERATE_RELATIVE`] of the pose's scale (its distance from the origin
-/// plus the twist length `l_t`, so that a path far from the origin is judged by its own
-/// coordinates' precision), and its rotation within [`DEGENERATE_RELATIVE`] rad.
-fn is_degenerate(v_b: &Vector3<f64>, w_b: &Vector3<f64>, start: &Pose, twist_length: f64) -> bool {
-    let scale = start.translation.vector.norm() + twist_length;
-    v_b.norm() <= DEGENERATE_RELATIVE * scale && w_b.norm() <= DEGENERATE_RELATIVE
-}
-
-fn split(xi: &Vector6) -> (Vector3<f64>, Vector3<f64>) {
-    (
-        Vector3::new(xi[0], xi[1], xi[2]),
-        Vector3::new(xi[3], xi[4], xi[5]),
-    )
-}
-
-fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6 {
-    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
-}

@@ -9,13 +9,19 @@
 //! | `path.rs` | the planner primitives the generator consumes | §3.1 |
 //! | `subspaces.rs` | `W` and `T` from the elementary contacts | §4.3, eqs 25–30 |
 //! | `generator.rs` | twist, pose, wrench per segment; the tick stream | §4.2, eqs 12–24 |
+//! | `primitives.rs` | a segment end's subspaces and wrench; path checks; zero-length segments | §4.3 |
+//! | `profile.rs` | smooth motion: the quintic profile, the jerk bound, the blend at CF transitions | §6.4 |
 //! | `time_law.rs` | durations from the closed loop; guards and settle conditions | §6.4 |
+//! | `ndjson.rs` | the stream as NDJSON, each segment's guard and settle rendered once | — |
 //! | `setpoint.rs` | the controller primitives of one tick | §3.2 |
 
 mod error;
 mod generator;
+mod ndjson;
 mod norms;
 mod path;
+mod primitives;
+pub mod profile;
 mod setpoint;
 mod subspaces;
 pub mod time_law;
@@ -24,12 +30,15 @@ pub use error::TaskGeneratorError;
 pub use generator::{CfSpan, CompliantTask, GeneratorConfig, MAX_SETPOINTS, Segment, Setpoints};
 pub use norms::{DirectSpec, IndirectSpec, MagnitudeSpec, NormError, Norms};
 pub use path::PathPoint;
+pub use profile::{Blend, JerkBound};
 pub use setpoint::Setpoint;
 pub use subspaces::{DEFAULT_SINGULAR_VALUE_THRESHOLD, Subspaces};
 pub use time_law::{CfContacts, ClosedLoop, Guard, MAX_GUARD_CONTACTS, Settle};
 
 #[cfg(test)]
 mod invariance_tests;
+#[cfg(test)]
+mod smooth_tests;
 #[cfg(test)]
 mod test_support;
 #[cfg(test)]

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::{Guard, Settle, Subspaces};
+use super::{Blend, Guard, Settle, Subspaces};
 use crate::se3::{Pose, Twist, Wrench};
 
 /// The controller primitives for one control tick (paper §3.2, Fig. 4): desired pose `X_d`,
@@ -56,6 +56,11 @@ pub struct Setpoint {
     /// [`Settle`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<Settle>,
+    /// Present on a CF's first setpoints (its first `min(blend_s, D_CF/2)` seconds): the
+    /// previous CF's subspaces and wrench and the weight of this setpoint's own, for a
+    /// conforming controller to blend the two strategies. See [`Blend`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub blend: Option<Blend>,
 }
 
 impl Setpoint {
@@ -67,7 +72,9 @@ impl Setpoint {
     /// The setpoint carried forward to time `t` along its own twist (eq 17,
     /// `X_d(t) = X_i · exp(t_d (t − t_i))`, written here with `t_d` in the task frame:
     /// `X_d(t) = exp(t_d⁰ (t − t_i)) · X_i`, `t_d⁰` being `t_d` reduced to the frame's origin).
-    /// Wrench and subspaces are unchanged. For an executor running faster than the stream.
+    /// Wrench and subspaces are unchanged. For an executor running faster than the stream: the
+    /// stream's own twist varies along the smooth profile, so the pose carried forward is
+    /// within `|Δt_d| · dt` of the next setpoint's.
     pub fn at(&self, t: f64) -> Self {
         let dt = t - self.time;
         if dt == 0.0 {
@@ -118,6 +125,7 @@ mod tests {
             subspaces: Subspaces::free(Frame::Environment, r),
             guard: None,
             settle: None,
+            blend: None,
         };
         let held = sp.held();
         assert_eq!(held.twist.to_vector(), crate::se3::Vector6::zeros());

@@ -96,15 +96,14 @@ fn desired_twist_has_the_kinetic_energy_and_wrench_the_scaled_potential_energy()
     let n = norms();
     let task = CompliantTask::new(&sample_path(), &n, &GeneratorConfig::default()).unwrap();
     let last = task.setpoint_count() - 1;
-    let mut at_full_energy = 0;
+    // Peak kinetic energy per segment: E_kin is the energy of the profile's peak (mid-segment)
+    // unless the closed-loop time law slowed the segment down (an approach) or the CF rests to
+    // settle (zero twist); it is never exceeded.
+    let mut peak = vec![0.0f64; task.segments().len() + 1];
     for sp in task.setpoints().filter(|s| s.seq < last) {
-        // E_kin is the twist's energy unless the closed-loop time law slowed the segment
-        // down (an approach) or the CF rests to settle (zero twist).
         let e_kin = n.kinetic_energy_of(&sp.twist.to_vector());
         assert!(e_kin <= n.kinetic_energy * (1.0 + 1e-9), "{e_kin}");
-        if (e_kin - n.kinetic_energy).abs() <= 1e-9 * n.kinetic_energy {
-            at_full_energy += 1;
-        }
+        peak[sp.segment] = peak[sp.segment].max(e_kin);
         // Eq 24: E'_pot = dim(W) E_pot.
         let e_pot = n.potential_energy_of(&sp.wrench.to_vector());
         assert_relative_eq!(
@@ -117,7 +116,12 @@ fn desired_twist_has_the_kinetic_energy_and_wrench_the_scaled_potential_energy()
         assert!((sp.twist.ref_point - sp.pose * n.reference_point).norm() < 1e-12);
         assert_eq!(sp.wrench.ref_point, sp.subspaces.ref_point);
     }
-    assert!(at_full_energy > 10, "{at_full_energy}");
+    // (The tick nearest mid-segment is within half a tick of the peak.)
+    let at_full_energy = peak
+        .iter()
+        .filter(|&&e| e >= n.kinetic_energy * (1.0 - 1e-2))
+        .count();
+    assert!(at_full_energy >= 3, "{peak:?}");
 }
 
 #[test]
@@ -180,7 +184,7 @@ fn random_access_and_resume_agree_with_the_stream() {
 
 #[test]
 fn durations_follow_from_the_kinetic_energy() {
-    // A pure translation of 3 cm at √2·v̄ takes 0.03 / (√2 · 0.018) s.
+    // A pure translation of 3 cm whose profile peaks at √2·v̄ takes (15/8) · 0.03 / (√2 · 0.018) s.
     let x1 = Translation3::new(0.3, 0.3, H) * UnitQuaternion::identity();
     let x2 = Translation3::new(0.33, 0.3, H) * UnitQuaternion::identity();
     let path: Vec<_> = [x1, x2]
@@ -193,7 +197,11 @@ fn durations_follow_from_the_kinetic_energy() {
         .collect();
     let task = CompliantTask::new(&path, &norms(), &GeneratorConfig::default()).unwrap();
     let motion = task.segments()[0].duration;
-    assert_relative_eq!(motion, 0.03 / (2f64.sqrt() * 0.018), max_relative = 1e-12);
+    assert_relative_eq!(
+        motion,
+        15.0 / 8.0 * 0.03 / (2f64.sqrt() * 0.018),
+        max_relative = 1e-12
+    );
     // The CF then rests for whatever its wrench needs beyond the motion to settle.
     let spans = task.cf_spans();
     let settle = spans[0].settle.unwrap();
@@ -246,6 +254,9 @@ fn a_pose_repeated_up_to_rounding_makes_no_stray_twist() {
     assert!(task.segments().iter().all(|s| s.duration > 1e-3));
     let (a, b) = (task.setpoint(0).unwrap(), clean.setpoint(0).unwrap());
     assert_relative_eq!(a.twist.to_vector(), b.twist.to_vector(), epsilon = 1e-12);
+    // Tick 0 is at rest: the start CF (3×face-face) has an empty T.
+    assert_eq!(a.subspaces.dim_wrench, 6);
+    assert_eq!(a.twist.to_vector(), se3::Vector6::zeros());
     assert_eq!(task.setpoint_count(), clean.setpoint_count());
 }
 
@@ -369,9 +380,9 @@ fn setpoint_json_round_trip() {
 
 #[test]
 fn a_setpoint_carried_forward_lands_on_the_next_setpoint_of_its_segment() {
-    // Eq 17 from one setpoint to the next within a segment is exact, so `Setpoint::at` must
-    // reproduce the generator's own next pose (what an executor running faster than the
-    // stream relies on).
+    // Eq 17 from one setpoint to the next within a segment, with the twist held: `Setpoint::at`
+    // must land on the generator's own next pose up to the profile's change of twist over the
+    // tick (what an executor running faster than the stream relies on).
     let task = CompliantTask::new(&sample_path(), &norms(), &GeneratorConfig::default()).unwrap();
     let sps: Vec<_> = task.setpoints().collect();
     let mut checked = 0;
@@ -389,7 +400,13 @@ fn a_setpoint_carried_forward_lands_on_the_next_setpoint_of_its_segment() {
         let carried = w[0].at(w[1].time);
         assert!((carried.time - w[1].time).abs() < 1e-15);
         let d = crate::se3::log(&(carried.pose.inverse() * w[1].pose));
-        assert!(d.norm() < 1e-9, "seq {}: {d}", w[0].seq);
+        // The profile's twist changes along the segment: the constant-twist carry is off by
+        // at most that change over the tick.
+        let p = w[0].pose * nalgebra::Point3::origin();
+        let dt = w[1].time - w[0].time;
+        let change =
+            (w[1].twist.reduced_to(p).to_vector() - w[0].twist.reduced_to(p).to_vector()).norm();
+        assert!(d.norm() <= change * dt + 1e-12, "seq {}: {d}", w[0].seq);
         checked += 1;
     }
     assert!(checked > 10, "{checked}");

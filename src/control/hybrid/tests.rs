@@ -23,6 +23,7 @@ fn setpoint(pose: Pose, twist: Twist, wrench: Wrench, subspaces: Subspaces) -> S
         subspaces,
         guard: None,
         settle: None,
+        blend: None,
     }
 }
 
@@ -572,4 +573,108 @@ fn too_little_contact_force_moves_the_object_into_the_floor() {
         1e-12,
     );
     assert_close(&out.wrench_error_in_w.to_vector(), &w_d.to_vector(), 1e-9);
+}
+
+/// A blended tick (issue 14 item 3, paper ref [11]) commands exactly `α · t_c(new) + (1 − α)
+/// · t_c(previous)`, each computed by eqs 31–41 with its own subspaces and wrench (the
+/// previous at its own reference point); at α = 0 it is the previous CF's command, and the
+/// operators of both are cached (no recomputation on a steady blend).
+#[test]
+fn a_blended_tick_weights_the_two_strategies() {
+    let r_old = Point3::new(0.0, 0.0, 0.125);
+    let r_new = Point3::new(0.01, 0.02, 0.125);
+    let old_s = cube_floor_subspaces(r_old);
+    let new_s = sample_subspaces();
+    let new_s = Subspaces {
+        ref_point: r_new,
+        ..new_s
+    };
+    let x_d = Isometry3::translation(0.01, 0.02, 0.125);
+    let x_m = Translation3::new(0.002, -0.001, 0.0005)
+        * UnitQuaternion::from_scaled_axis(Vector3::new(0.003, -0.002, 0.001))
+        * x_d;
+    let t_d = Twist::new(
+        Vector3::new(0.004, -0.002, 0.0),
+        Vector3::new(0.0, 0.0, 0.01),
+        ENV,
+        r_new,
+    );
+    let w_old = Wrench::new(Vector3::new(0.0, 0.0, 40.0), Vector3::zeros(), ENV, r_old);
+    let w_new = Wrench::new(
+        Vector3::new(3.0, -2.0, 30.0),
+        Vector3::new(0.5, 0.1, -0.2),
+        ENV,
+        r_new,
+    );
+    let w_m = Wrench::new(
+        Vector3::new(1.0, 0.5, 20.0),
+        Vector3::new(0.1, 0.0, 0.0),
+        ENV,
+        r_old,
+    );
+    let new_out = controller()
+        .step(&setpoint(x_d, t_d, w_new, new_s), &x_m, &w_m)
+        .unwrap();
+    let old_out = controller()
+        .step(&setpoint(x_d, t_d, w_old, old_s), &x_m, &w_m)
+        .unwrap();
+    let mut c = controller();
+    for (k, alpha) in [0.0, 0.25, 0.7, 0.7].into_iter().enumerate() {
+        let sp = Setpoint {
+            blend: Some(crate::task_generator::Blend {
+                weight: alpha,
+                subspaces: old_s,
+                wrench: w_old,
+            }),
+            ..setpoint(x_d, t_d, w_new, new_s)
+        };
+        let out = c.step(&sp, &x_m, &w_m).unwrap();
+        let expect = |a: &Twist, b: &Twist| {
+            a.reduced_to(r_new).to_vector() * alpha
+                + b.reduced_to(r_new).to_vector() * (1.0 - alpha)
+        };
+        assert_close(
+            &out.twist.to_vector(),
+            &expect(&new_out.twist, &old_out.twist),
+            1e-12,
+        );
+        assert_close(
+            &out.twist_part.to_vector(),
+            &expect(&new_out.twist_part, &old_out.twist_part),
+            1e-12,
+        );
+        assert_close(
+            &out.wrench_part.to_vector(),
+            &expect(&new_out.wrench_part, &old_out.wrench_part),
+            1e-12,
+        );
+        // The error reported is that of the setpoint's own W.
+        assert_close(
+            &out.wrench_error_in_w.to_vector(),
+            &new_out.wrench_error_in_w.to_vector(),
+            1e-12,
+        );
+        assert_eq!(out.twist.ref_point, r_new);
+        // Two sets of operators, computed once each.
+        assert_eq!(c.operator_updates(), 2, "tick {k}");
+    }
+    // The blend ends: the next tick uses the cached new operators, no recomputation.
+    let out = c
+        .step(&setpoint(x_d, t_d, w_new, new_s), &x_m, &w_m)
+        .unwrap();
+    assert_close(&out.twist.to_vector(), &new_out.twist.to_vector(), 1e-12);
+    assert_eq!(c.operator_updates(), 2);
+    // A weight outside [0, 1] is refused.
+    let bad = Setpoint {
+        blend: Some(crate::task_generator::Blend {
+            weight: 1.5,
+            subspaces: old_s,
+            wrench: w_old,
+        }),
+        ..setpoint(x_d, t_d, w_new, new_s)
+    };
+    assert!(matches!(
+        c.step(&bad, &x_m, &w_m),
+        Err(ControlError::InvalidBlendWeight { .. })
+    ));
 }

@@ -165,12 +165,9 @@ fn spawn_chunk(
     tokio::task::spawn_blocking(move || {
         let end = (start + CHUNK).min(ctg.setpoint_count());
         let mut buf = Vec::with_capacity(1024 * CHUNK as usize);
-        for sp in ctg.setpoints_from(start).take((end - start) as usize) {
-            if serde_json::to_writer(&mut buf, &sp).is_err() {
-                break;
-            }
-            buf.push(b'\n');
-        }
+        // (Serialising to memory fails only for a non-string map key, which a setpoint has
+        // not: a failure would end the body early, as before.)
+        let _ = ctg.write_ndjson(start, end - start, &mut buf);
         position.advance_to(end);
         (Bytes::from(buf), end)
     })
