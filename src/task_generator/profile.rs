@@ -129,15 +129,15 @@ impl BlendFrom {
 /// The blend of the controller's strategies at a CF transition (paper ref [11]): present on
 /// the setpoints of a CF's first `window` seconds.
 ///
-/// A conforming controller commands `t_c = weight · t_c(this setpoint's subspaces and wrench)
-/// + (1 − weight) · t_c(these subspaces and wrench)`, both computed by eqs 31–41 from the
-/// setpoint's `X_d` and `t_d` and the same measurements. Frames and points: `subspaces` and
+/// A conforming controller commands the weighted sum `t_c = weight · t_c(own) + (1 − weight)
+/// · t_c(blend)`: `own` with this setpoint's subspaces and wrench, `blend` with these, both by
+/// eqs 31–41 from the setpoint's `X_d` and `t_d` and the same measurements. Frames and points: `subspaces` and
 /// `wrench` are expressed in the task frame and reduced to the object's reference point at the
 /// previous CF's last pose (they are the previous CF's primitives unchanged).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Blend {
-    /// `α ∈ [0, 1)`: the weight of this setpoint's own strategy.
+    /// `α ∈ [0, 1]`: the weight of this setpoint's own strategy.
     pub weight: f64,
     /// The previous CF's `W` and `T`.
     pub subspaces: Subspaces,

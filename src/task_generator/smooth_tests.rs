@@ -148,7 +148,7 @@ fn a_cf_transition_blends_from_the_previous_cf() {
             .collect();
         for s in &blended {
             let x = s.blend.unwrap().weight;
-            assert!(x >= last && x < 1.0, "{x} after {last}");
+            assert!(x >= last && x <= 1.0, "{x} after {last}");
             assert_eq!(s.cf_index, w[1].cf_index);
             last = x;
         }

@@ -401,12 +401,20 @@ fn a_setpoint_carried_forward_lands_on_the_next_setpoint_of_its_segment() {
         assert!((carried.time - w[1].time).abs() < 1e-15);
         let d = crate::se3::log(&(carried.pose.inverse() * w[1].pose));
         // The profile's twist changes along the segment: the constant-twist carry is off by
-        // at most that change over the tick.
+        // about that change over the tick.
         let p = w[0].pose * nalgebra::Point3::origin();
         let dt = w[1].time - w[0].time;
         let change =
             (w[1].twist.reduced_to(p).to_vector() - w[0].twist.reduced_to(p).to_vector()).norm();
-        assert!(d.norm() <= change * dt + 1e-12, "seq {}: {d}", w[0].seq);
+        // (Around the profile's peak the twist rises and falls within the tick: the jerk
+        // bound covers that.)
+        let j = task.jerk_bound();
+        let curvature = (j.linear + j.angular) * dt.powi(3);
+        assert!(
+            d.norm() <= change * dt + curvature + 1e-12,
+            "seq {}: {d}",
+            w[0].seq
+        );
         checked += 1;
     }
     assert!(checked > 10, "{checked}");
