@@ -418,3 +418,55 @@ pub struct ModelView {
 pub fn problem_json(p: &Problem) -> String {
     serde_json::to_string(p).unwrap_or_else(|_| "{}".into())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 14 item 2: the summary reports per CF the planned time, the expected settle time
+    /// and the guard limits, from the time law (the planned cube-corner task: its approaches
+    /// are guarded).
+    #[test]
+    fn the_summary_reports_settle_times_and_guard_limits_per_cf() {
+        let spec =
+            crate::task::TaskSpec::from_json(include_str!("../../fixtures/cube_corner.json"))
+                .unwrap();
+        let ctg = spec.generate().unwrap();
+        let summary = TaskSummary::new(CfNames::default(), &ctg, &[]);
+        let json = serde_json::to_value(&summary).unwrap();
+        let spans = ctg.cf_spans();
+        let cfs = json["contact_formations"].as_array().unwrap();
+        assert_eq!(cfs.len(), spans.len());
+        let mut guarded = 0;
+        for (cf, span) in cfs.iter().zip(&spans) {
+            let duration = cf["duration"].as_f64().unwrap();
+            assert_eq!(cf["rest_s"].as_f64().unwrap(), span.rest_s);
+            match span.settle {
+                Some(s) => {
+                    let expected = cf["expected_settle_s"].as_f64().unwrap();
+                    assert_eq!(expected, s.expected_s);
+                    assert!(expected > 0.0 && expected <= duration + 1e-9, "{cf}");
+                    assert_eq!(cf["settle_max_wait_s"].as_f64().unwrap(), s.max_wait_s);
+                }
+                None => assert!(cf.get("expected_settle_s").is_none(), "{cf}"),
+            }
+            match span.guard {
+                Some(g) => {
+                    guarded += 1;
+                    assert_eq!(cf["guard"]["max_wait_s"].as_f64().unwrap(), g.max_wait_s);
+                    assert_eq!(
+                        cf["guard"]["approach_speed"].as_f64().unwrap(),
+                        g.approach_speed
+                    );
+                    assert_eq!(cf["guard"]["gap"].as_f64().unwrap(), g.gap);
+                    assert!(g.max_wait_s > 0.0);
+                }
+                None => assert!(cf.get("guard").is_none(), "{cf}"),
+            }
+        }
+        assert!(guarded > 0, "{json}");
+        // It reads back as the API type.
+        let back: TaskSummary = serde_json::from_value(json).unwrap();
+        assert_eq!(back.contact_formations.len(), spans.len());
+    }
+}
