@@ -10,6 +10,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 mod alloc_counter;
 
 const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
+const PLANNED: &str = include_str!("../fixtures/cube_corner.json");
 
 fn bench(c: &mut Criterion) {
     let task = ExplicitPathTask::from_json(DEMO).unwrap();
@@ -55,6 +56,37 @@ fn bench(c: &mut Criterion) {
             let mut seq = 0;
             while seq < n {
                 seq = ctg.write_ndjson(seq, 256, &mut buf).unwrap();
+            }
+            black_box(buf.len())
+        })
+    });
+    g.finish();
+
+    // A planned task: its guards name their CFs' principal contacts (the costly part of a
+    // guard's JSON), which the NDJSON writer renders once per segment.
+    let planned = cfplan::task::TaskSpec::from_json(PLANNED)
+        .unwrap()
+        .generate()
+        .unwrap();
+    let m = planned.setpoint_count();
+    let mut g = c.benchmark_group("task_generator_planned");
+    g.throughput(Throughput::Elements(m));
+    g.bench_function("ndjson_serde_per_setpoint", |b| {
+        b.iter(|| {
+            buf.clear();
+            for sp in planned.setpoints() {
+                serde_json::to_writer(&mut buf, &sp).unwrap();
+                buf.push(b'\n');
+            }
+            black_box(buf.len())
+        })
+    });
+    g.bench_function("ndjson_write_ndjson", |b| {
+        b.iter(|| {
+            buf.clear();
+            let mut seq = 0;
+            while seq < m {
+                seq = planned.write_ndjson(seq, 256, &mut buf).unwrap();
             }
             black_box(buf.len())
         })
