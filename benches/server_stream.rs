@@ -57,6 +57,7 @@ fn bench(c: &mut Criterion) {
 
     let dir = std::env::temp_dir().join(format!("cfplan-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
     let client = reqwest::Client::new();
     let (server, service_url, bare_url, bare) = rt.block_on(async {
         let server = Server::bind(ServerConfig {

@@ -22,6 +22,7 @@
 //! | cooperative cancellation of long stages | [`cancel`] | — |
 //! | the wire types the server emits and the executor reads (serde only) | [`api`] | — |
 //! | the HTTP service (axum, OpenAPI, SQLite) | [`server`] | — |
+//! | TLS (rustls with ring): the server's certificate, the client's trusted roots | [`tls`] | — |
 //!
 //! Every stage is a plain library module; the `cfplan` binary is a thin command-line layer on
 //! top. Conventions (fixed once, used everywhere): SI units and `f64`; twists `[v; ω]` and
@@ -46,3 +47,4 @@ pub mod server;
 pub mod sim;
 pub mod task;
 pub mod task_generator;
+pub mod tls;

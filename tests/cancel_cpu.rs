@@ -142,6 +142,7 @@ async fn wait_for(
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_cancelled_task_stops_using_cpu_within_100_ms() {
     let server = ServerProcess::start("cancel", &[]);
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
     let http = reqwest::Client::new();
     let url = &server.url;
     let id = submit(&http, url, &slow_task()).await;
@@ -173,6 +174,7 @@ async fn a_cancelled_task_stops_using_cpu_within_100_ms() {
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn a_task_over_its_time_budget_stops_using_cpu_within_100_ms() {
     let server = ServerProcess::start("budget", &["--task-budget", "2"]);
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
     let http = reqwest::Client::new();
     let url = &server.url;
     let id = submit(&http, url, &slow_task()).await;

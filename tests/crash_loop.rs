@@ -64,6 +64,7 @@ async fn a_task_that_crashes_the_server_fails_after_its_retries_and_the_server_c
     let dir = TempDir::new();
     let mut task: Value = serde_json::from_str(FIXTURE).unwrap();
     task["name"] = CRASHING.into();
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
     let http = reqwest::Client::new();
 
     // The first run takes the task and dies running it (the answer may be lost with it).

@@ -62,6 +62,7 @@ async fn cli_file_and_http_stream_are_byte_identical_also_after_a_restart() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let db = dir.join("cfplan.db");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
     let http = reqwest::Client::new();
 
     // Submit every fixture, then plan each with the CLI while the server works.

@@ -1259,6 +1259,7 @@ async fn the_serve_command_runs_with_its_defaults() {
         .to_owned();
     let result = async {
         assert!(url.starts_with("http://127.0.0.1:"), "{url}");
+        cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
         let http = reqwest::Client::new();
         let health = http.get(format!("{url}/healthz")).send().await.unwrap();
         assert_eq!(health.status(), 200);

@@ -139,6 +139,7 @@ fn the_viewer_shows_a_planned_task_and_its_execution_in_a_browser() {
 /// A small blocking GET for the test's own reads (the executor's client does the rest).
 mod reqwest {
     pub fn blocking_get_json(url: &str) -> serde_json::Value {
+        cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
         let rt = tokio::runtime::Runtime::new().unwrap();
         rt.block_on(async {
             ::reqwest::get(url)

@@ -5,18 +5,24 @@ use std::path::{Path, PathBuf};
 use cfplan::contact::ContactScene;
 use cfplan::executor::client::FollowConfig;
 use cfplan::executor::{
-    Checkpoint, Client, ClientError, ExecutorConfig, ModelOverrides, ResumeError, execute,
+    Access, Checkpoint, Client, ClientError, ExecutorConfig, ModelOverrides, ResumeError, execute,
     execute_checkpointed, plots, resume,
 };
 use cfplan::model::{Polyhedron, PolyhedronData};
 use cfplan::task::BUILTIN_MODELS;
+use cfplan::tls::TrustedRoots;
 
 /// Arguments of `cfplan execute`.
 #[derive(Debug, clap::Args)]
 pub struct ExecuteArgs {
-    /// The server, e.g. http://127.0.0.1:8080.
+    /// The server, e.g. http://127.0.0.1:8080, or https://host:8443 for a server started with
+    /// --tls-cert/--tls-key (its certificate checked against the system's roots and --ca-cert).
     #[arg(long)]
     pub server: String,
+    /// A PEM file of CA certificates trusted besides the system's roots, for an https server
+    /// whose certificate a private CA signed (default: this process's `CFPLAN_CA_CERT`).
+    #[arg(long, env = "CFPLAN_CA_CERT", value_name = "PEM")]
+    pub ca_cert: Option<PathBuf>,
     /// The bearer token of a server started with `CFPLAN_TOKEN` (default: this process's
     /// `CFPLAN_TOKEN`).
     #[arg(long, env = "CFPLAN_TOKEN", hide_env_values = true)]
@@ -45,7 +51,8 @@ pub struct ExecuteArgs {
     /// kept up to date while the run goes on) that --resume continues from.
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Override of the moving model simulated: a built-in name or a model JSON file. By
+    /// Override of the moving model simulated: a built-in name or a model file (.json, or a
+    /// mesh in metres: .obj, .stl, .off). By
     /// default the task's own model, as the server serves it (GET /v1/tasks/{id}/models). An
     /// explicit-path task carries no models: then this defaults to cube_0.25 (with a note).
     #[arg(long)]
@@ -63,15 +70,22 @@ pub struct ExecuteArgs {
     pub perturb_fixed: Option<cfplan::sim::FixedOffset>,
 }
 
-/// A built-in model by name, or a model file.
+/// A built-in model by name, or a model file: `.json`, or a mesh (`.obj`, `.stl` ASCII or
+/// binary, `.off`; in metres), read by [`Polyhedron::load`].
 pub fn load_model(name: &str) -> Result<Polyhedron, Box<dyn std::error::Error>> {
-    let text = match BUILTIN_MODELS.iter().find(|(n, _)| *n == name) {
-        Some((_, t)) => (*t).to_owned(),
-        None => std::fs::read_to_string(name)
-            .map_err(|e| format!("{name} is neither a built-in model nor a readable file: {e}"))?,
-    };
-    let data: PolyhedronData = serde_json::from_str(&text)?;
-    Ok(Polyhedron::new(data)?)
+    if let Some((_, text)) = BUILTIN_MODELS.iter().find(|(n, _)| *n == name) {
+        let data: PolyhedronData = serde_json::from_str(text)?;
+        return Ok(Polyhedron::new(data)?);
+    }
+    if !Path::new(name).is_file() {
+        let builtin: Vec<&str> = BUILTIN_MODELS.iter().map(|(n, _)| *n).collect();
+        return Err(format!(
+            "{name} is neither a built-in model ({}) nor a model file (.json, .obj, .stl, .off)",
+            builtin.join(", ")
+        )
+        .into());
+    }
+    Ok(Polyhedron::load(name)?)
 }
 
 /// The models used for an explicit-path task, which carries none, when not given.
@@ -152,7 +166,14 @@ pub fn run(args: ExecuteArgs) -> Result<(), Box<dyn std::error::Error>> {
     if let Some(out) = &args.out {
         super::output::check_out_dir(out)?;
     }
-    let client = Client::with_token(&args.server, args.token.clone().filter(|t| !t.is_empty()))?;
+    let access = Access {
+        token: args.token.clone().filter(|t| !t.is_empty()),
+        roots: match &args.ca_cert {
+            Some(path) => TrustedRoots::with_ca_file(path)?,
+            None => TrustedRoots::system(),
+        },
+    };
+    let client = Client::with_access(&args.server, access)?;
     let base = ExecutorConfig {
         rate_hz: args.rate,
         realtime: args.realtime,

@@ -22,7 +22,9 @@ pub fn run(
 ) -> Result<(), Box<dyn std::error::Error>> {
     let text = std::fs::read_to_string(task_path)
         .map_err(|e| format!("cannot read {}: {e}", task_path.display()))?;
-    let TaskSpec::Planning(task) = TaskSpec::from_json(&text)? else {
+    // `{"file": …}` models are read relative to the task file.
+    let spec = TaskSpec::from_json(&text)?.with_model_dir(task_path.parent().unwrap_or(Path::new("")));
+    let TaskSpec::Planning(task) = spec else {
         return Err("an explicit-path task has no contact state graph; give a planning task (models + start/goal)".into());
     };
     let task: &PlanningTask = &task;

@@ -1,4 +1,5 @@
-//! `cfplan serve`: runs the HTTP service until Ctrl-C (or SIGTERM).
+//! `cfplan serve`: runs the HTTP service (https with `--tls-cert/--tls-key`) until Ctrl-C (or
+//! SIGTERM).
 
 use std::net::SocketAddr;
 use std::path::PathBuf;
@@ -7,6 +8,7 @@ use std::time::Duration;
 use cfplan::model::ModelLimits;
 use cfplan::server::{ConnectionLimits, Server, ServerConfig};
 use cfplan::task::TaskLimits;
+use cfplan::tls::ServerTls;
 
 /// Options of `cfplan serve`.
 #[derive(Debug, clap::Args)]
@@ -57,6 +59,13 @@ pub struct ServeArgs {
     /// Seconds a running execution may send nothing before it becomes `abandoned`.
     #[arg(long, default_value_t = 120.0)]
     execution_timeout: f64,
+    /// Serve https with this PEM certificate chain (leaf first; needs --tls-key). Without it
+    /// the server speaks plain http.
+    #[arg(long, value_name = "PEM", requires = "tls_key")]
+    tls_cert: Option<PathBuf>,
+    /// The PEM private key (PKCS#8, PKCS#1 or SEC1) of --tls-cert.
+    #[arg(long, value_name = "PEM", requires = "tls_cert")]
+    tls_key: Option<PathBuf>,
 }
 
 /// A positive number of seconds as a [`Duration`], or the flag's error.
@@ -92,7 +101,12 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
     if !(args.max_rate.is_finite() && args.max_rate > 0.0) {
         return Err("--max-rate must be a positive number of Hz".into());
     }
+    let tls = match (&args.tls_cert, &args.tls_key) {
+        (Some(cert), Some(key)) => Some(ServerTls::from_pem_files(cert, key)?),
+        _ => None,
+    };
     let config = ServerConfig {
+        tls,
         addr: args.addr,
         db: args.db,
         workers: usize::from(args.workers),

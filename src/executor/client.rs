@@ -16,7 +16,7 @@ use serde::Deserialize;
 pub use super::client_error::ClientError;
 pub use super::executed::{Executed, summary_document};
 use super::report::RunSummary;
-use super::retry::{Retry, http_client, send_with_retries};
+use super::retry::{Access, Retry, http_client, send_with_retries};
 use super::run::{ExecutorConfig, PlannedCf, StreamEvent, run_loop};
 use super::telemetry::TelemetryRecord;
 use super::uplink::{AckHook, BATCH, Delivery, Uplink, UplinkConfig};
@@ -56,7 +56,7 @@ impl Default for FollowConfig {
 #[derive(Debug)]
 pub struct Client {
     base: String,
-    token: Option<String>,
+    access: Access,
     http: reqwest::Client,
     rt: tokio::runtime::Runtime,
 }
@@ -88,13 +88,25 @@ impl Client {
     /// [`new`](Self::new), sending `Authorization: Bearer <token>` with every request when
     /// `token` is given (a server started with `CFPLAN_TOKEN` needs it for changes).
     pub fn with_token(base: &str, token: Option<String>) -> Result<Self, ClientError> {
+        Self::with_access(
+            base,
+            Access {
+                token,
+                ..Access::default()
+            },
+        )
+    }
+
+    /// [`new`](Self::new) with `access`: the bearer token, and for an `https://` server the
+    /// private CAs trusted besides the system's roots.
+    pub fn with_access(base: &str, access: Access) -> Result<Self, ClientError> {
         let rt = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()?;
         Ok(Self {
             base: base.trim_end_matches('/').to_owned(),
-            http: http_client(token.as_deref())?,
-            token,
+            http: http_client(&access)?,
+            access,
             rt,
         })
     }
@@ -310,18 +322,22 @@ pub fn follow(
     token: Option<&str>,
     config: FollowConfig,
 ) -> (Receiver<StreamEvent>, JoinHandle<()>) {
-    follow_from(base, task, token, config, 0)
+    let access = Access {
+        token: token.map(str::to_owned),
+        ..Access::default()
+    };
+    follow_from(base, task, &access, config, 0)
 }
 
 /// [`follow`] from setpoint `from` on (`?from=SEQ`): a resumed run's stream.
 pub fn follow_from(
     base: &str,
     task: &str,
-    token: Option<&str>,
+    access: &Access,
     config: FollowConfig,
     from: u64,
 ) -> (Receiver<StreamEvent>, JoinHandle<()>) {
-    let token = token.map(str::to_owned);
+    let access = access.clone();
     let (tx, rx) = mpsc::sync_channel(config.buffer.max(1));
     let url = format!("{}/v1/tasks/{task}/setpoints", base.trim_end_matches('/'));
     let h = std::thread::spawn(move || {
@@ -335,7 +351,7 @@ pub fn follow_from(
                 return;
             }
         };
-        let http = match http_client(token.as_deref()) {
+        let http = match http_client(&access) {
             Ok(http) => http,
             Err(e) => {
                 let _ = tx.send(StreamEvent::Failed(e.to_string()));
@@ -547,9 +563,9 @@ pub(crate) fn run_execution(
     start: Start,
     on_ack: Option<AckHook>,
 ) -> Result<Executed, ClientError> {
-    let (base, token) = (client.base(), client.token.as_deref());
-    let (events, follower) = follow_from(base, task, token, follow_config, start.from_seq);
-    let uplink = Uplink::start(base, &execution, token, follow_config.uplink, on_ack);
+    let (base, access) = (client.base(), &client.access);
+    let (events, follower) = follow_from(base, task, access, follow_config, start.from_seq);
+    let uplink = Uplink::start(base, &execution, access, follow_config.uplink, on_ack);
     let resumed = !start.prefix.is_empty();
     let mut all = start.prefix;
     let tick0 = start.tick0;

@@ -8,6 +8,18 @@ pub enum ClientError {
     /// A request failed.
     #[error("HTTP: {0}")]
     Http(#[from] reqwest::Error),
+    /// The server's TLS certificate was refused: not signed by a trusted CA (the system's
+    /// roots, or `--ca-cert`), not for this host name, or expired. Never retried.
+    #[error(
+        "the server's TLS certificate was refused ({reason}); if a private CA signed it, give \
+         that CA's certificate with --ca-cert FILE.pem (or CFPLAN_CA_CERT)"
+    )]
+    Certificate {
+        /// rustls' reason, e.g. `invalid peer certificate: UnknownIssuer`.
+        reason: String,
+        /// The failed request.
+        source: reqwest::Error,
+    },
     /// The server answered with an error.
     #[error("server answered {status}: {body}")]
     Status {

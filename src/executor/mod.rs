@@ -46,6 +46,7 @@ pub use feedback::{
 };
 pub use planned::PlannedCf;
 pub use report::{CfReport, RunSummary};
+pub use retry::Access;
 pub use run::{run_loop, run_loop_with};
 pub use settle::{SETTLED_DWELL, SettleTracker};
 pub use source::{Clock, EventSource, StreamEvent, WallClock};

@@ -1,9 +1,11 @@
-//! How the executor's requests survive a server restart: a bearer token on every request,
+//! How the executor's requests reach the server and survive its restart: [`Access`] (a bearer
+//! token on every request, https with rustls trusting the system's roots and private CAs),
 //! and retries with exponential backoff on a fresh connection.
 
 use std::time::Duration;
 
 use super::client::ClientError;
+use crate::tls::TrustedRoots;
 
 /// Which failed requests are sent again.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -39,10 +41,15 @@ pub(crate) async fn send_with_retries(
                 format!("answer {}", r.status())
             }
             Ok(r) => return Ok(r),
-            Err(e) if attempt < ATTEMPTS && (retry == Retry::Always || e.is_connect()) => {
+            Err(e) => {
+                if let Some(reason) = certificate_refusal(&e) {
+                    return Err(ClientError::Certificate { reason, source: e });
+                }
+                if attempt >= ATTEMPTS || !(retry == Retry::Always || e.is_connect()) {
+                    return Err(e.into());
+                }
                 e.to_string()
             }
-            Err(e) => return Err(e.into()),
         };
         tracing::warn!(attempt, reason = %again, "request failed; trying again in {pause:?}");
         tokio::time::sleep(pause).await;
@@ -51,11 +58,23 @@ pub(crate) async fn send_with_retries(
     }
 }
 
-/// An HTTP client that sends `Authorization: Bearer <token>` with every request when a
-/// token is given (the server asks for it on changes: executions, telemetry, submissions).
-pub(crate) fn http_client(token: Option<&str>) -> Result<reqwest::Client, ClientError> {
+/// What every request of the executor carries: the bearer token, and the certificate
+/// authorities trusted for an `https://` server besides the system's roots.
+#[derive(Debug, Clone, Default)]
+pub struct Access {
+    /// Sent as `Authorization: Bearer <token>` (a server started with `CFPLAN_TOKEN` asks
+    /// for it on changes: executions, telemetry, submissions).
+    pub token: Option<String>,
+    /// Private CAs (`cfplan execute --ca-cert`), trusted with the system's roots.
+    pub roots: TrustedRoots,
+}
+
+/// An HTTP(S) client for `access`: rustls with the ring provider, the system's roots plus
+/// `access.roots`, and the bearer token on every request when one is given.
+pub(crate) fn http_client(access: &Access) -> Result<reqwest::Client, ClientError> {
+    crate::tls::install_crypto_provider();
     let mut headers = reqwest::header::HeaderMap::new();
-    if let Some(token) = token {
+    if let Some(token) = &access.token {
         let mut value = reqwest::header::HeaderValue::from_str(&format!("Bearer {token}"))
             .map_err(|_| ClientError::Token)?;
         value.set_sensitive(true);
@@ -63,5 +82,33 @@ pub(crate) fn http_client(token: Option<&str>) -> Result<reqwest::Client, Client
     }
     Ok(reqwest::Client::builder()
         .default_headers(headers)
+        .tls_certs_merge(access.roots.certificates().iter().cloned())
         .build()?)
+}
+
+/// When `e` is the server's certificate refused by this client (unknown issuer, wrong name,
+/// expired, …), rustls' reason: sending again cannot help, so it is not retried.
+pub(crate) fn certificate_refusal(e: &reqwest::Error) -> Option<String> {
+    let refused = |e: Option<&rustls::Error>| match e {
+        Some(r @ (rustls::Error::InvalidCertificate(_) | rustls::Error::NoCertificatesPresented)) => {
+            Some(r.to_string())
+        }
+        _ => None,
+    };
+    let mut source: Option<&(dyn std::error::Error + 'static)> = Some(e);
+    while let Some(s) = source {
+        if let Some(reason) = refused(s.downcast_ref::<rustls::Error>()) {
+            return Some(reason);
+        }
+        // rustls' errors reach reqwest wrapped in an io::Error, whose `source` skips them.
+        if let Some(reason) = s
+            .downcast_ref::<std::io::Error>()
+            .and_then(|io| io.get_ref())
+            .and_then(|inner| refused(inner.downcast_ref::<rustls::Error>()))
+        {
+            return Some(reason);
+        }
+        source = s.source();
+    }
+    None
 }

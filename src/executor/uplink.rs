@@ -31,7 +31,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use super::retry::http_client;
+use super::retry::{Access, http_client};
 use super::telemetry::TelemetryRecord;
 
 /// Records per POST.
@@ -105,7 +105,7 @@ impl Uplink {
     pub fn start(
         base: &str,
         execution: &str,
-        token: Option<&str>,
+        access: &Access,
         config: UplinkConfig,
         on_ack: Option<AckHook>,
     ) -> Self {
@@ -114,13 +114,13 @@ impl Uplink {
             "{}/v1/executions/{execution}/telemetry",
             base.trim_end_matches('/')
         );
-        let token = token.map(str::to_owned);
+        let access = access.clone();
         let thread = std::thread::spawn(move || {
             let rt = tokio::runtime::Builder::new_current_thread()
                 .enable_all()
                 .build()
                 .map_err(|e| e.to_string())?;
-            let http = http_client(token.as_deref()).map_err(|e| e.to_string())?;
+            let http = http_client(&access).map_err(|e| e.to_string())?;
             let post = |body: Vec<u8>| {
                 rt.block_on(async {
                     let r = http

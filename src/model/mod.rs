@@ -19,7 +19,8 @@
 //! * [`validate`] lists every check, and [`ModelError`] has one variant per problem, naming the
 //!   offending element. [`ModelLimits`] bounds the size and [`Tolerances`] the accuracy.
 //! * [`import`] reads OBJ, STL (ASCII/binary) and OFF, and [`merge`] explains how triangles are
-//!   merged back into polygonal faces.
+//!   merged back into polygonal faces; [`export`] writes the three formats; [`LengthUnit`]
+//!   scales a file written in mm, cm or inches to metres.
 //!
 //! ## Decisions
 //!
@@ -41,6 +42,7 @@
 
 pub mod data;
 pub mod error;
+pub mod export;
 pub mod feature;
 pub mod geometry;
 pub mod import;
@@ -48,6 +50,7 @@ pub mod limits;
 pub mod merge;
 pub mod polyhedron;
 pub mod topology;
+pub mod units;
 pub mod validate;
 
 #[cfg(test)]
@@ -60,3 +63,5 @@ pub use geometry::Aabb;
 pub use limits::{ModelLimits, ModelOptions, Tolerances};
 pub use polyhedron::Polyhedron;
 pub use topology::{Convexity, Edge, Face, Vertex};
+pub use units::LengthUnit;
+pub use import::ModelFormat;

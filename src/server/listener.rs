@@ -11,7 +11,9 @@
 //! - a **stalled-write timeout**: a response whose reader takes no byte for that long is
 //!   dropped (a setpoint stream nobody reads);
 //! - a **connection limit**: beyond it, new connections wait in the kernel's accept backlog
-//!   until one closes.
+//!   until one closes;
+//! - optionally **TLS** ([`ServerTls`], tokio-rustls): the handshake is bounded by the
+//!   header-read timeout, and the clocks below watch the bytes on the wire, under TLS.
 //!
 //! The last two are enforced by [`WatchedIo`], a thin wrapper around the socket that tracks
 //! when bytes last moved; the SSE route sends a keep-alive comment every 15 s, so an open
@@ -28,10 +30,13 @@ use hyper_util::rt::{TokioExecutor, TokioIo, TokioTimer};
 use hyper_util::server::conn::auto::Builder;
 use hyper_util::server::graceful::GracefulShutdown;
 use hyper_util::service::TowerToHyperService;
-use tokio::io::{AsyncRead, AsyncWrite, ReadBuf};
+use tokio::io::{AsyncRead, AsyncWrite, AsyncWriteExt, ReadBuf};
+use tokio_rustls::TlsAcceptor;
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::{Semaphore, oneshot};
 use tokio::time::{Instant, Sleep, sleep_until};
+
+use crate::tls::ServerTls;
 
 /// How long and how many connections the server keeps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -58,11 +63,14 @@ impl Default for ConnectionLimits {
 }
 
 /// Serves `app` on `listener` under `limits` until `shutdown` fires; then stops accepting
-/// and waits for the open connections to finish (the caller bounds that wait).
+/// and waits for the open connections to finish (the caller bounds that wait). With `tls`,
+/// every connection is https: the TLS handshake must finish within the header-read timeout,
+/// and a plain-HTTP request is answered with a plain 400 naming the mistake.
 pub async fn serve(
     listener: TcpListener,
     app: axum::Router,
     limits: ConnectionLimits,
+    tls: Option<ServerTls>,
     shutdown: oneshot::Receiver<()>,
 ) -> io::Result<()> {
     let mut builder = Builder::new(TokioExecutor::new());
@@ -71,6 +79,7 @@ pub async fn serve(
         .timer(TokioTimer::new())
         .header_read_timeout(limits.header_read_timeout);
     builder.http2().timer(TokioTimer::new());
+    let acceptor = tls.map(|t| TlsAcceptor::from(t.config()));
     let permits = Arc::new(Semaphore::new(limits.max_connections.max(1)));
     let graceful = GracefulShutdown::new();
     tokio::pin!(shutdown);
@@ -92,13 +101,27 @@ pub async fn serve(
                 }
             },
         };
-        let io = TokioIo::new(WatchedIo::new(stream, &limits));
         let service = TowerToHyperService::new(app.clone());
         let builder = builder.clone();
         let watcher = graceful.watcher();
+        let acceptor = acceptor.clone();
         tokio::spawn(async move {
-            let connection = builder.serve_connection_with_upgrades(io, service);
-            if let Err(e) = watcher.watch(connection).await {
+            let result = match acceptor {
+                None => {
+                    let io = TokioIo::new(WatchedIo::new(stream, &limits));
+                    let connection = builder.serve_connection_with_upgrades(io, service);
+                    watcher.watch(connection).await
+                }
+                Some(acceptor) => match tls_handshake(&acceptor, stream, &limits).await {
+                    Ok(tls) => {
+                        let connection =
+                            builder.serve_connection_with_upgrades(TokioIo::new(tls), service);
+                        watcher.watch(connection).await
+                    }
+                    Err(e) => Err(e.into()),
+                },
+            };
+            if let Err(e) = result {
                 tracing::debug!(%peer, error = %e, "connection closed with an error");
             }
             drop(permit);
@@ -107,6 +130,53 @@ pub async fn serve(
     drop(listener);
     graceful.shutdown().await;
     Ok(())
+}
+
+/// The first byte of every TLS connection: a handshake record.
+const TLS_HANDSHAKE_RECORD: u8 = 0x16;
+
+/// What a plain-HTTP request to the https port gets (then the connection is closed): an
+/// RFC 9457 problem telling the client to use https.
+fn plain_http_answer() -> Vec<u8> {
+    let body = r#"{"type":"urn:cfplan:problem:https-required","title":"This port serves https","status":400,"detail":"the server on this port speaks TLS: use an https:// URL instead of http://"}"#;
+    format!(
+        "HTTP/1.1 400 Bad Request\r\ncontent-type: application/problem+json\r\n\
+         connection: close\r\ncontent-length: {}\r\n\r\n{body}",
+        body.len()
+    )
+    .into_bytes()
+}
+
+/// The TLS side of a new connection, watched like a plain one ([`WatchedIo`] under the TLS
+/// layer, so the idle and stalled-write clocks count bytes on the wire). The handshake must
+/// finish within the header-read timeout. A client that speaks plain HTTP instead gets
+/// [`plain_http_answer`] and an error here.
+async fn tls_handshake(
+    acceptor: &TlsAcceptor,
+    stream: TcpStream,
+    limits: &ConnectionLimits,
+) -> io::Result<tokio_rustls::server::TlsStream<WatchedIo>> {
+    let deadline = limits.header_read_timeout;
+    let timed_out = |_| io::Error::new(io::ErrorKind::TimedOut, "TLS handshake timed out");
+    let mut first = [0u8; 1];
+    let n = tokio::time::timeout(deadline, stream.peek(&mut first))
+        .await
+        .map_err(timed_out)??;
+    if n == 1 && first[0] != TLS_HANDSHAKE_RECORD {
+        let mut stream = stream;
+        let answer = async {
+            stream.write_all(&plain_http_answer()).await?;
+            stream.shutdown().await
+        };
+        let _ = tokio::time::timeout(deadline, answer).await;
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "a plain-HTTP request on the https port (answered 400)",
+        ));
+    }
+    tokio::time::timeout(deadline, acceptor.accept(WatchedIo::new(stream, limits)))
+        .await
+        .map_err(timed_out)?
 }
 
 /// A socket that fails with [`io::ErrorKind::TimedOut`] when no byte has moved for the idle

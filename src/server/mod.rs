@@ -90,6 +90,9 @@ pub struct ServerConfig {
     /// A running execution whose executor sends nothing (no telemetry, no finish) for this
     /// long becomes `abandoned` (default 120 s).
     pub execution_timeout: Duration,
+    /// When set, the server speaks https only, with this certificate and key
+    /// (`cfplan serve --tls-cert/--tls-key`); otherwise plain http.
+    pub tls: Option<crate::tls::ServerTls>,
 }
 
 impl ServerConfig {
@@ -120,6 +123,7 @@ impl Default for ServerConfig {
             max_setpoints: crate::task::TaskLimits::default().max_setpoints,
             connections: ConnectionLimits::default(),
             execution_timeout: Duration::from_secs(120),
+            tls: None,
         }
     }
 }
@@ -366,11 +370,15 @@ pub struct Server {
     shutdown: Option<oneshot::Sender<()>>,
     serve: JoinHandle<std::io::Result<()>>,
     workers: Vec<JoinHandle<()>>,
+    /// Whether it speaks https.
+    tls: bool,
 }
 
 impl Server {
     /// Opens the database, recovers unfinished tasks, starts the workers and listens.
     pub async fn bind(config: ServerConfig) -> Result<Server, ServerError> {
+        // Before any reqwest client of this process is built (the tests' and benches').
+        crate::tls::install_crypto_provider();
         let store = Store::open(&config.db)?;
         let recovered = store.recover(MAX_RETRIES)?;
         give_up(&store, &recovered.given_up)?;
@@ -384,9 +392,11 @@ impl Server {
         let listener = TcpListener::bind(config.addr).await?;
         let addr = listener.local_addr()?;
         let (tx, rx) = oneshot::channel::<()>();
+        let tls = config.tls.clone();
+        let https = tls.is_some();
         let serve =
             tokio::spawn(
-                async move { listener::serve(listener, app, config.connections, rx).await },
+                async move { listener::serve(listener, app, config.connections, tls, rx).await },
             );
         tracing::info!(%addr, db = %config.db.display(), workers = config.workers, "cfplan serving");
         Ok(Server {
@@ -394,6 +404,7 @@ impl Server {
             shutdown: Some(tx),
             serve,
             workers,
+            tls: https,
         })
     }
 
@@ -402,9 +413,10 @@ impl Server {
         self.addr
     }
 
-    /// `http://<addr>`.
+    /// `http://<addr>`, or `https://<addr>` with TLS.
     pub fn url(&self) -> String {
-        format!("http://{}", self.addr)
+        let scheme = if self.tls { "https" } else { "http" };
+        format!("{scheme}://{}", self.addr)
     }
 
     /// Stops accepting connections, waits up to 5 s for open ones (streams are cut after

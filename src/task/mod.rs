@@ -24,6 +24,6 @@ pub use explicit_path::{ExplicitPathTask, TaskError};
 pub use limits::{LimitError, TaskLimits, seconds};
 pub use pipeline::{PlanOutcome, PlannedPath, graph_seeds, plan_path, run_planning};
 pub use planning::{
-    ASSEMBLY_TASKS, BUILTIN_MODELS, ModelPair, ModelRef, PlanningTask, ResolveError,
+    ASSEMBLY_TASKS, BUILTIN_MODELS, ModelFile, ModelPair, ModelRef, PlanningTask, ResolveError,
 };
 pub use spec::{ModelLookup, Planned, TaskKind, TaskSpec};

@@ -3,12 +3,14 @@
 
 use serde::{Deserialize, Serialize};
 
+use std::path::PathBuf;
 use std::time::Duration;
 
 use super::TaskError;
 use crate::contact::{ContactError, ContactFormation, PrincipalContactSpec};
 use crate::graph::GraphOptions;
-use crate::model::{ModelError, Polyhedron, PolyhedronData};
+use crate::model::import::load_in;
+use crate::model::{LengthUnit, ModelError, ModelFormat, ModelOptions, Polyhedron, PolyhedronData};
 use crate::planner::PlannerOptions;
 use crate::se3::PoseJson;
 use crate::task_generator::{GeneratorConfig, MagnitudeSpec};
@@ -62,6 +64,11 @@ pub struct PlanningTask {
     /// Graph generation settings (its own defaults for those left out).
     #[serde(default)]
     pub graph: GraphOptions,
+    /// The folder `{"file": …}` model references are read from: the task file's folder, set
+    /// by the command line ([`super::TaskSpec::from_file`]). `None` (a task posted to the
+    /// server): file references are refused.
+    #[serde(skip)]
+    pub model_dir: Option<PathBuf>,
 }
 
 /// The two models: each a model id (a built-in fixture name such as `"cube_0.25"`, or a model
@@ -75,7 +82,7 @@ pub struct ModelPair {
     pub fixed: ModelRef,
 }
 
-/// A model by id or inline.
+/// A model by id, inline, or (command line only) by file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum ModelRef {
@@ -83,6 +90,20 @@ pub enum ModelRef {
     Id(String),
     /// The model itself.
     Inline(PolyhedronData),
+    /// A model file, `{"file": "peg.stl", "units": "mm"}`, relative to the task file.
+    File(ModelFile),
+}
+
+/// A model file referenced by a task: `.json`, `.obj`, `.stl` (ASCII or binary) or `.off`,
+/// relative to the task file, its coordinates in `units` (default metres).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    /// The file, relative to the task file's folder (or absolute).
+    pub file: PathBuf,
+    /// The unit of the file's coordinates: `m` (default), `cm`, `mm` or `in`.
+    #[serde(default)]
+    pub units: LengthUnit,
 }
 
 /// `s` seconds, the time setting at `field` (a JSON pointer), as a [`Duration`] (negative:
@@ -181,6 +202,18 @@ pub enum ResolveError {
         /// The id given.
         id: String,
     },
+    /// A model is a file reference where no file can be read (a task posted to the server).
+    #[error(
+        "the {role} model is a file reference ({file:?}); only the command line reads model \
+         files (relative to the task file): on a server, upload the file with POST /v1/models \
+         and name the id it returns"
+    )]
+    FileReference {
+        /// "moving" or "fixed".
+        role: &'static str,
+        /// The file named.
+        file: PathBuf,
+    },
     /// A model is invalid.
     #[error("the {role} model is invalid: {source}")]
     InvalidModel {
@@ -215,16 +248,39 @@ impl PlanningTask {
     }
 
     /// Builds the two models, looking ids up first in `lookup` (e.g. the server's store), then
-    /// among the built-in models.
+    /// among the built-in models; file references are read from [`model_dir`](Self::model_dir).
+    /// A stored model was validated when it was stored (JSON exactly, meshes with the import
+    /// tolerances), so it is read back with [`ModelOptions::for_import`]; built-in and inline
+    /// models are held to the exact tolerances.
     pub fn resolve_models(
         &self,
         lookup: &dyn Fn(&str) -> Option<PolyhedronData>,
     ) -> Result<(Polyhedron, Polyhedron), ResolveError> {
         let build = |role: &'static str, r: &ModelRef| -> Result<Polyhedron, ResolveError> {
+            let invalid = |source| ResolveError::InvalidModel { role, source };
             let data = match r {
                 ModelRef::Inline(d) => d.clone(),
+                ModelRef::File(f) => {
+                    let Some(dir) = &self.model_dir else {
+                        return Err(ResolveError::FileReference {
+                            role,
+                            file: f.file.clone(),
+                        });
+                    };
+                    let path = dir.join(&f.file);
+                    let options = path
+                        .extension()
+                        .and_then(|e| e.to_str())
+                        .and_then(ModelFormat::from_extension)
+                        .map(ModelFormat::default_options)
+                        .unwrap_or_default();
+                    return load_in(&path, &options, f.units).map_err(invalid);
+                }
                 ModelRef::Id(id) => match lookup(id) {
-                    Some(d) => d,
+                    Some(d) => {
+                        return Polyhedron::from_data(d, &ModelOptions::for_import())
+                            .map_err(invalid);
+                    }
                     None => {
                         let text = BUILTIN_MODELS
                             .iter()

@@ -54,6 +54,15 @@ impl TaskSpec {
         })
     }
 
+    /// The task with its `{"file": …}` model references read relative to `dir` (the task
+    /// file's folder; the command line reads task files so).
+    pub fn with_model_dir(mut self, dir: &std::path::Path) -> Self {
+        if let Self::Planning(t) = &mut self {
+            t.model_dir = Some(dir.to_path_buf());
+        }
+        self
+    }
+
     /// The task's name.
     pub fn name(&self) -> &str {
         match self {

@@ -21,6 +21,7 @@ use super::error::ModelError;
 use super::limits::ModelOptions;
 use super::merge;
 use super::polyhedron::Polyhedron;
+use super::units::LengthUnit;
 
 /// Cleans up a raw mesh (weld, merge coplanar faces, remove straight and unused vertices) and
 /// validates it with `options`.
@@ -60,12 +61,17 @@ pub fn load(path: &Path) -> Result<Polyhedron, ModelError> {
 
 /// Reads a file by extension with the given options.
 pub fn load_with(path: &Path, options: &ModelOptions) -> Result<Polyhedron, ModelError> {
+    load_in(path, options, LengthUnit::M)
+}
+
+/// Reads a file by extension with the given options, its coordinates in `unit`.
+pub fn load_in(path: &Path, options: &ModelOptions, unit: LengthUnit) -> Result<Polyhedron, ModelError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase)
         .unwrap_or_default();
-    if !matches!(ext.as_str(), "json" | "obj" | "stl" | "off") {
+    if ModelFormat::from_extension(&ext).is_none() {
         return Err(ModelError::UnknownFormat {
             path: path.to_path_buf(),
         });
@@ -83,18 +89,113 @@ pub fn load_with(path: &Path, options: &ModelOptions) -> Result<Polyhedron, Mode
         });
     }
     let bytes = std::fs::read(path).map_err(io)?;
+    let format = ModelFormat::from_extension(&ext).ok_or_else(|| ModelError::UnknownFormat {
+        path: path.to_path_buf(),
+    })?;
+    parse(format, &bytes, options, unit)
+}
+
+/// A model file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelFormat {
+    /// [`PolyhedronData`] as JSON: exact faces, validated as given.
+    Json,
+    /// Wavefront OBJ (`v`, `f`).
+    Obj,
+    /// STL, ASCII or binary.
+    Stl,
+    /// Object File Format.
+    Off,
+}
+
+impl ModelFormat {
+    /// Every format with its file extension and the media types it is posted with (the first
+    /// is the one documented; `POST /v1/models` takes each).
+    pub const ALL: [(ModelFormat, &'static str, &'static [&'static str]); 4] = [
+        (ModelFormat::Json, "json", &["application/json"]),
+        (ModelFormat::Obj, "obj", &["model/obj", "text/plain"]),
+        (
+            ModelFormat::Stl,
+            "stl",
+            &["model/stl", "model/x.stl-binary", "model/x.stl-ascii", "application/sla"],
+        ),
+        (ModelFormat::Off, "off", &["model/x-off", "application/off"]),
+    ];
+
+    /// The format of a file extension (`json`, `obj`, `stl`, `off`; case-insensitive).
+    pub fn from_extension(ext: &str) -> Option<Self> {
+        Self::ALL
+            .iter()
+            .find(|(_, e, _)| e.eq_ignore_ascii_case(ext))
+            .map(|(f, _, _)| *f)
+    }
+
+    /// The format of a media type's essence (parameters such as `; charset=utf-8` ignored;
+    /// any `+json` type is JSON).
+    pub fn from_media_type(content_type: &str) -> Option<Self> {
+        let essence = content_type
+            .split(';')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_ascii_lowercase();
+        if essence.ends_with("+json") {
+            return Some(ModelFormat::Json);
+        }
+        Self::ALL
+            .iter()
+            .find(|(_, _, types)| types.contains(&essence.as_str()))
+            .map(|(f, _, _)| *f)
+    }
+
+    /// The media types `POST /v1/models` accepts, for error messages.
+    pub fn media_types() -> String {
+        Self::ALL
+            .iter()
+            .flat_map(|(_, _, t)| t.iter().copied())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// The default options of the format: [`ModelOptions::default`] for JSON (exact),
+    /// [`ModelOptions::for_import`] for the meshes (`f32` noise).
+    pub fn default_options(self) -> ModelOptions {
+        match self {
+            ModelFormat::Json => ModelOptions::default(),
+            _ => ModelOptions::for_import(),
+        }
+    }
+}
+
+/// Parses a model of `format` from `bytes` whose coordinates are in `unit` (scaled to metres
+/// before the mesh is cleaned up and validated with `options`).
+pub fn parse(
+    format: ModelFormat,
+    bytes: &[u8],
+    options: &ModelOptions,
+    unit: LengthUnit,
+) -> Result<Polyhedron, ModelError> {
+    check_size(bytes.len(), options)?;
     let text = || {
-        String::from_utf8(bytes.clone()).map_err(|e| ModelError::Parse {
+        std::str::from_utf8(bytes).map_err(|e| ModelError::Parse {
             format: "text",
             line: None,
-            message: format!("{} is not UTF-8: {e}", path.display()),
+            message: format!("the model is not UTF-8 text: {e}"),
         })
     };
-    match ext.as_str() {
-        "json" => Polyhedron::from_json_str_with(&text()?, options),
-        "obj" => from_mesh(&obj::parse_obj(&text()?, options)?, options),
-        "off" => from_mesh(&off::parse_off(&text()?, options)?, options),
-        _ => from_mesh(&stl::parse_stl(&bytes, options)?, options),
+    match format {
+        ModelFormat::Json => {
+            let data: PolyhedronData =
+                serde_json::from_str(text()?).map_err(|e| ModelError::Parse {
+                    format: "JSON",
+                    line: Some(e.line()),
+                    message: e.to_string(),
+                })?;
+            Polyhedron::from_data(unit.to_metres(data), options)
+        }
+        ModelFormat::Obj => from_mesh(&unit.to_metres(obj::parse_obj(text()?, options)?), options),
+        ModelFormat::Off => from_mesh(&unit.to_metres(off::parse_off(text()?, options)?), options),
+        ModelFormat::Stl => from_mesh(&unit.to_metres(stl::parse_stl(bytes, options)?), options),
     }
 }
 

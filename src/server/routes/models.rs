@@ -1,52 +1,162 @@
-//! `/v1/models`: store a validated polyhedral model, read it back.
+//! `/v1/models`: store a validated polyhedral model (JSON, or a mesh: OBJ, STL, OFF), read it
+//! back.
 
 use axum::Json;
-use axum::extract::{Path, State};
+use axum::extract::{FromRequest, Path, Request, State};
 use axum::http::StatusCode;
+use axum::http::header::CONTENT_TYPE;
 use axum::response::Response;
+use bytes::Bytes;
 use serde::Deserialize;
-use utoipa::IntoParams;
+use utoipa::{IntoParams, ToSchema};
 
-use crate::model::{ModelOptions, Polyhedron};
-use crate::server::problem::{ApiJsonBody, ApiQuery, NotJson, Problem, ServerFault, TokenRequired};
+use crate::model::import::{ModelFormat, parse};
+use crate::model::{LengthUnit, ModelOptions, Polyhedron};
+use crate::server::problem::{ApiJsonBody, ApiQuery, Problem, ServerFault, TokenRequired};
 use crate::server::views::{Created, ModelView};
 use crate::server::{AppState, new_id};
 
-/// Optional name of a posted model.
+/// Optional name and unit of a posted model.
 #[derive(Debug, Deserialize, IntoParams)]
 #[into_params(parameter_in = Query)]
 pub struct ModelQuery {
     /// A name for people.
     pub name: Option<String>,
+    /// The unit of the model's coordinates: `m` (default), `cm`, `mm` (CAD exports) or `in`.
+    /// They are converted to metres before the model is validated and stored.
+    #[param(inline)]
+    pub units: Option<LengthUnit>,
 }
 
-/// Validates and stores a polyhedral model (`{"vertices": [[x,y,z]…], "faces": [[i,j,k…]…],
-/// "face_names": {…}}`, as `fixtures/models/*.json`). An invalid model is answered 422 with
-/// the offending face, edge or vertex named.
+/// A mesh file as text (OBJ, ASCII STL, OFF). Only its schema is used (the OpenAPI body).
+#[allow(dead_code)]
+#[derive(ToSchema)]
+#[schema(value_type = String)]
+pub struct MeshText(
+    /// The file's text.
+    pub String,
+);
+
+/// A mesh file as bytes (binary or ASCII STL). Only its schema is used (the OpenAPI body).
+#[allow(dead_code)]
+#[derive(ToSchema)]
+#[schema(value_type = String, format = Binary)]
+pub struct MeshBytes(
+    /// The file's bytes.
+    pub Vec<u8>,
+);
+
+/// A posted model: its format (from `Content-Type`) and its bytes.
+#[derive(Debug)]
+pub struct ModelBody {
+    /// The format the content type names.
+    pub format: ModelFormat,
+    /// The body.
+    pub bytes: Bytes,
+}
+
+impl<S: Send + Sync> FromRequest<S> for ModelBody {
+    type Rejection = Problem;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Problem> {
+        let content_type = req
+            .headers()
+            .get(CONTENT_TYPE)
+            .and_then(|v| v.to_str().ok())
+            .unwrap_or("")
+            .to_owned();
+        let Some(format) = ModelFormat::from_media_type(&content_type) else {
+            let got = if content_type.is_empty() {
+                "no Content-Type".to_owned()
+            } else {
+                format!("Content-Type {content_type:?}")
+            };
+            return Err(Problem::new(
+                StatusCode::UNSUPPORTED_MEDIA_TYPE,
+                "unsupported-media-type",
+                "Unsupported media type",
+                format!(
+                    "a model is sent as JSON (application/json), OBJ (model/obj), STL (model/stl, \
+                     binary or ASCII) or OFF (model/x-off); got {got}. Accepted: {}",
+                    ModelFormat::media_types()
+                ),
+            ));
+        };
+        if format == ModelFormat::Json {
+            // JSON as every JSON body: syntax errors are 400 with line and column.
+            let ApiJsonBody(text) = ApiJsonBody::from_request(req, state).await?;
+            return Ok(Self {
+                format,
+                bytes: Bytes::from(text),
+            });
+        }
+        let bytes = Bytes::from_request(req, state).await.map_err(|r| {
+            let status = r.status();
+            if status == StatusCode::PAYLOAD_TOO_LARGE {
+                Problem::new(
+                    status,
+                    "body-too-large",
+                    "The body is too large",
+                    format!(
+                        "{}; send a smaller model or start the server with a larger --body-limit",
+                        r.body_text()
+                    ),
+                )
+            } else {
+                Problem::new(status, "bad-body", "The body cannot be read", r.body_text())
+            }
+        })?;
+        Ok(Self { format, bytes })
+    }
+}
+
+/// Validates and stores a polyhedral model: JSON (`{"vertices": [[x,y,z]…], "faces":
+/// [[i,j,k…]…], "face_names": {…}}`, as `fixtures/models/*.json`, taken as written), or a
+/// mesh — OBJ (`model/obj`), STL binary or ASCII (`model/stl`), OFF (`model/x-off`) — whose
+/// triangles are welded and merged into polygonal faces. `?units=mm` converts coordinates
+/// written in millimetres (or `cm`, `in`) to metres. A mesh that is not a valid polyhedron
+/// (open, non-manifold, a non-planar face, …) is answered 422 with the element named; the
+/// stored model is the cleaned-up one, in metres, as JSON.
 #[utoipa::path(post, path = "/v1/models", tag = "models", operation_id = "create_model",
     params(ModelQuery),
-    request_body(content = crate::model::PolyhedronData, description = "A polyhedron: vertices, faces (CCW seen from outside), optional face_names", content_type = "application/json"),
+    request_body(description = "A polyhedron: JSON (vertices, faces CCW seen from outside, optional face_names), or a mesh file (OBJ, STL binary/ASCII, OFF)",
+        content(
+            (crate::model::PolyhedronData = "application/json"),
+            (MeshText = "model/obj"),
+            (MeshBytes = "model/stl"),
+            (MeshText = "model/x-off"),
+        )),
     responses(
         (status = 201, description = "Stored; `Location` names the model", body = Created,
             headers(("Location" = String, description = "URL of the new model"))),
-        (status = 400, description = "The body is not JSON", body = Problem, content_type = "application/problem+json"),
+        (status = 400, description = "A JSON body is not JSON, or the query is invalid", body = Problem, content_type = "application/problem+json"),
         TokenRequired,
         (status = 413, description = "The body or the model is too large", body = Problem, content_type = "application/problem+json"),
-        NotJson,
-        (status = 422, description = "The model is not a valid polyhedron (the element is named)", body = Problem, content_type = "application/problem+json"),
+        (status = 415, description = "The content type is not one of the model formats", body = Problem, content_type = "application/problem+json"),
+        (status = 422, description = "The model cannot be read, or is not a valid polyhedron (the element is named)", body = Problem, content_type = "application/problem+json"),
         ServerFault,
     ))]
 pub async fn create_model(
     State(state): State<AppState>,
     ApiQuery(q): ApiQuery<ModelQuery>,
-    ApiJsonBody(text): ApiJsonBody,
+    body: ModelBody,
 ) -> Result<Response, Problem> {
+    let units = q.units.unwrap_or_default();
     let options = ModelOptions {
         limits: state.config.model_limits,
-        ..ModelOptions::default()
+        ..body.format.default_options()
     };
+    let format = body.format;
     let model = tokio::task::spawn_blocking(move || {
-        Polyhedron::from_json_str_with(&text, &options).map(|m| (m, text))
+        let model = parse(format, &body.bytes, &options, units)?;
+        // A JSON model in metres is stored as sent; anything else as the model it became.
+        let text = match (format, units) {
+            (ModelFormat::Json, LengthUnit::M) => {
+                String::from_utf8_lossy(&body.bytes).into_owned()
+            }
+            _ => serde_json::to_string(&model.to_data()).unwrap_or_default(),
+        };
+        Ok::<_, crate::model::ModelError>((model, text))
     })
     .await
     .map_err(|e| Problem::internal(format!("model validation stopped unexpectedly: {e}")))?;
@@ -54,7 +164,7 @@ pub async fn create_model(
     let id = new_id('m');
     let name = q.name.unwrap_or_default();
     state.store.insert_model(&id, &name, &text)?;
-    tracing::info!(model = %id, faces = model.faces().len(), "model stored");
+    tracing::info!(model = %id, ?format, faces = model.faces().len(), "model stored");
     Ok(super::created(StatusCode::CREATED, "/v1/models", id))
 }
 
@@ -75,9 +185,11 @@ pub async fn get_model(
             "no model with id {id}; store one with POST /v1/models"
         ))
     })?;
+    // Stored models were validated when posted (JSON exactly, meshes with the import
+    // tolerances): read back with the import tolerances, as tasks resolve them.
     let options = ModelOptions {
         limits: state.config.model_limits,
-        ..ModelOptions::default()
+        ..ModelOptions::for_import()
     };
     let model = Polyhedron::from_json_str_with(&row.spec, &options)
         .map_err(|e| Problem::internal(format!("the stored model no longer validates ({e})")))?;
