@@ -37,11 +37,20 @@ fn round_trips(model: &Polyhedron) -> Vec<(&'static str, Polyhedron)> {
         r.unwrap_or_else(|e| panic!("{what}: {e}"))
     };
     vec![
-        ("OBJ", read("OBJ", import::from_obj_str(&export::to_obj(model), &o))),
-        ("OFF", read("OFF", import::from_off_str(&export::to_off(model), &o))),
+        (
+            "OBJ",
+            read("OBJ", import::from_obj_str(&export::to_obj(model), &o)),
+        ),
+        (
+            "OFF",
+            read("OFF", import::from_off_str(&export::to_off(model), &o)),
+        ),
         (
             "binary STL",
-            read("binary STL", import::from_stl_bytes(&export::to_stl_binary(model), &o)),
+            read(
+                "binary STL",
+                import::from_stl_bytes(&export::to_stl_binary(model), &o),
+            ),
         ),
         (
             "ASCII STL",
@@ -71,7 +80,11 @@ impl FeatureMap {
                 let near: Vec<usize> = (0..b.vertices().len())
                     .filter(|&j| (b.position(j) - p).norm() <= tol)
                     .collect();
-                assert_eq!(near.len(), 1, "vertex V{i} at {p:?} has {near:?} in the copy");
+                assert_eq!(
+                    near.len(),
+                    1,
+                    "vertex V{i} at {p:?} has {near:?} in the copy"
+                );
                 near[0]
             })
             .collect();
@@ -147,16 +160,28 @@ fn mesh_exports_of_every_fixture_model_read_back_to_the_same_solid() {
                     continue;
                 }
                 let mapped = map.edge[i].unwrap_or_else(|| panic!("{what}: no edge E{i}"));
-                assert_eq!(copy.edges()[mapped].convexity(), e.convexity(), "{what}: E{i}");
+                assert_eq!(
+                    copy.edges()[mapped].convexity(),
+                    e.convexity(),
+                    "{what}: E{i}"
+                );
             }
             assert_eq!(convexity(&copy)[..2], convexity(&json)[..2], "{what}");
             assert_eq!(planar_regions(&copy), planar_regions(&json), "{what}");
             let dv = (copy.volume() - json.volume()).abs() / json.volume();
-            assert!(dv < 1e-6, "{what}: volume {} vs {}", copy.volume(), json.volume());
+            assert!(
+                dv < 1e-6,
+                "{what}: volume {} vs {}",
+                copy.volume(),
+                json.volume()
+            );
             if flat == 0 {
                 assert_eq!(copy.faces().len(), json.faces().len(), "{what}");
                 assert_eq!(copy.edges().len(), json.edges().len(), "{what}");
-                assert!(map.face.iter().all(Option::is_some), "{what}: a face differs");
+                assert!(
+                    map.face.iter().all(Option::is_some),
+                    "{what}: a face differs"
+                );
             }
         }
     }
@@ -231,8 +256,13 @@ fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
         let task: PlanningTask = serde_json::from_str(text).unwrap();
         let (m, f) = task.resolve_models(&|_| None).unwrap();
         let same = |p: &Polyhedron| FeatureMap::new(p, p);
-        let (json_nodes, json_arcs) =
-            graph_of(&task, (&m, &f), (m.clone(), f.clone()), &same(&m), &same(&f));
+        let (json_nodes, json_arcs) = graph_of(
+            &task,
+            (&m, &f),
+            (m.clone(), f.clone()),
+            &same(&m),
+            &same(&f),
+        );
         assert!(json_nodes.len() > 3, "{}: a real graph", task.name);
         let o = ModelOptions::for_import();
         let copies = [
@@ -279,7 +309,8 @@ fn carry_key(key: &[String], mm: &FeatureMap, fm: &FeatureMap) -> Vec<String> {
             let b: FeatureId = b.parse().unwrap();
             format!(
                 "{kind} {} {}",
-                mm.map(a).unwrap_or_else(|| panic!("moving {a} has no copy")),
+                mm.map(a)
+                    .unwrap_or_else(|| panic!("moving {a} has no copy")),
                 fm.map(b).unwrap_or_else(|| panic!("fixed {b} has no copy"))
             )
         })
@@ -318,14 +349,29 @@ async fn the_models_route_takes_meshes_in_any_unit() {
         ("", "model/x-off", export::to_off(&cube).into_bytes()),
         ("?units=mm", "model/x-off", export::to_off(&mm).into_bytes()),
         ("?units=mm", "model/stl", export::to_stl_binary(&mm)),
-        ("?units=mm", "application/json", serde_json::to_vec(&mm.to_data()).unwrap()),
+        (
+            "?units=mm",
+            "application/json",
+            serde_json::to_vec(&mm.to_data()).unwrap(),
+        ),
     ] {
         let r = post(query, content_type, body).await;
         assert_eq!(r.status(), 201, "{content_type}{query}");
-        let id = r.json::<Value>().await.unwrap()["id"].as_str().unwrap().to_owned();
+        let id = r.json::<Value>().await.unwrap()["id"]
+            .as_str()
+            .unwrap()
+            .to_owned();
         let m = s.get_json(&format!("/v1/models/{id}")).await;
         let what = format!("{content_type}{query}: {m}");
-        assert_eq!((m["vertices"].as_u64(), m["edges"].as_u64(), m["faces"].as_u64()), (Some(8), Some(12), Some(6)), "{what}");
+        assert_eq!(
+            (
+                m["vertices"].as_u64(),
+                m["edges"].as_u64(),
+                m["faces"].as_u64()
+            ),
+            (Some(8), Some(12), Some(6)),
+            "{what}"
+        );
         let volume = m["volume"].as_f64().unwrap();
         assert!((volume - cube.volume()).abs() < 1e-9, "{what}");
     }
@@ -338,8 +384,20 @@ async fn the_models_route_takes_meshes_in_any_unit() {
     assert!(p["detail"].as_str().unwrap().contains("open"), "{p}");
     let p = problem(post("", "model/vrml", b"#VRML".to_vec()).await, 415).await;
     let detail = p["detail"].as_str().unwrap();
-    assert!(detail.contains("model/stl") && detail.contains("model/x-off"), "{detail}");
-    let p = problem(post("?units=furlong", "model/obj", export::to_obj(&cube).into_bytes()).await, 400).await;
+    assert!(
+        detail.contains("model/stl") && detail.contains("model/x-off"),
+        "{detail}"
+    );
+    let p = problem(
+        post(
+            "?units=furlong",
+            "model/obj",
+            export::to_obj(&cube).into_bytes(),
+        )
+        .await,
+        400,
+    )
+    .await;
     assert!(p["detail"].as_str().unwrap().contains("units"), "{p}");
     s.stop().await;
 }
@@ -356,7 +414,11 @@ async fn a_task_file_may_name_its_models_by_file() {
         serde_json::to_string(&scaled(&cube, 1000.0).to_data()).unwrap(),
     )
     .unwrap();
-    let corner = BUILTIN_MODELS.iter().find(|(n, _)| *n == "corner").unwrap().1;
+    let corner = BUILTIN_MODELS
+        .iter()
+        .find(|(n, _)| *n == "corner")
+        .unwrap()
+        .1;
     std::fs::write(dir.path().join("corner.json"), corner).unwrap();
     let mut task: Value =
         serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
@@ -365,18 +427,27 @@ async fn a_task_file_may_name_its_models_by_file() {
         "fixed": {"file": "corner.json"}
     });
     let text = task.to_string();
-    let spec = TaskSpec::from_json(&text).unwrap().with_model_dir(dir.path());
-    let TaskSpec::Planning(t) = &spec else { panic!("a planning task") };
+    let spec = TaskSpec::from_json(&text)
+        .unwrap()
+        .with_model_dir(dir.path());
+    let TaskSpec::Planning(t) = &spec else {
+        panic!("a planning task")
+    };
     let (m, f) = t.resolve_models(&|_| None).unwrap();
     assert!((m.volume() - cube.volume()).abs() < 1e-12);
     assert_eq!(f.faces().len(), builtin("corner").faces().len());
     // Without a folder (a task posted to a server) the reference is refused, saying why.
     let e = TaskSpec::from_json(&text).unwrap();
-    let TaskSpec::Planning(t) = &e else { panic!("a planning task") };
+    let TaskSpec::Planning(t) = &e else {
+        panic!("a planning task")
+    };
     let e = t.resolve_models(&|_| None).unwrap_err().to_string();
     assert!(e.contains("POST /v1/models"), "{e}");
     let s = TestServer::start(config(dir.db())).await;
     let p = problem(s.post_json("/v1/tasks", &text).await, 422).await;
-    assert!(p["detail"].as_str().unwrap().contains("POST /v1/models"), "{p}");
+    assert!(
+        p["detail"].as_str().unwrap().contains("POST /v1/models"),
+        "{p}"
+    );
     s.stop().await;
 }

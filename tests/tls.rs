@@ -167,7 +167,10 @@ fn the_executor_runs_a_task_over_https_and_refuses_an_untrusted_certificate() {
         stderr.contains("certificate") && stderr.contains("UnknownIssuer"),
         "{stderr}"
     );
-    assert!(stderr.contains("--ca-cert"), "the error says how to fix it: {stderr}");
+    assert!(
+        stderr.contains("--ca-cert"),
+        "the error says how to fix it: {stderr}"
+    );
     assert!(
         started.elapsed() < Duration::from_secs(2),
         "a refused certificate is not retried ({:?})",

@@ -23,7 +23,8 @@ pub fn run(
     let text = std::fs::read_to_string(task_path)
         .map_err(|e| format!("cannot read {}: {e}", task_path.display()))?;
     // `{"file": …}` models are read relative to the task file.
-    let spec = TaskSpec::from_json(&text)?.with_model_dir(task_path.parent().unwrap_or(Path::new("")));
+    let spec =
+        TaskSpec::from_json(&text)?.with_model_dir(task_path.parent().unwrap_or(Path::new("")));
     let cancel = CancelToken::default();
     let planned = {
         let mut progress = StageProgress::new();

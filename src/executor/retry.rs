@@ -90,9 +90,9 @@ pub(crate) fn http_client(access: &Access) -> Result<reqwest::Client, ClientErro
 /// expired, …), rustls' reason: sending again cannot help, so it is not retried.
 pub(crate) fn certificate_refusal(e: &reqwest::Error) -> Option<String> {
     let refused = |e: Option<&rustls::Error>| match e {
-        Some(r @ (rustls::Error::InvalidCertificate(_) | rustls::Error::NoCertificatesPresented)) => {
-            Some(r.to_string())
-        }
+        Some(
+            r @ (rustls::Error::InvalidCertificate(_) | rustls::Error::NoCertificatesPresented),
+        ) => Some(r.to_string()),
         _ => None,
     };
     let mut source: Option<&(dyn std::error::Error + 'static)> = Some(e);
@@ -107,6 +107,11 @@ pub(crate) fn certificate_refusal(e: &reqwest::Error) -> Option<String> {
             .and_then(|inner| refused(inner.downcast_ref::<rustls::Error>()))
         {
             return Some(reason);
+        }
+        // The connector may hand the error on in a type of its own: rustls' text then.
+        let text = s.to_string();
+        if text.starts_with("invalid peer certificate") || text == "peer sent no certificates" {
+            return Some(text);
         }
         source = s.source();
     }

@@ -87,7 +87,11 @@ pub fn to_stl_binary(model: &Polyhedron) -> Vec<u8> {
     let mut header = [b' '; 80];
     header[..20].copy_from_slice(b"cfplan model, metres");
     out.extend_from_slice(&header);
-    out.extend_from_slice(&u32::try_from(triangles.len()).unwrap_or(u32::MAX).to_le_bytes());
+    out.extend_from_slice(
+        &u32::try_from(triangles.len())
+            .unwrap_or(u32::MAX)
+            .to_le_bytes(),
+    );
     for (n, corners) in triangles {
         for x in n.iter().chain(corners.iter().flatten()) {
             out.extend_from_slice(&x.to_le_bytes());

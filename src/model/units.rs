@@ -8,9 +8,7 @@ use serde::{Deserialize, Serialize};
 use super::data::PolyhedronData;
 
 /// The length unit of a model's coordinates.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, utoipa::ToSchema,
-)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum LengthUnit {
     /// Metres (the library's unit; no scaling).

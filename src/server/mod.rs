@@ -394,10 +394,9 @@ impl Server {
         let (tx, rx) = oneshot::channel::<()>();
         let tls = config.tls.clone();
         let https = tls.is_some();
-        let serve =
-            tokio::spawn(
-                async move { listener::serve(listener, app, config.connections, tls, rx).await },
-            );
+        let serve = tokio::spawn(async move {
+            listener::serve(listener, app, config.connections, tls, rx).await
+        });
         tracing::info!(%addr, db = %config.db.display(), workers = config.workers, "cfplan serving");
         Ok(Server {
             addr,

@@ -65,7 +65,11 @@ pub fn load_with(path: &Path, options: &ModelOptions) -> Result<Polyhedron, Mode
 }
 
 /// Reads a file by extension with the given options, its coordinates in `unit`.
-pub fn load_in(path: &Path, options: &ModelOptions, unit: LengthUnit) -> Result<Polyhedron, ModelError> {
+pub fn load_in(
+    path: &Path,
+    options: &ModelOptions,
+    unit: LengthUnit,
+) -> Result<Polyhedron, ModelError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
@@ -117,7 +121,12 @@ impl ModelFormat {
         (
             ModelFormat::Stl,
             "stl",
-            &["model/stl", "model/x.stl-binary", "model/x.stl-ascii", "application/sla"],
+            &[
+                "model/stl",
+                "model/x.stl-binary",
+                "model/x.stl-ascii",
+                "application/sla",
+            ],
         ),
         (ModelFormat::Off, "off", &["model/x-off", "application/off"]),
     ];

@@ -151,9 +151,7 @@ pub async fn create_model(
         let model = parse(format, &body.bytes, &options, units)?;
         // A JSON model in metres is stored as sent; anything else as the model it became.
         let text = match (format, units) {
-            (ModelFormat::Json, LengthUnit::M) => {
-                String::from_utf8_lossy(&body.bytes).into_owned()
-            }
+            (ModelFormat::Json, LengthUnit::M) => String::from_utf8_lossy(&body.bytes).into_owned(),
             _ => serde_json::to_string(&model.to_data()).unwrap_or_default(),
         };
         Ok::<_, crate::model::ModelError>((model, text))
