@@ -28,7 +28,7 @@ pub struct ModelQuery {
     pub units: Option<LengthUnit>,
 }
 
-/// A mesh file as text (OBJ, ASCII STL, OFF). Only its schema is used (the OpenAPI body).
+/// A mesh file as text: OBJ, ASCII STL or OFF.
 #[allow(dead_code)]
 #[derive(ToSchema)]
 #[schema(value_type = String)]
@@ -37,7 +37,7 @@ pub struct MeshText(
     pub String,
 );
 
-/// A mesh file as bytes (binary or ASCII STL). Only its schema is used (the OpenAPI body).
+/// A mesh file as bytes: binary or ASCII STL.
 #[allow(dead_code)]
 #[derive(ToSchema)]
 #[schema(value_type = String, format = Binary)]
