@@ -280,3 +280,26 @@ impl Unreported {
     /// The exit code of a run that finished but could not be reported.
     pub const EXIT_CODE: u8 = 3;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::load_model;
+
+    /// `--moving/--fixed` take a mesh file as well as a built-in name; a name that is neither
+    /// is refused with the built-in names listed.
+    #[test]
+    fn a_model_override_may_be_a_mesh_file() {
+        let cube = load_model("cube_0.25").unwrap();
+        let path = std::env::temp_dir().join(format!("cfplan-override-{}.stl", std::process::id()));
+        std::fs::write(&path, cfplan::model::export::to_stl_binary(&cube)).unwrap();
+        let mesh = load_model(path.to_str().unwrap());
+        let _ = std::fs::remove_file(&path);
+        let mesh = mesh.unwrap();
+        let counts =
+            |m: &cfplan::model::Polyhedron| (m.vertices().len(), m.edges().len(), m.faces().len());
+        assert_eq!(counts(&mesh), counts(&cube));
+        assert!((mesh.volume() - cube.volume()).abs() < 1e-12);
+        let e = load_model("no_such_model.stl").unwrap_err().to_string();
+        assert!(e.contains("cube_0.25") && e.contains(".stl"), "{e}");
+    }
+}
