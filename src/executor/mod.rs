@@ -51,6 +51,7 @@ pub use planned::PlannedCf;
 pub use replan::ReplanEvent;
 pub use replanning::{NewPlan, ReplanPolicy, Replanner};
 pub use report::{CfReport, RunSummary};
+pub use retry::Access;
 pub use run::{run_loop, run_loop_replanning, run_loop_with};
 pub use settle::{SETTLED_DWELL, SettleTracker};
 pub use source::{Clock, EventSource, StreamEvent, WallClock};

@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use std::thread::JoinHandle;
 
-use super::client::{Client, ClientError, FollowConfig, follow};
+use super::client::{Client, ClientError, FollowConfig, follow_from};
 use super::replanning::{NewPlan, Replanner};
 use super::retry::Retry;
 use crate::api::{Created, ReplanReason, ReplanRequest, TaskStatus};
@@ -99,11 +99,12 @@ impl Replanner for ServerReplanner<'_> {
             .client
             .planned(&task, self.scene)
             .map_err(|e| e.to_string())?;
-        let (events, follower) = follow(
+        let (events, follower) = follow_from(
             self.client.base(),
             &task,
-            self.client.token.as_deref(),
+            &self.client.access,
             self.follow,
+            0,
         );
         self.followers.push(follower);
         Ok(NewPlan {
