@@ -7,6 +7,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 
+use super::families::{describe, family};
 use super::manifold::{EndDirections, InCfFailure, Stop, WithinCf, plan_in_cf, shortcut};
 use super::options::PlannerOptions;
 pub use super::plan_error::PlanError;
@@ -153,9 +154,15 @@ pub fn plan(
             .chain(vias.iter())
             .chain(std::iter::once(goal))
             .collect();
+        let (a, b) = (
+            graph.node(stops[leg]).unwrap_or(s),
+            graph.node(stops[leg + 1]).unwrap_or(g_node),
+        );
         PlanError::Unreachable {
             from: label(stops[leg]),
             to: label(stops[leg + 1]),
+            from_family: describe(oracle, graph, &family(graph, a)),
+            to_family: describe(oracle, graph, &family(graph, b)),
         }
     })?;
     let g = graph.graph();

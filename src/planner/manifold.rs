@@ -303,6 +303,10 @@ pub fn plan_in_cf(
     if let Some(p) = connect(within, &constraints, a, b) {
         return Ok(p);
     }
+    // In free space, first the motion a person makes over an obstacle (issue 13).
+    if let Some(p) = super::transit::lift_carry_lower(within, &constraints, a, b) {
+        return Ok(p);
+    }
     let length = oracle.length();
     let metric = |x: &Pose, y: &Pose| {
         let (dp, dr) = pose_distance(x, y);

@@ -15,12 +15,14 @@
 pub mod compliant_path;
 #[cfg(test)]
 mod covariance_tests;
+mod families;
 pub mod manifold;
 mod options;
 mod plan_error;
 #[cfg(test)]
 mod request_tests;
 pub mod sequence;
+pub mod transit;
 
 pub use compliant_path::{
     CompliantPath, PlanError, PlanProgress, PlanRequest, TransitionBound, plan,

@@ -17,13 +17,25 @@ pub enum PlanError {
         /// The CF's label.
         cf: String,
     },
-    /// Two consecutive named CFs are not connected in the graph.
-    #[error("no sequence of adjacent contact formations leads from {from} to {to}")]
+    /// Two consecutive named CFs are not connected in the graph: they lie in different CF
+    /// families (connected pieces of the graph), each named.
+    #[error(
+        "no sequence of adjacent contact formations leads from {from} to {to}: the graph's \
+         family of {from} ({from_family}) and that of {to} ({to_family}) are not connected, \
+         not even through free space; name a via contact formation that touches both \
+         families' features (a contact made at the passage between them), give start/goal \
+         poses nearer each other, or raise graph.max_nodes / graph.max_duration_s if the \
+         graph is partial"
+    )]
     Unreachable {
         /// Label of the CF the leg starts at.
         from: String,
         /// Label of the CF it should reach.
         to: String,
+        /// The CFs connected to `from`, in words (count and the most constrained).
+        from_family: String,
+        /// The CFs connected to `to`, in words.
+        to_family: String,
     },
     /// The start or goal pose is not in its CF: by how much it misses it, and which contact
     /// fails.

@@ -1,0 +1,48 @@
+//! CF families: the connected pieces of the contact state graph, named for errors that say
+//! what to change (issue 13, deliverable 5).
+
+use petgraph::graph::NodeIndex;
+
+use crate::graph::{ContactOracle, ContactStateGraph};
+
+/// The most CF labels a family's description lists.
+const LISTED: usize = 4;
+
+/// The nodes connected to `from` in `graph` (`from` first, then in index order).
+pub fn family(graph: &ContactStateGraph, from: NodeIndex) -> Vec<NodeIndex> {
+    let g = graph.graph();
+    let mut seen = vec![false; g.node_count()];
+    let mut dfs = petgraph::visit::Dfs::new(g, from);
+    while let Some(n) = dfs.next(g) {
+        seen[n.index()] = true;
+    }
+    let mut out = vec![from];
+    out.extend(g.node_indices().filter(|n| *n != from && seen[n.index()]));
+    out
+}
+
+/// A family in words: its size and its most constrained CFs (fewest free directions first,
+/// at most [`LISTED`] of them), e.g. `3 CFs: {FF(bottom,top)}, {EF(…)}, …`.
+pub fn describe(
+    oracle: &dyn ContactOracle,
+    graph: &ContactStateGraph,
+    nodes: &[NodeIndex],
+) -> String {
+    let g = graph.graph();
+    let mut sorted: Vec<NodeIndex> = nodes.to_vec();
+    sorted.sort_by_key(|n| (g[*n].dim_twist, n.index()));
+    let mut labels: Vec<String> = sorted
+        .iter()
+        .take(LISTED)
+        .map(|n| g[*n].cf.label(oracle.moving(), oracle.fixed()))
+        .collect();
+    if nodes.len() > LISTED {
+        labels.push("…".into());
+    }
+    format!(
+        "{} CF{}: {}",
+        nodes.len(),
+        if nodes.len() == 1 { "" } else { "s" },
+        labels.join(", ")
+    )
+}

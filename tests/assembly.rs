@@ -1,0 +1,98 @@
+//! The assembly tasks of issue 13 (`fixtures/assembly/`): each plans, every setpoint pose of
+//! its stream is penetration-free (the setpoint resolution, not only the planned poses), and
+//! the simulator (hybrid controller, Kuka 361, mount, quasi-static contact) executes it to its
+//! goal CF. Executed at 100 Hz, the tasks' own rate.
+
+use std::sync::mpsc;
+
+use cfplan::contact::ContactScene;
+use cfplan::executor::{ExecutorConfig, PlannedCf, RunSummary, StreamEvent, run_loop};
+use cfplan::task::{ASSEMBLY_TASKS, PlanningTask, TaskSpec};
+use cfplan::task_generator::Setpoint;
+
+fn task_text(name: &str) -> &'static str {
+    ASSEMBLY_TASKS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .unwrap_or_else(|| panic!("no assembly task {name}"))
+        .1
+}
+
+/// Plans `name`, checks every setpoint pose against penetration (deeper than 1e-6 of the
+/// object's size fails), executes the stream without the server and returns the summary.
+fn plan_check_execute(name: &str) -> RunSummary {
+    let text = task_text(name);
+    let planning: PlanningTask = serde_json::from_str(text).unwrap();
+    let (moving, fixed) = planning.resolve_models(&|_| None).unwrap();
+    let scene = ContactScene::new(moving, fixed).unwrap();
+    let spec = TaskSpec::from_json(text).unwrap();
+    let (task, labels) = spec
+        .run_with(&|_| None)
+        .unwrap_or_else(|e| panic!("{name} does not plan: {e}"));
+    let sps: Vec<Setpoint> = task.setpoints().collect();
+    let length = scene.moving().size();
+    let mut deepest = 0.0f64;
+    for (i, sp) in sps.iter().enumerate() {
+        let p = scene.penetration(&sp.pose);
+        deepest = deepest.max(p.depth);
+        assert!(
+            p.depth <= 1e-6 * length,
+            "{name}: setpoint {i} (t = {:.3} s) penetrates by {:.3e} m",
+            sp.time,
+            p.depth
+        );
+    }
+    eprintln!(
+        "{name}: {} setpoints, {} CFs ({}), deepest setpoint penetration {deepest:.2e} m",
+        sps.len(),
+        labels.len(),
+        labels.join(" -> ")
+    );
+    let planned: Vec<PlannedCf> = task
+        .cf_spans()
+        .iter()
+        .map(|s| PlannedCf::new(&labels[s.cf_index], s.dim_wrench, 6 - s.dim_wrench, &scene))
+        .collect();
+    let poses: Vec<_> = sps.iter().map(|s| s.pose).collect();
+    let (tx, rx) = mpsc::sync_channel(sps.len() + 1);
+    for sp in sps {
+        tx.send(StreamEvent::Setpoint(Box::new(sp))).unwrap();
+    }
+    tx.send(StreamEvent::End).unwrap();
+    let mut config = ExecutorConfig::default();
+    config.sim.workspace_centre = cfplan::executor::workspace_centre(&poses);
+    let s = run_loop(&rx, &scene, &planned, &config, &mut |_| {})
+        .unwrap_or_else(|e| panic!("{name}: the execution failed: {e}"));
+    eprintln!("{}", s.table());
+    s
+}
+
+fn assert_goal_reached(name: &str) {
+    let s = plan_check_execute(name);
+    assert!(s.goal_reached, "{name}: the goal CF was not reached");
+}
+
+#[test]
+fn the_box_slides_from_the_middle_of_the_floor_into_the_corner() {
+    assert_goal_reached("box_floor_to_corner");
+}
+
+#[test]
+fn the_square_peg_goes_from_the_top_into_the_hole() {
+    assert_goal_reached("square_peg_top_to_hole");
+}
+
+#[test]
+fn the_hex_peg_goes_into_the_hole_at_1_mm() {
+    assert_goal_reached("hex_peg_top_to_hole_1mm");
+}
+
+#[test]
+fn the_hex_peg_goes_into_the_hole_at_0_2_mm() {
+    assert_goal_reached("hex_peg_top_to_hole_0.2mm");
+}
+
+#[test]
+fn the_16gon_peg_goes_into_its_hole() {
+    assert_goal_reached("16gon_peg_top_to_hole");
+}
