@@ -216,7 +216,9 @@ pub fn plan(
             gap,
             roadmap,
             rejected,
+            transit,
         } => PlanError::NoMotionInCf {
+            transit: super::families::transit_words(oracle, transit),
             cf: label(&sequence[j]),
             leg: format!(
                 "from {} to {}",

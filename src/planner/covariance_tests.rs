@@ -223,6 +223,7 @@ fn prm_motions_are_covariant() {
             gap,
             roadmap,
             rejected,
+            transit: None,
         } = e
         else {
             panic!("{e:?}")

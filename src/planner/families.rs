@@ -46,3 +46,26 @@ pub fn describe(
         labels.join(", ")
     )
 }
+
+/// A failed free-space transit in words (empty when there was none), for
+/// [`PlanError::NoMotionInCf`](super::PlanError::NoMotionInCf).
+pub fn transit_words(
+    oracle: &dyn ContactOracle,
+    miss: Option<super::transit::TransitMiss>,
+) -> String {
+    let Some(m) = miss else {
+        return String::new();
+    };
+    let face = oracle
+        .fixed()
+        .faces()
+        .get(m.face)
+        .and_then(|f| f.name())
+        .map_or_else(|| format!("F{}", m.face), str::to_owned);
+    format!(
+        "; a lift–carry–lower transit along each of the environment's {} face normals failed \
+         (furthest: along the normal of {face}, its {} leg left free space or came closer \
+         than the clearance; the leg's ends have a clearance of {:.3e} m and {:.3e} m)",
+        m.directions, m.leg, m.end_clearance.0, m.end_clearance.1
+    )
+}

@@ -147,7 +147,16 @@ pub fn connect(
                     }
                 }
             };
-            if !within.admits(&prev, &x) {
+            if !within.admits(&prev, &x)
+                || (within.cf.is_free()
+                    && !super::transit::segment_is_free(
+                        within.oracle,
+                        &prev,
+                        &x,
+                        super::transit::MAX_CHECKS_PER_STEP,
+                        0.0,
+                    ))
+            {
                 ok = false;
                 break;
             }
@@ -197,6 +206,9 @@ pub enum InCfFailure {
         /// Samples that did not project onto the CF or were classified as another CF (the
         /// motion they stood for would leave the CF: another contact, or penetration).
         rejected: usize,
+        /// In free space: how the lift–carry–lower transit failed
+        /// ([`super::transit::lift_carry_lower`]).
+        transit: Option<super::transit::TransitMiss>,
     },
     /// The CF's constraints cannot be built (e.g. parallel edges of an edge-edge PC).
     Constraints,
@@ -304,9 +316,10 @@ pub fn plan_in_cf(
         return Ok(p);
     }
     // In free space, first the motion a person makes over an obstacle (issue 13).
-    if let Some(p) = super::transit::lift_carry_lower(within, &constraints, a, b) {
-        return Ok(p);
-    }
+    let transit = match super::transit::lift_carry_lower(within, &constraints, a, b) {
+        Ok(p) => return Ok(p),
+        Err(miss) => miss,
+    };
     let length = oracle.length();
     let metric = |x: &Pose, y: &Pose| {
         let (dp, dr) = pose_distance(x, y);
@@ -416,6 +429,7 @@ pub fn plan_in_cf(
         gap: component_gap(roadmap, na, nb, &metric),
         roadmap: roadmap.node_count(),
         rejected,
+        transit,
     };
     let route = found.ok_or_else(|| stop.reached().unwrap_or_else(|| exhausted(&roadmap)))?;
     // Re-create the fine motion along the route.

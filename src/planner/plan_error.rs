@@ -75,9 +75,10 @@ pub enum PlanError {
         "no compliant motion found within contact formation {cf} on the leg {leg}: the \
          roadmap ({roadmap} poses) grown from the leg's first pose came no nearer than {gap:.3e} \
          m (translation + object size · rotation) to the part grown from its last pose, and \
-         {rejected} of {samples} samples left {cf} (met another contact, or penetrated); the \
-         passage is narrower than the samples reach: name a via contact formation that makes \
-         contact through it, give start/goal poses, or raise the PRM sample count"
+         {rejected} of {samples} samples left {cf} (met another contact, or penetrated){transit}; \
+         the passage is narrower than the samples reach: name a via contact formation that \
+         makes contact through it (e.g. a contact with the passage's wall), give start/goal \
+         poses on either side of it, or raise the PRM sample count"
     )]
     NoMotionInCf {
         /// The CF's label.
@@ -92,6 +93,8 @@ pub enum PlanError {
         roadmap: usize,
         /// Samples that left the CF.
         rejected: usize,
+        /// In free space, how the lift–carry–lower transit failed, in words (empty otherwise).
+        transit: String,
     },
     /// The time budget ran out before the path was complete.
     #[error(

@@ -38,7 +38,11 @@ const LIFT_FRACTIONS: [f64; 4] = [0.25, 0.5, 1.0, 2.0];
 /// The distinct outward unit normals of the fixed model's faces (environment frame), with the
 /// height along each at which the object at both `a` and `b` is wholly beyond the environment
 /// (plus the clearance): sorted by that height, then by face index.
-fn directions(oracle: &dyn ContactOracle, a: &Pose, b: &Pose) -> Vec<(Unit<Vector3<f64>>, f64)> {
+fn directions(
+    oracle: &dyn ContactOracle,
+    a: &Pose,
+    b: &Pose,
+) -> Vec<(Unit<Vector3<f64>>, f64, usize)> {
     let (moving, fixed) = (oracle.moving(), oracle.fixed());
     let clearance = transit_clearance(oracle);
     let mut out: Vec<(Unit<Vector3<f64>>, f64, usize)> = Vec::new();
@@ -59,7 +63,7 @@ fn directions(oracle: &dyn ContactOracle, a: &Pose, b: &Pose) -> Vec<(Unit<Vecto
         out.push((d, height, i));
     }
     out.sort_by(|x, y| x.1.total_cmp(&y.1).then(x.2.cmp(&y.2)));
-    out.into_iter().map(|(d, h, _)| (d, h)).collect()
+    out
 }
 
 /// `x` translated by `v` in the environment frame.
@@ -67,7 +71,7 @@ fn shifted(x: &Pose, v: &Vector3<f64>) -> Pose {
     Translation3::from(*v) * x
 }
 
-/// Whether every pose keeps [`transit_clearance`] from the environment.
+/// Whether every pose keeps `clearance` from the environment.
 fn clear(oracle: &dyn ContactOracle, poses: &[Pose], clearance: f64) -> bool {
     poses.iter().all(|x| {
         oracle
@@ -76,57 +80,217 @@ fn clear(oracle: &dyn ContactOracle, poses: &[Pose], clearance: f64) -> bool {
     })
 }
 
+/// The clearance (m) of the free pose `x`, up to `cap`: the largest tolerance at which it
+/// touches nothing (bisection to 3 % between the scene's distance tolerance and `cap`; 0
+/// when it touches at the scene's tolerance).
+pub fn clearance_of(oracle: &dyn ContactOracle, x: &Pose, cap: f64) -> f64 {
+    let free = |t: f64| oracle.touching_within(x, t).is_some_and(|cf| cf.is_free());
+    let mut lo = oracle.distance_tolerance();
+    let mut hi = cap;
+    if free(hi) {
+        return hi;
+    }
+    if !free(lo) {
+        return 0.0;
+    }
+    while hi / lo > 1.03 {
+        let mid = (lo * hi).sqrt();
+        if free(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// Whether the whole geodesic `x · exp(s · log(x⁻¹ y))`, `s ∈ [0, 1]` — the curve the task
+/// generator interpolates setpoints on (eq 17) — is free of contact and penetration, proven by
+/// conservative advancement: at a pose of clearance `c` (m, [`clearance_of`]) every point of
+/// the object may move by `c` without touching, and a step `Δs` of the geodesic with body twist
+/// `ξ = [v; ω]` moves no point by more than `Δs (|v| + |ω| R)`, `R` the largest distance of
+/// an object vertex from its origin. So every pose between the checked ones, hence every
+/// setpoint at any rate, is collision-free. False when a checked pose touches within the
+/// scene's tolerance or closer than `min_clearance` (m), or after `max_checks` checks.
+pub fn segment_is_free(
+    oracle: &dyn ContactOracle,
+    x: &Pose,
+    y: &Pose,
+    max_checks: usize,
+    min_clearance: f64,
+) -> bool {
+    let moving = oracle.moving();
+    let radius = (0..moving.vertices().len())
+        .map(|v| moving.position(v).coords.norm())
+        .fold(0.0, f64::max);
+    let xi = crate::se3::log(&(x.inverse() * y));
+    let sweep = xi.fixed_rows::<3>(0).norm() + xi.fixed_rows::<3>(3).norm() * radius;
+    let floor = (2.0 * oracle.distance_tolerance()).max(min_clearance);
+    let mut s = 0.0;
+    for _ in 0..max_checks {
+        let at = x * crate::se3::exp(&(xi * s));
+        let left = (1.0 - s) * sweep;
+        let c = clearance_of(oracle, &at, left.max(floor));
+        if c < floor {
+            return false;
+        }
+        if c >= left {
+            return true;
+        }
+        s += c / sweep;
+    }
+    false
+}
+
+/// The most clearance checks [`segment_is_free`] makes for one step of a free-space motion.
+pub const MAX_CHECKS_PER_STEP: usize = 4096;
+
+/// A straight translation from `base` along `d`, proven free ([`segment_is_free`]) up to a
+/// height: the lift and lower legs for growing heights share it, so each stretch is proven
+/// once.
+struct Straight {
+    base: Pose,
+    d: Unit<Vector3<f64>>,
+    proven: f64,
+    blocked: bool,
+}
+
+impl Straight {
+    fn new(base: &Pose, d: Unit<Vector3<f64>>) -> Self {
+        Self {
+            base: *base,
+            d,
+            proven: 0.0,
+            blocked: false,
+        }
+    }
+
+    /// Whether the translation up to height `h` is free, every checked pose at least
+    /// `min_clearance` clear.
+    fn prove(&mut self, oracle: &dyn ContactOracle, h: f64, checks: usize, min: f64) -> bool {
+        if self.blocked {
+            return false;
+        }
+        if h > self.proven {
+            let from = shifted(&self.base, &(self.d.into_inner() * self.proven));
+            let to = shifted(&self.base, &(self.d.into_inner() * h));
+            if !segment_is_free(oracle, &from, &to, checks, min) {
+                self.blocked = true;
+                return false;
+            }
+            self.proven = h;
+        }
+        true
+    }
+}
+
+/// The poses after `from` up to and including `to` on their geodesic, at steps within
+/// `limits` (a proven-free straight leg needs no projection: free space has no equations).
+fn line_poses(from: &Pose, to: &Pose, limits: &super::manifold::StepLimits) -> Vec<Pose> {
+    let (dp, dr) = crate::se3::pose_distance(from, to);
+    let n = (dp / limits.translation)
+        .max(dr / limits.rotation)
+        .ceil()
+        .clamp(1.0, 1e6) as usize;
+    let xi = crate::se3::log(&(from.inverse() * to));
+    (1..=n)
+        .map(|k| {
+            if k == n {
+                *to
+            } else {
+                from * crate::se3::exp(&(xi * (k as f64 / n as f64)))
+            }
+        })
+        .collect()
+}
+
+/// Why [`lift_carry_lower`] found no motion: the attempt that came furthest (for errors that
+/// say what blocks the passage, issue 13 deliverable 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TransitMiss {
+    /// Directions (distinct face normals of the environment) tried.
+    pub directions: usize,
+    /// The face of the environment whose normal the furthest attempt lifted along.
+    pub face: usize,
+    /// The leg of that attempt that failed: "lift", "lower" or "carry".
+    pub leg: &'static str,
+    /// The clearance (m, up to [`transit_clearance`]) of the leg's first and last poses.
+    pub end_clearance: (f64, f64),
+}
+
 /// A lift–carry–lower motion from `a` to `b` in free space (poses after `a`, up to and
-/// including `b`; module docs), or `None` when no direction and height give one (or
-/// `within.stop` is reached). `within.cf` must be free space (`constraints` its empty set).
+/// including `b`; module docs), or what blocked it (`None` inside when `within.stop` was
+/// reached or `within.cf` is not free space). `constraints` are the CF's (empty).
 pub fn lift_carry_lower(
     within: &WithinCf<'_>,
     constraints: &Constraints,
     a: &Pose,
     b: &Pose,
-) -> Option<Vec<Pose>> {
+) -> Result<Vec<Pose>, Option<TransitMiss>> {
     if !within.cf.is_free() {
-        return None;
+        return Err(None);
     }
     let oracle = within.oracle;
     let length = oracle.length();
     let clearance = transit_clearance(oracle);
-    for (d, full) in directions(oracle, a, b) {
+    // The legs next to an end need not be clearer than that end is (a pose in a hole of
+    // 0.2 mm clearance next to its wall): the clearance honoured near it is the end's own,
+    // up to [`transit_clearance`]; the carry keeps the full clearance.
+    let (clear_a, clear_b) = (
+        clearance_of(oracle, a, clearance),
+        clearance_of(oracle, b, clearance),
+    );
+    let (near_a, near_b) = (0.97 * clear_a, 0.97 * clear_b);
+    let all = directions(oracle, a, b);
+    let mut best: Option<(usize, TransitMiss)> = None;
+    let mut note = |stage: usize, face: usize, leg: &'static str| {
+        if best.is_none_or(|(s, _)| stage > s) {
+            best = Some((
+                stage,
+                TransitMiss {
+                    directions: all.len(),
+                    face,
+                    leg,
+                    end_clearance: (clear_a, clear_b),
+                },
+            ));
+        }
+    };
+    let steps = *within.limits;
+    let checks = MAX_CHECKS_PER_STEP * 64;
+    for &(d, full, face) in &all {
         let mut heights: Vec<f64> = LIFT_FRACTIONS
             .iter()
             .map(|f| f * length)
             .filter(|h| *h < full)
             .collect();
         heights.push(full);
+        let (mut up_a, mut up_b) = (Straight::new(a, d), Straight::new(b, d));
         for h in heights {
             if within.stop.reached().is_some() {
-                return None;
+                return Err(None);
+            }
+            if !up_a.prove(oracle, h, checks, near_a) {
+                note(0, face, "lift");
+                break;
+            }
+            if !up_b.prove(oracle, h, checks, near_b) {
+                note(1, face, "lower");
+                break;
             }
             let v = d.into_inner() * h;
             let (a_up, b_up) = (shifted(a, &v), shifted(b, &v));
-            let Some(lift) = connect(within, constraints, a, &a_up) else {
+            let Some(carry) = connect(within, constraints, &a_up, &b_up)
+                .filter(|carry| clear(oracle, carry, clearance))
+            else {
+                note(2, face, "carry");
                 continue;
             };
-            if !clear(oracle, &lift, clearance) {
-                continue;
-            }
-            let Some(lower) = connect(within, constraints, &b_up, b) else {
-                continue;
-            };
-            if !clear(oracle, &lower[..lower.len() - 1], clearance) {
-                continue;
-            }
-            let Some(carry) = connect(within, constraints, &a_up, &b_up) else {
-                continue;
-            };
-            if !clear(oracle, &carry, clearance) {
-                continue;
-            }
-            let mut out = lift;
+            let mut out = line_poses(a, &a_up, &steps);
             out.extend(carry);
-            out.extend(lower);
-            return Some(out);
+            out.extend(line_poses(&b_up, b, &steps));
+            return Ok(out);
         }
     }
-    None
+    Err(best.map(|(_, m)| m))
 }

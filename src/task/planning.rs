@@ -140,9 +140,12 @@ pub const BUILTIN_MODELS: &[(&str, &str)] = &[
 ];
 
 /// The assembly tasks of issue 13 (`fixtures/assembly/`): each with its start and goal pose.
-/// Their CFs and poses are checked here; planning them needs contact-making transitions
-/// between the start's and the goal's families (issue 13, deliverable 1: not done yet), so
-/// they are not among the fixture tasks every test plans (`fixtures/*.json`).
+/// Their CFs and poses are checked here; `tests/assembly.rs` plans each, checks every setpoint
+/// pose for penetration and executes it in the simulator to its goal CF, and
+/// `benches/assembly.rs` times the planning. The peg tasks cross from the top face's family
+/// to the hole's through free space by the planner's lift–carry–lower transit
+/// ([`crate::planner::transit`]); contact-making transitions between the families (a tilt
+/// onto the rim) are not generated yet.
 pub const ASSEMBLY_TASKS: &[(&str, &str)] = &[
     (
         "square_peg_top_to_hole",
