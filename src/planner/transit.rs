@@ -234,13 +234,15 @@ pub fn lift_carry_lower(
     let length = oracle.length();
     let clearance = transit_clearance(oracle);
     // The legs next to an end need not be clearer than that end is (a pose in a hole of
-    // 0.2 mm clearance next to its wall): the clearance honoured near it is the end's own,
-    // up to [`transit_clearance`]; the carry keeps the full clearance.
+    // 0.2 mm clearance next to its wall): the clearance honoured near it is (half) the
+    // end's own, up to [`transit_clearance`]; the carry keeps the full clearance.
     let (clear_a, clear_b) = (
         clearance_of(oracle, a, clearance),
         clearance_of(oracle, b, clearance),
     );
-    let (near_a, near_b) = (0.97 * clear_a, 0.97 * clear_b);
+    // Half of it: the clearance is found to 3 % and a pose next to the wall of a 0.2 mm
+    // passage varies by a few µm along it.
+    let (near_a, near_b) = (0.5 * clear_a, 0.5 * clear_b);
     let all = directions(oracle, a, b);
     let mut best: Option<(usize, TransitMiss)> = None;
     let mut note = |stage: usize, face: usize, leg: &'static str| {
