@@ -11,6 +11,12 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     for (name, text) in ASSEMBLY_TASKS {
         let task: PlanningTask = serde_json::from_str(text).unwrap();
+        // A task that does not plan yet (hex 0.2 mm, tests/assembly.rs says why) is named,
+        // not timed.
+        if let Err(e) = run_planning(&task, &|_| None, &mut |_, _| {}) {
+            eprintln!("assembly/{name}: does not plan, not timed: {e}");
+            continue;
+        }
         g.bench_function(*name, |b| {
             b.iter(|| black_box(run_planning(&task, &|_| None, &mut |_, _| {}).unwrap()))
         });
