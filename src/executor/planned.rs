@@ -65,3 +65,67 @@ impl PlannedCf {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{PcKind, PrincipalContact};
+    use crate::model::{FeatureId, Polyhedron};
+
+    fn scene() -> ContactScene {
+        let model = |name: &str| {
+            let text = crate::task::BUILTIN_MODELS
+                .iter()
+                .find(|(n, _)| *n == name)
+                .unwrap()
+                .1;
+            Polyhedron::new(serde_json::from_str(text).unwrap()).unwrap()
+        };
+        ContactScene::new(model("cube_0.25"), model("corner")).unwrap()
+    }
+
+    fn summary(label: &str, pcs: Option<Vec<PrincipalContact>>) -> CfSummary {
+        CfSummary {
+            cf_index: 0,
+            label: label.to_owned(),
+            principal_contacts: Vec::new(),
+            pcs,
+            dim_wrench: 3,
+            dim_twist: 3,
+            segment_count: 1,
+            start_time: 0.0,
+            duration: 1.0,
+            rest_s: 0.0,
+            expected_settle_s: None,
+            settle_max_wait_s: None,
+            guard: None,
+        }
+    }
+
+    /// A summary's typed principal contacts are the planned CF, whatever its label says.
+    #[test]
+    fn a_typed_cf_is_taken_as_it_is_not_parsed_from_its_label() {
+        let scene = scene();
+        let pc = PrincipalContact::new(PcKind::FaceFace, FeatureId::Face(0), FeatureId::Face(0))
+            .unwrap();
+        let planned = PlannedCf::from_summary(&summary("not a label", Some(vec![pc])), &scene);
+        let cf = ContactFormation::new([pc]);
+        assert_eq!(planned.formation.as_ref(), Some(&cf));
+        assert_eq!(planned.pc_count, 1);
+        assert!(planned.matches(&cf));
+        // Free space is a typed CF too (no PCs), not an unknown one.
+        let free = PlannedCf::from_summary(&summary("{}", Some(Vec::new())), &scene);
+        assert_eq!(free.formation, Some(ContactFormation::free()));
+    }
+
+    /// An explicit path's CFs carry only labels: they are matched by their number of PCs.
+    #[test]
+    fn an_untyped_cf_falls_back_to_its_label() {
+        let planned = PlannedCf::from_summary(
+            &summary("face-face with floor + face-face with wall_x", None),
+            &scene(),
+        );
+        assert_eq!(planned.formation, None);
+        assert_eq!(planned.pc_count, 2);
+    }
+}

@@ -1,10 +1,12 @@
 """ Contains all the data models used in inputs/outputs """
 
+from .blend_doc import BlendDoc
 from .cf_report import CfReport
 from .cf_summary import CfSummary
 from .contact_state_graph import ContactStateGraph
 from .contact_state_graph_arc import ContactStateGraphArc
 from .contact_state_graph_node import ContactStateGraphNode
+from .create_model_units import CreateModelUnits
 from .created import Created
 from .direct_magnitudes import DirectMagnitudes
 from .elementary_contact import ElementaryContact
@@ -19,6 +21,7 @@ from .generator_settings import GeneratorSettings
 from .graph_format import GraphFormat
 from .graph_settings import GraphSettings
 from .guard_doc import GuardDoc
+from .guard_limits import GuardLimits
 from .health import Health
 from .indirect_magnitudes import IndirectMagnitudes
 from .magnitudes_type_0 import MagnitudesType0
@@ -37,7 +40,11 @@ from .principal_contact import PrincipalContact
 from .principal_contact_spec import PrincipalContactSpec
 from .problem import Problem
 from .problem_item import ProblemItem
+from .replan_reason import ReplanReason
+from .replan_record import ReplanRecord
+from .replan_request import ReplanRequest
 from .robustness_view import RobustnessView
+from .run_replan import RunReplan
 from .setpoint import Setpoint
 from .setpoint_page import SetpointPage
 from .settle_doc import SettleDoc
@@ -57,12 +64,14 @@ from .twist import Twist
 from .wrench import Wrench
 
 __all__ = (
+    "BlendDoc",
     "CfReport",
     "CfSummary",
     "ContactStateGraph",
     "ContactStateGraphArc",
     "ContactStateGraphNode",
     "Created",
+    "CreateModelUnits",
     "DirectMagnitudes",
     "ElementaryContact",
     "ExecutionFinish",
@@ -76,6 +85,7 @@ __all__ = (
     "GraphFormat",
     "GraphSettings",
     "GuardDoc",
+    "GuardLimits",
     "Health",
     "IndirectMagnitudes",
     "MagnitudesType0",
@@ -94,7 +104,11 @@ __all__ = (
     "PrincipalContactSpec",
     "Problem",
     "ProblemItem",
+    "ReplanReason",
+    "ReplanRecord",
+    "ReplanRequest",
     "RobustnessView",
+    "RunReplan",
     "Setpoint",
     "SetpointPage",
     "SettleDoc",

@@ -13,6 +13,7 @@ from typing import cast
 
 if TYPE_CHECKING:
   from ..models.cf_report import CfReport
+  from ..models.run_replan import RunReplan
 
 
 
@@ -34,9 +35,11 @@ class ExecutionSummary:
                 transients merged).
             all_reached (bool | Unset): Whether every planned CF was reached.
             cfs (list[CfReport] | Unset): Per planned CF, in path order (only CFs the stream reached).
+            goal_reached (bool | Unset): Whether the goal CF (the last planned one, of the last plan followed) was reached.
             guarded_ticks (int | Unset): Ticks with a guarded hold.
             max_force (float | None | Unset): Largest measured force (N).
             max_penetration (float | None | Unset): Deepest penetration over the run (m).
+            replans (list[RunReplan] | Unset): The replans of the run, in order.
             sequence_as_planned (bool | Unset): Whether `achieved_sequence` is the planned CF sequence.
             sim_time (float | Unset): Simulated time (s).
             stopped_ticks (int | Unset): Ticks with the arm stopped (watchdog or lost connection).
@@ -48,9 +51,11 @@ class ExecutionSummary:
     achieved_sequence: list[str] | Unset = UNSET
     all_reached: bool | Unset = UNSET
     cfs: list[CfReport] | Unset = UNSET
+    goal_reached: bool | Unset = UNSET
     guarded_ticks: int | Unset = UNSET
     max_force: float | None | Unset = UNSET
     max_penetration: float | None | Unset = UNSET
+    replans: list[RunReplan] | Unset = UNSET
     sequence_as_planned: bool | Unset = UNSET
     sim_time: float | Unset = UNSET
     stopped_ticks: int | Unset = UNSET
@@ -65,6 +70,7 @@ class ExecutionSummary:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.cf_report import CfReport # noqa: PLC0415
+        from ..models.run_replan import RunReplan # noqa: PLC0415
         achieved_sequence: list[str] | Unset = UNSET
         if not isinstance(self.achieved_sequence, Unset):
             achieved_sequence = self.achieved_sequence
@@ -82,6 +88,8 @@ class ExecutionSummary:
 
 
 
+        goal_reached = self.goal_reached
+
         guarded_ticks = self.guarded_ticks
 
         max_force: float | None | Unset
@@ -95,6 +103,15 @@ class ExecutionSummary:
             max_penetration = UNSET
         else:
             max_penetration = self.max_penetration
+
+        replans: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.replans, Unset):
+            replans = []
+            for replans_item_data in self.replans:
+                replans_item = replans_item_data.to_dict()
+                replans.append(replans_item)
+
+
 
         sequence_as_planned = self.sequence_as_planned
 
@@ -132,12 +149,16 @@ class ExecutionSummary:
             field_dict["all_reached"] = all_reached
         if cfs is not UNSET:
             field_dict["cfs"] = cfs
+        if goal_reached is not UNSET:
+            field_dict["goal_reached"] = goal_reached
         if guarded_ticks is not UNSET:
             field_dict["guarded_ticks"] = guarded_ticks
         if max_force is not UNSET:
             field_dict["max_force"] = max_force
         if max_penetration is not UNSET:
             field_dict["max_penetration"] = max_penetration
+        if replans is not UNSET:
+            field_dict["replans"] = replans
         if sequence_as_planned is not UNSET:
             field_dict["sequence_as_planned"] = sequence_as_planned
         if sim_time is not UNSET:
@@ -158,6 +179,7 @@ class ExecutionSummary:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.cf_report import CfReport # noqa: PLC0415
+        from ..models.run_replan import RunReplan # noqa: PLC0415
         d = dict(src_dict)
         achieved_sequence = cast(list[str], d.pop("achieved_sequence", UNSET))
 
@@ -175,6 +197,8 @@ class ExecutionSummary:
 
                 cfs.append(cfs_item)
 
+
+        goal_reached = d.pop("goal_reached", UNSET)
 
         guarded_ticks = d.pop("guarded_ticks", UNSET)
 
@@ -196,6 +220,18 @@ class ExecutionSummary:
             return cast(float | None | Unset, data)
 
         max_penetration = _parse_max_penetration(d.pop("max_penetration", UNSET))
+
+
+        _replans = d.pop("replans", UNSET)
+        replans: list[RunReplan] | Unset = UNSET
+        if _replans is not UNSET:
+            replans = []
+            for replans_item_data in _replans:
+                replans_item = RunReplan.from_dict(replans_item_data)
+
+
+
+                replans.append(replans_item)
 
 
         sequence_as_planned = d.pop("sequence_as_planned", UNSET)
@@ -230,9 +266,11 @@ class ExecutionSummary:
             achieved_sequence=achieved_sequence,
             all_reached=all_reached,
             cfs=cfs,
+            goal_reached=goal_reached,
             guarded_ticks=guarded_ticks,
             max_force=max_force,
             max_penetration=max_penetration,
+            replans=replans,
             sequence_as_planned=sequence_as_planned,
             sim_time=sim_time,
             stopped_ticks=stopped_ticks,

@@ -15,6 +15,7 @@ import datetime
 
 if TYPE_CHECKING:
   from ..models.execution_summary import ExecutionSummary
+  from ..models.replan_record import ReplanRecord
 
 
 
@@ -35,6 +36,7 @@ class ExecutionView:
             task_id (str): The task executed.
             updated_at (datetime.datetime): Last change (RFC 3339, UTC).
             error (None | str | Unset): Why the run failed (e.g. the wrench limit), if it did.
+            replans (list[ReplanRecord] | Unset): Its replans (`POST /v1/executions/{id}/replan`), oldest first.
             summary (ExecutionSummary | None | Unset):
      """
 
@@ -44,6 +46,7 @@ class ExecutionView:
     task_id: str
     updated_at: datetime.datetime
     error: None | str | Unset = UNSET
+    replans: list[ReplanRecord] | Unset = UNSET
     summary: ExecutionSummary | None | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -53,6 +56,7 @@ class ExecutionView:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.execution_summary import ExecutionSummary # noqa: PLC0415
+        from ..models.replan_record import ReplanRecord # noqa: PLC0415
         created_at = self.created_at.isoformat()
 
         id = self.id
@@ -68,6 +72,15 @@ class ExecutionView:
             error = UNSET
         else:
             error = self.error
+
+        replans: list[dict[str, Any]] | Unset = UNSET
+        if not isinstance(self.replans, Unset):
+            replans = []
+            for replans_item_data in self.replans:
+                replans_item = replans_item_data.to_dict()
+                replans.append(replans_item)
+
+
 
         summary: dict[str, Any] | None | Unset
         if isinstance(self.summary, Unset):
@@ -89,6 +102,8 @@ class ExecutionView:
         })
         if error is not UNSET:
             field_dict["error"] = error
+        if replans is not UNSET:
+            field_dict["replans"] = replans
         if summary is not UNSET:
             field_dict["summary"] = summary
 
@@ -99,6 +114,7 @@ class ExecutionView:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.execution_summary import ExecutionSummary # noqa: PLC0415
+        from ..models.replan_record import ReplanRecord # noqa: PLC0415
         d = dict(src_dict)
         created_at = datetime.datetime.fromisoformat(d.pop("created_at"))
 
@@ -129,6 +145,18 @@ class ExecutionView:
         error = _parse_error(d.pop("error", UNSET))
 
 
+        _replans = d.pop("replans", UNSET)
+        replans: list[ReplanRecord] | Unset = UNSET
+        if _replans is not UNSET:
+            replans = []
+            for replans_item_data in _replans:
+                replans_item = ReplanRecord.from_dict(replans_item_data)
+
+
+
+                replans.append(replans_item)
+
+
         def _parse_summary(data: object) -> ExecutionSummary | None | Unset:
             if data is None:
                 return data
@@ -156,6 +184,7 @@ class ExecutionView:
             task_id=task_id,
             updated_at=updated_at,
             error=error,
+            replans=replans,
             summary=summary,
         )
 

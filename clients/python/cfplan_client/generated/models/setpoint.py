@@ -12,6 +12,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
+  from ..models.blend_doc import BlendDoc
   from ..models.guard_doc import GuardDoc
   from ..models.pose import Pose
   from ..models.settle_doc import SettleDoc
@@ -43,6 +44,10 @@ class Setpoint:
     after shifts by the hold. `seq` is the stream index: `?from=SEQ` resumes at the same
     setpoint whatever the holds were.
 
+    **Smoothness.** Within a segment the pose follows the segment's screw with the
+    minimum-jerk profile `s(u) = 10u³ − 15u⁴ + 6u⁵`: `twist` is zero at every planned pose and
+    continuous, with bounded jerk; at a CF transition the first setpoints carry a `blend`.
+
         Attributes:
             cf (int): Contact formation index (that of `X_{i+1}`).
             pose (Pose): A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
@@ -55,6 +60,7 @@ class Setpoint:
             t (float): Time since the start (s).
             twist (Twist): A twist `t = [v; ω]` (paper eq 3) with its frame and reference point.
             wrench (Wrench): A wrench `w = [f; τ]` (paper eq 2) with its frame and reference point.
+            blend (BlendDoc | None | Unset):
             guard (GuardDoc | None | Unset):
             settle (None | SettleDoc | Unset):
      """
@@ -67,6 +73,7 @@ class Setpoint:
     t: float
     twist: Twist
     wrench: Wrench
+    blend: BlendDoc | None | Unset = UNSET
     guard: GuardDoc | None | Unset = UNSET
     settle: None | SettleDoc | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
@@ -76,6 +83,7 @@ class Setpoint:
 
 
     def to_dict(self) -> dict[str, Any]:
+        from ..models.blend_doc import BlendDoc # noqa: PLC0415
         from ..models.guard_doc import GuardDoc # noqa: PLC0415
         from ..models.pose import Pose # noqa: PLC0415
         from ..models.settle_doc import SettleDoc # noqa: PLC0415
@@ -97,6 +105,14 @@ class Setpoint:
         twist = self.twist.to_dict()
 
         wrench = self.wrench.to_dict()
+
+        blend: dict[str, Any] | None | Unset
+        if isinstance(self.blend, Unset):
+            blend = UNSET
+        elif isinstance(self.blend, BlendDoc):
+            blend = self.blend.to_dict()
+        else:
+            blend = self.blend
 
         guard: dict[str, Any] | None | Unset
         if isinstance(self.guard, Unset):
@@ -127,6 +143,8 @@ class Setpoint:
             "twist": twist,
             "wrench": wrench,
         })
+        if blend is not UNSET:
+            field_dict["blend"] = blend
         if guard is not UNSET:
             field_dict["guard"] = guard
         if settle is not UNSET:
@@ -138,6 +156,7 @@ class Setpoint:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.blend_doc import BlendDoc # noqa: PLC0415
         from ..models.guard_doc import GuardDoc # noqa: PLC0415
         from ..models.pose import Pose # noqa: PLC0415
         from ..models.settle_doc import SettleDoc # noqa: PLC0415
@@ -171,6 +190,26 @@ class Setpoint:
         wrench = Wrench.from_dict(d.pop("wrench"))
 
 
+
+
+        def _parse_blend(data: object) -> BlendDoc | None | Unset:
+            if data is None:
+                return data
+            if isinstance(data, Unset):
+                return data
+            try:
+                if not isinstance(data, dict):
+                    raise TypeError()
+                blend_type_0 = BlendDoc.from_dict(data)
+
+
+
+                return blend_type_0
+            except (TypeError, ValueError, AttributeError, KeyError):
+                pass
+            return cast(BlendDoc | None | Unset, data)
+
+        blend = _parse_blend(d.pop("blend", UNSET))
 
 
         def _parse_guard(data: object) -> GuardDoc | None | Unset:
@@ -222,6 +261,7 @@ class Setpoint:
             t=t,
             twist=twist,
             wrench=wrench,
+            blend=blend,
             guard=guard,
             settle=settle,
         )

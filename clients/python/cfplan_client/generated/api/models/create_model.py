@@ -8,6 +8,7 @@ from ...client import AuthenticatedClient, Client
 from ...types import Response, UNSET
 from ... import errors
 
+from ...models.create_model_units import CreateModelUnits
 from ...models.created import Created
 from ...models.polyhedron_data import PolyhedronData
 from ...models.problem import Problem
@@ -20,6 +21,7 @@ def _get_kwargs(
     *,
     body: PolyhedronData,
     name: str | Unset = UNSET,
+    units: CreateModelUnits | Unset = UNSET,
 
 ) -> dict[str, Any]:
     headers: dict[str, Any] = {}
@@ -30,6 +32,12 @@ def _get_kwargs(
     params: dict[str, Any] = {}
 
     params["name"] = name
+
+    json_units: str | Unset = UNSET
+    if not isinstance(units, Unset):
+        json_units = units.value
+
+    params["units"] = json_units
 
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
@@ -120,14 +128,20 @@ def sync_detailed(
     client: AuthenticatedClient,
     body: PolyhedronData,
     name: str | Unset = UNSET,
+    units: CreateModelUnits | Unset = UNSET,
 
 ) -> Response[Created | Problem]:
-    """ Validates and stores a polyhedral model (`{"vertices": [[x,y,z]…], "faces": [[i,j,k…]…],
-    "face_names": {…}}`, as `fixtures/models/*.json`). An invalid model is answered 422 with
-    the offending face, edge or vertex named.
+    """ Validates and stores a polyhedral model: JSON (`{"vertices": [[x,y,z]…], "faces":
+    [[i,j,k…]…], "face_names": {…}}`, as `fixtures/models/*.json`, taken as written), or a
+    mesh — OBJ (`model/obj`), STL binary or ASCII (`model/stl`), OFF (`model/x-off`) — whose
+    triangles are welded and merged into polygonal faces. `?units=mm` converts coordinates
+    written in millimetres (or `cm`, `in`) to metres. A mesh that is not a valid polyhedron
+    (open, non-manifold, a non-planar face, …) is answered 422 with the element named; the
+    stored model is the cleaned-up one, in metres, as JSON.
 
     Args:
         name (str | Unset):
+        units (CreateModelUnits | Unset): The length unit of a model's coordinates.
         body (PolyhedronData): A polyhedral model: vertex positions (m), face loops (vertex
             indices counter-clockwise seen from outside) and optional face names (name to face index).
             Example: {'face_names': {'bottom': 0}, 'faces': [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2,
@@ -145,6 +159,7 @@ def sync_detailed(
     kwargs = _get_kwargs(
         body=body,
 name=name,
+units=units,
 
     )
 
@@ -159,14 +174,20 @@ def sync(
     client: AuthenticatedClient,
     body: PolyhedronData,
     name: str | Unset = UNSET,
+    units: CreateModelUnits | Unset = UNSET,
 
 ) -> Created | Problem | None:
-    """ Validates and stores a polyhedral model (`{"vertices": [[x,y,z]…], "faces": [[i,j,k…]…],
-    "face_names": {…}}`, as `fixtures/models/*.json`). An invalid model is answered 422 with
-    the offending face, edge or vertex named.
+    """ Validates and stores a polyhedral model: JSON (`{"vertices": [[x,y,z]…], "faces":
+    [[i,j,k…]…], "face_names": {…}}`, as `fixtures/models/*.json`, taken as written), or a
+    mesh — OBJ (`model/obj`), STL binary or ASCII (`model/stl`), OFF (`model/x-off`) — whose
+    triangles are welded and merged into polygonal faces. `?units=mm` converts coordinates
+    written in millimetres (or `cm`, `in`) to metres. A mesh that is not a valid polyhedron
+    (open, non-manifold, a non-planar face, …) is answered 422 with the element named; the
+    stored model is the cleaned-up one, in metres, as JSON.
 
     Args:
         name (str | Unset):
+        units (CreateModelUnits | Unset): The length unit of a model's coordinates.
         body (PolyhedronData): A polyhedral model: vertex positions (m), face loops (vertex
             indices counter-clockwise seen from outside) and optional face names (name to face index).
             Example: {'face_names': {'bottom': 0}, 'faces': [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2,
@@ -185,6 +206,7 @@ def sync(
         client=client,
 body=body,
 name=name,
+units=units,
 
     ).parsed
 
@@ -193,14 +215,20 @@ async def asyncio_detailed(
     client: AuthenticatedClient,
     body: PolyhedronData,
     name: str | Unset = UNSET,
+    units: CreateModelUnits | Unset = UNSET,
 
 ) -> Response[Created | Problem]:
-    """ Validates and stores a polyhedral model (`{"vertices": [[x,y,z]…], "faces": [[i,j,k…]…],
-    "face_names": {…}}`, as `fixtures/models/*.json`). An invalid model is answered 422 with
-    the offending face, edge or vertex named.
+    """ Validates and stores a polyhedral model: JSON (`{"vertices": [[x,y,z]…], "faces":
+    [[i,j,k…]…], "face_names": {…}}`, as `fixtures/models/*.json`, taken as written), or a
+    mesh — OBJ (`model/obj`), STL binary or ASCII (`model/stl`), OFF (`model/x-off`) — whose
+    triangles are welded and merged into polygonal faces. `?units=mm` converts coordinates
+    written in millimetres (or `cm`, `in`) to metres. A mesh that is not a valid polyhedron
+    (open, non-manifold, a non-planar face, …) is answered 422 with the element named; the
+    stored model is the cleaned-up one, in metres, as JSON.
 
     Args:
         name (str | Unset):
+        units (CreateModelUnits | Unset): The length unit of a model's coordinates.
         body (PolyhedronData): A polyhedral model: vertex positions (m), face loops (vertex
             indices counter-clockwise seen from outside) and optional face names (name to face index).
             Example: {'face_names': {'bottom': 0}, 'faces': [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2,
@@ -218,6 +246,7 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         body=body,
 name=name,
+units=units,
 
     )
 
@@ -232,14 +261,20 @@ async def asyncio(
     client: AuthenticatedClient,
     body: PolyhedronData,
     name: str | Unset = UNSET,
+    units: CreateModelUnits | Unset = UNSET,
 
 ) -> Created | Problem | None:
-    """ Validates and stores a polyhedral model (`{"vertices": [[x,y,z]…], "faces": [[i,j,k…]…],
-    "face_names": {…}}`, as `fixtures/models/*.json`). An invalid model is answered 422 with
-    the offending face, edge or vertex named.
+    """ Validates and stores a polyhedral model: JSON (`{"vertices": [[x,y,z]…], "faces":
+    [[i,j,k…]…], "face_names": {…}}`, as `fixtures/models/*.json`, taken as written), or a
+    mesh — OBJ (`model/obj`), STL binary or ASCII (`model/stl`), OFF (`model/x-off`) — whose
+    triangles are welded and merged into polygonal faces. `?units=mm` converts coordinates
+    written in millimetres (or `cm`, `in`) to metres. A mesh that is not a valid polyhedron
+    (open, non-manifold, a non-planar face, …) is answered 422 with the element named; the
+    stored model is the cleaned-up one, in metres, as JSON.
 
     Args:
         name (str | Unset):
+        units (CreateModelUnits | Unset): The length unit of a model's coordinates.
         body (PolyhedronData): A polyhedral model: vertex positions (m), face loops (vertex
             indices counter-clockwise seen from outside) and optional face names (name to face index).
             Example: {'face_names': {'bottom': 0}, 'faces': [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2,
@@ -258,5 +293,6 @@ async def asyncio(
         client=client,
 body=body,
 name=name,
+units=units,
 
     )).parsed
