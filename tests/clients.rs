@@ -173,6 +173,8 @@ impl Drop for Serve {
 
 /// `GET url` as JSON, read here with reqwest (not through a generated client).
 fn get_json(url: &str) -> serde_json::Value {
+    // reqwest is built without a TLS provider of its own (see `cfplan::tls`).
+    cfplan::tls::install_crypto_provider();
     let rt = tokio::runtime::Builder::new_current_thread()
         .enable_all()
         .build()
