@@ -75,6 +75,6 @@ impl EventSource for Receiver<StreamEvent> {
         until: Instant,
         clock: &dyn Clock,
     ) -> Result<StreamEvent, RecvTimeoutError> {
-        self.recv_timeout(until.saturating_duration_since(clock.now()))
+        (&*self).next_event(until, clock)
     }
 }

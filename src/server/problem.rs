@@ -482,22 +482,7 @@ impl<S: Send + Sync> FromRequest<S> for ApiJsonBody {
                 ),
             ));
         }
-        let bytes = Bytes::from_request(req, state).await.map_err(|r| {
-            let status = r.status();
-            if status == StatusCode::PAYLOAD_TOO_LARGE {
-                Problem::new(
-                    status,
-                    "body-too-large",
-                    "The body is too large",
-                    format!(
-                        "{}; send a smaller body or start the server with a larger --body-limit",
-                        r.body_text()
-                    ),
-                )
-            } else {
-                Problem::new(status, "bad-body", "The body cannot be read", r.body_text())
-            }
-        })?;
+        let bytes = read_body(req, state, "body").await?;
         let text = String::from_utf8(bytes.to_vec()).map_err(|e| {
             Problem::bad_request(
                 "malformed-json",
@@ -606,6 +591,31 @@ pub fn panic_problem(err: Box<dyn std::any::Any + Send + 'static>) -> Response {
         "the server hit a bug while answering ({what}); please report it with the request"
     ))
     .into_response()
+}
+
+/// The raw body of `req`, or the problem a person can act on: 413 `body-too-large` (send a
+/// smaller `what` or raise `--body-limit`), else `bad-body` with the reason.
+pub(crate) async fn read_body<S: Send + Sync>(
+    req: Request,
+    state: &S,
+    what: &str,
+) -> Result<Bytes, Problem> {
+    Bytes::from_request(req, state).await.map_err(|r| {
+        let status = r.status();
+        if status == StatusCode::PAYLOAD_TOO_LARGE {
+            Problem::new(
+                status,
+                "body-too-large",
+                "The body is too large",
+                format!(
+                    "{}; send a smaller {what} or start the server with a larger --body-limit",
+                    r.body_text()
+                ),
+            )
+        } else {
+            Problem::new(status, "bad-body", "The body cannot be read", r.body_text())
+        }
+    })
 }
 
 #[cfg(test)]

@@ -15,9 +15,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::primitives::{
-    desired_wrench, end_primitives, is_degenerate, join, split, validate_path,
-};
+use super::primitives::{end_primitives, is_degenerate, join, split, validate_path};
 use super::profile::{self, BlendFrom, JerkBound};
 use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
 use super::{Norms, PathPoint, Setpoint, Subspaces, TaskGeneratorError};
@@ -385,15 +383,8 @@ impl CompliantTask {
             // X_2): it rests at X_1 with its own wrench, so that the wrench builds from the
             // unloaded start before the first transition.
             let a = &path[0];
-            let r_start = a.pose * norms.reference_point;
-            let subspaces = Subspaces::from_contacts(
-                &a.contacts,
-                r_start,
-                &norms.compliance_cholesky,
-                config.singular_value_threshold,
-            );
-            let (desired_wrench, scaled_potential_energy, wrench_cancelled) =
-                desired_wrench(&a.contacts, r_start, subspaces.dim_wrench, norms);
+            let (subspaces, (desired_wrench, scaled_potential_energy, wrench_cancelled)) =
+                end_primitives(a, norms, config);
             let start = Segment {
                 index: 0,
                 start_time: 0.0,

@@ -90,22 +90,7 @@ impl<S: Send + Sync> FromRequest<S> for ModelBody {
                 bytes: Bytes::from(text),
             });
         }
-        let bytes = Bytes::from_request(req, state).await.map_err(|r| {
-            let status = r.status();
-            if status == StatusCode::PAYLOAD_TOO_LARGE {
-                Problem::new(
-                    status,
-                    "body-too-large",
-                    "The body is too large",
-                    format!(
-                        "{}; send a smaller model or start the server with a larger --body-limit",
-                        r.body_text()
-                    ),
-                )
-            } else {
-                Problem::new(status, "bad-body", "The body cannot be read", r.body_text())
-            }
-        })?;
+        let bytes = crate::server::problem::read_body(req, state, "model").await?;
         Ok(Self { format, bytes })
     }
 }
