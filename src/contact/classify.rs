@@ -67,7 +67,8 @@ use super::principal::PrincipalContact;
 use super::scene::{ContactScene, Placed, SceneError, check_pose};
 
 pub use super::degenerate::{DegenerateContact, DegenerateKind};
-use broad_phase::{TouchClass, touching_pairs};
+pub(crate) use broad_phase::FeatureBoxes;
+use broad_phase::{TouchClass, touching_pairs_with_boxes};
 pub(crate) use pairs::{edge_edge, edge_on_face, face_on_face, vertex_on_face};
 pub use result::{Classification, PcFailure};
 use rule::reduce;
@@ -112,8 +113,8 @@ pub fn touching_formation_with(
 ) -> Result<(ContactFormation, Vec<DegenerateContact>), SceneError> {
     check_pose(pose)?;
     let a = Placed::new(scene.moving(), pose);
-    let b = Placed::new(scene.fixed(), &Pose::identity());
-    let pairs = touching_pairs(&a, &b, tol, angle);
+    let b = scene.fixed_placed();
+    let pairs = touching_pairs_with_boxes(&a, &b, scene.fixed_boxes(), tol, angle);
     let (cl_a, cl_b) = scene.closures();
     let kept = reduce(cl_a, cl_b, &pairs);
     let mut pcs = Vec::new();

@@ -49,7 +49,7 @@ pub fn contact_areas(
     check_pose(pose)?;
     cf.check_against(scene.moving(), scene.fixed())?;
     let a = Placed::new(scene.moving(), pose);
-    let b = Placed::new(scene.fixed(), &Pose::identity());
+    let b = scene.fixed_placed();
     let tol = scene.distance_tolerance();
     let mut out = Vec::with_capacity(cf.len());
     for pc in cf {

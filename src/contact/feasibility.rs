@@ -133,7 +133,7 @@ pub fn inequality_violations(
     check_pose(pose)?;
     cf.check_against(scene.moving(), scene.fixed())?;
     let a = Placed::new(scene.moving(), pose);
-    let b = Placed::new(scene.fixed(), &Pose::identity());
+    let b = scene.fixed_placed();
     let (tol, angle) = (scene.distance_tolerance(), scene.angle_tolerance());
     let mut out = Vec::new();
     for pc in cf {

@@ -58,6 +58,8 @@
 //! resting across two coplanar faces gives one principal contact with *each* of them, which is
 //! consistent with their (identical) contact constraints.
 
+use std::borrow::Cow;
+
 use nalgebra::{Point3, Unit, Vector3};
 use thiserror::Error;
 
@@ -66,6 +68,7 @@ use crate::model::{Convexity, FeatureId, Polyhedron};
 use crate::se3::Pose;
 
 use super::area::AreaError;
+use super::classify::FeatureBoxes;
 use super::degenerate::DegenerateContact;
 use super::error::{ContactError, Side};
 use super::penetration::{PenetrationSolid, SolidError};
@@ -188,6 +191,31 @@ pub struct ContactScene {
     tolerances: SceneTolerances,
     distance: f64,
     penetration: f64,
+    /// The environment's features in its own frame (positions, normals, plane offsets) and
+    /// their bounding boxes: the same at every pose, so computed once.
+    fixed_features: FixedFeatures,
+}
+
+/// The environment's placement at the identity and its feature boxes, computed once per scene.
+#[derive(Debug, Clone)]
+struct FixedFeatures {
+    pos: Vec<Point3<f64>>,
+    normal: Vec<Unit<Vector3<f64>>>,
+    offset: Vec<f64>,
+    boxes: FeatureBoxes,
+}
+
+impl FixedFeatures {
+    fn new(fixed: &Polyhedron) -> Self {
+        let placed = Placed::new(fixed, &Pose::identity());
+        let boxes = FeatureBoxes::new(&placed);
+        FixedFeatures {
+            pos: placed.pos.into_owned(),
+            normal: placed.normal.into_owned(),
+            offset: placed.offset.into_owned(),
+            boxes,
+        }
+    }
 }
 
 fn solid_of(m: &Polyhedron, side: Side) -> Result<PenetrationSolid, SceneError> {
@@ -233,6 +261,7 @@ impl ContactScene {
         };
         Ok(ContactScene {
             closures: (Closures::new(&moving), Closures::new(&fixed)),
+            fixed_features: FixedFeatures::new(&fixed),
             distance: tolerances.relative_distance * size,
             penetration: tolerances.relative_penetration * size,
             moving,
@@ -256,6 +285,22 @@ impl ContactScene {
     /// The region closures of the moving object's and the environment's features.
     pub(crate) fn closures(&self) -> (&Closures, &Closures) {
         (&self.closures.0, &self.closures.1)
+    }
+
+    /// The environment's features placed in its own frame (computed once, borrowed).
+    pub(crate) fn fixed_placed(&self) -> Placed<'_> {
+        let f = &self.fixed_features;
+        Placed {
+            model: &self.fixed,
+            pos: Cow::Borrowed(&f.pos),
+            normal: Cow::Borrowed(&f.normal),
+            offset: Cow::Borrowed(&f.offset),
+        }
+    }
+
+    /// The bounding boxes of the environment's features (computed once).
+    pub(crate) fn fixed_boxes(&self) -> &FeatureBoxes {
+        &self.fixed_features.boxes
     }
 
     /// The moving object's penetration solid.
@@ -308,12 +353,15 @@ pub(crate) fn check_pose(pose: &Pose) -> Result<(), SceneError> {
         .ok_or(SceneError::NonFinitePose)
 }
 
-/// One body's features placed in the environment frame.
+/// One body's features placed in the environment frame. The environment's (at the identity)
+/// is computed once per scene and borrowed ([`ContactScene::fixed_placed`]); the moving
+/// object's is computed per pose.
+#[derive(Debug, Clone)]
 pub(crate) struct Placed<'a> {
     pub model: &'a Polyhedron,
-    pub pos: Vec<Point3<f64>>,
-    pub normal: Vec<Unit<Vector3<f64>>>,
-    pub offset: Vec<f64>,
+    pub pos: Cow<'a, [Point3<f64>]>,
+    pub normal: Cow<'a, [Unit<Vector3<f64>>]>,
+    pub offset: Cow<'a, [f64]>,
 }
 
 impl<'a> Placed<'a> {
@@ -335,9 +383,9 @@ impl<'a> Placed<'a> {
             .collect();
         Placed {
             model,
-            pos,
-            normal,
-            offset,
+            pos: Cow::Owned(pos),
+            normal: Cow::Owned(normal),
+            offset: Cow::Owned(offset),
         }
     }
 

@@ -254,12 +254,19 @@ pub fn relax_into(
     // first-order gaps), then the least-squares opening of `from`'s constraint rows.
     let mut directions: Vec<DVector<f64>> = Vec::with_capacity(options.random_directions + 2);
     let mut systematic = 0;
-    for d in [
-        separating_direction(ecs, start, &null, length),
-        opening_direction(&parent, start, &null),
-    ]
-    .into_iter()
-    .flatten()
+    let separating = separating_direction(ecs, start, &null, length);
+    // The first-order filter: when no tangent motion of the target separates the ECs that it
+    // does not keep closed (to first order), the target is not searched from this pose.
+    // Measured on the cube in the corner (4235 searches, 1742 of them filtered): none of the
+    // filtered searches ever reached the target or another CF; the graph is the same, node
+    // for node and arc for arc (the brute-force oracle test), and so are the prism graphs
+    // (n = 4, 8).
+    if separating.is_none() && !ecs.is_empty() {
+        return None;
+    }
+    for d in [separating, opening_direction(&parent, start, &null)]
+        .into_iter()
+        .flatten()
     {
         if directions.iter().all(|e| e.dot(&d) < 1.0 - 1e-9) {
             directions.push(d);

@@ -31,7 +31,8 @@ pub(crate) struct Touch {
 
 /// The bounding boxes of a placed body's contact vertices, contact edges and faces (`None` for
 /// the non-features, which are never tested), and of the whole body.
-struct FeatureBoxes {
+#[derive(Debug, Clone)]
+pub(crate) struct FeatureBoxes {
     vertices: Vec<Option<Aabb>>,
     edges: Vec<Option<Aabb>>,
     faces: Vec<Aabb>,
@@ -39,7 +40,8 @@ struct FeatureBoxes {
 }
 
 impl FeatureBoxes {
-    fn new(p: &Placed) -> Self {
+    /// The boxes of `p`'s features.
+    pub(crate) fn new(p: &Placed) -> Self {
         let m = p.model;
         let vertices: Vec<Option<Aabb>> = (0..m.vertices().len())
             .map(|v| is_contact_vertex(m, v).then(|| Aabb::of_points([&p.pos[v]])))
@@ -57,7 +59,7 @@ impl FeatureBoxes {
             .iter()
             .map(|f| Aabb::of_points(f.vertices().iter().map(|&v| &p.pos[v])))
             .collect();
-        let all = Aabb::of_points(&p.pos);
+        let all = Aabb::of_points(p.pos.iter());
         FeatureBoxes {
             vertices,
             edges,
@@ -95,14 +97,27 @@ impl FeatureBoxes {
 /// `tol` of its boundary, an edge piece inside a face, two segments within `tol`, …), so the two
 /// features' bounding boxes, each grown by `2·tol`, meet. Only such pairs reach the exact tests;
 /// the others cannot touch, so the answer is the same as testing every pair.
+#[cfg(test)]
 pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Vec<Touch> {
     touching_pairs_within(a, b, tol, angle, 2.0 * tol)
+}
+
+/// [`touching_pairs`] with `b`'s feature boxes given (the environment's, computed once per
+/// scene).
+pub(crate) fn touching_pairs_with_boxes(
+    a: &Placed,
+    b: &Placed,
+    boxes_b: &FeatureBoxes,
+    tol: f64,
+    angle: f64,
+) -> Vec<Touch> {
+    touching_pairs_impl(a, b, Some(boxes_b), tol, angle, 2.0 * tol)
 }
 
 /// One body's features that come near the other body at all, with their boxes.
 struct Near<'a> {
     body: &'a Placed<'a>,
-    boxes: FeatureBoxes,
+    boxes: &'a FeatureBoxes,
     vertices: Vec<usize>,
     edges: Vec<usize>,
     faces: Vec<usize>,
@@ -163,9 +178,22 @@ impl<'a> Near<'a> {
 
 /// [`touching_pairs`] with the broad phase's box margin given (`f64::INFINITY` tests every
 /// pair).
+#[cfg(test)]
 pub(super) fn touching_pairs_within(
     a: &Placed,
     b: &Placed,
+    tol: f64,
+    angle: f64,
+    margin: f64,
+) -> Vec<Touch> {
+    touching_pairs_impl(a, b, None, tol, angle, margin)
+}
+
+/// [`touching_pairs_within`], with `b`'s boxes when already known.
+fn touching_pairs_impl(
+    a: &Placed,
+    b: &Placed,
+    known_b: Option<&FeatureBoxes>,
     tol: f64,
     angle: f64,
     margin: f64,
@@ -178,9 +206,22 @@ pub(super) fn touching_pairs_within(
             class,
         })
     };
-    let (boxes_a, boxes_b) = (FeatureBoxes::new(a), FeatureBoxes::new(b));
+    let boxes_a = FeatureBoxes::new(a);
+    let own_b;
+    let boxes_b = match known_b {
+        Some(b) => b,
+        None => {
+            own_b = FeatureBoxes::new(b);
+            &own_b
+        }
+    };
     // Features of each body near the other body at all.
-    let near = |body, boxes: FeatureBoxes, other: &Aabb| {
+    fn near<'x>(
+        body: &'x Placed<'x>,
+        boxes: &'x FeatureBoxes,
+        other: &Aabb,
+        margin: f64,
+    ) -> Near<'x> {
         let (vertices, edges, faces) = boxes.near(other, margin);
         Near {
             body,
@@ -189,10 +230,10 @@ pub(super) fn touching_pairs_within(
             edges,
             faces,
         }
-    };
+    }
     let (all_a, all_b) = (boxes_a.all, boxes_b.all);
-    let na = near(a, boxes_a, &all_b);
-    let nb = near(b, boxes_b, &all_a);
+    let na = near(a, &boxes_a, &all_b, margin);
+    let nb = near(b, boxes_b, &all_a, margin);
     use DegenerateKind as D;
     use FeatureId::{Edge, Face, Vertex};
     use TouchClass::{Degenerate, Pc};
