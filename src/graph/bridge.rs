@@ -10,13 +10,16 @@
 //! still touches the top, then align and insert.
 //!
 //! [`find_bridges`] grows from both ends. From robust poses of the nodes of one family (its
-//! witness and [`spread_witnesses`]), nearest the other family first, it makes a *guarded
-//! approach*: a compliant motion towards a witness of the other family that keeps the current
+//! witness and [`spread_witnesses`]) — the nodes at the passage first (a contact on the
+//! boundary of a feature only the other family touches, e.g. the peg's bottom on the hole's
+//! rim), then those nearest the other family's witnesses — it makes a *guarded approach*: a compliant motion towards a witness of the other family that keeps the current
 //! contacts (each step the geodesic step towards the target, Newton-projected onto the current
 //! CF's constraints), continued through the CFs it passes (a contact lost, free space, a
 //! contact of its own family made), until it makes contact with a feature of the other family
 //! (the first such pose is found by bisection between the last pose of the current CF and the
-//! first pose past it). The CF it lands in is a *bridge* once it has a robust witness
+//! first pose past it). The CF it lands in is a *bridge* when it also keeps a contact on a
+//! feature of the family it came from (landing from free space joins nothing) and has a
+//! robust witness
 //! ([`robust_witness`], from the landing pose or a little further on along the approach,
 //! projected onto it). [`generate_bridged`] then regenerates the graph with the bridges as
 //! extra seeds, so each bridge is a node with its witness and arcs with evidence to its
@@ -31,9 +34,9 @@ use petgraph::graph::NodeIndex;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use super::ContactOracle;
 use super::generate::{ContactStateGraph, GraphError, GraphOptions, Progress, Seed, generate};
 use super::witness::{robust_witness, spread_witnesses};
-use super::ContactOracle;
 use crate::contact::{Constraints, ContactFormation, ProjectionOptions, project};
 use crate::model::FeatureId;
 use crate::se3::{Pose, pose_distance};
@@ -166,25 +169,24 @@ pub fn find_bridges(
     };
     // A family's nodes, those at the passage first, then nearest the other family's
     // witnesses (ties by index).
-    let nearest = |from: &BTreeSet<NodeIndex>,
-                   to: &BTreeSet<NodeIndex>,
-                   sought: &BTreeSet<FeatureId>| {
-        let mut v: Vec<(bool, f64, NodeIndex)> = from
-            .iter()
-            .map(|&n| {
-                let d = to
-                    .iter()
-                    .map(|&m| metric(&g[n].witness, &g[m].witness, length))
-                    .fold(f64::INFINITY, f64::min);
-                (!at_passage(&g[n].cf, sought), d, n)
-            })
-            .collect();
-        v.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(x.2.cmp(&y.2)));
-        v.into_iter()
-            .map(|(_, _, n)| n)
-            .take(options.nodes_per_family)
-            .collect::<Vec<_>>()
-    };
+    let nearest =
+        |from: &BTreeSet<NodeIndex>, to: &BTreeSet<NodeIndex>, sought: &BTreeSet<FeatureId>| {
+            let mut v: Vec<(bool, f64, NodeIndex)> = from
+                .iter()
+                .map(|&n| {
+                    let d = to
+                        .iter()
+                        .map(|&m| metric(&g[n].witness, &g[m].witness, length))
+                        .fold(f64::INFINITY, f64::min);
+                    (!at_passage(&g[n].cf, sought), d, n)
+                })
+                .collect();
+            v.sort_by(|x, y| x.0.cmp(&y.0).then(x.1.total_cmp(&y.1)).then(x.2.cmp(&y.2)));
+            v.into_iter()
+                .map(|(_, _, n)| n)
+                .take(options.nodes_per_family)
+                .collect::<Vec<_>>()
+        };
     let ends = [
         End {
             nodes: nearest(&fam_a, &fam_b, &only_b),
@@ -242,7 +244,8 @@ pub fn find_bridges(
                         return out;
                     }
                     approaches += 1;
-                    if let Some(bridge) = approach(oracle, &node.cf, x, y, (end.sought, end.own), options)
+                    if let Some(bridge) =
+                        approach(oracle, &node.cf, x, y, (end.sought, end.own), options)
                         && !out.iter().any(|o| o.cf == bridge.cf)
                         && graph.node(&bridge.cf).is_none_or(|m| !fam_a.contains(&m))
                     {
@@ -376,12 +379,10 @@ fn robust_near(
     let length = oracle.length();
     let left = metric(at, y, length).max(1e-12);
     let xi = crate::se3::log(&(at.inverse() * y));
-    [0.0, 0.05, 0.1, 0.2, 0.4, 1.0]
-        .iter()
-        .find_map(|f| {
-            let x = at * crate::se3::exp(&(xi * (f * step / left).min(1.0)));
-            robust_witness(oracle, cf, &constraints, &x)
-        })
+    [0.0, 0.05, 0.1, 0.2, 0.4, 1.0].iter().find_map(|f| {
+        let x = at * crate::se3::exp(&(xi * (f * step / left).min(1.0)));
+        robust_witness(oracle, cf, &constraints, &x)
+    })
 }
 
 /// What [`generate_bridged`] did.
@@ -453,9 +454,17 @@ mod tests {
             let task: PlanningTask = serde_json::from_str(text).unwrap();
             let (m, f) = task.resolve_models(&|_| None).unwrap();
             let scene = ContactScene::new(m, f).unwrap();
-            let (start, vias, goal) = task.resolve_formations(scene.moving(), scene.fixed()).unwrap();
+            let (start, vias, goal) = task
+                .resolve_formations(scene.moving(), scene.fixed())
+                .unwrap();
             let pose = |p: &Option<crate::se3::PoseJson>| p.map(|p| p.to_pose().unwrap());
-            let seeds = graph_seeds(&start, &vias, &goal, pose(&task.start_pose), pose(&task.goal_pose));
+            let seeds = graph_seeds(
+                &start,
+                &vias,
+                &goal,
+                pose(&task.start_pose),
+                pose(&task.goal_pose),
+            );
             let options = task.graph_options().unwrap();
             let (graph, report) = generate_bridged(
                 &scene,

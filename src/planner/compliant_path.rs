@@ -10,9 +10,9 @@ use serde::Serialize;
 use super::families::{describe, family};
 use super::manifold::{EndDirections, InCfFailure, Stop, WithinCf, plan_in_cf, shortcut};
 use super::options::PlannerOptions;
-use super::transition::{Leg, approach_pose, local_transition, pose_miss};
 pub use super::plan_error::PlanError;
 use super::sequence::cf_sequence;
+use super::transition::{Leg, approach_pose, local_transition, pose_miss};
 use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
 use crate::se3::{Pose, PoseJson, pose_distance};
@@ -209,16 +209,22 @@ pub fn plan(
     {
         let now = Instant::now();
         let half = Stop {
-            deadline: stop.deadline.min(now + stop.deadline.saturating_duration_since(now) / 2),
+            deadline: stop
+                .deadline
+                .min(now + stop.deadline.saturating_duration_since(now) / 2),
             cancel: options.cancel.clone(),
         };
-        match follow(oracle, graph, &contact, first, goal_pose, options, &half, progress) {
+        match follow(
+            oracle, graph, &contact, first, goal_pose, options, &half, progress,
+        ) {
             Ok(path) => return Ok(path),
             Err(PlanError::Cancelled) => return Err(PlanError::Cancelled),
             Err(_) => {}
         }
     }
-    follow(oracle, graph, &nodes, first, goal_pose, options, &stop, progress)
+    follow(
+        oracle, graph, &nodes, first, goal_pose, options, &stop, progress,
+    )
 }
 
 /// The start CF's robust pose with the largest clearance of the features not in contact
@@ -476,4 +482,3 @@ fn follow(
         bounds,
     })
 }
-
