@@ -5,6 +5,9 @@
 
 use std::sync::mpsc;
 
+#[path = "common/acceptance.rs"]
+mod acceptance;
+
 use cfplan::contact::ContactScene;
 use cfplan::executor::{ExecutorConfig, PlannedCf, RunSummary, StreamEvent, run_loop};
 use cfplan::task::{ASSEMBLY_TASKS, PlanningTask, TaskSpec};
@@ -70,6 +73,7 @@ fn plan_check_execute(name: &str) -> RunSummary {
 fn assert_goal_reached(name: &str) {
     let s = plan_check_execute(name);
     assert!(s.goal_reached, "{name}: the goal CF was not reached");
+    acceptance::assert_accepted(&s, name);
 }
 
 #[test]

@@ -411,45 +411,6 @@ fn plan_and_execute_at(task_json: &str, rates: &[f64]) -> Vec<cfplan::executor::
         .collect()
 }
 
-/// The acceptance figures of issue 14 for one run: for every planned CF, the simulator's
-/// ground-truth CF (the classification of the simulated object pose) is the planned one on at
-/// least 98 % of its ticks after the 0.3 s settling window, the RMS wrench error in W after it
-/// is at most 5 % of |w_d|, the penetration at most 0.5 mm; the achieved CF sequence is the
-/// planned one.
-fn assert_accepted(s: &cfplan::executor::RunSummary, rate: f64) {
-    assert!(
-        s.sequence_as_planned,
-        "{rate} Hz: {:?}",
-        s.achieved_sequence
-    );
-    for c in &s.cfs {
-        let cf = c.cf_index + 1;
-        assert!(
-            c.ticks_after_settle > 0,
-            "{rate} Hz CF{cf}: no settled tick"
-        );
-        assert!(
-            c.match_after_settle >= 0.98,
-            "{rate} Hz CF{cf}: true CF = planned on {:.1} % of the ticks",
-            c.match_after_settle * 100.0
-        );
-        assert!(
-            c.rms_wrench_error_rel <= 0.05,
-            "{rate} Hz CF{cf}: RMS wrench error {:.1} % of |w_d|",
-            c.rms_wrench_error_rel * 100.0
-        );
-        assert!(
-            c.max_penetration <= 0.5e-3,
-            "{rate} Hz CF{cf}: {}",
-            c.max_penetration
-        );
-        assert!(
-            !c.guard_timed_out && !c.settle_timed_out,
-            "{rate} Hz CF{cf}"
-        );
-    }
-}
-
 /// The acceptance figures of a cube-corner run: every planned CF reached in the planned order,
 /// the wrench in W tracked after settling, the contact force bounded, no penetration.
 fn assert_tracked(s: &cfplan::executor::RunSummary) {
@@ -488,7 +449,7 @@ fn table1_task_executes_through_every_cf_with_the_wrench_tracked() {
     for (s, rate) in runs.iter().zip(rates) {
         assert_eq!(s.cfs.len(), 9);
         assert_tracked(s);
-        assert_accepted(s, rate);
+        common::acceptance::assert_accepted(s, &format!("{rate} Hz"));
     }
 }
 
@@ -500,7 +461,7 @@ fn cube_corner_task_executes_as_planned() {
     let runs = plan_and_execute_at(include_str!("../fixtures/cube_corner.json"), &rates);
     for (s, rate) in runs.iter().zip(rates) {
         assert_tracked(s);
-        assert_accepted(s, rate);
+        common::acceptance::assert_accepted(s, &format!("{rate} Hz"));
     }
 }
 

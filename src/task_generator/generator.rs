@@ -16,7 +16,8 @@ use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 use super::primitives::{end_primitives, is_degenerate, join, split, validate_path};
-use super::profile::{self, BlendFrom, JerkBound};
+use super::manifold::{Manifold, path_size};
+use super::profile::{self, BlendFrom, JerkBound, blend_transitions};
 use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
 use super::{Norms, PathPoint, Setpoint, Subspaces, TaskGeneratorError};
 use crate::cancel::CancelToken;
@@ -113,6 +114,9 @@ pub struct Segment {
     pub rest: bool,
     /// Body-frame velocity of the reference point, `v + ω × o` (precomputed for the ticks).
     reference_velocity_body: Vector3<f64>,
+    /// The contacts of both ends its interpolated poses are projected onto
+    /// ([`super::manifold`]).
+    manifold: Manifold,
 }
 
 impl Segment {
@@ -128,6 +132,7 @@ impl Segment {
             settle: None,
             rest: true,
             reference_velocity_body: Vector3::zeros(),
+            manifold: Manifold::EMPTY,
             ..self.clone()
         }
     }
@@ -240,6 +245,7 @@ impl CompliantTask {
         };
 
         let o = norms.reference_point.coords;
+        let size = path_size(path, &norms.reference_point, norms.twist_length);
         let mut segments = Vec::with_capacity(path.len() - 1);
         let mut start_time = 0.0;
         // The CF and dim W the motion is in before each segment.
@@ -348,6 +354,7 @@ impl CompliantTask {
                 blend_from: None,
                 rest: false,
                 reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
+                manifold: Manifold::between(a, b, size),
             });
             start_time += duration;
         }
@@ -376,6 +383,7 @@ impl CompliantTask {
                 blend_from: None,
                 rest: false,
                 reference_velocity_body: Vector3::zeros(),
+                manifold: Manifold::EMPTY,
             });
         }
         if segments[0].cf_index != path[0].cf_index {
@@ -565,16 +573,23 @@ impl CompliantTask {
         } else {
             1.0
         };
-        let pose = s.start_pose * se3::exp(&(s.body_twist * (s.duration * profile::position(u))));
+        let position = profile::position(u);
+        let pose = s.start_pose * se3::exp(&(s.body_twist * (s.duration * position)));
         let rotation = pose.rotation;
         let rate = profile::rate(u);
         let angular = Vector3::new(s.body_twist[3], s.body_twist[4], s.body_twist[5]);
-        let twist = Twist::new(
+        let (linear, angular) = (
             rotation * s.reference_velocity_body * rate,
             rotation * angular * rate,
-            Frame::Environment,
-            pose * o,
         );
+        // Back onto the contacts of both ends (not at the planned pose itself, u = 0).
+        let (pose, linear, angular) = if u > 0.0 && u < 1.0 {
+            s.manifold
+                .project(pose, &o, position, rate / s.duration, linear, angular)
+        } else {
+            (pose, linear, angular)
+        };
+        let twist = Twist::new(linear, angular, Frame::Environment, pose * o);
         Setpoint {
             seq,
             time: t,
@@ -601,43 +616,6 @@ impl CompliantTask {
                 s.duration,
             ))
         })
-    }
-}
-
-/// Marks the first `min(blend_s, D_CF / 2)` seconds of every CF after the first with the
-/// previous CF's subspaces and desired wrench, for the controller to blend from (see
-/// [`super::profile`]).
-fn blend_transitions(segments: &mut [Segment], blend_s: f64) {
-    let mut k = 1;
-    while k < segments.len() {
-        let previous = &segments[k - 1];
-        if previous.cf_index == segments[k].cf_index {
-            k += 1;
-            continue;
-        }
-        let (subspaces, wrench) = (previous.subspaces, previous.desired_wrench);
-        let cf = segments[k].cf_index;
-        let end = segments[k..]
-            .iter()
-            .position(|s| s.cf_index != cf)
-            .map_or(segments.len(), |n| k + n);
-        let start_s = segments[k].start_time;
-        let span: f64 = segments[k..end].iter().map(|s| s.duration).sum();
-        let window_s = blend_s.min(0.5 * span);
-        if window_s > 0.0 {
-            let from = BlendFrom {
-                start_s,
-                window_s,
-                subspaces,
-                wrench,
-            };
-            for s in &mut segments[k..end] {
-                if s.start_time < start_s + window_s {
-                    s.blend_from = Some(from);
-                }
-            }
-        }
-        k = end;
     }
 }
 

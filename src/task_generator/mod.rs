@@ -10,13 +10,15 @@
 //! | `subspaces.rs` | `W` and `T` from the elementary contacts | §4.3, eqs 25–30 |
 //! | `generator.rs` | twist, pose, wrench per segment; the tick stream | §4.2, eqs 12–24 |
 //! | `primitives.rs` | a segment end's subspaces and wrench; path checks; zero-length segments | §4.3 |
-//! | `profile.rs` | smooth motion: the quintic profile, the jerk bound, the blend at CF transitions | §6.4 |
+//! | `manifold.rs` | interpolated poses projected back onto the contacts of both segment ends | issue 13 |
+| `profile.rs` | smooth motion: the quintic profile, the jerk bound, the blend at CF transitions | §6.4 |
 //! | `time_law.rs` | durations from the closed loop; guards and settle conditions | §6.4 |
 //! | `ndjson.rs` | the stream as NDJSON, each segment's guard and settle rendered once | — |
 //! | `setpoint.rs` | the controller primitives of one tick | §3.2 |
 
 mod error;
 mod generator;
+mod manifold;
 mod ndjson;
 mod norms;
 mod path;
@@ -37,6 +39,8 @@ pub use time_law::{CfContacts, ClosedLoop, Guard, MAX_GUARD_CONTACTS, Settle};
 
 #[cfg(test)]
 mod invariance_tests;
+#[cfg(test)]
+mod manifold_tests;
 #[cfg(test)]
 mod smooth_tests;
 #[cfg(test)]

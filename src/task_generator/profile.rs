@@ -145,6 +145,43 @@ pub struct Blend {
     pub wrench: Wrench,
 }
 
+/// Marks the first `min(blend_s, D_CF / 2)` seconds of every CF after the first with the
+/// previous CF's subspaces and desired wrench, for the controller to blend from (see
+/// [`super::profile`]).
+pub(super) fn blend_transitions(segments: &mut [super::Segment], blend_s: f64) {
+    let mut k = 1;
+    while k < segments.len() {
+        let previous = &segments[k - 1];
+        if previous.cf_index == segments[k].cf_index {
+            k += 1;
+            continue;
+        }
+        let (subspaces, wrench) = (previous.subspaces, previous.desired_wrench);
+        let cf = segments[k].cf_index;
+        let end = segments[k..]
+            .iter()
+            .position(|s| s.cf_index != cf)
+            .map_or(segments.len(), |n| k + n);
+        let start_s = segments[k].start_time;
+        let span: f64 = segments[k..end].iter().map(|s| s.duration).sum();
+        let window_s = blend_s.min(0.5 * span);
+        if window_s > 0.0 {
+            let from = BlendFrom {
+                start_s,
+                window_s,
+                subspaces,
+                wrench,
+            };
+            for s in &mut segments[k..end] {
+                if s.start_time < start_s + window_s {
+                    s.blend_from = Some(from);
+                }
+            }
+        }
+        k = end;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+pub mod acceptance;
 pub mod planned_run;
 
 use std::collections::HashMap;
