@@ -71,6 +71,16 @@ fn bench(c: &mut Criterion) {
     let m = planned.setpoint_count();
     let mut g = c.benchmark_group("task_generator_planned");
     g.throughput(Throughput::Elements(m));
+    // Its rolls and tilts project every interpolated pose onto its segment's contacts.
+    g.bench_function("stream_all_setpoints", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for sp in planned.setpoints() {
+                acc += sp.pose.translation.x + sp.twist.linear.y;
+            }
+            black_box(acc)
+        })
+    });
     g.bench_function("ndjson_serde_per_setpoint", |b| {
         b.iter(|| {
             buf.clear();

@@ -224,7 +224,7 @@ impl Manifold {
         let mut pose = pose;
         let mut tangent = twist;
         for step in 0..STEPS {
-            let r = pose * o;
+            let r = pose * *o;
             let mut normal = Matrix6::zeros();
             let mut gradient = Vector6::zeros();
             let mut rate = Vector6::zeros();
@@ -241,9 +241,7 @@ impl Manifold {
                 }
             }
             let damping = DAMPING_RELATIVE * normal.trace();
-            for k in 0..6 {
-                normal[(k, k)] += damping;
-            }
+            normal += Matrix6::identity() * damping;
             let Some(cholesky) = normal.cholesky() else {
                 return (pose, linear, angular);
             };

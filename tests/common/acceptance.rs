@@ -37,13 +37,13 @@ pub fn acceptance_failures(s: &RunSummary, run: &str) -> Vec<String> {
                 c.match_after_settle * 100.0
             ));
         }
-        if !(c.rms_wrench_error_rel <= MAX_RMS_WRENCH_ERROR_REL) {
+        if c.rms_wrench_error_rel.is_nan() || c.rms_wrench_error_rel > MAX_RMS_WRENCH_ERROR_REL {
             failures.push(format!(
                 "{cf}: RMS wrench error in W {:.1} % of |w_d| (≤ 5 % required)",
                 c.rms_wrench_error_rel * 100.0
             ));
         }
-        if !(c.max_penetration <= MAX_PENETRATION) {
+        if c.max_penetration.is_nan() || c.max_penetration > MAX_PENETRATION {
             failures.push(format!(
                 "{cf}: penetration {:.3} mm (≤ 0.5 mm required)",
                 c.max_penetration * 1e3
