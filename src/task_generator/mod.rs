@@ -11,7 +11,7 @@
 //! | `generator.rs` | twist, pose, wrench per segment; the tick stream | §4.2, eqs 12–24 |
 //! | `primitives.rs` | a segment end's subspaces and wrench; path checks; zero-length segments | §4.3 |
 //! | `manifold.rs` | interpolated poses projected back onto the contacts of both segment ends | issue 13 |
-| `profile.rs` | smooth motion: the quintic profile, the jerk bound, the blend at CF transitions | §6.4 |
+//! | `profile.rs` | smooth motion: the quintic profile, the jerk bound, the blend at CF transitions | §6.4 |
 //! | `time_law.rs` | durations from the closed loop; guards and settle conditions | §6.4 |
 //! | `ndjson.rs` | the stream as NDJSON, each segment's guard and settle rendered once | — |
 //! | `setpoint.rs` | the controller primitives of one tick | §3.2 |
