@@ -15,8 +15,8 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::primitives::{end_primitives, is_degenerate, join, split, validate_path};
 use super::manifold::{Manifold, path_size};
+use super::primitives::{end_primitives, is_degenerate, join, split, validate_path};
 use super::profile::{self, BlendFrom, JerkBound, blend_transitions};
 use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
 use super::{Norms, PathPoint, Setpoint, Subspaces, TaskGeneratorError};
