@@ -461,13 +461,7 @@ impl<S: Send + Sync> FromRequest<S> for ApiJsonBody {
             .and_then(|v| v.to_str().ok())
             .unwrap_or("")
             .to_owned();
-        let essence = content_type
-            .split(';')
-            .next()
-            .unwrap_or("")
-            .trim()
-            .to_ascii_lowercase();
-        if essence != "application/json" && !essence.ends_with("+json") {
+        if !crate::model::import::is_json_media_type(&content_type) {
             let got = if content_type.is_empty() {
                 "no Content-Type".to_owned()
             } else {

@@ -23,6 +23,25 @@ use super::merge;
 use super::polyhedron::Polyhedron;
 use super::units::LengthUnit;
 
+/// The essence of a media type (RFC 9110 §8.3.1): `type/subtype`, lower-cased, without
+/// parameters such as `; charset=utf-8`. The one parser of `Content-Type` values: the model
+/// upload and the server's JSON body extractor both use it.
+pub fn media_type_essence(content_type: &str) -> String {
+    content_type
+        .split(';')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .to_ascii_lowercase()
+}
+
+/// Whether a media type is JSON: `application/json` or any structured `+json` type
+/// (parameters ignored).
+pub fn is_json_media_type(content_type: &str) -> bool {
+    let essence = media_type_essence(content_type);
+    essence == "application/json" || essence.ends_with("+json")
+}
+
 /// Cleans up a raw mesh (weld, merge coplanar faces, remove straight and unused vertices) and
 /// validates it with `options`.
 pub fn from_mesh(raw: &PolyhedronData, options: &ModelOptions) -> Result<Polyhedron, ModelError> {
@@ -142,15 +161,10 @@ impl ModelFormat {
     /// The format of a media type's essence (parameters such as `; charset=utf-8` ignored;
     /// any `+json` type is JSON).
     pub fn from_media_type(content_type: &str) -> Option<Self> {
-        let essence = content_type
-            .split(';')
-            .next()
-            .unwrap_or("")
-            .trim()
-            .to_ascii_lowercase();
-        if essence.ends_with("+json") {
+        if is_json_media_type(content_type) {
             return Some(ModelFormat::Json);
         }
+        let essence = media_type_essence(content_type);
         Self::ALL
             .iter()
             .find(|(_, _, types)| types.contains(&essence.as_str()))
@@ -231,4 +245,33 @@ fn check_size(len: usize, options: &ModelOptions) -> Result<(), ModelError> {
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod media_type_tests {
+    use super::*;
+
+    #[test]
+    fn media_types_are_read_by_their_essence() {
+        assert_eq!(
+            media_type_essence(" Model/STL ; charset=binary"),
+            "model/stl"
+        );
+        for json in [
+            "application/json",
+            "Application/JSON; charset=utf-8",
+            "application/problem+json",
+        ] {
+            assert!(is_json_media_type(json), "{json}");
+            assert_eq!(ModelFormat::from_media_type(json), Some(ModelFormat::Json));
+        }
+        for other in ["", "text/json-ish", "application/jsonl", "model/obj"] {
+            assert!(!is_json_media_type(other), "{other}");
+        }
+        assert_eq!(
+            ModelFormat::from_media_type("model/x-off; a=b"),
+            Some(ModelFormat::Off)
+        );
+        assert_eq!(ModelFormat::from_media_type("image/png"), None);
+    }
 }
