@@ -2,11 +2,14 @@
 //! `cfplan plan --setpoints` writes and the server's NDJSON stream are byte-identical, and stay
 //! so after a server restart (when the stream is rebuilt from the stored path document).
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use cfplan::server::{Server, ServerConfig};
+use cfplan::server::Server;
+use common::config;
 use serde_json::Value;
 
 /// The fixture tasks: every `fixtures/*.json` (the models are in `fixtures/models/`).
@@ -35,15 +38,6 @@ fn cli_setpoints(task: &Path, out: &Path) -> Vec<u8> {
         .unwrap();
     assert!(status.success(), "cfplan plan {}", task.display());
     std::fs::read(out).unwrap()
-}
-
-fn config(db: PathBuf) -> ServerConfig {
-    ServerConfig {
-        addr: "127.0.0.1:0".parse().unwrap(),
-        db,
-        workers: 2,
-        ..ServerConfig::default()
-    }
 }
 
 async fn stream(http: &reqwest::Client, url: &str, id: &str) -> Vec<u8> {

@@ -1215,7 +1215,6 @@ async fn a_running_planning_task_cancels_and_frees_its_worker() {
 /// creates its database there, listens on loopback, and takes its token from `CFPLAN_TOKEN`.
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn the_serve_command_runs_with_its_defaults() {
-    use std::io::BufRead;
     // The defaults themselves: loopback, port 8080, a database file in the working directory.
     let defaults = cfplan::server::ServerConfig::default();
     assert_eq!(defaults.addr.to_string(), "127.0.0.1:8080");
@@ -1229,34 +1228,12 @@ async fn the_serve_command_runs_with_its_defaults() {
     assert!(help.contains("[default: cfplan.db]"), "{help}");
 
     let dir = TempDir::new();
-    /// Stops the server however the test ends.
-    struct Kill(std::process::Child);
-    impl Drop for Kill {
-        fn drop(&mut self) {
-            let _ = self.0.kill();
-            let _ = self.0.wait();
-        }
-    }
-    let mut child = Kill(
-        std::process::Command::new(env!("CARGO_BIN_EXE_cfplan"))
-            .args(["serve", "--addr", "127.0.0.1:0"])
+    let mut child = common::serve::ServeChild::spawn(
+        common::serve::serve_command()
             .current_dir(dir.path())
-            .env("CFPLAN_TOKEN", "t0ken")
-            .env("RUST_LOG", "warn")
-            .stdout(std::process::Stdio::piped())
-            .stderr(std::process::Stdio::null())
-            .spawn()
-            .expect("cfplan serve starts"),
+            .env("CFPLAN_TOKEN", "t0ken"),
     );
-    let mut line = String::new();
-    std::io::BufReader::new(child.0.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let url = line
-        .split_whitespace()
-        .find(|w| w.starts_with("http://"))
-        .unwrap_or_else(|| panic!("no URL in {line:?}"))
-        .to_owned();
+    let url = child.url().expect("the server listens");
     let result = async {
         assert!(url.starts_with("http://127.0.0.1:"), "{url}");
         cfplan::tls::install_crypto_provider(); // reqwest is built without a provider

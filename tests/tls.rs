@@ -5,15 +5,14 @@
 
 mod common;
 
-use std::io::BufRead;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
+use std::process::Command;
 use std::time::{Duration, Instant};
 
 use common::TempDir;
+use common::serve::{BIN, ServeChild, serve_command};
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_cfplan");
 /// A short explicit-path task (the executor's default models, cube in corner, fit it).
 const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
 
@@ -49,42 +48,19 @@ fn make_pki(dir: &Path) -> Pki {
     pki
 }
 
-/// The `cfplan serve` child, killed however the test ends.
-struct Serve(Child);
-
-impl Drop for Serve {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
 /// Starts `cfplan serve --tls-cert/--tls-key` on a free port; its https URL.
-fn serve_tls(dir: &Path, pki: &Pki) -> (Serve, String) {
-    let mut child = Serve(
-        Command::new(BIN)
-            .args(["serve", "--addr", "127.0.0.1:0", "--db"])
+fn serve_tls(dir: &Path, pki: &Pki) -> (ServeChild, String) {
+    let mut child = ServeChild::spawn(
+        serve_command()
+            .arg("--db")
             .arg(dir.join("cfplan.db"))
             .arg("--tls-cert")
             .arg(&pki.cert)
             .arg("--tls-key")
-            .arg(&pki.key)
-            .env_remove("CFPLAN_TOKEN")
-            .env("RUST_LOG", "warn")
-            .stdout(Stdio::piped())
-            .stderr(Stdio::null())
-            .spawn()
-            .expect("cfplan serve starts"),
+            .arg(&pki.key),
     );
-    let mut line = String::new();
-    std::io::BufReader::new(child.0.stdout.take().unwrap())
-        .read_line(&mut line)
-        .unwrap();
-    let url = line
-        .split_whitespace()
-        .find(|w| w.starts_with("https://"))
-        .unwrap_or_else(|| panic!("no https URL in {line:?}"))
-        .to_owned();
+    let url = child.url().expect("the TLS server listens");
+    assert!(url.starts_with("https://"), "{url}");
     (child, url)
 }
 

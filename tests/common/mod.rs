@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod planned_run;
+pub mod serve;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
