@@ -1,10 +1,24 @@
 //! STL (ASCII or binary, detected by `stl_io`): a triangle soup whose bit-identical corners
 //! `stl_io` already joins. The facet normals in the file are ignored; orientation comes from the
 //! vertex order (counter-clockwise seen from outside, as the format requires).
+//!
+//! STL stores `f32`. Each coordinate is read as the `f64` of its shortest decimal form
+//! ([`widen`]): a CAD model drawn with `0.6` is written as the `f32` nearest to 0.6 and read
+//! back as `0.6`, not as `0.60000002384…`. The value stays within half an `f32` ulp of what
+//! the file holds, and a model whose coordinates have at most ~7 significant digits (most CAD
+//! dimensions) reads back exactly as drawn: its faces are planar again and it gives the same
+//! contact state graph as the exact model (tests/meshes.rs).
 
 use super::super::data::PolyhedronData;
 use super::super::error::ModelError;
 use super::super::limits::ModelOptions;
+
+/// An `f32` coordinate as the `f64` nearest to its shortest decimal form (`0.6f32` → `0.6`):
+/// Rust writes a float as the shortest decimal that reads back to the same value, so the result
+/// rounds back to `c` in `f32` (it is within half an `f32` ulp of `c`).
+pub fn widen(c: f32) -> f64 {
+    c.to_string().parse().unwrap_or(f64::from(c))
+}
 
 /// Parses STL bytes into a raw triangle mesh (not yet merged or validated).
 pub fn parse_stl(bytes: &[u8], options: &ModelOptions) -> Result<PolyhedronData, ModelError> {
@@ -27,9 +41,31 @@ pub fn parse_stl(bytes: &[u8], options: &ModelOptions) -> Result<PolyhedronData,
         vertices: mesh
             .vertices
             .iter()
-            .map(|v| [f64::from(v.0[0]), f64::from(v.0[1]), f64::from(v.0[2])])
+            .map(|v| [widen(v.0[0]), widen(v.0[1]), widen(v.0[2])])
             .collect(),
         faces: mesh.faces.iter().map(|t| t.vertices.to_vec()).collect(),
         face_names: Default::default(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_f32_coordinate_reads_as_its_shortest_decimal() {
+        assert_eq!(widen(0.6), 0.6);
+        assert_eq!(widen(0.125), 0.125);
+        assert_eq!(widen(-1.0e-3), -1.0e-3);
+        assert_ne!(f64::from(0.6f32), 0.6);
+        // Any f32: the widened value rounds back to it.
+        let mut x = 0x3f80_0001_u32;
+        for _ in 0..10_000 {
+            x = x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            let c = f32::from_bits(x);
+            if c.is_finite() {
+                assert_eq!(widen(c) as f32, c, "{c:e}");
+            }
+        }
+    }
 }
