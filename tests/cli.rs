@@ -131,3 +131,98 @@ fn an_error_is_printed_once() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(stderr.matches("no_such_model").count(), 1, "{stderr}");
 }
+
+/// `cfplan simulate` reads `{"file": …, "units": …}` models relative to the task file
+/// (uploaded to its in-process server, millimetres converted) and takes `--moving/--fixed`
+/// mesh files for the simulated models, as `execute` does; a missing file is named.
+#[test]
+fn simulate_reads_model_files_beside_the_task_and_mesh_overrides() {
+    use cfplan::model::{Polyhedron, PolyhedronData, export};
+    let dir = out_dir("simfiles");
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    let builtin = |name: &str| {
+        let text = cfplan::task::BUILTIN_MODELS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .unwrap()
+            .1;
+        serde_json::from_str::<PolyhedronData>(text).unwrap()
+    };
+    // The cube as it is (JSON, with its face names, which the task's contacts use), the
+    // corner in millimetres; and the cube as a binary STL mesh for the simulation.
+    let cube = builtin("cube_0.25");
+    std::fs::write(
+        dir.join("models/cube.json"),
+        serde_json::to_string(&cube).unwrap(),
+    )
+    .unwrap();
+    let mut corner = builtin("corner");
+    for v in &mut corner.vertices {
+        *v = v.map(|c| c * 1000.0);
+    }
+    std::fs::write(
+        dir.join("models/corner_mm.json"),
+        serde_json::to_string(&corner).unwrap(),
+    )
+    .unwrap();
+    let mesh = export::to_stl_binary(&Polyhedron::new(cube).unwrap());
+    std::fs::write(dir.join("models/cube.stl"), mesh).unwrap();
+    let task = std::fs::read_to_string(fixture("cube_corner.json"))
+        .unwrap()
+        .replace(
+            r#""moving": "cube_0.25""#,
+            r#""moving": {"file": "models/cube.json"}"#,
+        )
+        .replace(
+            r#""fixed": "corner""#,
+            r#""fixed": {"file": "models/corner_mm.json", "units": "mm"}"#,
+        );
+    assert!(
+        task.contains("corner_mm.json"),
+        "the fixture's models changed"
+    );
+    std::fs::write(dir.join("task.json"), &task).unwrap();
+
+    let started = std::time::Instant::now();
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .args([
+            "simulate",
+            "--rate",
+            "50",
+            "--moving",
+            "models/cube.stl",
+            "--out",
+        ])
+        .arg(&out)
+        .arg("task.json")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let took = started.elapsed();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["all_reached"], true, "{summary}");
+    assert!(out.join("telemetry.ndjson").is_file());
+    eprintln!("simulate with model files: {took:?}");
+
+    // A missing model file is named before anything runs.
+    std::fs::write(
+        dir.join("missing.json"),
+        task.replace("models/cube.json", "models/nowhere.obj"),
+    )
+    .unwrap();
+    let o = Command::new(BIN)
+        .args(["simulate", "--out"])
+        .arg(dir.join("out2"))
+        .arg("missing.json")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert!(stderr.contains("nowhere.obj"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

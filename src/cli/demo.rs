@@ -39,6 +39,9 @@ pub fn run(
             wrench_limit: 500.0,
             perturb_fixed,
             replan,
+            model_dir: None,
+            moving: None,
+            fixed: None,
         },
     )
 }

@@ -4,18 +4,24 @@
 //! against the simulated Kuka 361 and contact, prints the summary and writes the summary,
 //! telemetry and plots into `--out`. The temporary folder is removed on every exit path,
 //! including a closed stdout.
+//!
+//! Models: a task's `{"file": "peg.stl", "units": "mm"}` model references are read relative to
+//! the task file and uploaded to the in-process server (`POST /v1/models?units=…`, so they are
+//! imported exactly as an upload is), then named by the stored model's id. `--moving` /
+//! `--fixed` replace the model the executor simulates, as in `cfplan execute` (a built-in name
+//! or a model file: .json, .obj, .stl, .off); an explicit-path task, which carries no models,
+//! is simulated with them (by default the cube in the corner).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use cfplan::api::{TaskStatus, TaskView};
-use cfplan::contact::ContactScene;
 use cfplan::executor::client::FollowConfig;
 use cfplan::executor::{Client, ExecutorConfig, execute};
 use cfplan::server::{Server, ServerConfig};
 use cfplan::sim::FixedOffset;
 
-use super::execute::write_outputs;
+use super::execute::{task_scene, write_outputs};
 use super::output::check_out_dir;
 use super::progress::StageProgress;
 
@@ -44,6 +50,14 @@ pub struct SimulateArgs {
     /// Turn the feedback to the planner off: never replan (the open loop, for comparison).
     #[arg(long)]
     pub no_replan: bool,
+    /// Override of the moving model simulated: a built-in name or a model file (.json, .obj,
+    /// .stl, .off; metres), as `cfplan execute --moving`.
+    #[arg(long)]
+    pub moving: Option<String>,
+    /// Override of the fixed model simulated (as --moving; an explicit-path task's default is
+    /// `corner`).
+    #[arg(long)]
+    pub fixed: Option<String>,
 }
 
 /// How [`simulate`] runs a task.
@@ -61,6 +75,13 @@ pub struct SimulateOptions {
     pub perturb_fixed: FixedOffset,
     /// Whether the executor replans (off: `--no-replan`).
     pub replan: bool,
+    /// The folder `{"file": …}` model references are read from (the task file's); `None`
+    /// refuses them (an embedded task).
+    pub model_dir: Option<PathBuf>,
+    /// The simulated moving model instead of the task's (`--moving`).
+    pub moving: Option<String>,
+    /// The simulated fixed model instead of the task's (`--fixed`).
+    pub fixed: Option<String>,
 }
 
 /// How long planning may take before `simulate` gives up waiting.
@@ -84,8 +105,83 @@ pub fn run(args: SimulateArgs) -> Result<(), Box<dyn std::error::Error>> {
             wrench_limit: args.wrench_limit,
             perturb_fixed: args.perturb_fixed.unwrap_or_default(),
             replan: !args.no_replan,
+            model_dir: Some(
+                args.task
+                    .parent()
+                    .map_or_else(|| PathBuf::from("."), Path::to_path_buf),
+            ),
+            moving: args.moving,
+            fixed: args.fixed,
         },
     )
+}
+
+/// The task JSON with each `{"file": …, "units": …}` model of `models` uploaded to the server
+/// at `url` (`POST /v1/models?units=…`, the format from the file's extension) and replaced by
+/// the stored model's id. Files are relative to `dir`; without `dir` a file reference is an
+/// error. A task without file references is returned as it is.
+async fn upload_file_models(
+    url: &str,
+    task_json: &str,
+    dir: Option<&Path>,
+) -> Result<String, Box<dyn std::error::Error>> {
+    use cfplan::model::import::ModelFormat;
+    use cfplan::task::ModelFile;
+    let mut task: serde_json::Value = match serde_json::from_str(task_json) {
+        Ok(v) => v,
+        // Not JSON: the server says what is wrong with it.
+        Err(_) => return Ok(task_json.to_owned()),
+    };
+    let mut changed = false;
+    for side in ["moving", "fixed"] {
+        let Some(slot) = task.pointer_mut(&format!("/models/{side}")) else {
+            continue;
+        };
+        if slot.get("file").is_none() {
+            continue;
+        }
+        let file: ModelFile = serde_json::from_value(slot.clone())
+            .map_err(|e| format!("models.{side}: not a model file reference ({e})"))?;
+        let dir = dir.ok_or_else(|| {
+            format!("models.{side}: a file reference needs a task file to be relative to")
+        })?;
+        let path = dir.join(&file.file);
+        let format = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .and_then(ModelFormat::from_extension)
+            .ok_or_else(|| {
+                format!(
+                    "models.{side}: {} is not a model file (.json, .obj, .stl, .off)",
+                    path.display()
+                )
+            })?;
+        let bytes =
+            std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let media_type = ModelFormat::ALL
+            .iter()
+            .find(|(f, _, _)| *f == format)
+            .map_or("application/octet-stream", |(_, _, types)| types[0]);
+        let r = reqwest::Client::new()
+            .post(format!("{url}/v1/models?units={}", file.units))
+            .header(reqwest::header::CONTENT_TYPE, media_type)
+            .body(bytes)
+            .send()
+            .await?;
+        let status = r.status();
+        let body: serde_json::Value = r.json().await?;
+        let Some(id) = body.get("id").and_then(|id| id.as_str()) else {
+            let why = body.get("detail").and_then(|d| d.as_str()).unwrap_or("");
+            return Err(format!("{} was refused ({status}): {why}", path.display()).into());
+        };
+        *slot = serde_json::Value::String(id.to_owned());
+        changed = true;
+    }
+    Ok(if changed {
+        serde_json::to_string(&task)?
+    } else {
+        task_json.to_owned()
+    })
 }
 
 /// The task JSON with `generator.rate_hz` set to `rate` (the server's limits still apply).
@@ -143,7 +239,13 @@ pub fn simulate(
         ..ServerConfig::default()
     }))?;
     let url = server.url();
-    let result = run_on(&url, task_json, label, options, started);
+    let result = rt
+        .block_on(upload_file_models(
+            &url,
+            task_json,
+            options.model_dir.as_deref(),
+        ))
+        .and_then(|task_json| run_on(&url, &task_json, label, options, started));
     rt.block_on(server.shutdown())?;
     drop(tmp);
     result?;
@@ -175,16 +277,14 @@ fn run_on(
         "task {task} planned in {:.1} s",
         started.elapsed().as_secs_f64()
     )?;
-    // The executor simulates the models the server planned with.
-    let scene = match client.task_models(&task) {
-        Ok((moving, fixed)) => ContactScene::new(moving, fixed)?,
-        Err(e) => {
-            return Err(format!(
-                "task {task} carries no models to simulate ({e}); an explicit-path task needs `cfplan execute --moving/--fixed`"
-            )
-            .into());
-        }
-    };
+    // The executor simulates the models the server planned with, unless --moving/--fixed
+    // replace them.
+    let scene = task_scene(
+        &client,
+        &task,
+        options.moving.as_deref(),
+        options.fixed.as_deref(),
+    )?;
     // The task's rate, from the view already read (the executor reads the planned CFs).
     let rate = match (options.rate, &view.summary) {
         (Some(r), _) => r,
