@@ -66,6 +66,7 @@ fn the_viewer_shows_a_planned_task_and_its_execution_in_a_browser() {
     )
     .unwrap();
     let graph: Value = reqwest::blocking_get_json(&format!("{url}/v1/tasks/{task}/graph"));
+    let path: Value = reqwest::blocking_get_json(&format!("{url}/v1/tasks/{task}/path"));
 
     let screenshot = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/viewer-screenshot.png");
     let page = format!("{url}/viewer?task={task}&execution={}", run.execution);
@@ -127,6 +128,42 @@ fn the_viewer_shows_a_planned_task_and_its_execution_in_a_browser() {
     assert_eq!(
         found["state"]["execution"]["records"].as_u64().unwrap() as usize,
         run.records.len()
+    );
+    // Each plot read its values from the records' layout: the force of `wrench_in_w` and of
+    // `desired_wrench` (3 + 3 per record), the planned CF's index on every record, the achieved
+    // CF's where recognition ran.
+    let execution = &found["state"]["execution"];
+    assert_eq!(
+        execution["wrench_values"].as_u64().unwrap() as usize,
+        6 * run.records.len(),
+        "{execution}"
+    );
+    assert_eq!(
+        execution["planned_cf_values"].as_u64().unwrap() as usize,
+        run.records.len(),
+        "{execution}"
+    );
+    let recognised = run
+        .records
+        .iter()
+        .filter(|r| r.achieved_cf.is_some())
+        .count();
+    assert!(recognised > 0);
+    assert_eq!(
+        execution["achieved_cf_values"].as_u64().unwrap() as usize,
+        recognised,
+        "{execution}"
+    );
+    // Every pose of the path read as a unit quaternion {x, y, z, w}.
+    let poses = path["path"].as_array().unwrap().len();
+    assert!(poses > 2);
+    assert_eq!(
+        found["state"]["path"]["poses"].as_u64().unwrap() as usize,
+        poses
+    );
+    assert_eq!(
+        found["state"]["path"]["unit_quaternions"].as_u64().unwrap() as usize,
+        poses
     );
     let plot = &found["wrench_plot"];
     assert!(

@@ -110,8 +110,16 @@ async function main(url: string): Promise<void> {
   }
   check(paged.every((s, i) => s.seq === i), "paged seqs run 0..count");
   check(
-    paged.every((s) => s.pose.orientation.length === 4 && s.pose.position.length === 3),
-    "poses are a quaternion and a position",
+    paged.every(
+      (s) =>
+        s.pose.position.length === 3 &&
+        Math.abs(Math.hypot(s.pose.orientation.x, s.pose.orientation.y, s.pose.orientation.z, s.pose.orientation.w) - 1) < 1e-6,
+    ),
+    "poses are a position and a unit quaternion {x, y, z, w}",
+  );
+  check(
+    paged.every((s) => s.header.stamp === s.t && s.header.frame_id === "environment"),
+    "each setpoint's header is {stamp: t, frame_id: environment}",
   );
 
   // Stream them (NDJSON), and resume from a sequence number.

@@ -19,8 +19,8 @@ mod replan;
 pub use replan::{ReplanReason, ReplanRecord, ReplanRequest};
 mod setpoint_doc;
 pub use setpoint_doc::{
-    BlendDoc, GuardDoc, PoseDoc, PrincipalContactDoc, SetpointDoc, SettleDoc, SubspacesDoc,
-    TwistDoc, WrenchDoc,
+    BlendDoc, GuardDoc, PoseDoc, PoseInputDoc, PrincipalContactDoc, QuaternionDoc,
+    QuaternionInputDoc, SetpointDoc, SettleDoc, SubspacesDoc, TwistDoc, WrenchDoc,
 };
 
 /// A task's lifecycle state.
@@ -302,7 +302,7 @@ pub struct PathView {
     #[schema(value_type = Option<Vec<Vec<PrincipalContactDoc>>>, nullable = false)]
     pub principal_contacts: Option<Vec<Vec<PrincipalContact>>>,
     /// The poses in path order.
-    #[schema(value_type = Vec<crate::server::views::PathPointBody>)]
+    #[schema(value_type = Vec<crate::server::views::PathPointView>)]
     pub path: Vec<PathPoint>,
 }
 
@@ -557,9 +557,9 @@ fn label_fraction_pairs() -> utoipa::openapi::schema::Array {
 }
 
 /// One telemetry record as posted: an object with at least an integer `tick` (unique per
-/// execution; a resent tick replaces the earlier record). The executor sends `seq`, `t`, the
-/// measured pose, twist and wrench, the recognised and the planned CF and the tracking
-/// errors; other fields are kept as sent (a free-form map besides `tick`).
+/// execution; a resent tick replaces the earlier record). The executor sends the record of
+/// `executor::TelemetryRecord` (the setpoints' layout: header, pose, twists, wrenches, typed
+/// planned and achieved CFs); other fields are kept as sent (a free-form map besides `tick`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TelemetryRecord {
     /// The control tick.
@@ -578,9 +578,12 @@ impl utoipa::PartialSchema for TelemetryRecord {
             .schema_type(Type::Object)
             .description(Some(
                 "A telemetry record: an integer `tick` (unique per execution; a resent tick \
-                 replaces the earlier record) and any other fields, kept as sent (the executor \
-                 sends `seq`, `t`, the measured pose, twist and wrench, the recognised and the \
-                 planned CF and the tracking errors).",
+                 replaces the earlier record) and any other fields, kept as sent. The executor \
+                 sends them in the setpoints' layout: a `header` {stamp, frame_id}, `seq`, `t`, \
+                 the measured `pose` (as `Pose`), twists {linear, angular, frame, ref_point} \
+                 and wrenches {force, torque, frame, ref_point} (measured, desired, in W, the \
+                 errors, the command), and `planned_cf` / `achieved_cf` both as {cf_index, \
+                 label, pcs} with typed principal contacts.",
             ))
             .property(
                 "tick",

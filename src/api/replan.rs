@@ -58,14 +58,14 @@ pub struct ReplanRequest {
     pub cf: Vec<PrincipalContactSpec>,
     /// The object's current pose; it must be in `cf` (of the corrected fixed model when
     /// `fixed_pose` is given), else 422 `pose-not-in-contact-formation`.
-    #[schema(value_type = crate::api::PoseDoc)]
+    #[schema(value_type = crate::api::PoseInputDoc)]
     pub pose: PoseJson,
     /// Where the fixed model really is (the pose `E` of its frame in the nominal one, e.g. the
     /// executor's estimate of its offset). The new task plans against the fixed model moved
     /// by `E`, and its goal pose (if the task has one) moves with it. Without it: the nominal
     /// model.
     #[serde(default)]
-    #[schema(value_type = Option<crate::api::PoseDoc>)]
+    #[schema(value_type = Option<crate::api::PoseInputDoc>)]
     pub fixed_pose: Option<PoseJson>,
     /// Why the executor replans (default `manual`).
     #[serde(default)]

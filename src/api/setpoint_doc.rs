@@ -25,6 +25,9 @@ use utoipa::ToSchema;
 #[derive(Debug, Serialize, Deserialize, ToSchema)]
 #[schema(as = Setpoint)]
 pub struct SetpointDoc {
+    /// `stamp`: the planned time `t` (s); `frame_id`: the task frame the pose, twist, wrench
+    /// and subspaces are expressed in (`environment`).
+    pub header: crate::se3::Header,
     /// Sequence number, 0-based.
     pub seq: u64,
     /// Time since the start (s).
@@ -72,17 +75,85 @@ pub struct BlendDoc {
 }
 
 /// A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
-/// (environment) frame.
+/// (environment) frame. The position is an array like every 3-vector of the API; the
+/// orientation is a ROS geometry_msgs quaternion `{x, y, z, w}`.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
 #[schema(as = Pose)]
 pub struct PoseDoc {
     /// Position `p = [x, y, z]` (m) of the object frame's origin, task frame.
     #[schema(min_items = 3, max_items = 3)]
     pub position: [f64; 3],
-    /// Orientation `R` as a unit quaternion in the order `[qx, qy, qz, qw]` (vector part
-    /// first, scalar last, as ROS); its norm must be 1 within 1e-6.
-    #[schema(min_items = 4, max_items = 4)]
-    pub orientation: [f64; 4],
+    /// Orientation `R` as a unit quaternion.
+    pub orientation: QuaternionDoc,
+}
+
+/// A unit quaternion `x i + y j + z k + w` (ROS geometry_msgs/Quaternion); its norm must be 1
+/// within 1e-6.
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = Quaternion)]
+pub struct QuaternionDoc {
+    /// `x`: the `i` component of the vector part.
+    pub x: f64,
+    /// `y`: the `j` component.
+    pub y: f64,
+    /// `z`: the `k` component.
+    pub z: f64,
+    /// `w`: the scalar part.
+    pub w: f64,
+}
+
+/// A pose as a request may give it: as [`PoseDoc`] (`Pose`), or with the orientation in the
+/// earlier array form `[qx, qy, qz, qw]` (still accepted; responses always use the object).
+#[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[schema(as = PoseInput)]
+pub struct PoseInputDoc {
+    /// Position `p = [x, y, z]` (m) of the object frame's origin, task frame.
+    #[schema(min_items = 3, max_items = 3)]
+    pub position: [f64; 3],
+    /// Orientation `R` as a unit quaternion: `{x, y, z, w}`, or `[qx, qy, qz, qw]` (vector part
+    /// first, scalar last).
+    pub orientation: QuaternionInputDoc,
+}
+
+/// A unit quaternion as a request may give it: `{x, y, z, w}` (the `Quaternion` schema), or
+/// the earlier array `[qx, qy, qz, qw]` (vector part first, scalar last).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum QuaternionInputDoc {
+    /// `{x, y, z, w}` (ROS geometry_msgs/Quaternion).
+    Object(QuaternionDoc),
+    /// `[qx, qy, qz, qw]`.
+    Array([f64; 4]),
+}
+
+impl utoipa::PartialSchema for QuaternionInputDoc {
+    fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
+        use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, OneOfBuilder, Ref, Type};
+        OneOfBuilder::new()
+            .item(Ref::from_schema_name("Quaternion"))
+            .item(
+                ArrayBuilder::new()
+                    .items(ObjectBuilder::new().schema_type(Type::Number))
+                    .min_items(Some(4))
+                    .max_items(Some(4))
+                    .description(Some(
+                        "`[qx, qy, qz, qw]`: vector part first, scalar last (the earlier form, \
+                         still accepted)",
+                    )),
+            )
+            .description(Some(
+                "A unit quaternion (norm 1 within 1e-6): `{x, y, z, w}`, or the array \
+                 `[qx, qy, qz, qw]`.",
+            ))
+            .build()
+            .into()
+    }
+}
+
+impl ToSchema for QuaternionInputDoc {
+    fn name() -> std::borrow::Cow<'static, str> {
+        "QuaternionInput".into()
+    }
 }
 
 /// A twist `t = [v; ω]` (paper eq 3) with its frame and reference point.

@@ -32,10 +32,17 @@ const FONT: &str = "sans-serif";
 /// Six plotted components of one telemetry record.
 type Series<'a> = &'a dyn Fn(&TelemetryRecord) -> [f64; 6];
 
-/// What one figure shows: title, per-panel y-axis labels and legend names (first panel:
+/// The six coordinates of a twist or wrench, as plotted.
+fn six(v: crate::se3::Vector6) -> [f64; 6] {
+    [v[0], v[1], v[2], v[3], v[4], v[5]]
+}
+
+/// What one figure shows: title, the caption line naming the frame and the reference point
+/// (as the paper's captions do), per-panel y-axis labels and legend names (first panel:
 /// components 0–2, second panel: components 3–5).
 struct Figure<'a> {
     title: &'a str,
+    caption: &'a str,
     y_desc: [&'a str; 2],
     names: [&'a str; 6],
     /// Legend entry of the overlay (wide pale lines), if any.
@@ -50,8 +57,8 @@ const WRENCH_DESC: [&str; 2] = ["force [N]", "torque [N·m]"];
 fn cf_stretches(records: &[TelemetryRecord]) -> Vec<(f64, usize)> {
     let mut out: Vec<(f64, usize)> = Vec::new();
     for r in records {
-        if out.last().is_none_or(|&(_, cf)| cf != r.planned_cf) {
-            out.push((r.t, r.planned_cf));
+        if out.last().is_none_or(|&(_, cf)| cf != r.planned_index()) {
+            out.push((r.t, r.planned_index()));
         }
     }
     out
@@ -191,6 +198,13 @@ fn plot(
     let root = SVGBackend::new(path, (1000, 800)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(fig.title, (FONT, 27))?;
+    let (caption, root) = root.split_vertically(28);
+    let (w, _) = caption.dim_in_pixel();
+    caption.draw_text(
+        fig.caption,
+        &TextStyle::from((FONT, 17).into_font()).pos(Pos::new(HPos::Center, VPos::Top)),
+        (w as i32 / 2, 2),
+    )?;
     let panels = root.split_evenly((2, 1));
     for (half, area) in panels.iter().enumerate() {
         panel(area, data, fig, half)?;
@@ -208,9 +222,22 @@ pub fn write_plots(
     records: &[TelemetryRecord],
 ) -> Result<Vec<PathBuf>, Box<dyn std::error::Error>> {
     std::fs::create_dir_all(dir)?;
+    // The frame the records are expressed in (the task frame); every plotted screw is reduced
+    // to the setpoint's working point, the object's reference point (`subspaces.ref_point`).
+    let frame = records
+        .first()
+        .map_or(crate::se3::Frame::Environment, |r| r.header.frame_id);
+    let caption = |what: &str| {
+        format!(
+            "{what} expressed in the {} frame, reference point: the object reference point",
+            frame_name(frame)
+        )
+    };
+    let (wrench_caption, twist_caption) = (caption("Wrenches"), caption("Twists"));
     let a = dir.join("fig10_wrench_in_w.svg");
     let fig = Figure {
         title: "Fig. 10 — measured wrench projected in W",
+        caption: &wrench_caption,
         y_desc: WRENCH_DESC,
         names: WRENCH_NAMES,
         overlay_name: Some("desired (wide, pale)"),
@@ -218,27 +245,53 @@ pub fn write_plots(
     plot(
         &a,
         records,
-        &|r| r.wrench_in_w,
-        Some(&|r| r.desired_wrench),
+        &|r| six(r.wrench_in_w.to_vector()),
+        Some(&|r| six(r.desired_wrench.to_vector())),
         &fig,
     )?;
     let b = dir.join("fig11_desired_wrench.svg");
     let fig = Figure {
         title: "Fig. 11 — desired wrench",
+        caption: &wrench_caption,
         y_desc: WRENCH_DESC,
         names: WRENCH_NAMES,
         overlay_name: None,
     };
-    plot(&b, records, &|r| r.desired_wrench, None, &fig)?;
+    plot(
+        &b,
+        records,
+        &|r| six(r.desired_wrench.to_vector()),
+        None,
+        &fig,
+    )?;
     let c = dir.join("fig12_desired_twist.svg");
     let fig = Figure {
         title: "Fig. 12 — desired twist",
+        caption: &twist_caption,
         y_desc: ["linear velocity [m/s]", "angular velocity [rad/s]"],
         names: ["vx", "vy", "vz", "ωx", "ωy", "ωz"],
         overlay_name: None,
     };
-    plot(&c, records, &|r| r.desired_twist, None, &fig)?;
+    plot(
+        &c,
+        records,
+        &|r| six(r.desired_twist.to_vector()),
+        None,
+        &fig,
+    )?;
     Ok(vec![a, b, c])
+}
+
+/// The frame's name in a caption.
+fn frame_name(frame: crate::se3::Frame) -> &'static str {
+    use crate::se3::Frame;
+    match frame {
+        Frame::Environment => "environment (task)",
+        Frame::Object => "object",
+        Frame::RobotBase => "robot base",
+        Frame::Flange => "flange",
+        Frame::Sensor => "sensor",
+    }
 }
 
 #[cfg(test)]
@@ -247,31 +300,23 @@ mod tests {
     use crate::se3::Pose;
 
     fn record(tick: u64, cf: usize) -> TelemetryRecord {
+        use crate::se3::{Frame, Twist, Vector6, Wrench};
         let t = tick as f64 * 0.01;
-        let w = [t, -t, 2.0 * t, 0.1 * t, -0.1 * t, 0.05];
-        TelemetryRecord {
-            tick,
-            seq: tick,
-            t,
-            setpoint_t: t,
-            planned_cf: cf,
-            achieved_cf: None,
-            achieved_matches: None,
-            pose: Pose::identity(),
-            twist: [0.0; 6],
-            wrench: w,
-            desired_wrench: w.map(|v| v + 0.5),
-            wrench_in_w: w,
-            wrench_error_in_w: [0.0; 6],
-            desired_twist: [0.01, 0.0, -0.01, 0.0, 0.02, 0.0],
-            pose_error: [0.0; 6],
-            command: [0.0; 6],
-            penetration: 0.0,
-            contact_count: 0,
-            stopped: false,
-            guarded: false,
-            connected: true,
-        }
+        let at = nalgebra::Point3::new(0.1, 0.2, 0.3);
+        let w = Vector6::new(t, -t, 2.0 * t, 0.1 * t, -0.1 * t, 0.05);
+        let wrench = |v: Vector6| Wrench::from_vector(&v, Frame::Environment, at);
+        let mut r = crate::executor::telemetry::test_record(tick);
+        r.planned_cf.cf_index = Some(cf);
+        r.pose = Pose::identity();
+        r.wrench = wrench(w);
+        r.desired_wrench = wrench(w.add_scalar(0.5));
+        r.wrench_in_w = wrench(w);
+        r.desired_twist = Twist::from_vector(
+            &Vector6::new(0.01, 0.0, -0.01, 0.0, 0.02, 0.0),
+            Frame::Environment,
+            at,
+        );
+        r
     }
 
     #[test]
@@ -300,8 +345,21 @@ mod tests {
             "Fig. 11 — desired wrench",
             "Fig. 12 — desired twist",
         ];
-        for (svg, title) in svgs.iter().zip(titles) {
+        for (k, (svg, title)) in svgs.iter().zip(titles).enumerate() {
             assert!(has_text(svg, title), "{title}");
+            // The caption names the frame and the reference point, as the paper's do.
+            let what = if k < 2 { "Wrenches" } else { "Twists" };
+            assert!(
+                has_text(
+                    svg,
+                    &format!(
+                        "{what} expressed in the environment (task) frame, reference point: \
+                         the object reference point"
+                    )
+                ),
+                "{title}: {:?}",
+                texts(svg)
+            );
             assert!(has_text(svg, "t [s]"));
             for cf in ["CF1", "CF2", "CF3"] {
                 assert!(has_text(svg, cf), "{title}: {cf}");

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use serde::{Deserialize, Serialize};
 
 use super::planned::PlannedCf;
-use super::settle::{SettleTracker, force_norm};
+use super::settle::SettleTracker;
 use super::telemetry::TelemetryRecord;
 
 /// One planned CF of a run.
@@ -229,8 +229,8 @@ impl ReportBuilder {
         self.stopped += u64::from(r.stopped);
         self.guarded += u64::from(r.guarded);
         self.max_pen = self.max_pen.max(r.penetration);
-        self.max_force = self.max_force.max(force_norm(&r.wrench));
-        if let Some(a) = &r.achieved_cf {
+        self.max_force = self.max_force.max(r.wrench.force.norm());
+        if let Some(a) = r.achieved_cf.as_ref().map(|a| &a.label) {
             match &mut self.candidate {
                 Some((c, dwelt, since)) if c == a => {
                     *dwelt |= r.t - *since >= MIN_CF_DWELL - 1e-9;
@@ -249,11 +249,11 @@ impl ReportBuilder {
             }
         }
         let (settle, tolerance) = (self.settle, self.tolerance);
-        let acc = self.acc(r.planned_cf);
+        let acc = self.acc(r.planned_index());
         acc.time += dt;
         let entered = *acc.entered.get_or_insert(r.t);
-        let ef: f64 = r.wrench_error_in_w[..3].iter().map(|x| x * x).sum();
-        let et: f64 = r.wrench_error_in_w[3..].iter().map(|x| x * x).sum();
+        let ef = r.wrench_error_in_w.force.norm_squared();
+        let et = r.wrench_error_in_w.torque.norm_squared();
         acc.sf += ef;
         acc.st += et;
         acc.n += 1;
@@ -299,14 +299,13 @@ impl ReportBuilder {
         if let (Some(first), Some(m)) = (acc.first_match, r.achieved_matches)
             && r.t - first >= ACCEPTANCE_WINDOW - 1e-9
         {
-            let sq = |w: &[f64; 6]| w.iter().map(|x| x * x).sum::<f64>();
             acc.after.0 += 1;
             acc.after.1 += u64::from(m);
-            acc.after.2 += sq(&r.wrench_error_in_w);
-            acc.after.3 += sq(&r.desired_wrench);
+            acc.after.2 += r.wrench_error_in_w.to_vector().norm_squared();
+            acc.after.3 += r.desired_wrench.to_vector().norm_squared();
         }
         if let Some(a) = &r.achieved_cf {
-            *acc.achieved.entry(a.clone()).or_default() += 1;
+            *acc.achieved.entry(a.label.clone()).or_default() += 1;
             acc.recognitions += 1;
             acc.matches += u64::from(r.achieved_matches == Some(true));
         }

@@ -39,7 +39,6 @@ use super::replan::ReplanEvent;
 use super::replanning::{NewPlan, Replanner, ShiftedSource, TickState, Triggers, replan_request};
 use super::report::ReportBuilder;
 pub use super::settle::SETTLED_DWELL;
-use super::settle::force_norm;
 pub use super::source::StreamEvent;
 use super::source::{Clock, EventSource, WallClock};
 use super::step::{Plant, TickInput};
@@ -173,7 +172,7 @@ pub fn run_loop_replanning(
         holds.observe(
             rec.t,
             cursor.current(),
-            force_norm(&rec.wrench_error_in_w),
+            rec.wrench_error_in_w.force.norm(),
             rec.achieved_matches == Some(true),
         );
         report.record(&rec, dt);
@@ -182,8 +181,8 @@ pub fn run_loop_replanning(
             recognised: plant.feedback().recognised(),
             planned: &plan,
             plan_start,
-            current_cf: rec.planned_cf,
-            force: force_norm(&rec.wrench),
+            current_cf: rec.planned_index(),
+            force: rec.wrench.force.norm(),
             limit: config.wrench_limit,
             guard_timeouts: report.guard_timeouts(),
         };

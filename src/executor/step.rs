@@ -8,10 +8,10 @@ use nalgebra::Point3;
 use super::config::{ExecError, ExecutorConfig};
 use super::feedback::Feedback;
 use super::planned::PlannedCf;
-use super::telemetry::{TelemetryRecord, arr};
+use super::telemetry::{TelemetryCf, TelemetryRecord};
 use crate::contact::{ContactScene, classify};
 use crate::control::HybridController;
-use crate::se3::{Frame, Twist};
+use crate::se3::{Frame, Twist, Wrench};
 use crate::sim::{SimOutput, SimWorld};
 use crate::task_generator::Setpoint;
 
@@ -164,32 +164,58 @@ impl<'a> Plant<'a> {
             // The true-pose CF is only the ground truth the measurement-based recogniser is
             // scored against.
             self.feedback.observe(&meas, Some((&c.cf, &label)));
-            (Some(label), m)
+            let cf_index = match m {
+                Some(true) => Some(current.cf_index),
+                _ => self
+                    .planned
+                    .iter()
+                    .position(|p| p.formation.as_ref() == Some(&c.cf)),
+            };
+            let achieved = TelemetryCf {
+                cf_index,
+                label,
+                pcs: Some(c.cf),
+            };
+            (Some(achieved), m)
         } else {
             self.feedback.observe(&meas, None);
             (None, None)
         };
+        let planned_cf = match self.planned.get(current.cf_index) {
+            Some(p) => TelemetryCf {
+                cf_index: Some(current.cf_index),
+                label: p.label.clone(),
+                pcs: p.formation.clone(),
+            },
+            None => TelemetryCf {
+                cf_index: Some(current.cf_index),
+                label: String::new(),
+                pcs: None,
+            },
+        };
 
         let r = current.subspaces.ref_point;
-        let w_d = current.wrench.reduced_to(r).to_vector();
-        let e_w = out.wrench_error_in_w.reduced_to(r).to_vector();
+        let w_d = current.wrench.reduced_to(r);
+        let e_w = out.wrench_error_in_w.reduced_to(r);
+        let in_w = Wrench::from_vector(&(w_d.to_vector() - e_w.to_vector()), w_d.frame, r);
         Ok(TelemetryRecord {
+            header: crate::se3::Header::task(meas.time),
             tick,
             seq: current.seq,
             t: meas.time,
             setpoint_t: setpoint.time,
-            planned_cf: current.cf_index,
+            planned_cf,
             achieved_cf: achieved,
             achieved_matches: matches,
             pose: meas.measured_pose,
-            twist: arr(&meas.measured_twist.reduced_to(r).to_vector()),
-            wrench: arr(&meas.measured_wrench.reduced_to(r).to_vector()),
-            desired_wrench: arr(&w_d),
-            wrench_in_w: arr(&(w_d - e_w)),
-            wrench_error_in_w: arr(&e_w),
-            desired_twist: arr(&setpoint.twist.reduced_to(r).to_vector()),
-            pose_error: arr(&out.pose_error.to_vector()),
-            command: arr(&command.to_vector()),
+            twist: meas.measured_twist.reduced_to(r),
+            wrench: meas.measured_wrench.reduced_to(r),
+            desired_wrench: w_d,
+            wrench_in_w: in_w,
+            wrench_error_in_w: e_w,
+            desired_twist: setpoint.twist.reduced_to(r),
+            pose_error: out.pose_error,
+            command,
             penetration: meas.penetration,
             contact_count: meas.contact_count,
             stopped,

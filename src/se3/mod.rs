@@ -23,8 +23,10 @@
 
 mod exp_log;
 mod frame;
+mod header;
 mod jacobian;
 mod pose;
+mod quaternion_json;
 mod screw;
 pub mod so3;
 mod twist;
@@ -35,6 +37,7 @@ mod wrench;
 pub(crate) use exp_log::tests as strategies;
 pub use exp_log::{adjoint, coadjoint, exp, hat, log, vee};
 pub use frame::{Frame, FrameChange, FrameError};
+pub use header::Header;
 pub use jacobian::{left_jacobian, right_jacobian};
 pub use pose::{Pose, PoseJson, PoseJsonError, pose_distance, pose_serde};
 pub use twist::Twist;

@@ -12,12 +12,20 @@ pub type Pose = Isometry3<f64>;
 /// Tolerance on `|q| − 1` accepted for an orientation quaternion read from JSON.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
 
-/// The JSON form of a [`Pose`]: `{"position":[x,y,z],"orientation":[qx,qy,qz,qw]}` (ROS order).
+/// The JSON form of a [`Pose`]: `{"position":[x,y,z],"orientation":{"x":qx,"y":qy,"z":qz,"w":qw}}`
+/// (the quaternion as ROS geometry_msgs writes it).
+///
+/// The position stays a `[x, y, z]` array, as every other 3-vector of the API (`linear`,
+/// `angular`, `force`, `torque`, `ref_point`); the quaternion is an object because its order is
+/// the one that differs between libraries (scalar first in Eigen and nalgebra, last in ROS).
+/// Reading also accepts the earlier array form `"orientation":[qx,qy,qz,qw]`; writing always
+/// gives the object form.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PoseJson {
     /// `p` (m).
     pub position: [f64; 3],
-    /// `[qx, qy, qz, qw]`, unit norm.
+    /// `[qx, qy, qz, qw]` (vector part first, scalar last), unit norm; JSON `{x, y, z, w}`.
+    #[serde(with = "super::quaternion_json")]
     pub orientation: [f64; 4],
 }
 
@@ -116,8 +124,36 @@ mod tests {
         let text = serde_json::to_string(&j).unwrap();
         assert_eq!(
             text,
-            r#"{"position":[0.1,-0.2,0.3],"orientation":[0.0,0.0,0.7071067811865476,0.7071067811865476]}"#
+            r#"{"position":[0.1,-0.2,0.3],"orientation":{"x":0.0,"y":0.0,"z":0.7071067811865476,"w":0.7071067811865476}}"#
         );
+        assert_eq!(serde_json::from_str::<PoseJson>(&text).unwrap(), j);
+    }
+
+    #[test]
+    fn the_earlier_array_form_of_the_quaternion_is_still_read() {
+        let old = r#"{"position":[1,2,3],"orientation":[0.0,0.6,0.0,0.8]}"#;
+        let new = r#"{"position":[1,2,3],"orientation":{"w":0.8,"x":0.0,"y":0.6,"z":0.0}}"#;
+        let a: PoseJson = serde_json::from_str(old).unwrap();
+        let b: PoseJson = serde_json::from_str(new).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.orientation, [0.0, 0.6, 0.0, 0.8]);
+    }
+
+    #[test]
+    fn a_malformed_quaternion_is_refused_with_the_expected_form() {
+        for bad in [
+            r#"{"position":[0,0,0],"orientation":[0,0,1]}"#,
+            r#"{"position":[0,0,0],"orientation":[0,0,0,1,0]}"#,
+            r#"{"position":[0,0,0],"orientation":{"x":0,"y":0,"z":0}}"#,
+            r#"{"position":[0,0,0],"orientation":{"x":0,"y":0,"z":0,"w":1,"q":2}}"#,
+            r#"{"position":[0,0,0],"orientation":{"x":0,"y":0,"z":0,"w":1,"w":1}}"#,
+            r#"{"position":[0,0,0],"orientation":"0 0 0 1"}"#,
+        ] {
+            let e = serde_json::from_str::<PoseJson>(bad)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("{x, y, z, w}"), "{bad}: {e}");
+        }
     }
 
     #[test]

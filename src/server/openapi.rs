@@ -15,13 +15,14 @@ use super::store::TaskStatus;
 use super::views::{
     CfSummary, Created, DirectMagnitudesBody, ElementaryContactBody, ExplicitPathTaskBody,
     GraphArcView, GraphNodeView, GraphView, Health, IndirectMagnitudesBody, MagnitudesBody,
-    ModelPairBody, ModelRefBody, ModelView, NormsView, PathPointBody, PathView, PlanningTaskBody,
-    PrincipalContactSpecBody, RobustnessView, SetpointDoc, SetpointPage, TaskBody, TaskEvent,
-    TaskModelsView, TaskPage, TaskSummary, TaskView,
+    ModelPairBody, ModelRefBody, ModelView, NormsView, PathPointBody, PathPointView, PathView,
+    PlanningTaskBody, PrincipalContactSpecBody, RobustnessView, SetpointDoc, SetpointPage,
+    TaskBody, TaskEvent, TaskModelsView, TaskPage, TaskSummary, TaskView,
 };
 use crate::api::{
     CfReportDoc, ExecutionFinish, ExecutionStatus, ExecutionSummary, ExecutionView, PoseDoc,
-    PrincipalContactDoc, SubspacesDoc, TelemetryAccepted, TelemetryRecord, TwistDoc, WrenchDoc,
+    PoseInputDoc, PrincipalContactDoc, QuaternionDoc, QuaternionInputDoc, SubspacesDoc,
+    TelemetryAccepted, TelemetryRecord, TwistDoc, WrenchDoc,
 };
 use crate::task::TaskLimits;
 use crate::task::limits::{MIN_STEP_FRACTION, Range, SettingRange};
@@ -45,9 +46,10 @@ use crate::task::limits::{MIN_STEP_FRACTION, Range, SettingRange};
     components(schemas(
         Problem, ProblemItem, TaskStatus, ExecutionStatus, TaskBody, ExplicitPathTaskBody,
         PlanningTaskBody, ModelPairBody, ModelRefBody, PrincipalContactSpecBody, MagnitudesBody,
-        IndirectMagnitudesBody, DirectMagnitudesBody, PathPointBody, ElementaryContactBody,
+        IndirectMagnitudesBody, DirectMagnitudesBody, PathPointBody, PathPointView, ElementaryContactBody,
         Created, TaskView, TaskSummary, CfSummary, NormsView, TaskPage, SetpointDoc, SetpointPage,
-        PoseDoc, TwistDoc, WrenchDoc, SubspacesDoc, crate::se3::Frame, PrincipalContactDoc,
+        PoseDoc, PoseInputDoc, QuaternionDoc, QuaternionInputDoc, crate::se3::Header, TwistDoc,
+        WrenchDoc, SubspacesDoc, crate::se3::Frame, PrincipalContactDoc,
         PathView, ModelView, TaskEvent, Health, ExecutionView, ExecutionFinish, ExecutionSummary,
         CfReportDoc, TelemetryRecord, TelemetryAccepted, RobustnessView, GraphFormat,
         TaskModelsView, crate::model::PolyhedronData, GraphView, GraphNodeView, GraphArcView

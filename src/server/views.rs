@@ -73,11 +73,11 @@ pub struct PlanningTaskBody {
     pub goal: Vec<PrincipalContactSpecBody>,
     /// A start pose in the start CF (else the graph's witness of it).
     #[serde(default)]
-    #[schema(value_type = Option<crate::api::PoseDoc>)]
+    #[schema(value_type = Option<crate::api::PoseInputDoc>)]
     pub start_pose: Option<serde_json::Value>,
     /// A goal pose in the goal CF (else the first pose reached in it).
     #[serde(default)]
-    #[schema(value_type = Option<crate::api::PoseDoc>)]
+    #[schema(value_type = Option<crate::api::PoseInputDoc>)]
     pub goal_pose: Option<serde_json::Value>,
     /// Norms and magnitudes (§4.1).
     pub magnitudes: MagnitudesBody,
@@ -212,6 +212,19 @@ pub struct DirectMagnitudesBody {
 /// One pose of an explicit path with its contact formation and elementary contacts.
 #[derive(Debug, Deserialize, Serialize, ToSchema)]
 pub struct PathPointBody {
+    /// `X_i`: the object's pose in the task (environment) frame.
+    pub pose: crate::api::PoseInputDoc,
+    /// Index into `contact_formations`.
+    pub cf_index: u64,
+    /// The elementary contacts of the CF at this pose, in the task frame.
+    pub contacts: Vec<ElementaryContactBody>,
+}
+
+/// One pose of a task's compliant path with its contact formation and elementary contacts
+/// (as [`PathPointBody`], with the pose in the output form).
+#[derive(Debug, Deserialize, Serialize, ToSchema)]
+#[schema(as = PathPoint)]
+pub struct PathPointView {
     /// `X_i`: the object's pose in the task (environment) frame.
     pub pose: crate::api::PoseDoc,
     /// Index into `contact_formations`.

@@ -1,9 +1,9 @@
 //! [`Setpoint`]: one tick of the hybrid controller's task specification (§3.2).
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Serialize, Serializer};
 
 use super::{Blend, Guard, Settle, Subspaces};
-use crate::se3::{Pose, Twist, Wrench};
+use crate::se3::{Header, Pose, PoseJson, Twist, Wrench};
 
 /// The controller primitives for one control tick (paper §3.2, Fig. 4): desired pose `X_d`,
 /// twist `t_d`, wrench `w_d` and the subspaces `W`, `T`.
@@ -25,7 +25,13 @@ use crate::se3::{Pose, Twist, Wrench};
 /// its `max_wait_s` has passed. Everything after shifts by the hold: setpoint `k` is taken at
 /// `t_k` plus the sum of the holds before it. `seq` numbers the stream's setpoints and does not
 /// depend on the holds (resuming with `?from=SEQ` gives the same setpoints).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+///
+/// # JSON
+///
+/// The JSON form starts with a ROS-style [`Header`] `{stamp, frame_id}`, derived from the
+/// setpoint: `stamp` is the planned time `t` and `frame_id` the task frame (`environment`).
+/// It is written but not read back (the time is `t`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 pub struct Setpoint {
     /// Sequence number, 0-based, one per tick.
     pub seq: u64,
@@ -63,7 +69,53 @@ pub struct Setpoint {
     pub blend: Option<Blend>,
 }
 
+/// The JSON of a [`Setpoint`], borrowed: its fields in order, after the derived header.
+#[derive(Serialize)]
+struct SetpointJson<'a> {
+    header: Header,
+    seq: u64,
+    t: f64,
+    segment: usize,
+    cf: usize,
+    pose: PoseJson,
+    twist: &'a Twist,
+    wrench: &'a Wrench,
+    subspaces: &'a Subspaces,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    guard: Option<&'a Guard>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    settle: Option<&'a Settle>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    blend: Option<&'a Blend>,
+}
+
+impl Serialize for Setpoint {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        SetpointJson {
+            header: self.header(),
+            seq: self.seq,
+            t: self.time,
+            segment: self.segment,
+            cf: self.cf_index,
+            pose: PoseJson::from(&self.pose),
+            twist: &self.twist,
+            wrench: &self.wrench,
+            subspaces: &self.subspaces,
+            guard: self.guard.as_ref(),
+            settle: self.settle.as_ref(),
+            blend: self.blend.as_ref(),
+        }
+        .serialize(s)
+    }
+}
+
 impl Setpoint {
+    /// The ROS-style header: `stamp` = the planned time `t`, `frame_id` = the task frame the
+    /// pose, twist, wrench and subspaces are expressed in.
+    pub fn header(&self) -> Header {
+        Header::task(self.time)
+    }
+
     /// `dim(W)` of this tick.
     pub fn dim_wrench(&self) -> usize {
         self.subspaces.dim_wrench

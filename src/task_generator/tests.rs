@@ -369,7 +369,18 @@ fn setpoint_json_round_trip() {
     let task = CompliantTask::new(&sample_path(), &norms(), &GeneratorConfig::default()).unwrap();
     let sp = task.setpoint(42).unwrap();
     let text = serde_json::to_string(&sp).unwrap();
-    assert!(text.starts_with(r#"{"seq":42,"t":0.42,"#), "{text}");
+    assert!(
+        text.starts_with(r#"{"header":{"stamp":0.42,"frame_id":"environment"},"seq":42,"t":0.42,"#),
+        "{text}"
+    );
+    // The pose's quaternion is the object {x, y, z, w} (ROS geometry_msgs).
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let q = &json["pose"]["orientation"];
+    let norm = ["x", "y", "z", "w"]
+        .iter()
+        .map(|k| q[k].as_f64().unwrap().powi(2))
+        .sum::<f64>();
+    assert!((norm - 1.0).abs() < 1e-12, "{json}");
     let back: Setpoint = serde_json::from_str(&text).unwrap();
     assert_eq!(back.seq, sp.seq);
     assert_eq!(back.subspaces.dim_wrench, sp.subspaces.dim_wrench);

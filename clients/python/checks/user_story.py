@@ -12,6 +12,7 @@ model types with no field the OpenAPI document does not name. Prints one line
 from __future__ import annotations
 
 import json
+import math
 import sys
 import time
 from typing import Any
@@ -148,6 +149,10 @@ def main(url: str, task_file: str) -> None:
         strictly(paged[i], f"setpoint {i} of a page")
     assert [s.t for s in paged] == sorted(s.t for s in paged), "time goes backwards"
     assert {s.cf for s in paged} <= {cf.cf_index for cf in cfs}
+    for s in paged[:: max(1, count // 50)]:
+        q = s.pose.orientation
+        assert abs(math.sqrt(q.x**2 + q.y**2 + q.z**2 + q.w**2) - 1) < 1e-6, s.pose
+        assert s.header.stamp == s.t and s.header.frame_id.value == "environment", s.header
     phase("setpoints paged")
 
     # Stream them (NDJSON): the same setpoints as the pages, field for field.

@@ -2,7 +2,9 @@
 // its contact state graph layered by dim W, and an execution's wrench and CF over time.
 // It reads only the public API, as any client would. Frames: everything the API gives is in
 // the environment (fixed model's) frame, z up; a pose's orientation is the quaternion
-// [x, y, z, w] of the moving object's frame.
+// {x, y, z, w} of the moving object's frame. Telemetry records carry a header
+// {stamp, frame_id}, wrenches {force, torque, frame, ref_point} and the planned and achieved CF
+// as {cf_index, label, pcs}.
 
 import * as THREE from './vendor/three.min.js';
 
@@ -16,6 +18,7 @@ const state = {
   cfs: [],
   graph: null,
   execution: null,
+  path: null,
   error: null,
 };
 window.cfplanViewer = state;
@@ -146,7 +149,9 @@ function timedPoses(path, summary) {
     const start = span ? span.start_time : 0;
     const duration = span ? span.duration : 0;
     const t = members.length > 1 ? start + (duration * j) / (members.length - 1) : start;
-    const q = p.pose.orientation;
+    const o = p.pose.orientation;
+    // {x, y, z, w}; the array [qx, qy, qz, qw] is the form before the conventions changed.
+    const q = Array.isArray(o) ? o : [o.x, o.y, o.z, o.w];
     out.push({
       t,
       cf: p.cf_index,
@@ -494,21 +499,24 @@ async function showExecution(executionId, summary) {
   const axes = ['x', 'y', 'z'];
   const series = [];
   axes.forEach((a, i) => {
-    series.push({ name: `f${a} in W`, color: colours[i], points: records.map((r) => [r.t, r.wrench_in_w?.[i]]) });
-    series.push({ name: `f${a} desired`, color: colours[i], dash: [4, 3], points: records.map((r) => [r.t, r.desired_wrench?.[i]]) });
+    series.push({ name: `f${a} in W`, color: colours[i], points: records.map((r) => [r.t, r.wrench_in_w?.force?.[i]]) });
+    series.push({ name: `f${a} desired`, color: colours[i], dash: [4, 3], points: records.map((r) => [r.t, r.desired_wrench?.force?.[i]]) });
   });
   plotSeries($('wrench-plot'), series, { yLabel: 'N', xLabel: 't [s]' });
 
   const labels = summary.contact_formations.map((c) => c.label);
   // A CF the path visits twice (CF3 and CF5 of the paper task) is drawn at the visit planned.
+  const plannedIndex = (r) => r.planned_cf?.cf_index;
   const achievedIndex = (r) => {
-    if (typeof r.achieved_cf === 'number') return r.achieved_cf;
-    if (labels[r.planned_cf] === r.achieved_cf) return r.planned_cf;
-    const k = labels.indexOf(r.achieved_cf);
+    const a = r.achieved_cf;
+    if (!a) return undefined;
+    if (typeof a.cf_index === 'number') return a.cf_index;
+    if (labels[plannedIndex(r)] === a.label) return plannedIndex(r);
+    const k = labels.indexOf(a.label);
     return k >= 0 ? k : -1;
   };
   const cfSeries = [
-    { name: 'planned CF', color: '#2c60c0', points: records.map((r) => [r.t, r.planned_cf]) },
+    { name: 'planned CF', color: '#2c60c0', points: records.map((r) => [r.t, plannedIndex(r)]) },
     { name: 'achieved CF', color: '#d35400', dots: true, points: records.map((r) => [r.t, achievedIndex(r)]) },
   ];
   const recognised = records.some((r) => r.recognised_cf !== undefined);
@@ -520,7 +528,16 @@ async function showExecution(executionId, summary) {
   const matched = records.filter((r) => r.achieved_matches).length;
   $('execution-info').textContent =
     `${records.length} telemetry records; the achieved CF is the planned one on ${records.length ? ((100 * matched) / records.length).toFixed(1) : 0} % of them.`;
-  state.execution = { id: executionId, status: execution.status, records: records.length };
+  const finite = (points) => points.filter(([, y]) => Number.isFinite(y)).length;
+  state.execution = {
+    id: executionId,
+    status: execution.status,
+    records: records.length,
+    // How many values each plot read from the records (the browser test checks the layout).
+    wrench_values: series.reduce((n, s) => n + finite(s.points), 0),
+    planned_cf_values: finite(cfSeries[0].points),
+    achieved_cf_values: finite(cfSeries[1].points),
+  };
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -561,6 +578,10 @@ async function showTask(id) {
   const path = await fetchJson(`/v1/tasks/${encodeURIComponent(id)}/path`);
   const poses = timedPoses(path, summary);
   const duration = poses.length ? poses[poses.length - 1].t : 0;
+  state.path = {
+    poses: poses.length,
+    unit_quaternions: poses.filter((p) => Math.abs(p.orientation.length() - 1) < 1e-6).length,
+  };
 
   let view = null;
   if (planning) {
