@@ -128,8 +128,10 @@ pub enum QuaternionInputDoc {
 
 impl utoipa::PartialSchema for QuaternionInputDoc {
     fn schema() -> utoipa::openapi::RefOr<utoipa::openapi::schema::Schema> {
-        use utoipa::openapi::schema::{ArrayBuilder, ObjectBuilder, OneOfBuilder, Ref, Type};
-        OneOfBuilder::new()
+        use utoipa::openapi::schema::{
+            ArrayBuilder, ObjectBuilder, OneOfBuilder, Ref, Schema, Type,
+        };
+        let one_of = OneOfBuilder::new()
             .item(Ref::from_schema_name("Quaternion"))
             .item(
                 ArrayBuilder::new()
@@ -145,8 +147,8 @@ impl utoipa::PartialSchema for QuaternionInputDoc {
                 "A unit quaternion (norm 1 within 1e-6): `{x, y, z, w}`, or the array \
                  `[qx, qy, qz, qw]`.",
             ))
-            .build()
-            .into()
+            .build();
+        Schema::OneOf(one_of).into()
     }
 }
 
