@@ -22,6 +22,7 @@ from .graph_format import GraphFormat
 from .graph_settings import GraphSettings
 from .guard_doc import GuardDoc
 from .guard_limits import GuardLimits
+from .header import Header
 from .health import Health
 from .indirect_magnitudes import IndirectMagnitudes
 from .magnitudes_type_0 import MagnitudesType0
@@ -29,6 +30,7 @@ from .magnitudes_type_1 import MagnitudesType1
 from .model_pair_body import ModelPairBody
 from .model_view import ModelView
 from .norms_view import NormsView
+from .path_point import PathPoint
 from .path_point_body import PathPointBody
 from .path_view import PathView
 from .planner_settings import PlannerSettings
@@ -36,10 +38,12 @@ from .planning_task_body import PlanningTaskBody
 from .polyhedron_data import PolyhedronData
 from .polyhedron_data_face_names import PolyhedronDataFaceNames
 from .pose import Pose
+from .pose_input import PoseInput
 from .principal_contact import PrincipalContact
 from .principal_contact_spec import PrincipalContactSpec
 from .problem import Problem
 from .problem_item import ProblemItem
+from .quaternion import Quaternion
 from .replan_reason import ReplanReason
 from .replan_record import ReplanRecord
 from .replan_request import ReplanRequest
@@ -86,6 +90,7 @@ __all__ = (
     "GraphSettings",
     "GuardDoc",
     "GuardLimits",
+    "Header",
     "Health",
     "IndirectMagnitudes",
     "MagnitudesType0",
@@ -93,6 +98,7 @@ __all__ = (
     "ModelPairBody",
     "ModelView",
     "NormsView",
+    "PathPoint",
     "PathPointBody",
     "PathView",
     "PlannerSettings",
@@ -100,10 +106,12 @@ __all__ = (
     "PolyhedronData",
     "PolyhedronDataFaceNames",
     "Pose",
+    "PoseInput",
     "PrincipalContact",
     "PrincipalContactSpec",
     "Problem",
     "ProblemItem",
+    "Quaternion",
     "ReplanReason",
     "ReplanRecord",
     "ReplanRequest",

@@ -33,7 +33,8 @@ class ContactStateGraphNode:
             label (str): The CF with face names where the models give them.
             principal_contacts (list[PrincipalContact]): The CF's principal contacts, with feature ids.
             witness (Pose): A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
-                (environment) frame.
+                (environment) frame. The position is an array like every 3-vector of the API; the
+                orientation is a ROS geometry_msgs quaternion `{x, y, z, w}`.
             witness_margin (float): The witness's clearance (m): every feature pair not in the CF is farther apart than
                 this, every PC touches at least this far inside its features (capped at `0.05 L`).
      """

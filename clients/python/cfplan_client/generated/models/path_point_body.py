@@ -12,7 +12,7 @@ from typing import cast
 
 if TYPE_CHECKING:
   from ..models.elementary_contact import ElementaryContact
-  from ..models.pose import Pose
+  from ..models.pose_input import PoseInput
 
 
 
@@ -29,13 +29,13 @@ class PathPointBody:
         Attributes:
             cf_index (int): Index into `contact_formations`.
             contacts (list[ElementaryContact]): The elementary contacts of the CF at this pose, in the task frame.
-            pose (Pose): A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
-                (environment) frame.
+            pose (PoseInput): A pose as a request may give it: as [`PoseDoc`] (`Pose`), or with the orientation in the
+                earlier array form `[qx, qy, qz, qw]` (still accepted; responses always use the object).
      """
 
     cf_index: int
     contacts: list[ElementaryContact]
-    pose: Pose
+    pose: PoseInput
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
@@ -44,7 +44,7 @@ class PathPointBody:
 
     def to_dict(self) -> dict[str, Any]:
         from ..models.elementary_contact import ElementaryContact # noqa: PLC0415
-        from ..models.pose import Pose # noqa: PLC0415
+        from ..models.pose_input import PoseInput # noqa: PLC0415
         cf_index = self.cf_index
 
         contacts = []
@@ -72,7 +72,7 @@ class PathPointBody:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.elementary_contact import ElementaryContact # noqa: PLC0415
-        from ..models.pose import Pose # noqa: PLC0415
+        from ..models.pose_input import PoseInput # noqa: PLC0415
         d = dict(src_dict)
         cf_index = d.pop("cf_index")
 
@@ -86,7 +86,7 @@ class PathPointBody:
             contacts.append(contacts_item)
 
 
-        pose = Pose.from_dict(d.pop("pose"))
+        pose = PoseInput.from_dict(d.pop("pose"))
 
 
 

@@ -12,7 +12,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
-  from ..models.path_point_body import PathPointBody
+  from ..models.path_point import PathPoint
   from ..models.principal_contact import PrincipalContact
 
 
@@ -30,7 +30,7 @@ class PathView:
         Attributes:
             contact_formations (list[str]): Labels of the contact formations, indexed by `cf_index`.
             id (str): Task id.
-            path (list[PathPointBody]): The poses in path order.
+            path (list[PathPoint]): The poses in path order.
             principal_contacts (list[list[PrincipalContact]] | Unset): The contact formations as typed principal contacts
                 `{kind, moving, fixed}`, indexed
                 by `cf_index` (planning tasks; absent for an explicit path, whose CFs are only
@@ -39,7 +39,7 @@ class PathView:
 
     contact_formations: list[str]
     id: str
-    path: list[PathPointBody]
+    path: list[PathPoint]
     principal_contacts: list[list[PrincipalContact]] | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -48,7 +48,7 @@ class PathView:
 
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.path_point_body import PathPointBody # noqa: PLC0415
+        from ..models.path_point import PathPoint # noqa: PLC0415
         from ..models.principal_contact import PrincipalContact # noqa: PLC0415
         contact_formations = self.contact_formations
 
@@ -94,7 +94,7 @@ class PathView:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.path_point_body import PathPointBody # noqa: PLC0415
+        from ..models.path_point import PathPoint # noqa: PLC0415
         from ..models.principal_contact import PrincipalContact # noqa: PLC0415
         d = dict(src_dict)
         contact_formations = cast(list[str], d.pop("contact_formations"))
@@ -105,7 +105,7 @@ class PathView:
         path = []
         _path = d.pop("path")
         for path_item_data in (_path):
-            path_item = PathPointBody.from_dict(path_item_data)
+            path_item = PathPoint.from_dict(path_item_data)
 
 
 

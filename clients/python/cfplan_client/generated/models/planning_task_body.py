@@ -18,7 +18,7 @@ if TYPE_CHECKING:
   from ..models.magnitudes_type_1 import MagnitudesType1
   from ..models.model_pair_body import ModelPairBody
   from ..models.planner_settings import PlannerSettings
-  from ..models.pose import Pose
+  from ..models.pose_input import PoseInput
   from ..models.principal_contact_spec import PrincipalContactSpec
 
 
@@ -43,11 +43,11 @@ class PlanningTaskBody:
             start (list[PrincipalContactSpec]): The start CF: its principal contacts (feature ids or face names).
             description (str | Unset): Free text.
             generator (GeneratorSettings | Unset): Settings of the setpoint generator.
-            goal_pose (None | Pose | Unset):
+            goal_pose (None | PoseInput | Unset):
             graph (GraphSettings | Unset): Contact state graph settings of a planning task.
             name (str | Unset): A name for people.
             planner (PlannerSettings | Unset): Planner settings of a planning task.
-            start_pose (None | Pose | Unset):
+            start_pose (None | PoseInput | Unset):
             vias (list[list[PrincipalContactSpec]] | Unset): CFs to pass through, in order.
      """
 
@@ -57,11 +57,11 @@ class PlanningTaskBody:
     start: list[PrincipalContactSpec]
     description: str | Unset = UNSET
     generator: GeneratorSettings | Unset = UNSET
-    goal_pose: None | Pose | Unset = UNSET
+    goal_pose: None | PoseInput | Unset = UNSET
     graph: GraphSettings | Unset = UNSET
     name: str | Unset = UNSET
     planner: PlannerSettings | Unset = UNSET
-    start_pose: None | Pose | Unset = UNSET
+    start_pose: None | PoseInput | Unset = UNSET
     vias: list[list[PrincipalContactSpec]] | Unset = UNSET
 
 
@@ -75,7 +75,7 @@ class PlanningTaskBody:
         from ..models.magnitudes_type_1 import MagnitudesType1 # noqa: PLC0415
         from ..models.model_pair_body import ModelPairBody # noqa: PLC0415
         from ..models.planner_settings import PlannerSettings # noqa: PLC0415
-        from ..models.pose import Pose # noqa: PLC0415
+        from ..models.pose_input import PoseInput # noqa: PLC0415
         from ..models.principal_contact_spec import PrincipalContactSpec # noqa: PLC0415
         goal = []
         for goal_item_data in self.goal:
@@ -109,7 +109,7 @@ class PlanningTaskBody:
         goal_pose: dict[str, Any] | None | Unset
         if isinstance(self.goal_pose, Unset):
             goal_pose = UNSET
-        elif isinstance(self.goal_pose, Pose):
+        elif isinstance(self.goal_pose, PoseInput):
             goal_pose = self.goal_pose.to_dict()
         else:
             goal_pose = self.goal_pose
@@ -127,7 +127,7 @@ class PlanningTaskBody:
         start_pose: dict[str, Any] | None | Unset
         if isinstance(self.start_pose, Unset):
             start_pose = UNSET
-        elif isinstance(self.start_pose, Pose):
+        elif isinstance(self.start_pose, PoseInput):
             start_pose = self.start_pose.to_dict()
         else:
             start_pose = self.start_pose
@@ -184,7 +184,7 @@ class PlanningTaskBody:
         from ..models.magnitudes_type_1 import MagnitudesType1 # noqa: PLC0415
         from ..models.model_pair_body import ModelPairBody # noqa: PLC0415
         from ..models.planner_settings import PlannerSettings # noqa: PLC0415
-        from ..models.pose import Pose # noqa: PLC0415
+        from ..models.pose_input import PoseInput # noqa: PLC0415
         from ..models.principal_contact_spec import PrincipalContactSpec # noqa: PLC0415
         d = dict(src_dict)
         goal = []
@@ -246,7 +246,7 @@ class PlanningTaskBody:
 
 
 
-        def _parse_goal_pose(data: object) -> None | Pose | Unset:
+        def _parse_goal_pose(data: object) -> None | PoseInput | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -254,14 +254,14 @@ class PlanningTaskBody:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                goal_pose_type_0 = Pose.from_dict(data)
+                goal_pose_type_0 = PoseInput.from_dict(data)
 
 
 
                 return goal_pose_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(None | Pose | Unset, data)
+            return cast(None | PoseInput | Unset, data)
 
         goal_pose = _parse_goal_pose(d.pop("goal_pose", UNSET))
 
@@ -288,7 +288,7 @@ class PlanningTaskBody:
 
 
 
-        def _parse_start_pose(data: object) -> None | Pose | Unset:
+        def _parse_start_pose(data: object) -> None | PoseInput | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -296,14 +296,14 @@ class PlanningTaskBody:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                start_pose_type_0 = Pose.from_dict(data)
+                start_pose_type_0 = PoseInput.from_dict(data)
 
 
 
                 return start_pose_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(None | Pose | Unset, data)
+            return cast(None | PoseInput | Unset, data)
 
         start_pose = _parse_start_pose(d.pop("start_pose", UNSET))
 

@@ -10,6 +10,8 @@ from ..types import UNSET, Unset
 
 from typing import cast
 
+if TYPE_CHECKING:
+  from ..models.quaternion import Quaternion
 
 
 
@@ -22,15 +24,17 @@ T = TypeVar("T", bound="Pose")
 @_attrs_define
 class Pose:
     """ A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
-    (environment) frame.
+    (environment) frame. The position is an array like every 3-vector of the API; the
+    orientation is a ROS geometry_msgs quaternion `{x, y, z, w}`.
 
         Attributes:
-            orientation (list[float]): Orientation `R` as a unit quaternion in the order `[qx, qy, qz, qw]` (vector part
-                first, scalar last, as ROS); its norm must be 1 within 1e-6.
+            orientation (Quaternion): A unit quaternion `x i + y j + z k + w` (ROS geometry_msgs/Quaternion); its norm must
+                be 1
+                within 1e-6.
             position (list[float]): Position `p = [x, y, z]` (m) of the object frame's origin, task frame.
      """
 
-    orientation: list[float]
+    orientation: Quaternion
     position: list[float]
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -39,9 +43,8 @@ class Pose:
 
 
     def to_dict(self) -> dict[str, Any]:
-        orientation = self.orientation
-
-
+        from ..models.quaternion import Quaternion # noqa: PLC0415
+        orientation = self.orientation.to_dict()
 
         position = self.position
 
@@ -61,8 +64,11 @@ class Pose:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.quaternion import Quaternion # noqa: PLC0415
         d = dict(src_dict)
-        orientation = cast(list[float], d.pop("orientation"))
+        orientation = Quaternion.from_dict(d.pop("orientation"))
+
+
 
 
         position = cast(list[float], d.pop("position"))

@@ -13,7 +13,7 @@ from ..types import UNSET, Unset
 from typing import cast
 
 if TYPE_CHECKING:
-  from ..models.pose import Pose
+  from ..models.pose_input import PoseInput
   from ..models.principal_contact_spec import PrincipalContactSpec
 
 
@@ -33,17 +33,17 @@ class ReplanRequest:
             cf (list[PrincipalContactSpec]): The recognised CF, as typed principal contacts (feature ids or face names), of
                 the
                 executed task's models.
-            pose (Pose): A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
-                (environment) frame.
-            fixed_pose (None | Pose | Unset):
+            pose (PoseInput): A pose as a request may give it: as [`PoseDoc`] (`Pose`), or with the orientation in the
+                earlier array form `[qx, qy, qz, qw]` (still accepted; responses always use the object).
+            fixed_pose (None | PoseInput | Unset):
             reason (None | ReplanReason | Unset):
             t (float | None | Unset): When (s, the run's simulated or controller time) the executor decided to replan
                 (default 0).
      """
 
     cf: list[PrincipalContactSpec]
-    pose: Pose
-    fixed_pose: None | Pose | Unset = UNSET
+    pose: PoseInput
+    fixed_pose: None | PoseInput | Unset = UNSET
     reason: None | ReplanReason | Unset = UNSET
     t: float | None | Unset = UNSET
 
@@ -52,7 +52,7 @@ class ReplanRequest:
 
 
     def to_dict(self) -> dict[str, Any]:
-        from ..models.pose import Pose # noqa: PLC0415
+        from ..models.pose_input import PoseInput # noqa: PLC0415
         from ..models.principal_contact_spec import PrincipalContactSpec # noqa: PLC0415
         cf = []
         for cf_item_data in self.cf:
@@ -66,7 +66,7 @@ class ReplanRequest:
         fixed_pose: dict[str, Any] | None | Unset
         if isinstance(self.fixed_pose, Unset):
             fixed_pose = UNSET
-        elif isinstance(self.fixed_pose, Pose):
+        elif isinstance(self.fixed_pose, PoseInput):
             fixed_pose = self.fixed_pose.to_dict()
         else:
             fixed_pose = self.fixed_pose
@@ -105,7 +105,7 @@ class ReplanRequest:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
-        from ..models.pose import Pose # noqa: PLC0415
+        from ..models.pose_input import PoseInput # noqa: PLC0415
         from ..models.principal_contact_spec import PrincipalContactSpec # noqa: PLC0415
         d = dict(src_dict)
         cf = []
@@ -118,12 +118,12 @@ class ReplanRequest:
             cf.append(cf_item)
 
 
-        pose = Pose.from_dict(d.pop("pose"))
+        pose = PoseInput.from_dict(d.pop("pose"))
 
 
 
 
-        def _parse_fixed_pose(data: object) -> None | Pose | Unset:
+        def _parse_fixed_pose(data: object) -> None | PoseInput | Unset:
             if data is None:
                 return data
             if isinstance(data, Unset):
@@ -131,14 +131,14 @@ class ReplanRequest:
             try:
                 if not isinstance(data, dict):
                     raise TypeError()
-                fixed_pose_type_0 = Pose.from_dict(data)
+                fixed_pose_type_0 = PoseInput.from_dict(data)
 
 
 
                 return fixed_pose_type_0
             except (TypeError, ValueError, AttributeError, KeyError):
                 pass
-            return cast(None | Pose | Unset, data)
+            return cast(None | PoseInput | Unset, data)
 
         fixed_pose = _parse_fixed_pose(d.pop("fixed_pose", UNSET))
 

@@ -14,6 +14,7 @@ from typing import cast
 if TYPE_CHECKING:
   from ..models.blend_doc import BlendDoc
   from ..models.guard_doc import GuardDoc
+  from ..models.header import Header
   from ..models.pose import Pose
   from ..models.settle_doc import SettleDoc
   from ..models.subspaces import Subspaces
@@ -50,8 +51,18 @@ class Setpoint:
 
         Attributes:
             cf (int): Contact formation index (that of `X_{i+1}`).
+            header (Header): When a record holds and in which frame its pose, twists and wrenches are expressed.
+
+                * `stamp` (s): the record's time since the start of its task. For a setpoint it is the
+                  *planned* time `t` (the setpoint's own `t`; an executor that holds the stream takes it
+                  later, see the setpoint's clock semantics). For a telemetry record it is the simulated
+                  (or measured) time of the tick, the record's `t`.
+                * `frame_id`: the frame the record's pose is relative to and its twists and wrenches are
+                  expressed in (cfplan's task frame, [`Frame::Environment`]); the reference point of each
+                  twist and wrench is carried by the screw itself (`ref_point`).
             pose (Pose): A pose `X = [R p; 0 1]` (paper eq 1) as JSON: the object frame relative to the task
-                (environment) frame.
+                (environment) frame. The position is an array like every 3-vector of the API; the
+                orientation is a ROS geometry_msgs quaternion `{x, y, z, w}`.
             segment (int): Path segment index `i` (the segment `X_i → X_{i+1}`).
             seq (int): Sequence number, 0-based.
             subspaces (Subspaces): The wrench-controlled subspace `W` and the twist-controlled subspace `T` (eqs 25–30):
@@ -66,6 +77,7 @@ class Setpoint:
      """
 
     cf: int
+    header: Header
     pose: Pose
     segment: int
     seq: int
@@ -85,12 +97,15 @@ class Setpoint:
     def to_dict(self) -> dict[str, Any]:
         from ..models.blend_doc import BlendDoc # noqa: PLC0415
         from ..models.guard_doc import GuardDoc # noqa: PLC0415
+        from ..models.header import Header # noqa: PLC0415
         from ..models.pose import Pose # noqa: PLC0415
         from ..models.settle_doc import SettleDoc # noqa: PLC0415
         from ..models.subspaces import Subspaces # noqa: PLC0415
         from ..models.twist import Twist # noqa: PLC0415
         from ..models.wrench import Wrench # noqa: PLC0415
         cf = self.cf
+
+        header = self.header.to_dict()
 
         pose = self.pose.to_dict()
 
@@ -135,6 +150,7 @@ class Setpoint:
         field_dict.update(self.additional_properties)
         field_dict.update({
             "cf": cf,
+            "header": header,
             "pose": pose,
             "segment": segment,
             "seq": seq,
@@ -158,6 +174,7 @@ class Setpoint:
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         from ..models.blend_doc import BlendDoc # noqa: PLC0415
         from ..models.guard_doc import GuardDoc # noqa: PLC0415
+        from ..models.header import Header # noqa: PLC0415
         from ..models.pose import Pose # noqa: PLC0415
         from ..models.settle_doc import SettleDoc # noqa: PLC0415
         from ..models.subspaces import Subspaces # noqa: PLC0415
@@ -165,6 +182,11 @@ class Setpoint:
         from ..models.wrench import Wrench # noqa: PLC0415
         d = dict(src_dict)
         cf = d.pop("cf")
+
+        header = Header.from_dict(d.pop("header"))
+
+
+
 
         pose = Pose.from_dict(d.pop("pose"))
 
@@ -254,6 +276,7 @@ class Setpoint:
 
         setpoint = cls(
             cf=cf,
+            header=header,
             pose=pose,
             segment=segment,
             seq=seq,

@@ -21,8 +21,10 @@ T = TypeVar("T", bound="TelemetryRecord")
 @_attrs_define
 class TelemetryRecord:
     """ A telemetry record: an integer `tick` (unique per execution; a resent tick replaces the earlier record) and any
-    other fields, kept as sent (the executor sends `seq`, `t`, the measured pose, twist and wrench, the recognised and
-    the planned CF and the tracking errors).
+    other fields, kept as sent. The executor sends them in the setpoints' layout: a `header` {stamp, frame_id}, `seq`,
+    `t`, the measured `pose` (as `Pose`), twists {linear, angular, frame, ref_point} and wrenches {force, torque, frame,
+    ref_point} (measured, desired, in W, the errors, the command), and `planned_cf` / `achieved_cf` both as {cf_index,
+    label, pcs} with typed principal contacts.
 
         Attributes:
             tick (int): The control tick.
