@@ -380,7 +380,7 @@ fn demonstration_fixture_end_to_end_against_the_server() {
         records
             .iter()
             .filter(|r| r.guarded)
-            .all(|r| r.desired_twist == [0.0; 6])
+            .all(|r| r.desired_twist.to_vector() == cfplan::se3::Vector6::zeros())
     );
     assert!(
         summary.max_penetration < 2e-3,
