@@ -15,7 +15,7 @@ use super::super::limits::ModelOptions;
 
 /// An `f32` coordinate as the `f64` nearest to its shortest decimal form (`0.6f32` → `0.6`):
 /// Rust writes a float as the shortest decimal that reads back to the same value, so the result
-/// rounds back to `c` in `f32` (it is within half an `f32` ulp of `c`).
+/// is within half an `f32` ulp of `c` (plus the `f64` rounding of that decimal).
 pub fn widen(c: f32) -> f64 {
     c.to_string().parse().unwrap_or(f64::from(c))
 }
@@ -58,13 +58,16 @@ mod tests {
         assert_eq!(widen(0.125), 0.125);
         assert_eq!(widen(-1.0e-3), -1.0e-3);
         assert_ne!(f64::from(0.6f32), 0.6);
-        // Any f32: the widened value rounds back to it.
+        // Any f32: the widened value is within half an f32 ulp of it.
         let mut x = 0x3f80_0001_u32;
         for _ in 0..10_000 {
             x = x.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
             let c = f32::from_bits(x);
-            if c.is_finite() {
-                assert_eq!(widen(c) as f32, c, "{c:e}");
+            let next = f32::from_bits(x.wrapping_add(1));
+            if c.is_finite() && next.is_finite() {
+                let ulp = (f64::from(next) - f64::from(c)).abs();
+                let off = (widen(c) - f64::from(c)).abs();
+                assert!(off <= 0.5 * ulp * (1.0 + 1e-6), "{c:e}: {off:e} > ulp {ulp:e} / 2");
             }
         }
     }
