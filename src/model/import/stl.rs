@@ -67,7 +67,10 @@ mod tests {
             if c.is_finite() && next.is_finite() {
                 let ulp = (f64::from(next) - f64::from(c)).abs();
                 let off = (widen(c) - f64::from(c)).abs();
-                assert!(off <= 0.5 * ulp * (1.0 + 1e-6), "{c:e}: {off:e} > ulp {ulp:e} / 2");
+                assert!(
+                    off <= 0.5 * ulp * (1.0 + 1e-6),
+                    "{c:e}: {off:e} > ulp {ulp:e} / 2"
+                );
             }
         }
     }
