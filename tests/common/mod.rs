@@ -5,6 +5,7 @@
 
 pub mod acceptance;
 pub mod planned_run;
+pub mod serve;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
