@@ -211,8 +211,8 @@ impl HybridController {
             if !(0.0..=1.0).contains(&b.weight) {
                 return Err(ControlError::InvalidBlendWeight { weight: b.weight });
             }
-            if self.cached_blend.as_ref() != Some(&b.subspaces) {
-                let ops = if self.cached.as_ref() == Some(&b.subspaces) {
+            if !same_subspaces(self.cached_blend.as_ref(), &b.subspaces) {
+                let ops = if same_subspaces(self.cached.as_ref(), &b.subspaces) {
                     self.ops
                 } else {
                     self.compute_operators(&b.subspaces)?
@@ -221,8 +221,8 @@ impl HybridController {
                 self.cached_blend = Some(b.subspaces);
             }
         }
-        if self.cached.as_ref() != Some(&setpoint.subspaces) {
-            let ops = if self.cached_blend.as_ref() == Some(&setpoint.subspaces) {
+        if !same_subspaces(self.cached.as_ref(), &setpoint.subspaces) {
+            let ops = if same_subspaces(self.cached_blend.as_ref(), &setpoint.subspaces) {
                 self.ops_blend
             } else {
                 self.compute_operators(&setpoint.subspaces)?
@@ -313,12 +313,13 @@ impl HybridController {
                 dim_wrench: s.dim_wrench,
             });
         }
-        let finite = s
-            .wrench_basis
-            .iter()
-            .chain(s.twist_basis.iter())
-            .chain(s.ref_point.iter())
-            .all(|x| x.is_finite());
+        let finite = [
+            s.wrench_basis.as_slice(),
+            s.twist_basis.as_slice(),
+            s.ref_point.coords.as_slice(),
+        ]
+        .iter()
+        .all(|part| part.iter().all(|x| x.is_finite()));
         check_finite("setpoint subspaces", finite)?;
         let ops =
             SubspaceOperators::new(&s.wrench_basis, &s.twist_basis, s.dim_wrench, &self.weights);
@@ -346,6 +347,37 @@ impl HybridController {
         self.updates += 1;
         Ok(ops)
     }
+}
+
+/// Whether `cached` holds exactly the subspaces `s`, bit for bit: the test that decides whether
+/// the cached operators may be reused. It runs on every tick, so it is written to vectorise (an
+/// OR of the XORed bit patterns over the 75 coordinates, no early exit), where the derived
+/// `PartialEq` compares element by element through nalgebra's iterators and took half of a
+/// steady tick. Bitwise equality implies `==`; the one difference (`-0.0` against `0.0`) only
+/// costs a recomputation, and NaN never reaches here (the subspaces are checked finite before
+/// they are cached).
+#[inline]
+fn same_subspaces(cached: Option<&Subspaces>, s: &Subspaces) -> bool {
+    let Some(c) = cached else {
+        return false;
+    };
+    // Fixed trip counts over arrays: no bounds checks, so the loops vectorise.
+    fn bits<const N: usize>(a: &[f64], b: &[f64]) -> u64 {
+        let (Ok(a), Ok(b)) = (<&[f64; N]>::try_from(a), <&[f64; N]>::try_from(b)) else {
+            return 1;
+        };
+        let mut acc = 0u64;
+        for i in 0..N {
+            acc |= a[i].to_bits() ^ b[i].to_bits();
+        }
+        acc
+    }
+    c.dim_wrench == s.dim_wrench
+        && c.frame == s.frame
+        && (bits::<36>(c.wrench_basis.as_slice(), s.wrench_basis.as_slice())
+            | bits::<36>(c.twist_basis.as_slice(), s.twist_basis.as_slice())
+            | bits::<3>(c.ref_point.coords.as_slice(), s.ref_point.coords.as_slice()))
+            == 0
 }
 
 fn check_frame(quantity: &'static str, found: Frame) -> Result<(), ControlError> {

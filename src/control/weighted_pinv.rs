@@ -89,13 +89,55 @@ pub struct WeightedPinv {
 impl WeightedPinv {
     /// `B^{†M}` for `basis` (first `dim` columns) with the weight's square root `weight_sqrt`
     /// ([`spd_sqrt`] of `M`).
+    ///
+    /// A well-conditioned basis (the normal case) takes a Cholesky fast path on the normal
+    /// equations ([`Self::by_normal_equations`]); only a basis that might be rank deficient pays
+    /// for the eigen-decomposition. Both give the same operator up to rounding.
     pub fn new(basis: &Matrix6, dim: usize, weight_sqrt: &Matrix6) -> Self {
-        let b = masked(basis, dim);
-        let (sb_pinv, rank) = pseudo_inverse(&(weight_sqrt * b));
+        let sb = weight_sqrt * masked(basis, dim);
+        if let Some(pinv) = Self::by_normal_equations(&sb, dim, weight_sqrt) {
+            return Self { pinv, rank: dim };
+        }
+        let (sb_pinv, rank) = pseudo_inverse(&sb);
         Self {
             pinv: sb_pinv * weight_sqrt,
             rank,
         }
+    }
+
+    /// `B^{†M} = G⁻¹ (S B)ᵀ S` with the Gram matrix `G = (S B)ᵀ (S B)` of the first
+    /// `dim` columns of `sb = S B`, by Cholesky — or `None` when the columns might not be
+    /// independent to the rank threshold, i.e. unless this basis certainly has rank `dim` in
+    /// [`pseudo_inverse`]'s sense (`σ_min > RANK_TOLERANCE · σ_max`).
+    ///
+    /// The certificate needs no eigenvalues: every eigenvalue of `G` is at most `λ_max ≤ tr G`,
+    /// so `λ_min ≥ det G / λ_max^{dim−1}` and `λ_min / λ_max ≥ det G / (tr G)^dim`. The fast path
+    /// is taken when that bound exceeds `RANK_TOLERANCE²` by a factor of 10⁴ (so rounding in
+    /// `G` cannot flip the decision); `det G` is the product of the squared Cholesky pivots.
+    /// Fixed-size and allocation-free, like the rest of the module.
+    fn by_normal_equations(sb: &Matrix6, dim: usize, weight_sqrt: &Matrix6) -> Option<Matrix6> {
+        if dim == 0 {
+            return Some(Matrix6::zeros());
+        }
+        // G padded with the identity beyond `dim`, so one 6×6 factorisation serves every dim.
+        let mut g = sb.transpose() * sb;
+        for j in dim..6 {
+            g.row_mut(j).fill(0.0);
+            g.column_mut(j).fill(0.0);
+            g[(j, j)] = 1.0;
+        }
+        let trace: f64 = (0..dim).map(|j| g[(j, j)]).sum();
+        if !(trace.is_finite() && trace > 0.0) {
+            return None;
+        }
+        let chol = g.cholesky()?;
+        let l = chol.l_dirty();
+        let det_over_trace_pow: f64 = (0..dim).map(|j| l[(j, j)] * l[(j, j)] / trace).product();
+        if !(det_over_trace_pow > 1e4 * RANK_TOLERANCE * RANK_TOLERANCE) {
+            return None;
+        }
+        // Rows of (S B)ᵀ beyond `dim` are zero, so those rows of the solution are zero too.
+        Some(chol.solve(&(sb.transpose() * weight_sqrt)))
     }
 }
 
@@ -220,6 +262,33 @@ mod tests {
             (id.fixed_view::<3, 3>(0, 0).into_owned() - nalgebra::Matrix3::identity()).amax()
                 < 1e-10
         );
+    }
+
+    #[test]
+    fn the_cholesky_fast_path_agrees_with_the_eigen_path() {
+        let a = some_matrix(11);
+        let m = a * a.transpose() + Matrix6::identity() * 0.3;
+        let s = spd_sqrt(&m).unwrap();
+        for dim in 0..=6 {
+            for seed in 20..24 {
+                let sb = s * masked(&some_matrix(seed), dim);
+                let fast = WeightedPinv::by_normal_equations(&sb, dim, &s)
+                    .unwrap_or_else(|| panic!("dim {dim}, seed {seed}: no fast path"));
+                let (slow, rank) = pseudo_inverse(&sb);
+                assert_eq!(rank, dim);
+                let slow = slow * s;
+                assert!(
+                    (fast - slow).amax() <= 1e-9 * slow.amax().max(1.0),
+                    "dim {dim}, seed {seed}: {:.3e}",
+                    (fast - slow).amax()
+                );
+            }
+        }
+        // A rank-deficient basis is left to the eigen path.
+        let mut t = masked(&some_matrix(7), 3);
+        let c0 = t.column(0).into_owned();
+        t.set_column(2, &(c0 * 2.0 + t.column(1) * 1e-9));
+        assert!(WeightedPinv::by_normal_equations(&(s * t), 3, &s).is_none());
     }
 
     #[test]
