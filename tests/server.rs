@@ -700,7 +700,7 @@ async fn a_cancelled_task_shows_it_in_its_events_and_then_deletes() {
 async fn a_running_task_cancels() {
     let (dir, s, _id) = one_queued_task().await;
     // Marked running in the database: the fixture runs too fast to catch.
-    let store = Store::open(&dir.db()).unwrap();
+    let store = Store::open(&config(dir.db()).db).unwrap();
     store.insert_task("trunning", "running", FIXTURE).unwrap();
     store.set_status("trunning", TaskStatus::Running).unwrap();
     let r = s.delete("/v1/tasks/trunning").await;
@@ -753,7 +753,7 @@ async fn a_restart_loses_nothing_and_leaves_nothing_running() {
 
     // A task the database says is running, as after a crash.
     let crashed = {
-        let store = Store::open(&dir.db()).unwrap();
+        let store = Store::open(&config(dir.db()).db).unwrap();
         store.insert_task("tcrashed", "crashed", FIXTURE).unwrap();
         assert!(store.set_status("tcrashed", TaskStatus::Running).unwrap());
         "tcrashed".to_owned()
@@ -882,7 +882,19 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
 
     // After a restart the path, graph and setpoints come from the database, not from planning
     // again: with the task's model id broken in its stored spec, planning would fail.
-    {
+    if common::postgres::selected() {
+        let url = config(dir.db()).db.to_str().unwrap().to_owned();
+        let name = url.split('?').next().unwrap().rsplit('/').next().unwrap();
+        common::postgres::shared()
+            .unwrap()
+            .execute(
+                name,
+                &format!(
+                    "UPDATE tasks SET spec = jsonb_set(spec::jsonb, '{{models,moving}}', '\"m_gone\"')::text WHERE id = '{id}'"
+                ),
+            )
+            .unwrap();
+    } else {
         let db = rusqlite::Connection::open(dir.db()).unwrap();
         let n = db
             .execute(
@@ -916,7 +928,7 @@ async fn planning_task_with_a_stored_model_runs_and_serves_its_graph_and_path() 
     // Deleting the task deletes its result.
     let r = s.delete(&format!("/v1/tasks/{id}")).await;
     assert_eq!(r.status(), 204);
-    let store = Store::open(&dir.db()).unwrap();
+    let store = Store::open(&config(dir.db()).db).unwrap();
     assert_eq!(store.result_path(&id).unwrap(), None);
     s.stop().await;
 }

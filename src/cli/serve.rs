@@ -16,9 +16,14 @@ pub struct ServeArgs {
     /// Address to listen on.
     #[arg(long, default_value = "127.0.0.1:8080")]
     addr: SocketAddr,
-    /// The database file (created when missing).
-    #[arg(long, default_value = "cfplan.db")]
+    /// The database: a SQLite file (created when missing), or a PostgreSQL URL
+    /// (`postgres://user@host/db`, migrated on start) that several replicas share.
+    #[arg(long, env = "CFPLAN_DB", default_value = "cfplan.db")]
     db: PathBuf,
+    /// On PostgreSQL: seconds a claimed task stays this replica's without a heartbeat (it is
+    /// renewed every third of it); a dead replica's tasks are taken over after it.
+    #[arg(long, default_value_t = 10.0)]
+    lease: f64,
     /// Tasks run concurrently.
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u16).range(1..))]
     workers: u16,
@@ -117,6 +122,7 @@ pub fn run(args: ServeArgs) -> Result<(), Box<dyn std::error::Error>> {
         max_setpoints: args.max_setpoints,
         connections,
         execution_timeout: positive_seconds("execution-timeout", args.execution_timeout)?,
+        lease: positive_seconds("lease", args.lease)?,
         token: std::env::var("CFPLAN_TOKEN").ok().filter(|t| !t.is_empty()),
         model_limits: ModelLimits {
             max_vertices: args.max_model_vertices,

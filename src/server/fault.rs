@@ -22,3 +22,17 @@ pub fn abort_if_asked(spec: &str) {
         std::process::abort();
     }
 }
+
+/// The environment variable holding a delay (milliseconds) every worker waits before it runs
+/// a task: makes a run of tasks last long enough for a test to kill a replica half-way.
+pub const DELAY_MS_VAR: &str = "CFPLAN_FAULT_DELAY_MS";
+
+/// Waits [`DELAY_MS_VAR`] milliseconds, when set.
+pub async fn delay_if_asked() {
+    let ms = std::env::var(DELAY_MS_VAR)
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok());
+    if let Some(ms) = ms {
+        tokio::time::sleep(std::time::Duration::from_millis(ms)).await;
+    }
+}

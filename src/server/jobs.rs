@@ -9,6 +9,14 @@
 //! compare-and-set ([`Store::transition`](super::store::Store::transition)), so a cancel that
 //! lands while a worker is finishing wins, and a deleted task is simply skipped.
 //!
+//! On a shared database (PostgreSQL, [`Store::is_shared`](super::store::Store::is_shared))
+//! the queue is the database's: a worker claims the oldest claimable task
+//! ([`Store::claim`](super::store::Store::claim): `FOR UPDATE SKIP LOCKED`, with a lease), a
+//! heartbeat extends the lease while it runs (and stops the run when the lease is lost: the
+//! task was cancelled on another replica or taken over), and idle workers wake on the
+//! database's queue notices or poll once a second (for leases that expired). The in-memory
+//! queue then only passes wake-ups on.
+//!
 //! A cancel or an exhausted time budget cancels the task's [`CancelToken`]: the graph
 //! generation, the planner and the generator's setup check it within milliseconds of work
 //! and return their typed `Cancelled` errors, so the worker's core is free again at once.
@@ -19,9 +27,11 @@ use std::sync::{Arc, Mutex};
 use tokio::sync::Notify;
 use tokio::task::JoinHandle;
 
-use super::AppState;
 use super::problem::Problem;
+use super::AppState;
 use super::store::{TaskResult, TaskStatus};
+
+mod shared;
 use super::views::{CfNames, TaskSummary, problem_json};
 use crate::cancel::CancelToken;
 use crate::task::{PathDocument, Planned, TaskError, TaskSpec};
@@ -34,6 +44,8 @@ pub struct Jobs {
     ready: Notify,
     capacity: usize,
     cancels: Mutex<HashMap<String, Arc<CancelSignal>>>,
+    /// The queue is the database's: pushes only wake a worker.
+    shared: bool,
 }
 
 /// How a running task is told to stop: the worker waits on `notify`; the library checks
@@ -59,14 +71,21 @@ pub struct QueueFull {
 }
 
 impl Jobs {
-    /// An empty queue holding at most `capacity` waiting tasks.
-    pub fn new(capacity: usize) -> Self {
+    /// An empty queue holding at most `capacity` waiting tasks; with `shared`, the tasks wait
+    /// in the shared database instead and pushes only wake a worker.
+    pub fn new(capacity: usize, shared: bool) -> Self {
         Self {
             queue: Mutex::new(VecDeque::new()),
             ready: Notify::new(),
             capacity,
             cancels: Mutex::new(HashMap::new()),
+            shared,
         }
+    }
+
+    /// Wakes an idle worker (something may be claimable).
+    pub fn wake(&self) {
+        self.ready.notify_one();
     }
 
     fn lock_queue(&self) -> std::sync::MutexGuard<'_, VecDeque<String>> {
@@ -79,6 +98,10 @@ impl Jobs {
 
     /// Enqueues `id` unless the queue is full.
     pub fn try_push(&self, id: String) -> Result<(), QueueFull> {
+        if self.shared {
+            self.wake();
+            return Ok(());
+        }
         let mut q = self.lock_queue();
         if q.len() >= self.capacity {
             return Err(QueueFull {
@@ -135,8 +158,12 @@ impl Jobs {
     }
 }
 
-/// Starts `n` workers.
+/// Starts `n` workers (on a shared database, workers of its queue, and the handler of the
+/// other replicas' notices).
 pub fn spawn_workers(state: &AppState, n: usize) -> Vec<JoinHandle<()>> {
+    if state.store.is_shared() {
+        return shared::spawn(state, n);
+    }
     (0..n)
         .map(|_| {
             let state = state.clone();
@@ -168,6 +195,12 @@ async fn run(state: &AppState, id: &str) {
             return;
         }
     }
+    run_started(state, id).await;
+}
+
+/// Runs the task `id`, now `running` (by this worker's transition or claim), to its end state.
+async fn run_started(state: &AppState, id: &str) {
+    let store = &state.store;
     state.emit(id, TaskStatus::Running, 0.0);
     tracing::info!(task = id, "task running");
 
@@ -176,7 +209,13 @@ async fn run(state: &AppState, id: &str) {
         .jobs
         .lock_cancels()
         .insert(id.to_owned(), cancel.clone());
+    let heartbeat = store
+        .is_shared()
+        .then(|| shared::spawn_heartbeat(state, id, cancel.clone()));
     let outcome = generate(state, id, &cancel).await;
+    if let Some(h) = heartbeat {
+        h.abort();
+    }
     state.jobs.lock_cancels().remove(id);
 
     let finished = match outcome {
@@ -315,6 +354,8 @@ async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Out
     };
     #[cfg(feature = "fault-injection")]
     super::fault::abort_if_asked(&spec_text);
+    #[cfg(feature = "fault-injection")]
+    super::fault::delay_if_asked().await;
     let budget = state.config.task_budget;
     let limits = state.config.task_limits();
     let st = state.clone();

@@ -4,8 +4,8 @@
 //!   serves the router on the configured address (port 0 picks a free one); it returns the
 //!   bound address and a handle to stop the server.
 //! - `routes/` holds one file per resource (tasks, setpoints, events, models, health),
-//!   [`problem`] the RFC 9457 error shape, [`store`] the SQLite persistence, [`jobs`] the
-//!   bounded worker pool, [`openapi`] the OpenAPI 3.1 document.
+//!   [`problem`] the RFC 9457 error shape, [`store`] the persistence (SQLite, or PostgreSQL shared by replicas), [`jobs`]
+//!   the bounded worker pool, [`openapi`] the OpenAPI 3.1 document.
 //!
 //! Restart recovery: tasks are persisted with their JSON spec and state. On start, every task
 //! left `running` is set back to `queued` — at most [`MAX_RETRIES`] times, after which it
@@ -65,7 +65,8 @@ use views::TaskEvent;
 pub struct ServerConfig {
     /// Address to listen on (default `127.0.0.1:8080`; port 0 picks a free port).
     pub addr: SocketAddr,
-    /// The database file (default `cfplan.db` in the working directory).
+    /// The database: a SQLite file (default `cfplan.db` in the working directory) or a
+    /// PostgreSQL URL (`postgres://user@host/db`) shared by replicas.
     pub db: PathBuf,
     /// Number of workers running tasks concurrently (default 2). 0 runs nothing (tests).
     pub workers: usize,
@@ -93,6 +94,10 @@ pub struct ServerConfig {
     /// When set, the server speaks https only, with this certificate and key
     /// (`cfplan serve --tls-cert/--tls-key`); otherwise plain http.
     pub tls: Option<crate::tls::ServerTls>,
+    /// On PostgreSQL: how long a claimed task stays this replica's without a heartbeat
+    /// (default 10 s; renewed every third of it). A dead replica's tasks are re-claimed by
+    /// another once their lease expired.
+    pub lease: Duration,
 }
 
 impl ServerConfig {
@@ -124,6 +129,7 @@ impl Default for ServerConfig {
             connections: ConnectionLimits::default(),
             execution_timeout: Duration::from_secs(120),
             tls: None,
+            lease: Duration::from_secs(10),
         }
     }
 }
@@ -172,9 +178,10 @@ impl Deref for AppState {
 impl AppState {
     fn new(store: Store, config: ServerConfig) -> Self {
         let (events, _) = broadcast::channel(1024);
+        let shared = store.is_shared();
         Self(Arc::new(Inner {
             store,
-            jobs: Jobs::new(config.queue),
+            jobs: Jobs::new(config.queue, shared),
             config,
             events,
             cache: Mutex::new(HashMap::new()),
@@ -182,12 +189,15 @@ impl AppState {
     }
 
     fn emit(&self, id: &str, status: TaskStatus, progress: f64) {
-        // No receiver is fine: nobody is watching.
-        let _ = self.events.send(TaskEvent {
+        let event = TaskEvent {
             id: id.to_owned(),
             status,
             progress,
-        });
+        };
+        // To the other replicas (on a shared database), then to this one's streams.
+        self.store.publish(&event);
+        // No receiver is fine: nobody is watching.
+        let _ = self.events.send(event);
     }
 
     fn lock_cache(&self) -> std::sync::MutexGuard<'_, HashMap<String, Arc<CompliantTask>>> {
@@ -311,17 +321,22 @@ fn unknown_task(id: &str) -> Problem {
 /// server from coming up).
 pub const MAX_RETRIES: u32 = 3;
 
+/// The problem of a task interrupted `interruptions` times, more than [`MAX_RETRIES`].
+fn interrupted_problem(interruptions: u32) -> Problem {
+    Problem::new(
+        axum::http::StatusCode::INTERNAL_SERVER_ERROR,
+        "interrupted",
+        "The task was interrupted too often",
+        format!(
+            "the server stopped or crashed {interruptions} times while this task ran (it was retried {MAX_RETRIES} times); it is not retried again. If it crashes the server, please report it with the task"
+        ),
+    )
+}
+
 /// Fails the tasks restart recovery gave up on, each with a problem saying why.
 fn give_up(store: &Store, tasks: &[(String, u32)]) -> Result<(), StoreError> {
     for (id, interruptions) in tasks {
-        let p = Problem::new(
-            axum::http::StatusCode::INTERNAL_SERVER_ERROR,
-            "interrupted",
-            "The task was interrupted too often",
-            format!(
-                "the server stopped or crashed {interruptions} times while this task ran (it was retried {MAX_RETRIES} times); it is not retried again. If it crashes the server, please report it with the task"
-            ),
-        );
+        let p = interrupted_problem(*interruptions);
         if store.transition(
             id,
             &[TaskStatus::Running],
@@ -397,7 +412,12 @@ impl Server {
         let serve = tokio::spawn(async move {
             listener::serve(listener, app, config.connections, tls, rx).await
         });
-        tracing::info!(%addr, db = %config.db.display(), workers = config.workers, "cfplan serving");
+        let db = if store::is_postgres_url(&config.db) {
+            "postgres".to_owned() // the URL may hold a password
+        } else {
+            config.db.display().to_string()
+        };
+        tracing::info!(%addr, db = %db, workers = config.workers, "cfplan serving");
         Ok(Server {
             addr,
             shutdown: Some(tx),

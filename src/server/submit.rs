@@ -23,7 +23,13 @@ impl AppState {
             .map_err(|e| {
                 Problem::internal(format!("checking the task stopped unexpectedly: {e}"))
             })??;
-        if !self.jobs.has_room() {
+        let room = if self.store.is_shared() {
+            // The shared queue's length, all replicas' tasks.
+            self.store.queued_count()? < u64::try_from(self.config.queue).unwrap_or(u64::MAX)
+        } else {
+            self.jobs.has_room()
+        };
+        if !room {
             return Err(Problem::queue_full(self.config.queue, 5));
         }
         let id = new_id('t');

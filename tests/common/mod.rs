@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod planned_run;
+pub mod postgres;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -53,13 +54,21 @@ impl Drop for TempDir {
     }
 }
 
-/// A config on 127.0.0.1:0 with the database at `db`.
+/// A config on 127.0.0.1:0 with the database at `db` — or, with
+/// `CFPLAN_TEST_BACKEND=postgres`, in a PostgreSQL database named after `db` (the same path
+/// gives the same database, so a restart finds its data) with a short lease.
 pub fn config(db: PathBuf) -> ServerConfig {
+    let (db, lease) = if postgres::selected() {
+        (PathBuf::from(postgres::database_for(&db)), Duration::from_secs(2))
+    } else {
+        (db, ServerConfig::default().lease)
+    };
     ServerConfig {
         addr: "127.0.0.1:0".parse().unwrap(),
         db,
         workers: 2,
         queue: 16,
+        lease,
         ..ServerConfig::default()
     }
 }

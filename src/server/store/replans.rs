@@ -3,7 +3,7 @@
 
 use rusqlite::params;
 
-use super::{NOW, Store, StoreError};
+use super::sqlite::{NOW, Sqlite as Store, StoreError};
 
 /// One row of `replans`.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,4 +1,4 @@
-//! The embedded database (SQLite through rusqlite, bundled): tasks and models.
+//! The embedded backend (SQLite through rusqlite, bundled): one process, one file.
 //!
 //! Schema (created on open, `PRAGMA user_version = 1`):
 //!
@@ -25,7 +25,7 @@
 //!
 //! A separate migration step adds `tasks.interruptions INTEGER NOT NULL DEFAULT 0` to a
 //! database without it: the number of runs of the task that were cut short because the
-//! process stopped or died while it ran (see [`Store::recover`]).
+//! process stopped or died while it ran (see [`Sqlite::recover`]).
 //!
 //! Setpoints are not stored: they regenerate deterministically from `spec` (explicit-path
 //! tasks) or from the stored path (planning tasks), never by planning again. Every statement
@@ -36,85 +36,20 @@ use std::sync::Mutex;
 
 use rusqlite::{Connection, OptionalExtension, params};
 
-mod replans;
-pub use replans::ReplanRow;
+use super::{ExecutionRow, ModelRow, Recovery, TaskResult, TaskRow, TaskStatus, parse_status};
 
-pub use crate::api::TaskStatus;
+/// This backend's error.
+pub type StoreError = rusqlite::Error;
 
-/// The status spelled `s` in the database (anything unknown reads as failed).
-fn parse_status(s: &str) -> TaskStatus {
-    match s {
-        "queued" => TaskStatus::Queued,
-        "running" => TaskStatus::Running,
-        "succeeded" => TaskStatus::Succeeded,
-        "cancelled" => TaskStatus::Cancelled,
-        _ => TaskStatus::Failed,
-    }
-}
-
-/// One row of `tasks`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TaskRow {
-    /// Task id.
-    pub id: String,
-    /// The task's name.
-    pub name: String,
-    /// The task JSON as posted.
-    pub spec: String,
-    /// The task's form (`planning`, `explicit-path`) as stored with it; `None` for rows
-    /// stored before the column existed.
-    pub kind: Option<String>,
-    /// State.
-    pub status: TaskStatus,
-    /// 0..=1.
-    pub progress: f64,
-    /// The problem (JSON) when failed.
-    pub error: Option<String>,
-    /// The summary (JSON) when succeeded.
-    pub summary: Option<String>,
-    /// Creation time (RFC 3339).
-    pub created_at: String,
-    /// Last change (RFC 3339).
-    pub updated_at: String,
-}
-
-/// What a succeeded planning task produced, as stored in `task_results`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TaskResult {
-    /// The planned path document (`task::PathDocument` JSON: `contact_formations` labels,
-    /// typed `principal_contacts` and the `path`), written and read back exactly.
-    pub path: String,
-    /// The contact state graph as JSON.
-    pub graph: String,
-    /// The contact state graph as Graphviz DOT.
-    pub graph_dot: String,
-}
-
-/// One row of `models`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelRow {
-    /// Model id.
-    pub id: String,
-    /// The model's name.
-    pub name: String,
-    /// The model JSON as posted.
-    pub spec: String,
-    /// Creation time (RFC 3339).
-    pub created_at: String,
-}
-
-/// The database.
+/// The SQLite database.
 #[derive(Debug)]
-pub struct Store {
+pub struct Sqlite {
     conn: Mutex<Connection>,
 }
 
-/// A database error.
-pub type StoreError = rusqlite::Error;
+pub(super) const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
 
-const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
-
-impl Store {
+impl Sqlite {
     /// Opens (creating when missing) the database file at `path`.
     pub fn open(path: &Path) -> Result<Self, StoreError> {
         let conn = Connection::open(path)?;
@@ -160,7 +95,7 @@ impl Store {
                  graph TEXT NOT NULL,
                  graph_dot TEXT NOT NULL);",
         )?;
-        replans::create_table(&conn)?;
+        super::replans::create_table(&conn)?;
         add_kind_column(&conn)?;
         migrate_interruptions(&conn)?;
         Ok(Self {
@@ -168,15 +103,26 @@ impl Store {
         })
     }
 
-    fn conn(&self) -> std::sync::MutexGuard<'_, Connection> {
+    pub(super) fn conn(&self) -> std::sync::MutexGuard<'_, Connection> {
         // A panic while holding the lock leaves the connection usable: SQLite is transactional.
         self.conn.lock().unwrap_or_else(|p| p.into_inner())
     }
 
     /// Inserts a new task with status `queued` and no kind (readers then tell it from the
     /// spec).
-    pub fn insert_task(&self, id: &str, name: &str, spec: &str) -> Result<(), StoreError> {
+    #[cfg(test)]
+    fn insert_task(&self, id: &str, name: &str, spec: &str) -> Result<(), StoreError> {
         self.insert_task_kind(id, name, None, spec)
+    }
+
+    /// Number of tasks waiting for a worker.
+    pub fn queued_count(&self) -> Result<u64, StoreError> {
+        let n: i64 = self.conn().query_row(
+            "SELECT COUNT(*) FROM tasks WHERE status = 'queued'",
+            [],
+            |r| r.get(0),
+        )?;
+        Ok(u64::try_from(n).unwrap_or(0))
     }
 
     /// Inserts a new task with status `queued` and its form `kind` (`planning`,
@@ -428,16 +374,6 @@ impl Store {
     }
 }
 
-/// What [`Store::recover`] found.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Recovery {
-    /// Queued tasks (re-queued ones included), in creation order.
-    pub requeued: Vec<String>,
-    /// Tasks interrupted more often than allowed, with their interruption counts: still
-    /// `running`, to be failed.
-    pub given_up: Vec<(String, u32)>,
-}
-
 /// The migration step that adds the interruption counter to a database without it.
 fn migrate_interruptions(conn: &Connection) -> Result<(), StoreError> {
     let present: i64 = conn.query_row(
@@ -453,26 +389,7 @@ fn migrate_interruptions(conn: &Connection) -> Result<(), StoreError> {
     Ok(())
 }
 
-/// One row of `executions`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExecutionRow {
-    /// Execution id.
-    pub id: String,
-    /// The task executed.
-    pub task_id: String,
-    /// `running`, `succeeded` or `failed`.
-    pub status: String,
-    /// Why it failed (text), if it did.
-    pub error: Option<String>,
-    /// The run summary (JSON), once finished.
-    pub summary: Option<String>,
-    /// RFC 3339, UTC.
-    pub created_at: String,
-    /// RFC 3339, UTC.
-    pub updated_at: String,
-}
-
-impl Store {
+impl Sqlite {
     /// Inserts a new execution of `task_id` with status `running`.
     pub fn insert_execution(&self, id: &str, task_id: &str) -> Result<(), StoreError> {
         self.conn().execute(
@@ -648,7 +565,7 @@ mod tests {
         let db = TempDb(
             std::env::temp_dir().join(format!("cfplan-store-recover-{}.db", std::process::id())),
         );
-        let store = Store::open(&db.0).unwrap();
+        let store = Sqlite::open(&db.0).unwrap();
         store.insert_task("t1", "n", "{}").unwrap();
         store.insert_task("t2", "n", "{}").unwrap();
         for interruption in 1..=4 {
@@ -686,7 +603,7 @@ mod tests {
             )
             .unwrap();
         }
-        let store = Store::open(&db.0).unwrap();
+        let store = Sqlite::open(&db.0).unwrap();
         assert_eq!(store.interruptions("t1").unwrap(), Some(0));
         assert_eq!(store.recover(3).unwrap().requeued, ["t1"]);
     }

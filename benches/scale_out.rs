@@ -1,0 +1,127 @@
+//! Scale-out on one PostgreSQL (issue 18), a harness-less bench bounded in time (a few
+//! tens of seconds):
+//!
+//! - **queue overhead per task**: what the shared queue costs a task, through the real store
+//!   on a real server — the insert (with its `NOTIFY`), the claim (`FOR UPDATE SKIP LOCKED`,
+//!   the lease) and the finish (compare-and-set with the result) — median [p10, p90] over
+//!   200 tasks;
+//! - **throughput**: tasks/s of 40 explicit-path tasks posted round-robin over HTTP to 1, 2
+//!   and 4 in-process replicas of one worker each, from the first post to the last success.
+//!
+//! Needs PostgreSQL's binaries (`tests/common/postgres.rs` starts a throwaway server); says
+//! so and stops without them. Run: `cargo bench --bench scale_out`.
+
+#[path = "../tests/common/postgres.rs"]
+#[allow(dead_code)]
+mod postgres;
+
+use std::time::{Duration, Instant};
+
+use cfplan::server::store::{Claim, Store};
+use cfplan::server::{Server, ServerConfig};
+
+const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * q).round() as usize]
+}
+
+/// Insert, claim and finish of `n` tasks through the store, one task at a time.
+fn queue_overhead(url: &str, n: usize) {
+    let store = Store::open(url.as_ref()).expect("the store opens");
+    let lease = Duration::from_secs(10);
+    let give_up = |_: u32| String::from("{}");
+    let mut per_task = Vec::with_capacity(n);
+    for i in 0..n {
+        let id = format!("q{i}");
+        let started = Instant::now();
+        store
+            .insert_task_kind(&id, "overhead", Some("explicit-path"), DEMO)
+            .unwrap();
+        let claimed = store.claim(lease, 3, &give_up).unwrap();
+        assert_eq!(claimed, Claim::Task(id.clone()));
+        assert!(store.finish_succeeded(&id, "{}", None).unwrap());
+        per_task.push(started.elapsed().as_secs_f64() * 1e3);
+    }
+    per_task.sort_by(f64::total_cmp);
+    println!(
+        "scale_out/queue_overhead_per_task: {:.2} ms [{:.2}, {:.2}] (median [p10, p90] of {n}: insert + claim + finish)",
+        percentile(&per_task, 0.5),
+        percentile(&per_task, 0.1),
+        percentile(&per_task, 0.9)
+    );
+}
+
+/// Posts `tasks` tasks round-robin to `replicas` replicas and waits for all to succeed.
+async fn throughput(url: &str, replicas: usize, tasks: usize) {
+    let mut servers = Vec::new();
+    for _ in 0..replicas {
+        let config = ServerConfig {
+            addr: "127.0.0.1:0".parse().unwrap(),
+            db: url.into(),
+            workers: 1,
+            queue: 1024,
+            ..ServerConfig::default()
+        };
+        servers.push(Server::bind(config).await.expect("a replica starts"));
+    }
+    let http = reqwest::Client::new();
+    let started = Instant::now();
+    for i in 0..tasks {
+        let r = http
+            .post(format!("{}/v1/tasks", servers[i % replicas].url()))
+            .header("content-type", "application/json")
+            .body(DEMO)
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 202);
+    }
+    loop {
+        let page: serde_json::Value = http
+            .get(format!("{}/v1/tasks?limit=1000", servers[0].url()))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        let items = page["items"].as_array().unwrap();
+        let done = items.iter().filter(|t| t["status"] == "succeeded").count();
+        assert!(
+            items.iter().all(|t| t["status"] != "failed"),
+            "a task failed: {page}"
+        );
+        if done == tasks {
+            break;
+        }
+        assert!(started.elapsed() < Duration::from_secs(120), "too slow");
+        tokio::time::sleep(Duration::from_millis(10)).await;
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    println!(
+        "scale_out/throughput/{replicas}_replicas: {:.1} tasks/s ({tasks} tasks in {elapsed:.2} s, one worker per replica)",
+        tasks as f64 / elapsed
+    );
+    for s in servers {
+        s.shutdown().await.unwrap();
+    }
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; a filter argument, if any, is ignored (one bench).
+    let Some(pg) = postgres::PgServer::start() else {
+        println!("scale_out: skipped, PostgreSQL is not installed");
+        return;
+    };
+    cfplan::tls::install_crypto_provider();
+    queue_overhead(&pg.database("overhead"), 200);
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .unwrap();
+    for replicas in [1, 2, 4] {
+        let url = pg.database(&format!("throughput{replicas}"));
+        rt.block_on(throughput(&url, replicas, 40));
+    }
+}

@@ -1,0 +1,251 @@
+//! Several replicas on one PostgreSQL (issue 18): a replica killed half-way through 50 tasks
+//! loses none and runs none twice; a setpoint stream started from it resumes, byte for byte,
+//! from another; another replica's event stream shows the progress of a task one plans.
+//!
+//! Against a throwaway PostgreSQL of the test's own (`tests/common/postgres.rs`); skipped
+//! with a message when PostgreSQL is absent, unless `CFPLAN_REQUIRE_POSTGRES` is set.
+
+mod common;
+
+use std::io::BufRead;
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::postgres::PgServer;
+use common::{FIXTURE, TestServer, config, sse_data};
+use serde_json::Value;
+
+/// `cfplan serve` on a free port on database `db`, with `workers` workers, a 1 s lease and
+/// every task held 60 ms before it runs (the test-only delay), so that 50 tasks take a few
+/// seconds on one worker.
+fn serve(db: &str, workers: u16) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_cfplan"))
+        .args(["serve", "--addr", "127.0.0.1:0", "--lease", "1", "--workers"])
+        .arg(workers.to_string())
+        .args(["--db", db])
+        .env("CFPLAN_FAULT_DELAY_MS", "60")
+        .env("RUST_LOG", "warn")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("cfplan serve starts")
+}
+
+/// The URL the server prints once it listens (its output read to the end by a thread).
+fn url_of(child: &mut Child) -> String {
+    let stdout = child.stdout.take().expect("stdout");
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stdout).lines() {
+            let Ok(line) = line else { break };
+            if let Some(url) = line.split_whitespace().find(|w| w.starts_with("http://")) {
+                let _ = tx.send(url.to_owned());
+            }
+        }
+    });
+    rx.recv_timeout(Duration::from_secs(30))
+        .expect("the server listens")
+}
+
+/// The statuses of all tasks on the server at `url`, by id.
+async fn statuses(http: &reqwest::Client, url: &str) -> Vec<(String, String)> {
+    let page: Value = http
+        .get(format!("{url}/v1/tasks?limit=100"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    page["items"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            (
+                t["id"].as_str().unwrap().to_owned(),
+                t["status"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect()
+}
+
+/// The first `lines` lines of the NDJSON setpoint stream of task `id` at `url`, as bytes,
+/// read without reading the rest (the stream is then dropped).
+async fn stream_head(http: &reqwest::Client, url: &str, id: &str, lines: usize) -> Vec<u8> {
+    let mut r = http
+        .get(format!("{url}/v1/tasks/{id}/setpoints"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    let mut head = Vec::new();
+    while head.iter().filter(|b| **b == b'\n').count() < lines {
+        let chunk = r.chunk().await.unwrap().expect("the stream ended early");
+        head.extend_from_slice(&chunk);
+    }
+    let end = head
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| **b == b'\n')
+        .nth(lines - 1)
+        .map(|(i, _)| i + 1)
+        .unwrap();
+    head.truncate(end);
+    head
+}
+
+async fn bytes(http: &reqwest::Client, url: &str) -> Vec<u8> {
+    let r = http.get(url).send().await.unwrap();
+    assert_eq!(r.status(), 200, "{url}");
+    r.bytes().await.unwrap().to_vec()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn fifty_tasks_survive_a_replica_killed_half_way_each_run_to_success_once() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("scale");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
+    let http = reqwest::Client::new();
+
+    let mut a = serve(&db, 1);
+    let url_a = url_of(&mut a);
+    let mut task: Value = serde_json::from_str(FIXTURE).unwrap();
+    for i in 0..50 {
+        task["name"] = format!("task-{i:02}").into();
+        let r = http
+            .post(format!("{url_a}/v1/tasks"))
+            .header("content-type", "application/json")
+            .body(task.to_string())
+            .send()
+            .await
+            .unwrap();
+        assert_eq!(r.status(), 202, "{}", r.text().await.unwrap_or_default());
+    }
+    // Half-way (at least 10 done, not all): a stream from A, then kill -9 A.
+    let started = Instant::now();
+    let first_done = loop {
+        let done: Vec<String> = statuses(&http, &url_a)
+            .await
+            .into_iter()
+            .filter(|(_, s)| s == "succeeded")
+            .map(|(id, _)| id)
+            .collect();
+        if done.len() >= 10 {
+            break done[0].clone();
+        }
+        assert!(started.elapsed() < Duration::from_secs(60), "A is too slow");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
+    const HEAD: usize = 250;
+    let head_from_a = stream_head(&http, &url_a, &first_done, HEAD).await;
+    a.kill().expect("kill -9 A");
+    a.wait().unwrap();
+    let before: Vec<(String, String)> = pg
+        .query(&pg_name(&db), "SELECT id, status FROM tasks ORDER BY seq")
+        .into_iter()
+        .map(|r| (r[0].clone().unwrap(), r[1].clone().unwrap()))
+        .collect();
+    let done_by_a: Vec<&String> = before
+        .iter()
+        .filter(|(_, s)| s == "succeeded")
+        .map(|(id, _)| id)
+        .collect();
+    assert_eq!(before.len(), 50);
+    assert!(
+        done_by_a.len() < 50,
+        "A finished everything before it was killed"
+    );
+
+    // B takes over: the queued tasks and, once its lease expired, the one A was running.
+    let mut b = serve(&db, 2);
+    let url_b = url_of(&mut b);
+    let started = Instant::now();
+    loop {
+        let all = statuses(&http, &url_b).await;
+        assert_eq!(all.len(), 50, "a task was lost");
+        if all.iter().all(|(_, s)| s == "succeeded") {
+            break;
+        }
+        assert!(
+            all.iter().all(|(_, s)| s != "failed" && s != "cancelled"),
+            "{all:?}"
+        );
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "B did not finish: {all:?}"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    // Each run either was cut short by the kill (an interruption) or ran to success: one
+    // success per task. What A had finished was not run again.
+    let rows = pg.query(
+        &pg_name(&db),
+        "SELECT id, attempts, interruptions FROM tasks ORDER BY seq",
+    );
+    let mut interrupted = 0;
+    for r in &rows {
+        let id = r[0].as_deref().unwrap();
+        let attempts: u32 = r[1].as_deref().unwrap().parse().unwrap();
+        let interruptions: u32 = r[2].as_deref().unwrap().parse().unwrap();
+        assert_eq!(attempts, interruptions + 1, "task {id} ran to success more than once");
+        if done_by_a.iter().any(|d| *d == id) {
+            assert_eq!(attempts, 1, "task {id}, finished by A, ran again");
+        }
+        interrupted += interruptions;
+    }
+    assert!(interrupted <= 1, "A had one worker: at most one run was cut short");
+
+    // The stream started from A resumes from B at the next sequence number, byte for byte.
+    let whole_from_b = bytes(&http, &format!("{url_b}/v1/tasks/{first_done}/setpoints")).await;
+    let rest_from_b = bytes(
+        &http,
+        &format!("{url_b}/v1/tasks/{first_done}/setpoints?from={HEAD}"),
+    )
+    .await;
+    assert!(!rest_from_b.is_empty());
+    assert_eq!([head_from_a, rest_from_b].concat(), whole_from_b);
+    b.kill().unwrap();
+    b.wait().unwrap();
+}
+
+/// The database name of a URL made by [`PgServer::database`].
+fn pg_name(url: &str) -> String {
+    let path = url.split('?').next().unwrap();
+    path.rsplit('/').next().unwrap().to_owned()
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn replica_b_streams_the_progress_of_a_task_replica_a_plans_and_serves_its_result() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("events");
+    let mut on_a = config("unused".into());
+    on_a.db = db.clone().into();
+    on_a.workers = 1;
+    let mut on_b = on_a.clone();
+    on_b.workers = 0; // B plans nothing: whatever it shows comes through the database
+    let a = TestServer::start(on_a).await;
+    let b = TestServer::start(on_b).await;
+    let planning = include_str!("../fixtures/cube_corner.json");
+    let id = a.submit(planning).await;
+    let events = sse_data(b.get(&format!("/v1/tasks/{id}/events")).await).await;
+    let last = events.last().expect("events");
+    assert_eq!(last["status"], "succeeded", "{events:?}");
+    assert!(
+        events.iter().any(|e| e["status"] == "running"
+            && e["progress"].as_f64().is_some_and(|p| p > 0.0 && p < 1.0)),
+        "B showed no progress of the planning: {events:?}"
+    );
+    // Any replica serves any task: the stored graph and the same setpoints, byte for byte.
+    for path in [
+        format!("/v1/tasks/{id}/setpoints"),
+        format!("/v1/tasks/{id}/path"),
+        format!("/v1/tasks/{id}/graph"),
+    ] {
+        let from_a = bytes(&a.http, &a.at(&path)).await;
+        let from_b = bytes(&b.http, &b.at(&path)).await;
+        assert!(from_a == from_b, "{path} differs between the replicas");
+    }
+    b.stop().await;
+    a.stop().await;
+}
