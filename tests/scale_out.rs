@@ -20,7 +20,14 @@ use serde_json::Value;
 /// seconds on one worker.
 fn serve(db: &str, workers: u16) -> Child {
     Command::new(env!("CARGO_BIN_EXE_cfplan"))
-        .args(["serve", "--addr", "127.0.0.1:0", "--lease", "1", "--workers"])
+        .args([
+            "serve",
+            "--addr",
+            "127.0.0.1:0",
+            "--lease",
+            "1",
+            "--workers",
+        ])
         .arg(workers.to_string())
         .args(["--db", db])
         .env("CFPLAN_FAULT_DELAY_MS", "60")
@@ -188,13 +195,20 @@ async fn fifty_tasks_survive_a_replica_killed_half_way_each_run_to_success_once(
         let id = r[0].as_deref().unwrap();
         let attempts: u32 = r[1].as_deref().unwrap().parse().unwrap();
         let interruptions: u32 = r[2].as_deref().unwrap().parse().unwrap();
-        assert_eq!(attempts, interruptions + 1, "task {id} ran to success more than once");
+        assert_eq!(
+            attempts,
+            interruptions + 1,
+            "task {id} ran to success more than once"
+        );
         if done_by_a.iter().any(|d| *d == id) {
             assert_eq!(attempts, 1, "task {id}, finished by A, ran again");
         }
         interrupted += interruptions;
     }
-    assert!(interrupted <= 1, "A had one worker: at most one run was cut short");
+    assert!(
+        interrupted <= 1,
+        "A had one worker: at most one run was cut short"
+    );
 
     // The stream started from A resumes from B at the next sequence number, byte for byte.
     let whole_from_b = bytes(&http, &format!("{url_b}/v1/tasks/{first_done}/setpoints")).await;

@@ -27,8 +27,8 @@ use std::sync::{Arc, Mutex};
 use tokio::sync::Notify;
 use tokio::task::JoinHandle;
 
-use super::problem::Problem;
 use super::AppState;
+use super::problem::Problem;
 use super::store::{TaskResult, TaskStatus};
 
 mod shared;

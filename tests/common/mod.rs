@@ -59,7 +59,10 @@ impl Drop for TempDir {
 /// gives the same database, so a restart finds its data) with a short lease.
 pub fn config(db: PathBuf) -> ServerConfig {
     let (db, lease) = if postgres::selected() {
-        (PathBuf::from(postgres::database_for(&db)), Duration::from_secs(2))
+        (
+            PathBuf::from(postgres::database_for(&db)),
+            Duration::from_secs(2),
+        )
     } else {
         (db, ServerConfig::default().lease)
     };

@@ -26,7 +26,11 @@ pub struct PgServer {
 
 /// The folder holding `initdb`, `pg_ctl` and `postgres`, if any.
 fn binaries() -> Option<PathBuf> {
-    let has = |d: &Path| ["initdb", "pg_ctl", "postgres"].iter().all(|b| d.join(b).is_file());
+    let has = |d: &Path| {
+        ["initdb", "pg_ctl", "postgres"]
+            .iter()
+            .all(|b| d.join(b).is_file())
+    };
     if let Some(d) = std::env::var_os("CFPLAN_PG_BIN") {
         return Some(PathBuf::from(d)).filter(|d| has(d));
     }
@@ -34,7 +38,11 @@ fn binaries() -> Option<PathBuf> {
         .map(|p| std::env::split_paths(&p).collect::<Vec<_>>())
         .unwrap_or_default();
     let mut debian: Vec<PathBuf> = std::fs::read_dir("/usr/lib/postgresql")
-        .map(|r| r.filter_map(|e| e.ok()).map(|e| e.path().join("bin")).collect())
+        .map(|r| {
+            r.filter_map(|e| e.ok())
+                .map(|e| e.path().join("bin"))
+                .collect()
+        })
         .unwrap_or_default();
     debian.sort();
     debian.reverse(); // the newest version first
@@ -79,14 +87,19 @@ impl PgServer {
         std::fs::create_dir_all(&dir).expect("the PostgreSQL folder");
         // SAFETY: geteuid has no preconditions.
         let root = unsafe { libc::geteuid() } == 0;
-        let user = root.then(|| std::env::var("CFPLAN_PG_USER").unwrap_or_else(|_| "nobody".into()));
+        let user =
+            root.then(|| std::env::var("CFPLAN_PG_USER").unwrap_or_else(|_| "nobody".into()));
         if let Some(user) = &user {
             let ok = Command::new("chown")
                 .arg(format!("{user}:"))
                 .arg(&dir)
                 .status()
                 .is_ok_and(|s| s.success());
-            assert!(ok, "chown {user}: {} failed (does the user exist?)", dir.display());
+            assert!(
+                ok,
+                "chown {user}: {} failed (does the user exist?)",
+                dir.display()
+            );
         }
         let server = Self {
             dir,
@@ -181,7 +194,10 @@ impl PgServer {
                     .await
                     .map_err(|e| e.to_string())?;
                 let conn = tokio::spawn(connection);
-                let r = client.batch_execute(&sql).await.map_err(|e| format!("{e:?}"));
+                let r = client
+                    .batch_execute(&sql)
+                    .await
+                    .map_err(|e| format!("{e:?}"));
                 drop(client);
                 let _ = conn.await;
                 r
@@ -209,9 +225,9 @@ impl PgServer {
                 let _ = conn.await;
                 rows.into_iter()
                     .filter_map(|m| match m {
-                        tokio_postgres::SimpleQueryMessage::Row(r) => Some(
-                            (0..r.len()).map(|i| r.get(i).map(str::to_owned)).collect(),
-                        ),
+                        tokio_postgres::SimpleQueryMessage::Row(r) => {
+                            Some((0..r.len()).map(|i| r.get(i).map(str::to_owned)).collect())
+                        }
                         _ => None,
                     })
                     .collect()

@@ -15,8 +15,8 @@ pub mod postgres;
 mod replans;
 pub mod sqlite;
 
-pub use crate::api::TaskStatus;
 pub use crate::api::TaskEvent;
+pub use crate::api::TaskStatus;
 pub use replans::ReplanRow;
 
 /// The status spelled `s` in the database (anything unknown reads as failed).

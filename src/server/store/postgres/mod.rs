@@ -151,7 +151,10 @@ impl Postgres {
 
     /// The notices this replica listens to, once.
     pub fn notices(&self) -> Option<mpsc::UnboundedReceiver<Notice>> {
-        self.notices.lock().unwrap_or_else(|p| p.into_inner()).take()
+        self.notices
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .take()
     }
 }
 

@@ -6,7 +6,9 @@ use std::time::Duration;
 use tokio_postgres::Row;
 
 use super::{Postgres, QUEUE, seconds};
-use crate::server::store::{Claim, ModelRow, StoreError, TaskResult, TaskRow, TaskStatus, parse_status};
+use crate::server::store::{
+    Claim, ModelRow, StoreError, TaskResult, TaskRow, TaskStatus, parse_status,
+};
 
 /// The columns of a [`TaskRow`], in [`task_row`]'s order.
 const TASK_COLUMNS: &str = "id, name, spec, status, progress, error, summary,
@@ -41,7 +43,12 @@ impl Postgres {
         spec: &str,
     ) -> Result<(), StoreError> {
         let pool = self.pool.clone();
-        let (id, name, kind, spec) = (id.to_owned(), name.to_owned(), kind.map(str::to_owned), spec.to_owned());
+        let (id, name, kind, spec) = (
+            id.to_owned(),
+            name.to_owned(),
+            kind.map(str::to_owned),
+            spec.to_owned(),
+        );
         self.run(async move {
             let mut c = pool.get().await?;
             let tx = c.transaction().await?;
@@ -83,7 +90,10 @@ impl Postgres {
                     &[&to_i64(limit), &to_i64(offset)],
                 )
                 .await?;
-            Ok((rows.iter().map(task_row).collect(), u64::try_from(total).unwrap_or(0)))
+            Ok((
+                rows.iter().map(task_row).collect(),
+                u64::try_from(total).unwrap_or(0),
+            ))
         })
     }
 
@@ -114,7 +124,11 @@ impl Postgres {
         let pool = self.pool.clone();
         let from: Vec<String> = from.iter().map(|s| s.as_str().to_owned()).collect();
         let finishing = matches!(to, TaskStatus::Succeeded | TaskStatus::Failed);
-        let (id, error, summary) = (id.to_owned(), error.map(str::to_owned), summary.map(str::to_owned));
+        let (id, error, summary) = (
+            id.to_owned(),
+            error.map(str::to_owned),
+            summary.map(str::to_owned),
+        );
         let to = to.as_str().to_owned();
         let replica = self.replica.clone();
         self.run(async move {
@@ -129,7 +143,12 @@ impl Postgres {
                 )
                 .await?;
             let n = c
-                .execute(&st, &[&id, &to, &progress, &error, &summary, &from, &finishing, &replica])
+                .execute(
+                    &st,
+                    &[
+                        &id, &to, &progress, &error, &summary, &from, &finishing, &replica,
+                    ],
+                )
                 .await?;
             Ok(n == 1)
         })
