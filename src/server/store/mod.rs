@@ -165,7 +165,7 @@ pub struct Store {
 #[derive(Debug)]
 enum Backend {
     Sqlite(sqlite::Sqlite),
-    Postgres(postgres::Postgres),
+    Postgres(Box<postgres::Postgres>),
 }
 
 /// Calls `$call` on the backend; SQLite's errors become [`StoreError::Sqlite`].
@@ -190,7 +190,7 @@ impl Store {
     /// migrated, or else a SQLite file, created when missing.
     pub fn open(db: &Path) -> Result<Self, StoreError> {
         let backend = match db.to_str().filter(|_| is_postgres_url(db)) {
-            Some(url) => Backend::Postgres(postgres::Postgres::connect(url)?),
+            Some(url) => Backend::Postgres(Box::new(postgres::Postgres::connect(url)?)),
             None => Backend::Sqlite(sqlite::Sqlite::open(db)?),
         };
         Ok(Self { backend })
