@@ -1,15 +1,38 @@
 //! Feedback (issue 15): the CF recognised from the measurements on the paper's cube-corner
 //! task with sensor noise, scored against the simulated true-pose CF; the simulated fixed model
-//! off its nominal pose.
+//! off its nominal pose; replanning in process (as the server's replan route does), on a
+//! thread of its own while the loop keeps ticking.
+//!
+//! The paper task is planned once for the whole file ([`paper`]); every run goes through one
+//! helper ([`Run::go`]).
 
 mod common;
 
-use common::planned_run::PlannedStream;
+use std::sync::OnceLock;
+use std::time::Duration;
 
-use cfplan::executor::{ExecError, RunSummary};
+use common::planned_run::{InProcessReplanner, PlannedStream};
+
+use cfplan::api::ReplanRequest;
+use cfplan::executor::{
+    ExecError, NewPlan, Push, ReplanPolicy, Replanner, RunSummary, TelemetryRecord,
+};
 use cfplan::sim::{FixedOffset, SensorConfig};
+use cfplan::task::TaskSpec;
 
 const TASK: &str = include_str!("../fixtures/cube_corner.json");
+
+/// The issue's small offset of the corner: (3, −2, 1) mm and 1° about z.
+const SMALL: &str = "0.003,-0.002,0.001,0,0,1";
+/// The issue's large offset: (10, −8, 4) mm and 5° about z.
+const LARGE: &str = "0.010,-0.008,0.004,0,0,5";
+
+/// The paper's task (cube_corner.json), planned once, with its contact state graph as the
+/// recogniser's candidates.
+fn paper() -> &'static PlannedStream {
+    static PAPER: OnceLock<PlannedStream> = OnceLock::new();
+    PAPER.get_or_init(|| PlannedStream::of(TASK))
+}
 
 /// A noisy sensor: 0.5 N, 0.05 N·m, 1 mm/s, 0.002 rad/s per axis (after the 30 Hz filter).
 fn noisy() -> SensorConfig {
@@ -23,41 +46,122 @@ fn noisy() -> SensorConfig {
     }
 }
 
-/// Plans the paper's task (cube_corner.json) and executes it without the server, with the
-/// sensor `sensor` and the fixed model at `offset`.
-fn run(sensor: SensorConfig, offset: FixedOffset) -> RunSummary {
-    try_run(sensor, offset).unwrap()
+/// One run of the paper task with the noisy sensor: the corner at `offset` (a
+/// `--perturb-fixed` string, `""` for none), replanning in process or not (with the default
+/// policy unless one is given), an optional push, and an optional delay added to every replan
+/// (to show the loop does not wait for it).
+#[derive(Default)]
+struct Run {
+    offset: &'static str,
+    replanning: bool,
+    push: Option<Push>,
+    replan_delay: Option<Duration>,
+    policy: Option<ReplanPolicy>,
 }
 
-/// [`run`], keeping the executor's error (a wrench limit, say).
-fn try_run(sensor: SensorConfig, offset: FixedOffset) -> Result<RunSummary, ExecError> {
-    let stream = PlannedStream::of(TASK);
-    let mut config = stream.config(100.0).with_fixed_offset(offset);
-    config.sim.sensor = sensor;
-    let s = stream.run(&config)?;
-    eprintln!("{}", s.table());
-    eprintln!("{}", serde_json::to_string_pretty(&s.recognition).unwrap());
-    Ok(s)
+/// What a [`Run`] gave: the summary (or the executor's error), the records, and the offset
+/// estimate's error (mm, degrees) when there is an estimate.
+struct Outcome {
+    summary: Result<RunSummary, ExecError>,
+    records: Vec<TelemetryRecord>,
+    estimate_error: Option<(f64, f64)>,
 }
 
-/// Deliverable 1's target: with sensor noise on, every planned CF of the paper task is
-/// recognised from the measurements on ≥ 95 % of its ticks (from 0.1 s after it starts), and
-/// every transition is followed.
-#[test]
-fn the_paper_task_is_recognised_from_noisy_measurements() {
-    let s = run(noisy(), FixedOffset::default());
-    assert!(s.goal_reached);
+impl Outcome {
+    /// The summary of a run that was not aborted.
+    fn summary(&self) -> &RunSummary {
+        self.summary.as_ref().expect("the run was aborted")
+    }
+}
+
+/// [`InProcessReplanner`] that takes `delay` longer.
+struct Slow {
+    inner: InProcessReplanner,
+    delay: Duration,
+}
+
+impl Replanner for Slow {
+    fn replan(&mut self, request: &ReplanRequest) -> Result<NewPlan, String> {
+        std::thread::sleep(self.delay);
+        self.inner.replan(request)
+    }
+}
+
+impl Run {
+    fn go(self) -> Outcome {
+        let truth: FixedOffset = if self.offset.is_empty() {
+            FixedOffset::default()
+        } else {
+            self.offset.parse().unwrap()
+        };
+        let stream = paper();
+        let mut config = stream
+            .config(100.0)
+            .with_fixed_offset(truth)
+            .with_replanning(self.replanning);
+        config.sim.sensor = noisy();
+        config.push = self.push;
+        if let Some(p) = self.policy {
+            config.replan = p;
+        }
+        let mut replanner = Slow {
+            inner: InProcessReplanner::of(&TaskSpec::from_json(TASK).unwrap()),
+            delay: self.replan_delay.unwrap_or_default(),
+        };
+        let mut records = Vec::new();
+        let summary = stream.run_with(&config, &mut replanner, &mut |r| records.push(r));
+        let mut estimate_error = None;
+        if let Ok(s) = &summary {
+            eprintln!("{}", s.table());
+            eprintln!("replans: {:?}", s.replans);
+            eprintln!("{}", serde_json::to_string_pretty(&s.recognition).unwrap());
+            if let Some(e) = &s.estimated_fixed_offset {
+                let got = FixedOffset::new(e.translation.into(), e.rotation_deg.into()).unwrap();
+                let dt = (got.translation - truth.translation).norm() * 1e3;
+                let dr = got
+                    .pose()
+                    .rotation
+                    .angle_to(&truth.pose().rotation)
+                    .to_degrees();
+                eprintln!("estimated {e:?}: error {dt:.3} mm, {dr:.3}°");
+                estimate_error = Some((dt, dr));
+            }
+        }
+        Outcome {
+            summary,
+            records,
+            estimate_error,
+        }
+    }
+}
+
+/// Every planned CF the run went through was recognised on at least `min` of its scored
+/// ticks.
+fn assert_recognised(s: &RunSummary, min: f64) {
     let r = s.recognition.as_ref().expect("recognition report");
     assert!(!r.per_cf.is_empty());
     for c in r.per_cf.iter().filter(|c| c.planned && c.ticks > 0) {
         assert!(
-            c.accuracy >= 0.95,
+            c.accuracy >= min,
             "{}: {:.1} % of {} ticks",
             c.label,
             100.0 * c.accuracy,
             c.ticks
         );
     }
+}
+
+/// Deliverable 1's target: with sensor noise on and the task's whole contact state graph as
+/// the candidates, every planned CF of the paper task is recognised from the measurements on
+/// ≥ 95 % of its ticks (from 0.1 s after it starts), and every transition is followed.
+#[test]
+fn the_paper_task_is_recognised_from_noisy_measurements() {
+    let o = Run::default().go();
+    let s = o.summary();
+    assert!(s.goal_reached);
+    let r = s.recognition.as_ref().unwrap();
+    assert!(r.candidates.len() > 100, "{} candidates", r.candidates.len());
+    assert_recognised(s, 0.95);
     assert!(
         r.transitions.iter().all(|t| t.latency.is_some()),
         "{:?}",
@@ -65,122 +169,69 @@ fn the_paper_task_is_recognised_from_noisy_measurements() {
     );
 }
 
-/// The run with the corner at `truth`: the offset estimated from the recognised CFs' contact
-/// data, its error (m, degrees), and the recognition accuracy.
-fn offset_run(truth: &str) -> (RunSummary, f64, f64) {
-    let truth: FixedOffset = truth.parse().unwrap();
-    let s = run(noisy(), truth);
-    let e = s.estimated_fixed_offset.clone().expect("an estimate");
-    let got = FixedOffset::new(e.translation.into(), e.rotation_deg.into()).unwrap();
-    let dt = (got.translation - truth.translation).norm();
-    let dr = got
-        .pose()
-        .rotation
-        .angle_to(&truth.pose().rotation)
-        .to_degrees();
-    eprintln!("estimated {e:?}: error {:.3} mm, {dr:.3}°", dt * 1e3);
-    (s, dt, dr)
-}
-
-/// The issue's small offset of the corner, (3, −2, 1) mm and 1° about z: the open loop still
-/// reaches every planned CF, the CF is recognised from the measurements, and the offset
-/// estimated from the recognised CFs' contact data is within 0.5 mm / 0.2°.
-#[test]
-fn a_small_offset_of_the_corner_is_estimated_from_the_contact_data() {
-    let (s, dt, dr) = offset_run("0.003,-0.002,0.001,0,0,1");
-    let e = s.estimated_fixed_offset.as_ref().unwrap();
-    assert!(e.samples > 100 && e.observable == 6, "{e:?}");
-    assert!(e.rms_residual < 0.1 * e.rms_residual_nominal, "{e:?}");
-    assert!(dt < 0.5e-3 && dr < 0.2, "{dt} m, {dr}°");
-    // The planned CFs are still recognised from the measurements against the nominal model
-    // (93–100 % per CF measured; CFs off the plan are not candidates).
-    let r = s.recognition.as_ref().unwrap();
-    for c in r.per_cf.iter().filter(|c| c.planned && c.ticks > 0) {
-        assert!(c.accuracy >= 0.9, "{}: {:.3}", c.label, c.accuracy);
-    }
-}
-
-/// The issue's large offset, (10, −8, 4) mm and 5° about z, in the open loop (no replanning
-/// yet): the plan's start CF is not where the corner is, and the run either misses the planned
-/// CFs or stops at the wrench limit (the issue accepts both; which one depends on how long the
-/// time law lets the force loop push against the misplaced wall).
+/// The issue's large offset in the open loop (`--no-replan`): the plan's start CF is not
+/// where the corner is, and the run either misses the goal CF or stops at the wrench limit
+/// (the issue accepts both).
 #[test]
 fn a_large_offset_of_the_corner_in_the_open_loop() {
-    let truth: FixedOffset = "0.010,-0.008,0.004,0,0,5".parse().unwrap();
-    match try_run(noisy(), truth) {
-        Ok(s) => {
-            let r = s.recognition.as_ref().unwrap();
-            eprintln!(
-                "recognition accuracy {:.3}; all reached {}",
-                r.overall_accuracy, s.all_reached
-            );
-            assert!(!s.all_reached && !s.goal_reached, "{}", s.table());
-        }
+    let o = Run {
+        offset: LARGE,
+        ..Run::default()
+    }
+    .go();
+    match &o.summary {
+        Ok(s) => assert!(!s.all_reached && !s.goal_reached, "{}", s.table()),
         Err(ExecError::WrenchLimit { force, limit, .. }) => assert!(force >= limit),
         Err(e) => panic!("the open loop failed otherwise: {e}"),
     }
 }
 
-/// The paper task with the corner at `truth`, replanning in process (as the server would)
-/// when the executor deviates: the summary, and the estimate's error (m, degrees).
-fn replanning_run(truth: &str) -> Result<(RunSummary, f64, f64), ExecError> {
-    let truth: FixedOffset = truth.parse().unwrap();
-    let stream = PlannedStream::of(TASK);
-    let spec = cfplan::task::TaskSpec::from_json(TASK).unwrap();
-    let mut config = stream.config(100.0).with_fixed_offset(truth);
-    config.sim.sensor = noisy();
-    let s = stream.run_replanning(&spec, &config)?;
-    eprintln!("{}", s.table());
-    eprintln!("replans: {:?}", s.replans);
-    let e = s.estimated_fixed_offset.clone().expect("an estimate");
-    let got = FixedOffset::new(e.translation.into(), e.rotation_deg.into()).unwrap();
-    let dt = (got.translation - truth.translation).norm();
-    let dr = got
-        .pose()
-        .rotation
-        .angle_to(&truth.pose().rotation)
-        .to_degrees();
-    eprintln!("estimated {e:?}: error {:.3} mm, {dr:.3}°", dt * 1e3);
-    Ok((s, dt, dr))
-}
-
-/// Issue 15's small offset with replanning on: the goal CF is reached, every replan (if the
-/// executor needed one) was answered, the offset is estimated within 0.5 mm / 0.2°.
+/// The issue's small offset with replanning on: the goal CF is reached, every replan (if the
+/// executor needed one) was answered, the planned CFs are recognised, and the offset
+/// estimated from the recognised CFs' contact data is within 0.5 mm / 0.2°.
 #[test]
 fn the_small_offset_reaches_the_goal_with_replanning_on() {
-    let (s, dt, dr) = replanning_run("0.003,-0.002,0.001,0,0,1").unwrap();
+    let o = Run {
+        offset: SMALL,
+        replanning: true,
+        ..Run::default()
+    }
+    .go();
+    let s = o.summary();
     assert!(s.goal_reached, "{}", s.table());
     assert!(
         s.replans.iter().all(|r| r.task_id.is_some()),
         "{:?}",
         s.replans
     );
-    assert!(dt < 0.5e-3 && dr < 0.2, "{dt} m, {dr}°");
-    assert!(s.recognition.is_some());
+    let e = s.estimated_fixed_offset.as_ref().unwrap();
+    assert!(e.samples > 100 && e.observable == 6, "{e:?}");
+    assert!(e.rms_residual < 0.1 * e.rms_residual_nominal, "{e:?}");
+    let (dt, dr) = o.estimate_error.unwrap();
+    assert!(dt < 0.5 && dr < 0.2, "{dt} mm, {dr}°");
+    assert_recognised(s, 0.9);
 }
 
-/// Issue 15's large offset with replanning on: where the open loop misses the goal or stops
-/// at the wrench limit (`a_large_offset_of_the_corner_in_the_open_loop`), the executor
-/// replans from the recognised CF with the estimated corner and reaches the goal CF.
-///
-/// Not met yet: the executor asks for replans (deviation, every 2 s from t = 2 s), but each is
-/// refused — the recogniser, whose candidates are only the planned CFs, names a one-contact CF
-/// (`face-face(bottom,floor)`, then `edge-face(bottom/side_nx,floor)`) and the estimated pose
-/// projected onto it penetrates a wall of the model planned with — and the run stops at the
-/// wrench limit at t = 38.3 s. The whole task graph as candidates (issue 15, item 3) is the
-/// next step.
+/// The issue's large offset with replanning on: where the open loop misses the goal or stops
+/// at the wrench limit, the executor replans from the recognised CF with the estimated corner
+/// and reaches the goal CF; the estimate is within 0.5 mm / 0.2°.
 #[test]
-#[ignore = "issue 15: the large offset still stops at the wrench limit (replans refused: pose penetrating); see the doc comment"]
 fn the_large_offset_reaches_the_goal_by_replanning() {
-    let (s, dt, dr) = replanning_run("0.010,-0.008,0.004,0,0,5").unwrap();
-    assert!(!s.replans.is_empty(), "no replan: {}", s.table());
+    let o = Run {
+        offset: LARGE,
+        replanning: true,
+        ..Run::default()
+    }
+    .go();
+    let s = o.summary();
     assert!(
         s.replans.iter().any(|r| r.task_id.is_some()),
         "{:?}",
         s.replans
     );
     assert!(s.goal_reached, "{}", s.table());
-    assert!(dt < 0.5e-3 && dr < 0.2, "{dt} m, {dr}°");
+    let (dt, dr) = o.estimate_error.unwrap();
+    assert!(dt < 0.5 && dr < 0.2, "{dt} mm, {dr}°");
 }
 
 /// Issue 15's unplanned push: 30 s into the paper task the flange is moved up by 10 mm in
@@ -189,18 +240,17 @@ fn the_large_offset_reaches_the_goal_by_replanning() {
 /// goal CF.
 #[test]
 fn an_unplanned_push_that_breaks_a_contact_is_recovered() {
-    let stream = PlannedStream::of(TASK);
-    let spec = cfplan::task::TaskSpec::from_json(TASK).unwrap();
-    let mut config = stream.config(100.0);
-    config.sim.sensor = noisy();
-    config.push = Some(cfplan::executor::Push {
-        t: 30.0,
-        duration: 0.2,
-        twist: [0.0, 0.0, 0.05, 0.0, 0.0, 0.0],
-    });
-    let s = stream.run_replanning(&spec, &config).unwrap();
-    eprintln!("{}", s.table());
-    eprintln!("replans: {:?}", s.replans);
+    let o = Run {
+        replanning: true,
+        push: Some(Push {
+            t: 30.0,
+            duration: 0.2,
+            twist: [0.0, 0.0, 0.05, 0.0, 0.0, 0.0],
+        }),
+        ..Run::default()
+    }
+    .go();
+    let s = o.summary();
     // The push broke a contact: the true CF left the plan (a CF off the first plan, or a
     // replan from one: its CFs are planned then).
     let r = s.recognition.as_ref().unwrap();
@@ -209,5 +259,48 @@ fn an_unplanned_push_that_breaks_a_contact_is_recovered() {
         "{:?}",
         r.per_cf
     );
+    assert!(s.goal_reached, "{}", s.table());
+}
+
+/// Replanning does not stop the loop: a replan asked for at once (the wrench trigger set to
+/// 5 % of the limit, one replan), whose replanner takes 0.5 s longer than it needs. From the
+/// request to the switch (the first record on the new plan's CFs) the loop kept ticking at the
+/// control rate — the simulated world advanced by at least the delay — tracking the setpoint
+/// it had, held; then it followed the new plan to the goal.
+#[test]
+fn replanning_runs_off_the_control_thread() {
+    let delay = Duration::from_millis(500);
+    let o = Run {
+        replanning: true,
+        replan_delay: Some(delay),
+        policy: Some(ReplanPolicy {
+            wrench_fraction: 0.05,
+            max_replans: 1,
+            ..ReplanPolicy::default()
+        }),
+        ..Run::default()
+    }
+    .go();
+    let s = o.summary();
+    let [replan] = s.replans.as_slice() else {
+        panic!("one replan expected: {:?}", s.replans)
+    };
+    assert!(replan.task_id.is_some(), "{replan:?}");
+    let first_plan = paper().planned.len();
+    let waiting: Vec<&TelemetryRecord> = o
+        .records
+        .iter()
+        .skip_while(|r| r.t <= replan.t + 1e-9)
+        .take_while(|r| r.planned_cf < first_plan)
+        .collect();
+    let held_s = waiting.len() as f64 / 100.0;
+    assert!(
+        held_s >= 0.9 * delay.as_secs_f64(),
+        "{held_s} s of ticks while the replan at {} s was made",
+        replan.t
+    );
+    assert!(waiting.iter().all(|r| r.guarded && !r.stopped));
+    assert!(waiting.windows(2).all(|w| w[0].seq == w[1].seq));
+    assert!(o.records.iter().any(|r| r.planned_cf >= first_plan));
     assert!(s.goal_reached, "{}", s.table());
 }

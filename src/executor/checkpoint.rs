@@ -34,6 +34,7 @@ use serde::{Deserialize, Serialize};
 use super::client::{Client, ClientError, Executed, FollowConfig, Start, run_execution};
 use super::config::ExecutorConfig;
 use super::planned::PlannedCf;
+use super::replan::ReplanLog;
 use super::report::{ReportBuilder, RunSummary};
 use super::telemetry::TelemetryRecord;
 use super::uplink::AckHook;
@@ -62,6 +63,11 @@ pub struct Checkpoint {
     pub settings: RunSettings,
     /// The last record the server acknowledged (`None` before the first batch).
     pub last_acknowledged: Option<TelemetryRecord>,
+    /// The tasks the run was replanned to, in order (none: it follows `task`). Its setpoints'
+    /// planned CFs are numbered on from the plans before it, as in the telemetry, so a resume
+    /// follows the stream of the plan the last record was on.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub replanned: Vec<String>,
 }
 
 /// The settings of a run that a resume must take over unchanged.
@@ -211,11 +217,17 @@ impl Checkpoint {
     }
 
     /// A hook for the uplink that rewrites this checkpoint at `path` with each acknowledged
-    /// record (a failed write is logged; the run goes on).
-    pub fn ack_hook(&self, path: PathBuf) -> AckHook {
+    /// record and the tasks the run has been replanned to so far (`replanned`, which the
+    /// replanner appends to); a failed write is logged and the run goes on.
+    pub fn ack_hook(&self, path: PathBuf, replanned: ReplanLog) -> AckHook {
         let mut c = self.clone();
         Box::new(move |r: &TelemetryRecord| {
             c.last_acknowledged = Some(r.clone());
+            c.replanned.clone_from(
+                &replanned
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner),
+            );
             if let Err(e) = c.write(&path) {
                 tracing::warn!(error = %e, "checkpoint not written");
             }
@@ -254,9 +266,11 @@ pub fn execute_checkpointed(
         server: client.base().to_owned(),
         settings: RunSettings::of(&config, models.moving, models.fixed),
         last_acknowledged: None,
+        replanned: Vec::new(),
     };
     c.write(checkpoint)?;
-    let hook = c.ack_hook(checkpoint.to_owned());
+    let start = Start::default();
+    let hook = c.ack_hook(checkpoint.to_owned(), start.replanned.clone());
     Ok(run_execution(
         client,
         task,
@@ -265,7 +279,7 @@ pub fn execute_checkpointed(
         &planned,
         &config,
         follow_config,
-        Start::default(),
+        start,
         Some(hook),
     )?)
 }
@@ -307,8 +321,10 @@ pub fn resume(
             status: view.status.as_str().to_owned(),
         });
     }
-    let config = checkpoint.settings.apply(base);
-    let (planned, _rate) = client.planned(&checkpoint.task, scene)?;
+    let mut config = checkpoint.settings.apply(base);
+    config.recognition_graph = client
+        .recognition_graph(&checkpoint.task)?
+        .map(std::sync::Arc::new);
     let mut prefix = contiguous_prefix(client.telemetry(execution)?);
     // The checkpoint's record extends the server's prefix only when it directly follows it
     // (the server restarted with an older database, say).
@@ -317,7 +333,10 @@ pub fn resume(
     {
         prefix.push(r.clone());
     }
-    let mut config = config;
+    // The plans of the run (the task's, then each replan's), their CFs numbered on; the run
+    // goes on with the plan of the last record (a replan answered after it is dropped).
+    let chain = ReplanChain::of(client, checkpoint, scene, prefix.last())?;
+    let replanned = ReplanLog::new(std::sync::Mutex::new(chain.replanned));
     let start = match prefix.last() {
         Some(last) => {
             config.start_pose = Some(last.pose);
@@ -326,20 +345,27 @@ pub fn resume(
                 tick0: last.tick + 1,
                 t_first: Some(last.t + 1.0 / config.rate_hz),
                 prefix,
+                cf_offset: chain.cf_offset,
+                replanned,
             }
         }
-        None => Start::default(),
+        None => Start {
+            replanned,
+            cf_offset: chain.cf_offset,
+            ..Start::default()
+        },
     };
+    let planned = chain.planned;
     tracing::info!(
         execution,
         from_tick = start.tick0,
         from_seq = start.from_seq,
         "resuming the execution"
     );
-    let hook = checkpoint.ack_hook(path.to_owned());
+    let hook = checkpoint.ack_hook(path.to_owned(), start.replanned.clone());
     Ok(run_execution(
         client,
-        &checkpoint.task,
+        &chain.task,
         execution.clone(),
         scene,
         &planned,
@@ -348,6 +374,47 @@ pub fn resume(
         start,
         Some(hook),
     )?)
+}
+
+/// The plans a resumed run has followed: the checkpoint's task, then each task it was
+/// replanned to, up to the one its last record was on.
+struct ReplanChain {
+    /// The task whose stream the run goes on with.
+    task: String,
+    /// The replanned tasks up to it.
+    replanned: Vec<String>,
+    /// Every plan's planned CFs up to it, in order.
+    planned: Vec<PlannedCf>,
+    /// The planned CFs before its own.
+    cf_offset: usize,
+}
+
+impl ReplanChain {
+    fn of(
+        client: &Client,
+        checkpoint: &Checkpoint,
+        scene: &ContactScene,
+        last: Option<&TelemetryRecord>,
+    ) -> Result<Self, ResumeError> {
+        let mut chain = Self {
+            task: checkpoint.task.clone(),
+            replanned: Vec::new(),
+            planned: client.planned(&checkpoint.task, scene)?.0,
+            cf_offset: 0,
+        };
+        for task in &checkpoint.replanned {
+            let from = chain.planned.len();
+            // The last record is on an earlier plan: this replan was never followed.
+            if last.is_none_or(|r| r.planned_cf < from) {
+                break;
+            }
+            chain.planned.extend(client.planned(task, scene)?.0);
+            chain.replanned.push(task.clone());
+            chain.task.clone_from(task);
+            chain.cf_offset = from;
+        }
+        Ok(chain)
+    }
 }
 
 /// The summary of a resumed run: every record of the run (before and after the restart)
@@ -402,6 +469,7 @@ mod tests {
             server: "http://127.0.0.1:1".into(),
             settings: RunSettings::of(&ExecutorConfig::default(), Some("cube_0.25".into()), None),
             last_acknowledged: Some(record(7)),
+            replanned: vec!["t2".into()],
         };
         c.write(&path).unwrap();
         assert_eq!(Checkpoint::read(&path).unwrap(), c);

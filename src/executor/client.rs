@@ -65,9 +65,9 @@ pub struct Client {
 
 /// The problem type of an error answer (all the client reads of it).
 #[derive(Deserialize)]
-struct ProblemBody {
+pub(super) struct ProblemBody {
     #[serde(rename = "type")]
-    kind: String,
+    pub(super) kind: String,
 }
 
 async fn check(r: reqwest::Response) -> Result<reqwest::Response, ClientError> {
@@ -119,7 +119,7 @@ impl Client {
     }
 
     /// `GET {path}`, the answer parsed as JSON.
-    fn get_json<T: serde::de::DeserializeOwned>(&self, path: &str) -> Result<T, ClientError> {
+    pub(super) fn get_json<T: serde::de::DeserializeOwned>(&self, path: &str) -> Result<T, ClientError> {
         self.rt.block_on(async {
             let url = format!("{}{path}", self.base);
             let r = send_with_retries(|| self.http.get(&url), Retry::Always).await?;
@@ -502,7 +502,8 @@ pub fn execute(
 }
 
 /// What every run of `task` needs before its first tick: the planned CFs, and `config` with
-/// the simulated robot stood in the middle of the planned motion (unless it says where).
+/// the task's contact state graph as the recogniser's candidates and the simulated robot stood
+/// in the middle of the planned motion (unless it says where).
 pub(crate) fn prepare_run(
     client: &Client,
     task: &str,
@@ -511,6 +512,9 @@ pub(crate) fn prepare_run(
 ) -> Result<(Vec<PlannedCf>, ExecutorConfig), ClientError> {
     let (planned, _rate) = client.planned(task, scene)?;
     let mut config = config.clone();
+    if config.recognition_graph.is_none() {
+        config.recognition_graph = client.recognition_graph(task)?.map(std::sync::Arc::new);
+    }
     if config.sim.workspace_centre.is_none() {
         config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
     }
@@ -555,6 +559,11 @@ pub(crate) struct Start {
     /// The simulated time (s) the first record of this run must have (the last record's
     /// before the restart plus one period); `None` from the start.
     pub t_first: Option<f64>,
+    /// The planned CFs of the plans before the task followed (a resumed run that had been
+    /// replanned): added to its setpoints' `cf_index`.
+    pub cf_offset: usize,
+    /// The tasks the run was replanned to so far; the replanner appends to it.
+    pub replanned: super::replan::ReplanLog,
 }
 
 /// Runs execution `execution` of `task` from `start`: follows the stream, runs the loop,
@@ -574,6 +583,10 @@ pub(crate) fn run_execution(
 ) -> Result<Executed, ClientError> {
     let (base, access) = (client.base(), &client.access);
     let (events, follower) = follow_from(base, task, access, follow_config, start.from_seq);
+    let mut events = super::replanning::ShiftedSource {
+        inner: Box::new(events),
+        offset: start.cf_offset,
+    };
     let uplink = Uplink::start(base, &execution, access, follow_config.uplink, on_ack);
     let resumed = !start.prefix.is_empty();
     let mut all = start.prefix;
@@ -582,14 +595,19 @@ pub(crate) fn run_execution(
     let mut t_shift: Option<f64> = start.t_first.is_none().then_some(0.0);
     let mut batch = Vec::with_capacity(BATCH);
     let mut flushed = std::time::Instant::now();
-    let mut replanner =
-        super::replan::ServerReplanner::new(client, &execution, scene, follow_config);
-    let replanning = config
-        .replan
-        .enabled
+    let mut replanner = super::replan::ServerReplanner::new(
+        client,
+        &execution,
+        scene,
+        follow_config,
+        start.replanned.clone(),
+    );
+    // An explicit-path task has no contact state graph (and the server would refuse its
+    // replan with 409): it is not replanned.
+    let replanning = (config.replan.enabled && config.recognition_graph.is_some())
         .then_some(&mut replanner as &mut dyn Replanner);
     let result = run_loop_replanning(
-        &mut &events,
+        &mut events,
         &WallClock,
         scene,
         planned,

@@ -45,6 +45,9 @@ pub struct ExecutorConfig {
     pub replan: super::replanning::ReplanPolicy,
     /// An unplanned push during the run (none by default): a test of the recovery.
     pub push: Option<Push>,
+    /// The CFs the recogniser chooses from: the task's contact state graph (its nodes and
+    /// arcs), shared. `None`: the planned CFs and free space only.
+    pub recognition_graph: Option<std::sync::Arc<crate::recognition::CandidateGraph>>,
 }
 
 /// An unplanned push: from `t` for `duration` (s, simulated) the flange is moved by `twist`
@@ -77,6 +80,7 @@ impl Default for ExecutorConfig {
             start_pose: None,
             replan: super::replanning::ReplanPolicy::default(),
             push: None,
+            recognition_graph: None,
         }
     }
 }

@@ -5,8 +5,11 @@
 //!
 //! Per tick the executor estimates the object pose from the kinematic pose `N = F·G` and the
 //! filtered wrench through the mount's compliance ([`estimate_pose`]) and updates a
-//! [`Recogniser`] over the planned CFs (with free space), whose arcs are the planned path's
-//! consecutive CFs. The run summary's [`RecognitionReport`] gives, per true CF, the fraction of
+//! [`Recogniser`] over the task's contact state graph ([`ExecutorConfig::recognition_graph`],
+//! its arcs the transitions) with the planned CFs and free space (the planned path's
+//! consecutive CFs are arcs too; without the graph, they are the only candidates).
+//!
+//! [`ExecutorConfig::recognition_graph`]: super::ExecutorConfig::recognition_graph The run summary's [`RecognitionReport`] gives, per true CF, the fraction of
 //! ticks where the recognised CF was the true one, counted from [`RECOGNITION_GRACE`] after the
 //! true CF started, and the latency of each transition.
 
@@ -17,7 +20,9 @@ use serde::{Deserialize, Serialize};
 use super::planned::PlannedCf;
 use crate::contact::{ContactFormation, ContactScene};
 use crate::estimation::OffsetEstimator;
-use crate::recognition::{Measurement, Recogniser, RecognitionConfig, estimate_pose};
+use crate::recognition::{
+    CandidateGraph, Measurement, Recogniser, RecognitionConfig, estimate_pose,
+};
 use crate::se3::{Matrix6, Pose};
 use crate::sim::SimOutput;
 
@@ -92,17 +97,19 @@ pub struct RecognitionReport {
 /// Contact samples needed before the fitted fixed-model pose is used for a replan.
 pub const MIN_CORRECTION_SAMPLES: usize = 100;
 
-/// The recogniser over `formations` with `arcs`, starting on `initial` (`None`, logged, when
+/// The recogniser over `candidates`, starting on `initial` (`None`, logged, when
 /// it cannot be built).
 fn recogniser(
     scene: &ContactScene,
-    formations: &[ContactFormation],
-    arcs: &[(usize, usize)],
+    candidates: &CandidateGraph,
     initial: Option<usize>,
 ) -> Option<Recogniser> {
+    if candidates.formations.is_empty() {
+        return None;
+    }
     Recogniser::new(
-        formations,
-        arcs,
+        &candidates.formations,
+        &candidates.arcs,
         scene.moving(),
         scene.fixed(),
         initial,
@@ -136,50 +143,43 @@ pub(crate) struct Feedback {
     estimator: Option<OffsetEstimator>,
     ticks: u64,
     /// The candidates and the arcs between them (kept to extend them on a replan).
-    formations: Vec<ContactFormation>,
-    arcs: Vec<(usize, usize)>,
+    candidates: CandidateGraph,
     /// The object pose estimated from the last measurement.
     last_pose: Option<Pose>,
 }
 
 impl Feedback {
-    /// A recogniser over the planned CFs of `planned` (and free space) in `scene`, for a mount
-    /// of stiffness `stiffness` (`K_c`). Without formations (free-text labels) or with a
-    /// singular stiffness there is nothing to recognise: the report is then `None`.
-    pub(crate) fn new(scene: &ContactScene, planned: &[PlannedCf], stiffness: &Matrix6) -> Self {
-        let mut formations: Vec<ContactFormation> = Vec::new();
-        let mut arcs = Vec::new();
-        let mut prev: Option<usize> = None;
-        for p in planned {
-            let Some(f) = &p.formation else { continue };
-            let i = formations.iter().position(|g| g == f).unwrap_or_else(|| {
-                formations.push(f.clone());
-                formations.len() - 1
-            });
-            if let Some(j) = prev {
-                arcs.push((j, i));
-            }
-            prev = Some(i);
+    /// A recogniser over the candidates `graph` (the task's contact state graph; `None`: none)
+    /// together with the planned CFs of `planned` (and free space) in `scene`, for a mount of
+    /// stiffness `stiffness` (`K_c`). Without formations (free-text labels) or with a singular
+    /// stiffness there is nothing to recognise: the report is then `None`.
+    pub(crate) fn new(
+        scene: &ContactScene,
+        planned: &[PlannedCf],
+        stiffness: &Matrix6,
+        graph: Option<&CandidateGraph>,
+    ) -> Self {
+        let typed: Vec<&ContactFormation> =
+            planned.iter().filter_map(|p| p.formation.as_ref()).collect();
+        let mut candidates = graph.cloned().unwrap_or_default();
+        if typed.is_empty() {
+            candidates = CandidateGraph::default();
+        } else if candidates.formations.is_empty() {
+            candidates = CandidateGraph::from_parts(Vec::new(), Vec::new());
         }
-        let initial = (!formations.is_empty()).then_some(0);
-        if !formations.is_empty() && !formations.iter().any(ContactFormation::is_free) {
-            // Free space, reachable from every single-contact CF.
-            let free = formations.len();
-            for (i, f) in formations.iter().enumerate() {
-                if f.len() == 1 {
-                    arcs.push((i, free));
-                }
-            }
-            formations.push(ContactFormation::free());
-        }
-        let estimator =
-            OffsetEstimator::with_capacity(&formations, scene.moving(), scene.fixed(), MAX_SAMPLES)
-                .ok();
+        let path = candidates.add_path(typed.iter().copied());
+        let initial = path.first().copied();
+        let estimator = OffsetEstimator::with_capacity(
+            &candidates.formations,
+            scene.moving(),
+            scene.fixed(),
+            MAX_SAMPLES,
+        )
+        .ok();
         let compliance = stiffness.try_inverse();
-        let recogniser = compliance.and_then(|_| recogniser(scene, &formations, &arcs, initial));
+        let recogniser = compliance.and_then(|_| recogniser(scene, &candidates, initial));
         Self {
-            formations,
-            arcs,
+            candidates,
             last_pose: None,
             recogniser,
             compliance: compliance.unwrap_or_else(Matrix6::zeros),
@@ -295,39 +295,30 @@ impl Feedback {
     ) {
         let Some(rec) = &self.recogniser else { return };
         let now = rec.recognised();
-        let before = self.formations.len();
-        let mut prev = Some(now);
-        for p in &planned[from.min(planned.len())..] {
-            let Some(f) = &p.formation else { continue };
-            let i = self
-                .formations
-                .iter()
-                .position(|g| g == f)
-                .unwrap_or_else(|| {
-                    self.formations.push(f.clone());
-                    self.formations.len() - 1
-                });
-            if let Some(j) = prev {
-                self.arcs.push((j, i));
-            }
-            prev = Some(i);
-        }
-        if let Some(free) = self.formations.iter().position(ContactFormation::is_free) {
-            for i in before..self.formations.len() {
-                if self.formations[i].len() == 1 {
-                    self.arcs.push((i, free));
-                }
-            }
-        }
+        let before = self.candidates.formations.len();
+        let new_path: Vec<&ContactFormation> = std::iter::once(&self.candidates.formations[now])
+            .chain(
+                planned[from.min(planned.len())..]
+                    .iter()
+                    .filter_map(|p| p.formation.as_ref()),
+            )
+            .collect();
+        let mut grown = self.candidates.clone();
+        grown.add_path(new_path);
+        self.candidates = grown;
         self.planned_labels = planned.iter().map(|p| p.label.clone()).collect();
         if let Some(est) = &mut self.estimator
             && est
-                .extend(&self.formations[before..], scene.moving(), scene.fixed())
+                .extend(
+                    &self.candidates.formations[before..],
+                    scene.moving(),
+                    scene.fixed(),
+                )
                 .is_err()
         {
             self.estimator = None;
         }
-        if let Some(mut r) = recogniser(scene, &self.formations, &self.arcs, Some(now)) {
+        if let Some(mut r) = recogniser(scene, &self.candidates, Some(now)) {
             if let Some(e) = fixed_pose {
                 r.set_fixed_pose(e);
             }

@@ -16,7 +16,8 @@
 //!   checkpoint file and `resume` after the executor's own crash;
 //! - [`workspace`]: where the simulated robot stands (centred on the planned path);
 //! - [`feedback`]: CF recognition from the measurements, scored against the true-pose CF;
-//!   [`replan`]: asking the server for a plan from where the run really is.
+//!   [`replan`]: asking the server for a plan from where the run really is; `task_graph`: the
+//!   task's contact state graph as the recogniser's candidates.
 
 pub mod checkpoint;
 pub mod client;
@@ -36,6 +37,7 @@ pub mod run;
 pub mod settle;
 pub mod source;
 pub mod step;
+mod task_graph;
 pub mod telemetry;
 pub mod uplink;
 pub mod watchdog;

@@ -43,6 +43,11 @@ impl Client {
     }
 }
 
+/// The tasks a run was replanned to, in order, shared between the replanner (which appends
+/// each new task) and the checkpoint writer (which keeps them, so that a resume follows the
+/// stream the run was on).
+pub type ReplanLog = std::sync::Arc<std::sync::Mutex<Vec<String>>>;
+
 /// How long the executor waits for a replanned task to be planned.
 pub const REPLAN_WAIT: std::time::Duration = std::time::Duration::from_secs(120);
 
@@ -54,16 +59,19 @@ pub struct ServerReplanner<'c> {
     scene: &'c ContactScene,
     follow: FollowConfig,
     followers: Vec<JoinHandle<()>>,
+    log: ReplanLog,
 }
 
 impl<'c> ServerReplanner<'c> {
     /// Replans execution `execution` through `client`; the new plans' CFs are typed against
-    /// `scene`'s models, their streams followed with `follow`.
+    /// `scene`'s models, their streams followed with `follow`, their task ids appended to
+    /// `log`.
     pub fn new(
         client: &'c Client,
         execution: &str,
         scene: &'c ContactScene,
         follow: FollowConfig,
+        log: ReplanLog,
     ) -> Self {
         Self {
             client,
@@ -71,6 +79,7 @@ impl<'c> ServerReplanner<'c> {
             scene,
             follow,
             followers: Vec::new(),
+            log,
         }
     }
 
@@ -107,6 +116,10 @@ impl Replanner for ServerReplanner<'_> {
             0,
         );
         self.followers.push(follower);
+        self.log
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .push(task.clone());
         Ok(NewPlan {
             task_id: task,
             planned,

@@ -20,7 +20,9 @@ use std::time::Instant;
 use super::planned::PlannedCf;
 use super::source::{Clock, EventSource, StreamEvent};
 use crate::api::{ReplanReason, ReplanRequest};
-use crate::contact::{Constraints, ContactFormation, ContactScene, ProjectionOptions, project};
+use crate::contact::{
+    Constraints, ContactFormation, ContactScene, ProjectionOptions, classify, project,
+};
 use crate::se3::{Pose, PoseJson};
 
 /// When the executor replans. Only a loop given a [`Replanner`] replans.
@@ -59,7 +61,7 @@ pub struct NewPlan {
     /// Its planned CFs, in path order.
     pub planned: Vec<PlannedCf>,
     /// Its setpoints.
-    pub source: Box<dyn EventSource>,
+    pub source: Box<dyn EventSource + Send>,
 }
 
 impl std::fmt::Debug for NewPlan {
@@ -72,8 +74,9 @@ impl std::fmt::Debug for NewPlan {
 }
 
 /// Answers a replan request with a new plan (the server: `POST /v1/executions/{id}/replan`,
-/// then the new task's stream; a test: the pipeline in process).
-pub trait Replanner {
+/// then the new task's stream; a test: the pipeline in process). The loop calls it on a
+/// thread of its own, so that the control loop keeps ticking while the plan is made.
+pub trait Replanner: Send {
     /// The plan from `request`'s CF and pose to the task's goal; the error says why there is
     /// none (the run goes on with the plan it has).
     fn replan(&mut self, request: &ReplanRequest) -> Result<NewPlan, String>;
@@ -178,10 +181,26 @@ impl Triggers {
     }
 }
 
+/// Why no replan request could be made from where the run is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(crate) enum NoRequest {
+    /// The recognised CF is free space: there is nothing to plan from.
+    FreeSpace,
+    /// The pose cannot be brought onto the recognised CF (its features are not in the
+    /// models, or the projection does not converge).
+    NotOnCf,
+    /// On the recognised CF the object penetrates the fixed model as believed: the model
+    /// (nominal, or the estimate so far) does not fit where the run is.
+    Penetrating,
+}
+
 /// The request for a replan at `t` for `reason`: the recognised CF `cf`, the estimated object
 /// pose `pose` projected onto it (against the fixed model at `fixed_pose`, the estimated one,
-/// or the nominal), typed by feature ids. `None` when there is nothing to plan from (free
-/// space) or the pose cannot be brought onto the CF.
+/// or the nominal), typed by feature ids. The projected pose is classified against the same
+/// model, as the server will: when it touches as another CF (a contact the recogniser has not
+/// seen yet, say), the request plans from the CF found; when it penetrates, there is no
+/// request ([`NoRequest::Penetrating`]) — the server would refuse it. Returns the request and
+/// the CF it plans from.
 pub(crate) fn replan_request(
     scene: &ContactScene,
     cf: &ContactFormation,
@@ -189,34 +208,50 @@ pub(crate) fn replan_request(
     fixed_pose: Option<&Pose>,
     reason: ReplanReason,
     t: f64,
-) -> Option<ReplanRequest> {
+) -> Result<(ReplanRequest, ContactFormation), NoRequest> {
     if cf.is_free() {
-        return None;
+        return Err(NoRequest::FreeSpace);
     }
     let moved;
-    let fixed = match fixed_pose {
+    let believed = match fixed_pose {
         Some(e) => {
-            moved = scene.fixed().transformed(e).ok()?;
+            let fixed = scene
+                .fixed()
+                .transformed(e)
+                .map_err(|_| NoRequest::NotOnCf)?;
+            moved = ContactScene::new(scene.moving().clone(), fixed)
+                .map_err(|_| NoRequest::NotOnCf)?;
             &moved
         }
-        None => scene.fixed(),
+        None => scene,
     };
-    let constraints = Constraints::new(cf, scene.moving(), fixed).ok()?;
-    let on = project(&constraints, pose, &ProjectionOptions::default()).ok()?;
-    Some(ReplanRequest {
+    let constraints = Constraints::new(cf, believed.moving(), believed.fixed())
+        .map_err(|_| NoRequest::NotOnCf)?;
+    let on = project(&constraints, pose, &ProjectionOptions::default())
+        .map_err(|_| NoRequest::NotOnCf)?;
+    let found = classify(believed, &on.pose).map_err(|_| NoRequest::NotOnCf)?;
+    if found.penetrates() {
+        return Err(NoRequest::Penetrating);
+    }
+    let cf = if found.is_exactly(cf) { cf } else { &found.cf };
+    if cf.is_free() {
+        return Err(NoRequest::FreeSpace);
+    }
+    let request = ReplanRequest {
         cf: cf.iter().map(|pc| pc.to_spec()).collect(),
         pose: PoseJson::from(&on.pose),
         fixed_pose: fixed_pose.map(PoseJson::from),
         reason: Some(reason),
         t: Some(t),
-    })
+    };
+    Ok((request, cf.clone()))
 }
 
 /// A new plan's stream with its setpoints' `cf_index` shifted by `offset` (the planned CFs
 /// of the plans before it).
 pub(crate) struct ShiftedSource {
     /// The new plan's stream.
-    pub inner: Box<dyn EventSource>,
+    pub inner: Box<dyn EventSource + Send>,
     /// Added to every setpoint's `cf_index`.
     pub offset: usize,
 }

@@ -71,7 +71,12 @@ impl<'a> Plant<'a> {
         let controller = HybridController::new(config.gains, world.mount().stiffness())
             .map_err(|e| ExecError::Config(e.to_string()))?;
         let meas = world.step(&Twist::zero(Frame::Environment, Point3::origin()), dt)?;
-        let feedback = Feedback::new(scene, planned, world.mount().stiffness());
+        let feedback = Feedback::new(
+            scene,
+            planned,
+            world.mount().stiffness(),
+            config.recognition_graph.as_deref(),
+        );
         Ok(Self {
             feedback,
             truth_frame: config.sim.fixed_offset.pose().inverse(),

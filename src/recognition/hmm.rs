@@ -46,14 +46,115 @@ impl Default for RecognitionConfig {
     }
 }
 
+/// The transition matrix `A` of the filter, sparse: from candidate `i` the filter stays with
+/// `stay_i`, moves to each neighbour (an arc) with `arc_i`, and to any other candidate with
+/// `jump_i` (each row normalised). The prediction `Σ_i b_i A_ij` is then
+/// `K − b_j jump_j + b_j stay_j + Σ_{i ∈ N(j)} b_i (arc_i − jump_i)`, `K = Σ_i b_i jump_i`:
+/// linear in the candidates and arcs, so a whole contact state graph (hundreds of CFs) is
+/// filtered at the control rate.
+#[derive(Debug, Clone)]
+struct Transitions {
+    stay: Vec<f64>,
+    arc: Vec<f64>,
+    jump: Vec<f64>,
+    /// The neighbours of `j` are `neighbours[offsets[j]..offsets[j + 1]]` (no repeats).
+    offsets: Vec<usize>,
+    neighbours: Vec<usize>,
+}
+
+impl Transitions {
+    fn new(
+        n: usize,
+        arcs: &[(usize, usize)],
+        config: &RecognitionConfig,
+    ) -> Result<Self, RecognitionError> {
+        let mut lists: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for &(a, b) in arcs {
+            if a >= n || b >= n {
+                return Err(RecognitionError::BadTransition {
+                    from: a,
+                    to: b,
+                    count: n,
+                });
+            }
+            if a != b {
+                lists[a].push(b);
+                lists[b].push(a);
+            }
+        }
+        let (mut stay, mut arc, mut jump) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        let mut offsets = Vec::with_capacity(n + 1);
+        let mut neighbours = Vec::new();
+        offsets.push(0);
+        for (i, l) in lists.iter_mut().enumerate() {
+            l.sort_unstable();
+            l.dedup();
+            let degree = l.len();
+            let moves = if degree > 0 { 1.0 - config.stay } else { 0.0 };
+            let total = config.stay + moves + config.jump * (n - 1 - degree) as f64;
+            stay[i] = config.stay / total;
+            arc[i] = if degree > 0 {
+                moves / degree as f64 / total
+            } else {
+                0.0
+            };
+            jump[i] = config.jump / total;
+            neighbours.extend_from_slice(l);
+            offsets.push(neighbours.len());
+        }
+        Ok(Self {
+            stay,
+            arc,
+            jump,
+            offsets,
+            neighbours,
+        })
+    }
+
+    /// `out_j = log Σ_i exp(log_b_i) A_ij`, with `weights` as scratch. Allocates nothing.
+    fn predict(&self, log_b: &[f64], weights: &mut [f64], out: &mut [f64]) {
+        let m = log_b.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !m.is_finite() {
+            out.fill(m);
+            return;
+        }
+        let mut k = 0.0;
+        for (i, (w, &b)) in weights.iter_mut().zip(log_b).enumerate() {
+            *w = (b - m).exp();
+            k += *w * self.jump[i];
+        }
+        for (j, o) in out.iter_mut().enumerate() {
+            let mut s = k + weights[j] * (self.stay[j] - self.jump[j]);
+            for &i in &self.neighbours[self.offsets[j]..self.offsets[j + 1]] {
+                s += weights[i] * (self.arc[i] - self.jump[i]);
+            }
+            *o = s.max(0.0).ln() + m;
+        }
+    }
+
+    /// `A_ij` (for the tests).
+    #[cfg(test)]
+    fn probability(&self, i: usize, j: usize) -> f64 {
+        if i == j {
+            self.stay[i]
+        } else if self.neighbours[self.offsets[j]..self.offsets[j + 1]].contains(&i) {
+            self.arc[i]
+        } else {
+            self.jump[i]
+        }
+    }
+}
+
 /// The filter. See the [module docs](self).
 #[derive(Debug, Clone)]
 pub struct Recogniser {
     candidates: Vec<Candidate>,
-    /// `log A_ij`, row-major (from `i` to `j`).
-    log_transition: Vec<f64>,
+    /// The transition matrix, kept sparse: see [`Transitions`].
+    transitions: Transitions,
     belief: Vec<f64>,
     scratch: Vec<f64>,
+    /// `exp(log b − max)`, per candidate (reused every update).
+    weights: Vec<f64>,
     last: Vec<Consistency>,
     config: RecognitionConfig,
     fixed_inverse: Pose,
@@ -102,44 +203,7 @@ impl Recogniser {
                     .map_err(|source| RecognitionError::Candidate { index, source })
             })
             .collect::<Result<Vec<_>, _>>()?;
-        let mut adjacent = vec![false; n * n];
-        for &(a, b) in arcs {
-            if a >= n || b >= n {
-                return Err(RecognitionError::BadTransition {
-                    from: a,
-                    to: b,
-                    count: n,
-                });
-            }
-            if a != b {
-                adjacent[a * n + b] = true;
-                adjacent[b * n + a] = true;
-            }
-        }
-        let mut log_transition = vec![0.0; n * n];
-        for i in 0..n {
-            let degree = (0..n).filter(|&j| adjacent[i * n + j]).count();
-            let share = if degree > 0 {
-                (1.0 - config.stay) / degree as f64
-            } else {
-                0.0
-            };
-            let row: Vec<f64> = (0..n)
-                .map(|j| {
-                    if i == j {
-                        config.stay
-                    } else if adjacent[i * n + j] {
-                        share
-                    } else {
-                        config.jump
-                    }
-                })
-                .collect();
-            let total: f64 = row.iter().sum();
-            for (j, p) in row.into_iter().enumerate() {
-                log_transition[i * n + j] = (p / total).ln();
-            }
-        }
+        let transitions = Transitions::new(n, arcs, &config)?;
         let belief = match initial {
             Some(i) if i < n => (0..n)
                 .map(|j| if j == i { 0.0 } else { f64::NEG_INFINITY })
@@ -149,9 +213,10 @@ impl Recogniser {
         Ok(Self {
             recognised: initial.filter(|&i| i < n).unwrap_or(0),
             candidates,
-            log_transition,
+            transitions,
             belief,
             scratch: vec![0.0; n],
+            weights: vec![0.0; n],
             last: vec![Consistency::default(); n],
             config,
             fixed_inverse: Pose::identity(),
@@ -234,10 +299,10 @@ impl Recogniser {
                     ..Consistency::default()
                 });
         }
+        self.transitions
+            .predict(&self.belief, &mut self.weights, &mut self.scratch);
         for j in 0..n {
-            let prior =
-                log_sum_exp((0..n).map(|i| self.belief[i] + self.log_transition[i * n + j]));
-            self.scratch[j] = prior + self.last[j].log_likelihood;
+            self.scratch[j] += self.last[j].log_likelihood;
         }
         let norm = log_sum_exp(self.scratch.iter().copied());
         let mut best = 0;
@@ -253,5 +318,37 @@ impl Recogniser {
         }
         self.recognised = best;
         Ok(best)
+    }
+}
+
+#[cfg(test)]
+mod transition_tests {
+    use super::*;
+
+    /// The sparse prediction is the dense product `Σ_i b_i A_ij`, and every row of `A` sums
+    /// to one.
+    #[test]
+    fn the_sparse_prediction_is_the_dense_product() {
+        let n = 7;
+        let arcs = [(0, 1), (1, 2), (2, 3), (1, 3), (3, 1), (5, 6), (4, 4)];
+        let t = Transitions::new(n, &arcs, &RecognitionConfig::default()).unwrap();
+        for i in 0..n {
+            let row: f64 = (0..n).map(|j| t.probability(i, j)).sum();
+            assert!((row - 1.0).abs() < 1e-12, "row {i}: {row}");
+        }
+        assert!(t.probability(1, 3) > 100.0 * t.probability(1, 5));
+        let b = [0.5, 0.2, 0.1, 0.05, 0.05, 0.06, 0.04];
+        let log_b: Vec<f64> = b.iter().map(|x: &f64| x.ln() - 3.0).collect();
+        let (mut w, mut out) = (vec![0.0; n], vec![0.0; n]);
+        t.predict(&log_b, &mut w, &mut out);
+        for j in 0..n {
+            let dense: f64 = (0..n).map(|i| b[i] * t.probability(i, j)).sum();
+            assert!(
+                ((out[j] + 3.0).exp() - dense).abs() < 1e-12,
+                "{j}: {} {dense}",
+                (out[j] + 3.0).exp()
+            );
+        }
+        assert!(Transitions::new(3, &[(0, 3)], &RecognitionConfig::default()).is_err());
     }
 }

@@ -13,8 +13,9 @@
 //!    principal contact, the measured twist lies in its twist space (it does not change the
 //!    contact distances), and the estimated pose is near its manifold (small residuals);
 //! 3. [`hmm`]: a discrete **Bayesian filter** (an HMM forward filter) over the candidates, whose
-//!    transitions are the graph's arcs (for the executor: consecutive CFs of the planned path)
-//!    plus a small probability of any other jump, so an unplanned contact change is recovered.
+//!    transitions are the graph's arcs ([`candidates`]: the task's whole contact state graph,
+//!    or, without it, the planned path's consecutive CFs) plus a small probability of any other
+//!    jump, so an unplanned contact change is recovered.
 //!
 //! The candidates' geometry is evaluated against the fixed model **at its believed pose**
 //! ([`Recogniser::set_fixed_pose`]): the nominal one at first, the estimate of
@@ -22,10 +23,12 @@
 //!
 //! Everything is set up once ([`Recogniser::new`]); [`Recogniser::update`] allocates nothing.
 
+pub mod candidates;
 pub mod consistency;
 pub mod hmm;
 pub mod measurement;
 
+pub use candidates::CandidateGraph;
 pub use consistency::{Candidate, Consistency, ConsistencyConfig};
 pub use hmm::{Recogniser, RecognitionConfig};
 pub use measurement::{Measurement, estimate_pose};

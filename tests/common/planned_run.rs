@@ -2,16 +2,17 @@
 //! its setpoint stream played into [`run_loop`] with the simulated robot centred on the path
 //! (as the client does); replanned in process ([`InProcessReplanner`]) when asked to.
 
-use std::sync::mpsc;
+use std::sync::{Arc, mpsc};
 
 use cfplan::api::ReplanRequest;
 use cfplan::contact::ContactScene;
 use cfplan::executor::{
-    ExecError, ExecutorConfig, NewPlan, PlannedCf, Replanner, RunSummary, StreamEvent, WallClock,
-    run_loop, run_loop_replanning, workspace_centre,
+    ExecError, ExecutorConfig, NewPlan, PlannedCf, Replanner, RunSummary, StreamEvent,
+    TelemetryRecord, WallClock, run_loop, run_loop_replanning, workspace_centre,
 };
 use cfplan::model::{Polyhedron, PolyhedronData};
-use cfplan::task::{BUILTIN_MODELS, PlanningTask, ReplanStart, TaskSpec};
+use cfplan::recognition::CandidateGraph;
+use cfplan::task::{BUILTIN_MODELS, Planned, PlanningTask, ReplanStart, TaskSpec};
 use cfplan::task_generator::Setpoint;
 
 /// A built-in model by name.
@@ -28,6 +29,8 @@ pub struct PlannedStream {
     pub planned: Vec<PlannedCf>,
     /// The whole stream.
     pub setpoints: Vec<Setpoint>,
+    /// The task's contact state graph as recognition candidates (planning tasks).
+    pub graph: Option<Arc<CandidateGraph>>,
 }
 
 impl PlannedStream {
@@ -37,9 +40,20 @@ impl PlannedStream {
     }
 
     /// Plans and generates `spec` (a cube-in-the-corner task; its planned CFs are typed
-    /// against the nominal models, whose features a moved corner keeps).
+    /// against the nominal models, whose features a moved corner keeps). A planning task's
+    /// contact state graph becomes the recogniser's candidates ([`Self::config`]).
     pub fn of_spec(spec: &TaskSpec) -> Result<Self, String> {
-        let (task, labels) = spec.run_with(&|_| None).map_err(|e| e.to_string())?;
+        let cancel = cfplan::cancel::CancelToken::default();
+        let said = |e: cfplan::task::TaskError| e.to_string();
+        let planned_path = spec.plan(&|_| None, &cancel, &mut |_, _| {}).map_err(said)?;
+        let task = spec
+            .build_generator(planned_path.document(), &cancel)
+            .map_err(said)?;
+        let labels = planned_path.document().labels();
+        let graph = match &planned_path {
+            Planned::Planning(p) => Some(Arc::new(CandidateGraph::from_graph(&p.graph))),
+            Planned::Explicit(_) => None,
+        };
         let scene = ContactScene::new(builtin_model("cube_0.25"), builtin_model("corner")).unwrap();
         let planned = task
             .cf_spans()
@@ -50,6 +64,7 @@ impl PlannedStream {
             scene,
             planned,
             setpoints: task.setpoints().collect(),
+            graph,
         })
     }
 
@@ -57,6 +72,7 @@ impl PlannedStream {
     pub fn config(&self, rate_hz: f64) -> ExecutorConfig {
         let mut config = ExecutorConfig {
             rate_hz,
+            recognition_graph: self.graph.clone(),
             ..ExecutorConfig::default()
         };
         let poses: Vec<_> = self.setpoints.iter().map(|s| s.pose).collect();
@@ -92,20 +108,24 @@ impl PlannedStream {
         task: &TaskSpec,
         config: &ExecutorConfig,
     ) -> Result<RunSummary, ExecError> {
-        let TaskSpec::Planning(task) = task else {
-            panic!("only a planning task replans")
-        };
-        let mut replanner = InProcessReplanner {
-            task: (**task).clone(),
-        };
+        self.run_with(config, &mut InProcessReplanner::of(task), &mut |_| {})
+    }
+
+    /// [`run`](Self::run), replanning through `replanner`, each record handed to `sink`.
+    pub fn run_with(
+        &self,
+        config: &ExecutorConfig,
+        replanner: &mut dyn Replanner,
+        sink: &mut dyn FnMut(TelemetryRecord),
+    ) -> Result<RunSummary, ExecError> {
         run_loop_replanning(
             &mut &self.events(),
             &WallClock,
             &self.scene,
             &self.planned,
             config,
-            Some(&mut replanner),
-            &mut |_| {},
+            Some(replanner),
+            sink,
         )
     }
 }
@@ -115,6 +135,18 @@ impl PlannedStream {
 pub struct InProcessReplanner {
     /// The task executed.
     pub task: PlanningTask,
+}
+
+impl InProcessReplanner {
+    /// The replanner of `task` (a planning task).
+    pub fn of(task: &TaskSpec) -> Self {
+        let TaskSpec::Planning(task) = task else {
+            panic!("only a planning task replans")
+        };
+        Self {
+            task: (**task).clone(),
+        }
+    }
 }
 
 impl Replanner for InProcessReplanner {
