@@ -160,7 +160,11 @@ fn the_paper_task_is_recognised_from_noisy_measurements() {
     let s = o.summary();
     assert!(s.goal_reached);
     let r = s.recognition.as_ref().unwrap();
-    assert!(r.candidates.len() > 100, "{} candidates", r.candidates.len());
+    assert!(
+        r.candidates.len() > 100,
+        "{} candidates",
+        r.candidates.len()
+    );
     assert_recognised(s, 0.95);
     assert!(
         r.transitions.iter().all(|t| t.latency.is_some()),

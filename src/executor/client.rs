@@ -119,7 +119,10 @@ impl Client {
     }
 
     /// `GET {path}`, the answer parsed as JSON.
-    pub(super) fn get_json<T: serde::de::DeserializeOwned>(&self, path: &str) -> Result<T, ClientError> {
+    pub(super) fn get_json<T: serde::de::DeserializeOwned>(
+        &self,
+        path: &str,
+    ) -> Result<T, ClientError> {
         self.rt.block_on(async {
             let url = format!("{}{path}", self.base);
             let r = send_with_retries(|| self.http.get(&url), Retry::Always).await?;

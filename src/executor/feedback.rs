@@ -159,8 +159,10 @@ impl Feedback {
         stiffness: &Matrix6,
         graph: Option<&CandidateGraph>,
     ) -> Self {
-        let typed: Vec<&ContactFormation> =
-            planned.iter().filter_map(|p| p.formation.as_ref()).collect();
+        let typed: Vec<&ContactFormation> = planned
+            .iter()
+            .filter_map(|p| p.formation.as_ref())
+            .collect();
         let mut candidates = graph.cloned().unwrap_or_default();
         if typed.is_empty() {
             candidates = CandidateGraph::default();

@@ -219,8 +219,8 @@ pub(crate) fn replan_request(
                 .fixed()
                 .transformed(e)
                 .map_err(|_| NoRequest::NotOnCf)?;
-            moved = ContactScene::new(scene.moving().clone(), fixed)
-                .map_err(|_| NoRequest::NotOnCf)?;
+            moved =
+                ContactScene::new(scene.moving().clone(), fixed).map_err(|_| NoRequest::NotOnCf)?;
             &moved
         }
         None => scene,

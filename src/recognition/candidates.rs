@@ -35,7 +35,10 @@ impl CandidateGraph {
     pub fn from_parts(formations: Vec<ContactFormation>, arcs: Vec<(usize, usize)>) -> Self {
         let mut out = Self::default();
         let mut index: HashMap<ContactFormation, usize> = HashMap::new();
-        let map: Vec<usize> = formations.into_iter().map(|f| out.add(f, &mut index)).collect();
+        let map: Vec<usize> = formations
+            .into_iter()
+            .map(|f| out.add(f, &mut index))
+            .collect();
         out.arcs = arcs
             .into_iter()
             .filter_map(|(a, b)| Some((*map.get(a)?, *map.get(b)?)))

@@ -45,7 +45,9 @@ impl PlannedStream {
     pub fn of_spec(spec: &TaskSpec) -> Result<Self, String> {
         let cancel = cfplan::cancel::CancelToken::default();
         let said = |e: cfplan::task::TaskError| e.to_string();
-        let planned_path = spec.plan(&|_| None, &cancel, &mut |_, _| {}).map_err(said)?;
+        let planned_path = spec
+            .plan(&|_| None, &cancel, &mut |_, _| {})
+            .map_err(said)?;
         let task = spec
             .build_generator(planned_path.document(), &cancel)
             .map_err(said)?;
