@@ -70,11 +70,12 @@ impl PlannedStream {
         })
     }
 
-    /// The default executor settings at `rate_hz`, the robot centred on the path.
+    /// The default executor settings at `rate_hz`, the robot centred on the path; the
+    /// recogniser's candidates are the planned CFs (set `recognition_graph` to
+    /// [`Self::graph`] for the whole contact state graph).
     pub fn config(&self, rate_hz: f64) -> ExecutorConfig {
         let mut config = ExecutorConfig {
             rate_hz,
-            recognition_graph: self.graph.clone(),
             ..ExecutorConfig::default()
         };
         let poses: Vec<_> = self.setpoints.iter().map(|s| s.pose).collect();
