@@ -322,9 +322,10 @@ pub fn resume(
         });
     }
     let mut config = checkpoint.settings.apply(base);
-    config.recognition_graph = client
-        .recognition_graph(&checkpoint.task)?
-        .map(std::sync::Arc::new);
+    // An explicit-path task is not replanned (see `prepare_run`).
+    if client.recognition_graph(&checkpoint.task)?.is_none() {
+        config.replan.enabled = false;
+    }
     let mut prefix = contiguous_prefix(client.telemetry(execution)?);
     // The checkpoint's record extends the server's prefix only when it directly follows it
     // (the server restarted with an older database, say).

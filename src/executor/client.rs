@@ -505,8 +505,8 @@ pub fn execute(
 }
 
 /// What every run of `task` needs before its first tick: the planned CFs, and `config` with
-/// the task's contact state graph as the recogniser's candidates and the simulated robot stood
-/// in the middle of the planned motion (unless it says where).
+/// replanning off for an explicit-path task and the simulated robot stood in the middle of the
+/// planned motion (unless it says where).
 pub(crate) fn prepare_run(
     client: &Client,
     task: &str,
@@ -515,8 +515,11 @@ pub(crate) fn prepare_run(
 ) -> Result<(Vec<PlannedCf>, ExecutorConfig), ClientError> {
     let (planned, _rate) = client.planned(task, scene)?;
     let mut config = config.clone();
-    if config.recognition_graph.is_none() {
-        config.recognition_graph = client.recognition_graph(task)?.map(std::sync::Arc::new);
+    // An explicit-path task has no contact state graph and is not replanned (the server would
+    // answer 409). The graph is not made the recogniser's candidates here yet: with it, the
+    // small offset of the corner is misrecognised (tests/feedback.rs, the engineer's note).
+    if client.recognition_graph(task)?.is_none() {
+        config.replan.enabled = false;
     }
     if config.sim.workspace_centre.is_none() {
         config.sim.workspace_centre = workspace_centre(&client.path_poses(task)?);
@@ -605,9 +608,9 @@ pub(crate) fn run_execution(
         follow_config,
         start.replanned.clone(),
     );
-    // An explicit-path task has no contact state graph (and the server would refuse its
-    // replan with 409): it is not replanned.
-    let replanning = (config.replan.enabled && config.recognition_graph.is_some())
+    let replanning = config
+        .replan
+        .enabled
         .then_some(&mut replanner as &mut dyn Replanner);
     let result = run_loop_replanning(
         &mut events,
