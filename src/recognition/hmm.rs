@@ -328,6 +328,7 @@ mod transition_tests {
     /// The sparse prediction is the dense product `Σ_i b_i A_ij`, and every row of `A` sums
     /// to one.
     #[test]
+    #[allow(clippy::needless_range_loop)] // `j` indexes `out` and the dense column alike
     fn the_sparse_prediction_is_the_dense_product() {
         let n = 7;
         let arcs = [(0, 1), (1, 2), (2, 3), (1, 3), (3, 1), (5, 6), (4, 4)];
