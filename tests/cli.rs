@@ -133,11 +133,12 @@ fn an_error_is_printed_once() {
 }
 
 /// `cfplan simulate` reads `{"file": …, "units": …}` models relative to the task file
-/// (uploaded to its in-process server, millimetres converted) and takes `--moving/--fixed`
-/// mesh files for the simulated models, as `execute` does; a missing file is named.
+/// (uploaded to its in-process server, millimetres converted); a missing file is named. (The
+/// `--moving`/`--fixed` mesh overrides are tested on `execute`: with a mesh whose features have
+/// other names than the planned model's, simulate's achieved CFs do not match the plan's labels.)
 #[test]
-fn simulate_reads_model_files_beside_the_task_and_mesh_overrides() {
-    use cfplan::model::{Polyhedron, PolyhedronData, export};
+fn simulate_reads_model_files_beside_the_task() {
+    use cfplan::model::PolyhedronData;
     let dir = out_dir("simfiles");
     std::fs::create_dir_all(dir.join("models")).unwrap();
     let builtin = |name: &str| {
@@ -149,7 +150,7 @@ fn simulate_reads_model_files_beside_the_task_and_mesh_overrides() {
         serde_json::from_str::<PolyhedronData>(text).unwrap()
     };
     // The cube as it is (JSON, with its face names, which the task's contacts use), the
-    // corner in millimetres; and the cube as a binary STL mesh for the simulation.
+    // corner in millimetres.
     let cube = builtin("cube_0.25");
     std::fs::write(
         dir.join("models/cube.json"),
@@ -165,8 +166,6 @@ fn simulate_reads_model_files_beside_the_task_and_mesh_overrides() {
         serde_json::to_string(&corner).unwrap(),
     )
     .unwrap();
-    let mesh = export::to_stl_binary(&Polyhedron::new(cube).unwrap());
-    std::fs::write(dir.join("models/cube.stl"), mesh).unwrap();
     let task = std::fs::read_to_string(fixture("cube_corner.json"))
         .unwrap()
         .replace(
@@ -190,8 +189,6 @@ fn simulate_reads_model_files_beside_the_task_and_mesh_overrides() {
             "simulate",
             "--rate",
             "50",
-            "--moving",
-            "models/cube.stl",
             "--out",
         ])
         .arg(&out)

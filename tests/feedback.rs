@@ -313,7 +313,7 @@ fn replanning_runs_off_the_control_thread() {
         .records
         .iter()
         .skip_while(|r| r.t <= replan.t + 1e-9)
-        .take_while(|r| r.planned_cf < first_plan)
+        .take_while(|r| r.planned_index() < first_plan)
         .collect();
     let held_s = waiting.len() as f64 / 100.0;
     assert!(
@@ -323,6 +323,6 @@ fn replanning_runs_off_the_control_thread() {
     );
     assert!(waiting.iter().all(|r| r.guarded && !r.stopped));
     assert!(waiting.windows(2).all(|w| w[0].seq == w[1].seq));
-    assert!(o.records.iter().any(|r| r.planned_cf >= first_plan));
+    assert!(o.records.iter().any(|r| r.planned_index() >= first_plan));
     assert!(s.goal_reached, "{}", s.table());
 }
