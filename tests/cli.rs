@@ -185,12 +185,7 @@ fn simulate_reads_model_files_beside_the_task() {
     let started = std::time::Instant::now();
     let out = dir.join("out");
     let o = Command::new(BIN)
-        .args([
-            "simulate",
-            "--rate",
-            "50",
-            "--out",
-        ])
+        .args(["simulate", "--rate", "50", "--out"])
         .arg(&out)
         .arg("task.json")
         .current_dir(&dir)

@@ -141,7 +141,13 @@ fn watchdog_stops_the_arm_when_the_stream_stalls() {
     assert!(s.stopped_ticks >= 5, "stopped ticks {}", s.stopped_ticks);
     // The first two late ticks reuse the last setpoint; from the third on the command is zero.
     let first_stop = records.iter().position(|r| r.stopped).unwrap();
-    assert!(records[first_stop].command.to_vector().iter().all(|c| *c == 0.0));
+    assert!(
+        records[first_stop]
+            .command
+            .to_vector()
+            .iter()
+            .all(|c| *c == 0.0)
+    );
     let late: Vec<_> = records
         .iter()
         .filter(|r| r.seq == records[first_stop].seq)

@@ -5,8 +5,8 @@
 
 pub mod acceptance;
 pub mod planned_run;
-pub mod serve;
 pub mod postgres;
+pub mod serve;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
