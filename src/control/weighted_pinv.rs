@@ -133,7 +133,9 @@ impl WeightedPinv {
         let chol = g.cholesky()?;
         let l = chol.l_dirty();
         let det_over_trace_pow: f64 = (0..dim).map(|j| l[(j, j)] * l[(j, j)] / trace).product();
-        if !(det_over_trace_pow > 1e4 * RANK_TOLERANCE * RANK_TOLERANCE) {
+        if det_over_trace_pow.is_nan()
+            || det_over_trace_pow <= 1e4 * RANK_TOLERANCE * RANK_TOLERANCE
+        {
             return None;
         }
         // Rows of (S B)ᵀ beyond `dim` are zero, so those rows of the solution are zero too.
