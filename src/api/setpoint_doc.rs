@@ -89,7 +89,10 @@ pub struct PoseDoc {
 
 /// A unit quaternion `x i + y j + z k + w` (ROS geometry_msgs/Quaternion); its norm must be 1
 /// within 1e-6.
+///
+/// No other member is accepted (`additionalProperties: false`), as the pose reader refuses one.
 #[derive(Debug, Clone, Serialize, Deserialize, ToSchema)]
+#[serde(deny_unknown_fields)]
 #[schema(as = Quaternion)]
 pub struct QuaternionDoc {
     /// `x`: the `i` component of the vector part.

@@ -31,6 +31,8 @@ class Pose:
             orientation (Quaternion): A unit quaternion `x i + y j + z k + w` (ROS geometry_msgs/Quaternion); its norm must
                 be 1
                 within 1e-6.
+
+                No other member is accepted (`additionalProperties: false`), as the pose reader refuses one.
             position (list[float]): Position `p = [x, y, z]` (m) of the object frame's origin, task frame.
      """
 

@@ -23,6 +23,8 @@ class Quaternion:
     """ A unit quaternion `x i + y j + z k + w` (ROS geometry_msgs/Quaternion); its norm must be 1
     within 1e-6.
 
+    No other member is accepted (`additionalProperties: false`), as the pose reader refuses one.
+
         Attributes:
             w (float): `w`: the scalar part.
             x (float): `x`: the `i` component of the vector part.
@@ -34,7 +36,6 @@ class Quaternion:
     x: float
     y: float
     z: float
-    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
 
 
@@ -51,7 +52,7 @@ class Quaternion:
 
 
         field_dict: dict[str, Any] = {}
-        field_dict.update(self.additional_properties)
+
         field_dict.update({
             "w": w,
             "x": x,
@@ -81,22 +82,5 @@ class Quaternion:
             z=z,
         )
 
-
-        quaternion.additional_properties = d
         return quaternion
 
-    @property
-    def additional_keys(self) -> list[str]:
-        return list(self.additional_properties.keys())
-
-    def __getitem__(self, key: str) -> Any:
-        return self.additional_properties[key]
-
-    def __setitem__(self, key: str, value: Any) -> None:
-        self.additional_properties[key] = value
-
-    def __delitem__(self, key: str) -> None:
-        del self.additional_properties[key]
-
-    def __contains__(self, key: str) -> bool:
-        return key in self.additional_properties
