@@ -111,13 +111,9 @@ fn the_hex_peg_goes_into_the_hole_at_1_mm() {
     assert_goal_reached("hex_peg_top_to_hole_1mm");
 }
 
-/// Not yet: the free-space leg's last pose (the graph's approach into the two hole walls) is
-/// 6 µm from a wall, and the lift–carry–lower transit's lowering leg along the top face's
-/// normal fails from it (the error names it). Moving that pose away from the walls first (to
-/// the 17 µm margin, tried and not kept) did not unblock the lowering leg, so the cause is
-/// still open; the PRM does not thread the 0.2 mm passage either.
+/// Hex peg at 0.2 mm: the graph's families are joined by contact-making transitions
+/// (`graph::bridge`).
 #[test]
-#[ignore = "issue 13: hex peg at 0.2 mm clearance does not plan yet (lowering leg blocked)"]
 fn the_hex_peg_goes_into_the_hole_at_0_2_mm() {
     assert_goal_reached("hex_peg_top_to_hole_0.2mm");
 }

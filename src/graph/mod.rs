@@ -19,6 +19,7 @@
 //!
 //! The geometry is behind [`ContactOracle`], implemented by the contact model.
 
+pub mod bridge;
 #[cfg(test)]
 mod brute_force;
 pub mod export;

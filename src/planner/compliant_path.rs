@@ -12,6 +12,7 @@ use super::manifold::{EndDirections, InCfFailure, Stop, WithinCf, plan_in_cf, sh
 use super::options::PlannerOptions;
 pub use super::plan_error::PlanError;
 use super::sequence::cf_sequence;
+use super::transition::{Leg, approach_pose, local_transition, pose_miss};
 use crate::contact::ContactFormation;
 use crate::graph::{ContactOracle, ContactStateGraph};
 use crate::se3::{Pose, PoseJson, pose_distance};
@@ -76,7 +77,8 @@ pub struct PlanRequest<'a> {
     pub vias: &'a [ContactFormation],
     /// The CF the path ends in.
     pub goal: &'a ContactFormation,
-    /// The first pose (checked to be in `start`); else the start CF's witness.
+    /// The first pose (checked to be in `start`); else the start CF's clearest robust pose
+    /// ([`plan`]).
     pub start_pose: Option<&'a Pose>,
     /// The last pose (checked to be in `goal`); else the first pose reached in the goal CF.
     pub goal_pose: Option<&'a Pose>,
@@ -86,9 +88,16 @@ pub struct PlanRequest<'a> {
 /// `request.goal` over `graph`.
 ///
 /// The CF sequence comes from [`cf_sequence`] (cheapest under the one-new-contact-at-a-time
-/// transition cost). The path starts at `start_pose` (checked to be in `start`) or the start
-/// CF's witness and ends at `goal_pose` if given, else at the first pose reached in the goal
-/// CF. Transitions between consecutive CFs are made near the current pose where possible
+/// transition cost). **Contact first:** when that sequence crosses free space but the graph
+/// also joins the CFs by contact (e.g. through the contact-making transitions of
+/// [`crate::graph::bridge`]), the cheapest sequence that stays in contact is planned first,
+/// within half the remaining budget, as a person threads a narrow passage guided by its
+/// walls; the cheapest sequence is planned only if that fails. The path starts at
+/// `start_pose` (checked to be in `start`) or else at the start CF's robust pose with the
+/// largest clearance of the features not in contact (the node's witness and
+/// [`START_CANDIDATES`] seeded spread poses; a later one replaces an earlier one only with
+/// 10 % more clearance), and ends at `goal_pose` if given, else at the first pose reached in
+/// the goal CF. Transitions between consecutive CFs are made near the current pose where possible
 /// (`local_transition`: a projection onto the new contact, or a relaxing step of
 /// `options.release_step`), else they follow the adjacency evidence of the graph's arc;
 /// motions within a CF come from [`plan_in_cf`] and are then shortened by [`shortcut`]
@@ -141,15 +150,7 @@ pub fn plan(
         .map(|(i, v)| lookup(format!("via {}", i + 1), v))
         .collect::<Result<Vec<_>, _>>()?;
     let g_node = lookup("goal".into(), goal)?;
-    let nodes = cf_sequence(
-        graph,
-        oracle.moving(),
-        oracle.fixed(),
-        s,
-        &via_nodes,
-        g_node,
-    )
-    .map_err(|leg| {
+    let unreachable = |leg: usize| {
         let stops: Vec<&ContactFormation> = std::iter::once(start)
             .chain(vias.iter())
             .chain(std::iter::once(goal))
@@ -164,12 +165,10 @@ pub fn plan(
             from_family: describe(oracle, graph, &family(graph, a)),
             to_family: describe(oracle, graph, &family(graph, b)),
         }
-    })?;
+    };
+    let (m, f) = (oracle.moving(), oracle.fixed());
+    let nodes = cf_sequence(graph, m, f, s, &via_nodes, g_node, false).map_err(unreachable)?;
     let g = graph.graph();
-    let sequence: Vec<ContactFormation> = nodes.iter().map(|&n| g[n].cf.clone()).collect();
-    let total = sequence.len();
-    progress(PlanProgress { done: 0, total });
-
     let check_pose = |role: &'static str, x: &Pose, cf: &ContactFormation| {
         let found = oracle.classify(x);
         if found.as_ref() == Some(cf) {
@@ -188,17 +187,104 @@ pub fn plan(
             })
         }
     };
-    let mut current = match start_pose {
+    let first = match start_pose {
         Some(x) => {
             check_pose("start", x, start)?;
             *x
         }
-        None => g[s].witness,
+        None => clearest_witness(oracle, graph, s, options.seed),
     };
     if let Some(x) = goal_pose {
         check_pose("goal", x, goal)?;
     }
+    // The contact path first (what people do: the contacts guide the motion through a
+    // narrow passage), within half the budget; the cheapest sequence (which may cross free
+    // space) if the contact path is not found.
+    let crosses_free = |seq: &[NodeIndex]| seq.iter().any(|&n| g[n].cf.is_free());
+    if crosses_free(&nodes)
+        && !start.is_free()
+        && !goal.is_free()
+        && let Ok(contact) = cf_sequence(graph, m, f, s, &via_nodes, g_node, true)
+        && !crosses_free(&contact)
+    {
+        let now = Instant::now();
+        let half = Stop {
+            deadline: stop
+                .deadline
+                .min(now + stop.deadline.saturating_duration_since(now) / 2),
+            cancel: options.cancel.clone(),
+        };
+        match follow(
+            oracle, graph, &contact, first, goal_pose, options, &half, progress,
+        ) {
+            Ok(path) => return Ok(path),
+            Err(PlanError::Cancelled) => return Err(PlanError::Cancelled),
+            Err(_) => {}
+        }
+    }
+    follow(
+        oracle, graph, &nodes, first, goal_pose, options, &stop, progress,
+    )
+}
 
+/// The start CF's robust pose with the largest clearance of the features not in contact
+/// ([`witness_margin`](crate::graph::witness::witness_margin)): among the node's witness and
+/// up to [`START_CANDIDATES`] robust poses spread over its manifold (seeded by `seed`), the
+/// first whose margin exceeds every earlier one's by 10 %.
+fn clearest_witness(
+    oracle: &dyn ContactOracle,
+    graph: &ContactStateGraph,
+    n: NodeIndex,
+    seed: u64,
+) -> Pose {
+    use crate::graph::witness::{spread_witnesses, witness_margin};
+    let node = &graph.graph()[n];
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(2);
+    let mut best = (node.witness_margin, node.witness);
+    for x in spread_witnesses(
+        oracle,
+        &node.cf,
+        &node.witness,
+        &mut rng,
+        START_CANDIDATES,
+        0.3,
+        &[node.witness],
+        oracle.length(),
+    ) {
+        let margin = witness_margin(oracle, &node.cf, &x);
+        // A clear gain only (margins are found to 3 %), so that the choice is the same in
+        // every frame.
+        if margin > 1.1 * best.0 {
+            best = (margin, x);
+        }
+    }
+    best.1
+}
+
+/// Robust poses spread over the start CF besides its witness, among which the default start
+/// pose is the clearest ([`clearest_witness`]).
+pub const START_CANDIDATES: usize = 8;
+
+/// The path along the CF sequence `nodes` from `first` (a pose of its first CF), ending at
+/// `goal_pose` if given (else the first pose reached in the last CF), within `stop`.
+#[allow(clippy::too_many_arguments)]
+fn follow(
+    oracle: &dyn ContactOracle,
+    graph: &ContactStateGraph,
+    nodes: &[NodeIndex],
+    first: Pose,
+    goal_pose: Option<&Pose>,
+    options: &PlannerOptions,
+    stop: &Stop,
+    progress: &mut dyn FnMut(PlanProgress),
+) -> Result<CompliantPath, PlanError> {
+    let label = |cf: &ContactFormation| cf.label(oracle.moving(), oracle.fixed());
+    let g = graph.graph();
+    let sequence: Vec<ContactFormation> = nodes.iter().map(|&n| g[n].cf.clone()).collect();
+    let total = sequence.len();
+    progress(PlanProgress { done: 0, total });
+    let mut current = first;
     let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
     // A separate stream for shortcutting, so turning it off leaves the PRM's samples alone.
     let mut shortcut_rng = ChaCha8Rng::seed_from_u64(options.seed);
@@ -219,6 +305,16 @@ pub fn plan(
             transit,
         } => PlanError::NoMotionInCf {
             transit: super::families::transit_words(oracle, transit),
+            families: if sequence[j].is_free() {
+                super::families::free_space_families(
+                    oracle,
+                    graph,
+                    nodes[0],
+                    nodes[nodes.len() - 1],
+                )
+            } else {
+                String::new()
+            },
             cf: label(&sequence[j]),
             leg: format!(
                 "from {} to {}",
@@ -260,7 +356,7 @@ pub fn plan(
             oracle,
             cf: &sequence[j],
             limits: &options.steps,
-            stop: &stop,
+            stop,
         };
         let within = plan_in_cf(&within_cf, from, to, ends, options.prm_samples, rng)
             .map_err(|e| in_cf(j, e))?;
@@ -308,7 +404,7 @@ pub fn plan(
             oracle,
             cfs: (&sequence[j], &sequence[j + 1]),
             options,
-            stop: &stop,
+            stop,
         };
         if let Some(local) = local_transition(&leg, &current, &evidence, k, more_constrained) {
             transition = local;
@@ -380,296 +476,9 @@ pub fn plan(
     }
     Ok(CompliantPath {
         sequence,
-        nodes,
+        nodes: nodes.to_vec(),
         poses,
         cf_of_pose,
         bounds,
     })
-}
-
-/// How far `x` is from `cf` (translation, rotation to its Newton projection onto the CF's
-/// equations; NaN when that does not converge) and which contact fails, in words
-/// ([`PlanError::PoseNotInCf`]); `found` is the CF `x` is classified as, if any.
-fn pose_miss(
-    oracle: &dyn ContactOracle,
-    x: &Pose,
-    cf: &ContactFormation,
-    found: Option<&ContactFormation>,
-) -> (f64, f64, String) {
-    use crate::contact::{Constraints, ProjectionOptions, project};
-    let (moving, fixed) = (oracle.moving(), oracle.fixed());
-    let Ok(constraints) = Constraints::new(cf, moving, fixed) else {
-        return (
-            f64::NAN,
-            f64::NAN,
-            "the contact formation's equations cannot be built".into(),
-        );
-    };
-    let (miss_m, miss_rad) = project(&constraints, x, &ProjectionOptions::default())
-        .map_or((f64::NAN, f64::NAN), |p| pose_distance(x, &p.pose));
-    // The PC whose rows the pose misses most.
-    let worst = constraints.residual(x).ok().and_then(|r| {
-        cf.iter()
-            .filter_map(|pc| {
-                let rows = constraints.rows_of(pc)?;
-                let off = rows.map(|i| r[i].abs()).fold(0.0, f64::max);
-                Some((off, pc))
-            })
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-    });
-    let tolerance = 1e-6 * oracle.length();
-    let failing = match (worst, found) {
-        (Some((off, pc)), _) if off > tolerance => {
-            format!("contact {} is off by {off:.3e} m", pc.label(moving, fixed))
-        }
-        (_, Some(f)) => {
-            let extra: Vec<String> = f
-                .iter()
-                .filter(|pc| !cf.contains(pc))
-                .map(|pc| pc.label(moving, fixed))
-                .collect();
-            let missing: Vec<String> = cf
-                .iter()
-                .filter(|pc| !f.contains(pc))
-                .map(|pc| pc.label(moving, fixed))
-                .collect();
-            match (extra.is_empty(), missing.is_empty()) {
-                (false, _) => format!("the pose also makes contact {}", extra.join(", ")),
-                (true, false) => format!(
-                    "contact {} holds its equations but not within both features (its \
-                     contact lies outside a face or past an edge's end)",
-                    missing.join(", ")
-                ),
-                (true, true) => "the classification differs".into(),
-            }
-        }
-        (_, None) => "the object penetrates the environment or touches it degenerately \
-                      (vertex-vertex, vertex-edge)"
-            .into(),
-    };
-    (miss_m, miss_rad, failing)
-}
-
-/// One transition of [`plan`]'s CF sequence: from CF_j (`cfs.0`) to CF_{j+1} (`cfs.1`), with
-/// the geometry, the settings and when to stop. The parameter object of [`local_transition`].
-struct Leg<'a> {
-    oracle: &'a dyn ContactOracle,
-    cfs: (&'a ContactFormation, &'a ContactFormation),
-    options: &'a PlannerOptions,
-    stop: &'a Stop,
-}
-
-/// A transition from CF_j (`leg.cfs.0`) to CF_{j+1} (`leg.cfs.1`) made near `current` instead of at
-/// the graph's evidence (which sits wherever graph generation found the arc, often far from
-/// where the path is, so the motion within CF_j would cross it witness to witness):
-///
-/// * into a more constrained CF: `current` projected onto CF_{j+1}'s constraints (the new
-///   contact made by the shortest motion), entered from the pose `options.approach_gap`
-///   from it on the line back through `current` (halved down to `current` itself when that
-///   pose is not in CF_j), which `current` must reach by a straight compliant motion;
-/// * into a less constrained CF: the evidence's relaxing step `evidence[k−1] → evidence[k]`
-///   (body frame) applied at `current`, scaled up to `options.release_step` (halved down to the
-///   evidence's own step), projected onto CF_{j+1}; else a [`separating_step`].
-///
-/// Each pose is checked to classify as its CF and the steps to keep to the limits; `None`
-/// when no candidate passes (the caller then uses the evidence).
-fn local_transition(
-    leg: &Leg<'_>,
-    current: &Pose,
-    evidence: &[Pose],
-    k: usize,
-    more_constrained: bool,
-) -> Option<Vec<Pose>> {
-    use crate::contact::{Constraints, ProjectionOptions, project};
-    let Leg {
-        oracle,
-        cfs: (here, next),
-        options,
-        stop,
-    } = *leg;
-    let (moving, fixed) = (oracle.moving(), oracle.fixed());
-    let next_c = Constraints::new(next, moving, fixed).ok()?;
-    let proj = ProjectionOptions::default();
-    let in_cf = |x: &Pose, cf: &ContactFormation| oracle.classify(x).as_ref() == Some(cf);
-    if more_constrained {
-        let y = project(&next_c, current, &proj).ok()?.pose;
-        if !in_cf(&y, next) {
-            return None;
-        }
-        let length = oracle.length();
-        let (dp, dr) = pose_distance(&y, current);
-        let unit = dp + length * dr;
-        if unit <= 0.0 {
-            return None;
-        }
-        let here_c = Constraints::new(here, moving, fixed).ok()?;
-        let dir = crate::se3::log(&(y.inverse() * current));
-        // s > 1 continues past `current`, away from the contact, when it is nearer than the
-        // gap; then halve towards `current` (s = 1), or below it when the gap is shorter.
-        let first = options.approach_gap / unit;
-        let mut tries = vec![first];
-        let mut s = first;
-        for _ in 0..3 {
-            s *= 0.5;
-            if first > 1.0 && s <= 1.0 {
-                break;
-            }
-            tries.push(s);
-        }
-        if first > 1.0 {
-            tries.push(1.0);
-        }
-        tries.into_iter().find_map(|s| {
-            let x = if s == 1.0 {
-                *current
-            } else {
-                project(&here_c, &(y * crate::se3::exp(&(dir * s))), &proj)
-                    .ok()?
-                    .pose
-            };
-            (in_cf(&x, here)
-                && options.steps.admits(&x, &y)
-                && super::manifold::connect(
-                    &WithinCf {
-                        oracle,
-                        cf: here,
-                        limits: &options.steps,
-                        stop,
-                    },
-                    &here_c,
-                    current,
-                    &x,
-                )
-                .is_some())
-            .then(|| vec![x, y])
-        })
-    } else {
-        if k == 0 || k >= evidence.len() {
-            return None;
-        }
-        let delta = crate::se3::log(&(evidence[k - 1].inverse() * evidence[k]));
-        // Aim for a release of `release_step` (a step that barely clears the contact may not
-        // release it under the mount's compliance, DESIGN §12), then smaller.
-        let (dp, dr) = pose_distance(&evidence[k - 1], &evidence[k]);
-        let unit = dp + oracle.length() * dr;
-        let first = if unit > 0.0 {
-            (options.release_step / unit).max(1.0)
-        } else {
-            1.0
-        };
-        let from_evidence = [first, first / 2.0, first / 4.0, 1.0]
-            .into_iter()
-            .filter(|&s| s >= 1.0)
-            .find_map(|s| {
-                let raw = current * crate::se3::exp(&(delta * s));
-                let y = project(&next_c, &raw, &proj).ok()?.pose;
-                (in_cf(&y, next) && options.steps.admits(current, &y)).then(|| vec![*current, y])
-            });
-        from_evidence.or_else(|| separating_step(oracle, here, next, current, options))
-    }
-}
-
-/// A relaxing step from `current` (in `here`) into the less constrained `next`: the
-/// least-squares motion `δ = J⁺ e` (J: the constraint Jacobian of `here`, `[δp; δθ]` as
-/// in [`crate::contact::perturb`]) that keeps the rows of PCs `here` and `next` share at first
-/// order and moves the rows of the released PCs by `e = ±1` (the residual is a signed
-/// distance, positive when separated, for all kinds but edge-edge, hence both signs),
-/// scaled to `options.release_step` (and a third and a tenth of it), projected onto `next`.
-fn separating_step(
-    oracle: &dyn ContactOracle,
-    here: &ContactFormation,
-    next: &ContactFormation,
-    current: &Pose,
-    options: &PlannerOptions,
-) -> Option<Vec<Pose>> {
-    use crate::contact::{Constraints, ProjectionOptions, perturb, project};
-    let (moving, fixed) = (oracle.moving(), oracle.fixed());
-    let here_c = Constraints::new(here, moving, fixed).ok()?;
-    let next_c = Constraints::new(next, moving, fixed).ok()?;
-    let jac = here_c.jacobian(current).ok()?;
-    let mut e = nalgebra::DVector::zeros(here_c.len());
-    for pc in here.iter().filter(|pc| !next.contains(pc)) {
-        for r in here_c.rows_of(pc)? {
-            e[r] = 1.0;
-        }
-    }
-    // Least squares in the scaled metric (rotation as an arc at the object's size), so that
-    // the step does not depend on the unit of length.
-    let length = oracle.length();
-    let mut scaled = jac.clone();
-    for c in 3..6 {
-        scaled.column_mut(c).scale_mut(1.0 / length);
-    }
-    let pinv = scaled.pseudo_inverse(1e-9).ok()?;
-    let mut d = pinv * e;
-    for c in 3..6 {
-        d[c] /= length;
-    }
-    let size = d.rows(0, 3).norm() + length * d.rows(3, 3).norm();
-    if size <= 1e-12 {
-        return None;
-    }
-    let unit = crate::se3::Vector6::from_iterator(d.iter().map(|x| x / size));
-    let proj = ProjectionOptions::default();
-    for sign in [1.0, -1.0] {
-        for scale in [1.0, 1.0 / 3.0, 0.1] {
-            let step = unit * (sign * scale * options.release_step);
-            let Ok(y) = project(&next_c, &perturb(current, &step), &proj) else {
-                continue;
-            };
-            if oracle.classify(&y.pose).as_ref() == Some(next)
-                && options.steps.admits(current, &y.pose)
-            {
-                return Some(vec![*current, y.pose]);
-            }
-        }
-    }
-    None
-}
-
-/// The last pose in the less constrained CF `cf` before the transition evidence enters the
-/// more constrained one at `evidence[k]`: the evidence's separating motion
-/// `evidence[k] → evidence[k − 1]` continued (and projected onto `cf`) until the pose is
-/// `options.approach_gap` (translation + size · rotation) from `evidence[k]`, or as far
-/// as it stays in `cf` and one step (Δtrans, Δrot) from `evidence[k]`. `None` when not even
-/// `evidence[k − 1]` qualifies.
-fn approach_pose(
-    oracle: &dyn ContactOracle,
-    cf: &ContactFormation,
-    evidence: &[Pose],
-    k: usize,
-    options: &PlannerOptions,
-) -> Option<Pose> {
-    let contact = evidence[k];
-    let dir = EndDirections::twist(&contact, &evidence[k - 1])?;
-    let constraints = crate::contact::Constraints::new(cf, oracle.moving(), oracle.fixed()).ok()?;
-    let length = oracle.length();
-    let metric = |x: &Pose| {
-        let (dp, dr) = pose_distance(x, &contact);
-        dp + length * dr
-    };
-    let unit = metric(&evidence[k - 1]);
-    if unit <= 0.0 {
-        return None;
-    }
-    let ok =
-        |x: &Pose| options.steps.admits(x, &contact) && oracle.classify(x).as_ref() == Some(cf);
-    // Shrink the gap until the pose is valid; fall back to the evidence pose itself.
-    let mut s = (options.approach_gap / unit).max(1.0);
-    while s > 1.0 {
-        let raw = contact * crate::se3::exp(&(dir * s));
-        if let Ok(p) = crate::contact::project(
-            &constraints,
-            &raw,
-            &crate::contact::ProjectionOptions::default(),
-        ) && ok(&p.pose)
-        {
-            return Some(p.pose);
-        }
-        s = (s * 0.7).max(1.0);
-        if s == 1.0 {
-            break;
-        }
-    }
-    ok(&evidence[k - 1]).then_some(evidence[k - 1])
 }

@@ -23,6 +23,7 @@ mod plan_error;
 mod request_tests;
 pub mod sequence;
 pub mod transit;
+mod transition;
 
 pub use compliant_path::{
     CompliantPath, PlanError, PlanProgress, PlanRequest, TransitionBound, plan,

@@ -75,7 +75,7 @@ pub enum PlanError {
         "no compliant motion found within contact formation {cf} on the leg {leg}: the \
          roadmap ({roadmap} poses) grown from the leg's first pose came no nearer than {gap:.3e} \
          m (translation + object size · rotation) to the part grown from its last pose, and \
-         {rejected} of {samples} samples left {cf} (met another contact, or penetrated){transit}; \
+         {rejected} of {samples} samples left {cf} (met another contact, or penetrated){transit}{families}; \
          the passage is narrower than the samples reach: name a via contact formation that \
          makes contact through it (e.g. a contact with the passage's wall), give start/goal \
          poses on either side of it, or raise the PRM sample count"
@@ -95,6 +95,9 @@ pub enum PlanError {
         rejected: usize,
         /// In free space, how the lift–carry–lower transit failed, in words (empty otherwise).
         transit: String,
+        /// In free space between two CF families joined only through it: both, named (empty
+        /// otherwise).
+        families: String,
     },
     /// The time budget ran out before the path was complete.
     #[error(

@@ -57,6 +57,10 @@ pub const MULTI_RELEASE_PENALTY: f64 = 1.5;
 /// Extra cost of a transition into free space (the empty CF).
 pub const FREE_SPACE_PENALTY: f64 = 2.0;
 
+/// The extra cost of entering free space in a sequence that avoids it
+/// ([`cf_sequence`]'s `avoid_free`): more than any path in contact costs.
+pub const AVOID_FREE_COST: f64 = 1e9;
+
 /// Whether feature `sub` is `sup` or on its boundary.
 fn within(poly: &Polyhedron, sup: FeatureId, sub: FeatureId) -> bool {
     sup == sub || poly.boundary(sup).contains(&sub)
@@ -119,7 +123,9 @@ pub fn transition_cost(
 }
 
 /// The cheapest node sequence `start → vias… → goal` under [`transition_cost`], or the index
-/// of the leg (0 = start to the first via or the goal) that has no path.
+/// of the leg (0 = start to the first via or the goal) that has no path. With `avoid_free`,
+/// entering free space costs [`AVOID_FREE_COST`] more: the sequence stays in contact
+/// wherever the graph joins the CFs by contact.
 pub fn cf_sequence(
     graph: &ContactStateGraph,
     moving: &Polyhedron,
@@ -127,13 +133,14 @@ pub fn cf_sequence(
     start: NodeIndex,
     vias: &[NodeIndex],
     goal: NodeIndex,
+    avoid_free: bool,
 ) -> Result<Vec<NodeIndex>, usize> {
     let mut stops = vec![start];
     stops.extend_from_slice(vias);
     stops.push(goal);
     let mut seq = vec![start];
     for (leg, pair) in stops.windows(2).enumerate() {
-        let path = cheapest(graph, moving, fixed, pair[0], pair[1]).ok_or(leg)?;
+        let path = cheapest(graph, moving, fixed, pair[0], pair[1], avoid_free).ok_or(leg)?;
         seq.extend_from_slice(&path[1..]);
     }
     Ok(seq)
@@ -147,13 +154,24 @@ fn cheapest(
     fixed: &Polyhedron,
     a: NodeIndex,
     b: NodeIndex,
+    avoid_free: bool,
 ) -> Option<Vec<NodeIndex>> {
     let g = graph.graph();
+    let extra = |to: &ContactFormation| {
+        if avoid_free && to.is_free() {
+            AVOID_FREE_COST
+        } else {
+            0.0
+        }
+    };
     astar(
         g,
         a,
         |n| n == b,
-        |e| transition_cost(&g[e.source()].cf, &g[e.target()].cf, moving, fixed),
+        |e| {
+            let to = &g[e.target()].cf;
+            transition_cost(&g[e.source()].cf, to, moving, fixed) + extra(to)
+        },
         |_| 0.0,
     )
     .map(|(_, path)| path)

@@ -119,6 +119,29 @@ pub fn segment_is_free(
     max_checks: usize,
     min_clearance: f64,
 ) -> bool {
+    segment_clearance(oracle, x, y, max_checks, min_clearance).free
+}
+
+/// What [`segment_clearance`] found along a geodesic.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentCheck {
+    /// Whether the whole geodesic is proven free ([`segment_is_free`]).
+    pub free: bool,
+    /// The smallest clearance (m) met at the checked poses (up to the clearance the proof
+    /// needed there), the first at which the proof stopped when it failed.
+    pub smallest: f64,
+    /// Where along the geodesic (0 at `x`, 1 at `y`) the smallest clearance was met.
+    pub at: f64,
+}
+
+/// [`segment_is_free`], with the smallest clearance met on the way and where.
+pub fn segment_clearance(
+    oracle: &dyn ContactOracle,
+    x: &Pose,
+    y: &Pose,
+    max_checks: usize,
+    min_clearance: f64,
+) -> SegmentCheck {
     let moving = oracle.moving();
     let radius = (0..moving.vertices().len())
         .map(|v| moving.position(v).coords.norm())
@@ -127,19 +150,28 @@ pub fn segment_is_free(
     let sweep = xi.fixed_rows::<3>(0).norm() + xi.fixed_rows::<3>(3).norm() * radius;
     let floor = (2.0 * oracle.distance_tolerance()).max(min_clearance);
     let mut s = 0.0;
+    let mut out = SegmentCheck {
+        free: false,
+        smallest: f64::INFINITY,
+        at: 0.0,
+    };
     for _ in 0..max_checks {
         let at = x * crate::se3::exp(&(xi * s));
         let left = (1.0 - s) * sweep;
         let c = clearance_of(oracle, &at, left.max(floor));
+        if c < out.smallest {
+            (out.smallest, out.at) = (c, s);
+        }
         if c < floor {
-            return false;
+            return out;
         }
         if c >= left {
-            return true;
+            out.free = true;
+            return out;
         }
         s += c / sweep;
     }
-    false
+    out
 }
 
 /// The most clearance checks [`segment_is_free`] makes for one step of a free-space motion.
@@ -153,6 +185,8 @@ struct Straight {
     d: Unit<Vector3<f64>>,
     proven: f64,
     blocked: bool,
+    /// The smallest clearance met so far (m) and the height (m) it was met at.
+    smallest: (f64, f64),
 }
 
 impl Straight {
@@ -162,6 +196,7 @@ impl Straight {
             d,
             proven: 0.0,
             blocked: false,
+            smallest: (f64::INFINITY, 0.0),
         }
     }
 
@@ -174,7 +209,11 @@ impl Straight {
         if h > self.proven {
             let from = shifted(&self.base, &(self.d.into_inner() * self.proven));
             let to = shifted(&self.base, &(self.d.into_inner() * h));
-            if !segment_is_free(oracle, &from, &to, checks, min) {
+            let check = segment_clearance(oracle, &from, &to, checks, min);
+            if check.smallest < self.smallest.0 {
+                self.smallest = (check.smallest, self.proven + check.at * (h - self.proven));
+            }
+            if !check.free {
                 self.blocked = true;
                 return false;
             }
@@ -216,6 +255,11 @@ pub struct TransitMiss {
     pub leg: &'static str,
     /// The clearance (m, up to [`transit_clearance`]) of the leg's first and last poses.
     pub end_clearance: (f64, f64),
+    /// The smallest clearance (m) met along the failing leg (not only at its ends), and the
+    /// height (m) above the leg's end pose where it was met (for the carry leg: its lift
+    /// height, the clearance NaN when the local planner refused the carry before any
+    /// clearance was measured).
+    pub smallest: (f64, f64),
 }
 
 /// A lift–carry–lower motion from `a` to `b` in free space (poses after `a`, up to and
@@ -245,7 +289,7 @@ pub fn lift_carry_lower(
     let (near_a, near_b) = (0.5 * clear_a, 0.5 * clear_b);
     let all = directions(oracle, a, b);
     let mut best: Option<(usize, TransitMiss)> = None;
-    let mut note = |stage: usize, face: usize, leg: &'static str| {
+    let mut note = |stage: usize, face: usize, leg: &'static str, smallest: (f64, f64)| {
         if best.is_none_or(|(s, _)| stage > s) {
             best = Some((
                 stage,
@@ -254,6 +298,7 @@ pub fn lift_carry_lower(
                     face,
                     leg,
                     end_clearance: (clear_a, clear_b),
+                    smallest,
                 },
             ));
         }
@@ -273,20 +318,29 @@ pub fn lift_carry_lower(
                 return Err(None);
             }
             if !up_a.prove(oracle, h, checks, near_a) {
-                note(0, face, "lift");
+                note(0, face, "lift", up_a.smallest);
                 break;
             }
             if !up_b.prove(oracle, h, checks, near_b) {
-                note(1, face, "lower");
+                note(1, face, "lower", up_b.smallest);
                 break;
             }
             let v = d.into_inner() * h;
             let (a_up, b_up) = (shifted(a, &v), shifted(b, &v));
-            let Some(carry) = connect(within, constraints, &a_up, &b_up)
-                .filter(|carry| clear(oracle, carry, clearance))
-            else {
-                note(2, face, "carry");
-                continue;
+            let carry = match connect(within, constraints, &a_up, &b_up) {
+                Some(carry) if clear(oracle, &carry, clearance) => carry,
+                Some(carry) => {
+                    let smallest = carry
+                        .iter()
+                        .map(|x| clearance_of(oracle, x, clearance))
+                        .fold(f64::INFINITY, f64::min);
+                    note(2, face, "carry", (smallest, h));
+                    continue;
+                }
+                None => {
+                    note(2, face, "carry", (f64::NAN, h));
+                    continue;
+                }
             };
             let mut out = line_poses(a, &a_up, &steps);
             out.extend(carry);

@@ -4,7 +4,8 @@
 use super::{PathDocument, PlanningTask, TaskError, build_generator};
 use crate::cancel::CancelToken;
 use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
-use crate::graph::{ContactStateGraph, GraphOptions, Seed, generate};
+use crate::graph::bridge::{BridgeOptions, generate_bridged};
+use crate::graph::{ContactStateGraph, GraphOptions, Seed};
 use crate::model::PolyhedronData;
 use crate::planner::{CompliantPath, PlanRequest, PlannerOptions, plan};
 use crate::se3::Pose;
@@ -81,12 +82,21 @@ pub fn plan_path(
         ..task.graph_options()?
     };
     progress("graph", 0.05);
-    let graph = generate(&scene, &seeds, &options, &mut |p| {
-        progress(
-            "graph",
-            0.05 + 0.6 * (p.nodes as f64 / (p.nodes + p.queued).max(1) as f64),
-        );
-    })?;
+    // Generated, then bridged by contact when the start and goal families join only
+    // through free space (issue 13; `graph::bridge`).
+    let (graph, _bridges) = generate_bridged(
+        &scene,
+        &seeds,
+        (&start, &goal),
+        &options,
+        &BridgeOptions::default(),
+        &mut |p| {
+            progress(
+                "graph",
+                0.05 + 0.6 * (p.nodes as f64 / (p.nodes + p.queued).max(1) as f64),
+            );
+        },
+    )?;
 
     progress("plan", 0.7);
     let planner = PlannerOptions {

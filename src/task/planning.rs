@@ -42,15 +42,19 @@ pub struct PlanningTask {
     /// The goal CF.
     pub goal: Vec<PrincipalContactSpec>,
     /// A start pose in the start CF (task frame: the fixed model's). Without it the path
-    /// starts at the contact state graph's witness of the start CF: the first pose graph
-    /// generation found that classifies as exactly that CF (seeded: the same task gives the
-    /// same witness). Give the pose when it matters where in the CF the object starts. A pose
-    /// outside the start CF is refused (422 `pose-not-in-contact-formation`) with the
-    /// distance and angle by which it misses the CF and the contact that fails.
+    /// starts at the start CF's robust pose with the largest clearance of the features not in
+    /// contact: among the graph's witness of the start CF and 8 robust poses spread over its
+    /// manifold (seeded by `planner.seed`: the same task gives the same pose), the first
+    /// whose clearance (the largest distance at which every other feature pair is still
+    /// clear, up to 5 % of the object's size) exceeds every earlier one's by 10 %. Give the
+    /// pose when it matters where in the CF the object starts. A pose outside the start CF is
+    /// refused (422 `pose-not-in-contact-formation`) with the distance and angle by which it
+    /// misses the CF and the contact that fails.
     #[serde(default)]
     pub start_pose: Option<PoseJson>,
     /// A goal pose in the goal CF (task frame). Without it the path ends at the first pose
-    /// reached in the goal CF (the transition into it). Checked like `start_pose`.
+    /// reached in the goal CF (the transition into it, made near the path's pose before it:
+    /// no motion within the goal CF is planned). Checked like `start_pose`.
     #[serde(default)]
     pub goal_pose: Option<PoseJson>,
     /// Norms and magnitudes (§4.1).
@@ -163,10 +167,10 @@ pub const BUILTIN_MODELS: &[(&str, &str)] = &[
 /// The assembly tasks of issue 13 (`fixtures/assembly/`): each with its start and goal pose.
 /// Their CFs and poses are checked here; `tests/assembly.rs` plans each, checks every setpoint
 /// pose for penetration and executes it in the simulator to its goal CF, and
-/// `benches/assembly.rs` times the planning. The peg tasks cross from the top face's family
-/// to the hole's through free space by the planner's lift–carry–lower transit
-/// ([`crate::planner::transit`]); contact-making transitions between the families (a tilt
-/// onto the rim) are not generated yet.
+/// `benches/assembly.rs` times the planning. The peg tasks' graphs join the top face's family
+/// to the hole's by contact-making transitions ([`crate::graph::bridge`]) where they are
+/// found; the planner prefers the contact path and falls back to the free-space
+/// lift–carry–lower transit ([`crate::planner::transit`]).
 pub const ASSEMBLY_TASKS: &[(&str, &str)] = &[
     (
         "square_peg_top_to_hole",
