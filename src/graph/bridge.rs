@@ -28,7 +28,6 @@
 //! fraction of the object's size, every random choice is seeded.
 
 use std::collections::BTreeSet;
-use std::time::Instant;
 
 use petgraph::graph::NodeIndex;
 use rand::SeedableRng;
@@ -37,6 +36,7 @@ use rand_chacha::ChaCha8Rng;
 use super::ContactOracle;
 use super::generate::{ContactStateGraph, GraphError, GraphOptions, Progress, Seed, generate};
 use super::witness::{robust_witness, spread_witnesses};
+use crate::cancel::CancelToken;
 use crate::contact::{Constraints, ContactFormation, ProjectionOptions, project};
 use crate::model::FeatureId;
 use crate::se3::{Pose, pose_distance};
@@ -56,8 +56,6 @@ pub struct BridgeOptions {
     pub step_fraction: f64,
     /// CFs an approach may pass through before it makes the contact sought.
     pub max_switches: usize,
-    /// The longest search, in seconds.
-    pub max_duration_s: f64,
 }
 
 impl Default for BridgeOptions {
@@ -69,7 +67,6 @@ impl Default for BridgeOptions {
             targets: 2,
             step_fraction: 0.02,
             max_switches: 4,
-            max_duration_s: 1.0,
         }
     }
 }
@@ -136,6 +133,10 @@ struct End<'a> {
 
 /// Bridges between the families of `a` and `b` (module docs); empty when the two are already
 /// one family, or when either is free space.
+///
+/// The search is bounded by counts only ([`BridgeOptions`]), never by the clock, so the same
+/// task gives the same bridges on any machine; `cancel` stops it early (with the bridges found
+/// so far).
 pub fn find_bridges(
     oracle: &dyn ContactOracle,
     graph: &ContactStateGraph,
@@ -143,8 +144,8 @@ pub fn find_bridges(
     b: NodeIndex,
     options: &BridgeOptions,
     seed: u64,
+    cancel: &CancelToken,
 ) -> Vec<Bridge> {
-    let started = Instant::now();
     let g = graph.graph();
     if g[a].cf.is_free() || g[b].cf.is_free() {
         return Vec::new();
@@ -239,7 +240,7 @@ pub fn find_bridges(
                 for y in aims.iter().take(options.targets) {
                     if approaches >= options.max_approaches
                         || out.len() >= options.max_bridges
-                        || started.elapsed().as_secs_f64() > options.max_duration_s
+                        || cancel.is_cancelled()
                     {
                         return out;
                     }
@@ -418,7 +419,7 @@ pub fn generate_bridged(
             },
         ));
     }
-    let bridges = find_bridges(oracle, &graph, a, b, bridge, options.seed);
+    let bridges = find_bridges(oracle, &graph, a, b, bridge, options.seed, &options.cancel);
     if bridges.is_empty() {
         return Ok((graph, BridgeReport::default()));
     }

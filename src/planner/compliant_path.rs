@@ -91,8 +91,9 @@ pub struct PlanRequest<'a> {
 /// transition cost). **Contact first:** when that sequence crosses free space but the graph
 /// also joins the CFs by contact (e.g. through the contact-making transitions of
 /// [`crate::graph::bridge`]), the cheapest sequence that stays in contact is planned first,
-/// within half the remaining budget, as a person threads a narrow passage guided by its
-/// walls; the cheapest sequence is planned only if that fails. The path starts at
+/// as a person threads a narrow passage guided by its walls; the cheapest sequence is planned
+/// only if that fails within its sample and step counts (running out of time there is
+/// [`PlanError::OutOfTime`], so the choice never depends on the clock). The path starts at
 /// `start_pose` (checked to be in `start`) or else at the start CF's robust pose with the
 /// largest clearance of the features not in contact (the node's witness and
 /// [`START_CANDIDATES`] seeded spread poses; a later one replaces an earlier one only with
@@ -198,8 +199,10 @@ pub fn plan(
         check_pose("goal", x, goal)?;
     }
     // The contact path first (what people do: the contacts guide the motion through a
-    // narrow passage), within half the budget; the cheapest sequence (which may cross free
-    // space) if the contact path is not found.
+    // narrow passage); the cheapest sequence (which may cross free space) if the contact path
+    // is not found. Its limits are counts (PRM samples, steps), never the clock, so which of
+    // the two is planned does not depend on the machine's load: running out of time in the
+    // contact path is an error, not a reason to try the other.
     let crosses_free = |seq: &[NodeIndex]| seq.iter().any(|&n| g[n].cf.is_free());
     if crosses_free(&nodes)
         && !start.is_free()
@@ -207,18 +210,11 @@ pub fn plan(
         && let Ok(contact) = cf_sequence(graph, m, f, s, &via_nodes, g_node, true)
         && !crosses_free(&contact)
     {
-        let now = Instant::now();
-        let half = Stop {
-            deadline: stop
-                .deadline
-                .min(now + stop.deadline.saturating_duration_since(now) / 2),
-            cancel: options.cancel.clone(),
-        };
         match follow(
-            oracle, graph, &contact, first, goal_pose, options, &half, progress,
+            oracle, graph, &contact, first, goal_pose, options, &stop, progress,
         ) {
             Ok(path) => return Ok(path),
-            Err(PlanError::Cancelled) => return Err(PlanError::Cancelled),
+            Err(e @ (PlanError::Cancelled | PlanError::OutOfTime { .. })) => return Err(e),
             Err(_) => {}
         }
     }
@@ -241,7 +237,12 @@ fn clearest_witness(
     let node = &graph.graph()[n];
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(2);
-    let mut best = (node.witness_margin, node.witness);
+    // The witness's margin measured here, not the one stored with the node: a graph whose
+    // poses were mapped into another frame or unit keeps the stored value in the old unit.
+    let mut best = (
+        witness_margin(oracle, &node.cf, &node.witness),
+        node.witness,
+    );
     for x in spread_witnesses(
         oracle,
         &node.cf,

@@ -68,6 +68,14 @@ pub fn plan_path(
     cancel: &CancelToken,
     progress: &mut dyn FnMut(&str, f64),
 ) -> Result<PlannedPath, TaskError> {
+    // The fraction reported never decreases: the graph may be generated twice (bridged) and
+    // the planner may try the contact path before the cheapest one; each pass restarts its
+    // own count, which the caller hears as a hold, not a step back.
+    let mut reached = 0.0_f64;
+    let mut progress = |stage: &str, f: f64| {
+        reached = reached.max(f);
+        progress(stage, reached)
+    };
     progress("models", 0.0);
     task.magnitudes.resolve()?;
     let (moving, fixed) = task.resolve_models(lookup)?;
