@@ -169,8 +169,9 @@ pub const BUILTIN_MODELS: &[(&str, &str)] = &[
 /// pose for penetration and executes it in the simulator to its goal CF, and
 /// `benches/assembly.rs` times the planning. The peg tasks' graphs join the top face's family
 /// to the hole's by contact-making transitions ([`crate::graph::bridge`]) where they are
-/// found; the planner prefers the contact path and falls back to the free-space
-/// lift–carry–lower transit ([`crate::planner::transit`]).
+/// found (on these four none is found yet: the bridge test is ignored with the measured
+/// reasons); the planner prefers the contact path and falls back to the free-space
+/// lift–carry–lower transit ([`crate::planner::transit`]), by which all four plan today.
 pub const ASSEMBLY_TASKS: &[(&str, &str)] = &[
     (
         "square_peg_top_to_hole",
