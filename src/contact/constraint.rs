@@ -57,6 +57,7 @@
 use std::ops::Range;
 
 use nalgebra::{DMatrix, DVector, Isometry3, Translation3, Vector3};
+use serde::{Deserialize, Serialize};
 
 use crate::model::{FeatureId, Polyhedron};
 use crate::se3::{Matrix6, Pose, Vector6, so3};
@@ -99,12 +100,70 @@ enum Row {
     },
     /// Line `a + s u` of A meets line `b + s w` of B (unit `u`, `w`).
     LineLine {
-        a: Vector3<f64>,
-        u: Vector3<f64>,
-        b: Vector3<f64>,
-        w: Vector3<f64>,
+        lines: EdgeEdgeLines,
         pc: PrincipalContact,
     },
+}
+
+/// The two lines of an edge-edge PC: the moving edge's line `a + s u` (object frame) and the
+/// fixed edge's line `b + s w` (environment frame), unit `u` and `w`. Its one constraint row,
+/// the signed distance of the lines along their common normal, is [`EdgeEdgeLines::evaluate`]
+/// (the row [`Constraints`] stacks for the PC), so other users of the edge-edge contact — the
+/// task generator's projection onto a segment's contacts — evaluate the same function.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EdgeEdgeLines {
+    /// `a`: a point of the moving edge's line (its first end point), object frame (m).
+    pub moving_point: Vector3<f64>,
+    /// `u`: the moving edge's unit direction, object frame.
+    pub moving_direction: Vector3<f64>,
+    /// `b`: a point of the fixed edge's line (its first end point), environment frame (m).
+    pub fixed_point: Vector3<f64>,
+    /// `w`: the fixed edge's unit direction, environment frame.
+    pub fixed_direction: Vector3<f64>,
+}
+
+impl EdgeEdgeLines {
+    /// The lines of `pc` when it is an edge-edge PC of `moving` against `fixed` (`None` for
+    /// another kind or a feature index outside the models).
+    pub fn of(pc: &PrincipalContact, moving: &Polyhedron, fixed: &Polyhedron) -> Option<Self> {
+        pc.check_against(moving, fixed).ok()?;
+        let (mi, fi) = (pc.moving().index(), pc.fixed().index());
+        (pc.kind() == PcKind::EdgeEdge).then(|| Self {
+            moving_point: moving.edge_points(mi)[0].coords,
+            moving_direction: moving.edge_direction(mi).into_inner(),
+            fixed_point: fixed.edge_points(fi)[0].coords,
+            fixed_direction: fixed.edge_direction(fi).into_inner(),
+        })
+    }
+
+    /// `‖R u × w‖` at `pose`: the sine of the angle between the two edges.
+    pub fn sin_angle(&self, pose: &Pose) -> f64 {
+        (pose.rotation * self.moving_direction)
+            .cross(&self.fixed_direction)
+            .norm()
+    }
+
+    /// The residual `(R a + p − b)·ĉ`, `ĉ = (R u × w)/‖R u × w‖` (m), and its Jacobian row
+    /// `[δp; δθ]` in the [`perturb`] convention (environment frame, about the object's
+    /// origin), at `pose`. `None` when the edges are parallel (`‖R u × w‖ <`
+    /// [`PARALLEL_SIN_TOLERANCE`]) or the pose is not finite. Allocation-free.
+    pub fn evaluate(&self, pose: &Pose) -> Option<(f64, [f64; 6])> {
+        let rot = pose.rotation;
+        let p = pose.translation.vector;
+        let (w, b) = (&self.fixed_direction, &self.fixed_point);
+        let ra = rot * self.moving_point;
+        let ru = rot * self.moving_direction;
+        let c = ru.cross(w);
+        let s = c.norm();
+        if s.is_nan() || s < PARALLEL_SIN_TOLERANCE {
+            return None;
+        }
+        let ch = c / s;
+        let g = ra + p - b;
+        let r = g.dot(&ch);
+        let jr = ra.cross(&ch) + ru.cross(&w.cross(&(g - r * ch))) / s;
+        Some((r, [ch.x, ch.y, ch.z, jr.x, jr.y, jr.z]))
+    }
 }
 
 impl Row {
@@ -123,23 +182,14 @@ impl Row {
                 let g = q - p;
                 (m.dot(&g) - d, pack(-m, m.cross(&g)))
             }
-            Row::LineLine { a, u, b, w, pc } => {
-                let ra = rot * a;
-                let ru = rot * u;
-                let c = ru.cross(w);
-                let s = c.norm();
-                if s.is_nan() || s < PARALLEL_SIN_TOLERANCE {
-                    return Err(ContactError::ParallelEdges {
+            Row::LineLine { lines, pc } => {
+                lines
+                    .evaluate(pose)
+                    .ok_or_else(|| ContactError::ParallelEdges {
                         moving: pc.moving(),
                         fixed: pc.fixed(),
-                        sin_angle: s,
-                    });
-                }
-                let ch = c / s;
-                let g = ra + p - b;
-                let r = g.dot(&ch);
-                let jr = ra.cross(&ch) + ru.cross(&w.cross(&(g - r * ch))) / s;
-                (r, pack(ch, jr))
+                        sin_angle: lines.sin_angle(pose),
+                    })?
             }
         })
     }
@@ -239,10 +289,13 @@ impl Constraints {
                     }));
                 }
                 PcKind::EdgeEdge => rows.push(Row::LineLine {
-                    a: moving.edge_points(mi)[0].coords,
-                    u: moving.edge_direction(mi).into_inner(),
-                    b: fixed.edge_points(fi)[0].coords,
-                    w: fixed.edge_direction(fi).into_inner(),
+                    // Checked against the models above: `of` cannot miss.
+                    lines: EdgeEdgeLines::of(pc, moving, fixed).ok_or(
+                        ContactError::FeatureOutOfRange {
+                            side: super::error::Side::Moving,
+                            feature: pc.moving(),
+                        },
+                    )?,
                     pc: *pc,
                 }),
             }
@@ -567,9 +620,9 @@ pub(crate) mod tests {
                 Err(e) => panic!("{e}"),
             };
             prop_assert_eq!(j.shape(), (kind.equations(), 6));
-            if let Row::LineLine { u, w, .. } = &c.rows[0] {
+            if let Row::LineLine { lines, .. } = &c.rows[0] {
                 // Finite differences are inaccurate near the singular parallel configuration.
-                prop_assume!((x.rotation * u).cross(w).norm() > 0.05);
+                prop_assume!(lines.sin_angle(&x) > 0.05);
             }
             let h = 1e-6;
             for col in 0..6 {

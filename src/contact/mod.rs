@@ -45,7 +45,7 @@ pub use classify::{
     Classification, DegenerateContact, DegenerateKind, PcFailure, classify, touching_formation,
     touching_formation_with,
 };
-pub use constraint::{Constraints, perturb};
+pub use constraint::{Constraints, EdgeEdgeLines, perturb};
 pub use elementary::ElementaryContact;
 pub use elementary_contacts::{contact_areas, elementary_contacts};
 pub use error::{ContactError, Side};

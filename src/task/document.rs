@@ -13,7 +13,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use super::TaskError;
 use crate::cancel::CancelToken;
-use crate::contact::{ElementaryContact, PrincipalContact};
+use crate::contact::{EdgeEdgeLines, ElementaryContact, PrincipalContact};
 use crate::se3::{Pose, PoseJson};
 use crate::task_generator::{CompliantTask, GeneratorConfig, MagnitudeSpec, PathPoint};
 
@@ -30,6 +30,13 @@ pub struct PathDocument {
     /// only labelled).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub principal_contacts: Option<Vec<Vec<PrincipalContact>>>,
+    /// For each contact formation (indexed like `contact_formations`), the lines of its
+    /// edge-edge principal contacts (in its PC order), onto which the generator projects the
+    /// interpolated poses ([`crate::task_generator`]'s `manifold`). Planned paths; `None` for
+    /// an explicit path and for a document stored before it was written (their edge-edge
+    /// contacts are not projected).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_edge_lines: Option<Vec<Vec<EdgeEdgeLines>>>,
     /// `X_1..X_n` with their contact formations and elementary contacts.
     pub path: Vec<PathPoint>,
 }
@@ -107,6 +114,7 @@ pub fn build_generator(
     Ok(CompliantTask::with_formations(
         &document.path,
         document.principal_contacts.as_deref(),
+        document.edge_edge_lines.as_deref(),
         &norms,
         config,
         cancel,
@@ -120,6 +128,8 @@ struct StoredDocument {
     contact_formations: Vec<String>,
     #[serde(default)]
     principal_contacts: Option<Vec<Vec<PrincipalContact>>>,
+    #[serde(default)]
+    edge_edge_lines: Option<Vec<Vec<EdgeEdgeLines>>>,
     path: Vec<StoredPoint>,
 }
 
@@ -137,6 +147,7 @@ impl From<StoredDocument> for PathDocument {
         Self {
             contact_formations: d.contact_formations,
             principal_contacts: d.principal_contacts,
+            edge_edge_lines: d.edge_edge_lines,
             path: d
                 .path
                 .into_iter()

@@ -140,6 +140,7 @@ impl ExplicitPathTask {
         Ok(PathDocument {
             contact_formations: self.contact_formations.clone(),
             principal_contacts: None,
+            edge_edge_lines: None,
             path: self.path.clone(),
         })
     }

@@ -3,7 +3,7 @@
 
 use super::{PathDocument, PlanningTask, TaskError, build_generator};
 use crate::cancel::CancelToken;
-use crate::contact::{ContactFormation, ContactScene, elementary_contacts};
+use crate::contact::{ContactFormation, ContactScene, EdgeEdgeLines, elementary_contacts};
 use crate::graph::{ContactStateGraph, GraphOptions, Seed, generate};
 use crate::model::PolyhedronData;
 use crate::planner::{CompliantPath, PlanRequest, PlannerOptions, plan};
@@ -130,6 +130,16 @@ pub fn plan_path(
             path.sequence
                 .iter()
                 .map(|cf| cf.iter().copied().collect())
+                .collect(),
+        ),
+        edge_edge_lines: Some(
+            path.sequence
+                .iter()
+                .map(|cf| {
+                    cf.iter()
+                        .filter_map(|pc| EdgeEdgeLines::of(pc, m, f))
+                        .collect()
+                })
                 .collect(),
         ),
         path: points,

@@ -21,7 +21,7 @@ use super::profile::{self, BlendFrom, JerkBound, blend_transitions};
 use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
 use super::{Norms, PathPoint, Setpoint, Subspaces, TaskGeneratorError};
 use crate::cancel::CancelToken;
-use crate::contact::PrincipalContact;
+use crate::contact::{EdgeEdgeLines, PrincipalContact};
 use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
 
 /// The most setpoints one task may have, whatever the caller's own limit: a count beyond it
@@ -193,16 +193,20 @@ impl CompliantTask {
         config: &GeneratorConfig,
         cancel: &CancelToken,
     ) -> Result<Self, TaskGeneratorError> {
-        Self::with_formations(path, None, norms, config, cancel)
+        Self::with_formations(path, None, None, norms, config, cancel)
     }
 
     /// [`with_cancel`](Self::with_cancel) with each CF's principal contacts (indexed by
     /// `PathPoint::cf_index`; `None` when the CFs are only labelled): a guard then names the
     /// contacts it waits for, and a transition makes a contact when it adds a principal contact
     /// (without them: when `dim W` grows, or a contact of the end pose starts away from it).
+    /// `edge_lines` (indexed like `formations`): the lines of each CF's edge-edge principal
+    /// contacts, onto which the interpolated poses are projected too ([`super::manifold`];
+    /// `None`, or a CF missing: its edge-edge contacts are not projected).
     pub fn with_formations(
         path: &[PathPoint],
         formations: Option<&[Vec<PrincipalContact>]>,
+        edge_lines: Option<&[Vec<EdgeEdgeLines>]>,
         norms: &Norms,
         config: &GeneratorConfig,
         cancel: &CancelToken,
@@ -354,7 +358,14 @@ impl CompliantTask {
                 blend_from: None,
                 rest: false,
                 reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
-                manifold: Manifold::between(a, b, size),
+                manifold: Manifold::between(
+                    a,
+                    b,
+                    size,
+                    edge_lines
+                        .and_then(|l| l.get(b.cf_index))
+                        .map_or(&[][..], |l| l.as_slice()),
+                ),
             });
             start_time += duration;
         }

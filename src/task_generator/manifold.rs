@@ -9,6 +9,12 @@
 //!
 //! # The rows
 //!
+//! Each edge-edge principal contact of `X_{i+1}`'s contact formation whose lines are known
+//! ([`EdgeEdgeLines`], from the path document of a planned path) gives one row, the
+//! contact's own constraint ([`EdgeEdgeLines::evaluate`], the row
+//! [`Constraints`](crate::contact::Constraints) stacks for it): the signed distance of the two
+//! edges' lines along their common normal, kept when it holds at both ends.
+//!
 //! Each elementary contact `(c, n)` of `X_{i+1}` (environment frame, `n` from the environment
 //! towards the object) gives at most one scalar row, a signed separation (positive: apart):
 //!
@@ -17,19 +23,23 @@
 //! | *body point on environment plane* (the EC of an object vertex, edge or face on an environment face) | the object point `q = X_{i+1}⁻¹ c` is on the plane `(n, c)` at `X_i` too | `n·(X q) − n·c` |
 //! | *environment point on body plane* (an environment vertex or edge on an object face) | the environment point `c` is on the object plane `(R_{i+1}ᵀ n, q)` at `X_i` too | `m·q − m·(X⁻¹ c)`, `m = R_{i+1}ᵀ n` |
 //!
-//! "On the plane at `X_i`" is within the scene's distance tolerance, `1e-6` of the path's size
+//! "Holds at `X_i`" is within the scene's distance tolerance, `1e-6` of the path's size
 //! (the largest distance of a contact point from the object's reference point). A face-face
 //! EC passes both tests and gets the first row. A contact the segment makes (absent at `X_i`)
 //! or breaks (absent at `X_{i+1}`) gives no row: an approach is not projected onto the contact
-//! it is approaching. An edge-edge EC passes neither test (its point slides along both edges)
-//! and gives no row: **edge-edge contacts are not projected** (their lines are not known from
-//! the ECs alone). At most [`MAX_ROWS`] rows per segment, in the ECs' order.
+//! it is approaching. The EC of an edge-edge contact passes neither test (its point slides
+//! along both edges) and gives no row of its own: an edge-edge contact is projected only
+//! through its lines, so **an explicit path's edge-edge contacts (no lines) are not
+//! projected**. At most [`MAX_ROWS`] rows per segment, the edge-edge rows first, then the
+//! ECs' in their order.
 //!
 //! # The projection (per tick, allocation-free)
 //!
-//! Every row's gradient is the unit wrench of its contact: `j = [a; (x − r) × a]` for a
+//! Every EC row's gradient is the unit wrench of its contact: `j = [a; (x − r) × a]` for a
 //! perturbation `δ = [δv; δθ]` in the environment frame about the reference point `r = X o`
-//! (`a` the current normal, `x` the current contact point). Two Gauss–Newton steps on the rows'
+//! (`a` the current normal, `x` the current contact point); an edge-edge row's is its
+//! constraint's Jacobian moved from the object's origin `p` to `r` (`[a; b + (p − r) × a]`),
+//! and the row is left out of a tick where the edges are parallel. Two Gauss–Newton steps on the rows'
 //! residuals minus their planned values, interpolated between the ends (`(1 − s) r(X_i) + s
 //! r(X_{i+1})`, so that the correction is zero at both planned poses and continuous), each the
 //! least-norm step in the metric `|δv|² + L²|δθ|²` (`L` the path's size): a fixed-size 6×6
@@ -46,6 +56,7 @@
 use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 
 use super::PathPoint;
+use crate::contact::EdgeEdgeLines;
 use crate::se3::{Pose, so3};
 
 /// The most rows a segment projects onto (further ECs are ignored).
@@ -61,22 +72,29 @@ const DAMPING_RELATIVE: f64 = 1e-12;
 /// Gauss–Newton steps per tick.
 const STEPS: usize = 2;
 
-/// Which body the row's point and plane belong to.
+/// The geometry of one row.
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum RowKind {
+enum Geometry {
     /// `point` (object frame) on the plane `normal·x = offset` (environment frame).
-    BodyPointOnEnvironmentPlane,
+    BodyPointOnEnvironmentPlane {
+        point: Point3<f64>,
+        normal: Vector3<f64>,
+        offset: f64,
+    },
     /// `point` (environment frame) on the plane `normal·x = offset` (object frame).
-    EnvironmentPointOnBodyPlane,
+    EnvironmentPointOnBodyPlane {
+        point: Point3<f64>,
+        normal: Vector3<f64>,
+        offset: f64,
+    },
+    /// The lines of an edge-edge PC meet ([`EdgeEdgeLines::evaluate`]).
+    EdgeEdge(EdgeEdgeLines),
 }
 
 /// One scalar row (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Row {
-    kind: RowKind,
-    point: Point3<f64>,
-    normal: Vector3<f64>,
-    offset: f64,
+    geometry: Geometry,
     /// The residual at `X_i`.
     at_start: f64,
     /// The residual at `X_{i+1}`.
@@ -84,35 +102,63 @@ struct Row {
 }
 
 const EMPTY_ROW: Row = Row {
-    kind: RowKind::BodyPointOnEnvironmentPlane,
-    point: Point3::new(0.0, 0.0, 0.0),
-    normal: Vector3::new(0.0, 0.0, 0.0),
-    offset: 0.0,
+    geometry: Geometry::BodyPointOnEnvironmentPlane {
+        point: Point3::new(0.0, 0.0, 0.0),
+        normal: Vector3::new(0.0, 0.0, 0.0),
+        offset: 0.0,
+    },
     at_start: 0.0,
     at_end: 0.0,
 };
 
 impl Row {
-    /// The residual at `pose`, the current normal `a` and contact point `x` (environment).
-    fn evaluate(&self, pose: &Pose) -> (f64, Vector3<f64>, Point3<f64>) {
-        match self.kind {
-            RowKind::BodyPointOnEnvironmentPlane => {
-                let x = pose * self.point;
-                (self.normal.dot(&x.coords) - self.offset, self.normal, x)
+    fn new(geometry: Geometry) -> Self {
+        Self {
+            geometry,
+            ..EMPTY_ROW
+        }
+    }
+
+    /// The residual at `pose` and its gradient `[a; b]` for a perturbation `[δv; δθ]` in the
+    /// environment frame about the point `r` (environment frame); `None` where the row is
+    /// undefined (an edge-edge row at parallel edges).
+    fn evaluate(&self, pose: &Pose, r: &Point3<f64>) -> Option<(f64, Vector3<f64>, Vector3<f64>)> {
+        match self.geometry {
+            Geometry::BodyPointOnEnvironmentPlane {
+                point,
+                normal,
+                offset,
+            } => {
+                let x = pose * point;
+                Some((
+                    normal.dot(&x.coords) - offset,
+                    normal,
+                    (x - r).cross(&normal),
+                ))
             }
-            RowKind::EnvironmentPointOnBodyPlane => {
-                let local = pose.inverse_transform_point(&self.point);
-                (
-                    self.offset - self.normal.dot(&local.coords),
-                    pose.rotation * self.normal,
-                    self.point,
-                )
+            Geometry::EnvironmentPointOnBodyPlane {
+                point,
+                normal,
+                offset,
+            } => {
+                let local = pose.inverse_transform_point(&point);
+                let a = pose.rotation * normal;
+                Some((offset - normal.dot(&local.coords), a, (point - r).cross(&a)))
+            }
+            Geometry::EdgeEdge(lines) => {
+                // The Jacobian is about the object's origin `p`: about `r` its rotation part
+                // gains `(p − r) × a`.
+                let (residual, j) = lines.evaluate(pose)?;
+                let a = Vector3::new(j[0], j[1], j[2]);
+                let about_origin = Vector3::new(j[3], j[4], j[5]);
+                let p = pose.translation.vector;
+                Some((residual, a, about_origin + (p - r.coords).cross(&a)))
             }
         }
     }
 
-    fn residual(&self, pose: &Pose) -> f64 {
-        self.evaluate(pose).0
+    fn residual(&self, pose: &Pose) -> Option<f64> {
+        self.evaluate(pose, &Point3::origin()).map(|e| e.0)
     }
 }
 
@@ -152,42 +198,52 @@ impl Manifold {
         length: 1.0,
     };
 
-    /// The rows of the segment `a → b` (see the module docs); `size` from [`path_size`].
-    pub(super) fn between(a: &PathPoint, b: &PathPoint, size: f64) -> Self {
+    /// The rows of the segment `a → b` (see the module docs); `size` from [`path_size`],
+    /// `lines` the edge-edge lines of `b`'s contact formation.
+    pub(super) fn between(
+        a: &PathPoint,
+        b: &PathPoint,
+        size: f64,
+        lines: &[EdgeEdgeLines],
+    ) -> Self {
         let mut m = Self {
             length: size,
             ..Self::EMPTY
         };
         let tol = HOLDS_RELATIVE * size;
-        for ec in &b.contacts {
+        let ec_rows = b.contacts.iter().map(|ec| {
+            let n = ec.normal.into_inner();
+            let q = b.pose.inverse_transform_point(&ec.point);
+            let m_body = b.pose.rotation.inverse_transform_vector(&n);
+            [
+                Geometry::BodyPointOnEnvironmentPlane {
+                    point: q,
+                    normal: n,
+                    offset: n.dot(&ec.point.coords),
+                },
+                Geometry::EnvironmentPointOnBodyPlane {
+                    point: ec.point,
+                    normal: m_body,
+                    offset: m_body.dot(&q.coords),
+                },
+            ]
+        });
+        let line_rows = lines
+            .iter()
+            .map(|l| [Geometry::EdgeEdge(*l), Geometry::EdgeEdge(*l)]);
+        for candidates in line_rows.chain(ec_rows) {
             if m.count == MAX_ROWS {
                 break;
             }
-            let n = ec.normal.into_inner();
-            let q = b.pose.inverse_transform_point(&ec.point);
-            let on_environment = Row {
-                kind: RowKind::BodyPointOnEnvironmentPlane,
-                point: q,
-                normal: n,
-                offset: n.dot(&ec.point.coords),
-                ..EMPTY_ROW
-            };
-            let m_body = b.pose.rotation.inverse_transform_vector(&n);
-            let on_body = Row {
-                kind: RowKind::EnvironmentPointOnBodyPlane,
-                point: ec.point,
-                normal: m_body,
-                offset: m_body.dot(&q.coords),
-                ..EMPTY_ROW
-            };
-            let kept = [on_environment, on_body]
-                .into_iter()
-                .map(|row| Row {
-                    at_start: row.residual(&a.pose),
-                    at_end: row.residual(&b.pose),
+            let kept = candidates.into_iter().find_map(|geometry| {
+                let row = Row::new(geometry);
+                let (at_start, at_end) = (row.residual(&a.pose)?, row.residual(&b.pose)?);
+                (at_start.abs() <= tol && at_end.abs() <= tol).then_some(Row {
+                    at_start,
+                    at_end,
                     ..row
                 })
-                .find(|row| row.at_start.abs() <= tol && row.at_end.abs() <= tol);
+            });
             if let Some(row) = kept {
                 m.rows[m.count] = row;
                 m.count += 1;
@@ -229,10 +285,11 @@ impl Manifold {
             let mut gradient = Vector6::zeros();
             let mut rate = Vector6::zeros();
             for row in rows {
-                let (residual, a, x) = row.evaluate(&pose);
+                let Some((residual, a, b)) = row.evaluate(&pose, &r) else {
+                    continue;
+                };
                 let target = row.at_start + s * (row.at_end - row.at_start);
-                let arm = (x - r).cross(&a) / l;
-                let j = Vector6::new(a.x, a.y, a.z, arm.x, arm.y, arm.z);
+                let j = Vector6::new(a.x, a.y, a.z, b.x / l, b.y / l, b.z / l);
                 normal.ger(1.0, &j, &j, 1.0);
                 gradient += j * (residual - target);
                 if step + 1 == STEPS {

@@ -518,6 +518,7 @@ fn a_guard_names_the_typed_principal_contacts_and_goes_on_the_wire() {
     let task = CompliantTask::with_formations(
         &approach_path(1e-3),
         Some(&formations),
+        None,
         &norms(),
         &GeneratorConfig::default(),
         &crate::cancel::CancelToken::default(),
