@@ -454,6 +454,17 @@ impl CompliantTask {
         })
     }
 
+    /// The same task with its interpolated poses left on their segments' screws (no
+    /// projection onto the contacts, [`super::manifold`]): the baseline that benchmarks and
+    /// tests compare the projection against. Every other primitive is unchanged.
+    pub fn without_projection(&self) -> Self {
+        let mut task = self.clone();
+        for s in &mut task.segments {
+            s.manifold = Manifold::EMPTY;
+        }
+        task
+    }
+
     /// The segments, in path order.
     pub fn segments(&self) -> &[Segment] {
         &self.segments
