@@ -208,6 +208,41 @@ mod tests {
         assert!(a.setpoints().eq(b.setpoints()));
     }
 
+    /// A document's edge-edge lines read back bit for bit; a document without them (an
+    /// explicit path's, or one stored before they were written) reads as `None`.
+    #[test]
+    fn edge_edge_lines_round_trip_exactly_and_may_be_absent() {
+        let third = 1.0f64 / 3.0;
+        let line = EdgeEdgeLines {
+            moving_point: nalgebra::Vector3::new(third, -0.1, 0.7),
+            moving_direction: nalgebra::Vector3::new(1.0, 1.0, 0.0).normalize(),
+            fixed_point: nalgebra::Vector3::new(0.5, std::f64::consts::PI, 0.0),
+            fixed_direction: nalgebra::Vector3::new(0.0, 3.0, 4.0).normalize(),
+        };
+        let doc = PathDocument {
+            contact_formations: vec!["A".into(), "B".into()],
+            principal_contacts: None,
+            edge_edge_lines: Some(vec![Vec::new(), vec![line]]),
+            path: Vec::new(),
+        };
+        let text = doc.to_json().unwrap();
+        let back = PathDocument::from_json(&text).unwrap();
+        let bits = |l: &EdgeEdgeLines| {
+            [
+                l.moving_point,
+                l.moving_direction,
+                l.fixed_point,
+                l.fixed_direction,
+            ]
+            .map(|v| v.map(f64::to_bits))
+        };
+        let lines = back.edge_edge_lines.as_ref().unwrap();
+        assert_eq!(bits(&lines[1][0]), bits(&line));
+        let old = PathDocument::from_json(r#"{"contact_formations": [], "path": []}"#).unwrap();
+        assert_eq!(old.edge_edge_lines, None);
+        assert!(!old.to_json().unwrap().contains("edge_edge_lines"));
+    }
+
     #[test]
     fn a_document_with_a_non_unit_quaternion_is_refused() {
         let text = r#"{"contact_formations": [], "path": [{"pose": {"position": [0, 0, 0],
