@@ -146,7 +146,8 @@ impl EdgeEdgeLines {
     /// The residual `(R a + p − b)·ĉ`, `ĉ = (R u × w)/‖R u × w‖` (m), and its Jacobian row
     /// `[δp; δθ]` in the [`perturb`] convention (environment frame, about the object's
     /// origin), at `pose`. `None` when the edges are parallel (`‖R u × w‖ <`
-    /// [`PARALLEL_SIN_TOLERANCE`]) or the pose is not finite. Allocation-free.
+    /// [`PARALLEL_SIN_TOLERANCE`]) or their angle is not finite (a NaN rotation).
+    /// Allocation-free.
     pub fn evaluate(&self, pose: &Pose) -> Option<(f64, [f64; 6])> {
         let rot = pose.rotation;
         let p = pose.translation.vector;

@@ -13,7 +13,8 @@
 //! ([`EdgeEdgeLines`], from the path document of a planned path) gives one row, the
 //! contact's own constraint ([`EdgeEdgeLines::evaluate`], the row
 //! [`Constraints`](crate::contact::Constraints) stacks for it): the signed distance of the two
-//! edges' lines along their common normal, kept when it holds at both ends.
+//! edges' lines along their common normal `R u × w` (its sign follows that normal, not
+//! "apart": the row is an equality), kept when it holds at both ends.
 //!
 //! Each elementary contact `(c, n)` of `X_{i+1}` (environment frame, `n` from the environment
 //! towards the object) gives at most one scalar row, a signed separation (positive: apart):
@@ -39,8 +40,8 @@
 //! perturbation `δ = [δv; δθ]` in the environment frame about the reference point `r = X o`
 //! (`a` the current normal, `x` the current contact point); an edge-edge row's is its
 //! constraint's Jacobian moved from the object's origin `p` to `r` (`[a; b + (p − r) × a]`),
-//! and the row is left out of a tick where the edges are parallel. Two Gauss–Newton steps on the rows'
-//! residuals minus their planned values, interpolated between the ends (`(1 − s) r(X_i) + s
+//! and the row is left out of a tick where the edges are parallel. Two Gauss–Newton steps on
+//! the rows' residuals minus their planned values, interpolated between the ends (`(1 − s) r(X_i) + s
 //! r(X_{i+1})`, so that the correction is zero at both planned poses and continuous), each the
 //! least-norm step in the metric `|δv|² + L²|δθ|²` (`L` the path's size): a fixed-size 6×6
 //! normal matrix, damped by `1e-12` of its trace (the rows of a face-face contact are
@@ -52,6 +53,10 @@
 //! interpolated planned residuals change. Planned poses (`u = 0`) are never corrected. The
 //! correction is second order in the segment's step (µm for mm-scale steps) and smooth in `u`,
 //! so the stated jerk bound ([`super::profile`]) still holds (tested by `smooth_tests`).
+//!
+//! Cost: about 1750 instructions per projected tick with two rows (callgrind on the
+//! `task_generator_projection` bench, against about 870 for the rest of a tick), and no heap
+//! allocation (asserted by that bench with a counting allocator).
 
 use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 

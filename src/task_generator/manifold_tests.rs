@@ -31,7 +31,7 @@ fn model(id: &str) -> Option<PolyhedronData> {
 }
 
 /// How a stream's poses keep their contacts.
-#[derive(Debug, Default, Clone, Copy)]
+#[derive(Debug, Default)]
 struct Report {
     /// Poses checked.
     poses: usize,
