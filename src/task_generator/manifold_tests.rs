@@ -202,6 +202,22 @@ fn a_box_sliding_into_the_corner_stays_on_the_floor_and_walls() {
     assert_eq!(corrected.off, 0, "{corrected:?}");
 }
 
+/// The projected stream is still smooth (issue 14 item 3): its jerk (second differences of
+/// the twist) stays within the bound the generator states for the screws.
+fn assert_smooth(name: &str, task: &CompliantTask) {
+    let bound = task.jerk_bound();
+    let (linear, angular, _) = super::smooth_tests::measured_jerk(task);
+    eprintln!("{name}: jerk {linear:.3e} m/s³, {angular:.3e} rad/s³; bound {bound:?}");
+    assert!(
+        linear <= bound.linear * (1.0 + 1e-6),
+        "{name}: {linear} > {bound:?}"
+    );
+    assert!(
+        angular <= bound.angular * (1.0 + 1e-6),
+        "{name}: {angular} > {bound:?}"
+    );
+}
+
 /// A scene of two fixture models.
 fn scene(moving: &str, fixed: &str) -> ContactScene {
     let load = |id| Polyhedron::new(model(id).unwrap()).unwrap();
@@ -285,6 +301,7 @@ fn a_prism_tipping_while_its_edge_slides_across_the_table_does_not_sink_into_it(
     assert!(screw.deepest > tol, "the screw does not sink: {screw}");
     assert!(corrected.deepest <= tol, "{corrected}");
     assert_eq!(corrected.off, 0, "{corrected}");
+    assert_smooth("prism tipping and sliding", &task);
 }
 
 /// Where an object's edge crosses the environment's edge `rim` ([`crossing`]).
@@ -367,6 +384,7 @@ fn an_edge_crossing_the_table_rim_stays_on_it_while_it_tilts_turns_and_slides() 
     assert!(corrected.worst_residual <= tol, "{corrected}");
     assert!(corrected.deepest <= tol, "{corrected}");
     assert_eq!(corrected.off, 0, "{corrected}");
+    assert_smooth("edge across the rim", &task);
     // Without the lines the edge-edge contact is not projected: its screw error stays.
     let (path, task) = hand_built(&scene, &sequence, &poses, false);
     let (unprojected, _) = reports(

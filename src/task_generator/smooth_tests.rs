@@ -44,7 +44,7 @@ fn parts(t: &crate::se3::Twist) -> (Vector3<f64>, Vector3<f64>) {
 /// The largest second difference of the twist over the stream, divided by dt² (the jerk by
 /// finite differences), linear and angular, and the largest change of the twist in one tick
 /// relative to the stream's peak twist.
-fn measured_jerk(task: &CompliantTask) -> (f64, f64, f64) {
+pub(super) fn measured_jerk(task: &CompliantTask) -> (f64, f64, f64) {
     let sps: Vec<_> = task.setpoints().collect();
     let dt = 1.0 / task.config().rate_hz;
     let (mut jl, mut ja, mut step, mut peak) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
