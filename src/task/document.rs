@@ -13,7 +13,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use super::TaskError;
 use crate::cancel::CancelToken;
-use crate::contact::{ElementaryContact, PrincipalContact};
+use crate::contact::{EdgeEdgeLines, ElementaryContact, PrincipalContact};
 use crate::se3::{Pose, PoseJson};
 use crate::task_generator::{CompliantTask, GeneratorConfig, MagnitudeSpec, PathPoint};
 
@@ -30,6 +30,13 @@ pub struct PathDocument {
     /// only labelled).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub principal_contacts: Option<Vec<Vec<PrincipalContact>>>,
+    /// For each contact formation (indexed like `contact_formations`), the lines of its
+    /// edge-edge principal contacts (in its PC order), onto which the generator projects the
+    /// interpolated poses ([`crate::task_generator`]'s `manifold`). Planned paths; `None` for
+    /// an explicit path and for a document stored before it was written (their edge-edge
+    /// contacts are not projected).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_edge_lines: Option<Vec<Vec<EdgeEdgeLines>>>,
     /// `X_1..X_n` with their contact formations and elementary contacts.
     pub path: Vec<PathPoint>,
 }
@@ -107,6 +114,7 @@ pub fn build_generator(
     Ok(CompliantTask::with_formations(
         &document.path,
         document.principal_contacts.as_deref(),
+        document.edge_edge_lines.as_deref(),
         &norms,
         config,
         cancel,
@@ -120,6 +128,8 @@ struct StoredDocument {
     contact_formations: Vec<String>,
     #[serde(default)]
     principal_contacts: Option<Vec<Vec<PrincipalContact>>>,
+    #[serde(default)]
+    edge_edge_lines: Option<Vec<Vec<EdgeEdgeLines>>>,
     path: Vec<StoredPoint>,
 }
 
@@ -137,6 +147,7 @@ impl From<StoredDocument> for PathDocument {
         Self {
             contact_formations: d.contact_formations,
             principal_contacts: d.principal_contacts,
+            edge_edge_lines: d.edge_edge_lines,
             path: d
                 .path
                 .into_iter()
@@ -195,6 +206,41 @@ mod tests {
         };
         let (a, b) = (g(&doc), g(&back));
         assert!(a.setpoints().eq(b.setpoints()));
+    }
+
+    /// A document's edge-edge lines read back bit for bit; a document without them (an
+    /// explicit path's, or one stored before they were written) reads as `None`.
+    #[test]
+    fn edge_edge_lines_round_trip_exactly_and_may_be_absent() {
+        let third = 1.0f64 / 3.0;
+        let line = EdgeEdgeLines {
+            moving_point: nalgebra::Vector3::new(third, -0.1, 0.7),
+            moving_direction: nalgebra::Vector3::new(1.0, 1.0, 0.0).normalize(),
+            fixed_point: nalgebra::Vector3::new(0.5, std::f64::consts::PI, 0.0),
+            fixed_direction: nalgebra::Vector3::new(0.0, 3.0, 4.0).normalize(),
+        };
+        let doc = PathDocument {
+            contact_formations: vec!["A".into(), "B".into()],
+            principal_contacts: None,
+            edge_edge_lines: Some(vec![Vec::new(), vec![line]]),
+            path: Vec::new(),
+        };
+        let text = doc.to_json().unwrap();
+        let back = PathDocument::from_json(&text).unwrap();
+        let bits = |l: &EdgeEdgeLines| {
+            [
+                l.moving_point,
+                l.moving_direction,
+                l.fixed_point,
+                l.fixed_direction,
+            ]
+            .map(|v| v.map(f64::to_bits))
+        };
+        let lines = back.edge_edge_lines.as_ref().unwrap();
+        assert_eq!(bits(&lines[1][0]), bits(&line));
+        let old = PathDocument::from_json(r#"{"contact_formations": [], "path": []}"#).unwrap();
+        assert_eq!(old.edge_edge_lines, None);
+        assert!(!old.to_json().unwrap().contains("edge_edge_lines"));
     }
 
     #[test]
