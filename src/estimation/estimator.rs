@@ -150,9 +150,9 @@ impl OffsetEstimator {
         Ok(())
     }
 
-    /// The stacked residuals at `E(xi)`, their squared sum and count; failing rows (parallel
-    /// edges) are skipped.
-    fn cost(&self, xi: &Vector6<f64>, out: Option<&mut Vec<f64>>) -> (f64, usize) {
+    /// The stacked residuals at `E(xi)` of every `stride`-th sample, their squared sum and
+    /// count; failing rows (parallel edges) are skipped.
+    fn cost(&self, xi: &Vector6<f64>, stride: usize, out: Option<&mut Vec<f64>>) -> (f64, usize) {
         let inv = pose_of(xi).inverse();
         let mut sum = 0.0;
         let mut n = 0;
@@ -160,7 +160,7 @@ impl OffsetEstimator {
         if let Some(o) = out.as_deref_mut() {
             o.clear();
         }
-        for (cf, x) in &self.samples {
+        for (cf, x) in self.samples.iter().step_by(stride.max(1)) {
             let local = inv * x;
             match self.constraints[*cf].residual(&local) {
                 Ok(r) => {
@@ -188,15 +188,50 @@ impl OffsetEstimator {
 
     /// Fits `E` by Levenberg–Marquardt from the nominal pose (at most `iterations` steps).
     pub fn estimate(&self, iterations: usize) -> Result<OffsetEstimate, EstimationError> {
+        self.fit(Vector6::zeros(), iterations, 1)
+    }
+
+    /// [`estimate`](Self::estimate) warm-started from the fixed-model pose `from` (a previous
+    /// estimate, environment frame) and on at most about `max_samples` of the samples (every
+    /// k-th): the cheap refit a running estimate needs. Its
+    /// [`rms_residual_nominal`](OffsetEstimate::rms_residual_nominal) is still the nominal
+    /// model's, on the same samples.
+    pub fn refine(
+        &self,
+        from: &Pose,
+        iterations: usize,
+        max_samples: usize,
+    ) -> Result<OffsetEstimate, EstimationError> {
+        let t = from.translation.vector;
+        let r = from.rotation.scaled_axis();
+        let xi = Vector6::new(t.x, t.y, t.z, r.x, r.y, r.z);
+        if !xi.iter().all(|x| x.is_finite()) {
+            return Err(EstimationError::NonFinite);
+        }
+        let stride = self.samples.len().div_ceil(max_samples.max(1)).max(1);
+        self.fit(xi, iterations, stride)
+    }
+
+    /// Levenberg–Marquardt from `start` on every `stride`-th sample.
+    fn fit(
+        &self,
+        start: Vector6<f64>,
+        iterations: usize,
+        stride: usize,
+    ) -> Result<OffsetEstimate, EstimationError> {
         if self.samples.is_empty() {
             return Err(EstimationError::NoSamples);
         }
         let l = self.length;
         // Rotation parameters are scaled by L so both halves are in metres.
         let scale = Vector6::new(1.0, 1.0, 1.0, 1.0 / l, 1.0 / l, 1.0 / l);
-        let mut xi = Vector6::zeros();
-        let (nominal, rows) = self.cost(&xi, None);
-        let mut cost = nominal;
+        let (nominal, rows) = self.cost(&Vector6::zeros(), stride, None);
+        let mut xi = start;
+        let mut cost = if start == Vector6::zeros() {
+            nominal
+        } else {
+            self.cost(&xi, stride, None).0
+        };
         let mut r0 = Vec::with_capacity(rows);
         let mut rp = Vec::with_capacity(rows);
         let mut rm = Vec::with_capacity(rows);
@@ -204,7 +239,7 @@ impl OffsetEstimator {
         let mut observable = 0;
         let h = 1e-6;
         for _ in 0..iterations.max(1) {
-            self.cost(&xi, Some(&mut r0));
+            self.cost(&xi, stride, Some(&mut r0));
             // J (rows × 6) by central differences, accumulated into JᵀJ and Jᵀr directly.
             let mut jtj = Matrix6::zeros();
             let mut jtr = Vector6::zeros();
@@ -212,8 +247,8 @@ impl OffsetEstimator {
             for c in 0..6 {
                 let mut d = Vector6::zeros();
                 d[c] = h * scale[c];
-                self.cost(&(xi + d), Some(&mut rp));
-                self.cost(&(xi - d), Some(&mut rm));
+                self.cost(&(xi + d), stride, Some(&mut rp));
+                self.cost(&(xi - d), stride, Some(&mut rm));
                 cols.push(
                     rp.iter()
                         .zip(&rm)
@@ -241,7 +276,7 @@ impl OffsetEstimator {
                 };
                 // Parameters are in scaled units: ξ = ξ_s ∘ scale.
                 let candidate = xi + step.component_mul(&scale);
-                let (c, _) = self.cost(&candidate, None);
+                let (c, _) = self.cost(&candidate, stride, None);
                 if c < cost {
                     xi = candidate;
                     let gain = cost - c;
@@ -265,7 +300,7 @@ impl OffsetEstimator {
             rms_residual: rms(cost),
             rms_residual_nominal: rms(nominal),
             observable,
-            samples: self.samples.len(),
+            samples: self.samples.len().div_ceil(stride.max(1)),
         })
     }
 }

@@ -134,3 +134,28 @@ fn bad_inputs_are_typed_errors() {
     }
     assert_eq!(est.len(), 4);
 }
+
+#[test]
+fn a_warm_started_refit_on_every_kth_sample_recovers_the_offset() {
+    // From a start 3 mm / 1.5° off, on a quarter of the samples, in a few steps.
+    let e = offset([0.010, -0.008, 0.004], 5.0);
+    let est = estimator(&e, 2e-4, &[0, 1, 2, 3]);
+    let start = offset([0.007, -0.006, 0.002], 3.5);
+    let got = est.refine(&start, 8, est.len() / 4).unwrap();
+    assert!(
+        got.samples <= est.len() / 4 + 1,
+        "{} of {}",
+        got.samples,
+        est.len()
+    );
+    assert_eq!(got.observable, 6);
+    assert!(got.rms_residual_nominal > 1e-3);
+    check(&e, &got);
+    // A start that is not finite is refused.
+    let mut bad = start;
+    bad.translation.vector.y = f64::INFINITY;
+    assert!(matches!(
+        est.refine(&bad, 8, 10),
+        Err(EstimationError::NonFinite)
+    ));
+}

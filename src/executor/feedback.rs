@@ -97,6 +97,33 @@ pub struct RecognitionReport {
 /// Contact samples needed before the fitted fixed-model pose is used for a replan.
 pub const MIN_CORRECTION_SAMPLES: usize = 100;
 
+/// The running offset estimate is refitted every this-many recogniser updates (1 s at the
+/// paper's 100 Hz).
+pub const REFIT_EVERY: u64 = 100;
+
+/// Contact samples needed before the running estimate is refitted.
+pub const MIN_RUNNING_SAMPLES: usize = 20;
+
+/// A refit uses at most about this many samples (every k-th) and this many
+/// Levenberg–Marquardt steps, warm-started from the last estimate: a few milliseconds.
+pub const REFIT_SAMPLES: usize = 300;
+
+/// See [`REFIT_SAMPLES`].
+pub const REFIT_ITERATIONS: usize = 6;
+
+/// The running estimate is used (by the recogniser) only when its RMS contact residual is
+/// below this (m): a fit of samples from misrecognised CFs is not.
+pub const RUNNING_FIT_RMS: f64 = 1e-3;
+
+/// The recogniser's pose gate (m) once the running estimate is used: a candidate whose
+/// contacts are farther than this from the estimated pose, against the corrected model, is
+/// gated out ([`Recogniser::set_gate`]); widened to [`GATE_RMS_FACTOR`] × the fit's RMS
+/// residual when that is larger.
+pub const GATE_MIN: f64 = 3e-3;
+
+/// See [`GATE_MIN`].
+pub const GATE_RMS_FACTOR: f64 = 4.0;
+
 /// The recogniser over `candidates`, starting on `initial` (`None`, logged, when
 /// it cannot be built).
 fn recogniser(
@@ -146,6 +173,9 @@ pub(crate) struct Feedback {
     candidates: CandidateGraph,
     /// The object pose estimated from the last measurement.
     last_pose: Option<Pose>,
+    /// The running estimate of the fixed model's pose the recogniser tests against, and the
+    /// pose gate it sets (`None`: the nominal model, no gate).
+    running: Option<(Pose, f64)>,
 }
 
 impl Feedback {
@@ -183,6 +213,7 @@ impl Feedback {
         Self {
             candidates,
             last_pose: None,
+            running: None,
             recogniser,
             compliance: compliance.unwrap_or_else(Matrix6::zeros),
             planned_labels: planned.iter().map(|p| p.label.clone()).collect(),
@@ -216,6 +247,16 @@ impl Feedback {
         {
             let _ = est.add(i, &m.pose);
         }
+        // Refitted 4× as often until there is a running estimate: the nominal model may be
+        // off, and the sooner the recogniser tests against the fitted one the better.
+        let every = if self.running.is_some() {
+            REFIT_EVERY
+        } else {
+            (REFIT_EVERY / 4).max(1)
+        };
+        if self.ticks.is_multiple_of(every) {
+            self.refit();
+        }
         let Some((cf, label)) = truth else { return };
         let t = out.time;
         if self.segment.as_ref().is_none_or(|s| &s.cf != cf) {
@@ -247,6 +288,38 @@ impl Feedback {
         {
             s.0 += 1;
             s.1 += u64::from(right);
+        }
+    }
+
+    /// Refits the running offset estimate (warm-started, on a subsample) and, when it fits the
+    /// contact samples well ([`RUNNING_FIT_RMS`]) and better than the nominal model, has the
+    /// recogniser test against the fixed model there, with the pose gate ([`GATE_MIN`]) on.
+    fn refit(&mut self) {
+        let (Some(est), Some(rec)) = (&self.estimator, &mut self.recogniser) else {
+            return;
+        };
+        if est.len() < MIN_RUNNING_SAMPLES {
+            return;
+        }
+        let from = self.running.map_or_else(Pose::identity, |(p, _)| p);
+        let Ok(e) = est.refine(&from, REFIT_ITERATIONS, REFIT_SAMPLES) else {
+            return;
+        };
+        if e.rms_residual < RUNNING_FIT_RMS && e.rms_residual <= e.rms_residual_nominal {
+            let gate = GATE_MIN.max(GATE_RMS_FACTOR * e.rms_residual);
+            rec.set_fixed_pose(&e.pose);
+            rec.set_gate(gate);
+            if self.running.is_none() {
+                tracing::info!(
+                    translation = ?e.translation,
+                    rotation_deg = ?e.rotation_deg,
+                    rms = e.rms_residual,
+                    samples = e.samples,
+                    observable = e.observable,
+                    "the recogniser tests against the fitted fixed model from now on"
+                );
+            }
+            self.running = Some((e.pose, gate));
         }
     }
 
@@ -321,6 +394,10 @@ impl Feedback {
             self.estimator = None;
         }
         if let Some(mut r) = recogniser(scene, &self.candidates, Some(now)) {
+            if let Some((e, gate)) = self.running {
+                r.set_fixed_pose(&e);
+                r.set_gate(gate);
+            }
             if let Some(e) = fixed_pose {
                 r.set_fixed_pose(e);
             }

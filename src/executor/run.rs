@@ -76,8 +76,9 @@ pub fn run_loop_with(
 /// [`run_loop_with`] that replans through `replanner` when [`ExecutorConfig::replan`] says so
 /// ([`super::replanning`]): the loop asks for a plan from the recognised CF and the estimated
 /// pose (with the estimated fixed-model pose) **on a thread of its own**, and keeps ticking
-/// meanwhile — the controller tracks the last setpoint it had, held (its pose and wrench, no
-/// feed-forward twist), and the simulated world advances. In real time the ticks keep their
+/// meanwhile — the controller tracks the last setpoint it had, held (its wrench, no
+/// feed-forward twist) at the pose the object was measured at when the replan was asked for,
+/// and the simulated world advances. In real time the ticks keep their
 /// deadlines; in fast mode the ticks while the plan is made are paced at the control period,
 /// so the world advances by about the time the planner took, as a real arm's would. On an
 /// answer the loop switches to the new stream at once — its first setpoint is the pose the
@@ -250,6 +251,14 @@ fn run_in_scope<'scope, 'r: 'scope>(
         {
             match replan_request_now(scene, &plant, reason, plant.time()) {
                 Some((request, event, fixed_pose)) => {
+                    // While the plan is made the arm holds where it is, not where the old plan
+                    // was going: its pose directions stop (a held setpoint ahead of the object,
+                    // inside a wall that is not where the plan believed, would go on pressing
+                    // to the wrench limit), its force directions keep their desired wrench.
+                    last_tracked = crate::task_generator::Setpoint {
+                        pose: plant.measured_pose(),
+                        ..last_tracked
+                    };
                     let handle = scope.spawn(move || {
                         let answer = r.replan(&request);
                         (r, answer)

@@ -110,6 +110,12 @@ impl<'a> Plant<'a> {
             .extend_plan(self.scene, planned, from, fixed_pose);
     }
 
+    /// The object pose measured last (environment frame, the object's reference point): what
+    /// the controller compares its setpoint's pose with.
+    pub(crate) fn measured_pose(&self) -> crate::se3::Pose {
+        self.meas.measured_pose
+    }
+
     /// Simulated time (s) of the last measurement.
     pub(crate) fn time(&self) -> f64 {
         self.meas.time

@@ -158,6 +158,8 @@ pub struct Recogniser {
     last: Vec<Consistency>,
     config: RecognitionConfig,
     fixed_inverse: Pose,
+    /// The pose gate (m): see [`Recogniser::set_gate`].
+    gate: f64,
     recognised: usize,
 }
 
@@ -220,6 +222,7 @@ impl Recogniser {
             last: vec![Consistency::default(); n],
             config,
             fixed_inverse: Pose::identity(),
+            gate: f64::INFINITY,
         })
     }
 
@@ -242,6 +245,21 @@ impl Recogniser {
     /// `q ↦ E·q`; identity = nominal): the tests are evaluated against the model there.
     pub fn set_fixed_pose(&mut self, fixed_pose: &Pose) {
         self.fixed_inverse = fixed_pose.inverse();
+    }
+
+    /// Sets the **pose gate** `g` (m): a candidate whose largest contact residual at the
+    /// estimated pose (against the fixed model at its believed pose) exceeds `g` is penalised
+    /// by `½((max_gap − g)/σ_gap)²` on top of its capped pose term — uncapped, so a CF whose
+    /// manifold is far from where the object is cannot win on the wrench alone. Infinite (the
+    /// default) while the believed pose may be off by an unknown offset; a few millimetres once
+    /// it is a fitted estimate ([`crate::estimation`]). NaN or non-positive: no gate.
+    pub fn set_gate(&mut self, gate: f64) {
+        self.gate = if gate > 0.0 { gate } else { f64::INFINITY };
+    }
+
+    /// The pose gate (m), infinite when there is none.
+    pub fn gate(&self) -> f64 {
+        self.gate
     }
 
     /// The most probable candidate after the last update (the initial one before any).
@@ -301,8 +319,11 @@ impl Recogniser {
         }
         self.transitions
             .predict(&self.belief, &mut self.weights, &mut self.scratch);
+        let sigma = self.config.consistency.gap_sigma;
         for j in 0..n {
-            self.scratch[j] += self.last[j].log_likelihood;
+            let c = &self.last[j];
+            let over = (c.max_gap - self.gate).max(0.0) / sigma;
+            self.scratch[j] += c.log_likelihood - 0.5 * over * over;
         }
         let norm = log_sum_exp(self.scratch.iter().copied());
         let mut best = 0;

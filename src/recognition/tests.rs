@@ -232,3 +232,35 @@ fn bad_inputs_are_typed_errors() {
         Err(RecognitionError::NonFiniteMeasurement)
     ));
 }
+
+#[test]
+fn the_pose_gate_keeps_a_far_manifold_from_winning_on_the_wrench() {
+    // On the floor 17.5 cm from wall_x, with a wrench as if pressed against wall_x too (a
+    // push): the capped pose term lets CF 2 win on the wrench; with a 3 mm gate it cannot.
+    let run = |gate: Option<f64>| {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut r = recogniser();
+        if let Some(g) = gate {
+            r.set_gate(g);
+        }
+        for _ in 0..40 {
+            r.update(&measurement(
+                [0.3, 0.3, H],
+                Vector3::new(25.0, 0.0, 25.0),
+                Vector3::zeros(),
+                &mut rng,
+            ))
+            .unwrap();
+        }
+        (r.recognised(), r.consistency(2).unwrap().max_gap)
+    };
+    let (ungated, gap) = run(None);
+    assert!(gap > 0.1, "{gap}");
+    assert_eq!(ungated, 2);
+    let (gated, _) = run(Some(3e-3));
+    assert_ne!(gated, 2);
+    // A non-positive gate is no gate.
+    let mut r = recogniser();
+    r.set_gate(-1.0);
+    assert!(r.gate().is_infinite());
+}
