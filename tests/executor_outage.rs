@@ -293,3 +293,102 @@ fn a_killed_executor_resumes_its_execution_with_one_continuous_telemetry() {
     let again = Proc(cfplan(&["--resume", &execution])).0.wait().unwrap();
     assert!(!again.success());
 }
+
+/// Issue 15 and a crash: an execution that was replanned and then lost its executor resumes
+/// on the **replanned** task. A run of the paper task is replanned once, at once (the wrench
+/// trigger at 5 % of the limit); a second execution of the same task is then given the
+/// checkpoint that run would have left had it crashed right after switching: its last
+/// acknowledged record on the new plan, and the replanned task. `resume` follows the new
+/// task's stream from that record's setpoint (every record after it is on the new plan's
+/// CFs), and the execution reaches the goal and succeeds.
+#[test]
+fn an_execution_resumed_after_a_replan_goes_on_with_the_replanned_task() {
+    use cfplan::executor::checkpoint::{CHECKPOINT_VERSION, Checkpoint, RunSettings};
+    use cfplan::executor::{ReplanPolicy, execute, resume, workspace_centre};
+
+    let dir = TempDir::new("replan-resume");
+    let port = free_port();
+    let url = format!("http://127.0.0.1:{port}");
+    let _server = serve(&dir.0, port);
+    let client = Client::new(&url).unwrap();
+    let task = client
+        .submit(include_str!("../fixtures/cube_corner.json"))
+        .unwrap();
+    assert_eq!(
+        client.wait_task(&task, Duration::from_secs(120)).unwrap(),
+        TaskStatus::Succeeded
+    );
+    let scene = ContactScene::new(model("cube_0.25"), model("corner")).unwrap();
+    let mut config = ExecutorConfig::default();
+    config.sim.workspace_centre = workspace_centre(&client.path_poses(&task).unwrap());
+    let planned_first = client.planned(&task, &scene).unwrap().0.len();
+
+    // The run replanned once.
+    let replanning = ExecutorConfig {
+        replan: ReplanPolicy {
+            wrench_fraction: 0.05,
+            max_replans: 1,
+            ..ReplanPolicy::default()
+        },
+        ..config.clone()
+    };
+    let first = execute(&client, &task, &scene, &replanning, FollowConfig::default()).unwrap();
+    let [replan] = first.summary.replans.as_slice() else {
+        panic!("one replan expected: {:?}", first.summary.replans)
+    };
+    let replanned = replan.task_id.clone().expect("the replan was answered");
+    let switch = first
+        .records
+        .iter()
+        .find(|r| r.planned_index() >= planned_first)
+        .expect("a record on the new plan")
+        .clone();
+
+    // Its crash right after the switch, as a checkpoint of a fresh execution.
+    let execution = client.create_execution(&task).unwrap();
+    let mut last = switch.clone();
+    last.tick = 0;
+    let checkpoint = Checkpoint {
+        version: CHECKPOINT_VERSION,
+        execution: execution.clone(),
+        task: task.clone(),
+        server: url.clone(),
+        settings: RunSettings::of(&config, None, None),
+        last_acknowledged: Some(last),
+        replanned: vec![replanned.clone()],
+    };
+    let path = Checkpoint::path_in(&dir.0);
+    checkpoint.write(&path).unwrap();
+    // Without replanning of its own: what it follows is what the checkpoint says.
+    let base = config.clone().with_replanning(false);
+    let resumed = resume(
+        &client,
+        &checkpoint,
+        &path,
+        &scene,
+        &base,
+        FollowConfig::default(),
+    )
+    .unwrap();
+    let after: Vec<&TelemetryRecord> = resumed.records.iter().filter(|r| r.tick > 0).collect();
+    assert!(
+        after.len() > 100,
+        "{} records after the resume",
+        after.len()
+    );
+    assert!(
+        after.iter().all(|r| r.planned_index() >= planned_first),
+        "a record after the resume is on the first plan"
+    );
+    assert!(
+        after[0].seq >= switch.seq,
+        "{} < {}",
+        after[0].seq,
+        switch.seq
+    );
+    assert!(resumed.summary.goal_reached, "{}", resumed.summary.table());
+    let view = client.execution(&execution).unwrap();
+    assert_eq!(view.status, ExecutionStatus::Succeeded, "{:?}", view.error);
+    // The checkpoint still names the replanned task.
+    assert_eq!(Checkpoint::read(&path).unwrap().replanned, vec![replanned]);
+}

@@ -45,8 +45,15 @@ pub struct CfRecognition {
     pub accuracy: f64,
 }
 
-/// Contact samples are taken every this-many ticks while the recognised CF is certain.
+/// Contact samples are taken every this-many ticks while the recognised CF is likely
+/// ([`SAMPLE_CERTAINTY`]).
 pub const SAMPLE_EVERY: u64 = 5;
+
+/// A contact sample is taken only while the recognised CF's probability is above this. Not
+/// near 1: with the whole contact state graph as candidates, a CF and the coarser CFs it
+/// contains (an edge of a face on the same face) often explain the data alike and share the
+/// belief, and every one of them is a valid set of contacts for the estimate.
+pub const SAMPLE_CERTAINTY: f64 = 0.6;
 
 /// At most this many contact samples are kept for the offset estimate (a ring).
 pub const MAX_SAMPLES: usize = 4000;
@@ -242,7 +249,7 @@ impl Feedback {
         let Ok(i) = rec.update(&m) else { return };
         self.ticks += 1;
         if self.ticks.is_multiple_of(SAMPLE_EVERY)
-            && rec.probability(i) > 0.99
+            && rec.probability(i) > SAMPLE_CERTAINTY
             && let Some(est) = &mut self.estimator
         {
             let _ = est.add(i, &m.pose);
@@ -305,6 +312,14 @@ impl Feedback {
         let Ok(e) = est.refine(&from, REFIT_ITERATIONS, REFIT_SAMPLES) else {
             return;
         };
+        tracing::debug!(
+            rms = e.rms_residual,
+            nominal = e.rms_residual_nominal,
+            observable = e.observable,
+            samples = e.samples,
+            translation = ?e.translation,
+            "running offset refit"
+        );
         if e.rms_residual < RUNNING_FIT_RMS && e.rms_residual <= e.rms_residual_nominal {
             let gate = GATE_MIN.max(GATE_RMS_FACTOR * e.rms_residual);
             rec.set_fixed_pose(&e.pose);
@@ -321,6 +336,13 @@ impl Feedback {
             }
             self.running = Some((e.pose, gate));
         }
+    }
+
+    /// The running estimate of the fixed model's pose the recogniser tests against (`None`:
+    /// the nominal model). It may leave directions no contact has fixed yet at their nominal
+    /// value.
+    pub(crate) fn running_fixed_pose(&self) -> Option<Pose> {
+        self.running.map(|(p, _)| p)
     }
 
     /// Ends the truth segment `seg` at time `t`: a transition that lasted long enough is kept.

@@ -361,7 +361,12 @@ fn replan_request_now(
     let feedback = plant.feedback();
     let cf = feedback.recognised()?;
     let pose = feedback.last_pose()?;
-    let fixed_pose = feedback.fixed_correction();
+    // The full fit when the contacts fix all six directions, else the running one (the
+    // directions fixed so far corrected): planning against the nominal model from a pose that
+    // penetrates it is refused, and a large offset never gets its replan.
+    let fixed_pose = feedback
+        .fixed_correction()
+        .or_else(|| feedback.running_fixed_pose());
     match replan_request(scene, cf, &pose, fixed_pose.as_ref(), reason, t) {
         Ok((request, from)) => {
             let event = ReplanEvent {
