@@ -226,16 +226,59 @@ fn the_small_offset_reaches_the_goal_with_replanning_on() {
     assert_recognised(s, 0.9);
 }
 
+/// The small offset with the task's whole contact state graph as the candidates: the running
+/// offset estimate (the recogniser tests against the fitted corner, with its pose gate, as
+/// soon as the contact samples fit one pose) keeps the graph's coarser CFs from taking over
+/// (session 6: the start CF on 0 % of its ticks). Measured: the start CF on 90.3 % of its
+/// ticks (the deviation replan at 2 s comes before the first fit), every other planned CF on
+/// 100 %, overall 94.8 %; the estimate within 0.002 mm / 0.001°. With the planned CFs as
+/// candidates (the default) the same run gives 100 % on every planned CF and 97.9 % overall,
+/// so the graph is not the default.
+#[test]
+fn the_small_offset_with_the_graph_as_candidates_is_recognised_against_the_fitted_corner() {
+    let o = Run {
+        offset: SMALL,
+        replanning: true,
+        graph: true,
+        ..Run::default()
+    }
+    .go();
+    let s = o.summary();
+    assert!(s.goal_reached, "{}", s.table());
+    assert!(
+        s.recognition.as_ref().unwrap().candidates.len() > 100,
+        "the graph's CFs are the candidates"
+    );
+    assert_recognised(s, 0.85);
+    let (dt, dr) = o.estimate_error.unwrap();
+    assert!(dt < 0.5 && dr < 0.2, "{dt} mm, {dr}°");
+}
+
 /// The issue's large offset with replanning on: where the open loop misses the goal or stops
 /// at the wrench limit, the executor replans from the recognised CF with the estimated corner
 /// and reaches the goal CF; the estimate is within 0.5 mm / 0.2°.
 ///
-/// Not met yet (session 6, measured): with the planned CFs as candidates the run stops at the
-/// wrench limit as before; with the whole graph as candidates too (`graph: true`) the run is
-/// aborted as well, and under the *small* offset the graph's candidates are recognised on 0 %
-/// of the ticks (4 replans from a wrong three-contact CF). See the engineer's note.
+/// Not met yet (session 7, measured with the noisy sensor): no replan is ever made, so the
+/// run follows the first plan to the wrench limit (|f| = 500 N at t = 38.58 s, in
+/// {face-face(bottom,floor)}, pushed in −y against a wall at about 110 N/s), with the planned
+/// CFs or the whole graph as candidates alike:
+/// - from t = 0 the true CF is {edge-face(bottom/side_py,floor)} and then vertex contacts
+///   (the floor 4 mm higher and turned 5°); with the planned CFs as candidates they are
+///   recognised as planned face-face CFs, and the samples so labelled do not fit one model
+///   pose (the running fit's RMS grows from 0.4 mm to 2.7 mm), so the recogniser stays on the
+///   nominal model; with the graph, the first fit fixes 4 directions (RMS 0.01 mm), then
+///   samples of misrecognised vertex contacts spoil it (RMS 1 mm, 20 mm off);
+/// - every replan the triggers ask for (11 to 21 per run, deviation and, at 400 N, the wrench
+///   limit) is refused before it is sent: the estimated pose, projected onto the recognised
+///   CF against the believed model (nominal, or the partial fit), penetrates another of its
+///   faces (the model is up to ~20 mm off at the walls' far edges), a start the server
+///   refuses too.
+///
+/// Missing: a replan start that does not penetrate the believed model (project onto the
+/// recognised CF together with the faces it penetrates), and an offset fit that rejects the
+/// samples of misrecognised CFs (a robust loss or trimming).
 #[test]
-#[ignore = "issue 15: the large offset is still aborted (wrench limit), with the planned CFs or the whole graph as candidates; see the doc comment"]
+#[ignore = "issue 15: no replan can be made under the large offset (every request is refused as penetrating the believed model), so the first plan runs into the wrench limit at 38.6 s; see the doc comment"]
 fn the_large_offset_reaches_the_goal_by_replanning() {
     let o = Run {
         offset: LARGE,

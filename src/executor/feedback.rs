@@ -119,8 +119,10 @@ pub const REFIT_SAMPLES: usize = 300;
 pub const REFIT_ITERATIONS: usize = 6;
 
 /// The running estimate is used (by the recogniser) only when its RMS contact residual is
-/// below this (m): a fit of samples from misrecognised CFs is not.
-pub const RUNNING_FIT_RMS: f64 = 1e-3;
+/// below this (m): a fit of samples from misrecognised CFs is not. Measured on the paper task
+/// with the noisy sensor: 0.013 mm with the right CFs' samples; 0.4 mm and growing with
+/// samples of a face-face contact that was really an edge on the face (the large offset).
+pub const RUNNING_FIT_RMS: f64 = 2e-4;
 
 /// The recogniser's pose gate (m) once the running estimate is used: a candidate whose
 /// contacts are farther than this from the estimated pose, against the corrected model, is
@@ -300,7 +302,8 @@ impl Feedback {
 
     /// Refits the running offset estimate (warm-started, on a subsample) and, when it fits the
     /// contact samples well ([`RUNNING_FIT_RMS`]) and better than the nominal model, has the
-    /// recogniser test against the fixed model there, with the pose gate ([`GATE_MIN`]) on.
+    /// recogniser test against the fixed model there, with the pose gate ([`GATE_MIN`]) on;
+    /// when it no longer fits, the recogniser is back on the nominal model, ungated.
     fn refit(&mut self) {
         let (Some(est), Some(rec)) = (&self.estimator, &mut self.recogniser) else {
             return;
@@ -320,22 +323,34 @@ impl Feedback {
             translation = ?e.translation,
             "running offset refit"
         );
-        if e.rms_residual < RUNNING_FIT_RMS && e.rms_residual <= e.rms_residual_nominal {
-            let gate = GATE_MIN.max(GATE_RMS_FACTOR * e.rms_residual);
-            rec.set_fixed_pose(&e.pose);
-            rec.set_gate(gate);
-            if self.running.is_none() {
+        if !(e.rms_residual < RUNNING_FIT_RMS && e.rms_residual <= e.rms_residual_nominal) {
+            // The samples no longer fit one pose of the model (a CF misrecognised): back to the
+            // nominal model without a gate, rather than gate every candidate out against a
+            // model fitted to wrong contacts.
+            if self.running.take().is_some() {
+                rec.set_fixed_pose(&Pose::identity());
+                rec.set_gate(f64::INFINITY);
                 tracing::info!(
-                    translation = ?e.translation,
-                    rotation_deg = ?e.rotation_deg,
                     rms = e.rms_residual,
-                    samples = e.samples,
-                    observable = e.observable,
-                    "the recogniser tests against the fitted fixed model from now on"
+                    "the contact samples no longer fit: the recogniser is back on the nominal model"
                 );
             }
-            self.running = Some((e.pose, gate));
+            return;
         }
+        let gate = GATE_MIN.max(GATE_RMS_FACTOR * e.rms_residual);
+        rec.set_fixed_pose(&e.pose);
+        rec.set_gate(gate);
+        if self.running.is_none() {
+            tracing::info!(
+                translation = ?e.translation,
+                rotation_deg = ?e.rotation_deg,
+                rms = e.rms_residual,
+                samples = e.samples,
+                observable = e.observable,
+                "the recogniser tests against the fitted fixed model from now on"
+            );
+        }
+        self.running = Some((e.pose, gate));
     }
 
     /// The running estimate of the fixed model's pose the recogniser tests against (`None`:
