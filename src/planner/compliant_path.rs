@@ -305,7 +305,7 @@ fn follow(
             rejected,
             transit,
         } => PlanError::NoMotionInCf {
-            transit: super::families::transit_words(oracle, transit),
+            transit: super::families::transit_words(oracle, transit).into(),
             families: if sequence[j].is_free() {
                 super::families::free_space_families(
                     oracle,
@@ -313,8 +313,9 @@ fn follow(
                     nodes[0],
                     nodes[nodes.len() - 1],
                 )
+                .into()
             } else {
-                String::new()
+                Box::default()
             },
             cf: label(&sequence[j]),
             leg: format!(

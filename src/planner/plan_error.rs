@@ -93,11 +93,12 @@ pub enum PlanError {
         roadmap: usize,
         /// Samples that left the CF.
         rejected: usize,
-        /// In free space, how the lift–carry–lower transit failed, in words (empty otherwise).
-        transit: String,
+        /// In free space, how the lift–carry–lower transit failed, in words (empty otherwise;
+        /// boxed, as the two texts below keep the error small enough to return by value).
+        transit: Box<str>,
         /// In free space between two CF families joined only through it: both, named (empty
         /// otherwise).
-        families: String,
+        families: Box<str>,
     },
     /// The time budget ran out before the path was complete.
     #[error(
