@@ -51,7 +51,7 @@ pub use elementary_contacts::{contact_areas, elementary_contacts};
 pub use error::{ContactError, Side};
 pub use feasibility::{Violation, check_compliance, inequality_violations, is_compliant};
 pub use formation::ContactFormation;
-pub use penetration::{Penetration, PenetrationSolid, SolidError, penetration_depth};
+pub use penetration::{Penetration, PenetrationSolid, SolidError, penetrates, penetration_depth};
 pub use principal::{PcKind, PrincipalContact, PrincipalContactSpec};
 pub use projection::{Projection, ProjectionError, ProjectionOptions, project};
 pub use scene::{ContactScene, SceneError, SceneTolerances};

@@ -54,8 +54,15 @@ impl OrientedMesh {
 
     /// Indices of the triangles whose bounding boxes meet the box `[lo, hi]` (local
     /// coordinates), through the mesh's BVH.
-    pub(crate) fn triangles_near(&self, lo: &Point3<f64>, hi: &Point3<f64>) -> Vec<u32> {
+    /// The triangles are written into `out` (cleared first), which keeps its allocation.
+    pub(crate) fn triangles_near_into(
+        &self,
+        lo: &Point3<f64>,
+        hi: &Point3<f64>,
+        out: &mut Vec<u32>,
+    ) {
         let aabb = Aabb::new(to_parry(lo), to_parry(hi));
-        self.mesh.bvh().intersect_aabb(&aabb).collect()
+        out.clear();
+        out.extend(self.mesh.bvh().intersect_aabb(&aabb));
     }
 }

@@ -274,17 +274,23 @@ impl PenetrationSolid {
     }
 
     /// The faces whose planes an edge piece must be split at: those with a triangle whose
-    /// bounding box meets `[lo, hi]`.
-    fn faces_near(&self, lo: &Point3<f64>, hi: &Point3<f64>) -> Vec<usize> {
-        let mut out: Vec<usize> = self
-            .mesh
-            .triangles_near(lo, hi)
-            .into_iter()
-            .filter_map(|t| self.triangle_face.get(t as usize).copied())
-            .collect();
+    /// bounding box meets `[lo, hi]`, sorted, into `out` (`triangles` is a buffer).
+    fn faces_near_into(
+        &self,
+        lo: &Point3<f64>,
+        hi: &Point3<f64>,
+        triangles: &mut Vec<u32>,
+        out: &mut Vec<usize>,
+    ) {
+        self.mesh.triangles_near_into(lo, hi, triangles);
+        out.clear();
+        out.extend(
+            triangles
+                .iter()
+                .filter_map(|&t| self.triangle_face.get(t as usize).copied()),
+        );
         out.sort_unstable();
         out.dedup();
-        out
     }
 }
 
@@ -325,8 +331,8 @@ pub fn penetration_depth(
     let tol = tol.max(0.0);
     let a_in_b = pose_b.inverse() * pose_a;
     let b_in_a = a_in_b.inverse();
-    let (d1, w1) = one_way(a, &a_in_b, b, tol);
-    let (d2, w2) = one_way(b, &b_in_a, a, tol);
+    let (d1, w1) = one_way(a, &a_in_b, b, tol, Query::Deepest);
+    let (d2, w2) = one_way(b, &b_in_a, a, tol, Query::Deepest);
     let (depth, witness) = if d1 >= d2 {
         (d1, w1.map(|p| pose_b * p))
     } else {
@@ -339,23 +345,116 @@ pub fn penetration_depth(
     }
 }
 
+/// Whether solids `a` at `pose_a` and `b` at `pose_b` penetrate by more than `tol`: the same
+/// answer as [`penetration_depth`]`(..).penetrates`, found with less work. The same test points
+/// are examined, but the search stops at the first one deeper than `tol`, and a point lying
+/// within `tol` of a face of the other solid (within `tol` of its plane and inside its polygon)
+/// is not projected onto that solid's mesh: its depth is at most its distance to that face, so
+/// it cannot be deeper than `tol`. A non-finite pose or tolerance counts as penetrating.
+pub fn penetrates(
+    a: &PenetrationSolid,
+    pose_a: &Pose,
+    b: &PenetrationSolid,
+    pose_b: &Pose,
+    tol: f64,
+) -> bool {
+    if !(tol.is_finite() && is_finite_isometry(pose_a) && is_finite_isometry(pose_b)) {
+        return true;
+    }
+    let tol = tol.max(0.0);
+    let a_in_b = pose_b.inverse() * pose_a;
+    one_way(a, &a_in_b, b, tol, Query::Exceeds).0 > tol
+        || one_way(b, &a_in_b.inverse(), a, tol, Query::Exceeds).0 > tol
+}
+
+/// What [`one_way`] looks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Query {
+    /// The deepest test point.
+    Deepest,
+    /// Any test point deeper than `tol` (the search stops there; points within `tol` of a
+    /// face of the other solid are skipped).
+    Exceeds,
+}
+
+/// Per-thread buffers of [`one_way`], reused from call to call.
+#[derive(Default)]
+struct Scratch {
+    verts: Vec<Point3<f64>>,
+    ts: Vec<f64>,
+    triangles: Vec<u32>,
+    faces: Vec<usize>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// At most this many faces are scanned for [`Query::Exceeds`]'s near-face skip (a larger
+/// solid's points go straight to its mesh).
+const NEAR_FACE_SCAN: usize = 64;
+
+impl PenetrationSolid {
+    /// Whether `p` (own frame) lies within `tol` of the plane of some face and inside that
+    /// face's polygon: then its distance to the surface, and so its depth, is at most `tol`.
+    /// Only for a non-convex solid with few faces (false otherwise: nothing known).
+    fn on_a_face(&self, p: &Point3<f64>, tol: f64) -> bool {
+        if self.convex || self.faces.len() > NEAR_FACE_SCAN {
+            return false;
+        }
+        self.faces.iter().any(|f| {
+            (f.normal.dot(&p.coords) - f.offset).abs() <= tol
+                && point_in_polygon(&f.frame.to2(p), &f.polygon)
+        })
+    }
+}
+
 /// The deepest test point of `a` (mapped into `b`'s frame by `a_in_b`) inside `b`, in `b`'s
-/// frame.
+/// frame; with [`Query::Exceeds`], the first one deeper than `tol` (or a depth ≤ `tol` when
+/// there is none).
 fn one_way(
     a: &PenetrationSolid,
     a_in_b: &Pose,
     b: &PenetrationSolid,
     tol: f64,
+    query: Query,
 ) -> (f64, Option<Point3<f64>>) {
-    let verts: Vec<Point3<f64>> = a.vertices.iter().map(|v| a_in_b * v).collect();
+    SCRATCH.with(|s| {
+        let mut s = s.borrow_mut();
+        let Scratch {
+            verts,
+            ts,
+            triangles,
+            faces,
+        } = &mut *s;
+        one_way_with(a, a_in_b, b, tol, query, verts, ts, triangles, faces)
+    })
+}
+
+/// [`one_way`] with its buffers.
+#[allow(clippy::too_many_arguments)]
+fn one_way_with(
+    a: &PenetrationSolid,
+    a_in_b: &Pose,
+    b: &PenetrationSolid,
+    tol: f64,
+    query: Query,
+    verts: &mut Vec<Point3<f64>>,
+    ts: &mut Vec<f64>,
+    triangles: &mut Vec<u32>,
+    faces: &mut Vec<usize>,
+) -> (f64, Option<Point3<f64>>) {
+    verts.clear();
+    verts.extend(a.vertices.iter().map(|v| a_in_b * v));
     let margin = Vector3::repeat(tol);
     let b_box = b.bounds.grown(tol);
-    if !Aabb::of_points(&verts).intersects(&b_box) {
+    if !Aabb::of_points(verts.iter()).intersects(&b_box) {
         return (0.0, None);
     }
+    let stop = query == Query::Exceeds;
     let mut best = (0.0, None);
     let test = |p: Point3<f64>, best: &mut (f64, Option<Point3<f64>>)| -> f64 {
-        if !b_box.contains(&p) {
+        if !b_box.contains(&p) || (stop && b.on_a_face(&p, tol)) {
             return 0.0;
         }
         let d = b.depth_of(&p);
@@ -365,11 +464,12 @@ fn one_way(
         d
     };
     // 1. Vertices.
-    for v in &verts {
-        test(*v, &mut best);
+    for v in verts.iter() {
+        if test(*v, &mut best) > tol && stop {
+            return best;
+        }
     }
     // 2–3. Edge pieces and wedge probes.
-    let mut ts: Vec<f64> = Vec::new();
     for &(i, j, f_left, f_right) in &a.edges {
         let (p0, p1) = (verts[i], verts[j]);
         let piece_box = Aabb::of_points([&p0, &p1]);
@@ -379,7 +479,13 @@ fn one_way(
         let len = (p1 - p0).norm();
         ts.clear();
         ts.extend([0.0, 1.0]);
-        for f in b.faces_near(&(piece_box.min - margin), &(piece_box.max + margin)) {
+        b.faces_near_into(
+            &(piece_box.min - margin),
+            &(piece_box.max + margin),
+            triangles,
+            faces,
+        );
+        for &f in faces.iter() {
             let face = &b.faces[f];
             let s0 = face.normal.dot(&p0.coords) - face.offset;
             let s1 = face.normal.dot(&p1.coords) - face.offset;
@@ -395,7 +501,11 @@ fn one_way(
                 continue;
             }
             let mid = p0 + (p1 - p0) * ((w[0] + w[1]) / 2.0);
-            if test(mid, &mut best) > tol || piece <= tol {
+            let d = test(mid, &mut best);
+            if d > tol && stop {
+                return best;
+            }
+            if d > tol || piece <= tol {
                 continue;
             }
             // The piece is on (or just outside) B's surface: probe into A's adjacent faces.
@@ -411,7 +521,9 @@ fn one_way(
                 for _ in 0..8 {
                     let q = mid_a + into * h;
                     if point_in_polygon(&face.frame.to2(&q), &face.polygon) {
-                        test(a_in_b * q, &mut best);
+                        if test(a_in_b * q, &mut best) > tol && stop {
+                            return best;
+                        }
                         break;
                     }
                     h /= 4.0;
@@ -422,10 +534,13 @@ fn one_way(
     // 4. Face probes, 2·tol behind a point of each face.
     if tol > 0.0 {
         for (face, p) in a.faces.iter().zip(&a.face_points) {
-            test(
+            let d = test(
                 a_in_b * (p - face.normal.into_inner() * (2.0 * tol)),
                 &mut best,
             );
+            if d > tol && stop {
+                return best;
+            }
         }
     }
     best

@@ -344,6 +344,19 @@ impl ContactScene {
             self.penetration,
         )
     }
+
+    /// Whether the object at `pose` penetrates the environment: the same answer as
+    /// [`penetration`](Self::penetration)`(pose).penetrates`, with less work (see
+    /// [`penetrates`](crate::contact::penetrates)).
+    pub fn penetrates(&self, pose: &Pose) -> bool {
+        super::penetration::penetrates(
+            &self.moving_solid,
+            pose,
+            &self.fixed_solid,
+            &Pose::identity(),
+            self.penetration,
+        )
+    }
 }
 
 /// Fails on a pose with a non-finite coordinate.

@@ -72,9 +72,9 @@ impl ContactOracle for crate::contact::ContactScene {
         crate::contact::ContactScene::fixed(self)
     }
 
+    /// The touching CF, then the penetration test (the boolean one, [`crate::contact::penetrates`]).
     fn classify(&self, pose: &Pose) -> Option<ContactFormation> {
-        let c = crate::contact::classify(self, pose).ok()?;
-        (!c.is_degenerate() && !c.penetrates()).then_some(c.cf)
+        self.classify_where(pose, &|_| true)
     }
 
     /// The touching CF first; the penetration test only for a wanted, regular one.
@@ -84,7 +84,7 @@ impl ContactOracle for crate::contact::ContactScene {
         wanted: &dyn Fn(&ContactFormation) -> bool,
     ) -> Option<ContactFormation> {
         let (cf, degenerate) = crate::contact::touching_formation(self, pose).ok()?;
-        (degenerate.is_empty() && wanted(&cf) && !self.penetration(pose).penetrates).then_some(cf)
+        (degenerate.is_empty() && wanted(&cf) && !self.penetrates(pose)).then_some(cf)
     }
 
     fn distance_tolerance(&self) -> f64 {

@@ -301,3 +301,51 @@ fn timing_for_meshes_with_hundreds_of_faces() {
     let p = penetration_depth(&pegs, &at(0.0, 0.0, -1e-3), &floor, &id(), TOL);
     assert!(p.penetrates);
 }
+
+/// [`penetrates`] (early exit, near-face skip) answers as [`penetration_depth`] does, on seeded
+/// random poses around touching ones: a cube in the concave corner, in the L-block's notch
+/// and in the hole, each shifted and turned by amounts from below the tolerance to millimetres.
+#[test]
+fn the_boolean_test_agrees_with_the_depth() {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(12);
+    let cases = [
+        (cuboid([0.0; 3], [0.1; 3]), corner(), at(0.0, 0.0, 0.0)),
+        (cuboid([0.0; 3], [0.5; 3]), l_block(), at(1.0, 1.0, 0.25)),
+        (
+            cuboid([-0.199, -0.199, -0.5], [0.199, 0.199, 1.5]),
+            holed_block(),
+            at(1e-3, 0.0, 0.0),
+        ),
+    ];
+    let (mut yes, mut no) = (0, 0);
+    for (a, b, touching) in &cases {
+        for k in 0..300 {
+            let scale = [0.0, 0.3 * TOL, 3.0 * TOL, 1e-4, 3e-3][k % 5];
+            let mut r = || rng.random_range(-1.0..1.0) * scale;
+            let shift = Translation3::new(r(), r(), r());
+            let turn = UnitQuaternion::from_scaled_axis(Vector3::new(r(), r(), r()));
+            let pose = Pose::from_parts(shift, turn) * touching;
+            let want = penetration_depth(a, &pose, b, &id(), TOL).penetrates;
+            assert_eq!(penetrates(a, &pose, b, &id(), TOL), want, "{pose:?}");
+            assert_eq!(
+                penetrates(b, &id(), a, &pose, TOL),
+                penetration_depth(b, &id(), a, &pose, TOL).penetrates
+            );
+            if want {
+                yes += 1;
+            } else {
+                no += 1;
+            }
+        }
+    }
+    // Both answers occur often.
+    assert!(yes > 200 && no > 200, "{yes} penetrating, {no} not");
+    assert!(penetrates(
+        &cube(),
+        &at(f64::NAN, 0.0, 0.0),
+        &slab(),
+        &id(),
+        TOL
+    ));
+}

@@ -1,0 +1,142 @@
+//! Graph generation cost against the face count (issue 12), for profiling and instruction
+//! counts: the cube in the corner (`cube`) or the n-gon prism seated in the corner (`N`, the
+//! scene of the `graph/prism_corner/N` bench), generated once with the default options.
+//! Prints the node and arc counts, the wall time and how often each oracle question was asked.
+//!
+//! ```text
+//! cargo run --release --example graph_scaling -- cube 8 24
+//! perf stat -e instructions target/release/examples/graph_scaling 8
+//! ```
+
+use std::cell::Cell;
+use std::time::Instant;
+
+use cfplan::contact::{ContactFormation, ContactScene, ElementaryContact, PrincipalContact};
+use cfplan::graph::{ContactOracle, GraphOptions, Seed, generate};
+use cfplan::model::{Polyhedron, PolyhedronData};
+use cfplan::se3::Pose;
+
+fn model(name: &str) -> Polyhedron {
+    let text = cfplan::task::BUILTIN_MODELS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .expect("a builtin model")
+        .1;
+    Polyhedron::from_json_str(text).expect("a valid builtin model")
+}
+
+/// The bench's prism: the regular `n`-gon (circumradius 0.125 m) extruded 0.25 m, centred at
+/// its origin, with side faces facing −x and −y when `n` is a multiple of 4.
+fn ngon_prism(n: usize) -> Polyhedron {
+    let (r, h) = (0.125, 0.25);
+    let angle = |k: usize| (2 * k + 1) as f64 * std::f64::consts::PI / n as f64;
+    let mut vertices = Vec::with_capacity(2 * n);
+    for z in [-h / 2.0, h / 2.0] {
+        for k in 0..n {
+            vertices.push([r * angle(k).cos(), r * angle(k).sin(), z]);
+        }
+    }
+    let mut faces = vec![(0..n).rev().collect::<Vec<_>>(), (n..2 * n).collect()];
+    for k in 0..n {
+        let k1 = (k + 1) % n;
+        faces.push(vec![k, k1, n + k1, n + k]);
+    }
+    Polyhedron::new(PolyhedronData {
+        vertices,
+        faces,
+        face_names: Default::default(),
+    })
+    .expect("a valid prism")
+}
+
+/// The scene's answers, with a count of each question.
+struct Counting<'a> {
+    scene: &'a ContactScene,
+    classify: Cell<usize>,
+    touching: Cell<usize>,
+    ecs: Cell<usize>,
+}
+
+impl ContactOracle for Counting<'_> {
+    fn moving(&self) -> &Polyhedron {
+        self.scene.moving()
+    }
+    fn fixed(&self) -> &Polyhedron {
+        self.scene.fixed()
+    }
+    fn classify(&self, pose: &Pose) -> Option<ContactFormation> {
+        self.classify.set(self.classify.get() + 1);
+        ContactOracle::classify(self.scene, pose)
+    }
+    fn classify_where(
+        &self,
+        pose: &Pose,
+        wanted: &dyn Fn(&ContactFormation) -> bool,
+    ) -> Option<ContactFormation> {
+        self.classify.set(self.classify.get() + 1);
+        self.scene.classify_where(pose, wanted)
+    }
+    fn distance_tolerance(&self) -> f64 {
+        ContactOracle::distance_tolerance(self.scene)
+    }
+    fn touching_within(&self, pose: &Pose, tolerance: f64) -> Option<ContactFormation> {
+        self.touching.set(self.touching.get() + 1);
+        self.scene.touching_within(pose, tolerance)
+    }
+    fn elementary_contacts(
+        &self,
+        cf: &ContactFormation,
+        pose: &Pose,
+    ) -> Option<Vec<(PrincipalContact, Vec<ElementaryContact>)>> {
+        self.ecs.set(self.ecs.get() + 1);
+        ContactOracle::elementary_contacts(self.scene, cf, pose)
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args = if args.is_empty() {
+        vec!["cube".to_string(), "8".to_string()]
+    } else {
+        args
+    };
+    for arg in args {
+        let (scene, seed) = if arg == "cube" {
+            let scene = ContactScene::new(model("cube_0.25"), model("corner"));
+            (scene, Pose::translation(0.125, 0.125, 0.125))
+        } else {
+            let n: usize = arg.parse().expect("`cube` or a face count");
+            let apothem = 0.125 * (std::f64::consts::PI / n as f64).cos();
+            let scene = ContactScene::new(ngon_prism(n), model("corner"));
+            (scene, Pose::translation(apothem, apothem, 0.125))
+        };
+        let scene = scene.expect("a valid scene");
+        let oracle = Counting {
+            scene: &scene,
+            classify: Cell::new(0),
+            touching: Cell::new(0),
+            ecs: Cell::new(0),
+        };
+        let started = Instant::now();
+        let graph = generate(
+            &oracle,
+            &[Seed::Pose(seed)],
+            &GraphOptions::default(),
+            &mut |_| {},
+        )
+        .expect("a graph");
+        let elapsed = started.elapsed().as_secs_f64();
+        let nodes = graph.node_count();
+        println!(
+            "{arg}: {nodes} nodes, {} arcs, {:.3} s ({:.2} ms/node); classify {} touching_within {} ecs {} (per node {:.0} / {:.0})",
+            graph.arc_count(),
+            elapsed,
+            1e3 * elapsed / nodes as f64,
+            oracle.classify.get(),
+            oracle.touching.get(),
+            oracle.ecs.get(),
+            oracle.classify.get() as f64 / nodes as f64,
+            oracle.touching.get() as f64 / nodes as f64,
+        );
+    }
+}
