@@ -64,14 +64,14 @@ use crate::se3::Pose;
 
 use super::formation::ContactFormation;
 use super::principal::PrincipalContact;
-use super::scene::{ContactScene, Placed, SceneError, check_pose};
+use super::scene::{ContactScene, SceneError, check_pose};
 
 pub use super::degenerate::{DegenerateContact, DegenerateKind};
 pub(crate) use broad_phase::FeatureBoxes;
-use broad_phase::{TouchClass, touching_pairs_with_boxes};
+use broad_phase::{TouchClass, touching_pairs_scene, with_scratch};
 pub(crate) use pairs::{edge_edge, edge_on_face, face_on_face, vertex_on_face};
 pub use result::{Classification, PcFailure};
-use rule::reduce;
+use rule::reduce_into;
 
 /// The CF at `pose` (see the module docs). Fails only on a non-finite pose.
 pub fn classify(scene: &ContactScene, pose: &Pose) -> Result<Classification, SceneError> {
@@ -112,25 +112,35 @@ pub fn touching_formation_with(
     angle: f64,
 ) -> Result<(ContactFormation, Vec<DegenerateContact>), SceneError> {
     check_pose(pose)?;
-    let a = Placed::new(scene.moving(), pose);
     let b = scene.fixed_placed();
-    let pairs = touching_pairs_with_boxes(&a, &b, scene.fixed_boxes(), tol, angle);
-    let (cl_a, cl_b) = scene.closures();
-    let kept = reduce(cl_a, cl_b, &pairs);
-    let mut pcs = Vec::new();
-    let mut degenerate = Vec::new();
-    for t in kept {
-        match t.class {
-            TouchClass::Pc(kind) => pcs.push(PrincipalContact::new(kind, t.moving, t.fixed)?),
-            TouchClass::Degenerate(kind) => degenerate.push(DegenerateContact {
-                kind,
-                moving: t.moving,
-                fixed: t.fixed,
-            }),
+    with_scratch(|scratch| {
+        touching_pairs_scene(
+            scene.moving(),
+            pose,
+            &b,
+            scene.fixed_boxes(),
+            scene.closures(),
+            tol,
+            angle,
+            scratch,
+        );
+        let (cl_a, cl_b) = scene.closures();
+        reduce_into(cl_a, cl_b, &scratch.touches, &mut scratch.kept);
+        let mut pcs = Vec::with_capacity(scratch.kept.len());
+        let mut degenerate = Vec::new();
+        for t in &scratch.kept {
+            match t.class {
+                TouchClass::Pc(kind) => pcs.push(PrincipalContact::new(kind, t.moving, t.fixed)?),
+                TouchClass::Degenerate(kind) => degenerate.push(DegenerateContact {
+                    kind,
+                    moving: t.moving,
+                    fixed: t.fixed,
+                }),
+            }
         }
-    }
-    degenerate.sort();
-    Ok((ContactFormation::new(pcs), degenerate))
+        degenerate.sort();
+        Ok((ContactFormation::new(pcs), degenerate))
+    })
 }
 
 #[cfg(test)]

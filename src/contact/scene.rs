@@ -380,26 +380,43 @@ pub(crate) struct Placed<'a> {
 impl<'a> Placed<'a> {
     /// `model` mapped through `pose`.
     pub fn new(model: &'a Polyhedron, pose: &Pose) -> Self {
-        let pos: Vec<Point3<f64>> = (0..model.vertices().len())
-            .map(|v| pose * model.position(v))
-            .collect();
-        let normal: Vec<Unit<Vector3<f64>>> = model
-            .faces()
-            .iter()
-            .map(|f| Unit::new_unchecked(pose.rotation * f.normal().into_inner()))
-            .collect();
-        let offset = model
-            .faces()
-            .iter()
-            .zip(&normal)
-            .map(|(f, n)| n.dot(&pos[f.vertices()[0]].coords))
-            .collect();
+        let (mut pos, mut normal, mut offset) = (Vec::new(), Vec::new(), Vec::new());
+        Self::fill(model, pose, &mut pos, &mut normal, &mut offset);
         Placed {
             model,
             pos: Cow::Owned(pos),
             normal: Cow::Owned(normal),
             offset: Cow::Owned(offset),
         }
+    }
+
+    /// The vertex positions, face normals and plane offsets of `model` mapped through `pose`,
+    /// into the given buffers (cleared first; they keep their allocations): [`Placed::new`]
+    /// without allocating, for a caller that reuses its buffers from pose to pose.
+    pub fn fill(
+        model: &Polyhedron,
+        pose: &Pose,
+        pos: &mut Vec<Point3<f64>>,
+        normal: &mut Vec<Unit<Vector3<f64>>>,
+        offset: &mut Vec<f64>,
+    ) {
+        pos.clear();
+        pos.extend((0..model.vertices().len()).map(|v| pose * model.position(v)));
+        normal.clear();
+        normal.extend(
+            model
+                .faces()
+                .iter()
+                .map(|f| Unit::new_unchecked(pose.rotation * f.normal().into_inner())),
+        );
+        offset.clear();
+        offset.extend(
+            model
+                .faces()
+                .iter()
+                .zip(normal.iter())
+                .map(|(f, n)| n.dot(&pos[f.vertices()[0]].coords)),
+        );
     }
 
     /// The face's loop.

@@ -1,13 +1,17 @@
 //! Step 1 of classification: every pair of features touching through their interiors, with a
 //! bounding-box broad phase in front of the exact [pair tests](super::pairs).
 
-use nalgebra::Point3;
+use std::borrow::Cow;
+use std::cell::RefCell;
+
+use nalgebra::{Point3, Unit, Vector3};
 
 use crate::contact::degenerate::DegenerateKind;
 use crate::contact::principal::PcKind;
-use crate::contact::scene::{Placed, is_contact_edge, is_contact_vertex};
+use crate::contact::scene::{Closures, Placed, is_contact_edge, is_contact_vertex};
 use crate::geometry::Aabb;
-use crate::model::FeatureId;
+use crate::model::{FeatureId, Polyhedron};
+use crate::se3::Pose;
 
 use super::pairs::{
     edge_edge, edge_on_face, face_on_face, parallel_edges_touch, vertex_on_edge, vertex_on_face,
@@ -39,55 +43,111 @@ pub(crate) struct FeatureBoxes {
     all: Aabb,
 }
 
+impl Default for FeatureBoxes {
+    fn default() -> Self {
+        FeatureBoxes {
+            vertices: Vec::new(),
+            edges: Vec::new(),
+            faces: Vec::new(),
+            all: Aabb::EMPTY,
+        }
+    }
+}
+
 impl FeatureBoxes {
     /// The boxes of `p`'s features.
     pub(crate) fn new(p: &Placed) -> Self {
+        let mut boxes = FeatureBoxes::default();
+        boxes.fill(p);
+        boxes
+    }
+
+    /// The boxes of `p`'s features, in place (the buffers keep their allocations).
+    fn fill(&mut self, p: &Placed) {
         let m = p.model;
-        let vertices: Vec<Option<Aabb>> = (0..m.vertices().len())
-            .map(|v| is_contact_vertex(m, v).then(|| Aabb::of_points([&p.pos[v]])))
-            .collect();
-        let edges = (0..m.edges().len())
-            .map(|e| {
-                is_contact_edge(m, e).then(|| {
-                    let (a, b) = p.edge_points(e);
-                    Aabb::of_points([&a, &b])
-                })
+        self.vertices.clear();
+        self.vertices.extend(
+            (0..m.vertices().len())
+                .map(|v| is_contact_vertex(m, v).then(|| Aabb::of_points([&p.pos[v]]))),
+        );
+        self.edges.clear();
+        self.edges.extend((0..m.edges().len()).map(|e| {
+            is_contact_edge(m, e).then(|| {
+                let (a, b) = p.edge_points(e);
+                Aabb::of_points([&a, &b])
             })
-            .collect();
-        let faces = m
-            .faces()
-            .iter()
-            .map(|f| Aabb::of_points(f.vertices().iter().map(|&v| &p.pos[v])))
-            .collect();
-        let all = Aabb::of_points(p.pos.iter());
-        FeatureBoxes {
-            vertices,
-            edges,
-            faces,
-            all,
-        }
+        }));
+        self.faces.clear();
+        self.faces.extend(
+            m.faces()
+                .iter()
+                .map(|f| Aabb::of_points(f.vertices().iter().map(|&v| &p.pos[v]))),
+        );
+        self.all = Aabb::of_points(p.pos.iter());
     }
 
     /// The features whose boxes come within `margin` of `other` (indices; non-features left
-    /// out).
-    fn near(&self, other: &Aabb, margin: f64) -> (Vec<usize>, Vec<usize>, Vec<usize>) {
-        let pick = |boxes: &[Option<Aabb>]| -> Vec<usize> {
-            boxes
+    /// out), into `out`.
+    fn near_into(&self, other: &Aabb, margin: f64, out: &mut NearLists) {
+        let pick = |boxes: &[Option<Aabb>], out: &mut Vec<usize>| {
+            out.clear();
+            out.extend(
+                boxes
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, b)| b.is_some_and(|b| b.near(other, margin)))
+                    .map(|(i, _)| i),
+            );
+        };
+        pick(&self.vertices, &mut out.vertices);
+        pick(&self.edges, &mut out.edges);
+        out.faces.clear();
+        out.faces.extend(
+            self.faces
                 .iter()
                 .enumerate()
-                .filter(|(_, b)| b.is_some_and(|b| b.near(other, margin)))
-                .map(|(i, _)| i)
-                .collect()
-        };
-        let faces = self
-            .faces
-            .iter()
-            .enumerate()
-            .filter(|(_, b)| b.near(other, margin))
-            .map(|(i, _)| i)
-            .collect();
-        (pick(&self.vertices), pick(&self.edges), faces)
+                .filter(|(_, b)| b.near(other, margin))
+                .map(|(i, _)| i),
+        );
     }
+}
+
+/// Indices of one body's features near the other body.
+#[derive(Debug, Clone, Default)]
+struct NearLists {
+    vertices: Vec<usize>,
+    edges: Vec<usize>,
+    faces: Vec<usize>,
+}
+
+/// The per-thread buffers of classification's step 1 for the moving body: its placed features
+/// and their boxes, both bodies' near lists, and the touching pairs found. Reused from pose
+/// to pose, so that the pair search allocates nothing once the buffers have grown.
+#[derive(Debug, Default)]
+pub(crate) struct PairScratch {
+    pos: Vec<Point3<f64>>,
+    normal: Vec<Unit<Vector3<f64>>>,
+    offset: Vec<f64>,
+    boxes: FeatureBoxes,
+    near_a: NearLists,
+    near_b: NearLists,
+    /// The touching pairs of the last search.
+    pub touches: Vec<Touch>,
+    /// The pairs kept by the boundary-element rule (filled by the caller).
+    pub kept: Vec<Touch>,
+}
+
+thread_local! {
+    static SCRATCH: RefCell<PairScratch> = RefCell::new(PairScratch::default());
+}
+
+/// Runs `f` with this thread's [`PairScratch`] (a fresh one if it is already in use, e.g. by
+/// a caller up the stack).
+pub(crate) fn with_scratch<R>(f: impl FnOnce(&mut PairScratch) -> R) -> R {
+    SCRATCH.with(|s| match s.try_borrow_mut() {
+        Ok(mut s) => f(&mut s),
+        Err(_) => f(&mut PairScratch::default()),
+    })
 }
 
 /// All pairs touching through their interiors (step 1 of the module docs).
@@ -102,78 +162,55 @@ pub(crate) fn touching_pairs(a: &Placed, b: &Placed, tol: f64, angle: f64) -> Ve
     touching_pairs_within(a, b, tol, angle, 2.0 * tol)
 }
 
-/// [`touching_pairs`] with `b`'s feature boxes given (the environment's, computed once per
-/// scene).
-pub(crate) fn touching_pairs_with_boxes(
-    a: &Placed,
+/// The pairs touching between the moving `model` at `pose` and the environment `b` (with its
+/// boxes `boxes_b`, computed once per scene), into `scratch.touches`, leaving out pairs that
+/// the boundary-element rule would drop because a pair of higher dimension already found
+/// absorbs them (see [`touching_pairs`]; `closures` are the two bodies' region closures).
+///
+/// **Absorbed pairs.** The pairs are searched by decreasing dimension (face-face, then
+/// edge-face and face-edge, then edge-edge, vertex-face and face-vertex, then the degenerate
+/// ones), and a pair `(a, b)` is not tested when a touching pair `(a', b')` found before has
+/// `a ∈ cl(a')`, `b ∈ cl(b')` and a higher dimension: the rule drops `(a, b)`, and whatever
+/// `(a, b)` would drop, `(a', b')` drops too (closures are transitive). So the rule's answer on
+/// the shorter list is the same, and an edge lying on the floor under a face resting there
+/// costs no edge-face test.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn touching_pairs_scene(
+    model: &Polyhedron,
+    pose: &Pose,
     b: &Placed,
     boxes_b: &FeatureBoxes,
+    closures: (&Closures, &Closures),
     tol: f64,
     angle: f64,
-) -> Vec<Touch> {
-    touching_pairs_impl(a, b, Some(boxes_b), tol, angle, 2.0 * tol)
-}
-
-/// One body's features that come near the other body at all, with their boxes.
-struct Near<'a> {
-    body: &'a Placed<'a>,
-    boxes: &'a FeatureBoxes,
-    vertices: Vec<usize>,
-    edges: Vec<usize>,
-    faces: Vec<usize>,
-}
-
-impl<'a> Near<'a> {
-    /// The box of vertex `v` (empty for a non-feature).
-    fn vertex_box(&self, v: usize) -> Aabb {
-        self.boxes.vertices[v].unwrap_or(Aabb::EMPTY)
-    }
-
-    /// The box of edge `e` (empty for a non-feature).
-    fn edge_box(&self, e: usize) -> Aabb {
-        self.boxes.edges[e].unwrap_or(Aabb::EMPTY)
-    }
-
-    /// Calls `hit` with every face of this body whose interior the point `p` (box `bp`) touches,
-    /// then with every edge whose interior it touches (faces first, in index order).
-    fn point_touches(
-        &self,
-        p: &Point3<f64>,
-        bp: &Aabb,
-        tol: f64,
-        margin: f64,
-        mut hit: impl FnMut(FeatureId),
-    ) {
-        for &g in &self.faces {
-            if bp.near(&self.boxes.faces[g], margin) && vertex_on_face(p, self.body, g, tol).is_ok()
-            {
-                hit(FeatureId::Face(g));
-            }
-        }
-        for &e in &self.edges {
-            if bp.near(&self.edge_box(e), margin)
-                && vertex_on_edge(p, self.body.edge_points(e), tol)
-            {
-                hit(FeatureId::Edge(e));
-            }
-        }
-    }
-
-    /// Calls `hit` with every face of this body that the segment `s` (box `bs`) lies on.
-    fn segment_on_faces(
-        &self,
-        s: (Point3<f64>, Point3<f64>),
-        bs: &Aabb,
-        tol: f64,
-        margin: f64,
-        mut hit: impl FnMut(usize),
-    ) {
-        for &g in &self.faces {
-            if bs.near(&self.boxes.faces[g], margin) && edge_on_face(s, self.body, g, tol).is_ok() {
-                hit(g);
-            }
-        }
-    }
+    scratch: &mut PairScratch,
+) {
+    let PairScratch {
+        pos,
+        normal,
+        offset,
+        boxes,
+        near_a,
+        near_b,
+        touches,
+        ..
+    } = scratch;
+    Placed::fill(model, pose, pos, normal, offset);
+    let a = Placed {
+        model,
+        pos: Cow::Borrowed(pos),
+        normal: Cow::Borrowed(normal),
+        offset: Cow::Borrowed(offset),
+    };
+    boxes.fill(&a);
+    let bodies = Bodies {
+        a: &a,
+        boxes_a: boxes,
+        b,
+        boxes_b,
+        closures: Some(closures),
+    };
+    pair_search(&bodies, tol, angle, 2.0 * tol, near_a, near_b, touches);
 }
 
 /// [`touching_pairs`] with the broad phase's box margin given (`f64::INFINITY` tests every
@@ -186,108 +223,229 @@ pub(super) fn touching_pairs_within(
     angle: f64,
     margin: f64,
 ) -> Vec<Touch> {
-    touching_pairs_impl(a, b, None, tol, angle, margin)
+    let (boxes_a, boxes_b) = (FeatureBoxes::new(a), FeatureBoxes::new(b));
+    let bodies = Bodies {
+        a,
+        boxes_a: &boxes_a,
+        b,
+        boxes_b: &boxes_b,
+        closures: None,
+    };
+    let (mut near_a, mut near_b) = (NearLists::default(), NearLists::default());
+    let mut out = Vec::new();
+    pair_search(
+        &bodies,
+        tol,
+        angle,
+        margin,
+        &mut near_a,
+        &mut near_b,
+        &mut out,
+    );
+    out
 }
 
-/// [`touching_pairs_within`], with `b`'s boxes when already known.
-fn touching_pairs_impl(
-    a: &Placed,
-    b: &Placed,
-    known_b: Option<&FeatureBoxes>,
+/// The two placed bodies of a pair search with their boxes, and the region closures when
+/// absorbed pairs are to be skipped.
+struct Bodies<'x> {
+    a: &'x Placed<'x>,
+    boxes_a: &'x FeatureBoxes,
+    b: &'x Placed<'x>,
+    boxes_b: &'x FeatureBoxes,
+    closures: Option<(&'x Closures, &'x Closures)>,
+}
+
+/// Whether a pair found in `found` absorbs `(m, f)` (boundary-element rule; never without
+/// closures).
+fn absorbed(
+    closures: Option<(&Closures, &Closures)>,
+    found: &[Touch],
+    m: FeatureId,
+    f: FeatureId,
+) -> bool {
+    let Some((cl_a, cl_b)) = closures else {
+        return false;
+    };
+    let dim = m.dimension() + f.dimension();
+    found.iter().any(|q| {
+        q.moving.dimension() + q.fixed.dimension() > dim
+            && cl_a.of(q.moving).contains(&m)
+            && cl_b.of(q.fixed).contains(&f)
+    })
+}
+
+/// The pair search (step 1), by decreasing pair dimension, into `out` (cleared first).
+#[allow(clippy::too_many_arguments)]
+fn pair_search(
+    bodies: &Bodies,
     tol: f64,
     angle: f64,
     margin: f64,
-) -> Vec<Touch> {
-    let mut out = Vec::new();
-    let mut push = |m: FeatureId, f: FeatureId, class: TouchClass| {
-        out.push(Touch {
-            moving: m,
-            fixed: f,
-            class,
-        })
-    };
-    let boxes_a = FeatureBoxes::new(a);
-    let own_b;
-    let boxes_b = match known_b {
-        Some(b) => b,
-        None => {
-            own_b = FeatureBoxes::new(b);
-            &own_b
-        }
-    };
+    na: &mut NearLists,
+    nb: &mut NearLists,
+    out: &mut Vec<Touch>,
+) {
+    let &Bodies {
+        a,
+        boxes_a,
+        b,
+        boxes_b,
+        closures,
+    } = bodies;
+    out.clear();
     // Features of each body near the other body at all.
-    fn near<'x>(
-        body: &'x Placed<'x>,
-        boxes: &'x FeatureBoxes,
-        other: &Aabb,
-        margin: f64,
-    ) -> Near<'x> {
-        let (vertices, edges, faces) = boxes.near(other, margin);
-        Near {
-            body,
-            boxes,
-            vertices,
-            edges,
-            faces,
-        }
-    }
-    let (all_a, all_b) = (boxes_a.all, boxes_b.all);
-    let na = near(a, &boxes_a, &all_b, margin);
-    let nb = near(b, boxes_b, &all_a, margin);
+    boxes_a.near_into(&boxes_b.all, margin, na);
+    boxes_b.near_into(&boxes_a.all, margin, nb);
+    let vbox = |boxes: &FeatureBoxes, v: usize| boxes.vertices[v].unwrap_or(Aabb::EMPTY);
+    let ebox = |boxes: &FeatureBoxes, e: usize| boxes.edges[e].unwrap_or(Aabb::EMPTY);
     use DegenerateKind as D;
     use FeatureId::{Edge, Face, Vertex};
     use TouchClass::{Degenerate, Pc};
-    for &v in &na.vertices {
-        let p = a.pos[v];
-        nb.point_touches(&p, &na.vertex_box(v), tol, margin, |f| match f {
-            Face(_) => push(Vertex(v), f, Pc(PcKind::VertexFace)),
-            _ => push(Vertex(v), f, Degenerate(D::VertexEdge)),
-        });
-        for &q in &nb.vertices {
-            if (p - b.pos[q]).norm() <= tol {
-                push(Vertex(v), Vertex(q), Degenerate(D::VertexVertex));
-            }
+    // Tests (m, f) when its boxes are near and no pair found so far absorbs it; records it
+    // with `class` when `touches` says so.
+    let consider = |out: &mut Vec<Touch>,
+                    (m, bm): (FeatureId, Aabb),
+                    (f, bf): (FeatureId, Aabb),
+                    touches: &dyn Fn() -> Option<TouchClass>| {
+        if bm.near(&bf, margin)
+            && !absorbed(closures, out, m, f)
+            && let Some(class) = touches()
+        {
+            out.push(Touch {
+                moving: m,
+                fixed: f,
+                class,
+            });
+        }
+    };
+    // Dimension 4: face-face.
+    for &f in &na.faces {
+        for &g in &nb.faces {
+            consider(
+                out,
+                (Face(f), boxes_a.faces[f]),
+                (Face(g), boxes_b.faces[g]),
+                &|| {
+                    face_on_face(a, f, b, g, tol)
+                        .is_ok()
+                        .then_some(Pc(PcKind::FaceFace))
+                },
+            );
         }
     }
-    for &q in &nb.vertices {
-        na.point_touches(&b.pos[q], &nb.vertex_box(q), tol, margin, |f| match f {
-            Face(_) => push(f, Vertex(q), Pc(PcKind::FaceVertex)),
-            _ => push(f, Vertex(q), Degenerate(D::EdgeVertex)),
-        });
-    }
-    for &ea in &na.edges {
-        let sa = a.edge_points(ea);
-        let ba = na.edge_box(ea);
-        nb.segment_on_faces(sa, &ba, tol, margin, |g| {
-            push(Edge(ea), Face(g), Pc(PcKind::EdgeFace))
-        });
-        for &e in &nb.edges {
-            if !ba.near(&nb.edge_box(e), margin) {
-                continue;
-            }
-            let sb = b.edge_points(e);
-            match edge_edge(sa, sb, tol, angle) {
-                Ok(()) => push(Edge(ea), Edge(e), Pc(PcKind::EdgeEdge)),
-                Err(PcFailure::ParallelEdges) if parallel_edges_touch(sa, sb, tol) => {
-                    push(Edge(ea), Edge(e), Degenerate(D::ParallelEdges))
-                }
-                Err(_) => {}
-            }
+    // Dimension 3: edge-face, face-edge.
+    for &e in &na.edges {
+        let s = a.edge_points(e);
+        for &g in &nb.faces {
+            consider(
+                out,
+                (Edge(e), ebox(boxes_a, e)),
+                (Face(g), boxes_b.faces[g]),
+                &|| {
+                    edge_on_face(s, b, g, tol)
+                        .is_ok()
+                        .then_some(Pc(PcKind::EdgeFace))
+                },
+            );
         }
     }
     for &e in &nb.edges {
-        na.segment_on_faces(b.edge_points(e), &nb.edge_box(e), tol, margin, |f| {
-            push(Face(f), Edge(e), Pc(PcKind::FaceEdge))
-        });
-    }
-    for &f in &na.faces {
-        for &g in &nb.faces {
-            if na.boxes.faces[f].near(&nb.boxes.faces[g], margin)
-                && face_on_face(a, f, b, g, tol).is_ok()
-            {
-                push(Face(f), Face(g), Pc(PcKind::FaceFace));
-            }
+        let s = b.edge_points(e);
+        for &f in &na.faces {
+            consider(
+                out,
+                (Face(f), boxes_a.faces[f]),
+                (Edge(e), ebox(boxes_b, e)),
+                &|| {
+                    edge_on_face(s, a, f, tol)
+                        .is_ok()
+                        .then_some(Pc(PcKind::FaceEdge))
+                },
+            );
         }
     }
-    out
+    // Dimension 2: edge-edge (or touching parallel edges), vertex-face, face-vertex.
+    for &ea in &na.edges {
+        let sa = a.edge_points(ea);
+        for &e in &nb.edges {
+            let sb = b.edge_points(e);
+            consider(
+                out,
+                (Edge(ea), ebox(boxes_a, ea)),
+                (Edge(e), ebox(boxes_b, e)),
+                &|| match edge_edge(sa, sb, tol, angle) {
+                    Ok(()) => Some(Pc(PcKind::EdgeEdge)),
+                    Err(PcFailure::ParallelEdges) if parallel_edges_touch(sa, sb, tol) => {
+                        Some(Degenerate(D::ParallelEdges))
+                    }
+                    Err(_) => None,
+                },
+            );
+        }
+    }
+    for &v in &na.vertices {
+        let p = a.pos[v];
+        for &g in &nb.faces {
+            consider(
+                out,
+                (Vertex(v), vbox(boxes_a, v)),
+                (Face(g), boxes_b.faces[g]),
+                &|| {
+                    vertex_on_face(&p, b, g, tol)
+                        .is_ok()
+                        .then_some(Pc(PcKind::VertexFace))
+                },
+            );
+        }
+    }
+    for &q in &nb.vertices {
+        let p = b.pos[q];
+        for &f in &na.faces {
+            consider(
+                out,
+                (Face(f), boxes_a.faces[f]),
+                (Vertex(q), vbox(boxes_b, q)),
+                &|| {
+                    vertex_on_face(&p, a, f, tol)
+                        .is_ok()
+                        .then_some(Pc(PcKind::FaceVertex))
+                },
+            );
+        }
+    }
+    // Dimension 1: vertex-edge, edge-vertex.
+    for &v in &na.vertices {
+        let p = a.pos[v];
+        for &e in &nb.edges {
+            consider(
+                out,
+                (Vertex(v), vbox(boxes_a, v)),
+                (Edge(e), ebox(boxes_b, e)),
+                &|| vertex_on_edge(&p, b.edge_points(e), tol).then_some(Degenerate(D::VertexEdge)),
+            );
+        }
+    }
+    for &q in &nb.vertices {
+        let p = b.pos[q];
+        for &e in &na.edges {
+            consider(
+                out,
+                (Edge(e), ebox(boxes_a, e)),
+                (Vertex(q), vbox(boxes_b, q)),
+                &|| vertex_on_edge(&p, a.edge_points(e), tol).then_some(Degenerate(D::EdgeVertex)),
+            );
+        }
+    }
+    // Dimension 0: vertex-vertex.
+    for &v in &na.vertices {
+        let p = a.pos[v];
+        for &q in &nb.vertices {
+            consider(
+                out,
+                (Vertex(v), vbox(boxes_a, v)),
+                (Vertex(q), vbox(boxes_b, q)),
+                &|| ((p - b.pos[q]).norm() <= tol).then_some(Degenerate(D::VertexVertex)),
+            );
+        }
+    }
 }

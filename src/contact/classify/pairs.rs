@@ -135,14 +135,14 @@ pub(crate) fn face_on_face(
     if dev.is_nan() || c <= 0.0 {
         return Err(PcFailure::NotAntiParallel { angle: dev });
     }
-    let pts = a.face_points(fa);
-    for p in &pts {
-        let d = b.plane_distance(fb, p);
+    // The plane test first, without collecting the face's points (most pairs fail it).
+    for &v in a.model.faces()[fa].vertices() {
+        let d = b.plane_distance(fb, &a.pos[v]);
         if d.abs() > tol || d.is_nan() {
             return Err(PcFailure::OffPlane { distance: d });
         }
     }
-    match face_face_area(&pts, &b.face_points(fb), &b.normal[fb], tol) {
+    match face_face_area(&a.face_points(fa), &b.face_points(fb), &b.normal[fb], tol) {
         Ok(area) if !area.is_empty() && area.area() > 0.0 => Ok(()),
         _ => Err(PcFailure::NoOverlap),
     }

@@ -1,8 +1,12 @@
 //! Tests of classification: every PC kind, degenerate contacts, tolerances, the broad phase.
 
-use super::broad_phase::{touching_pairs, touching_pairs_within};
+use super::broad_phase::{
+    PairScratch, touching_pairs, touching_pairs_scene, touching_pairs_within,
+};
+use super::rule::reduce_into;
 use super::*;
 use crate::contact::principal::PcKind;
+use crate::contact::scene::Placed;
 use crate::contact::test_models::{corner, cube};
 use crate::model::FeatureId;
 use nalgebra::Vector3;
@@ -230,6 +234,7 @@ fn broad_phase_keeps_every_touching_pair() {
         poses.push((&s, pose(p, r)));
     }
     let mut touching = 0;
+    let (mut scratch, mut skipped) = (PairScratch::default(), 0);
     for (sc, x) in poses {
         let a = Placed::new(sc.moving(), &x);
         let b = Placed::new(sc.fixed(), &Pose::identity());
@@ -240,8 +245,29 @@ fn broad_phase_keeps_every_touching_pair() {
             touching_pairs_within(&a, &b, tol, angle, f64::INFINITY)
         );
         touching += usize::from(!fast.is_empty());
+        // The scene's search (buffers reused, absorbed pairs skipped) keeps what the
+        // boundary-element rule keeps of every touching pair.
+        let (cl_a, cl_b) = sc.closures();
+        let mut want = Vec::new();
+        reduce_into(cl_a, cl_b, &fast, &mut want);
+        touching_pairs_scene(
+            sc.moving(),
+            &x,
+            &sc.fixed_placed(),
+            sc.fixed_boxes(),
+            sc.closures(),
+            tol,
+            angle,
+            &mut scratch,
+        );
+        let mut got = Vec::new();
+        reduce_into(cl_a, cl_b, &scratch.touches, &mut got);
+        assert_eq!(got.len(), want.len(), "{got:?} vs {want:?}");
+        assert!(want.iter().all(|t| got.contains(t)), "{got:?} vs {want:?}");
+        skipped += fast.len() - scratch.touches.len();
     }
     assert!(touching >= 7, "the hand-made poses touch");
+    assert!(skipped > 0, "some absorbed pairs are not tested");
 }
 
 #[test]
