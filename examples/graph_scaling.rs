@@ -118,18 +118,18 @@ fn main() {
             ecs: Cell::new(0),
         };
         let started = Instant::now();
-        let graph = generate(
-            &oracle,
-            &[Seed::Pose(seed)],
-            &GraphOptions::default(),
-            &mut |_| {},
-        )
-        .expect("a graph");
+        // No time limit: under valgrind the default minute would cut the larger graphs short.
+        let options = GraphOptions {
+            max_duration_s: 1e6,
+            ..GraphOptions::default()
+        };
+        let graph = generate(&oracle, &[Seed::Pose(seed)], &options, &mut |_| {}).expect("a graph");
         let elapsed = started.elapsed().as_secs_f64();
         let nodes = graph.node_count();
         println!(
-            "{arg}: {nodes} nodes, {} arcs, {:.3} s ({:.2} ms/node); classify {} touching_within {} ecs {} (per node {:.0} / {:.0})",
+            "{arg}: {nodes} nodes, {} arcs{}, {:.3} s ({:.2} ms/node); classify {} touching_within {} ecs {} (per node {:.0} / {:.0})",
             graph.arc_count(),
+            if graph.is_partial() { " (partial)" } else { "" },
             elapsed,
             1e3 * elapsed / nodes as f64,
             oracle.classify.get(),
