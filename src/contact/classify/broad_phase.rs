@@ -112,12 +112,13 @@ impl FeatureBoxes {
     }
 }
 
-/// Indices of one body's features near the other body.
+/// Indices of one body's features near the other body (and a buffer for their boxes).
 #[derive(Debug, Clone, Default)]
 struct NearLists {
     vertices: Vec<usize>,
     edges: Vec<usize>,
     faces: Vec<usize>,
+    boxes: Vec<Aabb>,
 }
 
 /// The per-thread buffers of classification's step 1 for the moving body: its placed features
@@ -298,6 +299,19 @@ fn pair_search(
     boxes_b.near_into(&boxes_a.all, margin, nb);
     let vbox = |boxes: &FeatureBoxes, v: usize| boxes.vertices[v].unwrap_or(Aabb::EMPTY);
     let ebox = |boxes: &FeatureBoxes, e: usize| boxes.edges[e].unwrap_or(Aabb::EMPTY);
+    // Then only the moving body's features near one of the environment's near features: a
+    // pair passes the box test only then, so the pairs tested are the same, and the loops
+    // below run over the few moving features that come near the environment's surface.
+    nb.boxes.clear();
+    nb.boxes
+        .extend(nb.vertices.iter().map(|&v| vbox(boxes_b, v)));
+    nb.boxes.extend(nb.edges.iter().map(|&e| ebox(boxes_b, e)));
+    nb.boxes.extend(nb.faces.iter().map(|&g| boxes_b.faces[g]));
+    let near_b = |bx: &Aabb| nb.boxes.iter().any(|c| bx.near(c, margin));
+    na.vertices.retain(|&v| near_b(&vbox(boxes_a, v)));
+    na.edges.retain(|&e| near_b(&ebox(boxes_a, e)));
+    na.faces.retain(|&f| near_b(&boxes_a.faces[f]));
+    let nb: &NearLists = nb;
     use DegenerateKind as D;
     use FeatureId::{Edge, Face, Vertex};
     use TouchClass::{Degenerate, Pc};
