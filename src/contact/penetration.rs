@@ -69,7 +69,8 @@ use thiserror::Error;
 
 use crate::contact::parry_adapter::OrientedMesh;
 use crate::geometry::{
-    Aabb, PlaneFrame, clean_loop_indices, is_finite_isometry, newell, point_in_polygon, triangulate,
+    Aabb, PlaneFrame, clean_loop_indices, is_finite_isometry, locate_in_polygon, newell,
+    point_in_polygon, triangulate,
 };
 use crate::se3::Pose;
 
@@ -347,10 +348,12 @@ pub fn penetration_depth(
 
 /// Whether solids `a` at `pose_a` and `b` at `pose_b` penetrate by more than `tol`: the same
 /// answer as [`penetration_depth`]`(..).penetrates`, found with less work. The same test points
-/// are examined, but the search stops at the first one deeper than `tol`, and a point lying
-/// within `tol` of a face of the other solid (within `tol` of its plane and inside its polygon)
-/// is not projected onto that solid's mesh: its depth is at most its distance to that face, so
-/// it cannot be deeper than `tol`. A non-finite pose or tolerance counts as penetrating.
+/// are examined, but the search stops at the first one deeper than `tol`, and for a non-convex
+/// solid with few faces a point is not projected onto its mesh when it lies within `tol` of a
+/// face (within `tol` of its plane and inside its polygon: its depth is at most its distance
+/// to that face) or is certainly outside (in front of a face, with a straight line to that
+/// face's interior that no other face comes near). A non-finite pose or tolerance counts as
+/// penetrating.
 pub fn penetrates(
     a: &PenetrationSolid,
     pose_a: &Pose,
@@ -407,6 +410,43 @@ impl PenetrationSolid {
                 && point_in_polygon(&f.frame.to2(p), &f.polygon)
         })
     }
+
+    /// Whether `p` (own frame) is certainly outside the solid (depth 0). Of the faces that `p`
+    /// lies in front of by more than `tol` with its foot `q` on the face's plane inside the
+    /// polygon and farther than `tol` from its boundary, the nearest one `g` is taken; `p` is
+    /// outside when every other face's plane is farther than `tol` from the whole segment
+    /// `p q`, on one side. Then the segment meets no other face, meets `g` only at `q`, an
+    /// interior point of `g` with no other face near it, and the points just in front of `q`
+    /// are outside: so is `p`. Only for a non-convex solid with few faces (false otherwise:
+    /// nothing known).
+    fn outside_by_face(&self, p: &Point3<f64>, tol: f64) -> bool {
+        if self.convex || self.faces.len() > NEAR_FACE_SCAN {
+            return false;
+        }
+        let mut best: Option<(usize, f64)> = None;
+        for (i, g) in self.faces.iter().enumerate() {
+            let s = g.normal.dot(&p.coords) - g.offset;
+            if s <= tol || best.is_some_and(|(_, b)| s >= b) {
+                continue;
+            }
+            let q = p - g.normal.into_inner() * s;
+            let at = locate_in_polygon(&g.frame.to2(&q), g.polygon.iter().copied());
+            if at.inside && at.boundary_distance > tol {
+                best = Some((i, s));
+            }
+        }
+        let Some((i, s)) = best else {
+            return false;
+        };
+        let q = p - self.faces[i].normal.into_inner() * s;
+        self.faces.iter().enumerate().all(|(k, h)| {
+            let (sp, sq) = (
+                h.normal.dot(&p.coords) - h.offset,
+                h.normal.dot(&q.coords) - h.offset,
+            );
+            k == i || (sp > tol && sq > tol) || (sp < -tol && sq < -tol)
+        })
+    }
 }
 
 /// The deepest test point of `a` (mapped into `b`'s frame by `a_in_b`) inside `b`, in `b`'s
@@ -454,7 +494,7 @@ fn one_way_with(
     let stop = query == Query::Exceeds;
     let mut best = (0.0, None);
     let test = |p: Point3<f64>, best: &mut (f64, Option<Point3<f64>>)| -> f64 {
-        if !b_box.contains(&p) || (stop && b.on_a_face(&p, tol)) {
+        if !b_box.contains(&p) || (stop && (b.on_a_face(&p, tol) || b.outside_by_face(&p, tol))) {
             return 0.0;
         }
         let d = b.depth_of(&p);

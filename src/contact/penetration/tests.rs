@@ -349,3 +349,31 @@ fn the_boolean_test_agrees_with_the_depth() {
         TOL
     ));
 }
+
+/// The same on the fixture scene (the cube and the 9-face corner, where points in the corner's
+/// cavity are shown outside without the mesh): seeded poses around the seated one and
+/// anywhere in the cavity, touching, clear and penetrating.
+#[test]
+fn the_boolean_test_agrees_with_the_depth_in_the_fixture_corner() {
+    use crate::contact::ContactScene;
+    use crate::contact::test_models::{corner as corner_model, cube as cube_model};
+    use rand::{Rng, SeedableRng};
+    let scene = ContactScene::new(cube_model(), corner_model()).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+    let (mut yes, mut no) = (0, 0);
+    for k in 0..600 {
+        let scale = [0.0, 1e-7, 1e-6, 1e-4, 3e-3, 0.1][k % 6];
+        let mut r = || rng.random_range(-1.0..1.0) * scale;
+        let shift = Translation3::new(0.125 + r(), 0.125 + r(), 0.125 + r());
+        let turn = UnitQuaternion::from_scaled_axis(Vector3::new(r(), r(), r()));
+        let pose = Pose::from_parts(shift, turn);
+        let want = scene.penetration(&pose).penetrates;
+        assert_eq!(scene.penetrates(&pose), want, "{pose:?}");
+        if want {
+            yes += 1;
+        } else {
+            no += 1;
+        }
+    }
+    assert!(yes > 100 && no > 100, "{yes} penetrating, {no} not");
+}
