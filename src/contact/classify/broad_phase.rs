@@ -14,7 +14,7 @@ use crate::model::{FeatureId, Polyhedron};
 use crate::se3::Pose;
 
 use super::pairs::{
-    edge_edge, edge_on_face, face_on_face, parallel_edges_touch, vertex_on_edge, vertex_on_face,
+    edge_edge, edge_on_face, faces_touch, parallel_edges_touch, vertex_on_edge, vertex_on_face,
 };
 use super::result::PcFailure;
 
@@ -339,11 +339,7 @@ fn pair_search(
                 out,
                 (Face(f), boxes_a.faces[f]),
                 (Face(g), boxes_b.faces[g]),
-                &|| {
-                    face_on_face(a, f, b, g, tol)
-                        .is_ok()
-                        .then_some(Pc(PcKind::FaceFace))
-                },
+                &|| faces_touch(a, f, b, g, tol).then_some(Pc(PcKind::FaceFace)),
             );
         }
     }

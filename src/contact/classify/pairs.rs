@@ -131,10 +131,23 @@ pub(crate) fn face_on_face(
     tol: f64,
 ) -> Result<(), PcFailure> {
     let c = -a.normal[fa].dot(&b.normal[fb]);
-    let dev = c.clamp(-1.0, 1.0).acos();
-    if dev.is_nan() || c <= 0.0 {
-        return Err(PcFailure::NotAntiParallel { angle: dev });
+    if c.is_nan() || c <= 0.0 {
+        return Err(PcFailure::NotAntiParallel {
+            angle: c.clamp(-1.0, 1.0).acos(),
+        });
     }
+    faces_overlap(a, fa, b, fb, tol)
+}
+
+/// Whether [`face_on_face`] holds, without the failure's details (the pair search asks this
+/// of many pairs; the angle of the failure costs an `acos`).
+pub(crate) fn faces_touch(a: &Placed, fa: usize, b: &Placed, fb: usize, tol: f64) -> bool {
+    -a.normal[fa].dot(&b.normal[fb]) > 0.0 && faces_overlap(a, fa, b, fb, tol).is_ok()
+}
+
+/// The rest of [`face_on_face`] once the normals face each other: every vertex of `fa` within
+/// `tol` of `fb`'s plane, and the polygons overlapping with positive area.
+fn faces_overlap(a: &Placed, fa: usize, b: &Placed, fb: usize, tol: f64) -> Result<(), PcFailure> {
     // The plane test first, without collecting the face's points (most pairs fail it).
     for &v in a.model.faces()[fa].vertices() {
         let d = b.plane_distance(fb, &a.pos[v]);
