@@ -58,11 +58,14 @@ pub struct BridgeOptions {
     pub max_switches: usize,
 }
 
+/// 24 approaches: the nodes at the passage, from both ends, come first, and on the four peg
+/// tasks of `fixtures/assembly/` 96 approaches found no bridge either while taking 0.8–2 s of a
+/// plan that has 2 s (`examples/assembly_stages`).
 impl Default for BridgeOptions {
     fn default() -> Self {
         Self {
             max_bridges: 4,
-            max_approaches: 96,
+            max_approaches: 24,
             nodes_per_family: 6,
             targets: 2,
             step_fraction: 0.02,
