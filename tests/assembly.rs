@@ -83,8 +83,11 @@ fn assert_goal_reached(name: &str) {
 /// Issue 14 item 5 on the assembly tasks: true CF = planned on ≥ 98 % of the ticks after
 /// settling, RMS wrench error ≤ 5 %, penetration ≤ 0.5 mm, achieved sequence = planned.
 #[test]
-#[ignore = "issue 14 item 5: not met on the assembly tasks yet (the square peg's achieved CF \
-            sequence has transient rim contacts; the 16-gon and hex pegs fail too)"]
+#[ignore = "issue 14 item 5: not met on the assembly tasks yet. The approach from free space is a \
+            guarded move now (no tilt, no rim transients); the second wall is still approached \
+            by the force loop from the first, which tilts the peg (square peg and 16-gon: \
+            face-edge rim transients); the hex peg at 1 mm touches with a 10 urad tilt left by \
+            the pose loop; the hex peg at 0.2 mm hits the hole's wall on the free leg (4.9 mm)"]
 fn the_assembly_tasks_meet_the_stream_acceptance() {
     for name in [
         "box_floor_to_corner",

@@ -45,14 +45,23 @@ pub struct SetpointDoc {
     pub wrench: WrenchDoc,
     /// Subspaces `W` and `T` (eqs 25–29).
     pub subspaces: SubspacesDoc,
-    /// On every setpoint of a segment that makes a contact (absent otherwise).
+    /// On every setpoint of a segment that makes a contact (absent otherwise). A contact is
+    /// made by a *guarded move* from free space: the
+    /// CF's first segment is a pose-controlled approach that carries the previous CF's
+    /// subspaces and wrench (so the approach direction is in its `T` and the orientation is
+    /// held by the pose loop) and ends at the contact pose with zero twist; the guarded *press*
+    /// follows, at that pose with zero twist and the new CF's subspaces and wrench, and its
+    /// force loop builds the contact wrench. From a CF in contact, the contact-making
+    /// segment is one segment with the new CF's subspaces, guarded, whose force loop closes
+    /// the gap.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub guard: Option<GuardDoc>,
     /// On every setpoint of a CF's last segment (absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<SettleDoc>,
-    /// On a CF's first setpoints (its first `min(blend_s, D_CF/2)` seconds; absent
-    /// otherwise): blend the previous CF's strategy into this one's.
+    /// On a CF's first setpoints (its first `min(blend_s, D_CF/2)` seconds, counted from the
+    /// press after a pose-controlled approach; absent otherwise): blend the previous CF's
+    /// strategy into this one's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub blend: Option<BlendDoc>,
 }
@@ -249,7 +258,8 @@ pub struct GuardDoc {
     pub max_wait_s: f64,
     /// Expected speed (m/s) at which the force loop closes the gap (0: not predicted).
     pub approach_speed: f64,
-    /// Largest gap (m) to the new contact at the segment's start.
+    /// Largest gap (m) to the new contact at the segment's start (0 for a press: its
+    /// approach ended at the contact).
     pub gap: f64,
 }
 

@@ -15,7 +15,7 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::manifold::{Manifold, path_size};
+use super::manifold::{Manifold, keeps_contacts, path_size};
 use super::primitives::{end_primitives, is_degenerate, join, split, validate_path};
 use super::profile::{self, BlendFrom, JerkBound, blend_transitions};
 use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
@@ -52,6 +52,20 @@ pub struct GeneratorConfig {
     /// like `1/L²`). With it, the jerk of a pure translation is at most
     /// `32 · v_peak / min_segment_s²` (see [`super::profile`]). Default 0.5.
     pub min_segment_s: f64,
+    /// How a transition that makes a contact is executed. `true` (default): as a guarded move,
+    /// the way people do it — the motion to the contact is pose-controlled in the CF it leaves
+    /// (that CF's subspaces and desired wrench: the approach direction lies in its `T`, so
+    /// the orientation the new contact needs is held by the pose loop and the contact lands
+    /// flat, at zero speed), and a guarded *press* segment at the contact pose then switches
+    /// to the new CF's subspaces and wrench. `false`: the paper's single segment with the new
+    /// CF's subspaces, whose force loop closes the gap (and, through the mount's compliance,
+    /// also turns the object by the torque part of `w_d` before it touches). The guarded move
+    /// is used where the object comes from free space (and the motion keeps every contact of
+    /// the CF it leaves: it then lies in that CF's manifold). From a CF in contact, the mount's
+    /// deflection under that CF's wrench carries the object ahead of its pose setpoint, so it
+    /// would touch before the approach ends; those transitions, and any that lifts a contact
+    /// (a face tipping onto an edge), are the single segment.
+    pub pose_controlled_approach: bool,
 }
 
 impl Default for GeneratorConfig {
@@ -63,6 +77,7 @@ impl Default for GeneratorConfig {
             closed_loop: ClosedLoop::default(),
             blend_s: 0.2,
             min_segment_s: 0.5,
+            pose_controlled_approach: true,
         }
     }
 }
@@ -112,6 +127,12 @@ pub struct Segment {
     /// Whether this is a CF's rest: no motion, at `X_{i+1}` of the segment it follows (same
     /// `index`), so that the wrench settles (see [`super::time_law`]).
     pub rest: bool,
+    /// Whether this is a pose-controlled approach to the next CF's new contact: the last
+    /// segment of its CF (with that CF's subspaces and wrench), ending at the contact pose with
+    /// zero speed; the next CF's guarded press follows it
+    /// ([`GeneratorConfig::pose_controlled_approach`]). A CF's rest and settle condition come
+    /// before its approach, not after it.
+    pub approach: bool,
     /// Body-frame velocity of the reference point, `v + ω × o` (precomputed for the ticks).
     reference_velocity_body: Vector3<f64>,
     /// The contacts of both ends its interpolated poses are projected onto
@@ -131,10 +152,21 @@ impl Segment {
             guard: None,
             settle: None,
             rest: true,
+            approach: false,
             reference_velocity_body: Vector3::zeros(),
             manifold: Manifold::EMPTY,
             ..self.clone()
         }
+    }
+
+    /// A rest of `duration` (s) at the start of `self` (its primitives, no motion): the rest
+    /// of a CF whose only segment is an [`approach`](Self::approach).
+    pub(super) fn rest_before(&self, duration: f64) -> Self {
+        let mut rest = self.rest_after(duration);
+        rest.start_time = self.start_time;
+        rest.start_pose = self.start_pose;
+        rest.end_pose = self.start_pose;
+        rest
     }
 }
 
@@ -323,6 +355,89 @@ impl CompliantTask {
                         }
                         None => subspaces.dim_wrench > *previous_dim,
                     });
+            // A guarded move from free space. (From a contact, the mount's deflection under
+            // the CF's wrench carries the object ahead of its pose setpoint, so it would touch
+            // before the approach ends: those transitions keep the single segment.)
+            let from_free_space = a.contacts.is_empty();
+            if makes_contact
+                && config.pose_controlled_approach
+                && from_free_space
+                && keeps_contacts(a, b, size)
+            {
+                // A guarded move: the pose-controlled approach in the CF it leaves, then the
+                // guarded press at the contact pose in the new CF.
+                let (a_subspaces, (a_wrench, a_potential, a_cancelled)) =
+                    end_primitives(a, norms, config);
+                let approach_s = profile::PEAK_RATE / s_t;
+                let approach_s = approach_s.max(config.min_segment_s);
+                let scale = 1.0 / approach_s;
+                segments.push(Segment {
+                    index: i,
+                    start_time,
+                    duration: approach_s,
+                    start_pose: a.pose,
+                    end_pose: b.pose,
+                    body_twist: xi * scale,
+                    twist_scale: scale,
+                    cf_index: previous_cf,
+                    contact_count: a.contacts.len(),
+                    scaled_potential_energy: a_potential,
+                    desired_wrench: a_wrench,
+                    wrench_cancelled: a_cancelled,
+                    subspaces: a_subspaces,
+                    guard: None,
+                    settle: None,
+                    blend_from: None,
+                    rest: false,
+                    approach: true,
+                    reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
+                    manifold: Manifold::between(
+                        a,
+                        b,
+                        size,
+                        edge_lines
+                            .and_then(|l| l.get(b.cf_index))
+                            .map_or(&[][..], |l| l.as_slice()),
+                    ),
+                });
+                start_time += approach_s;
+                // The press: no motion; the force loop builds the new CF's wrench (and closes
+                // whatever gap the pose loop's tracking left, at the loop's speed).
+                let press_s = config.min_segment_s.max(config.blend_s);
+                let speed = approach.map_or(0.0, |(gap, t)| if t > 0.0 { gap / t } else { 0.0 });
+                segments.push(Segment {
+                    index: i,
+                    start_time,
+                    duration: press_s,
+                    start_pose: b.pose,
+                    end_pose: b.pose,
+                    body_twist: Vector6::zeros(),
+                    twist_scale: 0.0,
+                    cf_index: b.cf_index,
+                    contact_count: b.contacts.len(),
+                    scaled_potential_energy,
+                    desired_wrench,
+                    wrench_cancelled,
+                    subspaces,
+                    guard: Some(Guard {
+                        cf: b.cf_index,
+                        until_cf: contacts_of(b.cf_index)?,
+                        max_wait_s: law.max_wait(press_s),
+                        approach_speed: speed,
+                        gap: 0.0,
+                    }),
+                    settle: None,
+                    blend_from: None,
+                    rest: false,
+                    approach: false,
+                    reference_velocity_body: Vector3::zeros(),
+                    manifold: Manifold::EMPTY,
+                });
+                start_time += press_s;
+                *previous_dim = subspaces.dim_wrench;
+                previous_cf = b.cf_index;
+                continue;
+            }
             let guard = if makes_contact {
                 let (gap, t) = approach.unwrap_or((0.0, 0.0));
                 Some(Guard {
@@ -357,6 +472,7 @@ impl CompliantTask {
                 settle: None,
                 blend_from: None,
                 rest: false,
+                approach: false,
                 reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
                 manifold: Manifold::between(
                     a,
@@ -393,6 +509,7 @@ impl CompliantTask {
                 settle: None,
                 blend_from: None,
                 rest: false,
+                approach: false,
                 reference_velocity_body: Vector3::zeros(),
                 manifold: Manifold::EMPTY,
             });
@@ -520,6 +637,7 @@ impl CompliantTask {
                     last.rest_s += rest_s;
                     last.dim_wrench = s.subspaces.dim_wrench;
                     last.settle = last.settle.or(s.settle);
+                    last.guard = last.guard.or(s.guard);
                 }
                 _ => spans.push(CfSpan {
                     cf_index: s.cf_index,

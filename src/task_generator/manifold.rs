@@ -195,6 +195,43 @@ pub(super) fn path_size(path: &[PathPoint], o: &Point3<f64>, fallback: f64) -> f
     if size > 0.0 { size } else { fallback }
 }
 
+/// The two readings of each elementary contact of `p` (a body point on the environment's
+/// plane, an environment point on the body's plane), built at `p`'s pose.
+fn contact_geometries(p: &PathPoint) -> impl Iterator<Item = [Geometry; 2]> + '_ {
+    p.contacts.iter().map(|ec| {
+        let n = ec.normal.into_inner();
+        let q = p.pose.inverse_transform_point(&ec.point);
+        let m_body = p.pose.rotation.inverse_transform_vector(&n);
+        [
+            Geometry::BodyPointOnEnvironmentPlane {
+                point: q,
+                normal: n,
+                offset: n.dot(&ec.point.coords),
+            },
+            Geometry::EnvironmentPointOnBodyPlane {
+                point: ec.point,
+                normal: m_body,
+                offset: m_body.dot(&q.coords),
+            },
+        ]
+    })
+}
+
+/// Whether the motion `a → b` keeps every elementary contact of `a` (each still holds at
+/// `b`, to [`HOLDS_RELATIVE`] of `size`): `b`'s CF then only adds contacts to `a`'s, and the
+/// motion lies in `a`'s manifold, so `a`'s subspaces can carry it (a pose-controlled
+/// approach). A motion that lifts a contact (a face tipping onto its edge) does not.
+pub(super) fn keeps_contacts(a: &PathPoint, b: &PathPoint, size: f64) -> bool {
+    let tol = HOLDS_RELATIVE * size;
+    contact_geometries(a).all(|readings| {
+        readings.into_iter().any(|geometry| {
+            Row::new(geometry)
+                .residual(&b.pose)
+                .is_some_and(|r| r.abs() <= tol)
+        })
+    })
+}
+
 impl Manifold {
     /// No rows: the pose is not corrected.
     pub(super) const EMPTY: Self = Self {
@@ -216,23 +253,7 @@ impl Manifold {
             ..Self::EMPTY
         };
         let tol = HOLDS_RELATIVE * size;
-        let ec_rows = b.contacts.iter().map(|ec| {
-            let n = ec.normal.into_inner();
-            let q = b.pose.inverse_transform_point(&ec.point);
-            let m_body = b.pose.rotation.inverse_transform_vector(&n);
-            [
-                Geometry::BodyPointOnEnvironmentPlane {
-                    point: q,
-                    normal: n,
-                    offset: n.dot(&ec.point.coords),
-                },
-                Geometry::EnvironmentPointOnBodyPlane {
-                    point: ec.point,
-                    normal: m_body,
-                    offset: m_body.dot(&q.coords),
-                },
-            ]
-        });
+        let ec_rows = contact_geometries(b);
         let line_rows = lines
             .iter()
             .map(|l| [Geometry::EdgeEdge(*l), Geometry::EdgeEdge(*l)]);

@@ -449,14 +449,88 @@ fn approach_path(gap: f64) -> Vec<PathPoint> {
     ]
 }
 
-/// The CF7: a contact 2.4 mm away was planned for 0.1 s (E_kin alone), while the
-/// paper's force loop (K_w = 3 s⁻¹ through a 50 kN/m mount) closes it at about 2 mm/s. The
-/// approach now lasts the margin times the loop's closing time, is guarded, and the CF rests
-/// until its wrench is expected to have settled.
+/// The guarded move (the default): the cube 2.4 mm above the floor moves down under pose
+/// control with free space's subspaces (no wrench, no rotation), ends on the floor at zero
+/// speed, and then presses under the guard with the floor CF's subspaces (blended in from
+/// the press on); free space settles before its approach, not after it.
 #[test]
-fn an_approach_lasts_long_enough_for_the_force_loop_and_is_guarded() {
+fn a_contact_is_made_by_a_pose_controlled_approach_then_a_guarded_press() {
     let gap = 2.4e-3;
     let config = GeneratorConfig::default();
+    let path = approach_path(gap);
+    let task = CompliantTask::new(&path, &norms(), &config).unwrap();
+    let segs = task.segments();
+    assert_eq!(segs.len(), 4, "{segs:#?}");
+    // The free CF's rest and settle condition come first.
+    let (rest0, approach, press, rest1) = (&segs[0], &segs[1], &segs[2], &segs[3]);
+    assert!(rest0.rest && rest0.cf_index == 0 && rest0.settle.is_some());
+    assert_eq!(rest0.end_pose, path[0].pose);
+    // The approach (free space's last segment): its (empty) W, zero wrench, ending on the
+    // floor.
+    assert!(approach.approach && !approach.rest && approach.cf_index == 0);
+    assert_eq!(approach.subspaces.dim_wrench, 0);
+    assert_eq!(approach.desired_wrench.to_vector().norm(), 0.0);
+    assert!(approach.guard.is_none() && approach.settle.is_none());
+    assert_eq!(approach.end_pose, path[1].pose);
+    assert!(approach.duration >= config.min_segment_s - 1e-12);
+    // The press: no motion, the floor CF's W and wrench, guarded; the force loop's speed is
+    // there for a residual gap, the planned gap at its start is zero.
+    assert!(press.cf_index == 1 && !press.approach && !press.rest);
+    assert_eq!(press.start_pose, path[1].pose);
+    assert_eq!(press.body_twist.norm(), 0.0);
+    assert_eq!(press.subspaces.dim_wrench, 3);
+    let g = press.guard.expect("the press is guarded");
+    assert_eq!(g.gap, 0.0);
+    let f = press.desired_wrench.force.norm();
+    assert!(f > 0.0);
+    let u = config.closed_loop.k_wrench * f / 50e3;
+    assert_relative_eq!(g.approach_speed, u, max_relative = 1e-9);
+    assert!(g.max_wait_s > press.duration);
+    assert!(rest1.rest && rest1.settle.is_some() && rest1.cf_index == 1);
+    assert!(approach.blend_from.is_none());
+    assert_eq!(press.blend_from.unwrap().start_s, press.start_time);
+    // On the wire: the approach moves straight down without turning and names no guard;
+    // the press's setpoints carry the guard and zero twist.
+    let mut moved = 0;
+    for sp in task.setpoints() {
+        let t = sp.time;
+        if t >= approach.start_time && t < press.start_time - 1e-9 {
+            assert!(sp.guard.is_none(), "seq {}", sp.seq);
+            assert_eq!(
+                sp.pose.rotation,
+                UnitQuaternion::identity(),
+                "seq {}",
+                sp.seq
+            );
+            assert!(sp.twist.angular.norm() < 1e-15, "seq {}", sp.seq);
+            assert!(sp.twist.linear.x.abs() + sp.twist.linear.y.abs() < 1e-15);
+            moved += usize::from(sp.twist.linear.z < 0.0);
+        } else if t >= press.start_time && t < rest1.start_time - 1e-9 {
+            assert_eq!(sp.guard, Some(g), "seq {}", sp.seq);
+            assert_eq!(sp.twist.to_vector().norm(), 0.0);
+        }
+    }
+    assert!(moved > 10, "{moved}");
+    let span = task
+        .cf_spans()
+        .into_iter()
+        .find(|sp| sp.cf_index == 1)
+        .unwrap();
+    assert_eq!(span.guard, Some(g));
+}
+
+/// The CF7 with the paper's single contact-making segment
+/// (`pose_controlled_approach: false`): a contact 2.4 mm away was planned for 0.1 s (E_kin
+/// alone), while the paper's force loop (K_w = 3 s⁻¹ through a 50 kN/m mount) closes it at
+/// about 2 mm/s. The approach lasts the margin times the loop's closing time, is guarded, and
+/// the CF rests until its wrench is expected to have settled.
+#[test]
+fn a_force_loop_approach_lasts_long_enough_for_the_loop_and_is_guarded() {
+    let gap = 2.4e-3;
+    let config = GeneratorConfig {
+        pose_controlled_approach: false,
+        ..GeneratorConfig::default()
+    };
     let task = CompliantTask::new(&approach_path(gap), &norms(), &config).unwrap();
     // The start CF (free space) rests first: nothing to settle but the dwell.
     let start = &task.segments()[0];

@@ -276,7 +276,8 @@ pub struct Guard {
     /// the new elementary contacts; 0 when the time law could not predict it).
     pub approach_speed: f64,
     /// The largest gap (m) at the segment's start between a contact of its end pose and the
-    /// environment.
+    /// environment (0 for the press of a pose-controlled approach, which ends at the contact;
+    /// its `approach_speed` is then the force loop's for a gap the approach's tracking left).
     pub gap: f64,
 }
 
@@ -333,11 +334,17 @@ pub(super) fn settle_spans(
         let expected = settle_s.max(law.tracking_time(force(&step), force(&w_d.to_vector())));
         // The wrench settles from the contact: the end of an approach, the start otherwise.
         let total: f64 = span.iter().map(|s| s.duration).sum();
-        let from_contact = if span[0].guard.is_some() {
-            total - span[0].duration
-        } else {
-            total
+        // A pose-controlled approach to the next CF ends the span: the rest and the settle
+        // condition come before it (after it, the object already touches the next CF).
+        let tail = span.pop_if(|s| s.approach);
+        let approach_s = tail.as_ref().map_or(0.0, |s| s.duration);
+        // The wrench settles from the contact: the end of a contact-making segment with
+        // motion (its force loop closes the gap), the start otherwise (a press starts at it).
+        let before_contact = match span.first() {
+            Some(s) if s.guard.is_some() && s.twist_scale > 0.0 => s.duration,
+            _ => 0.0,
         };
+        let from_contact = total - approach_s - before_contact;
         let lacking = expected - from_contact;
         let settle = Settle {
             tolerance,
@@ -345,17 +352,19 @@ pub(super) fn settle_spans(
             max_wait_s: law.max_wait(settle_s),
             expected_s: settle_s,
         };
-        if lacking > 1e-9 {
-            let last = span.len() - 1;
-            if span[last].rest {
-                span[last].duration += lacking;
-            } else {
-                let r = span[last].rest_after(lacking);
+        match span.last_mut() {
+            Some(last) if lacking > 1e-9 && last.rest => last.duration += lacking,
+            Some(last) if lacking > 1e-9 => {
+                let r = last.rest_after(lacking);
                 span.push(r);
             }
+            Some(_) => {}
+            None => span.extend(tail.as_ref().map(|a| a.rest_before(lacking.max(0.0)))),
         }
-        let last = span.len() - 1;
-        span[last].settle = Some(settle);
+        if let Some(last) = span.last_mut() {
+            last.settle = Some(settle);
+        }
+        span.extend(tail);
         for mut s in span {
             s.start_time = out.last().map_or(0.0, |p| p.start_time + p.duration);
             out.push(s);
