@@ -1,6 +1,7 @@
 //! Several replicas on one PostgreSQL (issue 18): a replica killed half-way through 50 tasks
 //! loses none and runs none twice; a setpoint stream started from it resumes, byte for byte,
-//! from another; another replica's event stream shows the progress of a task one plans.
+//! from another; another replica's event stream shows the progress of a task one plans; a
+//! replica stopped cleanly (SIGTERM) hands its running task over at once, not after its lease.
 //!
 //! Against a throwaway PostgreSQL of the test's own (`tests/common/postgres.rs`); skipped
 //! with a message when PostgreSQL is absent, unless `CFPLAN_REQUIRE_POSTGRES` is set.
@@ -19,23 +20,25 @@ use serde_json::Value;
 /// every task held 60 ms before it runs (the test-only delay), so that 50 tasks take a few
 /// seconds on one worker.
 fn serve(db: &str, workers: u16) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_cfplan"))
-        .args([
-            "serve",
-            "--addr",
-            "127.0.0.1:0",
-            "--lease",
-            "1",
-            "--workers",
-        ])
+    serve_with(db, workers, 1, Some(60))
+}
+
+/// `cfplan serve` on a free port on database `db`, with `workers` workers, a lease of
+/// `lease_s` seconds and, if given, every task held `delay_ms` before it runs.
+fn serve_with(db: &str, workers: u16, lease_s: u32, delay_ms: Option<u64>) -> Child {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_cfplan"));
+    cmd.args(["serve", "--addr", "127.0.0.1:0", "--lease"])
+        .arg(lease_s.to_string())
+        .arg("--workers")
         .arg(workers.to_string())
         .args(["--db", db])
-        .env("CFPLAN_FAULT_DELAY_MS", "60")
         .env("RUST_LOG", "warn")
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("cfplan serve starts")
+        .stderr(Stdio::null());
+    if let Some(ms) = delay_ms {
+        cmd.env("CFPLAN_FAULT_DELAY_MS", ms.to_string());
+    }
+    cmd.spawn().expect("cfplan serve starts")
 }
 
 /// The URL the server prints once it listens (its output read to the end by a thread).
@@ -262,4 +265,100 @@ async fn replica_b_streams_the_progress_of_a_task_replica_a_plans_and_serves_its
     }
     b.stop().await;
     a.stop().await;
+}
+
+/// The status of task `id` on the server at `url`.
+async fn status_of(http: &reqwest::Client, url: &str, id: &str) -> String {
+    let t: Value = http
+        .get(format!("{url}/v1/tasks/{id}"))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    t["status"].as_str().unwrap().to_owned()
+}
+
+/// Waits up to `limit` for `child` to exit; its exit status, or `None` if it still runs.
+fn wait_exit(child: &mut Child, limit: Duration) -> Option<std::process::ExitStatus> {
+    let started = Instant::now();
+    while started.elapsed() < limit {
+        if let Some(status) = child.try_wait().unwrap() {
+            return Some(status);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    None
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_replica_stopped_by_sigterm_hands_its_task_over_long_before_its_lease_expires() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("release");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
+    let http = reqwest::Client::new();
+    const LEASE_S: u32 = 30;
+
+    // A claims the task and holds it (the test-only delay: 10 min before it runs).
+    let mut a = serve_with(&db, 1, LEASE_S, Some(600_000));
+    let url_a = url_of(&mut a);
+    let r = http
+        .post(format!("{url_a}/v1/tasks"))
+        .header("content-type", "application/json")
+        .body(FIXTURE)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 202);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let started = Instant::now();
+    while status_of(&http, &url_a, &id).await != "running" {
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "A never ran it"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    // B is up (idle) before A is stopped, so that only the hand-over is timed.
+    let mut b = serve_with(&db, 1, LEASE_S, None);
+    let url_b = url_of(&mut b);
+    assert_eq!(status_of(&http, &url_b, &id).await, "running");
+
+    // SIGTERM: A shuts down cleanly, giving its lease up.
+    let stopped = Instant::now();
+    // SAFETY: kill has no memory preconditions; the pid is our child's.
+    let sent = unsafe { libc::kill(a.id() as libc::pid_t, libc::SIGTERM) };
+    assert_eq!(sent, 0, "SIGTERM to A");
+    let exit = wait_exit(&mut a, Duration::from_secs(15)).expect("A stops on SIGTERM");
+    assert!(exit.success(), "A exited with {exit}");
+    loop {
+        let s = status_of(&http, &url_b, &id).await;
+        if s == "succeeded" {
+            break;
+        }
+        assert!(s == "queued" || s == "running", "the task became {s}");
+        assert!(
+            stopped.elapsed() < Duration::from_secs(u64::from(LEASE_S) / 3),
+            "B has not finished the task {:?} after SIGTERM to A (lease {LEASE_S} s)",
+            stopped.elapsed()
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let handed_over = stopped.elapsed();
+    // Two claims (A's, B's), and A's stop counted no interruption.
+    let rows = pg.query(
+        &pg_name(&db),
+        &format!("SELECT attempts, interruptions, status FROM tasks WHERE id = '{id}'"),
+    );
+    let row: Vec<&str> = rows[0].iter().map(|c| c.as_deref().unwrap()).collect();
+    assert_eq!(row, ["2", "0", "succeeded"], "after {handed_over:?}");
+    eprintln!(
+        "handed over and finished by B {handed_over:?} after SIGTERM to A (lease {LEASE_S} s)"
+    );
+    b.kill().unwrap();
+    b.wait().unwrap();
 }

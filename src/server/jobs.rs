@@ -148,6 +148,13 @@ impl Jobs {
         }
     }
 
+    /// Raises the cancel signal of every running task (shutdown: their workers are gone).
+    pub fn cancel_running(&self) {
+        for c in self.lock_cancels().values() {
+            c.raise();
+        }
+    }
+
     /// Drops `id` from the queue (it was cancelled before a worker took it), so that it no
     /// longer takes a place, and signals the worker running it, if any, to stop waiting for it.
     pub fn cancel(&self, id: &str) {
@@ -209,13 +216,12 @@ async fn run_started(state: &AppState, id: &str) {
         .jobs
         .lock_cancels()
         .insert(id.to_owned(), cancel.clone());
+    // Stopped with the run, also when the worker is aborted (shutdown).
     let heartbeat = store
         .is_shared()
-        .then(|| shared::spawn_heartbeat(state, id, cancel.clone()));
+        .then(|| AbortOnDrop(shared::spawn_heartbeat(state, id, cancel.clone())));
     let outcome = generate(state, id, &cancel).await;
-    if let Some(h) = heartbeat {
-        h.abort();
-    }
+    drop(heartbeat);
     state.jobs.lock_cancels().remove(id);
 
     let finished = match outcome {
@@ -249,6 +255,15 @@ async fn run_started(state: &AppState, id: &str) {
         }
         Ok((false, _)) => state.cache_remove(id), // cancelled meanwhile: discard the result
         Err(e) => tracing::error!(task = id, error = %e, "database error finishing a task"),
+    }
+}
+
+/// A spawned task aborted when this is dropped.
+struct AbortOnDrop(JoinHandle<()>);
+
+impl Drop for AbortOnDrop {
+    fn drop(&mut self) {
+        self.0.abort();
     }
 }
 

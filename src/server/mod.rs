@@ -385,6 +385,8 @@ pub struct Server {
     shutdown: Option<oneshot::Sender<()>>,
     serve: JoinHandle<std::io::Result<()>>,
     workers: Vec<JoinHandle<()>>,
+    /// The handlers' and workers' state (the store, the running tasks' cancel signals).
+    state: AppState,
     /// Whether it speaks https.
     tls: bool,
 }
@@ -403,7 +405,7 @@ impl Server {
         }
         let mut workers = jobs::spawn_workers(&state, config.workers);
         workers.push(spawn_execution_sweeper(&state));
-        let app = app(state);
+        let app = app(state.clone());
         let listener = TcpListener::bind(config.addr).await?;
         let addr = listener.local_addr()?;
         let (tx, rx) = oneshot::channel::<()>();
@@ -423,6 +425,7 @@ impl Server {
             shutdown: Some(tx),
             serve,
             workers,
+            state,
             tls: https,
         })
     }
@@ -438,28 +441,50 @@ impl Server {
         format!("{scheme}://{}", self.addr)
     }
 
-    /// Stops accepting connections, waits up to 5 s for open ones (streams are cut after
-    /// that) and stops the workers. Tasks still running stay `running` in the database and
-    /// are re-queued by the next start.
+    /// Stops accepting connections and stops the workers; hands the tasks they were running
+    /// back to the queue at once ([`Store::release`]: on PostgreSQL another replica takes them
+    /// over without waiting for their leases to expire; on SQLite the next start runs them),
+    /// without counting an interruption; then waits up to 5 s for open connections (streams
+    /// are cut after that).
     pub async fn shutdown(mut self) -> Result<(), ServerError> {
         if let Some(tx) = self.shutdown.take() {
             let _ = tx.send(());
         }
-        let result = match tokio::time::timeout(Duration::from_secs(5), &mut self.serve).await {
-            Ok(Ok(r)) => r.map_err(ServerError::from),
-            Ok(Err(_)) => Ok(()),
-            Err(_) => {
-                self.serve.abort();
-                Ok(())
-            }
-        };
         for w in &self.workers {
             w.abort();
         }
         for w in self.workers.drain(..) {
             let _ = w.await;
         }
-        result
+        // The runs of the aborted workers stop too (their CPU work checks the token).
+        self.state.jobs.cancel_running();
+        let state = self.state.clone();
+        match tokio::task::spawn_blocking(move || state.store.release()).await {
+            Ok(Ok(ids)) => {
+                for id in ids {
+                    tracing::info!(task = %id, "shutting down: task handed back to the queue");
+                    // To this process's streams; the store told the other replicas.
+                    let _ = self.state.events.send(TaskEvent {
+                        id,
+                        status: TaskStatus::Queued,
+                        progress: 0.0,
+                    });
+                }
+            }
+            Ok(Err(e)) => tracing::error!(
+                error = %e,
+                "shutting down: the running tasks could not be handed back (they are taken over once their leases expire, or at the next start)"
+            ),
+            Err(e) => tracing::error!(error = %e, "shutting down: releasing the tasks stopped"),
+        }
+        match tokio::time::timeout(Duration::from_secs(5), &mut self.serve).await {
+            Ok(Ok(r)) => r.map_err(ServerError::from),
+            Ok(Err(_)) => Ok(()),
+            Err(_) => {
+                self.serve.abort();
+                Ok(())
+            }
+        }
     }
 
     /// Serves until `signal` completes, then shuts down.

@@ -13,6 +13,7 @@ use std::path::Path;
 
 pub mod postgres;
 mod replans;
+mod rows;
 pub mod sqlite;
 
 pub use crate::api::TaskEvent;
@@ -308,6 +309,18 @@ impl Store {
             Backend::Sqlite(b) => Ok(b.recover(max_retries)?),
             Backend::Postgres(_) => Ok(Recovery::default()),
         }
+    }
+
+    /// Graceful shutdown: hands this process's running tasks back to the queue at once,
+    /// without counting an interruption (the run was stopped, not killed by the task) and
+    /// keeping its attempt count; returns their ids in creation order. On PostgreSQL only the
+    /// tasks under this replica's lease, which it gives up, and every replica is told (the
+    /// queue's `NOTIFY` wakes their idle workers; each task's `queued` event reaches their
+    /// event streams), so another one takes them over without waiting for the lease to
+    /// expire. On SQLite every running task (one process owns the file). The caller stops
+    /// its workers first.
+    pub fn release(&self) -> Result<Vec<String>, StoreError> {
+        dispatch!(self, b => b.release())
     }
 
     /// How many times task `id` was interrupted (see [`recover`](Self::recover)).

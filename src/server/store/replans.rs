@@ -3,6 +3,7 @@
 
 use rusqlite::params;
 
+use super::rows::{self, Dialect};
 use super::sqlite::{NOW, Sqlite as Store, StoreError};
 
 /// One row of `replans`.
@@ -18,21 +19,6 @@ pub struct ReplanRow {
     pub from_cf: String,
     /// RFC 3339, UTC.
     pub created_at: String,
-}
-
-/// Creates the table when missing.
-pub(super) fn create_table(conn: &rusqlite::Connection) -> Result<(), StoreError> {
-    conn.execute_batch(
-        "CREATE TABLE IF NOT EXISTS replans (
-             execution_id TEXT NOT NULL,
-             seq INTEGER NOT NULL,
-             task_id TEXT NOT NULL,
-             t REAL NOT NULL,
-             reason TEXT NOT NULL,
-             from_cf TEXT NOT NULL,
-             created_at TEXT NOT NULL,
-             PRIMARY KEY (execution_id, seq));",
-    )
 }
 
 impl Store {
@@ -64,19 +50,11 @@ impl Store {
     /// The replans of execution `execution`, oldest first.
     pub fn replans(&self, execution: &str) -> Result<Vec<ReplanRow>, StoreError> {
         let conn = self.conn();
-        let mut stmt = conn.prepare(
-            "SELECT task_id, t, reason, from_cf, created_at FROM replans
-             WHERE execution_id = ?1 ORDER BY seq",
-        )?;
-        stmt.query_map(params![execution], |r| {
-            Ok(ReplanRow {
-                task_id: r.get(0)?,
-                t: r.get(1)?,
-                reason: r.get(2)?,
-                from_cf: r.get(3)?,
-                created_at: r.get(4)?,
-            })
-        })?
-        .collect()
+        let mut stmt = conn.prepare(&format!(
+            "SELECT {} FROM replans WHERE execution_id = ?1 ORDER BY seq",
+            rows::select(rows::REPLAN, Dialect::Sqlite)
+        ))?;
+        stmt.query_map(params![execution], |r| rows::replan(r))?
+            .collect()
     }
 }

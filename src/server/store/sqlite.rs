@@ -1,31 +1,11 @@
 //! The embedded backend (SQLite through rusqlite, bundled): one process, one file.
 //!
-//! Schema (created on open, `PRAGMA user_version = 1`):
-//!
-//! ```sql
-//! tasks (id TEXT PRIMARY KEY, name TEXT, spec TEXT,      -- the task JSON as posted
-//!        status TEXT,                                     -- queued|running|succeeded|failed|cancelled
-//!        progress REAL, error TEXT,                       -- problem+json when failed
-//!        summary TEXT,                                    -- summary JSON when succeeded
-//!        created_at TEXT, updated_at TEXT,                -- RFC 3339, UTC
-//!        kind TEXT)                                       -- planning|explicit-path (NULL: older rows)
-//! models (id TEXT PRIMARY KEY, name TEXT, spec TEXT, created_at TEXT)
-//! executions (id TEXT PRIMARY KEY, task_id TEXT,          -- a run of the executor on a task
-//!        status TEXT,                                     -- running|succeeded|failed
-//!        error TEXT, summary TEXT,                        -- set when the executor finishes
-//!        created_at TEXT, updated_at TEXT)
-//! telemetry (execution_id TEXT, tick INTEGER, record TEXT, -- one JSON record per control tick
-//!        PRIMARY KEY (execution_id, tick))
-//! replans (execution_id TEXT, seq INTEGER, task_id TEXT, -- the replans of an execution
-//!        t REAL, reason TEXT, from_cf TEXT, created_at TEXT, PRIMARY KEY (execution_id, seq))
-//! task_results (task_id TEXT PRIMARY KEY,                 -- what a succeeded planning task produced
-//!        path TEXT,                                       -- the path document (task::PathDocument) JSON
-//!        graph TEXT, graph_dot TEXT)                      -- the contact state graph, JSON and DOT
-//! ```
-//!
-//! A separate migration step adds `tasks.interruptions INTEGER NOT NULL DEFAULT 0` to a
-//! database without it: the number of runs of the task that were cut short because the
-//! process stopped or died while it ran (see [`Sqlite::recover`]).
+//! Schema: versioned migrations (`sqlite/migrations/NNNN_*.sql`, numbered as PostgreSQL's,
+//! recorded in `schema_version`; see [`migrate`]), applied on open. Schema 1 holds `tasks`
+//! (with `kind` and `interruptions`: the number of runs of the task cut short because the
+//! process died while it ran, see [`Sqlite::recover`]), `models`, `executions`, `telemetry`,
+//! `replans` and `task_results`. A database file from before the versioned migrations opens
+//! and is brought to schema 1.
 //!
 //! Setpoints are not stored: they regenerate deterministically from `spec` (explicit-path
 //! tasks) or from the stored path (planning tasks), never by planning again. Every statement
@@ -36,7 +16,10 @@ use std::sync::Mutex;
 
 use rusqlite::{Connection, OptionalExtension, params};
 
-use super::{ExecutionRow, ModelRow, Recovery, TaskResult, TaskRow, TaskStatus, parse_status};
+mod migrate;
+
+use super::rows::{self, Dialect::Sqlite as SQLITE};
+use super::{ExecutionRow, ModelRow, Recovery, TaskResult, TaskRow, TaskStatus};
 
 /// This backend's error.
 pub type StoreError = rusqlite::Error;
@@ -52,52 +35,13 @@ pub(super) const NOW: &str = "strftime('%Y-%m-%dT%H:%M:%fZ','now')";
 impl Sqlite {
     /// Opens (creating when missing) the database file at `path`.
     pub fn open(path: &Path) -> Result<Self, StoreError> {
-        let conn = Connection::open(path)?;
+        let mut conn = Connection::open(path)?;
         conn.busy_timeout(std::time::Duration::from_secs(5))?;
         conn.execute_batch(
             "PRAGMA journal_mode = WAL;
-             PRAGMA synchronous = NORMAL;
-             CREATE TABLE IF NOT EXISTS tasks (
-                 id TEXT PRIMARY KEY,
-                 name TEXT NOT NULL,
-                 spec TEXT NOT NULL,
-                 status TEXT NOT NULL,
-                 progress REAL NOT NULL DEFAULT 0,
-                 error TEXT,
-                 summary TEXT,
-                 created_at TEXT NOT NULL,
-                 updated_at TEXT NOT NULL);
-             CREATE INDEX IF NOT EXISTS tasks_status ON tasks(status);
-             CREATE TABLE IF NOT EXISTS models (
-                 id TEXT PRIMARY KEY,
-                 name TEXT NOT NULL,
-                 spec TEXT NOT NULL,
-                 created_at TEXT NOT NULL);
-             PRAGMA user_version = 1;",
+             PRAGMA synchronous = NORMAL;",
         )?;
-        conn.execute_batch(
-            "CREATE TABLE IF NOT EXISTS executions (
-                 id TEXT PRIMARY KEY,
-                 task_id TEXT NOT NULL,
-                 status TEXT NOT NULL,
-                 error TEXT,
-                 summary TEXT,
-                 created_at TEXT NOT NULL,
-                 updated_at TEXT NOT NULL);
-             CREATE TABLE IF NOT EXISTS telemetry (
-                 execution_id TEXT NOT NULL,
-                 tick INTEGER NOT NULL,
-                 record TEXT NOT NULL,
-                 PRIMARY KEY (execution_id, tick));
-             CREATE TABLE IF NOT EXISTS task_results (
-                 task_id TEXT PRIMARY KEY,
-                 path TEXT NOT NULL,
-                 graph TEXT NOT NULL,
-                 graph_dot TEXT NOT NULL);",
-        )?;
-        super::replans::create_table(&conn)?;
-        add_kind_column(&conn)?;
-        migrate_interruptions(&conn)?;
+        migrate::migrate(&mut conn)?;
         Ok(Self {
             conn: Mutex::new(conn),
         })
@@ -148,10 +92,12 @@ impl Sqlite {
     pub fn task(&self, id: &str) -> Result<Option<TaskRow>, StoreError> {
         self.conn()
             .query_row(
-                "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at, kind
-                 FROM tasks WHERE id = ?1",
+                &format!(
+                    "SELECT {} FROM tasks WHERE id = ?1",
+                    rows::select(rows::TASK, SQLITE)
+                ),
                 params![id],
-                task_row,
+                |r| rows::task(r),
             )
             .optional()
     }
@@ -160,17 +106,17 @@ impl Sqlite {
     pub fn tasks(&self, offset: u64, limit: u64) -> Result<(Vec<TaskRow>, u64), StoreError> {
         let conn = self.conn();
         let total: i64 = conn.query_row("SELECT COUNT(*) FROM tasks", [], |r| r.get(0))?;
-        let mut stmt = conn.prepare(
-            "SELECT id, name, spec, status, progress, error, summary, created_at, updated_at, kind
-             FROM tasks ORDER BY rowid LIMIT ?1 OFFSET ?2",
-        )?;
+        let mut stmt = conn.prepare(&format!(
+            "SELECT {} FROM tasks ORDER BY rowid LIMIT ?1 OFFSET ?2",
+            rows::select(rows::TASK, SQLITE)
+        ))?;
         let rows = stmt
             .query_map(
                 params![
                     i64::try_from(limit).unwrap_or(i64::MAX),
                     i64::try_from(offset).unwrap_or(i64::MAX)
                 ],
-                task_row,
+                |r| rows::task(r),
             )?
             .collect::<Result<Vec<_>, _>>()?;
         Ok((rows, u64::try_from(total).unwrap_or(0)))
@@ -335,6 +281,28 @@ impl Sqlite {
         Ok(Recovery { requeued, given_up })
     }
 
+    /// Graceful shutdown: every running task goes back to `queued` (progress 0), its
+    /// interruption count unchanged; returns their ids in creation order.
+    pub fn release(&self) -> Result<Vec<String>, StoreError> {
+        let mut conn = self.conn();
+        let tx = conn.transaction()?;
+        let ids = {
+            let mut stmt =
+                tx.prepare("SELECT id FROM tasks WHERE status = 'running' ORDER BY rowid")?;
+            stmt.query_map([], |r| r.get(0))?
+                .collect::<Result<Vec<String>, _>>()?
+        };
+        tx.execute(
+            &format!(
+                "UPDATE tasks SET status = 'queued', progress = 0, updated_at = {NOW}
+                 WHERE status = 'running'"
+            ),
+            [],
+        )?;
+        tx.commit()?;
+        Ok(ids)
+    }
+
     /// How many times task `id` was interrupted (see [`recover`](Self::recover)).
     pub fn interruptions(&self, id: &str) -> Result<Option<u32>, StoreError> {
         self.conn()
@@ -359,34 +327,15 @@ impl Sqlite {
     pub fn model(&self, id: &str) -> Result<Option<ModelRow>, StoreError> {
         self.conn()
             .query_row(
-                "SELECT id, name, spec, created_at FROM models WHERE id = ?1",
+                &format!(
+                    "SELECT {} FROM models WHERE id = ?1",
+                    rows::select(rows::MODEL, SQLITE)
+                ),
                 params![id],
-                |r| {
-                    Ok(ModelRow {
-                        id: r.get(0)?,
-                        name: r.get(1)?,
-                        spec: r.get(2)?,
-                        created_at: r.get(3)?,
-                    })
-                },
+                |r| rows::model(r),
             )
             .optional()
     }
-}
-
-/// The migration step that adds the interruption counter to a database without it.
-fn migrate_interruptions(conn: &Connection) -> Result<(), StoreError> {
-    let present: i64 = conn.query_row(
-        "SELECT COUNT(*) FROM pragma_table_info('tasks') WHERE name = 'interruptions'",
-        [],
-        |r| r.get(0),
-    )?;
-    if present == 0 {
-        conn.execute_batch(
-            "ALTER TABLE tasks ADD COLUMN interruptions INTEGER NOT NULL DEFAULT 0;",
-        )?;
-    }
-    Ok(())
 }
 
 impl Sqlite {
@@ -406,20 +355,12 @@ impl Sqlite {
     pub fn execution(&self, id: &str) -> Result<Option<ExecutionRow>, StoreError> {
         self.conn()
             .query_row(
-                "SELECT id, task_id, status, error, summary, created_at, updated_at
-                 FROM executions WHERE id = ?1",
+                &format!(
+                    "SELECT {} FROM executions WHERE id = ?1",
+                    rows::select(rows::EXECUTION, SQLITE)
+                ),
                 params![id],
-                |r| {
-                    Ok(ExecutionRow {
-                        id: r.get(0)?,
-                        task_id: r.get(1)?,
-                        status: r.get(2)?,
-                        error: r.get(3)?,
-                        summary: r.get(4)?,
-                        created_at: r.get(5)?,
-                        updated_at: r.get(6)?,
-                    })
-                },
+                |r| rows::execution(r),
             )
             .optional()
     }
@@ -518,33 +459,6 @@ impl Sqlite {
     }
 }
 
-/// Migration: the `kind` column of `tasks` (the task's form), added to databases made before
-/// it existed (their rows keep `NULL`).
-fn add_kind_column(conn: &Connection) -> Result<(), StoreError> {
-    let has_kind = conn
-        .prepare("SELECT 1 FROM pragma_table_info('tasks') WHERE name = 'kind'")?
-        .exists([])?;
-    if !has_kind {
-        conn.execute_batch("ALTER TABLE tasks ADD COLUMN kind TEXT;")?;
-    }
-    Ok(())
-}
-
-fn task_row(r: &rusqlite::Row<'_>) -> rusqlite::Result<TaskRow> {
-    Ok(TaskRow {
-        id: r.get(0)?,
-        name: r.get(1)?,
-        spec: r.get(2)?,
-        status: parse_status(&r.get::<_, String>(3)?),
-        progress: r.get(4)?,
-        error: r.get(5)?,
-        summary: r.get(6)?,
-        created_at: r.get(7)?,
-        updated_at: r.get(8)?,
-        kind: r.get(9)?,
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -588,23 +502,134 @@ mod tests {
         assert_eq!(store.interruptions("t2").unwrap(), Some(0));
     }
 
-    #[test]
-    fn the_interruption_column_is_added_to_an_older_database() {
-        let db = TempDb(
-            std::env::temp_dir().join(format!("cfplan-store-migrate-{}.db", std::process::id())),
-        );
-        {
-            let conn = Connection::open(&db.0).unwrap();
-            conn.execute_batch(
-                "CREATE TABLE tasks (id TEXT PRIMARY KEY, name TEXT NOT NULL, spec TEXT NOT NULL,
-                 status TEXT NOT NULL, progress REAL NOT NULL DEFAULT 0, error TEXT, summary TEXT,
-                 created_at TEXT NOT NULL, updated_at TEXT NOT NULL);
-                 INSERT INTO tasks VALUES ('t1', 'n', '{}', 'running', 0, NULL, NULL, 'x', 'x');",
+    /// The versions recorded in `schema_version`.
+    fn versions(store: &Sqlite) -> Vec<i32> {
+        let conn = store.conn();
+        let mut stmt = conn
+            .prepare("SELECT version FROM schema_version ORDER BY version")
+            .unwrap();
+        stmt.query_map([], |r| r.get(0))
+            .unwrap()
+            .collect::<Result<_, _>>()
+            .unwrap()
+    }
+
+    /// Every table's columns, in order, and every index's name (not SQLite's own).
+    fn layout(store: &Sqlite) -> Vec<String> {
+        let conn = store.conn();
+        let mut stmt = conn
+            .prepare(
+                "SELECT m.type || ' ' || m.name || ' ' || COALESCE(p.name, '') || ' '
+                     || COALESCE(p.type, '') || ' ' || COALESCE(p.\"notnull\", '') || ' '
+                     || COALESCE(p.pk, '')
+                 FROM sqlite_master m LEFT JOIN pragma_table_info(m.name) p
+                     ON m.type = 'table'
+                 WHERE m.name NOT LIKE 'sqlite_%'
+                 ORDER BY m.type, m.name, p.cid",
             )
             .unwrap();
-        }
+        stmt.query_map([], |r| r.get(0))
+            .unwrap()
+            .collect::<Result<_, _>>()
+            .unwrap()
+    }
+
+    /// A database of `sql` (an older layout) in a fresh file.
+    fn legacy(name: &str, sql: &str) -> TempDb {
+        let db = TempDb(
+            std::env::temp_dir().join(format!("cfplan-store-{name}-{}.db", std::process::id())),
+        );
+        let conn = Connection::open(&db.0).unwrap();
+        conn.execute_batch(sql).unwrap();
+        db
+    }
+
+    /// The oldest layout (before executions, results, replans, `kind` and `interruptions`).
+    const OLDEST: &str = "
+        CREATE TABLE tasks (id TEXT PRIMARY KEY, name TEXT NOT NULL, spec TEXT NOT NULL,
+            status TEXT NOT NULL, progress REAL NOT NULL DEFAULT 0, error TEXT, summary TEXT,
+            created_at TEXT NOT NULL, updated_at TEXT NOT NULL);
+        CREATE INDEX tasks_status ON tasks(status);
+        CREATE TABLE models (id TEXT PRIMARY KEY, name TEXT NOT NULL, spec TEXT NOT NULL,
+            created_at TEXT NOT NULL);
+        PRAGMA user_version = 1;
+        INSERT INTO tasks VALUES ('t1', 'n', '{}', 'running', 0.5, NULL, NULL, 'x', 'x');
+        INSERT INTO tasks VALUES ('t2', 'm', '{\"a\":1}', 'succeeded', 1, NULL, '{}', 'x', 'y');
+        INSERT INTO models VALUES ('m1', 'cube', '{}', 'z');";
+
+    #[test]
+    fn a_database_of_the_oldest_layout_opens_at_schema_1_with_its_rows() {
+        let db = legacy("oldest", OLDEST);
         let store = Sqlite::open(&db.0).unwrap();
+        assert_eq!(versions(&store), [1]);
+        let t2 = store.task("t2").unwrap().unwrap();
+        assert_eq!(
+            (
+                t2.name.as_str(),
+                t2.spec.as_str(),
+                t2.status,
+                t2.kind.as_deref()
+            ),
+            ("m", "{\"a\":1}", TaskStatus::Succeeded, None)
+        );
+        assert_eq!(t2.summary.as_deref(), Some("{}"));
+        assert_eq!(store.model("m1").unwrap().unwrap().name, "cube");
         assert_eq!(store.interruptions("t1").unwrap(), Some(0));
         assert_eq!(store.recover(3).unwrap().requeued, ["t1"]);
+        // The tables added since work.
+        store.insert_execution("e1", "t2").unwrap();
+        let replan = super::super::ReplanRow {
+            task_id: "t1".into(),
+            t: 0.5,
+            reason: "deviation".into(),
+            from_cf: "cf".into(),
+            created_at: String::new(),
+        };
+        assert!(store.insert_replan("e1", &replan).unwrap());
+        store.insert_telemetry("e1", &[(0, "{}".into())]).unwrap();
+        assert_eq!(store.telemetry("e1").unwrap(), ["{}"]);
+        // Migrated to the very layout a new file gets.
+        let fresh = TempDb(
+            std::env::temp_dir().join(format!("cfplan-store-fresh-{}.db", std::process::id())),
+        );
+        assert_eq!(layout(&store), layout(&Sqlite::open(&fresh.0).unwrap()));
+        // Opened again: nothing more to apply, the rows still there.
+        drop(store);
+        let store = Sqlite::open(&db.0).unwrap();
+        assert_eq!(versions(&store), [1]);
+        assert_eq!(store.task("t2").unwrap().unwrap(), t2);
+    }
+
+    #[test]
+    fn a_database_of_a_later_unversioned_layout_keeps_its_kinds() {
+        // The layout after `kind`, before `interruptions` (and without `replans`).
+        let db = legacy(
+            "kind",
+            &format!(
+                "{OLDEST}
+                 ALTER TABLE tasks ADD COLUMN kind TEXT;
+                 UPDATE tasks SET kind = 'planning' WHERE id = 't2';
+                 CREATE TABLE executions (id TEXT PRIMARY KEY, task_id TEXT NOT NULL,
+                     status TEXT NOT NULL, error TEXT, summary TEXT, created_at TEXT NOT NULL,
+                     updated_at TEXT NOT NULL);
+                 CREATE TABLE task_results (task_id TEXT PRIMARY KEY, path TEXT NOT NULL,
+                     graph TEXT NOT NULL, graph_dot TEXT NOT NULL);
+                 INSERT INTO task_results VALUES ('t2', 'p', 'g', 'd');"
+            ),
+        );
+        let store = Sqlite::open(&db.0).unwrap();
+        assert_eq!(versions(&store), [1]);
+        assert_eq!(
+            store.task("t2").unwrap().unwrap().kind.as_deref(),
+            Some("planning")
+        );
+        assert_eq!(store.task("t1").unwrap().unwrap().kind, None);
+        assert_eq!(store.result_path("t2").unwrap().as_deref(), Some("p"));
+        assert_eq!(
+            store.result_graph("t2", true).unwrap().as_deref(),
+            Some("d")
+        );
+        assert_eq!(store.interruptions("t1").unwrap(), Some(0));
+        assert!(store.replans("e1").unwrap().is_empty());
     }
 }

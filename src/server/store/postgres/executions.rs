@@ -3,6 +3,7 @@
 use std::time::Duration;
 
 use super::Postgres;
+use crate::server::store::rows::{self, Dialect::Postgres as PG};
 use crate::server::store::{ExecutionRow, ReplanRow, StoreError};
 
 impl Postgres {
@@ -29,21 +30,14 @@ impl Postgres {
             let c = pool.get().await?;
             let row = c
                 .query_opt(
-                    "SELECT id, task_id, status, error, summary, cfplan_ts(created_at),
-                         cfplan_ts(updated_at)
-                     FROM executions WHERE id = $1",
+                    &format!(
+                        "SELECT {} FROM executions WHERE id = $1",
+                        rows::select(rows::EXECUTION, PG)
+                    ),
                     &[&id],
                 )
                 .await?;
-            Ok(row.map(|r| ExecutionRow {
-                id: r.get(0),
-                task_id: r.get(1),
-                status: r.get(2),
-                error: r.get(3),
-                summary: r.get(4),
-                created_at: r.get(5),
-                updated_at: r.get(6),
-            }))
+            Ok(row.as_ref().map(rows::execution).transpose()?)
         })
     }
 
@@ -183,23 +177,16 @@ impl Postgres {
         let execution = execution.to_owned();
         self.run(async move {
             let c = pool.get().await?;
-            let rows = c
+            let found = c
                 .query(
-                    "SELECT task_id, t, reason, from_cf, cfplan_ts(created_at) FROM replans
-                     WHERE execution_id = $1 ORDER BY seq",
+                    &format!(
+                        "SELECT {} FROM replans WHERE execution_id = $1 ORDER BY seq",
+                        rows::select(rows::REPLAN, PG)
+                    ),
                     &[&execution],
                 )
                 .await?;
-            Ok(rows
-                .iter()
-                .map(|r| ReplanRow {
-                    task_id: r.get(0),
-                    t: r.get(1),
-                    reason: r.get(2),
-                    from_cf: r.get(3),
-                    created_at: r.get(4),
-                })
-                .collect())
+            Ok(found.iter().map(rows::replan).collect::<Result<_, _>>()?)
         })
     }
 }

@@ -68,6 +68,15 @@ struct EventPayload {
     event: TaskEvent,
 }
 
+/// The `NOTIFY cfplan_events` payload of `event` sent by replica `origin`.
+fn event_payload(origin: &str, event: &TaskEvent) -> Option<String> {
+    serde_json::to_string(&EventPayload {
+        origin: origin.to_owned(),
+        event: event.clone(),
+    })
+    .ok()
+}
+
 impl Postgres {
     /// Connects to `url` (`postgres://user@host/db`, or with `?host=/socket/dir`), applies
     /// the migrations and starts listening.
@@ -140,11 +149,7 @@ impl Postgres {
 
     /// Sends `event` to every replica (`NOTIFY`), after the ones sent before it.
     pub fn publish(&self, event: &TaskEvent) {
-        let payload = EventPayload {
-            origin: self.replica.clone(),
-            event: event.clone(),
-        };
-        if let Ok(text) = serde_json::to_string(&payload) {
+        if let Some(text) = event_payload(&self.replica, event) {
             let _ = self.outbox.send(text);
         }
     }

@@ -3,31 +3,11 @@
 
 use std::time::Duration;
 
-use tokio_postgres::Row;
-
-use super::{Postgres, QUEUE, seconds};
+use super::{EVENTS, Postgres, QUEUE, event_payload, seconds};
+use crate::server::store::rows::{self, Dialect::Postgres as PG};
 use crate::server::store::{
-    Claim, ModelRow, StoreError, TaskResult, TaskRow, TaskStatus, parse_status,
+    Claim, ModelRow, StoreError, TaskEvent, TaskResult, TaskRow, TaskStatus,
 };
-
-/// The columns of a [`TaskRow`], in [`task_row`]'s order.
-const TASK_COLUMNS: &str = "id, name, spec, status, progress, error, summary,
-     cfplan_ts(created_at), cfplan_ts(updated_at), kind";
-
-fn task_row(r: &Row) -> TaskRow {
-    TaskRow {
-        id: r.get(0),
-        name: r.get(1),
-        spec: r.get(2),
-        status: parse_status(r.get(3)),
-        progress: r.get(4),
-        error: r.get(5),
-        summary: r.get(6),
-        created_at: r.get(7),
-        updated_at: r.get(8),
-        kind: r.get(9),
-    }
-}
 
 fn to_i64(n: u64) -> i64 {
     i64::try_from(n).unwrap_or(i64::MAX)
@@ -72,9 +52,16 @@ impl Postgres {
         self.run(async move {
             let c = pool.get().await?;
             let st = c
-                .prepare_cached(&format!("SELECT {TASK_COLUMNS} FROM tasks WHERE id = $1"))
+                .prepare_cached(&format!(
+                    "SELECT {} FROM tasks WHERE id = $1",
+                    rows::select(rows::TASK, PG)
+                ))
                 .await?;
-            Ok(c.query_opt(&st, &[&id]).await?.as_ref().map(task_row))
+            Ok(c.query_opt(&st, &[&id])
+                .await?
+                .as_ref()
+                .map(rows::task)
+                .transpose()?)
         })
     }
 
@@ -84,14 +71,17 @@ impl Postgres {
         self.run(async move {
             let c = pool.get().await?;
             let total: i64 = c.query_one("SELECT COUNT(*) FROM tasks", &[]).await?.get(0);
-            let rows = c
+            let found = c
                 .query(
-                    &format!("SELECT {TASK_COLUMNS} FROM tasks ORDER BY seq LIMIT $1 OFFSET $2"),
+                    &format!(
+                        "SELECT {} FROM tasks ORDER BY seq LIMIT $1 OFFSET $2",
+                        rows::select(rows::TASK, PG)
+                    ),
                     &[&to_i64(limit), &to_i64(offset)],
                 )
                 .await?;
             Ok((
-                rows.iter().map(task_row).collect(),
+                found.iter().map(rows::task).collect::<Result<_, _>>()?,
                 u64::try_from(total).unwrap_or(0),
             ))
         })
@@ -356,6 +346,48 @@ impl Postgres {
         })
     }
 
+    /// Gives up this replica's leases (graceful shutdown): its running tasks go back to
+    /// `queued` (progress 0, no worker, interruptions unchanged) and, in the same
+    /// transaction, every replica is told — a `queued` event per task and one queue notice.
+    pub fn release(&self) -> Result<Vec<String>, StoreError> {
+        let pool = self.pool.clone();
+        let replica = self.replica.clone();
+        self.run(async move {
+            let mut c = pool.get().await?;
+            let tx = c.transaction().await?;
+            let rows = tx
+                .query(
+                    "UPDATE tasks SET status = 'queued', progress = 0, worker = NULL,
+                         lease_until = NULL, heartbeat_at = NULL, updated_at = now()
+                     WHERE status = 'running' AND worker = $1
+                     RETURNING seq, id",
+                    &[&replica],
+                )
+                .await?;
+            let mut released: Vec<(i64, String)> =
+                rows.iter().map(|r| (r.get(0), r.get(1))).collect();
+            released.sort();
+            let ids: Vec<String> = released.into_iter().map(|(_, id)| id).collect();
+            for id in &ids {
+                let event = TaskEvent {
+                    id: id.clone(),
+                    status: TaskStatus::Queued,
+                    progress: 0.0,
+                };
+                if let Some(payload) = event_payload(&replica, &event) {
+                    tx.execute("SELECT pg_notify($1, $2)", &[&EVENTS, &payload])
+                        .await?;
+                }
+            }
+            if let Some(first) = ids.first() {
+                tx.execute("SELECT pg_notify($1, $2)", &[&QUEUE, first])
+                    .await?;
+            }
+            tx.commit().await?;
+            Ok(ids)
+        })
+    }
+
     /// Inserts a model.
     pub fn insert_model(&self, id: &str, name: &str, spec: &str) -> Result<(), StoreError> {
         let pool = self.pool.clone();
@@ -379,16 +411,14 @@ impl Postgres {
             let c = pool.get().await?;
             let row = c
                 .query_opt(
-                    "SELECT id, name, spec, cfplan_ts(created_at) FROM models WHERE id = $1",
+                    &format!(
+                        "SELECT {} FROM models WHERE id = $1",
+                        rows::select(rows::MODEL, PG)
+                    ),
                     &[&id],
                 )
                 .await?;
-            Ok(row.map(|r| ModelRow {
-                id: r.get(0),
-                name: r.get(1),
-                spec: r.get(2),
-                created_at: r.get(3),
-            }))
+            Ok(row.as_ref().map(rows::model).transpose()?)
         })
     }
 }
