@@ -57,16 +57,14 @@ fn url_of(child: &mut Child) -> String {
         .expect("the server listens")
 }
 
+/// The JSON document at `url`.
+async fn json_at(http: &reqwest::Client, url: &str) -> Value {
+    http.get(url).send().await.unwrap().json().await.unwrap()
+}
+
 /// The statuses of all tasks on the server at `url`, by id.
 async fn statuses(http: &reqwest::Client, url: &str) -> Vec<(String, String)> {
-    let page: Value = http
-        .get(format!("{url}/v1/tasks?limit=100"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let page = json_at(http, &format!("{url}/v1/tasks?limit=100")).await;
     page["items"]
         .as_array()
         .unwrap()
@@ -269,14 +267,7 @@ async fn replica_b_streams_the_progress_of_a_task_replica_a_plans_and_serves_its
 
 /// The status of task `id` on the server at `url`.
 async fn status_of(http: &reqwest::Client, url: &str, id: &str) -> String {
-    let t: Value = http
-        .get(format!("{url}/v1/tasks/{id}"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let t = json_at(http, &format!("{url}/v1/tasks/{id}")).await;
     t["status"].as_str().unwrap().to_owned()
 }
 
