@@ -3,9 +3,11 @@
 #   docker compose up --build        # replicas on http://127.0.0.1:8081 and :8082
 #
 # Either replica takes any request: a task posted to one may be planned by the other, its
-# events and setpoints are served by both, and when one dies the other takes its tasks over
-# once their lease (--lease, 10 s) expired. (No Docker engine runs on the development
-# machines: this file is kept correct by reading; tests/scale_out.rs runs the same set-up with
+# events and setpoints are served by both. When one is stopped (`docker compose stop
+# replica-a`: SIGTERM) it hands its running tasks back and the other takes them over at once;
+# when one dies, the other takes its tasks over once their lease (--lease, 10 s) expired.
+# (No Docker engine runs on the development machines: this file passes `docker-compose config`
+# (Debian's 1.29.2) but has not been brought up; tests/scale_out.rs runs the same set-up with
 # real processes.)
 services:
   db:

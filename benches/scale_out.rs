@@ -5,8 +5,12 @@
 //!   on a real server — the insert (with its `NOTIFY`), the claim (`FOR UPDATE SKIP LOCKED`,
 //!   the lease) and the finish (compare-and-set with the result) — median [p10, p90] over
 //!   200 tasks;
-//! - **throughput**: tasks/s of 40 explicit-path tasks posted round-robin over HTTP to 1, 2
-//!   and 4 in-process replicas of one worker each, from the first post to the last success.
+//! - **throughput**: tasks/s of 200 explicit-path tasks posted round-robin over HTTP to 1, 2
+//!   and 4 in-process replicas of one worker each, from the first post to the last success;
+//!   [`ROUNDS`] rounds each (a fresh database each), their median [min, max].
+//!
+//! Each figure is printed with the machine's load average (`/proc/loadavg`) read before it:
+//! the development machines are shared, and figures under load are labelled so.
 //!
 //! Needs PostgreSQL's binaries (`tests/common/postgres.rs` starts a throwaway server); says
 //! so and stops without them. Run: `cargo bench --bench scale_out`.
@@ -17,10 +21,21 @@ mod postgres;
 
 use std::time::{Duration, Instant};
 
-use cfplan::server::store::{Claim, Store};
+use cfplan::server::store::{Claim, Store, TaskStatus};
 use cfplan::server::{Server, ServerConfig};
 
 const DEMO: &str = include_str!("../fixtures/cube_corner_demonstration.json");
+
+/// Rounds of the throughput measure per replica count.
+const ROUNDS: usize = 3;
+
+/// The 1-minute load average, as `load 1.23` (or `load ?`).
+fn load() -> String {
+    let first = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|l| l.split_whitespace().next().map(str::to_owned));
+    format!("load {}", first.as_deref().unwrap_or("?"))
+}
 
 fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[((sorted.len() - 1) as f64 * q).round() as usize]
@@ -32,6 +47,7 @@ fn queue_overhead(url: &str, n: usize) {
     let lease = Duration::from_secs(10);
     let give_up = |_: u32| String::from("{}");
     let mut per_task = Vec::with_capacity(n);
+    let load = load();
     for i in 0..n {
         let id = format!("q{i}");
         let started = Instant::now();
@@ -45,15 +61,16 @@ fn queue_overhead(url: &str, n: usize) {
     }
     per_task.sort_by(f64::total_cmp);
     println!(
-        "scale_out/queue_overhead_per_task: {:.2} ms [{:.2}, {:.2}] (median [p10, p90] of {n}: insert + claim + finish)",
+        "scale_out/queue_overhead_per_task: {:.2} ms [{:.2}, {:.2}] (median [p10, p90] of {n}: insert + claim + finish; {load})",
         percentile(&per_task, 0.5),
         percentile(&per_task, 0.1),
         percentile(&per_task, 0.9)
     );
 }
 
-/// Posts `tasks` tasks round-robin to `replicas` replicas and waits for all to succeed.
-async fn throughput(url: &str, replicas: usize, tasks: usize) {
+/// Posts `tasks` tasks round-robin to `replicas` replicas, waits for all to succeed and
+/// returns the tasks/s.
+async fn throughput(url: &str, replicas: usize, tasks: usize) -> f64 {
     let mut servers = Vec::new();
     for _ in 0..replicas {
         let config = ServerConfig {
@@ -77,35 +94,28 @@ async fn throughput(url: &str, replicas: usize, tasks: usize) {
             .unwrap();
         assert_eq!(r.status(), 202);
     }
+    // Watched through the database (a cheap count), not by listing the tasks over HTTP, which
+    // would cost replica 0 a JSON page of every task's spec each poll.
+    let watch = Store::open(url.as_ref()).expect("the store opens");
     loop {
-        let page: serde_json::Value = http
-            .get(format!("{}/v1/tasks?limit=1000", servers[0].url()))
-            .send()
-            .await
-            .unwrap()
-            .json()
-            .await
-            .unwrap();
-        let items = page["items"].as_array().unwrap();
-        let done = items.iter().filter(|t| t["status"] == "succeeded").count();
-        assert!(
-            items.iter().all(|t| t["status"] != "failed"),
-            "a task failed: {page}"
-        );
-        if done == tasks {
-            break;
+        if watch.queued_count().unwrap() == 0 {
+            let (rows, _) = watch.tasks(0, tasks as u64).unwrap();
+            assert!(
+                rows.iter().all(|t| t.status != TaskStatus::Failed),
+                "a task failed: {rows:?}"
+            );
+            if rows.iter().all(|t| t.status == TaskStatus::Succeeded) {
+                break;
+            }
         }
         assert!(started.elapsed() < Duration::from_secs(120), "too slow");
         tokio::time::sleep(Duration::from_millis(10)).await;
     }
     let elapsed = started.elapsed().as_secs_f64();
-    println!(
-        "scale_out/throughput/{replicas}_replicas: {:.1} tasks/s ({tasks} tasks in {elapsed:.2} s, one worker per replica)",
-        tasks as f64 / elapsed
-    );
     for s in servers {
         s.shutdown().await.unwrap();
     }
+    tasks as f64 / elapsed
 }
 
 fn main() {
@@ -120,8 +130,21 @@ fn main() {
         .enable_all()
         .build()
         .unwrap();
+    const TASKS: usize = 200;
     for replicas in [1, 2, 4] {
-        let url = pg.database(&format!("throughput{replicas}"));
-        rt.block_on(throughput(&url, replicas, 40));
+        let load = load();
+        let mut rates: Vec<f64> = (0..ROUNDS)
+            .map(|round| {
+                let url = pg.database(&format!("throughput{replicas}r{round}"));
+                rt.block_on(throughput(&url, replicas, TASKS))
+            })
+            .collect();
+        rates.sort_by(f64::total_cmp);
+        println!(
+            "scale_out/throughput/{replicas}_replicas: {:.1} tasks/s [{:.1}, {:.1}] (median [min, max] of {ROUNDS} rounds of {TASKS} tasks, one worker per replica; {load})",
+            percentile(&rates, 0.5),
+            rates[0],
+            rates[ROUNDS - 1]
+        );
     }
 }
