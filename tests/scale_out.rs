@@ -1,7 +1,8 @@
 //! Several replicas on one PostgreSQL (issue 18): a replica killed half-way through 50 tasks
 //! loses none and runs none twice; a setpoint stream started from it resumes, byte for byte,
 //! from another; another replica's event stream shows the progress of a task one plans; a
-//! replica stopped cleanly (SIGTERM) hands its running task over at once, not after its lease.
+//! replica stopped cleanly (SIGTERM) hands its running task over at once, not after its lease;
+//! a cancel on one replica stops the run on another.
 //!
 //! Against a throwaway PostgreSQL of the test's own (`tests/common/postgres.rs`); skipped
 //! with a message when PostgreSQL is absent, unless `CFPLAN_REQUIRE_POSTGRES` is set.
@@ -352,4 +353,102 @@ async fn a_replica_stopped_by_sigterm_hands_its_task_over_long_before_its_lease_
     );
     b.kill().unwrap();
     b.wait().unwrap();
+}
+
+#[cfg(target_os = "linux")]
+/// The CPU time (user + system) process `pid` has used so far (`/proc/PID/stat`; other load
+/// on the machine does not add to it).
+fn cpu_time(pid: u32) -> Duration {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    // After the command name (in parentheses): utime and stime are the 12th and 13th fields.
+    let fields: Vec<u64> = stat[stat.rfind(')').unwrap() + 1..]
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .map(|f| f.parse().unwrap())
+        .collect();
+    Duration::from_secs_f64((fields[0] + fields[1]) as f64 / 100.0) // USER_HZ ticks
+}
+
+#[cfg(target_os = "linux")]
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_cancel_on_replica_b_stops_the_run_on_replica_a_through_the_database() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("cancel");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
+    let http = reqwest::Client::new();
+    // A plans; B, started once A holds the task, only answers. A's lease (30 s) is renewed
+    // every 10 s, so what stops A's run within the second is the cancel's NOTIFY, not a lost
+    // lease.
+    let mut a = serve_with(&db, 1, 30, None);
+    let url_a = url_of(&mut a);
+    // The cube-corner task with tiny planner steps: several seconds of planning CPU.
+    let mut slow: Value =
+        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
+    slow["planner"]["steps"] = serde_json::json!({"translation": 3e-4, "rotation": 3e-4});
+    let r = http
+        .post(format!("{url_a}/v1/tasks"))
+        .header("content-type", "application/json")
+        .body(slow.to_string())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 202);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let started = Instant::now();
+    while status_of(&http, &url_a, &id).await != "running" {
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "A never ran it"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let mut b = serve_with(&db, 1, 30, None);
+    let url_b = url_of(&mut b);
+    // Seen from B: A is in the planning stage (0.7 onwards).
+    loop {
+        let t = json_at(&http, &format!("{url_b}/v1/tasks/{id}")).await;
+        if t["status"] == "running" && t["progress"].as_f64().unwrap_or(0.0) >= 0.7 {
+            break;
+        }
+        assert!(t["status"] == "queued" || t["status"] == "running", "{t}");
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "A is too slow: {t}"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let before = cpu_time(a.id());
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let busy = cpu_time(a.id()) - before;
+    assert!(
+        busy >= Duration::from_millis(50),
+        "the slow task does not keep A busy ({busy:?} of CPU in 0.5 s)"
+    );
+    let r = http
+        .delete(format!("{url_b}/v1/tasks/{id}"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let before = cpu_time(a.id());
+    tokio::time::sleep(Duration::from_secs(1)).await;
+    let after = cpu_time(a.id()) - before;
+    // Idle, A still polls the queue once a second and listens.
+    assert!(
+        after <= Duration::from_millis(150),
+        "A used {after:?} of CPU in the second after the cancel on B (busy before: {busy:?})"
+    );
+    for url in [&url_a, &url_b] {
+        let t = json_at(&http, &format!("{url}/v1/tasks/{id}")).await;
+        assert_eq!(t["status"], "cancelled", "{url}: {t}");
+    }
+    for mut child in [a, b] {
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
 }
