@@ -133,18 +133,43 @@ fn main() {
     const TASKS: usize = 200;
     for replicas in [1, 2, 4] {
         let load = load();
-        let mut rates: Vec<f64> = (0..ROUNDS)
-            .map(|round| {
-                let url = pg.database(&format!("throughput{replicas}r{round}"));
-                rt.block_on(throughput(&url, replicas, TASKS))
-            })
-            .collect();
+        let mut rates = Vec::new();
+        let mut rollbacks = Vec::new();
+        for round in 0..ROUNDS {
+            let name = format!("throughput{replicas}r{round}");
+            let url = pg.database(&name);
+            rates.push(rt.block_on(throughput(&url, replicas, TASKS)));
+            // The replicas are shut down: their connections' statistics are flushed.
+            std::thread::sleep(Duration::from_millis(500));
+            let (_, rolled_back) = transactions(&pg, &name);
+            rollbacks.push(rolled_back as f64 / TASKS as f64);
+        }
         rates.sort_by(f64::total_cmp);
+        rollbacks.sort_by(f64::total_cmp);
         println!(
             "scale_out/throughput/{replicas}_replicas: {:.1} tasks/s [{:.1}, {:.1}] (median [min, max] of {ROUNDS} rounds of {TASKS} tasks, one worker per replica; {load})",
             percentile(&rates, 0.5),
             rates[0],
             rates[ROUNDS - 1]
         );
+        println!(
+            "scale_out/empty_claims_per_task/{replicas}_replicas: {:.2} [{:.2}, {:.2}] (rolled-back transactions per task, median [min, max]: an empty claim rolls back)",
+            percentile(&rollbacks, 0.5),
+            rollbacks[0],
+            rollbacks[ROUNDS - 1]
+        );
     }
+}
+
+/// The transactions committed and rolled back in database `name` so far
+/// (`pg_stat_database`).
+fn transactions(pg: &postgres::PgServer, name: &str) -> (u64, u64) {
+    let rows = pg.query(
+        name,
+        &format!(
+            "SELECT xact_commit, xact_rollback FROM pg_stat_database WHERE datname = '{name}'"
+        ),
+    );
+    let n = |i: usize| rows[0][i].as_deref().unwrap().parse().unwrap();
+    (n(0), n(1))
 }
