@@ -46,6 +46,8 @@ pub struct Jobs {
     cancels: Mutex<HashMap<String, Arc<CancelSignal>>>,
     /// The queue is the database's: pushes only wake a worker.
     shared: bool,
+    /// On a shared database: the workers looking for work (claiming, or waiting to be woken).
+    looking: std::sync::atomic::AtomicUsize,
 }
 
 /// How a running task is told to stop: the worker waits on `notify`; the library checks
@@ -80,12 +82,18 @@ impl Jobs {
             capacity,
             cancels: Mutex::new(HashMap::new()),
             shared,
+            looking: std::sync::atomic::AtomicUsize::new(0),
         }
     }
 
-    /// Wakes an idle worker (something may be claimable).
+    /// Wakes an idle worker (something may be claimable). On a shared database only when a
+    /// worker is looking for work: a busy one claims again as soon as it is done, and a
+    /// wake-up stored for it would only make it claim once more in vain — with every replica
+    /// woken by every queue notice, such empty claims grew with the number of replicas.
     pub fn wake(&self) {
-        self.ready.notify_one();
+        if !self.shared || self.looking.load(std::sync::atomic::Ordering::SeqCst) > 0 {
+            self.ready.notify_one();
+        }
     }
 
     fn lock_queue(&self) -> std::sync::MutexGuard<'_, VecDeque<String>> {

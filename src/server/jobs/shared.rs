@@ -3,6 +3,7 @@
 //! streams; a cancel stops the run here).
 
 use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use tokio::task::JoinHandle;
@@ -39,13 +40,36 @@ pub(super) fn spawn(state: &AppState, n: usize) -> Vec<JoinHandle<()>> {
     handles
 }
 
-/// Claims one task and runs it, or waits to be woken (or [`IDLE_POLL`]).
+/// Counts a worker as looking for work ([`Jobs::wake`](super::Jobs::wake)) while it lives.
+struct Looking<'a>(&'a AtomicUsize);
+
+impl<'a> Looking<'a> {
+    fn new(count: &'a AtomicUsize) -> Self {
+        count.fetch_add(1, Ordering::SeqCst);
+        Self(count)
+    }
+}
+
+impl Drop for Looking<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// Claims one task and runs it, or waits to be woken (or [`IDLE_POLL`]). The worker counts
+/// as looking for work from before its claim until it has a task, and listens for a wake-up
+/// from before its claim too, so that a task queued while it claims is not missed.
 async fn work_once(state: &AppState) {
     let lease = state.config.lease;
     let give_up = |n: u32| problem_json(&interrupted_problem(n));
+    let woken = state.jobs.ready.notified();
+    tokio::pin!(woken);
+    woken.as_mut().enable();
+    let looking = Looking::new(&state.jobs.looking);
     match state.store.claim(lease, MAX_RETRIES, &give_up) {
         Ok(Claim::Task(id)) => {
-            // There may be more: pass the wake-up on.
+            drop(looking);
+            // There may be more: pass the wake-up on (to a worker looking for work, if any).
             state.jobs.wake();
             run_started(state, &id).await;
         }
@@ -54,7 +78,7 @@ async fn work_once(state: &AppState) {
             state.emit(&id, TaskStatus::Failed, 1.0);
         }
         Ok(Claim::Empty) => {
-            let _ = tokio::time::timeout(IDLE_POLL, state.jobs.ready.notified()).await;
+            let _ = tokio::time::timeout(IDLE_POLL, woken).await;
         }
         Err(e) => {
             tracing::error!(error = %e, "database error claiming a task");
