@@ -134,18 +134,18 @@ fn main() {
     for replicas in [1, 2, 4] {
         let load = load();
         let mut rates = Vec::new();
-        let mut rollbacks = Vec::new();
+        let mut per_task = Vec::new();
         for round in 0..ROUNDS {
             let name = format!("throughput{replicas}r{round}");
             let url = pg.database(&name);
             rates.push(rt.block_on(throughput(&url, replicas, TASKS)));
             // The replicas are shut down: their connections' statistics are flushed.
             std::thread::sleep(Duration::from_millis(500));
-            let (_, rolled_back) = transactions(&pg, &name);
-            rollbacks.push(rolled_back as f64 / TASKS as f64);
+            let (committed, rolled_back) = transactions(&pg, &name);
+            per_task.push((committed + rolled_back) as f64 / TASKS as f64);
         }
         rates.sort_by(f64::total_cmp);
-        rollbacks.sort_by(f64::total_cmp);
+        per_task.sort_by(f64::total_cmp);
         println!(
             "scale_out/throughput/{replicas}_replicas: {:.1} tasks/s [{:.1}, {:.1}] (median [min, max] of {ROUNDS} rounds of {TASKS} tasks, one worker per replica; {load})",
             percentile(&rates, 0.5),
@@ -153,10 +153,10 @@ fn main() {
             rates[ROUNDS - 1]
         );
         println!(
-            "scale_out/empty_claims_per_task/{replicas}_replicas: {:.2} [{:.2}, {:.2}] (rolled-back transactions per task, median [min, max]: an empty claim rolls back)",
-            percentile(&rollbacks, 0.5),
-            rollbacks[0],
-            rollbacks[ROUNDS - 1]
+            "scale_out/db_transactions_per_task/{replicas}_replicas: {:.1} [{:.1}, {:.1}] (pg_stat_database commits + rollbacks of the round, per task, median [min, max]: statements, claims, empty ones included, notifies, polls)",
+            percentile(&per_task, 0.5),
+            per_task[0],
+            per_task[ROUNDS - 1]
         );
     }
 }

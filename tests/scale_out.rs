@@ -452,3 +452,70 @@ async fn a_cancel_on_replica_b_stops_the_run_on_replica_a_through_the_database()
         child.wait().unwrap();
     }
 }
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_task_whose_lease_expired_once_too_often_is_failed_by_the_next_claim() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("giveup");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
+    let http = reqwest::Client::new();
+    // A holds the task (the test-only delay) and is killed; the task's runs were cut short
+    // three times already (MAX_RETRIES) and its lease is over.
+    let mut a = serve_with(&db, 1, 30, Some(600_000));
+    let url_a = url_of(&mut a);
+    let r = http
+        .post(format!("{url_a}/v1/tasks"))
+        .header("content-type", "application/json")
+        .body(FIXTURE)
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 202);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let started = Instant::now();
+    while status_of(&http, &url_a, &id).await != "running" {
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "A never ran it"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    a.kill().unwrap();
+    a.wait().unwrap();
+    pg.execute(
+        &pg_name(&db),
+        &format!(
+            "UPDATE tasks SET interruptions = 3, lease_until = now() - interval '1 second'
+             WHERE id = '{id}'"
+        ),
+    )
+    .unwrap();
+    // B's first claim counts the fourth interruption and fails the task instead of running it.
+    let mut b = serve_with(&db, 1, 30, None);
+    let url_b = url_of(&mut b);
+    let started = Instant::now();
+    let t = loop {
+        let t = json_at(&http, &format!("{url_b}/v1/tasks/{id}")).await;
+        if t["status"] != "running" {
+            break t;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "B did not claim it: {t}"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(t["error"]["type"], "urn:cfplan:problem:interrupted", "{t}");
+    let rows = pg.query(
+        &pg_name(&db),
+        &format!("SELECT attempts, interruptions, worker IS NULL FROM tasks WHERE id = '{id}'"),
+    );
+    let row: Vec<&str> = rows[0].iter().map(|c| c.as_deref().unwrap()).collect();
+    assert_eq!(row, ["1", "4", "t"], "attempts, interruptions, no worker");
+    b.kill().unwrap();
+    b.wait().unwrap();
+}

@@ -281,47 +281,50 @@ impl Postgres {
         let max = i32::try_from(max_retries).unwrap_or(i32::MAX);
         let problem = give_up(max_retries.saturating_add(1));
         self.run(async move {
-            let mut c = pool.get().await?;
-            let tx = c.transaction().await?;
-            let pick = tx
+            let c = pool.get().await?;
+            // One statement, one round trip (an empty claim included): pick and lock the
+            // oldest claimable row, count an interruption if its lease expired, and take it —
+            // or, interrupted too often, fail it.
+            let st = c
                 .prepare_cached(
-                    "SELECT id, status, interruptions FROM tasks
-                     WHERE status = 'queued'
-                        OR (status = 'running' AND worker IS DISTINCT FROM $1
-                            AND (lease_until IS NULL OR lease_until < now()))
-                     ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED",
+                    "WITH pick AS (
+                         SELECT id, status = 'running' AS expired, interruptions FROM tasks
+                         WHERE status = 'queued'
+                            OR (status = 'running' AND worker IS DISTINCT FROM $1
+                                AND (lease_until IS NULL OR lease_until < now()))
+                         ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED
+                     ), counted AS (
+                         SELECT id, expired, interruptions + expired::INTEGER AS n,
+                                expired AND interruptions + expired::INTEGER > $2 AS give_up
+                         FROM pick
+                     )
+                     UPDATE tasks t SET
+                         interruptions = c.n,
+                         status = CASE WHEN c.give_up THEN 'failed' ELSE 'running' END,
+                         progress = CASE WHEN c.give_up THEN 1 ELSE 0 END,
+                         error = CASE WHEN c.give_up THEN $3 ELSE t.error END,
+                         attempts = t.attempts + CASE WHEN c.give_up THEN 0 ELSE 1 END,
+                         worker = CASE WHEN c.give_up THEN NULL ELSE $1 END,
+                         lease_until = CASE WHEN c.give_up THEN NULL
+                                            ELSE now() + make_interval(secs => $4) END,
+                         heartbeat_at = CASE WHEN c.give_up THEN t.heartbeat_at ELSE now() END,
+                         updated_at = now()
+                     FROM counted c WHERE t.id = c.id
+                     RETURNING t.id, c.give_up, c.expired, c.n",
                 )
                 .await?;
-            let Some(row) = tx.query_opt(&pick, &[&replica]).await? else {
+            let Some(row) = c
+                .query_opt(&st, &[&replica, &max, &problem, &seconds(lease)])
+                .await?
+            else {
                 return Ok(Claim::Empty);
             };
-            let id: String = row.get(0);
-            let expired = row.get::<_, &str>(1) == "running";
-            let interruptions: i32 = row.get::<_, i32>(2) + i32::from(expired);
-            if expired && interruptions > max {
-                tx.execute(
-                    "UPDATE tasks SET status = 'failed', progress = 1, error = $2,
-                         interruptions = $3, worker = NULL, lease_until = NULL,
-                         updated_at = now()
-                     WHERE id = $1",
-                    &[&id, &problem, &interruptions],
-                )
-                .await?;
-                tx.commit().await?;
+            let id: String = row.try_get(0)?;
+            let (give_up, expired, interruptions): (bool, bool, i32) =
+                (row.try_get(1)?, row.try_get(2)?, row.try_get(3)?);
+            if give_up {
                 return Ok(Claim::GaveUp(id));
             }
-            let take = tx
-                .prepare_cached(
-                    "UPDATE tasks SET status = 'running', progress = 0, interruptions = $2,
-                         attempts = attempts + 1, worker = $3,
-                         lease_until = now() + make_interval(secs => $4),
-                         heartbeat_at = now(), updated_at = now()
-                     WHERE id = $1",
-                )
-                .await?;
-            tx.execute(&take, &[&id, &interruptions, &replica, &seconds(lease)])
-                .await?;
-            tx.commit().await?;
             if expired {
                 tracing::warn!(task = %id, interruptions, "re-claimed a task whose replica's lease expired");
             }
