@@ -272,6 +272,32 @@ async fn status_of(http: &reqwest::Client, url: &str, id: &str) -> String {
     t["status"].as_str().unwrap().to_owned()
 }
 
+/// Submits `body` to the server at `url` and waits (up to 30 s) until the task runs there;
+/// its id.
+async fn submit_running(http: &reqwest::Client, url: &str, body: &str) -> String {
+    let r = http
+        .post(format!("{url}/v1/tasks"))
+        .header("content-type", "application/json")
+        .body(body.to_owned())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 202);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let started = Instant::now();
+    while status_of(http, url, &id).await != "running" {
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "{url} never ran {id}"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    id
+}
+
 /// Waits up to `limit` for `child` to exit; its exit status, or `None` if it still runs.
 fn wait_exit(child: &mut Child, limit: Duration) -> Option<std::process::ExitStatus> {
     let started = Instant::now();
@@ -295,26 +321,7 @@ async fn a_replica_stopped_by_sigterm_hands_its_task_over_long_before_its_lease_
     // A claims the task and holds it (the test-only delay: 10 min before it runs).
     let mut a = serve_with(&db, 1, LEASE_S, Some(600_000));
     let url_a = url_of(&mut a);
-    let r = http
-        .post(format!("{url_a}/v1/tasks"))
-        .header("content-type", "application/json")
-        .body(FIXTURE)
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 202);
-    let id = r.json::<Value>().await.unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_owned();
-    let started = Instant::now();
-    while status_of(&http, &url_a, &id).await != "running" {
-        assert!(
-            started.elapsed() < Duration::from_secs(30),
-            "A never ran it"
-        );
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    }
+    let id = submit_running(&http, &url_a, FIXTURE).await;
     // B is up (idle) before A is stopped, so that only the hand-over is timed.
     let mut b = serve_with(&db, 1, LEASE_S, None);
     let url_b = url_of(&mut b);
@@ -386,29 +393,11 @@ async fn a_cancel_on_replica_b_stops_the_run_on_replica_a_through_the_database()
     let mut slow: Value =
         serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
     slow["planner"]["steps"] = serde_json::json!({"translation": 3e-4, "rotation": 3e-4});
-    let r = http
-        .post(format!("{url_a}/v1/tasks"))
-        .header("content-type", "application/json")
-        .body(slow.to_string())
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 202);
-    let id = r.json::<Value>().await.unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_owned();
-    let started = Instant::now();
-    while status_of(&http, &url_a, &id).await != "running" {
-        assert!(
-            started.elapsed() < Duration::from_secs(30),
-            "A never ran it"
-        );
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    }
+    let id = submit_running(&http, &url_a, &slow.to_string()).await;
     let mut b = serve_with(&db, 1, 30, None);
     let url_b = url_of(&mut b);
     // Seen from B: A is in the planning stage (0.7 onwards).
+    let started = Instant::now();
     loop {
         let t = json_at(&http, &format!("{url_b}/v1/tasks/{id}")).await;
         if t["status"] == "running" && t["progress"].as_f64().unwrap_or(0.0) >= 0.7 {
@@ -463,26 +452,7 @@ async fn a_task_whose_lease_expired_once_too_often_is_failed_by_the_next_claim()
     // three times already (MAX_RETRIES) and its lease is over.
     let mut a = serve_with(&db, 1, 30, Some(600_000));
     let url_a = url_of(&mut a);
-    let r = http
-        .post(format!("{url_a}/v1/tasks"))
-        .header("content-type", "application/json")
-        .body(FIXTURE)
-        .send()
-        .await
-        .unwrap();
-    assert_eq!(r.status(), 202);
-    let id = r.json::<Value>().await.unwrap()["id"]
-        .as_str()
-        .unwrap()
-        .to_owned();
-    let started = Instant::now();
-    while status_of(&http, &url_a, &id).await != "running" {
-        assert!(
-            started.elapsed() < Duration::from_secs(30),
-            "A never ran it"
-        );
-        tokio::time::sleep(Duration::from_millis(20)).await;
-    }
+    let id = submit_running(&http, &url_a, FIXTURE).await;
     a.kill().unwrap();
     a.wait().unwrap();
     pg.execute(
