@@ -1,6 +1,8 @@
 //! Several replicas on one PostgreSQL (issue 18): a replica killed half-way through 50 tasks
 //! loses none and runs none twice; a setpoint stream started from it resumes, byte for byte,
-//! from another; another replica's event stream shows the progress of a task one plans.
+//! from another; another replica's event stream shows the progress of a task one plans; a
+//! replica stopped cleanly (SIGTERM) hands its running task over at once, not after its lease;
+//! a cancel on one replica stops the run on another.
 //!
 //! Against a throwaway PostgreSQL of the test's own (`tests/common/postgres.rs`); skipped
 //! with a message when PostgreSQL is absent, unless `CFPLAN_REQUIRE_POSTGRES` is set.
@@ -19,23 +21,25 @@ use serde_json::Value;
 /// every task held 60 ms before it runs (the test-only delay), so that 50 tasks take a few
 /// seconds on one worker.
 fn serve(db: &str, workers: u16) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_cfplan"))
-        .args([
-            "serve",
-            "--addr",
-            "127.0.0.1:0",
-            "--lease",
-            "1",
-            "--workers",
-        ])
+    serve_with(db, workers, 1, Some(60))
+}
+
+/// `cfplan serve` on a free port on database `db`, with `workers` workers, a lease of
+/// `lease_s` seconds and, if given, every task held `delay_ms` before it runs.
+fn serve_with(db: &str, workers: u16, lease_s: u32, delay_ms: Option<u64>) -> Child {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_cfplan"));
+    cmd.args(["serve", "--addr", "127.0.0.1:0", "--lease"])
+        .arg(lease_s.to_string())
+        .arg("--workers")
         .arg(workers.to_string())
         .args(["--db", db])
-        .env("CFPLAN_FAULT_DELAY_MS", "60")
         .env("RUST_LOG", "warn")
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("cfplan serve starts")
+        .stderr(Stdio::null());
+    if let Some(ms) = delay_ms {
+        cmd.env("CFPLAN_FAULT_DELAY_MS", ms.to_string());
+    }
+    cmd.spawn().expect("cfplan serve starts")
 }
 
 /// The URL the server prints once it listens (its output read to the end by a thread).
@@ -54,16 +58,14 @@ fn url_of(child: &mut Child) -> String {
         .expect("the server listens")
 }
 
+/// The JSON document at `url`.
+async fn json_at(http: &reqwest::Client, url: &str) -> Value {
+    http.get(url).send().await.unwrap().json().await.unwrap()
+}
+
 /// The statuses of all tasks on the server at `url`, by id.
 async fn statuses(http: &reqwest::Client, url: &str) -> Vec<(String, String)> {
-    let page: Value = http
-        .get(format!("{url}/v1/tasks?limit=100"))
-        .send()
-        .await
-        .unwrap()
-        .json()
-        .await
-        .unwrap();
+    let page = json_at(http, &format!("{url}/v1/tasks?limit=100")).await;
     page["items"]
         .as_array()
         .unwrap()
@@ -262,4 +264,228 @@ async fn replica_b_streams_the_progress_of_a_task_replica_a_plans_and_serves_its
     }
     b.stop().await;
     a.stop().await;
+}
+
+/// The status of task `id` on the server at `url`.
+async fn status_of(http: &reqwest::Client, url: &str, id: &str) -> String {
+    let t = json_at(http, &format!("{url}/v1/tasks/{id}")).await;
+    t["status"].as_str().unwrap().to_owned()
+}
+
+/// Submits `body` to the server at `url` and waits (up to 30 s) until the task runs there;
+/// its id.
+async fn submit_running(http: &reqwest::Client, url: &str, body: &str) -> String {
+    let r = http
+        .post(format!("{url}/v1/tasks"))
+        .header("content-type", "application/json")
+        .body(body.to_owned())
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 202);
+    let id = r.json::<Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_owned();
+    let started = Instant::now();
+    while status_of(http, url, &id).await != "running" {
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "{url} never ran {id}"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    id
+}
+
+/// Waits up to `limit` for `child` to exit; its exit status, or `None` if it still runs.
+fn wait_exit(child: &mut Child, limit: Duration) -> Option<std::process::ExitStatus> {
+    let started = Instant::now();
+    while started.elapsed() < limit {
+        if let Some(status) = child.try_wait().unwrap() {
+            return Some(status);
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    None
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_replica_stopped_by_sigterm_hands_its_task_over_long_before_its_lease_expires() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("release");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
+    let http = reqwest::Client::new();
+    const LEASE_S: u32 = 30;
+
+    // A claims the task and holds it (the test-only delay: 10 min before it runs).
+    let mut a = serve_with(&db, 1, LEASE_S, Some(600_000));
+    let url_a = url_of(&mut a);
+    let id = submit_running(&http, &url_a, FIXTURE).await;
+    // B is up (idle) before A is stopped, so that only the hand-over is timed.
+    let mut b = serve_with(&db, 1, LEASE_S, None);
+    let url_b = url_of(&mut b);
+    assert_eq!(status_of(&http, &url_b, &id).await, "running");
+
+    // SIGTERM: A shuts down cleanly, giving its lease up.
+    let stopped = Instant::now();
+    // SAFETY: kill has no memory preconditions; the pid is our child's.
+    let sent = unsafe { libc::kill(a.id() as libc::pid_t, libc::SIGTERM) };
+    assert_eq!(sent, 0, "SIGTERM to A");
+    let exit = wait_exit(&mut a, Duration::from_secs(15)).expect("A stops on SIGTERM");
+    assert!(exit.success(), "A exited with {exit}");
+    loop {
+        let s = status_of(&http, &url_b, &id).await;
+        if s == "succeeded" {
+            break;
+        }
+        assert!(s == "queued" || s == "running", "the task became {s}");
+        assert!(
+            stopped.elapsed() < Duration::from_secs(u64::from(LEASE_S) / 3),
+            "B has not finished the task {:?} after SIGTERM to A (lease {LEASE_S} s)",
+            stopped.elapsed()
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let handed_over = stopped.elapsed();
+    // Two claims (A's, B's), and A's stop counted no interruption.
+    let rows = pg.query(
+        &pg_name(&db),
+        &format!("SELECT attempts, interruptions, status FROM tasks WHERE id = '{id}'"),
+    );
+    let row: Vec<&str> = rows[0].iter().map(|c| c.as_deref().unwrap()).collect();
+    assert_eq!(row, ["2", "0", "succeeded"], "after {handed_over:?}");
+    eprintln!(
+        "handed over and finished by B {handed_over:?} after SIGTERM to A (lease {LEASE_S} s)"
+    );
+    b.kill().unwrap();
+    b.wait().unwrap();
+}
+
+#[cfg(target_os = "linux")]
+/// The CPU time (user + system) process `pid` has used so far (`/proc/PID/stat`; other load
+/// on the machine does not add to it).
+fn cpu_time(pid: u32) -> Duration {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    // After the command name (in parentheses): utime and stime are the 12th and 13th fields.
+    let fields: Vec<u64> = stat[stat.rfind(')').unwrap() + 1..]
+        .split_whitespace()
+        .skip(11)
+        .take(2)
+        .map(|f| f.parse().unwrap())
+        .collect();
+    Duration::from_secs_f64((fields[0] + fields[1]) as f64 / 100.0) // USER_HZ ticks
+}
+
+#[cfg(target_os = "linux")]
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_cancel_on_replica_b_stops_the_run_on_replica_a_through_the_database() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("cancel");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
+    let http = reqwest::Client::new();
+    // A plans; B, started once A holds the task, only answers. A's lease (30 s) is renewed
+    // every 10 s, so what stops A's run within the second is the cancel's NOTIFY, not a lost
+    // lease.
+    let mut a = serve_with(&db, 1, 30, None);
+    let url_a = url_of(&mut a);
+    // The cube-corner task with tiny planner steps: several seconds of planning CPU.
+    let mut slow: Value =
+        serde_json::from_str(include_str!("../fixtures/cube_corner.json")).unwrap();
+    slow["planner"]["steps"] = serde_json::json!({"translation": 3e-4, "rotation": 3e-4});
+    let id = submit_running(&http, &url_a, &slow.to_string()).await;
+    let mut b = serve_with(&db, 1, 30, None);
+    let url_b = url_of(&mut b);
+    // Seen from B: A is in the planning stage (0.7 onwards).
+    let started = Instant::now();
+    loop {
+        let t = json_at(&http, &format!("{url_b}/v1/tasks/{id}")).await;
+        if t["status"] == "running" && t["progress"].as_f64().unwrap_or(0.0) >= 0.7 {
+            break;
+        }
+        assert!(t["status"] == "queued" || t["status"] == "running", "{t}");
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "A is too slow: {t}"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
+    let before = cpu_time(a.id());
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let busy = cpu_time(a.id()) - before;
+    assert!(
+        busy >= Duration::from_millis(50),
+        "the slow task does not keep A busy ({busy:?} of CPU in 0.5 s)"
+    );
+    let r = http
+        .delete(format!("{url_b}/v1/tasks/{id}"))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(r.status(), 200);
+    tokio::time::sleep(Duration::from_millis(200)).await;
+    let before = cpu_time(a.id());
+    tokio::time::sleep(Duration::from_secs(1)).await;
+    let after = cpu_time(a.id()) - before;
+    // Idle, A still polls the queue once a second and listens.
+    assert!(
+        after <= Duration::from_millis(150),
+        "A used {after:?} of CPU in the second after the cancel on B (busy before: {busy:?})"
+    );
+    for url in [&url_a, &url_b] {
+        let t = json_at(&http, &format!("{url}/v1/tasks/{id}")).await;
+        assert_eq!(t["status"], "cancelled", "{url}: {t}");
+    }
+    for mut child in [a, b] {
+        child.kill().unwrap();
+        child.wait().unwrap();
+    }
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn a_task_whose_lease_expired_once_too_often_is_failed_by_the_next_claim() {
+    let Some(pg) = PgServer::start() else { return };
+    let db = pg.database("giveup");
+    cfplan::tls::install_crypto_provider(); // reqwest is built without a provider
+    let http = reqwest::Client::new();
+    // A holds the task (the test-only delay) and is killed; the task's runs were cut short
+    // three times already (MAX_RETRIES) and its lease is over.
+    let mut a = serve_with(&db, 1, 30, Some(600_000));
+    let url_a = url_of(&mut a);
+    let id = submit_running(&http, &url_a, FIXTURE).await;
+    a.kill().unwrap();
+    a.wait().unwrap();
+    pg.execute(
+        &pg_name(&db),
+        &format!(
+            "UPDATE tasks SET interruptions = 3, lease_until = now() - interval '1 second'
+             WHERE id = '{id}'"
+        ),
+    )
+    .unwrap();
+    // B's first claim counts the fourth interruption and fails the task instead of running it.
+    let mut b = serve_with(&db, 1, 30, None);
+    let url_b = url_of(&mut b);
+    let started = Instant::now();
+    let t = loop {
+        let t = json_at(&http, &format!("{url_b}/v1/tasks/{id}")).await;
+        if t["status"] != "running" {
+            break t;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(10),
+            "B did not claim it: {t}"
+        );
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
+    assert_eq!(t["status"], "failed", "{t}");
+    assert_eq!(t["error"]["type"], "urn:cfplan:problem:interrupted", "{t}");
+    let rows = pg.query(
+        &pg_name(&db),
+        &format!("SELECT attempts, interruptions, worker IS NULL FROM tasks WHERE id = '{id}'"),
+    );
+    let row: Vec<&str> = rows[0].iter().map(|c| c.as_deref().unwrap()).collect();
+    assert_eq!(row, ["1", "4", "t"], "attempts, interruptions, no worker");
+    b.kill().unwrap();
+    b.wait().unwrap();
 }

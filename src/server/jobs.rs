@@ -46,6 +46,8 @@ pub struct Jobs {
     cancels: Mutex<HashMap<String, Arc<CancelSignal>>>,
     /// The queue is the database's: pushes only wake a worker.
     shared: bool,
+    /// On a shared database: the workers looking for work (claiming, or waiting to be woken).
+    looking: std::sync::atomic::AtomicUsize,
 }
 
 /// How a running task is told to stop: the worker waits on `notify`; the library checks
@@ -80,12 +82,18 @@ impl Jobs {
             capacity,
             cancels: Mutex::new(HashMap::new()),
             shared,
+            looking: std::sync::atomic::AtomicUsize::new(0),
         }
     }
 
-    /// Wakes an idle worker (something may be claimable).
+    /// Wakes an idle worker (something may be claimable). On a shared database only when a
+    /// worker is looking for work: a busy one claims again as soon as it is done, and a
+    /// wake-up stored for it would only make it claim once more in vain — with every replica
+    /// woken by every queue notice, such empty claims grew with the number of replicas.
     pub fn wake(&self) {
-        self.ready.notify_one();
+        if !self.shared || self.looking.load(std::sync::atomic::Ordering::SeqCst) > 0 {
+            self.ready.notify_one();
+        }
     }
 
     fn lock_queue(&self) -> std::sync::MutexGuard<'_, VecDeque<String>> {
@@ -145,6 +153,13 @@ impl Jobs {
                 return id;
             }
             self.ready.notified().await;
+        }
+    }
+
+    /// Raises the cancel signal of every running task (shutdown: their workers are gone).
+    pub fn cancel_running(&self) {
+        for c in self.lock_cancels().values() {
+            c.raise();
         }
     }
 
@@ -209,13 +224,12 @@ async fn run_started(state: &AppState, id: &str) {
         .jobs
         .lock_cancels()
         .insert(id.to_owned(), cancel.clone());
+    // Stopped with the run, also when the worker is aborted (shutdown).
     let heartbeat = store
         .is_shared()
-        .then(|| shared::spawn_heartbeat(state, id, cancel.clone()));
+        .then(|| AbortOnDrop(shared::spawn_heartbeat(state, id, cancel.clone())));
     let outcome = generate(state, id, &cancel).await;
-    if let Some(h) = heartbeat {
-        h.abort();
-    }
+    drop(heartbeat);
     state.jobs.lock_cancels().remove(id);
 
     let finished = match outcome {
@@ -249,6 +263,15 @@ async fn run_started(state: &AppState, id: &str) {
         }
         Ok((false, _)) => state.cache_remove(id), // cancelled meanwhile: discard the result
         Err(e) => tracing::error!(task = id, error = %e, "database error finishing a task"),
+    }
+}
+
+/// A spawned task aborted when this is dropped.
+struct AbortOnDrop(JoinHandle<()>);
+
+impl Drop for AbortOnDrop {
+    fn drop(&mut self) {
+        self.0.abort();
     }
 }
 

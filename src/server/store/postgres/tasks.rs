@@ -3,31 +3,11 @@
 
 use std::time::Duration;
 
-use tokio_postgres::Row;
-
-use super::{Postgres, QUEUE, seconds};
+use super::{EVENTS, Postgres, QUEUE, event_payload, seconds};
+use crate::server::store::rows::{self, Dialect::Postgres as PG};
 use crate::server::store::{
-    Claim, ModelRow, StoreError, TaskResult, TaskRow, TaskStatus, parse_status,
+    Claim, ModelRow, StoreError, TaskEvent, TaskResult, TaskRow, TaskStatus,
 };
-
-/// The columns of a [`TaskRow`], in [`task_row`]'s order.
-const TASK_COLUMNS: &str = "id, name, spec, status, progress, error, summary,
-     cfplan_ts(created_at), cfplan_ts(updated_at), kind";
-
-fn task_row(r: &Row) -> TaskRow {
-    TaskRow {
-        id: r.get(0),
-        name: r.get(1),
-        spec: r.get(2),
-        status: parse_status(r.get(3)),
-        progress: r.get(4),
-        error: r.get(5),
-        summary: r.get(6),
-        created_at: r.get(7),
-        updated_at: r.get(8),
-        kind: r.get(9),
-    }
-}
 
 fn to_i64(n: u64) -> i64 {
     i64::try_from(n).unwrap_or(i64::MAX)
@@ -72,9 +52,16 @@ impl Postgres {
         self.run(async move {
             let c = pool.get().await?;
             let st = c
-                .prepare_cached(&format!("SELECT {TASK_COLUMNS} FROM tasks WHERE id = $1"))
+                .prepare_cached(&format!(
+                    "SELECT {} FROM tasks WHERE id = $1",
+                    rows::select(rows::TASK, PG)
+                ))
                 .await?;
-            Ok(c.query_opt(&st, &[&id]).await?.as_ref().map(task_row))
+            Ok(c.query_opt(&st, &[&id])
+                .await?
+                .as_ref()
+                .map(rows::task)
+                .transpose()?)
         })
     }
 
@@ -84,14 +71,17 @@ impl Postgres {
         self.run(async move {
             let c = pool.get().await?;
             let total: i64 = c.query_one("SELECT COUNT(*) FROM tasks", &[]).await?.get(0);
-            let rows = c
+            let found = c
                 .query(
-                    &format!("SELECT {TASK_COLUMNS} FROM tasks ORDER BY seq LIMIT $1 OFFSET $2"),
+                    &format!(
+                        "SELECT {} FROM tasks ORDER BY seq LIMIT $1 OFFSET $2",
+                        rows::select(rows::TASK, PG)
+                    ),
                     &[&to_i64(limit), &to_i64(offset)],
                 )
                 .await?;
             Ok((
-                rows.iter().map(task_row).collect(),
+                found.iter().map(rows::task).collect::<Result<_, _>>()?,
                 u64::try_from(total).unwrap_or(0),
             ))
         })
@@ -291,47 +281,50 @@ impl Postgres {
         let max = i32::try_from(max_retries).unwrap_or(i32::MAX);
         let problem = give_up(max_retries.saturating_add(1));
         self.run(async move {
-            let mut c = pool.get().await?;
-            let tx = c.transaction().await?;
-            let pick = tx
+            let c = pool.get().await?;
+            // One statement, one round trip (an empty claim included): pick and lock the
+            // oldest claimable row, count an interruption if its lease expired, and take it —
+            // or, interrupted too often, fail it.
+            let st = c
                 .prepare_cached(
-                    "SELECT id, status, interruptions FROM tasks
-                     WHERE status = 'queued'
-                        OR (status = 'running' AND worker IS DISTINCT FROM $1
-                            AND (lease_until IS NULL OR lease_until < now()))
-                     ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED",
+                    "WITH pick AS (
+                         SELECT id, status = 'running' AS expired, interruptions FROM tasks
+                         WHERE status = 'queued'
+                            OR (status = 'running' AND worker IS DISTINCT FROM $1
+                                AND (lease_until IS NULL OR lease_until < now()))
+                         ORDER BY seq LIMIT 1 FOR UPDATE SKIP LOCKED
+                     ), counted AS (
+                         SELECT id, expired, interruptions + expired::INTEGER AS n,
+                                expired AND interruptions + expired::INTEGER > $2 AS give_up
+                         FROM pick
+                     )
+                     UPDATE tasks t SET
+                         interruptions = c.n,
+                         status = CASE WHEN c.give_up THEN 'failed' ELSE 'running' END,
+                         progress = CASE WHEN c.give_up THEN 1 ELSE 0 END,
+                         error = CASE WHEN c.give_up THEN $3 ELSE t.error END,
+                         attempts = t.attempts + CASE WHEN c.give_up THEN 0 ELSE 1 END,
+                         worker = CASE WHEN c.give_up THEN NULL ELSE $1 END,
+                         lease_until = CASE WHEN c.give_up THEN NULL
+                                            ELSE now() + make_interval(secs => $4) END,
+                         heartbeat_at = CASE WHEN c.give_up THEN t.heartbeat_at ELSE now() END,
+                         updated_at = now()
+                     FROM counted c WHERE t.id = c.id
+                     RETURNING t.id, c.give_up, c.expired, c.n",
                 )
                 .await?;
-            let Some(row) = tx.query_opt(&pick, &[&replica]).await? else {
+            let Some(row) = c
+                .query_opt(&st, &[&replica, &max, &problem, &seconds(lease)])
+                .await?
+            else {
                 return Ok(Claim::Empty);
             };
-            let id: String = row.get(0);
-            let expired = row.get::<_, &str>(1) == "running";
-            let interruptions: i32 = row.get::<_, i32>(2) + i32::from(expired);
-            if expired && interruptions > max {
-                tx.execute(
-                    "UPDATE tasks SET status = 'failed', progress = 1, error = $2,
-                         interruptions = $3, worker = NULL, lease_until = NULL,
-                         updated_at = now()
-                     WHERE id = $1",
-                    &[&id, &problem, &interruptions],
-                )
-                .await?;
-                tx.commit().await?;
+            let id: String = row.try_get(0)?;
+            let (give_up, expired, interruptions): (bool, bool, i32) =
+                (row.try_get(1)?, row.try_get(2)?, row.try_get(3)?);
+            if give_up {
                 return Ok(Claim::GaveUp(id));
             }
-            let take = tx
-                .prepare_cached(
-                    "UPDATE tasks SET status = 'running', progress = 0, interruptions = $2,
-                         attempts = attempts + 1, worker = $3,
-                         lease_until = now() + make_interval(secs => $4),
-                         heartbeat_at = now(), updated_at = now()
-                     WHERE id = $1",
-                )
-                .await?;
-            tx.execute(&take, &[&id, &interruptions, &replica, &seconds(lease)])
-                .await?;
-            tx.commit().await?;
             if expired {
                 tracing::warn!(task = %id, interruptions, "re-claimed a task whose replica's lease expired");
             }
@@ -353,6 +346,48 @@ impl Postgres {
                 )
                 .await?;
             Ok(c.execute(&st, &[&id, &replica, &seconds(lease)]).await? == 1)
+        })
+    }
+
+    /// Gives up this replica's leases (graceful shutdown): its running tasks go back to
+    /// `queued` (progress 0, no worker, interruptions unchanged) and, in the same
+    /// transaction, every replica is told — a `queued` event per task and one queue notice.
+    pub fn release(&self) -> Result<Vec<String>, StoreError> {
+        let pool = self.pool.clone();
+        let replica = self.replica.clone();
+        self.run(async move {
+            let mut c = pool.get().await?;
+            let tx = c.transaction().await?;
+            let rows = tx
+                .query(
+                    "UPDATE tasks SET status = 'queued', progress = 0, worker = NULL,
+                         lease_until = NULL, heartbeat_at = NULL, updated_at = now()
+                     WHERE status = 'running' AND worker = $1
+                     RETURNING seq, id",
+                    &[&replica],
+                )
+                .await?;
+            let mut released: Vec<(i64, String)> =
+                rows.iter().map(|r| (r.get(0), r.get(1))).collect();
+            released.sort();
+            let ids: Vec<String> = released.into_iter().map(|(_, id)| id).collect();
+            for id in &ids {
+                let event = TaskEvent {
+                    id: id.clone(),
+                    status: TaskStatus::Queued,
+                    progress: 0.0,
+                };
+                if let Some(payload) = event_payload(&replica, &event) {
+                    tx.execute("SELECT pg_notify($1, $2)", &[&EVENTS, &payload])
+                        .await?;
+                }
+            }
+            if let Some(first) = ids.first() {
+                tx.execute("SELECT pg_notify($1, $2)", &[&QUEUE, first])
+                    .await?;
+            }
+            tx.commit().await?;
+            Ok(ids)
         })
     }
 
@@ -379,16 +414,14 @@ impl Postgres {
             let c = pool.get().await?;
             let row = c
                 .query_opt(
-                    "SELECT id, name, spec, cfplan_ts(created_at) FROM models WHERE id = $1",
+                    &format!(
+                        "SELECT {} FROM models WHERE id = $1",
+                        rows::select(rows::MODEL, PG)
+                    ),
                     &[&id],
                 )
                 .await?;
-            Ok(row.map(|r| ModelRow {
-                id: r.get(0),
-                name: r.get(1),
-                spec: r.get(2),
-                created_at: r.get(3),
-            }))
+            Ok(row.as_ref().map(rows::model).transpose()?)
         })
     }
 }
