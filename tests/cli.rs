@@ -133,9 +133,7 @@ fn an_error_is_printed_once() {
 }
 
 /// `cfplan simulate` reads `{"file": …, "units": …}` models relative to the task file
-/// (uploaded to its in-process server, millimetres converted); a missing file is named. (The
-/// `--moving`/`--fixed` mesh overrides are tested on `execute`: with a mesh whose features have
-/// other names than the planned model's, simulate's achieved CFs do not match the plan's labels.)
+/// (uploaded to its in-process server, millimetres converted); a missing file is named.
 #[test]
 fn simulate_reads_model_files_beside_the_task() {
     use cfplan::model::PolyhedronData;
@@ -216,5 +214,78 @@ fn simulate_reads_model_files_beside_the_task() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert!(stderr.contains("nowhere.obj"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `cfplan simulate --moving MESH`: a mesh of the planned cube whose vertices, faces and loops
+/// are in another order and which has no face names (an OFF file as another program would
+/// write it) is renumbered like the planned model, so the CFs recognised on it carry the plan's
+/// labels and every planned CF is reached.
+#[test]
+fn simulate_with_a_renumbered_mesh_recognises_the_plans_cfs() {
+    use cfplan::model::{Polyhedron, PolyhedronData, export};
+    let dir = out_dir("renamed");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = cfplan::task::BUILTIN_MODELS
+        .iter()
+        .find(|(n, _)| *n == "cube_0.25")
+        .unwrap()
+        .1;
+    let cube = serde_json::from_str::<PolyhedronData>(text).unwrap();
+    let n = cube.vertices.len();
+    let mut faces: Vec<Vec<usize>> = cube
+        .faces
+        .iter()
+        .map(|lp| {
+            let mut lp: Vec<usize> = lp.iter().map(|&v| (v + 3) % n).collect();
+            lp.rotate_left(2);
+            lp
+        })
+        .collect();
+    faces.reverse();
+    let mut vertices = cube.vertices.clone();
+    vertices.rotate_right(3);
+    let renamed = Polyhedron::new(PolyhedronData {
+        vertices,
+        faces,
+        face_names: Default::default(),
+    })
+    .unwrap();
+    let mesh = dir.join("cube_renamed.off");
+    std::fs::write(&mesh, export::to_off(&renamed)).unwrap();
+    let out = dir.join("out");
+    let o = Command::new(BIN)
+        .args(["simulate", "--rate", "50", "--out"])
+        .arg(&out)
+        .arg("--moving")
+        .arg(&mesh)
+        .arg(fixture("cube_corner.json"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(!stderr.contains("note: --moving"), "{stderr}");
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let planned: Vec<&str> = summary["cfs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["label"].as_str().unwrap())
+        .collect();
+    assert!(planned.len() > 2, "{summary}");
+    assert_eq!(summary["all_reached"], true, "{summary}");
+    let achieved: Vec<&str> = summary["achieved_sequence"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_str().unwrap())
+        .collect();
+    // The goal is recognised under its planned label (the renumbered mesh's features carry
+    // the plan's ids and names).
+    assert!(
+        achieved.contains(planned.last().unwrap()),
+        "planned {planned:?}, achieved {achieved:?}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -191,8 +191,101 @@ fn mesh_exports_of_every_fixture_model_read_back_to_the_same_solid() {
                     map.face.iter().all(Option::is_some),
                     "{what}: a face differs"
                 );
+                // Renumbered like the JSON by geometry: the very same topology, ids and face
+                // names, and the vertices where the format put them (OBJ and OFF exactly; STL
+                // within an f32 rounding of the JSON's).
+                let (same, m) = copy.relabelled_like(&json, 1e-6).unwrap();
+                assert!(m.is_identity(), "{what}: {:?}", m.matched());
+                let (a, b) = (same.to_data(), json.to_data());
+                assert_eq!(a.faces, b.faces, "{what}");
+                assert_eq!(a.face_names, b.face_names, "{what}");
+                for (e, (x, y)) in same.edges().iter().zip(json.edges()).enumerate() {
+                    assert_eq!(
+                        (x.vertices(), x.faces(), x.convexity()),
+                        (y.vertices(), y.faces(), y.convexity()),
+                        "{what}: E{e}"
+                    );
+                }
+                let off = (0..json.vertices().len())
+                    .map(|v| (same.position(v) - json.position(v)).norm())
+                    .fold(0.0, f64::max);
+                let bound = if format.contains("STL") { 1e-7 } else { 0.0 };
+                assert!(off <= bound * json.size(), "{what}: a vertex moved {off:e}");
             }
         }
+    }
+}
+
+/// The largest distance of a vertex from its face's plane (m).
+fn planarity(m: &Polyhedron) -> f64 {
+    m.faces()
+        .iter()
+        .enumerate()
+        .flat_map(|(f, face)| {
+            m.face_points(f)
+                .into_iter()
+                .map(move |p| face.signed_distance(&p).abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Every fixture model turned to a generic orientation and written as STL: its `f32` corners
+/// leave the faces planar only to ~1e-8 of the size, and the reader snaps them back onto their
+/// planes (to rounding, 1e-15 of the size), with the same topology as the exact model.
+#[test]
+fn stl_faces_in_a_generic_orientation_are_snapped_back_onto_their_planes() {
+    use cfplan::se3::Pose;
+    use nalgebra::{UnitQuaternion, Vector3};
+    let pose = Pose::from_parts(
+        Vector3::new(0.0123, -0.0456, 0.0789).into(),
+        UnitQuaternion::from_scaled_axis(Vector3::new(0.3, -0.5, 0.7)),
+    );
+    let o = ModelOptions::for_import();
+    for (name, _) in BUILTIN_MODELS {
+        let turned = builtin(name).transformed(&pose).unwrap();
+        let bytes = export::to_stl_binary(&turned);
+        let raw = import::stl::parse_stl(&bytes, &o).unwrap();
+        let unsnapped = import::from_mesh(&raw, &o).unwrap();
+        let snapped = import::from_stl_bytes(&bytes, &o).unwrap();
+        let s = turned.size();
+        let (before, after) = (planarity(&unsnapped) / s, planarity(&snapped) / s);
+        eprintln!("{name}: face planarity {before:.1e} of the size as read, {after:.1e} snapped");
+        assert!(
+            before > 1e-10,
+            "{name}: f32 rounding should show ({before:e})"
+        );
+        assert!(after < 1e-15, "{name}: snapped faces planar ({after:e})");
+        assert_eq!(
+            (
+                snapped.faces().len(),
+                snapped.edges().len(),
+                snapped.vertices().len()
+            ),
+            (
+                unsnapped.faces().len(),
+                unsnapped.edges().len(),
+                unsnapped.vertices().len()
+            ),
+            "{name}"
+        );
+        // Every vertex is the turned model's (within f32 rounding); where neither has flat
+        // edges, every feature is. (The merge may split a face in this orientation: it grows
+        // a face from the triangles the exporter's ear clipping made, keeping it a disk —
+        // measured: the 16-gon peg's top comes back as two faces joined by a flat edge.)
+        let (_, m) = snapped.relabelled_like(&turned, 1e-6).unwrap();
+        assert!(
+            m.vertex.iter().all(Option::is_some),
+            "{name}: {:?}",
+            m.matched()
+        );
+        let flat = |p: &Polyhedron| p.count_edges(Convexity::Flat);
+        if flat(&turned) == 0 && flat(&snapped) == 0 {
+            assert!(m.is_identity(), "{name}: {:?}", m.matched());
+        } else if !m.is_complete() {
+            eprintln!("{name}: faces split differently, matched {:?}", m.matched());
+        }
+        let dv = (snapped.volume() - turned.volume()).abs() / turned.volume();
+        assert!(dv < 1e-6, "{name}: volume");
     }
 }
 
@@ -253,15 +346,20 @@ fn graph_of(
     (nodes, arcs)
 }
 
-/// The cube-corner and peg-in-hole tasks: the graph generated on the OFF copies of their
-/// models (exact `f64` text) has the same CFs and arcs, carried over feature by feature, as the
-/// graph on the JSON models; on the binary-STL copies (`f32`) nearly the same (CFs within 5 %,
-/// arcs within 10 %: graph generation samples, and f32 moves the vertices).
+/// The cube-corner, peg-in-hole and L-block tasks: the graph generated on the OFF, binary-STL
+/// and ASCII-STL copies of their models, renumbered like the JSON models by geometry
+/// ([`Polyhedron::relabelled_like`]), is exactly the graph on the JSON models: the same CFs
+/// and the same arcs, carried over feature by feature. (Without the renumbering a mesh that
+/// lists its vertices and faces in another order — every STL — numbers its features
+/// differently, and graph generation, which visits features in id order and samples, finds
+/// a slightly different graph: measured before, 2 of 1557 arcs of the cube in the corner, 1 of
+/// 87 CFs and 8 of 499 arcs of the peg.)
 #[test]
 fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
     for text in [
         include_str!("../fixtures/cube_corner.json"),
         include_str!("../fixtures/peg_in_hole.json"),
+        include_str!("../fixtures/l_block_slot.json"),
     ] {
         let task: PlanningTask = serde_json::from_str(text).unwrap();
         let (m, f) = task.resolve_models(&|_| None).unwrap();
@@ -275,6 +373,8 @@ fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
         );
         assert!(json_nodes.len() > 3, "{}: a real graph", task.name);
         let o = ModelOptions::for_import();
+        let like =
+            |copy: Polyhedron, json: &Polyhedron| copy.relabelled_like(json, 1e-6).unwrap().0;
         let copies = [
             (
                 "OFF",
@@ -286,8 +386,14 @@ fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
                 import::from_stl_bytes(&export::to_stl_binary(&m), &o).unwrap(),
                 import::from_stl_bytes(&export::to_stl_binary(&f), &o).unwrap(),
             ),
+            (
+                "ASCII STL",
+                import::from_stl_bytes(export::to_stl_ascii(&m).as_bytes(), &o).unwrap(),
+                import::from_stl_bytes(export::to_stl_ascii(&f).as_bytes(), &o).unwrap(),
+            ),
         ];
         for (format, cm, cf) in copies {
+            let (cm, cf) = (like(cm, &m), like(cf, &f));
             let (mm, fm) = (FeatureMap::new(&m, &cm), FeatureMap::new(&f, &cf));
             let (nodes, arcs) = graph_of(&task, (&m, &f), (cm, cf), &mm, &fm);
             let carried: BTreeSet<_> = json_nodes.iter().map(|k| carry_key(k, &mm, &fm)).collect();
@@ -310,36 +416,17 @@ fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
                 carried.difference(&nodes).count(),
                 nodes.difference(&carried).count(),
             );
-            let cfs_differ = carried.symmetric_difference(&nodes).count();
-            if format == "OFF" {
-                // The same f64 coordinates: the very same graph.
-                assert!(
-                    missing.is_empty() && extra.is_empty(),
-                    "{} as {format}: CFs missing {missing:?}, extra {extra:?}",
-                    task.name
-                );
-                assert_eq!(
-                    arcs_missing + arcs_extra,
-                    0,
-                    "{} as {format}: arcs differ",
-                    task.name
-                );
-            } else {
-                // STL stores f32: vertices moved by up to ~1e-8 of the size change the outcome
-                // of some sampled witness and arc searches. Measured (with the STL reader's
-                // shortest-decimal widening of f32): the cube in the corner keeps its 184 CFs,
-                // 2 of 1557 arcs differ; the peg (1 mm clearance) 1 of 87 CFs and 8 of 499 arcs.
-                assert!(
-                    cfs_differ * 20 <= carried.len(),
-                    "{} as {format}: more than 5 % of the CFs differ: missing {missing:?}, extra {extra:?}",
-                    task.name
-                );
-                assert!(
-                    (arcs_missing + arcs_extra) * 10 <= carried_arcs.len(),
-                    "{} as {format}: more than 10 % of the arcs differ",
-                    task.name
-                );
-            }
+            assert!(
+                missing.is_empty() && extra.is_empty(),
+                "{} as {format}: CFs missing {missing:?}, extra {extra:?}",
+                task.name
+            );
+            assert_eq!(
+                arcs_missing + arcs_extra,
+                0,
+                "{} as {format}: arcs differ",
+                task.name
+            );
         }
     }
 }

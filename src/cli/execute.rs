@@ -95,7 +95,8 @@ pub fn load_model(name: &str) -> Result<Polyhedron, Box<dyn std::error::Error>> 
 const FALLBACK_MODELS: (&str, &str) = ("cube_0.25", "corner");
 
 /// The scene the executor simulates for `task`: the task's own models as the server serves
-/// them, each replaced by `moving`/`fixed` when given (a built-in name or a model file). An
+/// them, each replaced by `moving`/`fixed` when given (a built-in name or a model file,
+/// renumbered like the planned model by geometry: [`OVERRIDE_MATCH_TOL`]). An
 /// explicit-path task has no models on the server: the ones not given default to
 /// [`FALLBACK_MODELS`], with a note on stderr.
 pub fn task_scene(
@@ -106,8 +107,8 @@ pub fn task_scene(
 ) -> Result<ContactScene, Box<dyn std::error::Error>> {
     let (moving, fixed) = match client.task_models(task) {
         Ok((m, f)) => (
-            moving.map(load_model).transpose()?.unwrap_or(m),
-            fixed.map(load_model).transpose()?.unwrap_or(f),
+            override_like("moving", moving, m)?,
+            override_like("fixed", fixed, f)?,
         ),
         Err(ClientError::NoModels { .. }) => {
             let m = moving.unwrap_or(FALLBACK_MODELS.0);
@@ -122,6 +123,35 @@ pub fn task_scene(
         Err(e) => return Err(e.into()),
     };
     Ok(ContactScene::new(moving, fixed)?)
+}
+
+/// How far (relative to the planned model's size) an override's vertex may be from the
+/// planned model's to count as the same vertex: an `f32` export (STL) of the planned model is
+/// within ~1e-7.
+pub const OVERRIDE_MATCH_TOL: f64 = 1e-5;
+
+/// The model simulated for `role`: the `planned` model, or the override `name` renumbered like
+/// it by geometry ([`Polyhedron::relabelled_like`]), so that the CFs recognised on the
+/// simulated model carry the plan's feature ids and face names (a mesh file numbers its
+/// features in its own order and has no names). Features without a counterpart in the planned
+/// model keep ids of their own, with a note on stderr.
+fn override_like(
+    role: &str,
+    name: Option<&str>,
+    planned: Polyhedron,
+) -> Result<Polyhedron, Box<dyn std::error::Error>> {
+    let Some(name) = name else {
+        return Ok(planned);
+    };
+    let (model, m) = load_model(name)?.relabelled_like(&planned, OVERRIDE_MATCH_TOL)?;
+    if !m.is_complete() {
+        let (found, of) = m.matched();
+        eprintln!(
+            "note: --{role} {name}: {} of {} faces, {} of {} edges and {} of {} vertices are the planned model's (by geometry); the plan's contacts on the others will not be recognised",
+            found[0], of[0], found[1], of[1], found[2], of[2]
+        );
+    }
+    Ok(model)
 }
 
 /// Writes the summary (JSON), the telemetry (NDJSON) and the plots into `out`.

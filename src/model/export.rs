@@ -2,8 +2,8 @@
 //! binary) as triangles ([`Polyhedron::face_triangles`]). What these write,
 //! [`import`](super::import) reads back to the same solid: the vertices in the same order,
 //! every face counter-clockwise seen from outside. OBJ and OFF write each coordinate in
-//! Rust's shortest round-trip form, so the `f64`s come back exactly where the reader keeps
-//! `f64`; STL stores `f32` (the format's own precision). Face names are not written (none of
+//! Rust's shortest round-trip form, so the `f64`s come back exactly (both readers keep `f64`);
+//! STL stores `f32` (the format's own precision). Face names are not written (none of
 //! the formats has a portable place for them).
 
 use std::fmt::Write as _;

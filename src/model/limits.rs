@@ -3,8 +3,9 @@
 //! Every tolerance is *relative*: it is multiplied by the model's characteristic size (the
 //! diagonal of its bounding box, [`Polyhedron::size`](super::Polyhedron::size)), so a model in
 //! millimetres-sized metres and one of several metres are judged alike. The defaults suit models
-//! written by hand or by a CAD exporter in `f64`; meshes stored in `f32` (STL always, OBJ as
-//! parsed by `tobj`) carry ~1e-7 relative noise, which is why the importers use
+//! written by hand or by a CAD exporter in `f64`; meshes stored in `f32` (STL) carry ~1e-7
+//! relative noise, and mesh files are often written with 6–7 significant digits (OBJ, OFF from
+//! CAD), which is why the importers use
 //! [`Tolerances::for_import`].
 
 /// Size limits a model must respect; they bound the work any later stage does on it.
@@ -66,7 +67,7 @@ impl Default for Tolerances {
 }
 
 impl Tolerances {
-    /// Tolerances for meshes read from `f32` formats (STL, OBJ): planarity, coplanarity and
+    /// Tolerances for meshes (STL's `f32`, OBJ/OFF written to a few digits): planarity, coplanarity and
     /// flatness loosened to 1e-6 so that merged triangles of one CAD face count as one plane.
     pub fn for_import() -> Self {
         Self {

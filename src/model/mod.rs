@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! JSON ──────────────────────────────► PolyhedronData ──validate──► Polyhedron
-//! OBJ / STL / OFF ──parse──► raw mesh ──weld, merge coplanar──┘          (faces, edges, vertices)
+//! OBJ / STL / OFF ──parse──► raw mesh ──weld, merge coplanar (STL: snap)──┘   (faces, edges, vertices)
 //! ```
 //!
 //! * [`PolyhedronData`] is the file form (`vertices`, `faces` as counter-clockwise loops seen
@@ -19,8 +19,12 @@
 //! * [`validate`] lists every check, and [`ModelError`] has one variant per problem, naming the
 //!   offending element. [`ModelLimits`] bounds the size and [`Tolerances`] the accuracy.
 //! * [`import`] reads OBJ, STL (ASCII/binary) and OFF, and [`merge`] explains how triangles are
-//!   merged back into polygonal faces; [`export`] writes the three formats; [`LengthUnit`]
-//!   scales a file written in mm, cm or inches to metres.
+//!   merged back into polygonal faces, and [`snap`] how an STL's `f32` vertices are put back
+//!   onto their face planes; [`export`] writes the three formats; [`LengthUnit`] scales a file
+//!   written in mm, cm or inches to metres.
+//! * [`relabel`] matches the features of two models of one solid by geometry and renumbers
+//!   one like the other ([`Polyhedron::relabelled_like`]): a mesh export of a planned model
+//!   gets the plan's feature ids and face names back.
 //!
 //! ## Decisions
 //!
@@ -49,6 +53,8 @@ pub mod import;
 pub mod limits;
 pub mod merge;
 pub mod polyhedron;
+pub mod relabel;
+pub mod snap;
 pub mod topology;
 pub mod units;
 pub mod validate;
@@ -63,5 +69,6 @@ pub use geometry::Aabb;
 pub use import::ModelFormat;
 pub use limits::{ModelLimits, ModelOptions, Tolerances};
 pub use polyhedron::Polyhedron;
+pub use relabel::FeatureMatch;
 pub use topology::{Convexity, Edge, Face, Vertex};
 pub use units::LengthUnit;

@@ -3,7 +3,9 @@
 //! A JSON model ([`PolyhedronData`]) is taken as written: its faces are the faces. A mesh file
 //! is usually triangulated, so [`from_mesh`] cleans it up first (see [`merge`]):
 //! weld bit-identical vertices → merge coplanar adjacent faces into simple polygons → remove
-//! straight vertices shared by exactly two faces → drop unused vertices; then it validates the
+//! straight vertices shared by exactly two faces → drop unused vertices (→ for STL, whose
+//! coordinates are `f32`, snap the vertices onto their face planes: [`from_f32_mesh`],
+//! [`snap`](super::snap)); then it validates the
 //! result with [`Tolerances::for_import`](super::Tolerances::for_import)-style tolerances (the
 //! formats store `f32`). Imported meshes carry no face names.
 //!
@@ -45,11 +47,26 @@ pub fn is_json_media_type(content_type: &str) -> bool {
 /// Cleans up a raw mesh (weld, merge coplanar faces, remove straight and unused vertices) and
 /// validates it with `options`.
 pub fn from_mesh(raw: &PolyhedronData, options: &ModelOptions) -> Result<Polyhedron, ModelError> {
+    Polyhedron::from_data(clean_up(raw, options), options)
+}
+
+/// [`from_mesh`] for a mesh stored in `f32` (STL): after the clean-up each vertex is snapped
+/// onto the planes of its faces ([`snap::snap_to_planes`](super::snap::snap_to_planes)), so
+/// the faces are planar again and meet in their edges as the solid's did.
+pub fn from_f32_mesh(
+    raw: &PolyhedronData,
+    options: &ModelOptions,
+) -> Result<Polyhedron, ModelError> {
+    let clean = clean_up(raw, options);
+    let (snapped, _) = super::snap::snap_to_planes(&clean, options.tolerances.flat_angle);
+    Polyhedron::from_data(snapped, options)
+}
+
+fn clean_up(raw: &PolyhedronData, options: &ModelOptions) -> PolyhedronData {
     let welded = merge::weld(raw);
     let merged = merge::merge_coplanar(&welded, options.tolerances.coplanarity);
     let straight = merge::remove_straight_vertices(&merged, options.tolerances.planarity);
-    let clean = merge::remove_unused_vertices(&straight);
-    Polyhedron::from_data(clean, options)
+    merge::remove_unused_vertices(&straight)
 }
 
 impl Polyhedron {
@@ -218,7 +235,9 @@ pub fn parse(
         }
         ModelFormat::Obj => from_mesh(&unit.to_metres(obj::parse_obj(text()?, options)?), options),
         ModelFormat::Off => from_mesh(&unit.to_metres(off::parse_off(text()?, options)?), options),
-        ModelFormat::Stl => from_mesh(&unit.to_metres(stl::parse_stl(bytes, options)?), options),
+        ModelFormat::Stl => {
+            from_f32_mesh(&unit.to_metres(stl::parse_stl(bytes, options)?), options)
+        }
     }
 }
 
@@ -227,9 +246,10 @@ pub fn from_obj_str(text: &str, options: &ModelOptions) -> Result<Polyhedron, Mo
     from_mesh(&obj::parse_obj(text, options)?, options)
 }
 
-/// Parses ASCII or binary STL and builds the polyhedron ([`from_mesh`]).
+/// Parses ASCII or binary STL and builds the polyhedron ([`from_f32_mesh`]: snapped onto its
+/// face planes).
 pub fn from_stl_bytes(bytes: &[u8], options: &ModelOptions) -> Result<Polyhedron, ModelError> {
-    from_mesh(&stl::parse_stl(bytes, options)?, options)
+    from_f32_mesh(&stl::parse_stl(bytes, options)?, options)
 }
 
 /// Parses OFF text and builds the polyhedron ([`from_mesh`]).

@@ -1,6 +1,7 @@
 //! Wavefront OBJ through `tobj`: `v` positions and `f` polygons of every object/group, joined
 //! into one mesh (vertices shared between groups are welded later). Materials, texture
-//! coordinates, normals, points and lines are ignored.
+//! coordinates, normals, points and lines are ignored. Coordinates are read as `f64` (`tobj`'s
+//! `use_f64`), so a written `0.6` is `0.6`.
 
 use super::super::data::PolyhedronData;
 use super::super::error::ModelError;
@@ -29,8 +30,7 @@ pub fn parse_obj(text: &str, options: &ModelOptions) -> Result<PolyhedronData, M
         let mesh = &model.mesh;
         let base = data.vertices.len();
         for c in mesh.positions.chunks_exact(3) {
-            data.vertices
-                .push([f64::from(c[0]), f64::from(c[1]), f64::from(c[2])]);
+            data.vertices.push([c[0], c[1], c[2]]);
         }
         let arities: Vec<usize> = if mesh.face_arities.is_empty() {
             vec![3; mesh.indices.len() / 3]

@@ -6,8 +6,12 @@
 //! ([`widen`]): a CAD model drawn with `0.6` is written as the `f32` nearest to 0.6 and read
 //! back as `0.6`, not as `0.60000002384…`. The value stays within half an `f32` ulp of what
 //! the file holds, and a model whose coordinates have at most ~7 significant digits (most CAD
-//! dimensions) reads back exactly as drawn: its faces are planar again and it gives the same
-//! contact state graph as the exact model (tests/meshes.rs).
+//! dimensions) reads back exactly as drawn. Other coordinates (a hexagon's, a part in a
+//! generic pose) keep their `f32` rounding, which leaves the faces planar only to ~1e-8 of
+//! the size; the importer then snaps each vertex back onto its face planes
+//! ([`snap`](super::super::snap)). Renumbered like the exact model
+//! ([`Polyhedron::relabelled_like`](super::super::Polyhedron::relabelled_like)), an STL export
+//! gives the same contact state graph (tests/meshes.rs).
 
 use super::super::data::PolyhedronData;
 use super::super::error::ModelError;
