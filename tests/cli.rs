@@ -289,3 +289,51 @@ fn simulate_with_a_renumbered_mesh_recognises_the_plans_cfs() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `cfplan demo --table1` runs the paper's Table 1 task: the nine CFs of Table 1 with their
+/// dim W / dim T (6/0, 5/1, 4/2, 2/4, 3/3, 2/4, 4/2, 2/4, 3/3), every one reached.
+#[test]
+fn demo_table1_runs_the_nine_cfs_of_table_1() {
+    let out = out_dir("table1");
+    let o = Command::new(BIN)
+        .args(["demo", "--table1", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("Table 1"),
+        "the demo names its task"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    let dims: Vec<(u64, u64)> = summary["cfs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            (
+                c["dim_wrench"].as_u64().unwrap(),
+                c["dim_twist"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    assert_eq!(
+        dims,
+        [
+            (6, 0),
+            (5, 1),
+            (4, 2),
+            (2, 4),
+            (3, 3),
+            (2, 4),
+            (4, 2),
+            (2, 4),
+            (3, 3)
+        ],
+        "{summary}"
+    );
+    assert_eq!(summary["all_reached"], true, "{summary}");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -50,7 +50,7 @@ fn committed_openapi_matches_the_code() {
 }
 
 /// Schemas of the document that are free-form maps on purpose (JSON pointers), and why. None
-/// today: `TelemetryRecord` keeps any fields besides `tick`, but it names `tick`.
+/// today: `TelemetryRecordInput` keeps any fields besides `tick`, but it names `tick`.
 const FREE_FORM: &[(&str, &str)] = &[];
 
 /// Every schema at or under `v` (a schema at JSON pointer `at`) that says nothing of its

@@ -556,10 +556,12 @@ fn label_fraction_pairs() -> utoipa::openapi::schema::Array {
     ArrayBuilder::new().items(pair).build()
 }
 
-/// One telemetry record as posted: an object with at least an integer `tick` (unique per
-/// execution; a resent tick replaces the earlier record). The executor sends the record of
-/// `executor::TelemetryRecord` (the setpoints' layout: header, pose, twists, wrenches, typed
-/// planned and achieved CFs); other fields are kept as sent (a free-form map besides `tick`).
+/// One telemetry record as the server reads it (OpenAPI schema `TelemetryRecordInput`): an
+/// object with at least an integer `tick` (unique per execution; a resent tick replaces the
+/// earlier record), its other fields kept as sent. The executor posts the whole
+/// [`crate::executor::TelemetryRecord`] (the typed schema `TelemetryRecord`, which
+/// `GET /v1/executions/{id}/telemetry` documents); the server checks only the `tick`, so the
+/// request schema is the lenient one.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TelemetryRecord {
     /// The control tick.
@@ -577,13 +579,11 @@ impl utoipa::PartialSchema for TelemetryRecord {
         ObjectBuilder::new()
             .schema_type(Type::Object)
             .description(Some(
-                "A telemetry record: an integer `tick` (unique per execution; a resent tick \
-                 replaces the earlier record) and any other fields, kept as sent. The executor \
-                 sends them in the setpoints' layout: a `header` {stamp, frame_id}, `seq`, `t`, \
-                 the measured `pose` (as `Pose`), twists {linear, angular, frame, ref_point} \
-                 and wrenches {force, torque, frame, ref_point} (measured, desired, in W, the \
-                 errors, the command), and `planned_cf` / `achieved_cf` both as {cf_index, \
-                 label, pcs} with typed principal contacts.",
+                "A telemetry record as posted: an integer `tick` (unique per execution; a resent \
+                 tick replaces the earlier record) and any other fields, kept as sent. \
+                 `cfplan execute` posts the whole `TelemetryRecord` (the typed schema that \
+                 `GET /v1/executions/{id}/telemetry` serves: header {stamp, frame_id}, pose, \
+                 twists, wrenches, typed `planned_cf` / `achieved_cf`).",
             ))
             .property(
                 "tick",
@@ -604,7 +604,7 @@ impl utoipa::PartialSchema for TelemetryRecord {
 
 impl ToSchema for TelemetryRecord {
     fn name() -> std::borrow::Cow<'static, str> {
-        "TelemetryRecord".into()
+        "TelemetryRecordInput".into()
     }
 }
 

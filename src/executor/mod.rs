@@ -57,7 +57,7 @@ pub use retry::Access;
 pub use run::{run_loop, run_loop_replanning, run_loop_with};
 pub use settle::{SETTLED_DWELL, SettleTracker};
 pub use source::{Clock, EventSource, StreamEvent, WallClock};
-pub use telemetry::TelemetryRecord;
+pub use telemetry::{TelemetryCf, TelemetryRecord};
 pub use uplink::{Delivery, Uplink, UplinkConfig};
 pub use watchdog::Watchdog;
 pub use workspace::workspace_centre;

@@ -5,12 +5,16 @@ use serde::{Deserialize, Serialize};
 use crate::contact::ContactFormation;
 use crate::se3::{Header, Pose, Twist, Wrench};
 
-/// One control tick, in the same layout as a setpoint: a ROS-style [`Header`] (`stamp` = `t`,
+/// One control tick, in the same layout as a setpoint: a ROS-style `Header` (`stamp` = `t`,
 /// `frame_id` = the task frame), the pose as `{position, orientation: {x, y, z, w}}`, twists
 /// as `{linear, angular, frame, ref_point}` and wrenches as `{force, torque, frame, ref_point}`
 /// (environment on object). The measured and desired twists and wrenches are reduced to the
 /// setpoint's working point (`subspaces.ref_point`), each carrying it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// `cfplan execute` posts these (every field) to `POST /v1/executions/{id}/telemetry`, and
+/// `GET /v1/executions/{id}/telemetry` serves the records as posted (OpenAPI schema
+/// `TelemetryRecord`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct TelemetryRecord {
     /// `stamp` = `t` (simulated time, s), `frame_id` = the task frame.
     pub header: Header,
@@ -25,28 +29,37 @@ pub struct TelemetryRecord {
     /// The planned CF (the setpoint's `cf`), typed.
     pub planned_cf: TelemetryCf,
     /// The CF recognised at the simulated pose, in the same form; `None` on ticks where
-    /// recognition was not run (it is throttled, see [`super::ExecutorConfig::recognise_every`]).
+    /// recognition was not run (it is throttled: `ExecutorConfig::recognise_every`).
     pub achieved_cf: Option<TelemetryCf>,
     /// Whether the recognised CF is the planned one (when recognition ran).
     pub achieved_matches: Option<bool>,
-    /// Measured object pose.
+    /// Measured object pose (the object frame in the task frame).
     #[serde(with = "crate::se3::pose_serde")]
+    #[schema(value_type = crate::api::PoseDoc)]
     pub pose: Pose,
     /// Measured twist.
+    #[schema(value_type = crate::api::TwistDoc)]
     pub twist: Twist,
     /// Measured wrench.
+    #[schema(value_type = crate::api::WrenchDoc)]
     pub wrench: Wrench,
     /// Desired wrench `w_d`.
+    #[schema(value_type = crate::api::WrenchDoc)]
     pub desired_wrench: Wrench,
     /// Measured wrench projected in `W` (`w_d − P_W (w_d − w_m)`).
+    #[schema(value_type = crate::api::WrenchDoc)]
     pub wrench_in_w: Wrench,
     /// `P_W (w_d − w_m)`.
+    #[schema(value_type = crate::api::WrenchDoc)]
     pub wrench_error_in_w: Wrench,
     /// Desired twist `t_d`.
+    #[schema(value_type = crate::api::TwistDoc)]
     pub desired_twist: Twist,
     /// Pose error `t_Δ` (eq 34).
+    #[schema(value_type = crate::api::TwistDoc)]
     pub pose_error: Twist,
     /// The commanded twist.
+    #[schema(value_type = crate::api::TwistDoc)]
     pub command: Twist,
     /// Deepest penetration of the simulated contact (m).
     pub penetration: f64,
@@ -71,14 +84,15 @@ impl TelemetryRecord {
 /// A contact formation in a telemetry record, typed as in the task summary's CFs
 /// (`CfSummary`): its index among the task's CFs, its label and its principal contacts
 /// `{kind, moving, fixed}` with feature ids.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 pub struct TelemetryCf {
     /// Index into the task's `contact_formations`: always for `planned_cf`; for `achieved_cf`
-    /// the planned CF it is (the current one first), `None` when it is none of them.
+    /// the planned CF it is (the current one first), `null` when it is none of them.
     pub cf_index: Option<usize>,
     /// Its label (principal contacts with face names, or an explicit path's free text).
     pub label: String,
-    /// Its principal contacts; `None` for an explicit path's CF known only by its label.
+    /// Its principal contacts; `null` for an explicit path's CF known only by its label.
+    #[schema(value_type = Option<Vec<crate::api::PrincipalContactDoc>>)]
     pub pcs: Option<ContactFormation>,
 }
 

@@ -22,7 +22,7 @@ use super::views::{
 use crate::api::{
     CfReportDoc, ExecutionFinish, ExecutionStatus, ExecutionSummary, ExecutionView, PoseDoc,
     PoseInputDoc, PrincipalContactDoc, QuaternionDoc, QuaternionInputDoc, SubspacesDoc,
-    TelemetryAccepted, TelemetryRecord, TwistDoc, WrenchDoc,
+    TelemetryAccepted, TelemetryRecord as TelemetryRecordInput, TwistDoc, WrenchDoc,
 };
 use crate::task::TaskLimits;
 use crate::task::limits::{MIN_STEP_FRACTION, Range, SettingRange};
@@ -51,7 +51,8 @@ use crate::task::limits::{MIN_STEP_FRACTION, Range, SettingRange};
         PoseDoc, PoseInputDoc, QuaternionDoc, QuaternionInputDoc, crate::se3::Header, TwistDoc,
         WrenchDoc, SubspacesDoc, crate::se3::Frame, PrincipalContactDoc,
         PathView, ModelView, TaskEvent, Health, ExecutionView, ExecutionFinish, ExecutionSummary,
-        CfReportDoc, TelemetryRecord, TelemetryAccepted, RobustnessView, GraphFormat,
+        CfReportDoc, TelemetryRecordInput, crate::executor::TelemetryRecord, crate::executor::TelemetryCf,
+        TelemetryAccepted, RobustnessView, GraphFormat,
         TaskModelsView, crate::model::PolyhedronData, GraphView, GraphNodeView, GraphArcView
     )),
     modifiers(&BearerScheme),

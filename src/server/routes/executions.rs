@@ -171,7 +171,7 @@ fn check_summary(summary: &serde_json::Value) -> Result<(), Problem> {
 /// wrench, the recognised and the planned CF and the tracking errors.
 #[utoipa::path(post, path = "/v1/executions/{id}/telemetry", tag = "executions", operation_id = "post_telemetry",
     params(("id" = String, Path, description = "Execution id")),
-    request_body(description = "At least one telemetry record: NDJSON (one record per line; the schema is that of a line) or a JSON array",
+    request_body(description = "At least one telemetry record: NDJSON (one record per line; the schema is that of a line) or a JSON array. The server checks only that each record is an object with an integer `tick` and keeps its other fields as sent; `cfplan execute` sends the whole `TelemetryRecord`.",
         content(
             (crate::api::TelemetryRecord = "application/x-ndjson"),
             (Vec<crate::api::TelemetryRecord> = "application/json"),
@@ -235,7 +235,7 @@ pub async fn post_telemetry(
 #[utoipa::path(get, path = "/v1/executions/{id}/telemetry", tag = "executions", operation_id = "get_telemetry",
     params(("id" = String, Path, description = "Execution id")),
     responses(
-        (status = 200, description = "The records, one JSON object per line (the schema is that of a line)", content_type = "application/x-ndjson", body = crate::api::TelemetryRecord),
+        (status = 200, description = "The records as posted, one JSON object per line (the schema is that of a line: the `TelemetryRecord` that `cfplan execute` posts)", content_type = "application/x-ndjson", body = crate::executor::TelemetryRecord),
         NoSuchExecution,
         ServerFault,
     ))]

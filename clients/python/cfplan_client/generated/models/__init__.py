@@ -63,7 +63,9 @@ from .task_status import TaskStatus
 from .task_summary import TaskSummary
 from .task_view import TaskView
 from .telemetry_accepted import TelemetryAccepted
+from .telemetry_cf import TelemetryCf
 from .telemetry_record import TelemetryRecord
+from .telemetry_record_input import TelemetryRecordInput
 from .twist import Twist
 from .wrench import Wrench
 
@@ -131,7 +133,9 @@ __all__ = (
     "TaskSummary",
     "TaskView",
     "TelemetryAccepted",
+    "TelemetryCf",
     "TelemetryRecord",
+    "TelemetryRecordInput",
     "Twist",
     "Wrench",
 )

@@ -10,7 +10,7 @@ from ... import errors
 
 from ...models.problem import Problem
 from ...models.telemetry_accepted import TelemetryAccepted
-from ...models.telemetry_record import TelemetryRecord
+from ...models.telemetry_record_input import TelemetryRecordInput
 from typing import cast
 
 
@@ -18,7 +18,7 @@ from typing import cast
 def _get_kwargs(
     id: str,
     *,
-    body: list[TelemetryRecord],
+    body: list[TelemetryRecordInput],
 
 ) -> dict[str, Any]:
     headers: dict[str, Any] = {}
@@ -102,7 +102,7 @@ def sync_detailed(
     id: str,
     *,
     client: AuthenticatedClient,
-    body: list[TelemetryRecord],
+    body: list[TelemetryRecordInput],
 
 ) -> Response[Problem | TelemetryAccepted]:
     """ Appends a batch of telemetry records: NDJSON (one object per line) or a JSON array. Each
@@ -112,7 +112,7 @@ def sync_detailed(
 
     Args:
         id (str):
-        body (list[TelemetryRecord]):
+        body (list[TelemetryRecordInput]):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -139,7 +139,7 @@ def sync(
     id: str,
     *,
     client: AuthenticatedClient,
-    body: list[TelemetryRecord],
+    body: list[TelemetryRecordInput],
 
 ) -> Problem | TelemetryAccepted | None:
     """ Appends a batch of telemetry records: NDJSON (one object per line) or a JSON array. Each
@@ -149,7 +149,7 @@ def sync(
 
     Args:
         id (str):
-        body (list[TelemetryRecord]):
+        body (list[TelemetryRecordInput]):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -171,7 +171,7 @@ async def asyncio_detailed(
     id: str,
     *,
     client: AuthenticatedClient,
-    body: list[TelemetryRecord],
+    body: list[TelemetryRecordInput],
 
 ) -> Response[Problem | TelemetryAccepted]:
     """ Appends a batch of telemetry records: NDJSON (one object per line) or a JSON array. Each
@@ -181,7 +181,7 @@ async def asyncio_detailed(
 
     Args:
         id (str):
-        body (list[TelemetryRecord]):
+        body (list[TelemetryRecordInput]):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -208,7 +208,7 @@ async def asyncio(
     id: str,
     *,
     client: AuthenticatedClient,
-    body: list[TelemetryRecord],
+    body: list[TelemetryRecordInput],
 
 ) -> Problem | TelemetryAccepted | None:
     """ Appends a batch of telemetry records: NDJSON (one object per line) or a JSON array. Each
@@ -218,7 +218,7 @@ async def asyncio(
 
     Args:
         id (str):
-        body (list[TelemetryRecord]):
+        body (list[TelemetryRecordInput]):
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
