@@ -268,18 +268,17 @@ fn stl_faces_in_a_generic_orientation_are_snapped_back_onto_their_planes() {
             ),
             "{name}"
         );
-        // Every vertex is the turned model's (within f32 rounding); where neither has flat
-        // edges, every feature is. (The merge may split a face in this orientation: it grows
-        // a face from the triangles the exporter's ear clipping made, keeping it a disk —
-        // measured: the 16-gon peg's top comes back as two faces joined by a flat edge.)
+        // Every vertex is the turned model's (within f32 rounding); where the model has no
+        // flat edges, every feature is. (The merge measures a candidate triangle against the
+        // plane fitted to the whole region: against the seed triangle's own plane, which f32
+        // noise tilts, the 16-gon peg's top came back as two faces.)
         let (_, m) = snapped.relabelled_like(&turned, 1e-6).unwrap();
         assert!(
             m.vertex.iter().all(Option::is_some),
             "{name}: {:?}",
             m.matched()
         );
-        let flat = |p: &Polyhedron| p.count_edges(Convexity::Flat);
-        if flat(&turned) == 0 && flat(&snapped) == 0 {
+        if turned.count_edges(Convexity::Flat) == 0 {
             assert!(m.is_identity(), "{name}: {:?}", m.matched());
         } else if !m.is_complete() {
             eprintln!("{name}: faces split differently, matched {:?}", m.matched());

@@ -8,9 +8,11 @@
 //!
 //! **Merging.** Faces are visited in input order; each unassigned face seeds a *region* in the
 //! seed's plane. The region grows by adjacent faces (across an edge used by exactly two faces in
-//! opposite directions) whose vertices all lie within `coplanarity · size` of the *seed's*
-//! plane (measuring against the seed, not the last neighbour, so a finely tessellated curved
-//! surface cannot drift into one non-planar face). A face is added only if the region stays a
+//! opposite directions) whose vertices all lie within `coplanarity · size` of the *region's*
+//! plane, fitted to all its faces so far, and only while every vertex of the grown region stays
+//! within that distance of the refitted plane (so a finely tessellated curved surface cannot
+//! drift into one non-planar face, and a thin seed triangle, whose own plane `f32` noise tilts,
+//! does not split a large face). A face is added only if the region stays a
 //! topological disk, i.e. its boundary stays **one simple loop**: the face must meet the region's
 //! boundary in one contiguous chain of edges and touch it nowhere else. So an annulus (the top
 //! of a block with a through-hole) can never close into a ring: it ends up as two or more
@@ -138,17 +140,7 @@ pub fn merge_coplanar(data: &PolyhedronData, coplanarity: f64) -> PolyhedronData
             out_faces.push(lp.clone());
             continue;
         };
-        let coplanar = |g: usize| -> bool {
-            match planes[g] {
-                Some((ng, _)) => {
-                    ng.dot(&n) > 0.0
-                        && faces[g]
-                            .iter()
-                            .all(|&i| (n.dot(&points[i].coords) - d).abs() <= tol)
-                }
-                None => false,
-            }
-        };
+        let mut region = RegionPlane::new(&points, lp, n, d);
         let mut next: HashMap<usize, usize> = HashMap::new();
         for i in 0..lp.len() {
             next.insert(lp[i], lp[(i + 1) % lp.len()]);
@@ -159,13 +151,20 @@ pub fn merge_coplanar(data: &PolyhedronData, coplanarity: f64) -> PolyhedronData
             let mut candidates: Vec<usize> = next
                 .iter()
                 .filter_map(|(&a, &b)| across(a, b))
-                .filter(|&g| !assigned[g] && coplanar(g))
+                .filter(|&g| !assigned[g] && planes[g].is_some_and(|(ng, _)| ng.dot(&n) > 0.0))
                 .collect();
             candidates.sort_unstable();
             candidates.dedup();
             let mut changed = false;
             for g in candidates {
-                if !assigned[g] && try_add(&mut next, &mut verts, &faces[g]) {
+                if assigned[g] {
+                    continue;
+                }
+                let Some(grown) = region.with(&points, &faces[g], &verts, tol) else {
+                    continue;
+                };
+                if try_add(&mut next, &mut verts, &faces[g]) {
+                    region = grown;
                     assigned[g] = true;
                     members.push(g);
                     changed = true;
@@ -185,6 +184,64 @@ pub fn merge_coplanar(data: &PolyhedronData, coplanarity: f64) -> PolyhedronData
         vertices: data.vertices.clone(),
         faces: out_faces,
         face_names: Default::default(),
+    }
+}
+
+/// The plane of a growing region: fitted to all of its faces (the sum of their Newell area
+/// vectors, the mean offset of their vertices), not just the seed's. A thin seed triangle's
+/// own plane is tilted by the `f32` noise of its corners (~1e-6 rad for a 16-gon's ear), enough
+/// to push the far side of a large face out of the tolerance; the fitted plane is not.
+#[derive(Clone)]
+struct RegionPlane {
+    area: Vector3<f64>,
+    n: Unit<Vector3<f64>>,
+    d: f64,
+}
+
+impl RegionPlane {
+    fn new(points: &[Point3<f64>], lp: &[usize], n: Unit<Vector3<f64>>, d: f64) -> Self {
+        let pts: Vec<Point3<f64>> = lp.iter().map(|&i| points[i]).collect();
+        Self {
+            area: geometry::newell(&pts),
+            n,
+            d,
+        }
+    }
+
+    /// The region's plane with face `f` added, if every vertex of `f` is within `tol` of the
+    /// current plane and every vertex of the grown region (`verts` and `f`'s) within `tol` of
+    /// the refitted one: so a merged face is planar to `tol` against its own plane, and a
+    /// finely tessellated curved surface still cannot drift into one face.
+    fn with(
+        &self,
+        points: &[Point3<f64>],
+        f: &[usize],
+        verts: &HashSet<usize>,
+        tol: f64,
+    ) -> Option<Self> {
+        let off = |n: &Unit<Vector3<f64>>, d: f64, i: usize| (n.dot(&points[i].coords) - d).abs();
+        if f.iter().any(|&i| off(&self.n, self.d, i) > tol) {
+            return None;
+        }
+        let pts: Vec<Point3<f64>> = f.iter().map(|&i| points[i]).collect();
+        let area = self.area + geometry::newell(&pts);
+        let n = Unit::try_new(area, 0.0)?;
+        // The grown region's vertices: the region's and f's new ones (f's loop is simple).
+        let fresh = || f.iter().copied().filter(|i| !verts.contains(i));
+        let count = verts.len() + fresh().count();
+        let d = verts
+            .iter()
+            .copied()
+            .chain(fresh())
+            .map(|i| n.dot(&points[i].coords))
+            .sum::<f64>()
+            / count as f64;
+        verts
+            .iter()
+            .copied()
+            .chain(fresh())
+            .all(|i| off(&n, d, i) <= tol)
+            .then_some(Self { area, n, d })
     }
 }
 
