@@ -60,6 +60,8 @@ struct Run {
     /// The task's whole contact state graph as the recogniser's candidates (else the planned
     /// CFs and free space).
     graph: bool,
+    /// The control rate (Hz); 100 unless given.
+    rate_hz: Option<f64>,
 }
 
 /// What a [`Run`] gave: the summary (or the executor's error), the records, and the offset
@@ -90,8 +92,20 @@ impl Replanner for Slow {
     }
 }
 
+/// Logs of the library to the test's output when `CFPLAN_TEST_LOG` is set (an env filter,
+/// e.g. `cfplan=debug`).
+fn logs() {
+    if let Ok(filter) = std::env::var("CFPLAN_TEST_LOG") {
+        let _ = tracing_subscriber::fmt()
+            .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+            .with_test_writer()
+            .try_init();
+    }
+}
+
 impl Run {
     fn go(self) -> Outcome {
+        logs();
         let truth: FixedOffset = if self.offset.is_empty() {
             FixedOffset::default()
         } else {
@@ -99,7 +113,7 @@ impl Run {
         };
         let stream = paper();
         let mut config = stream
-            .config(100.0)
+            .config(self.rate_hz.unwrap_or(100.0))
             .with_fixed_offset(truth)
             .with_replanning(self.replanning);
         config.sim.sensor = noisy();
@@ -368,4 +382,35 @@ fn replanning_runs_off_the_control_thread() {
     assert!(waiting.windows(2).all(|w| w[0].seq == w[1].seq));
     assert!(o.records.iter().any(|r| r.planned_index() >= first_plan));
     assert!(s.goal_reached, "{}", s.table());
+}
+
+/// The running offset refit is paced by simulated time, not ticks: the paper task with the
+/// small offset at 100 Hz and at 1 kHz asks for its refits at the same simulated times, on the
+/// grid of 0.25 s until a refit is accepted and of 1 s after.
+#[test]
+fn the_refit_schedule_is_the_same_in_simulated_time_at_100_hz_and_1_khz() {
+    let refits = |rate_hz| {
+        let o = Run {
+            offset: SMALL,
+            rate_hz: Some(rate_hz),
+            ..Run::default()
+        }
+        .go();
+        o.summary().recognition.as_ref().unwrap().refits.clone()
+    };
+    let (slow, fast) = (refits(100.0), refits(1000.0));
+    eprintln!("100 Hz: {slow:?}\n1 kHz: {fast:?}");
+    assert!(slow.len() > 10, "{slow:?}");
+    let on_grid = |t: f64| ((t * 4.0) - (t * 4.0).round()).abs() < 1e-6;
+    assert!(slow.iter().chain(&fast).all(|&t| on_grid(t)));
+    // Both switch to the 1 s period after the first accepted refit.
+    let gaps = |v: &[f64]| v.windows(2).filter(|w| w[1] - w[0] > 0.9).count();
+    assert!(gaps(&slow) > 5 && gaps(&fast) > 5, "{slow:?} / {fast:?}");
+    let n = slow.len().min(fast.len());
+    let same = slow[..n]
+        .iter()
+        .zip(&fast[..n])
+        .filter(|(a, b)| (*a - *b).abs() < 1e-6)
+        .count();
+    assert_eq!(same, n, "100 Hz: {slow:?}\n1 kHz: {fast:?}");
 }

@@ -18,7 +18,7 @@
 
 mod estimator;
 
-pub use estimator::{EstimationError, OffsetEstimate, OffsetEstimator};
+pub use estimator::{EstimationError, OffsetEstimate, OffsetEstimator, Trim};
 
 #[cfg(test)]
 mod tests;

@@ -159,3 +159,39 @@ fn a_warm_started_refit_on_every_kth_sample_recovers_the_offset() {
         Err(EstimationError::NonFinite)
     ));
 }
+
+#[test]
+fn a_trimmed_fit_rejects_the_samples_of_a_misrecognised_cf() {
+    // 30 samples (one in seven) labelled as the CF on wall_x while the cube was 3 to 6 mm off
+    // the wall (misrecognised): a plain fit is pulled off, the trimmed one rejects them and
+    // recovers the offset.
+    let e = offset([0.010, -0.008, 0.004], 5.0);
+    let mut est = estimator(&e, 1e-4, &[0, 1, 2, 3]);
+    let before = est.len();
+    for k in 0..30 {
+        let s = 0.2 + 0.01 * k as f64;
+        let gap = 0.003 + 1e-4 * k as f64;
+        let x = e * Pose::from_parts(Translation3::new(H + gap, s, H), UnitQuaternion::identity());
+        est.add(1, &x).unwrap();
+    }
+    let plain = est.estimate(50).unwrap();
+    let dt = (plain.translation - e.translation.vector).norm();
+    assert!(dt > 1e-3, "the plain fit is {dt} m off");
+    let trimmed = est.estimate_trimmed(50, &Trim::default()).unwrap();
+    check(&e, &trimmed);
+    assert_eq!(trimmed.rejected, 30, "{trimmed:?}");
+    assert_eq!(trimmed.samples, before);
+    assert!(trimmed.rms_residual < 2e-4, "{}", trimmed.rms_residual);
+    // A subsample shares the CFs and refits the same way, warm-started.
+    let sub = est.subsample(est.len() / 2);
+    assert!(sub.len() <= est.len() / 2 + 1);
+    let again = sub
+        .refine_trimmed(&trimmed.pose, 8, usize::MAX, &Trim::default())
+        .unwrap();
+    check(&e, &again);
+    // Without outliers nothing is rejected.
+    let clean = estimator(&e, 1e-4, &[0, 1, 2, 3]);
+    let got = clean.estimate_trimmed(50, &Trim::default()).unwrap();
+    assert_eq!(got.rejected, 0);
+    check(&e, &got);
+}

@@ -18,8 +18,9 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::planned::PlannedCf;
+use super::refit::{Grid, RunningRefit, SAMPLE_PERIOD};
 use crate::contact::{ContactFormation, ContactScene};
-use crate::estimation::OffsetEstimator;
+use crate::estimation::{OffsetEstimate, OffsetEstimator, Trim};
 use crate::recognition::{
     CandidateGraph, Measurement, Recogniser, RecognitionConfig, estimate_pose,
 };
@@ -44,10 +45,6 @@ pub struct CfRecognition {
     /// `correct / ticks` (NaN-free: 0 when no tick was scored).
     pub accuracy: f64,
 }
-
-/// Contact samples are taken every this-many ticks while the recognised CF is likely
-/// ([`SAMPLE_CERTAINTY`]).
-pub const SAMPLE_EVERY: u64 = 5;
 
 /// A contact sample is taken only while the recognised CF's probability is above this. Not
 /// near 1: with the whole contact state graph as candidates, a CF and the coarser CFs it
@@ -99,24 +96,22 @@ pub struct RecognitionReport {
     /// Every change of the true CF that lasted at least [`RECOGNITION_GRACE`] (short-lived
     /// flickers are left out).
     pub transitions: Vec<TransitionLatency>,
+    /// When (s, simulated) each running offset refit was asked for: on a grid of simulated
+    /// time (every 0.25 s until a refit is accepted, then every 1 s), whatever the control
+    /// rate.
+    #[serde(default)]
+    pub refits: Vec<f64>,
 }
 
 /// Contact samples needed before the fitted fixed-model pose is used for a replan.
 pub const MIN_CORRECTION_SAMPLES: usize = 100;
 
-/// The running offset estimate is refitted every this-many recogniser updates (1 s at the
-/// paper's 100 Hz).
-pub const REFIT_EVERY: u64 = 100;
+/// The full fit made for a replan request uses at most about this many of the samples (every
+/// k-th), trimmed of outliers.
+pub const CORRECTION_SAMPLES: usize = 1000;
 
 /// Contact samples needed before the running estimate is refitted.
 pub const MIN_RUNNING_SAMPLES: usize = 20;
-
-/// A refit uses at most about this many samples (every k-th) and this many
-/// Levenberg–Marquardt steps, warm-started from the last estimate: a few milliseconds.
-pub const REFIT_SAMPLES: usize = 300;
-
-/// See [`REFIT_SAMPLES`].
-pub const REFIT_ITERATIONS: usize = 6;
 
 /// The running estimate is used (by the recogniser) only when its RMS contact residual is
 /// below this (m): a fit of samples from misrecognised CFs is not. Measured on the paper task
@@ -177,7 +172,10 @@ pub(crate) struct Feedback {
     order: Vec<String>,
     transitions: Vec<TransitionLatency>,
     estimator: Option<OffsetEstimator>,
-    ticks: u64,
+    /// When contact samples are taken (simulated time, [`SAMPLE_PERIOD`]).
+    sampling: Grid,
+    /// The running refit's schedule and the refit in flight ([`super::refit`]).
+    refit: RunningRefit,
     /// The candidates and the arcs between them (kept to extend them on a replan).
     candidates: CandidateGraph,
     /// The object pose estimated from the last measurement.
@@ -231,7 +229,8 @@ impl Feedback {
             order: Vec::new(),
             transitions: Vec::new(),
             estimator,
-            ticks: 0,
+            sampling: Grid::new(),
+            refit: RunningRefit::new(),
         }
     }
 
@@ -249,25 +248,24 @@ impl Feedback {
         };
         self.last_pose = Some(m.pose);
         let Ok(i) = rec.update(&m) else { return };
-        self.ticks += 1;
-        if self.ticks.is_multiple_of(SAMPLE_EVERY)
+        let t = out.time;
+        if self.sampling.due(t, SAMPLE_PERIOD)
             && rec.probability(i) > SAMPLE_CERTAINTY
             && let Some(est) = &mut self.estimator
         {
             let _ = est.add(i, &m.pose);
         }
-        // Refitted 4× as often until there is a running estimate: the nominal model may be
-        // off, and the sooner the recogniser tests against the fitted one the better.
-        let every = if self.running.is_some() {
-            REFIT_EVERY
-        } else {
-            (REFIT_EVERY / 4).max(1)
-        };
-        if self.ticks.is_multiple_of(every) {
-            self.refit();
+        // The refit asked for REFIT_LATENCY ago is applied now; a new one may start (off this
+        // thread, on the simulated-time schedule of `super::refit`).
+        if let Some(answer) = self.refit.take_answer(t) {
+            let accepted = answer.is_ok_and(|e| self.apply_refit(&e));
+            self.refit.set_accepted(t, accepted);
+        }
+        if let Some(est) = &self.estimator {
+            let from = self.running.map_or_else(Pose::identity, |(p, _)| p);
+            self.refit.maybe_start(t, est, &from, MIN_RUNNING_SAMPLES);
         }
         let Some((cf, label)) = truth else { return };
-        let t = out.time;
         if self.segment.as_ref().is_none_or(|s| &s.cf != cf) {
             if let Some(old) = self.segment.take() {
                 self.close(old, t);
@@ -300,22 +298,17 @@ impl Feedback {
         }
     }
 
-    /// Refits the running offset estimate (warm-started, on a subsample) and, when it fits the
-    /// contact samples well ([`RUNNING_FIT_RMS`]) and better than the nominal model, has the
-    /// recogniser test against the fixed model there, with the pose gate ([`GATE_MIN`]) on;
-    /// when it no longer fits, the recogniser is back on the nominal model, ungated.
-    fn refit(&mut self) {
-        let (Some(est), Some(rec)) = (&self.estimator, &mut self.recogniser) else {
-            return;
-        };
-        if est.len() < MIN_RUNNING_SAMPLES {
-            return;
-        }
-        let from = self.running.map_or_else(Pose::identity, |(p, _)| p);
-        let Ok(e) = est.refine(&from, REFIT_ITERATIONS, REFIT_SAMPLES) else {
-            return;
+    /// Applies the running refit `e` (warm-started, trimmed, on a subsample; made on the
+    /// refit thread): when it fits the contact samples well ([`RUNNING_FIT_RMS`]) and better
+    /// than the nominal model, the recogniser tests against the fixed model there, with the
+    /// pose gate ([`GATE_MIN`]) on; when it no longer fits, the recogniser is back on the
+    /// nominal model, ungated. Returns whether it was accepted.
+    fn apply_refit(&mut self, e: &OffsetEstimate) -> bool {
+        let Some(rec) = &mut self.recogniser else {
+            return false;
         };
         tracing::debug!(
+            rejected = e.rejected,
             rms = e.rms_residual,
             nominal = e.rms_residual_nominal,
             observable = e.observable,
@@ -335,7 +328,7 @@ impl Feedback {
                     "the contact samples no longer fit: the recogniser is back on the nominal model"
                 );
             }
-            return;
+            return false;
         }
         let gate = GATE_MIN.max(GATE_RMS_FACTOR * e.rms_residual);
         rec.set_fixed_pose(&e.pose);
@@ -351,6 +344,7 @@ impl Feedback {
             );
         }
         self.running = Some((e.pose, gate));
+        true
     }
 
     /// The running estimate of the fixed model's pose the recogniser tests against (`None`:
@@ -386,7 +380,12 @@ impl Feedback {
     /// all six directions and fit better than the nominal model (else `None`: plan with the
     /// nominal model).
     pub(crate) fn fixed_correction(&self) -> Option<Pose> {
-        let e = self.estimator.as_ref()?.estimate(30).ok()?;
+        let e = self
+            .estimator
+            .as_ref()?
+            .subsample(CORRECTION_SAMPLES)
+            .estimate_trimmed(30, &Trim::default())
+            .ok()?;
         (e.observable == 6
             && e.samples >= MIN_CORRECTION_SAMPLES
             && e.rms_residual < e.rms_residual_nominal)
@@ -444,7 +443,11 @@ impl Feedback {
 
     /// The fixed model's offset fitted to the contact samples so far (`None` without samples).
     pub(crate) fn estimated_offset(&self) -> Option<EstimatedOffset> {
-        let e = self.estimator.as_ref()?.estimate(30).ok()?;
+        let e = self
+            .estimator
+            .as_ref()?
+            .estimate_trimmed(30, &Trim::default())
+            .ok()?;
         Some(EstimatedOffset {
             translation: e.translation.into(),
             rotation_deg: e.rotation_deg.into(),
@@ -496,6 +499,7 @@ impl Feedback {
             per_cf,
             overall_accuracy: if n == 0 { 0.0 } else { c as f64 / n as f64 },
             transitions,
+            refits: self.refit.requests().to_vec(),
         })
     }
 }

@@ -16,6 +16,7 @@
 //!   checkpoint file and `resume` after the executor's own crash;
 //! - [`workspace`]: where the simulated robot stands (centred on the planned path);
 //! - [`feedback`]: CF recognition from the measurements, scored against the true-pose CF;
+//!   `refit`: the running offset refit, paced by simulated time, off the control thread;
 //!   [`replan`]: asking the server for a plan from where the run really is; `task_graph`: the
 //!   task's contact state graph as the recogniser's candidates.
 
@@ -29,6 +30,7 @@ pub mod feedback;
 pub mod holds;
 pub mod planned;
 pub mod plots;
+mod refit;
 pub mod replan;
 pub mod replanning;
 pub mod report;

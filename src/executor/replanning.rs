@@ -21,7 +21,8 @@ use super::planned::PlannedCf;
 use super::source::{Clock, EventSource, StreamEvent};
 use crate::api::{ReplanReason, ReplanRequest};
 use crate::contact::{
-    Constraints, ContactFormation, ContactScene, ProjectionOptions, classify, project,
+    Classification, Constraints, ContactFormation, ContactScene, ProjectionOptions, classify,
+    project, touching_formation_with,
 };
 use crate::se3::{Pose, PoseJson};
 
@@ -194,13 +195,24 @@ pub(crate) enum NoRequest {
     Penetrating,
 }
 
+/// How many times [`replan_request`] widens the CF it projects onto by the contacts the
+/// projected pose penetrates.
+pub const STEP_OUT_ROUNDS: usize = 3;
+
 /// The request for a replan at `t` for `reason`: the recognised CF `cf`, the estimated object
 /// pose `pose` projected onto it (against the fixed model at `fixed_pose`, the estimated one,
 /// or the nominal), typed by feature ids. The projected pose is classified against the same
 /// model, as the server will: when it touches as another CF (a contact the recogniser has not
-/// seen yet, say), the request plans from the CF found; when it penetrates, there is no
-/// request ([`NoRequest::Penetrating`]) — the server would refuse it. Returns the request and
-/// the CF it plans from.
+/// seen yet, say), the request plans from the CF found.
+///
+/// When the projected pose penetrates the believed model (the model is off where the run is:
+/// the estimate fixes only some directions yet, or a CF was misrecognised), the pose is
+/// **stepped out**: the pairs closer than the penetration depth (the contacts it penetrates,
+/// found by [`touching_formation_with`] at that tolerance) are added to the CF, and the pose is
+/// projected onto the wider CF, which brings each penetrating feature back onto the surface
+/// it sank into; at most [`STEP_OUT_ROUNDS`] times. Only a start that still penetrates then
+/// has no request ([`NoRequest::Penetrating`]) — the server would refuse it. Returns the
+/// request and the CF it plans from.
 pub(crate) fn replan_request(
     scene: &ContactScene,
     cf: &ContactFormation,
@@ -225,26 +237,78 @@ pub(crate) fn replan_request(
         }
         None => scene,
     };
-    let constraints = Constraints::new(cf, believed.moving(), believed.fixed())
-        .map_err(|_| NoRequest::NotOnCf)?;
-    let on = project(&constraints, pose, &ProjectionOptions::default())
-        .map_err(|_| NoRequest::NotOnCf)?;
-    let found = classify(believed, &on.pose).map_err(|_| NoRequest::NotOnCf)?;
-    if found.penetrates() {
-        return Err(NoRequest::Penetrating);
-    }
+    let (on, found) = clear_start(believed, cf, pose)?;
     let cf = if found.is_exactly(cf) { cf } else { &found.cf };
     if cf.is_free() {
         return Err(NoRequest::FreeSpace);
     }
     let request = ReplanRequest {
         cf: cf.iter().map(|pc| pc.to_spec()).collect(),
-        pose: PoseJson::from(&on.pose),
+        pose: PoseJson::from(&on),
         fixed_pose: fixed_pose.map(PoseJson::from),
         reason: Some(reason),
         t: Some(t),
     };
     Ok((request, cf.clone()))
+}
+
+/// `pose` projected onto `cf` in `scene`, stepped out of what it penetrates (see
+/// [`replan_request`]), and its classification there.
+fn clear_start(
+    scene: &ContactScene,
+    cf: &ContactFormation,
+    pose: &Pose,
+) -> Result<(Pose, Classification), NoRequest> {
+    let onto = |cf: &ContactFormation, from: &Pose| -> Option<(Pose, Classification)> {
+        let constraints = Constraints::new(cf, scene.moving(), scene.fixed()).ok()?;
+        let on = project(&constraints, from, &ProjectionOptions::default()).ok()?;
+        let found = classify(scene, &on.pose).ok()?;
+        Some((on.pose, found))
+    };
+    let (mut at, mut found) = onto(cf, pose).ok_or(NoRequest::NotOnCf)?;
+    let mut wide = cf.clone();
+    for _ in 0..STEP_OUT_ROUNDS {
+        if !found.penetrates() {
+            return Ok((at, found));
+        }
+        // The contacts it penetrates: the pairs within the depth (and a margin).
+        let tol = found.penetration.depth + 2.0 * scene.distance_tolerance();
+        let Ok((within, _)) = touching_formation_with(scene, &at, tol, scene.angle_tolerance())
+        else {
+            break;
+        };
+        // The PCs found, with the CF's own that they do not already cover; else the PCs
+        // found alone (a PC of the CF may have become part of a larger one).
+        let mut union = within.clone();
+        for pc in wide.iter() {
+            if !union.contains(pc) {
+                union = union.with(*pc);
+            }
+        }
+        let Some((next_at, next_found)) = [union, within]
+            .into_iter()
+            .filter(|c| c != &wide && !c.is_free())
+            .find_map(|c| onto(&c, &at).map(|r| (c, r)))
+            .map(|(c, r)| {
+                wide = c;
+                r
+            })
+        else {
+            break;
+        };
+        tracing::debug!(
+            depth = found.penetration.depth,
+            after = next_found.penetration.depth,
+            cf = %wide.label(scene.moving(), scene.fixed()),
+            "the replan start stepped out of the believed model"
+        );
+        (at, found) = (next_at, next_found);
+    }
+    if found.penetrates() {
+        Err(NoRequest::Penetrating)
+    } else {
+        Ok((at, found))
+    }
 }
 
 /// A new plan's stream with its setpoints' `cf_index` shifted by `offset` (the planned CFs
