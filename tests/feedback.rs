@@ -272,31 +272,36 @@ fn the_small_offset_with_the_graph_as_candidates_is_recognised_against_the_fitte
 /// at the wrench limit, the executor replans from the recognised CF with the estimated corner
 /// and reaches the goal CF; the estimate is within 0.5 mm / 0.2°.
 ///
-/// Not met yet (session 7, measured with the noisy sensor): no replan is ever made, so the
-/// run follows the first plan to the wrench limit (|f| = 500 N at t = 38.58 s, in
-/// {face-face(bottom,floor)}, pushed in −y against a wall at about 110 N/s), with the planned
-/// CFs or the whole graph as candidates alike:
-/// - from t = 0 the true CF is {edge-face(bottom/side_py,floor)} and then vertex contacts
-///   (the floor 4 mm higher and turned 5°); with the planned CFs as candidates they are
-///   recognised as planned face-face CFs, and the samples so labelled do not fit one model
-///   pose (the running fit's RMS grows from 0.4 mm to 2.7 mm), so the recogniser stays on the
-///   nominal model; with the graph, the first fit fixes 4 directions (RMS 0.01 mm), then
-///   samples of misrecognised vertex contacts spoil it (RMS 1 mm, 20 mm off);
-/// - every replan the triggers ask for (11 to 21 per run, deviation and, at 400 N, the wrench
-///   limit) is refused before it is sent: the estimated pose, projected onto the recognised
-///   CF against the believed model (nominal, or the partial fit), penetrates another of its
-///   faces (the model is up to ~20 mm off at the walls' far edges), a start the server
-///   refuses too.
+/// Not met yet (session 8, measured with the noisy sensor; `CFPLAN_TEST_GRAPH=1` runs it with
+/// the task's whole contact state graph as the candidates, `CFPLAN_TEST_LOG=cfplan::executor=debug`
+/// shows the refits and the replans):
+/// - replans are now made: the start is stepped out of the believed model (projected onto the
+///   recognised CF plus the contacts it penetrates, 9.7 to 47 mm deep), and the four replans
+///   the policy allows (deviation, at 2.0, 4.0, 6.0 and 8.0 s) are all answered — each from
+///   the start CF {face-face(bottom,floor), face-face(side_ny,wall_y), face-face(side_nx,wall_x)}
+///   of the believed model, so each new plan is the first plan again, against a model still
+///   centimetres off;
+/// - the last plan runs to the wrench limit: |f| = 500 N at t = 49.23 s (planned CFs as
+///   candidates) or 49.31 s (the graph);
+/// - why the model stays off: the contact samples are of misrecognised CFs that agree with one
+///   wrong pose of the corner, so trimming (which rejects 2 to 61 of about 250) cannot tell
+///   them apart. With the planned CFs as candidates, the tilted cube on an edge is labelled
+///   {face-face(bottom,floor)}: the fit tilts the floor (3 directions observable, z drifting
+///   from −0.9 to −58 mm, RMS 0.4 to 22 mm) and is never used. With the graph, the first fits
+///   fix all six directions at an RMS of 0.05 to 0.5 mm but at (−1.4, −2.4, 4.1) mm, not
+///   (10, −8, 4) mm and 5° (z right, x/y and the yaw wrong); after 20 s they drift to 60 mm off.
 ///
-/// Missing: a replan start that does not penetrate the believed model (project onto the
-/// recognised CF together with the faces it penetrates), and an offset fit that rejects the
-/// samples of misrecognised CFs (a robust loss or trimming).
+/// Missing: recognition that tells an edge on a face from the face on the face under a 5°
+/// yaw of the walls (the graph's edge contacts are candidates, but lose to the face contacts
+/// on the wrench), or a replan from the CF the stepped-out pose really touches with a
+/// model fitted only to directions whose samples agree.
 #[test]
-#[ignore = "issue 15: no replan can be made under the large offset (every request is refused as penetrating the believed model), so the first plan runs into the wrench limit at 38.6 s; see the doc comment"]
+#[ignore = "issue 15: the large offset now replans (4 answered replans) but from the believed start CF of a model still cm off (samples of misrecognised CFs), so the last plan runs into the wrench limit at 49.2 s; see the doc comment"]
 fn the_large_offset_reaches_the_goal_by_replanning() {
     let o = Run {
         offset: LARGE,
         replanning: true,
+        graph: std::env::var_os("CFPLAN_TEST_GRAPH").is_some(),
         ..Run::default()
     }
     .go();

@@ -444,4 +444,71 @@ mod tests {
         };
         assert_eq!(tr.check(&policy, s), None);
     }
+
+    /// The cube in the corner (floor z = 0, wall_x x = 0, wall_y y = 0; the cube's frame at
+    /// its centre).
+    fn corner_scene() -> ContactScene {
+        let model = |name: &str| {
+            crate::model::Polyhedron::load(format!(
+                "{}/fixtures/models/{name}.json",
+                env!("CARGO_MANIFEST_DIR")
+            ))
+            .unwrap()
+        };
+        ContactScene::new(model("cube_0.25"), model("corner")).unwrap()
+    }
+
+    #[test]
+    fn a_replan_start_that_penetrates_the_believed_model_is_stepped_out() {
+        let scene = corner_scene();
+        let h = 0.125;
+        let on_floor =
+            ContactFormation::parse("{face-face(bottom,floor)}", scene.moving(), scene.fixed())
+                .unwrap();
+        // On the floor, 5 mm into wall_x: the CF recognised misses the wall contact.
+        let pose = Pose::translation(h - 0.005, 0.3, h);
+        assert!(scene.penetrates(&pose));
+        let (request, from) =
+            replan_request(&scene, &on_floor, &pose, None, ReplanReason::Deviation, 1.0)
+                .expect("stepped out, not refused");
+        let wall = ContactFormation::parse(
+            "{face-face(bottom,floor), face-face(side_nx,wall_x)}",
+            scene.moving(),
+            scene.fixed(),
+        )
+        .unwrap();
+        assert_eq!(from, wall, "{}", from.label(scene.moving(), scene.fixed()));
+        let start = request.pose.to_pose().unwrap();
+        assert!(!scene.penetrates(&start));
+        let p = start.translation.vector;
+        assert!((p.x - h).abs() < 1e-6 && (p.z - h).abs() < 1e-6, "{p:?}");
+        assert!((p.y - 0.3).abs() < 1e-3, "{p:?}");
+        // Clear of the walls, the start is the projection onto the CF, as before.
+        let clear = Pose::translation(0.3, 0.3, h + 0.002);
+        let (request, from) = replan_request(
+            &scene,
+            &on_floor,
+            &clear,
+            None,
+            ReplanReason::Deviation,
+            1.0,
+        )
+        .unwrap();
+        assert_eq!(from, on_floor);
+        let p = request.pose.to_pose().unwrap().translation.vector;
+        assert!((p.z - h).abs() < 1e-6 && (p.x - 0.3).abs() < 1e-6, "{p:?}");
+        // Free space has nothing to plan from.
+        assert_eq!(
+            replan_request(
+                &scene,
+                &ContactFormation::free(),
+                &clear,
+                None,
+                ReplanReason::Deviation,
+                1.0
+            )
+            .map(|_| ()),
+            Err(NoRequest::FreeSpace)
+        );
+    }
 }
