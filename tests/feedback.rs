@@ -281,15 +281,20 @@ fn the_small_offset_with_the_graph_as_candidates_is_recognised_against_the_fitte
 ///   the start CF {face-face(bottom,floor), face-face(side_ny,wall_y), face-face(side_nx,wall_x)}
 ///   of the believed model, so each new plan is the first plan again, against a model still
 ///   centimetres off;
-/// - the last plan runs to the wrench limit: |f| = 500 N at t = 49.23 s (planned CFs as
-///   candidates) or 49.31 s (the graph);
+/// - the last plan runs to the wrench limit: |f| = 500 N at t = 49.29 s (planned CFs as
+///   candidates) or 49.24 s (the graph), with the replans switched to 0.5 s after the request;
+/// - the true CFs (printed by this test): {edge-face(bottom/side_py,floor)} from t = 0 to
+///   3.7 s (the planned start is inside the moved corner), vertex contacts on the floor and
+///   wall_x until 9 s, then mostly {face-vertex(side_ny,floor/wall_x/wall_y), …}: the
+///   corner's own vertex on the cube's side — no face-face contact the plan has;
 /// - why the model stays off: the contact samples are of misrecognised CFs that agree with one
 ///   wrong pose of the corner, so trimming (which rejects 2 to 61 of about 250) cannot tell
 ///   them apart. With the planned CFs as candidates, the tilted cube on an edge is labelled
 ///   {face-face(bottom,floor)}: the fit tilts the floor (3 directions observable, z drifting
 ///   from −0.9 to −58 mm, RMS 0.4 to 22 mm) and is never used. With the graph, the first fits
-///   fix all six directions at an RMS of 0.05 to 0.5 mm but at (−1.4, −2.4, 4.1) mm, not
-///   (10, −8, 4) mm and 5° (z right, x/y and the yaw wrong); after 20 s they drift to 60 mm off.
+///   fix five or six directions at an RMS of 0.05 to 0.5 mm but at (−1.4, −2.4…0.5, 4.1) mm and
+///   2.3° about z, not (10, −8, 4) mm and 5° (z right, x/y and the yaw wrong); from about 9 s
+///   they drift (7° tilts, 10° yaw, then tens of mm).
 ///
 /// Missing: recognition that tells an edge on a face from the face on the face under a 5°
 /// yaw of the walls (the graph's edge contacts are candidates, but lose to the face contacts
@@ -305,6 +310,16 @@ fn the_large_offset_reaches_the_goal_by_replanning() {
         ..Run::default()
     }
     .go();
+    // The true CFs the run went through (from the ground truth of the records).
+    let mut last = String::new();
+    for r in &o.records {
+        if let Some(a) = &r.achieved_cf
+            && a.label != last
+        {
+            eprintln!("t = {:.2} s: true CF {}", r.t, a.label);
+            last = a.label.clone();
+        }
+    }
     let s = o.summary();
     assert!(
         s.replans.iter().any(|r| r.task_id.is_some()),
@@ -418,4 +433,36 @@ fn the_refit_schedule_is_the_same_in_simulated_time_at_100_hz_and_1_khz() {
         .filter(|(a, b)| (*a - *b).abs() < 1e-6)
         .count();
     assert_eq!(same, n, "100 Hz: {slow:?}\n1 kHz: {fast:?}");
+}
+
+/// The refit runs on a thread of its own but is applied at a fixed simulated latency, so a run
+/// is reproducible: the same seed gives the same recognition, refits, estimate and replans,
+/// even when the replanner (on its thread too) answers 0.3 s later in wall-clock time (fast
+/// mode switches to a new plan [`ReplanPolicy::latency_s`] after the request).
+#[test]
+fn a_run_with_refits_off_the_control_thread_is_reproducible() {
+    let run = |delay_ms| {
+        let o = Run {
+            offset: SMALL,
+            replanning: true,
+            graph: true,
+            replan_delay: Some(Duration::from_millis(delay_ms)),
+            ..Run::default()
+        }
+        .go();
+        let s = o.summary();
+        let replans: Vec<(String, String)> = s
+            .replans
+            .iter()
+            .map(|r| (format!("{:.3}", r.t), r.from_cf.clone()))
+            .collect();
+        (
+            serde_json::to_string(&s.recognition).unwrap(),
+            serde_json::to_string(&s.estimated_fixed_offset).unwrap(),
+            replans,
+        )
+    };
+    let (a, b) = (run(0), run(300));
+    assert_eq!(a, b);
+    assert!(!a.2.is_empty(), "the run replans: {:?}", a.2);
 }

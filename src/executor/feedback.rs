@@ -314,6 +314,7 @@ impl Feedback {
             observable = e.observable,
             samples = e.samples,
             translation = ?e.translation,
+            rotation_deg = ?e.rotation_deg,
             "running offset refit"
         );
         if !(e.rms_residual < RUNNING_FIT_RMS && e.rms_residual <= e.rms_residual_nominal) {

@@ -41,6 +41,11 @@ pub struct ReplanPolicy {
     /// Least time (s, simulated) between two replans (and from the start to the first).
     /// Default 2.
     pub min_interval_s: f64,
+    /// Outside real time, the new plan is switched to this long (s, simulated) after the
+    /// request — the loop waits for the planner at that tick when it is slower — so that a
+    /// run is reproducible with the same seed whatever the planner's wall-clock time. In real
+    /// time the loop switches as soon as the answer is there. Default 0.5.
+    pub latency_s: f64,
 }
 
 impl Default for ReplanPolicy {
@@ -51,6 +56,7 @@ impl Default for ReplanPolicy {
             wrench_fraction: 0.8,
             max_replans: 4,
             min_interval_s: 2.0,
+            latency_s: 0.5,
         }
     }
 }

@@ -78,9 +78,11 @@ pub fn run_loop_with(
 /// pose (with the estimated fixed-model pose) **on a thread of its own**, and keeps ticking
 /// meanwhile — the controller tracks the last setpoint it had, held (its wrench, no
 /// feed-forward twist) at the pose the object was measured at when the replan was asked for,
-/// and the simulated world advances. In real time the ticks keep their
-/// deadlines; in fast mode the ticks while the plan is made are paced at the control period,
-/// so the world advances by about the time the planner took, as a real arm's would. On an
+/// and the simulated world advances. In real time the ticks keep their deadlines and the
+/// loop switches as soon as the answer is there; in fast mode it switches
+/// [`ReplanPolicy::latency_s`](super::ReplanPolicy::latency_s) (simulated) after the request,
+/// waiting for the planner at that tick if it is slower, so that the run is reproducible with
+/// the same seed whatever the planner's wall-clock time. On the
 /// answer the loop switches to the new stream at once — its first setpoint is the pose the
 /// request was made from, so the arm is not stopped. A refused replan is listed in the summary
 /// and the run goes on with the plan it has.
@@ -117,6 +119,8 @@ struct Pending<'scope, 'r> {
     event: ReplanEvent,
     /// The fixed-model pose the request was made with.
     fixed_pose: Option<crate::se3::Pose>,
+    /// When (s, simulated) it was asked for.
+    requested_at: f64,
 }
 
 /// The loop of [`run_loop_replanning`], inside the scope its replanner threads live in.
@@ -267,6 +271,7 @@ fn run_in_scope<'scope, 'r: 'scope>(
                         handle,
                         event,
                         fixed_pose,
+                        requested_at: plant.time(),
                     });
                 }
                 None => {
@@ -275,7 +280,16 @@ fn run_in_scope<'scope, 'r: 'scope>(
                 }
             }
         }
-        if pending.as_ref().is_some_and(|p| p.handle.is_finished())
+        // In real time, as soon as the answer is there; in fast mode at a fixed simulated
+        // latency (`join` waits for it), for runs reproducible with the same seed.
+        let answer_due = |p: &Pending<'_, '_>| {
+            if config.realtime {
+                p.handle.is_finished()
+            } else {
+                plant.time() + 1e-9 >= p.requested_at + config.replan.latency_s
+            }
+        };
+        if pending.as_ref().is_some_and(answer_due)
             && let Some(p) = pending.take()
         {
             let (r, answer) = join(p.handle);
@@ -305,8 +319,6 @@ fn run_in_scope<'scope, 'r: 'scope>(
 
         if config.realtime {
             clock.sleep_until(deadline);
-        } else if pending.is_some() {
-            clock.sleep_until(clock.now() + period);
         }
     }
     if let Some(p) = pending.take() {
