@@ -60,6 +60,8 @@ struct Run {
     /// The task's whole contact state graph as the recogniser's candidates (else the planned
     /// CFs and free space).
     graph: bool,
+    /// The control rate (Hz); 100 unless given.
+    rate_hz: Option<f64>,
 }
 
 /// What a [`Run`] gave: the summary (or the executor's error), the records, and the offset
@@ -90,8 +92,20 @@ impl Replanner for Slow {
     }
 }
 
+/// Logs of the library to the test's output when `CFPLAN_TEST_LOG` is set (an env filter,
+/// e.g. `cfplan=debug`).
+fn logs() {
+    if let Ok(filter) = std::env::var("CFPLAN_TEST_LOG") {
+        let _ = tracing_subscriber::fmt()
+            .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+            .with_test_writer()
+            .try_init();
+    }
+}
+
 impl Run {
     fn go(self) -> Outcome {
+        logs();
         let truth: FixedOffset = if self.offset.is_empty() {
             FixedOffset::default()
         } else {
@@ -99,7 +113,7 @@ impl Run {
         };
         let stream = paper();
         let mut config = stream
-            .config(100.0)
+            .config(self.rate_hz.unwrap_or(100.0))
             .with_fixed_offset(truth)
             .with_replanning(self.replanning);
         config.sim.sensor = noisy();
@@ -258,34 +272,54 @@ fn the_small_offset_with_the_graph_as_candidates_is_recognised_against_the_fitte
 /// at the wrench limit, the executor replans from the recognised CF with the estimated corner
 /// and reaches the goal CF; the estimate is within 0.5 mm / 0.2°.
 ///
-/// Not met yet (session 7, measured with the noisy sensor): no replan is ever made, so the
-/// run follows the first plan to the wrench limit (|f| = 500 N at t = 38.58 s, in
-/// {face-face(bottom,floor)}, pushed in −y against a wall at about 110 N/s), with the planned
-/// CFs or the whole graph as candidates alike:
-/// - from t = 0 the true CF is {edge-face(bottom/side_py,floor)} and then vertex contacts
-///   (the floor 4 mm higher and turned 5°); with the planned CFs as candidates they are
-///   recognised as planned face-face CFs, and the samples so labelled do not fit one model
-///   pose (the running fit's RMS grows from 0.4 mm to 2.7 mm), so the recogniser stays on the
-///   nominal model; with the graph, the first fit fixes 4 directions (RMS 0.01 mm), then
-///   samples of misrecognised vertex contacts spoil it (RMS 1 mm, 20 mm off);
-/// - every replan the triggers ask for (11 to 21 per run, deviation and, at 400 N, the wrench
-///   limit) is refused before it is sent: the estimated pose, projected onto the recognised
-///   CF against the believed model (nominal, or the partial fit), penetrates another of its
-///   faces (the model is up to ~20 mm off at the walls' far edges), a start the server
-///   refuses too.
+/// Not met yet (session 8, measured with the noisy sensor; `CFPLAN_TEST_GRAPH=1` runs it with
+/// the task's whole contact state graph as the candidates, `CFPLAN_TEST_LOG=cfplan::executor=debug`
+/// shows the refits and the replans):
+/// - replans are now made: the start is stepped out of the believed model (projected onto the
+///   recognised CF plus the contacts it penetrates, 9.7 to 47 mm deep), and the four replans
+///   the policy allows (deviation, at 2.0, 4.0, 6.0 and 8.0 s) are all answered — each from
+///   the start CF {face-face(bottom,floor), face-face(side_ny,wall_y), face-face(side_nx,wall_x)}
+///   of the believed model, so each new plan is the first plan again, against a model still
+///   centimetres off;
+/// - the last plan runs to the wrench limit: |f| = 500 N at t = 49.29 s (planned CFs as
+///   candidates) or 49.24 s (the graph), with the replans switched to 0.5 s after the request;
+/// - the true CFs (printed by this test): {edge-face(bottom/side_py,floor)} from t = 0 to
+///   3.7 s (the planned start is inside the moved corner), vertex contacts on the floor and
+///   wall_x until 9 s, then mostly {face-vertex(side_ny,floor/wall_x/wall_y), …}: the
+///   corner's own vertex on the cube's side — no face-face contact the plan has;
+/// - why the model stays off: the contact samples are of misrecognised CFs that agree with one
+///   wrong pose of the corner, so trimming (which rejects 2 to 61 of about 250) cannot tell
+///   them apart. With the planned CFs as candidates, the tilted cube on an edge is labelled
+///   {face-face(bottom,floor)}: the fit tilts the floor (3 directions observable, z drifting
+///   from −0.9 to −58 mm, RMS 0.4 to 22 mm) and is never used. With the graph, the first fits
+///   fix five or six directions at an RMS of 0.05 to 0.5 mm but at (−1.4, −2.4…0.5, 4.1) mm and
+///   2.3° about z, not (10, −8, 4) mm and 5° (z right, x/y and the yaw wrong); from about 9 s
+///   they drift (7° tilts, 10° yaw, then tens of mm).
 ///
-/// Missing: a replan start that does not penetrate the believed model (project onto the
-/// recognised CF together with the faces it penetrates), and an offset fit that rejects the
-/// samples of misrecognised CFs (a robust loss or trimming).
+/// Missing: recognition that tells an edge on a face from the face on the face under a 5°
+/// yaw of the walls (the graph's edge contacts are candidates, but lose to the face contacts
+/// on the wrench), or a replan from the CF the stepped-out pose really touches with a
+/// model fitted only to directions whose samples agree.
 #[test]
-#[ignore = "issue 15: no replan can be made under the large offset (every request is refused as penetrating the believed model), so the first plan runs into the wrench limit at 38.6 s; see the doc comment"]
+#[ignore = "issue 15: the large offset now replans (4 answered replans) but from the believed start CF of a model still cm off (samples of misrecognised CFs), so the last plan runs into the wrench limit at 49.2 s; see the doc comment"]
 fn the_large_offset_reaches_the_goal_by_replanning() {
     let o = Run {
         offset: LARGE,
         replanning: true,
+        graph: std::env::var_os("CFPLAN_TEST_GRAPH").is_some(),
         ..Run::default()
     }
     .go();
+    // The true CFs the run went through (from the ground truth of the records).
+    let mut last = String::new();
+    for r in &o.records {
+        if let Some(a) = &r.achieved_cf
+            && a.label != last
+        {
+            eprintln!("t = {:.2} s: true CF {}", r.t, a.label);
+            last = a.label.clone();
+        }
+    }
     let s = o.summary();
     assert!(
         s.replans.iter().any(|r| r.task_id.is_some()),
@@ -368,4 +402,67 @@ fn replanning_runs_off_the_control_thread() {
     assert!(waiting.windows(2).all(|w| w[0].seq == w[1].seq));
     assert!(o.records.iter().any(|r| r.planned_index() >= first_plan));
     assert!(s.goal_reached, "{}", s.table());
+}
+
+/// The running offset refit is paced by simulated time, not ticks: the paper task with the
+/// small offset at 100 Hz and at 1 kHz asks for its refits at the same simulated times, on the
+/// grid of 0.25 s until a refit is accepted and of 1 s after.
+#[test]
+fn the_refit_schedule_is_the_same_in_simulated_time_at_100_hz_and_1_khz() {
+    let refits = |rate_hz| {
+        let o = Run {
+            offset: SMALL,
+            rate_hz: Some(rate_hz),
+            ..Run::default()
+        }
+        .go();
+        o.summary().recognition.as_ref().unwrap().refits.clone()
+    };
+    let (slow, fast) = (refits(100.0), refits(1000.0));
+    eprintln!("100 Hz: {slow:?}\n1 kHz: {fast:?}");
+    assert!(slow.len() > 10, "{slow:?}");
+    let on_grid = |t: f64| ((t * 4.0) - (t * 4.0).round()).abs() < 1e-6;
+    assert!(slow.iter().chain(&fast).all(|&t| on_grid(t)));
+    // Both switch to the 1 s period after the first accepted refit.
+    let gaps = |v: &[f64]| v.windows(2).filter(|w| w[1] - w[0] > 0.9).count();
+    assert!(gaps(&slow) > 5 && gaps(&fast) > 5, "{slow:?} / {fast:?}");
+    let n = slow.len().min(fast.len());
+    let same = slow[..n]
+        .iter()
+        .zip(&fast[..n])
+        .filter(|(a, b)| (*a - *b).abs() < 1e-6)
+        .count();
+    assert_eq!(same, n, "100 Hz: {slow:?}\n1 kHz: {fast:?}");
+}
+
+/// The refit runs on a thread of its own but is applied at a fixed simulated latency, so a run
+/// is reproducible: the same seed gives the same recognition, refits, estimate and replans,
+/// even when the replanner (on its thread too) answers 0.3 s later in wall-clock time (fast
+/// mode switches to a new plan [`ReplanPolicy::latency_s`] after the request).
+#[test]
+fn a_run_with_refits_off_the_control_thread_is_reproducible() {
+    let run = |delay_ms| {
+        let o = Run {
+            offset: SMALL,
+            replanning: true,
+            graph: true,
+            replan_delay: Some(Duration::from_millis(delay_ms)),
+            ..Run::default()
+        }
+        .go();
+        let s = o.summary();
+        let replans: Vec<(String, String)> = s
+            .replans
+            .iter()
+            .map(|r| (format!("{:.3}", r.t), r.from_cf.clone()))
+            .collect();
+        (
+            serde_json::to_string(&s.recognition).unwrap(),
+            serde_json::to_string(&s.estimated_fixed_offset).unwrap(),
+            replans,
+        )
+    };
+    let (a, b) = (run(0), run(300));
+    assert_eq!(a, b);
+    assert!(!a.2.is_empty(), "the run replans: {:?}", a.2);
 }
