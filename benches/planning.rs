@@ -20,28 +20,10 @@ fn model(name: &str) -> Polyhedron {
     Polyhedron::from_json_str(text).unwrap()
 }
 
-/// A right prism over the regular `n`-gon (circumradius 0.125 m, height 0.25 m), centred at its
-/// origin, with side faces facing −x and −y when `n` is a multiple of 4.
+/// The bench's prism: the regular `n`-gon (circumradius 0.125 m) extruded 0.25 m
+/// ([`cfplan::model::regular_prism`]).
 fn ngon_prism(n: usize) -> Polyhedron {
-    let (r, h) = (0.125, 0.25);
-    let angle = |k: usize| (2 * k + 1) as f64 * std::f64::consts::PI / n as f64;
-    let mut vertices = Vec::with_capacity(2 * n);
-    for z in [-h / 2.0, h / 2.0] {
-        for k in 0..n {
-            vertices.push([r * angle(k).cos(), r * angle(k).sin(), z]);
-        }
-    }
-    let mut faces = vec![(0..n).rev().collect::<Vec<_>>(), (n..2 * n).collect()];
-    for k in 0..n {
-        let k1 = (k + 1) % n;
-        faces.push(vec![k, k1, n + k1, n + k]);
-    }
-    Polyhedron::new(cfplan::model::PolyhedronData {
-        vertices,
-        faces,
-        face_names: Default::default(),
-    })
-    .unwrap()
+    cfplan::model::regular_prism(n, 0.125, 0.25).expect("a valid prism")
 }
 
 fn bench(c: &mut Criterion) {

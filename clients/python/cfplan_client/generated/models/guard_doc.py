@@ -29,7 +29,8 @@ class GuardDoc:
         Attributes:
             approach_speed (float): Expected speed (m/s) at which the force loop closes the gap (0: not predicted).
             cf (int): Index of the CF the segment enters.
-            gap (float): Largest gap (m) to the new contact at the segment's start.
+            gap (float): Largest gap (m) to the new contact at the segment's start (0 for a press: its
+                approach ended at the contact).
             max_wait_s (float): Longest hold at the segment's end (s).
             until_cf (list[PrincipalContact]): That CF's principal contacts `{kind, moving, fixed}` (empty when the task's
                 CFs are
