@@ -12,7 +12,7 @@ use std::time::Instant;
 use cfplan::contact::ContactScene;
 use cfplan::graph::bridge::{BridgeOptions, contact_family, find_bridges};
 use cfplan::graph::generate;
-use cfplan::task::{ASSEMBLY_TASKS, PlanningTask, graph_seeds, plan_path};
+use cfplan::task::{ASSEMBLY_TASKS, PlanningTask, plan_path};
 
 fn main() {
     let wanted: Vec<String> = std::env::args().skip(1).collect();
@@ -23,22 +23,12 @@ fn main() {
         let task: PlanningTask = serde_json::from_str(text).expect("a valid fixture task");
         let (m, f) = task.resolve_models(&|_| None).expect("built-in models");
         let scene = ContactScene::new(m, f).expect("a valid scene");
-        let (start, vias, goal) = task
-            .resolve_formations(scene.moving(), scene.fixed())
-            .expect("valid CFs");
-        let pose = |p: &Option<cfplan::se3::PoseJson>| p.map(|p| p.to_pose().expect("a pose"));
-        let seeds = graph_seeds(
-            &start,
-            &vias,
-            &goal,
-            pose(&task.start_pose),
-            pose(&task.goal_pose),
-        );
+        let resolved = task.resolve_in(&scene).expect("valid CFs and poses");
         let options = task.graph_options().expect("valid options");
         let t = Instant::now();
-        let graph = generate(&scene, &seeds, &options, &mut |_| {}).expect("a graph");
+        let graph = generate(&scene, &resolved.seeds, &options, &mut |_| {}).expect("a graph");
         let t_graph = t.elapsed().as_secs_f64();
-        let (a, b) = (graph.node(&start), graph.node(&goal));
+        let (a, b) = (graph.node(&resolved.start), graph.node(&resolved.goal));
         let t = Instant::now();
         let (joined, bridges) = match (a, b) {
             (Some(a), Some(b)) if !contact_family(&graph, a).contains(&b) => {

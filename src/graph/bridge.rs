@@ -446,7 +446,7 @@ pub fn generate_bridged(
 mod tests {
     use super::*;
     use crate::contact::ContactScene;
-    use crate::task::{ASSEMBLY_TASKS, PlanningTask, graph_seeds};
+    use crate::task::{ASSEMBLY_TASKS, PlanningTask};
 
     /// For each peg task, the graph of its seeds joins the top's family to the hole's only
     /// through free space; the bridges land on the hole's features and, seeded, join the
@@ -470,17 +470,9 @@ mod tests {
             let task: PlanningTask = serde_json::from_str(text).unwrap();
             let (m, f) = task.resolve_models(&|_| None).unwrap();
             let scene = ContactScene::new(m, f).unwrap();
-            let (start, vias, goal) = task
-                .resolve_formations(scene.moving(), scene.fixed())
-                .unwrap();
-            let pose = |p: &Option<crate::se3::PoseJson>| p.map(|p| p.to_pose().unwrap());
-            let seeds = graph_seeds(
-                &start,
-                &vias,
-                &goal,
-                pose(&task.start_pose),
-                pose(&task.goal_pose),
-            );
+            let crate::task::ResolvedTask {
+                start, goal, seeds, ..
+            } = task.resolve_in(&scene).unwrap();
             let options = task.graph_options().unwrap();
             let (graph, report) = generate_bridged(
                 &scene,

@@ -23,7 +23,7 @@ mod spec;
 pub use document::{PathDocument, build_generator};
 pub use explicit_path::{ExplicitPathTask, TaskError};
 pub use limits::{LimitError, TaskLimits, seconds};
-pub use pipeline::{PlanOutcome, PlannedPath, graph_seeds, plan_path, run_planning};
+pub use pipeline::{PlanOutcome, PlannedPath, ResolvedTask, graph_seeds, plan_path, run_planning};
 pub use planning::{
     ASSEMBLY_TASKS, BUILTIN_MODELS, ModelFile, ModelPair, ModelRef, PlanningTask, ResolveError,
 };

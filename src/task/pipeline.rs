@@ -57,6 +57,43 @@ pub fn graph_seeds(
     seeds
 }
 
+/// A task's CFs and poses resolved against its scene, with the graph's seeds made from them
+/// ([`PlanningTask::resolve_in`]).
+#[derive(Debug, Clone)]
+pub struct ResolvedTask {
+    /// The start CF.
+    pub start: ContactFormation,
+    /// The via CFs, in order.
+    pub vias: Vec<ContactFormation>,
+    /// The goal CF.
+    pub goal: ContactFormation,
+    /// The start pose, if the task gives one.
+    pub start_pose: Option<Pose>,
+    /// The goal pose, if the task gives one.
+    pub goal_pose: Option<Pose>,
+    /// The contact state graph's seeds ([`graph_seeds`]).
+    pub seeds: Vec<Seed>,
+}
+
+impl PlanningTask {
+    /// Resolves the task's CFs against `scene`'s models and its poses, and makes the graph's
+    /// seeds from them: what graph generation needs before the planner runs.
+    pub fn resolve_in(&self, scene: &ContactScene) -> Result<ResolvedTask, TaskError> {
+        let (start, vias, goal) = self.resolve_formations(scene.moving(), scene.fixed())?;
+        let start_pose = self.start_pose.map(|p| p.to_pose()).transpose()?;
+        let goal_pose = self.goal_pose.map(|p| p.to_pose()).transpose()?;
+        let seeds = graph_seeds(&start, &vias, &goal, start_pose, goal_pose);
+        Ok(ResolvedTask {
+            start,
+            vias,
+            goal,
+            start_pose,
+            goal_pose,
+            seeds,
+        })
+    }
+}
+
 /// Runs the pipeline up to the path document: models → graph → plan → elementary contacts
 /// per pose. `lookup` resolves model ids before the built-in models (e.g. the server's
 /// store); `cancel` stops the graph generation and the planner within milliseconds (a typed
@@ -80,11 +117,14 @@ pub fn plan_path(
     task.magnitudes.resolve()?;
     let (moving, fixed) = task.resolve_models(lookup)?;
     let scene = ContactScene::new(moving, fixed)?;
-    let (start, vias, goal) = task.resolve_formations(scene.moving(), scene.fixed())?;
-    let start_pose = task.start_pose.map(|p| p.to_pose()).transpose()?;
-    let goal_pose = task.goal_pose.map(|p| p.to_pose()).transpose()?;
-
-    let seeds = graph_seeds(&start, &vias, &goal, start_pose, goal_pose);
+    let ResolvedTask {
+        start,
+        vias,
+        goal,
+        start_pose,
+        goal_pose,
+        seeds,
+    } = task.resolve_in(&scene)?;
     let options = GraphOptions {
         cancel: cancel.clone(),
         ..task.graph_options()?
