@@ -280,6 +280,15 @@ impl CompliantTask {
             })
         };
 
+        let lines_of = |cf_index: usize| -> &[EdgeEdgeLines] {
+            edge_lines
+                .and_then(|l| l.get(cf_index))
+                .map_or(&[][..], |l| l.as_slice())
+        };
+        // The speed (m/s) at which the force loop closes an approach's gap (0: not predicted).
+        let closing_speed = |approach: Option<(f64, f64)>| {
+            approach.map_or(0.0, |(gap, t)| if t > 0.0 { gap / t } else { 0.0 })
+        };
         let o = norms.reference_point.coords;
         let size = path_size(path, &norms.reference_point, norms.twist_length);
         let mut segments = Vec::with_capacity(path.len() - 1);
@@ -391,20 +400,12 @@ impl CompliantTask {
                     rest: false,
                     approach: true,
                     reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
-                    manifold: Manifold::between(
-                        a,
-                        b,
-                        size,
-                        edge_lines
-                            .and_then(|l| l.get(b.cf_index))
-                            .map_or(&[][..], |l| l.as_slice()),
-                    ),
+                    manifold: Manifold::between(a, b, size, lines_of(b.cf_index)),
                 });
                 start_time += approach_s;
                 // The press: no motion; the force loop builds the new CF's wrench (and closes
                 // whatever gap the pose loop's tracking left, at the loop's speed).
                 let press_s = config.min_segment_s.max(config.blend_s);
-                let speed = approach.map_or(0.0, |(gap, t)| if t > 0.0 { gap / t } else { 0.0 });
                 segments.push(Segment {
                     index: i,
                     start_time,
@@ -423,7 +424,7 @@ impl CompliantTask {
                         cf: b.cf_index,
                         until_cf: contacts_of(b.cf_index)?,
                         max_wait_s: law.max_wait(press_s),
-                        approach_speed: speed,
+                        approach_speed: closing_speed(approach),
                         gap: 0.0,
                     }),
                     settle: None,
@@ -444,7 +445,7 @@ impl CompliantTask {
                     cf: b.cf_index,
                     until_cf: contacts_of(b.cf_index)?,
                     max_wait_s: law.max_wait(t),
-                    approach_speed: if t > 0.0 { gap / t } else { 0.0 },
+                    approach_speed: closing_speed(approach),
                     gap,
                 })
             } else {
@@ -474,14 +475,7 @@ impl CompliantTask {
                 rest: false,
                 approach: false,
                 reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
-                manifold: Manifold::between(
-                    a,
-                    b,
-                    size,
-                    edge_lines
-                        .and_then(|l| l.get(b.cf_index))
-                        .map_or(&[][..], |l| l.as_slice()),
-                ),
+                manifold: Manifold::between(a, b, size, lines_of(b.cf_index)),
             });
             start_time += duration;
         }
