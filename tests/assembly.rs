@@ -81,32 +81,43 @@ fn assert_goal_reached(name: &str) {
 }
 
 /// Issue 14 item 5 on the assembly tasks: true CF = planned on ≥ 98 % of the ticks after
-/// settling, RMS wrench error ≤ 5 %, penetration ≤ 0.5 mm, achieved sequence = planned.
+/// settling, RMS wrench error ≤ 5 %, penetration ≤ 0.5 mm, achieved sequence = planned. The box
+/// and the square peg meet it (their own tests below assert it); these do not yet.
 #[test]
-#[ignore = "issue 14 item 5: not met on the assembly tasks yet. The approach from free space is a \
-            guarded move now (no tilt, no rim transients); the second wall is still approached \
-            by the force loop from the first, which tilts the peg (square peg and 16-gon: \
-            face-edge rim transients); the hex peg at 1 mm touches with a 10 urad tilt left by \
-            the pose loop; the hex peg at 0.2 mm hits the hole's wall on the free leg (4.9 mm)"]
+#[ignore = "issue 14 item 5: not met on these assembly tasks yet. The hex peg at 1 mm touches \
+            the hole's first wall with the 10 urad tilt the pose loop (K_X = 0.05/s) leaves at \
+            the press, a vertex-face/edge-edge transient enters the achieved sequence; the \
+            16-gon's second wall (pure-force approach) still passes through edge-face and \
+            vertex-face contacts and CF4's guard times out after 1.1 s; the hex peg at 0.2 mm \
+            hits the hole's wall on the free leg (4.9 mm)"]
 fn the_assembly_tasks_meet_the_stream_acceptance() {
+    let mut failures = Vec::new();
     for name in [
-        "box_floor_to_corner",
-        "square_peg_top_to_hole",
         "hex_peg_top_to_hole_1mm",
         "16gon_peg_top_to_hole",
+        "hex_peg_top_to_hole_0.2mm",
     ] {
-        acceptance::assert_accepted(&plan_check_execute(name), name);
+        failures.extend(acceptance::acceptance_failures(
+            &plan_check_execute(name),
+            name,
+        ));
     }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
 
+/// The box and the square peg meet the whole stream acceptance (issue 14 item 5), not only
+/// their goal: the square peg's second wall is approached by a pure force through the
+/// reference point (`GeneratorConfig::pure_force_approach`), and its presses are preloaded.
 #[test]
 fn the_box_slides_from_the_middle_of_the_floor_into_the_corner() {
-    assert_goal_reached("box_floor_to_corner");
+    let name = "box_floor_to_corner";
+    acceptance::assert_accepted(&plan_check_execute(name), name);
 }
 
 #[test]
 fn the_square_peg_goes_from_the_top_into_the_hole() {
-    assert_goal_reached("square_peg_top_to_hole");
+    let name = "square_peg_top_to_hole";
+    acceptance::assert_accepted(&plan_check_execute(name), name);
 }
 
 #[test]

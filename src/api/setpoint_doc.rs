@@ -41,7 +41,11 @@ pub struct SetpointDoc {
     /// Desired twist `t_d` (eq 14), reduced to the object's reference point at `X_d`.
     pub twist: TwistDoc,
     /// Desired wrench `w_d` (eq 21), exerted by the environment on the object, reduced to the
-    /// object's reference point at the segment's end pose.
+    /// object's reference point at the segment's end pose. Where a segment starts in contact
+    /// with a step of `w_d` (the stream's first segment from its unloaded start, a guarded
+    /// press), its first setpoints carry a preload instead, `w_prev + 3 (w_d − w_prev)`, for
+    /// the time the force loop of the time law's closed loop (`K_w`, the stiffnesses, the
+    /// blend) takes to bring the contact wrench to `w_d`; then `w_d`.
     pub wrench: WrenchDoc,
     /// Subspaces `W` and `T` (eqs 25–29).
     pub subspaces: SubspacesDoc,
@@ -51,17 +55,22 @@ pub struct SetpointDoc {
     /// subspaces and wrench (so the approach direction is in its `T` and the orientation is
     /// held by the pose loop) and ends at the contact pose with zero twist; the guarded *press*
     /// follows, at that pose with zero twist and the new CF's subspaces and wrench, and its
-    /// force loop builds the contact wrench. From a CF in contact, the contact-making
-    /// segment is one segment with the new CF's subspaces, guarded, whose force loop closes
-    /// the gap.
+    /// force loop builds the contact wrench. From a CF in contact (by a translation that keeps
+    /// its contacts), the contact-making segment is guarded and its force loop closes the gap:
+    /// its `W` holds the CF's contact directions and each new contact's normal as a pure force
+    /// through the reference point (not the torques the new contacts will carry, so the
+    /// object does not turn before it touches), and a rest at the contact pose with the new
+    /// CF's own subspaces and wrench follows, with a `blend` from the approach's. Other
+    /// transitions from a contact are one guarded segment with the new CF's subspaces.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub guard: Option<GuardDoc>,
     /// On every setpoint of a CF's last segment (absent otherwise).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<SettleDoc>,
     /// On a CF's first setpoints (its first `min(blend_s, D_CF/2)` seconds, counted from the
-    /// press after a pose-controlled approach; absent otherwise): blend the previous CF's
-    /// strategy into this one's.
+    /// press after a pose-controlled approach), and on the first setpoints of the rest after a
+    /// pure-force approach (from the approach's strategy); absent otherwise: blend the
+    /// previous strategy into this one's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub blend: Option<BlendDoc>,
 }

@@ -15,10 +15,14 @@
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use super::manifold::{Manifold, keeps_contacts, path_size};
-use super::primitives::{end_primitives, is_degenerate, join, split, validate_path};
+use super::manifold::{Manifold, holds_tolerance, keeps_contacts, path_size};
+use super::primitives::{
+    approach_primitives, end_primitives, is_degenerate, join, split, validate_path,
+};
 use super::profile::{self, BlendFrom, JerkBound, blend_transitions};
-use super::time_law::{CfContacts, ClosedLoop, Guard, Settle, settle_spans};
+use super::time_law::{
+    CfContacts, ClosedLoop, Guard, PRELOAD_FACTOR, Preload, Settle, settle_spans,
+};
 use super::{Norms, PathPoint, Setpoint, Subspaces, TaskGeneratorError};
 use crate::cancel::CancelToken;
 use crate::contact::{EdgeEdgeLines, PrincipalContact};
@@ -28,6 +32,10 @@ use crate::se3::{self, Frame, Pose, Twist, Vector6, Wrench};
 /// (2^53, the last integer an `f64` tick time holds exactly) means a path or a rate far
 /// outside any task's.
 pub const MAX_SETPOINTS: u64 = 1 << 53;
+
+/// The largest rotation (rad) of a segment that counts as a translation for
+/// [`GeneratorConfig::pure_force_approach`].
+const TRANSLATION_ANGLE: f64 = 1e-6;
 
 /// Settings of the generator that are not norms or magnitudes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -66,6 +74,18 @@ pub struct GeneratorConfig {
     /// would touch before the approach ends; those transitions, and any that lifts a contact
     /// (a face tipping onto an edge), are the single segment.
     pub pose_controlled_approach: bool,
+    /// How a transition from a CF in contact closes the gap to a new contact. `true`
+    /// (default): the contact-making segment's force loop pushes each new contact as a pure
+    /// force along its normal through the reference point (its `W` holds the CF's contacts and
+    /// those normals, not the torques the new contacts will carry), so the object translates
+    /// onto the contact and the pose loop holds its orientation; a rest at the contact pose
+    /// with the new CF's subspaces and wrench follows, blended from the approach's. `false`:
+    /// the paper's single segment with the new CF's subspaces, whose force loop also turns the
+    /// object by the torque part of `w_d` (the force acts at the new contact, not at the
+    /// reference point) before it touches: a peg tilts on its way to a hole's second wall.
+    /// Only for transitions that keep every contact of the CF they leave and are translations
+    /// (a rotation onto a new contact keeps the single segment).
+    pub pure_force_approach: bool,
 }
 
 impl Default for GeneratorConfig {
@@ -78,6 +98,7 @@ impl Default for GeneratorConfig {
             blend_s: 0.2,
             min_segment_s: 0.5,
             pose_controlled_approach: true,
+            pure_force_approach: true,
         }
     }
 }
@@ -133,6 +154,13 @@ pub struct Segment {
     /// ([`GeneratorConfig::pose_controlled_approach`]). A CF's rest and settle condition come
     /// before its approach, not after it.
     pub approach: bool,
+    /// Whether this segment's first setpoints blend from the previous segment's primitives
+    /// although both are in one CF: the rest after a pure-force approach
+    /// ([`GeneratorConfig::pure_force_approach`]), whose subspaces and wrench are the CF's own.
+    pub blend_within: bool,
+    /// The wrench feedforward of its first setpoints, if it starts in contact with a step of
+    /// its desired wrench ([`Preload`]).
+    pub preload: Option<Preload>,
     /// Body-frame velocity of the reference point, `v + ω × o` (precomputed for the ticks).
     reference_velocity_body: Vector3<f64>,
     /// The contacts of both ends its interpolated poses are projected onto
@@ -153,6 +181,8 @@ impl Segment {
             settle: None,
             rest: true,
             approach: false,
+            blend_within: false,
+            preload: None,
             reference_velocity_body: Vector3::zeros(),
             manifold: Manifold::EMPTY,
             ..self.clone()
@@ -399,6 +429,8 @@ impl CompliantTask {
                     blend_from: None,
                     rest: false,
                     approach: true,
+                    blend_within: false,
+                    preload: None,
                     reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
                     manifold: Manifold::between(a, b, size, lines_of(b.cf_index)),
                 });
@@ -431,10 +463,80 @@ impl CompliantTask {
                     blend_from: None,
                     rest: false,
                     approach: false,
+                    blend_within: false,
+                    // It starts at the contact, with the new CF's whole wrench to build.
+                    preload: Some(Preload::of_step(&a_wrench, &desired_wrench)),
                     reference_velocity_body: Vector3::zeros(),
                     manifold: Manifold::EMPTY,
                 });
                 start_time += press_s;
+                *previous_dim = subspaces.dim_wrench;
+                previous_cf = b.cf_index;
+                continue;
+            }
+            let pure_force = makes_contact
+                && config.pure_force_approach
+                && !from_free_space
+                && angle <= TRANSLATION_ANGLE
+                && keeps_contacts(a, b, size);
+            if let Some((f_subspaces, (f_wrench, f_potential, f_cancelled))) = pure_force
+                .then(|| approach_primitives(a, b, norms, config, holds_tolerance(size)))
+                .flatten()
+            {
+                // The new contacts pushed as pure forces through the reference point: the
+                // force loop translates the object onto them; the rest after it switches to
+                // the CF's own subspaces and wrench, blended.
+                let approach = law.approach(&a.pose, &b.pose, &b.contacts, &f_wrench);
+                let mut duration = profile::PEAK_RATE / s_t;
+                if let Some((_, t)) = approach {
+                    duration = duration.max(law.approach_margin * t);
+                }
+                let duration = duration.max(config.min_segment_s);
+                let (gap, t) = approach.unwrap_or((0.0, 0.0));
+                let scale = 1.0 / duration;
+                let motion = Segment {
+                    index: i,
+                    start_time,
+                    duration,
+                    start_pose: a.pose,
+                    end_pose: b.pose,
+                    body_twist: xi * scale,
+                    twist_scale: scale,
+                    cf_index: b.cf_index,
+                    contact_count: b.contacts.len(),
+                    scaled_potential_energy: f_potential,
+                    desired_wrench: f_wrench,
+                    wrench_cancelled: f_cancelled,
+                    subspaces: f_subspaces,
+                    guard: Some(Guard {
+                        cf: b.cf_index,
+                        until_cf: contacts_of(b.cf_index)?,
+                        max_wait_s: law.max_wait(t),
+                        approach_speed: closing_speed(approach),
+                        gap,
+                    }),
+                    settle: None,
+                    blend_from: None,
+                    rest: false,
+                    approach: false,
+                    blend_within: false,
+                    preload: None,
+                    reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
+                    manifold: Manifold::between(a, b, size, lines_of(b.cf_index)),
+                };
+                let rest = Segment {
+                    scaled_potential_energy,
+                    desired_wrench,
+                    wrench_cancelled,
+                    subspaces,
+                    guard: None,
+                    blend_within: true,
+                    preload: None,
+                    ..motion.rest_after(config.min_segment_s.max(config.blend_s))
+                };
+                start_time += motion.duration + rest.duration;
+                segments.push(motion);
+                segments.push(rest);
                 *previous_dim = subspaces.dim_wrench;
                 previous_cf = b.cf_index;
                 continue;
@@ -474,6 +576,8 @@ impl CompliantTask {
                 blend_from: None,
                 rest: false,
                 approach: false,
+                blend_within: false,
+                preload: None,
                 reference_velocity_body: (v_b + w_b.cross(&o)) * scale,
                 manifold: Manifold::between(a, b, size, lines_of(b.cf_index)),
             });
@@ -504,6 +608,8 @@ impl CompliantTask {
                 blend_from: None,
                 rest: false,
                 approach: false,
+                blend_within: false,
+                preload: None,
                 reference_velocity_body: Vector3::zeros(),
                 manifold: Manifold::EMPTY,
             });
@@ -532,8 +638,24 @@ impl CompliantTask {
             .rest_after(0.0);
             segments.insert(0, start);
         }
+        if !path[0].contacts.is_empty() {
+            // The stream starts in contact, unloaded: the first segment builds its wrench
+            // from zero.
+            let w = segments[0].desired_wrench;
+            segments[0].preload = Some(Preload::of_step(&Wrench::zero(w.frame, w.ref_point), &w));
+        }
         let mut segments = settle_spans(segments, law, config.settle_tolerance);
         blend_transitions(&mut segments, config.blend_s);
+        for s in &mut segments {
+            if let Some(p) = &mut s.preload {
+                // The force loop is blended in over the window starting with the segment.
+                let window = s
+                    .blend_from
+                    .filter(|b| b.start_s == s.start_time)
+                    .map_or(0.0, |b| b.window_s);
+                p.duration_s = law.preload_time(PRELOAD_FACTOR, window).min(s.duration);
+            }
+        }
         let start_time = segments.last().map_or(0.0, |s| s.start_time + s.duration);
         let initial_cf = (
             path[0].cf_index,
@@ -731,7 +853,10 @@ impl CompliantTask {
             cf_index: s.cf_index,
             pose,
             twist,
-            wrench: s.desired_wrench,
+            wrench: match s.preload {
+                Some(p) if t - s.start_time < p.duration_s => p.wrench,
+                _ => s.desired_wrench,
+            },
             subspaces: s.subspaces,
             guard: s.guard,
             settle: s.settle,

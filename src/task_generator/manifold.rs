@@ -217,6 +217,12 @@ fn contact_geometries(p: &PathPoint) -> impl Iterator<Item = [Geometry; 2]> + '_
     })
 }
 
+/// The distance (m) under which an elementary contact counts as holding on a path of `size`
+/// (see [`keeps_contacts`]).
+pub(super) fn holds_tolerance(size: f64) -> f64 {
+    HOLDS_RELATIVE * size
+}
+
 /// Whether the motion `a → b` keeps every elementary contact of `a` (each still holds at
 /// `b`, to [`HOLDS_RELATIVE`] of `size`): `b`'s CF then only adds contacts to `a`'s, and the
 /// motion lies in `a`'s manifold, so `a`'s subspaces can carry it (a pose-controlled

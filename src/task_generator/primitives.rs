@@ -36,10 +36,27 @@ pub(super) fn desired_wrench(
     dim_wrench: usize,
     norms: &Norms,
 ) -> (Wrench, f64, bool) {
+    desired_wrench_of(
+        contacts
+            .iter()
+            .map(|ec| ec.unit_wrench(ref_point).to_vector()),
+        ref_point,
+        dim_wrench,
+        norms,
+    )
+}
+
+/// [`desired_wrench`] from unit wrenches `[f; τ]` (environment frame, at `ref_point`) that are
+/// not all an elementary contact's: eq 20's sum of them, scaled by eq 23 to `E'_pot`.
+pub(super) fn desired_wrench_of(
+    unit_wrenches: impl Iterator<Item = Vector6>,
+    ref_point: Point3<f64>,
+    dim_wrench: usize,
+    norms: &Norms,
+) -> (Wrench, f64, bool) {
     let mut sum = Vector6::zeros();
     let mut parts = 0.0;
-    for ec in contacts {
-        let w = ec.unit_wrench(ref_point).to_vector();
+    for w in unit_wrenches {
         parts += w.dot(&(norms.compliance * w));
         sum += w; // eq 20
     }
@@ -115,4 +132,52 @@ pub(super) fn split(xi: &Vector6) -> (Vector3<f64>, Vector3<f64>) {
 
 pub(super) fn join(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6 {
     Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+}
+
+/// The primitives of a segment `a → b` that makes new contacts from a CF in contact, when its
+/// force loop closes the gap ([`GeneratorConfig::pure_force_approach`]): those of `b`
+/// ([`end_primitives`]), except that each elementary contact of `b` that does not yet hold at
+/// `a` (its gap at `a` above `gap_tolerance`) pushes as a pure force along its normal through
+/// the reference point, `[n; 0]`, instead of through its contact point. `W` then holds `a`'s
+/// contact directions and the new contacts' normals as forces, and no torque the new contacts
+/// would carry: the force loop drives the object straight onto them while its orientation stays
+/// in `T`, held by the pose loop (a contact point's torque, with no contact yet to balance it,
+/// would turn the object through the mount's compliance before it touches). `None` when no
+/// contact of `b` is new.
+pub(super) fn approach_primitives(
+    a: &PathPoint,
+    b: &PathPoint,
+    norms: &Norms,
+    config: &GeneratorConfig,
+    gap_tolerance: f64,
+) -> Option<(Subspaces, (Wrench, f64, bool))> {
+    let r_end = b.pose * norms.reference_point;
+    let back = a.pose * b.pose.inverse();
+    let is_new = |ec: &crate::contact::ElementaryContact| {
+        ec.normal.dot(&((back * ec.point) - ec.point)) > gap_tolerance
+    };
+    if !b.contacts.iter().any(is_new) {
+        return None;
+    }
+    let unit = |ec: &crate::contact::ElementaryContact| {
+        if is_new(ec) {
+            let n = ec.normal.into_inner();
+            Vector6::new(n.x, n.y, n.z, 0.0, 0.0, 0.0)
+        } else {
+            ec.unit_wrench(r_end).to_vector()
+        }
+    };
+    let subspaces = Subspaces::from_unit_wrenches(
+        b.contacts.iter().map(unit),
+        r_end,
+        &norms.compliance_cholesky,
+        config.singular_value_threshold,
+    );
+    let wrench = desired_wrench_of(
+        b.contacts.iter().map(unit),
+        r_end,
+        subspaces.dim_wrench,
+        norms,
+    );
+    Some((subspaces, wrench))
 }

@@ -133,7 +133,8 @@ impl BlendFrom {
 /// · t_c(blend)`: `own` with this setpoint's subspaces and wrench, `blend` with these, both by
 /// eqs 31–41 from the setpoint's `X_d` and `t_d` and the same measurements. Frames and points: `subspaces` and
 /// `wrench` are expressed in the task frame and reduced to the object's reference point at the
-/// previous CF's last pose (they are the previous CF's primitives unchanged).
+/// previous CF's last pose (they are the previous CF's primitives unchanged; for the rest
+/// after a pure-force approach, the approach's).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Blend {
@@ -157,29 +158,49 @@ pub(super) fn blend_transitions(segments: &mut [super::Segment], blend_s: f64) {
             continue;
         }
         let (subspaces, wrench) = (previous.subspaces, previous.desired_wrench);
-        let cf = segments[k].cf_index;
-        let end = segments[k..]
-            .iter()
-            .position(|s| s.cf_index != cf)
-            .map_or(segments.len(), |n| k + n);
-        let start_s = segments[k].start_time;
-        let span: f64 = segments[k..end].iter().map(|s| s.duration).sum();
-        let window_s = blend_s.min(0.5 * span);
-        if window_s > 0.0 {
-            let from = BlendFrom {
-                start_s,
-                window_s,
-                subspaces,
-                wrench,
-            };
-            for s in &mut segments[k..end] {
-                if s.start_time < start_s + window_s {
-                    s.blend_from = Some(from);
-                }
+        k = mark_blend(segments, k, subspaces, wrench, blend_s);
+    }
+    // Within a CF: the rest after a pure-force approach blends from the approach's primitives
+    // (`Segment::blend_within`).
+    for k in 1..segments.len() {
+        if segments[k].blend_within && segments[k - 1].cf_index == segments[k].cf_index {
+            let (subspaces, wrench) = (segments[k - 1].subspaces, segments[k - 1].desired_wrench);
+            mark_blend(segments, k, subspaces, wrench, blend_s);
+        }
+    }
+}
+
+/// Marks the first `min(blend_s, D / 2)` seconds from segment `k` on, `D` what is left of its
+/// CF, to blend from `subspaces` and `wrench`; returns the index of the CF's end.
+fn mark_blend(
+    segments: &mut [super::Segment],
+    k: usize,
+    subspaces: Subspaces,
+    wrench: Wrench,
+    blend_s: f64,
+) -> usize {
+    let cf = segments[k].cf_index;
+    let end = segments[k..]
+        .iter()
+        .position(|s| s.cf_index != cf)
+        .map_or(segments.len(), |n| k + n);
+    let start_s = segments[k].start_time;
+    let span: f64 = segments[k..end].iter().map(|s| s.duration).sum();
+    let window_s = blend_s.min(0.5 * span);
+    if window_s > 0.0 {
+        let from = BlendFrom {
+            start_s,
+            window_s,
+            subspaces,
+            wrench,
+        };
+        for s in &mut segments[k..end] {
+            if s.start_time < start_s + window_s {
+                s.blend_from = Some(from);
             }
         }
-        k = end;
     }
+    end
 }
 
 #[cfg(test)]

@@ -73,17 +73,41 @@ impl Subspaces {
         compliance_cholesky: &Matrix6,
         threshold: f64,
     ) -> Self {
+        Self::from_unit_wrenches(
+            contacts
+                .iter()
+                .map(|ec| ec.unit_wrench(ref_point).to_vector()),
+            ref_point,
+            compliance_cholesky,
+            threshold,
+        )
+    }
+
+    /// The subspaces spanned by the wrenches `unit_wrenches` (`[f; τ]`, environment frame,
+    /// reduced to `ref_point`): [`from_contacts`](Self::from_contacts) for wrenches that are not
+    /// all an elementary contact's, e.g. a CF's unit wrenches and one pure force through the
+    /// reference point (the approach of a new contact, see
+    /// [`super::generator::GeneratorConfig::force_closed_approach`]). No wrench: free space.
+    /// Allocation-free.
+    pub fn from_unit_wrenches(
+        unit_wrenches: impl Iterator<Item = Vector6>,
+        ref_point: Point3<f64>,
+        compliance_cholesky: &Matrix6,
+        threshold: f64,
+    ) -> Self {
         let frame = Frame::Environment;
-        if contacts.is_empty() {
-            return Self::free(frame, ref_point);
-        }
         // The SVD of W̃_CF = Lᵀ W_CF (eq 26) through its Gram matrix W̃ W̃ᵀ = Σ w̃_k w̃_kᵀ:
         // see `crate::linalg` for why not nalgebra's SVD.
         let lt = compliance_cholesky.transpose();
         let mut gram = Matrix6::zeros();
-        for ec in contacts {
-            let w = lt * ec.unit_wrench(ref_point).to_vector();
+        let mut any = false;
+        for w in unit_wrenches {
+            let w = lt * w;
             gram += w * w.transpose();
+            any = true;
+        }
+        if !any {
+            return Self::free(frame, ref_point);
         }
         let (u, s) = crate::linalg::left_singular_vectors(&gram);
         let dim_wrench = s.iter().filter(|&&si| si > threshold * s[0]).count(); // eq 29

@@ -104,11 +104,21 @@ fn desired_twist_has_the_kinetic_energy_and_wrench_the_scaled_potential_energy()
         let e_kin = n.kinetic_energy_of(&sp.twist.to_vector());
         assert!(e_kin <= n.kinetic_energy * (1.0 + 1e-9), "{e_kin}");
         peak[sp.segment] = peak[sp.segment].max(e_kin);
-        // Eq 24: E'_pot = dim(W) E_pot.
+        // Eq 24: E'_pot = dim(W) E_pot (a preload, from the unloaded start, commands
+        // PRELOAD_FACTOR times w_d: its square times the energy).
+        let preloaded = task.segments().iter().any(|s| {
+            s.preload
+                .is_some_and(|p| sp.time >= s.start_time && sp.time - s.start_time < p.duration_s)
+        });
+        let factor = if preloaded {
+            time_law::PRELOAD_FACTOR.powi(2)
+        } else {
+            1.0
+        };
         let e_pot = n.potential_energy_of(&sp.wrench.to_vector());
         assert_relative_eq!(
             e_pot,
-            sp.dim_wrench() as f64 * n.potential_energy,
+            factor * sp.dim_wrench() as f64 * n.potential_energy,
             max_relative = 1e-9
         );
         // The twist is reduced to the reference point at X_d; the wrench and the subspaces
@@ -488,7 +498,27 @@ fn a_contact_is_made_by_a_pose_controlled_approach_then_a_guarded_press() {
     assert!(g.max_wait_s > press.duration);
     assert!(rest1.rest && rest1.settle.is_some() && rest1.cf_index == 1);
     assert!(approach.blend_from.is_none());
-    assert_eq!(press.blend_from.unwrap().start_s, press.start_time);
+    let blend = press.blend_from.unwrap();
+    assert_eq!(blend.start_s, press.start_time);
+    // The press starts at the contact with the floor's whole wrench to build: a preload of
+    // three times it, for the time the blended force loop takes to bring the contact to w_d,
+    // which ends within the settling window.
+    let preload = press.preload.expect("the press is preloaded");
+    assert_relative_eq!(
+        preload.wrench.to_vector(),
+        press.desired_wrench.to_vector() * time_law::PRELOAD_FACTOR,
+        epsilon = 1e-12
+    );
+    assert_relative_eq!(
+        preload.duration_s,
+        config
+            .closed_loop
+            .preload_time(time_law::PRELOAD_FACTOR, blend.window_s),
+        epsilon = 1e-12
+    );
+    assert!(preload.duration_s > blend.window_s && preload.duration_s < press.duration);
+    assert!(preload.duration_s < config.closed_loop.settle_window_s);
+    assert!(rest1.preload.is_none() && approach.preload.is_none());
     // On the wire: the approach moves straight down without turning and names no guard;
     // the press's setpoints carry the guard and zero twist.
     let mut moved = 0;
@@ -508,6 +538,12 @@ fn a_contact_is_made_by_a_pose_controlled_approach_then_a_guarded_press() {
         } else if t >= press.start_time && t < rest1.start_time - 1e-9 {
             assert_eq!(sp.guard, Some(g), "seq {}", sp.seq);
             assert_eq!(sp.twist.to_vector().norm(), 0.0);
+            let expected = if t - press.start_time < preload.duration_s {
+                preload.wrench
+            } else {
+                press.desired_wrench
+            };
+            assert_eq!(sp.wrench, expected, "seq {}", sp.seq);
         }
     }
     assert!(moved > 10, "{moved}");
@@ -654,4 +690,100 @@ fn bad_time_law_settings_are_typed_errors() {
             field: "closed_loop.k_wrench"
         })
     ));
+}
+
+/// `w`'s projection onto `s`'s `W` in the wrench norm `C`: `Σ_j W_j (W_jᵀ C w)` (the bases are
+/// `C`-orthonormal).
+fn projected_onto_w(
+    s: &Subspaces,
+    c: &crate::se3::Matrix6,
+    w: &crate::se3::Vector6,
+) -> crate::se3::Vector6 {
+    s.wrench_directions()
+        .map(|wj| wj * wj.dot(&(c * w)))
+        .fold(crate::se3::Vector6::zeros(), |a, b| a + b)
+}
+
+/// From a CF in contact (the cube on the floor, 2.4 mm from wall x) to one more contact by a
+/// translation: the guarded segment's force loop pushes the wall's contact as a pure force
+/// through the reference point (its `W`: the floor's directions and that force, not the
+/// wall's torques, so the loop does not turn the cube before it touches), then a rest at the
+/// contact with the CF's own subspaces and wrench, blended from the approach's.
+#[test]
+fn a_contact_made_from_a_contact_is_approached_by_a_pure_force_then_rests_in_the_cf() {
+    let gap = 2.4e-3;
+    let on_floor = |dx: f64| Translation3::new(H + dx, H + 0.02, H) * UnitQuaternion::identity();
+    let path: Vec<PathPoint> = [(on_floor(gap), 0), (on_floor(0.0), 1)]
+        .iter()
+        .map(|(pose, cf)| PathPoint {
+            pose: *pose,
+            cf_index: *cf,
+            contacts: cube_corner_contacts(pose),
+        })
+        .collect();
+    assert_eq!((path[0].contacts.len(), path[1].contacts.len()), (4, 8));
+    let config = GeneratorConfig::default();
+    let n = norms();
+    let task = CompliantTask::new(&path, &n, &config).unwrap();
+    let segs = task.segments();
+    let k = segs
+        .iter()
+        .position(|s| s.cf_index == 1)
+        .expect("a segment in the two-contact CF");
+    let (approach, rest) = (&segs[k], &segs[k + 1]);
+    let g = approach
+        .guard
+        .expect("the contact-making segment is guarded");
+    assert_relative_eq!(g.gap, gap, max_relative = 1e-9);
+    assert!(approach.twist_scale > 0.0 && !approach.rest && !approach.approach);
+    // W: the floor's three directions and the wall's normal as a pure force.
+    assert_eq!(approach.subspaces.dim_wrench, 4);
+    let pure = crate::se3::Vector6::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let r = path[1].pose * n.reference_point;
+    for w in path[0]
+        .contacts
+        .iter()
+        .map(|ec| ec.unit_wrench(r).to_vector())
+        .chain([pure])
+    {
+        let p = projected_onto_w(&approach.subspaces, &n.compliance, &w);
+        assert_relative_eq!(p, w, epsilon = 1e-9 * w.norm());
+    }
+    // The wall's own unit wrenches carry torques the approach leaves to the pose loop.
+    let wall = path[1]
+        .contacts
+        .iter()
+        .find(|ec| ec.normal.x > 0.5)
+        .unwrap();
+    let w = wall.unit_wrench(r).to_vector();
+    assert!((projected_onto_w(&approach.subspaces, &n.compliance, &w) - w).norm() > 1e-3);
+    // The approach's desired wrench lies in its W (the floor's and the pure force's sum).
+    let w = approach.desired_wrench.to_vector();
+    assert_relative_eq!(
+        projected_onto_w(&approach.subspaces, &n.compliance, &w),
+        w,
+        epsilon = 1e-9 * w.norm()
+    );
+    assert!(w[0] > 0.0, "it pushes towards the wall: {w}");
+    // The rest: no motion, the CF's own 5-dimensional W and wrench, blended from the approach.
+    assert!(rest.rest && rest.blend_within && rest.cf_index == 1 && rest.guard.is_none());
+    assert_eq!(rest.subspaces.dim_wrench, 5);
+    assert_eq!(rest.start_pose, path[1].pose);
+    let b = rest.blend_from.expect("the rest blends from the approach");
+    assert_eq!(b.start_s, rest.start_time);
+    assert_eq!(b.subspaces, approach.subspaces);
+    assert_eq!(b.wrench, approach.desired_wrench);
+    // With the switch off: the paper's single segment with the CF's own subspaces.
+    let single = CompliantTask::new(
+        &path,
+        &n,
+        &GeneratorConfig {
+            pure_force_approach: false,
+            ..config
+        },
+    )
+    .unwrap();
+    let s = single.segments().iter().find(|s| s.cf_index == 1).unwrap();
+    assert_eq!(s.subspaces.dim_wrench, 5);
+    assert!(s.guard.is_some() && !single.segments().iter().any(|s| s.blend_within));
 }

@@ -190,9 +190,61 @@ impl ClosedLoop {
         w + tail.min(self.max_tracking_s)
     }
 
+    /// How long (s) a [`Preload`] of `factor` (> 1) times a wrench step lasts for the force
+    /// loop to bring the contact wrench to the step's end: the first-order model
+    /// `ḟ = λ α(t) (f_cmd − f)` from `f = 0` with `f_cmd = factor`, where `α` is the blend
+    /// weight `s(t / window)` (1 when `window` is 0), reaches 1 when `λ ∫α = ln(factor /
+    /// (factor − 1))`. (`∫₀ᵘ s = 2.5u⁴ − 3u⁵ + u⁶`, `½` at `u = 1`.)
+    pub(crate) fn preload_time(&self, factor: f64, window: f64) -> f64 {
+        let need = (factor / (factor - 1.0)).ln() / self.settle_rate();
+        if window <= 0.0 || need >= 0.5 * window {
+            return need + 0.5 * window;
+        }
+        let integral = |u: f64| window * u.powi(4) * (2.5 - 3.0 * u + u * u);
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if integral(mid) < need {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi * window
+    }
+
     /// How long (s) an executor waits for a condition expected to take `expected` s.
     pub(crate) fn max_wait(&self, expected: f64) -> f64 {
         self.wait_factor * expected + 1.0
+    }
+}
+
+/// How many times a wrench step a [`Preload`] commands.
+pub const PRELOAD_FACTOR: f64 = 3.0;
+
+/// The wrench feedforward of a segment that starts in contact with a step of its desired
+/// wrench (a guarded press after a pose-controlled approach, the start CF's rest): for its
+/// first `duration_s` it commands `w_prev + PRELOAD_FACTOR · (w_d − w_prev)` instead of `w_d`,
+/// so that the first-order force loop reaches `w_d` in that time
+/// ([`ClosedLoop::preload_time`]) rather than approaching it exponentially (with the paper's
+/// gains an unaided step still has 42 % of its error 0.3 s later).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Preload {
+    /// The commanded wrench, at the segment's reference point.
+    pub wrench: Wrench,
+    /// How long (s) from the segment's start (0 until the generator fixes it).
+    pub duration_s: f64,
+}
+
+impl Preload {
+    /// The preload of the step `from → to` (both reduced to `to`'s point).
+    pub fn of_step(from: &Wrench, to: &Wrench) -> Self {
+        let from = from.reduced_to(to.ref_point).to_vector();
+        let cmd = from + (to.to_vector() - from) * PRELOAD_FACTOR;
+        Self {
+            wrench: Wrench::from_vector(&cmd, to.frame, to.ref_point),
+            duration_s: 0.0,
+        }
     }
 }
 
@@ -399,6 +451,32 @@ mod tests {
         assert!((u - 3.0 * 35.36 / 50e3).abs() < 1e-9, "{u}");
         // Touching already: no approach.
         assert!(cl.approach(&end, &end, &[ec], &w).is_none());
+    }
+
+    /// The preload's time against the first-order model it assumes, integrated numerically,
+    /// with and without a blend window (short and long enough for the closed form).
+    #[test]
+    fn a_preload_brings_the_first_order_force_loop_to_the_step_in_its_time() {
+        let cl = ClosedLoop::default();
+        let s = |u: f64| {
+            let u = u.clamp(0.0, 1.0);
+            u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+        };
+        for (factor, window) in [(2.0, 0.0), (2.0, 0.2), (3.0, 0.2), (1.2, 2.0), (3.0, 2.0)] {
+            let t_pre = cl.preload_time(factor, window);
+            let (dt, mut f, mut t) = (1e-5, 0.0, 0.0);
+            while t < t_pre {
+                let a = if window > 0.0 { s(t / window) } else { 1.0 };
+                f += dt * cl.settle_rate() * a * (factor - f);
+                t += dt;
+            }
+            assert!(
+                (f - 1.0).abs() < 1e-3,
+                "factor {factor}, window {window}: f = {f}"
+            );
+        }
+        // Without a blend: ln 2 / λ.
+        assert!((cl.preload_time(2.0, 0.0) - 2f64.ln() / cl.settle_rate()).abs() < 1e-12);
     }
 
     #[test]
