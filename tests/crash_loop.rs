@@ -1,10 +1,9 @@
 //! No crash loops: a task that aborts the process whenever it runs is retried
 //! `cfplan::server::MAX_RETRIES` times, then fails, and the server comes up.
 //!
-//! The abort comes from the test-only hook of the `fault-injection` feature (a worker calls
-//! `std::process::abort()` for the task named by `CFPLAN_FAULT_ABORT_TASK`); the package's
-//! dev-dependency on itself turns the feature on for every `cargo test` build, so the `cfplan`
-//! binary this test runs has the hook.
+//! The abort comes from the server's test hook (src/server/fault.rs, in every build, inert
+//! unless armed): a worker calls `std::process::abort()` for the task named by
+//! `CFPLAN_FAULT_ABORT_TASK`.
 
 mod common;
 

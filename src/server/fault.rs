@@ -1,10 +1,15 @@
-//! Test-only fault injection (cargo feature `fault-injection`, which the integration tests
-//! enable through the package's dev-dependency on itself): a worker aborts the whole process
-//! when it starts a task whose name is the value of `CFPLAN_FAULT_ABORT_TASK`, as an
-//! allocation failure or a crash in the library would. The crash-loop test uses it to check
-//! that a task that kills the process is given up after its retries and the server comes up.
-//! Without the feature none of this is compiled; with it, nothing happens unless the variable
-//! is set.
+//! Fault injection for the tests, armed only by environment variables: a worker aborts the
+//! whole process when it starts a task whose name is the value of `CFPLAN_FAULT_ABORT_TASK`,
+//! as an allocation failure or a crash in the library would (tests/crash_loop.rs: a task that
+//! kills the process is given up after its retries and the server comes up), and waits
+//! `CFPLAN_FAULT_DELAY_MS` before each task (tests/scale_out.rs). With neither variable set,
+//! which is how the server is meant to run, the hooks do nothing (one `getenv` per task).
+//!
+//! The hooks are compiled into every build, not behind a cargo feature: a feature turned on
+//! only for the tests (through a dev-dependency of the package on itself) made `cargo test`
+//! build the library and the binary with another feature set than `cargo build`, so the
+//! README's second command recompiled cfplan (issue 17 item 7). Do not set these variables
+//! on a production server.
 
 /// The environment variable naming the task (by its `name`) whose worker aborts.
 pub const ABORT_TASK_VAR: &str = "CFPLAN_FAULT_ABORT_TASK";

@@ -375,9 +375,8 @@ async fn generate(state: &AppState, id: &str, cancel: &Arc<CancelSignal>) -> Out
         Ok(None) => return Outcome::Cancelled,
         Err(e) => return Outcome::Failed(Problem::internal(format!("database error: {e}"))),
     };
-    #[cfg(feature = "fault-injection")]
+    // Test hooks, inert unless their environment variables are set (src/server/fault.rs).
     super::fault::abort_if_asked(&spec_text);
-    #[cfg(feature = "fault-injection")]
     super::fault::delay_if_asked().await;
     let budget = state.config.task_budget;
     let limits = state.config.task_limits();

@@ -18,7 +18,6 @@
 // path, so boxing it would buy nothing.
 #![allow(clippy::result_large_err)]
 
-#[cfg(feature = "fault-injection")]
 mod fault;
 pub mod jobs;
 mod listener;
