@@ -16,20 +16,32 @@
 //!   exactly one reference face lies in that plane;
 //! * **edges** by their two matched end vertices.
 //!
-//! [`Polyhedron::relabelled_like`] renumbers a model so that every matched feature takes its
+//! A planar region that one model splits into several faces (joined by *flat* edges) may be
+//! split differently in the other: a mesh stores triangles, and its importer merges them
+//! back into simple faces of its own choosing (see [`merge`](super::merge)), so the annulus
+//! around a through-hole comes back as, say, two faces where the JSON model has four
+//! trapezoids. The split is not part of the solid, only of its description, so
+//! [`Polyhedron::relabelled_like`] first **re-splits like the reference**: a region of flat-joined
+//! faces whose boundary (its non-flat edges, by matched vertices) is exactly the boundary of a
+//! reference region, and which uses exactly the reference region's vertices, takes the
+//! reference region's faces. A region that differs in anything else keeps its own faces.
+//!
+//! [`Polyhedron::relabelled_like`] then renumbers a model so that every matched feature takes its
 //! reference id, each matched face starts its loop at the reference loop's first vertex and
 //! takes the reference face's name. When the two are the same solid (every feature matched,
 //! same counts) the result has the reference's ids and names throughout — edges included, as
 //! they are numbered from the face loops. Features without a counterpart keep their relative
 //! order in the ids left over.
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 
 use nalgebra::Point3;
 
+use super::data::PolyhedronData;
 use super::error::ModelError;
 use super::feature::FeatureId;
 use super::polyhedron::Polyhedron;
+use super::topology::Convexity;
 
 /// Unit normals of one plane differ by less than this (Euclidean).
 const SAME_NORMAL: f64 = 1e-6;
@@ -219,6 +231,146 @@ fn permutation(n: usize, wanted: &[Option<usize>]) -> Vec<usize> {
     slot
 }
 
+/// The faces of `model` in planar regions: the connected components of faces joined by flat
+/// edges, each listed in face order, the regions in the order of their first faces.
+fn flat_regions(model: &Polyhedron) -> Vec<Vec<usize>> {
+    let n = model.faces().len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut f: usize) -> usize {
+        while parent[f] != f {
+            parent[f] = parent[parent[f]];
+            f = parent[f];
+        }
+        f
+    }
+    for e in model.edges() {
+        if e.convexity() == Convexity::Flat {
+            let [a, b] = e.faces();
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            parent[ra.max(rb)] = ra.min(rb);
+        }
+    }
+    let mut regions: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for f in 0..n {
+        let r = root(&mut parent, f);
+        regions.entry(r).or_default().push(f);
+    }
+    regions.into_values().collect()
+}
+
+/// A planar region's boundary (its non-flat edges, as vertex pairs) and the vertices its
+/// faces use.
+type RegionKey = (BTreeSet<[usize; 2]>, BTreeSet<usize>);
+
+/// The [`RegionKey`] of the region `faces` of `model`, vertices through `map` (`None` if a
+/// vertex has no image).
+fn region_key(
+    model: &Polyhedron,
+    faces: &[usize],
+    map: &dyn Fn(usize) -> Option<usize>,
+) -> Option<RegionKey> {
+    let mut boundary = BTreeSet::new();
+    let mut used = BTreeSet::new();
+    for &f in faces {
+        for &v in model.faces()[f].vertices() {
+            used.insert(map(v)?);
+        }
+        for &e in model.faces()[f].edges() {
+            let edge = &model.edges()[e];
+            if edge.convexity() != Convexity::Flat {
+                let [a, b] = edge.vertices();
+                let (a, b) = (map(a)?, map(b)?);
+                boundary.insert([a.min(b), a.max(b)]);
+            }
+        }
+    }
+    Some((boundary, used))
+}
+
+/// `model`'s data with each planar region that the reference splits differently, on the same
+/// boundary and vertices, split like the reference (see the [module docs](self)); `None` when
+/// no region changes.
+fn resplit_like(
+    model: &Polyhedron,
+    reference: &Polyhedron,
+    vertex: &[Option<usize>],
+) -> Option<PolyhedronData> {
+    let inverse: HashMap<usize, usize> = vertex
+        .iter()
+        .enumerate()
+        .filter_map(|(i, r)| r.map(|r| (r, i)))
+        .collect();
+    let reference_regions: HashMap<RegionKey, Vec<usize>> = flat_regions(reference)
+        .into_iter()
+        .filter_map(|faces| Some((region_key(reference, &faces, &|v| Some(v))?, faces)))
+        .collect();
+    let face_set = |p: &Polyhedron, faces: &[usize], map: &dyn Fn(usize) -> Option<usize>| {
+        faces
+            .iter()
+            .map(|&f| {
+                p.faces()[f]
+                    .vertices()
+                    .iter()
+                    .map(|&v| map(v))
+                    .collect::<Option<BTreeSet<usize>>>()
+            })
+            .collect::<Option<BTreeSet<_>>>()
+    };
+    let data = model.to_data();
+    // Model face → the faces (model vertex ids) its region is replaced with, on its first face.
+    let mut replace: HashMap<usize, Vec<Vec<usize>>> = HashMap::new();
+    let mut dropped = vec![false; data.faces.len()];
+    for faces in flat_regions(model) {
+        let to_reference = |v: usize| vertex[v];
+        let Some(key) = region_key(model, &faces, &to_reference) else {
+            continue;
+        };
+        let Some(theirs) = reference_regions.get(&key) else {
+            continue;
+        };
+        if face_set(model, &faces, &to_reference) == face_set(reference, theirs, &|v| Some(v)) {
+            continue; // split alike already
+        }
+        let Some(loops) = theirs
+            .iter()
+            .map(|&f| {
+                reference.faces()[f]
+                    .vertices()
+                    .iter()
+                    .map(|v| inverse.get(v).copied())
+                    .collect::<Option<Vec<usize>>>()
+            })
+            .collect::<Option<Vec<_>>>()
+        else {
+            continue;
+        };
+        for &f in &faces {
+            dropped[f] = true;
+        }
+        replace.insert(faces[0], loops);
+    }
+    if replace.is_empty() {
+        return None;
+    }
+    let mut out = data.clone();
+    out.faces.clear();
+    let mut new_index = vec![None; data.faces.len()];
+    for (f, lp) in data.faces.iter().enumerate() {
+        if let Some(loops) = replace.remove(&f) {
+            out.faces.extend(loops);
+        } else if !dropped[f] {
+            new_index[f] = Some(out.faces.len());
+            out.faces.push(lp.clone());
+        }
+    }
+    out.face_names = data
+        .face_names
+        .iter()
+        .filter_map(|(name, &f)| Some((name.clone(), new_index[f]?)))
+        .collect();
+    Some(out)
+}
+
 impl Polyhedron {
     /// This model renumbered like `reference` (see [`relabel`](self)): each feature matched
     /// by geometry (positions within `tol` times the reference's size) takes its reference id,
@@ -230,10 +382,19 @@ impl Polyhedron {
         reference: &Polyhedron,
         tol: f64,
     ) -> Result<(Polyhedron, FeatureMatch), ModelError> {
-        let m = FeatureMatch::between(self, reference, tol);
-        let vertex_slot = permutation(self.vertices().len(), &m.vertex);
-        let face_slot = permutation(self.faces().len(), &m.face);
-        let mut data = self.to_data();
+        let first = FeatureMatch::between(self, reference, tol);
+        let resplit = match resplit_like(self, reference, &first.vertex) {
+            Some(data) => Some(Polyhedron::from_data(data, self.options())?),
+            None => None,
+        };
+        let this = resplit.as_ref().unwrap_or(self);
+        let m = match &resplit {
+            Some(p) => FeatureMatch::between(p, reference, tol),
+            None => first,
+        };
+        let vertex_slot = permutation(this.vertices().len(), &m.vertex);
+        let face_slot = permutation(this.faces().len(), &m.face);
+        let mut data = this.to_data();
         let mut vertices = data.vertices.clone();
         for (i, &s) in vertex_slot.iter().enumerate() {
             vertices[s] = data.vertices[i];
