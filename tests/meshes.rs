@@ -1,6 +1,7 @@
 //! Meshes everywhere: every fixture model exported as OBJ, STL (binary and ASCII) and OFF
-//! reads back to the same solid as its JSON; the cube-corner and peg-in-hole tasks get the
-//! same contact state graph from OFF and STL exports as from the JSON models; `POST
+//! reads back to the same solid as its JSON (renumbered like it: the same topology); every
+//! fixture task gets the same contact state graph from OBJ, OFF and STL exports of its models
+//! as from the JSON models; `POST
 //! /v1/models` takes the mesh formats and `?units=`; a task file's `{"file": …}` models are
 //! read relative to it.
 
@@ -142,10 +143,12 @@ fn convexity(m: &Polyhedron) -> [usize; 3] {
 
 /// Every fixture model, in every format: the same vertices (one to one, by position), the
 /// same convex and concave edges (each to an edge of the same convexity), the same planar
-/// regions and volume; and where the JSON has no flat edges (no face split in one plane),
-/// exactly the same faces and edges. (A model whose planar regions the JSON splits into
-/// several simple faces — the annulus around a hole — is merged back into simple faces of the
-/// importer's own choosing, see `cfplan::model::merge`.)
+/// regions and volume; where the JSON has no flat edges (no face split in one plane), exactly
+/// the same faces and edges as read. A model whose planar regions the JSON splits into
+/// several simple faces (the annulus around a hole) is merged back into simple faces of the
+/// importer's own choosing (see `cfplan::model::merge`); renumbered like the JSON
+/// ([`Polyhedron::relabelled_like`], which re-splits such a region like the reference),
+/// every model in every format has exactly the JSON's topology, ids and names.
 #[test]
 fn mesh_exports_of_every_fixture_model_read_back_to_the_same_solid() {
     for (name, _) in BUILTIN_MODELS {
@@ -191,27 +194,28 @@ fn mesh_exports_of_every_fixture_model_read_back_to_the_same_solid() {
                     map.face.iter().all(Option::is_some),
                     "{what}: a face differs"
                 );
-                // Renumbered like the JSON by geometry: the very same topology, ids and face
-                // names, and the vertices where the format put them (OBJ and OFF exactly; STL
-                // within an f32 rounding of the JSON's).
-                let (same, m) = copy.relabelled_like(&json, 1e-6).unwrap();
-                assert!(m.is_identity(), "{what}: {:?}", m.matched());
-                let (a, b) = (same.to_data(), json.to_data());
-                assert_eq!(a.faces, b.faces, "{what}");
-                assert_eq!(a.face_names, b.face_names, "{what}");
-                for (e, (x, y)) in same.edges().iter().zip(json.edges()).enumerate() {
-                    assert_eq!(
-                        (x.vertices(), x.faces(), x.convexity()),
-                        (y.vertices(), y.faces(), y.convexity()),
-                        "{what}: E{e}"
-                    );
-                }
-                let off = (0..json.vertices().len())
-                    .map(|v| (same.position(v) - json.position(v)).norm())
-                    .fold(0.0, f64::max);
-                let bound = if format.contains("STL") { 1e-7 } else { 0.0 };
-                assert!(off <= bound * json.size(), "{what}: a vertex moved {off:e}");
             }
+            // Renumbered like the JSON by geometry (and, where the JSON splits a planar region
+            // into several faces, re-split like it): the very same topology, ids and face
+            // names, and the vertices where the format put them (OBJ and OFF exactly; STL
+            // within an f32 rounding of the JSON's).
+            let (same, m) = copy.relabelled_like(&json, 1e-6).unwrap();
+            assert!(m.is_identity(), "{what}: {:?}", m.matched());
+            let (a, b) = (same.to_data(), json.to_data());
+            assert_eq!(a.faces, b.faces, "{what}");
+            assert_eq!(a.face_names, b.face_names, "{what}");
+            for (e, (x, y)) in same.edges().iter().zip(json.edges()).enumerate() {
+                assert_eq!(
+                    (x.vertices(), x.faces(), x.convexity()),
+                    (y.vertices(), y.faces(), y.convexity()),
+                    "{what}: E{e}"
+                );
+            }
+            let off = (0..json.vertices().len())
+                .map(|v| (same.position(v) - json.position(v)).norm())
+                .fold(0.0, f64::max);
+            let bound = if format.contains("STL") { 1e-7 } else { 0.0 };
+            assert!(off <= bound * json.size(), "{what}: a vertex moved {off:e}");
         }
     }
 }
@@ -345,7 +349,55 @@ fn graph_of(
     (nodes, arcs)
 }
 
-/// The cube-corner, peg-in-hole and L-block tasks: the graph generated on the OFF, binary-STL
+/// Every fixture task that plans between models (fixtures/*.json, fixtures/assembly/*.json;
+/// not the demonstration, which gives its path).
+const TASKS_WITH_MODELS: [(&str, &str); 9] = [
+    ("cube_corner", include_str!("../fixtures/cube_corner.json")),
+    (
+        "cube_corner_table1",
+        include_str!("../fixtures/cube_corner_table1.json"),
+    ),
+    ("peg_in_hole", include_str!("../fixtures/peg_in_hole.json")),
+    (
+        "l_block_slot",
+        include_str!("../fixtures/l_block_slot.json"),
+    ),
+    (
+        "box_floor_to_corner",
+        include_str!("../fixtures/assembly/box_floor_to_corner.json"),
+    ),
+    (
+        "square_peg_top_to_hole",
+        include_str!("../fixtures/assembly/square_peg_top_to_hole.json"),
+    ),
+    (
+        "hex_peg_top_to_hole_1mm",
+        include_str!("../fixtures/assembly/hex_peg_top_to_hole_1mm.json"),
+    ),
+    (
+        "hex_peg_top_to_hole_0.2mm",
+        include_str!("../fixtures/assembly/hex_peg_top_to_hole_0.2mm.json"),
+    ),
+    (
+        "16gon_peg_top_to_hole",
+        include_str!("../fixtures/assembly/16gon_peg_top_to_hole.json"),
+    ),
+];
+
+/// Tasks whose graph on the STL copies is known to differ (issue 17 item 1, open): their
+/// hexagons and 16-gons have irrational corners, STL stores `f32`, and edges that are
+/// parallel in the JSON models are no longer exactly parallel in the copies, so edge-edge
+/// contacts come out differently (measured: the 1 mm hex task, binary STL, 14 CFs and 31 arcs
+/// instead of 87 and 416). [`stl_copies_of_the_polygonal_peg_tasks_give_the_same_graph`]
+/// checks them and fails today.
+const STL_GRAPH_DIFFERS: [&str; 3] = [
+    "hex_peg_top_to_hole_1mm",
+    "hex_peg_top_to_hole_0.2mm",
+    "16gon_peg_top_to_hole",
+];
+
+/// Every fixture task with models (cube corner, Table 1, peg in hole, L block, the assembly
+/// tasks on the ring-topped blocks; the STL copies of [`STL_GRAPH_DIFFERS`] apart): the graph generated on the OFF, binary-STL
 /// and ASCII-STL copies of their models, renumbered like the JSON models by geometry
 /// ([`Polyhedron::relabelled_like`]), is exactly the graph on the JSON models: the same CFs
 /// and the same arcs, carried over feature by feature. (Without the renumbering a mesh that
@@ -355,11 +407,40 @@ fn graph_of(
 /// 87 CFs and 8 of 499 arcs of the peg.)
 #[test]
 fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
-    for text in [
-        include_str!("../fixtures/cube_corner.json"),
-        include_str!("../fixtures/peg_in_hole.json"),
-        include_str!("../fixtures/l_block_slot.json"),
-    ] {
+    let failures = graph_round_trips(&|stem, format| {
+        !(format.contains("STL") && STL_GRAPH_DIFFERS.contains(&stem))
+    });
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The known difference ([`STL_GRAPH_DIFFERS`]): the STL copies of the hex and 16-gon tasks'
+/// models. Fails today; run with `--ignored`.
+#[test]
+#[ignore = "open: f32 STL corners of polygonal pegs change the graph (STL_GRAPH_DIFFERS)"]
+fn stl_copies_of_the_polygonal_peg_tasks_give_the_same_graph() {
+    let failures = graph_round_trips(&|stem, format| {
+        format.contains("STL") && STL_GRAPH_DIFFERS.contains(&stem)
+    });
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Checks the graph of each fixture task on each mesh copy for which `check(stem, format)`
+/// holds against the graph on the JSON models; returns what differs, one line per case.
+fn graph_round_trips(check: &dyn Fn(&str, &str) -> bool) -> Vec<String> {
+    let mut failures = Vec::new();
+    let listed = fixture_tasks_with_models();
+    assert_eq!(
+        listed,
+        TASKS_WITH_MODELS.len(),
+        "a fixture task with models is missing from TASKS_WITH_MODELS"
+    );
+    for (stem, text) in TASKS_WITH_MODELS {
+        if !["OBJ", "OFF", "binary STL", "ASCII STL"]
+            .iter()
+            .any(|format| check(stem, format))
+        {
+            continue;
+        }
         let task: PlanningTask = serde_json::from_str(text).unwrap();
         let (m, f) = task.resolve_models(&|_| None).unwrap();
         let same = |p: &Polyhedron| FeatureMap::new(p, p);
@@ -372,9 +453,17 @@ fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
         );
         assert!(json_nodes.len() > 3, "{}: a real graph", task.name);
         let o = ModelOptions::for_import();
-        let like =
-            |copy: Polyhedron, json: &Polyhedron| copy.relabelled_like(json, 1e-6).unwrap().0;
+        let like = |copy: Polyhedron, json: &Polyhedron| {
+            let (same, m) = copy.relabelled_like(json, 1e-6).unwrap();
+            assert!(m.is_identity(), "{}: {:?}", task.name, m.matched());
+            same
+        };
         let copies = [
+            (
+                "OBJ",
+                import::from_obj_str(&export::to_obj(&m), &o).unwrap(),
+                import::from_obj_str(&export::to_obj(&f), &o).unwrap(),
+            ),
             (
                 "OFF",
                 import::from_off_str(&export::to_off(&m), &o).unwrap(),
@@ -392,6 +481,9 @@ fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
             ),
         ];
         for (format, cm, cf) in copies {
+            if !check(stem, format) {
+                continue;
+            }
             let (cm, cf) = (like(cm, &m), like(cf, &f));
             let (mm, fm) = (FeatureMap::new(&m, &cm), FeatureMap::new(&f, &cf));
             let (nodes, arcs) = graph_of(&task, (&m, &f), (cm, cf), &mm, &fm);
@@ -415,19 +507,30 @@ fn mesh_copies_of_the_task_models_give_the_same_contact_state_graph() {
                 carried.difference(&nodes).count(),
                 nodes.difference(&carried).count(),
             );
-            assert!(
-                missing.is_empty() && extra.is_empty(),
-                "{} as {format}: CFs missing {missing:?}, extra {extra:?}",
-                task.name
-            );
-            assert_eq!(
-                arcs_missing + arcs_extra,
-                0,
-                "{} as {format}: arcs differ",
-                task.name
-            );
+            if !(missing.is_empty() && extra.is_empty() && arcs_missing + arcs_extra == 0) {
+                failures.push(format!(
+                    "{} as {format}: CFs missing {missing:?}, extra {extra:?}; {arcs_missing} arcs missing, {arcs_extra} extra",
+                    task.name
+                ));
+            }
         }
     }
+    failures
+}
+
+/// How many task files in fixtures/ and fixtures/assembly/ name models.
+fn fixture_tasks_with_models() -> usize {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fixtures");
+    [root.clone(), root.join("assembly")]
+        .iter()
+        .flat_map(|dir| std::fs::read_dir(dir).unwrap())
+        .map(|entry| entry.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .filter(|p| {
+            let v: Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+            v.get("models").is_some()
+        })
+        .count()
 }
 
 /// A JSON-model CF key (`"Kind Fm Ff"` lines) in the copy's feature ids.
