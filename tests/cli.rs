@@ -337,3 +337,103 @@ fn demo_table1_runs_the_nine_cfs_of_table_1() {
     assert_eq!(summary["all_reached"], true, "{summary}");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `cfplan plan` with its standard error on a pseudo-terminal (100 × 30): what it wrote there.
+fn plan_on_a_terminal(task: &str) -> String {
+    use std::io::Read;
+    use std::os::fd::{FromRawFd, OwnedFd};
+    let (mut master, mut slave) = (0, 0);
+    let size = libc::winsize {
+        ws_row: 30,
+        ws_col: 100,
+        ws_xpixel: 0,
+        ws_ypixel: 0,
+    };
+    // SAFETY: openpty writes the two descriptors it opens; the name buffer and termios are
+    // optional (null), the size is read only.
+    let rc = unsafe {
+        libc::openpty(
+            &mut master,
+            &mut slave,
+            std::ptr::null_mut(),
+            std::ptr::null(),
+            &size,
+        )
+    };
+    assert_eq!(rc, 0, "openpty: {}", std::io::Error::last_os_error());
+    // SAFETY: both descriptors were just opened by openpty and are owned here only.
+    let (master, slave) = unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) };
+    let mut child = {
+        let mut cmd = Command::new(BIN);
+        cmd.args(["plan", task])
+            .stdin(Stdio::null())
+            .stdout(Stdio::null())
+            .stderr(Stdio::from(slave));
+        cmd.spawn().unwrap()
+        // `cmd` (holding the parent's copy of the terminal's slave end) is dropped here, so
+        // reading the master ends (EIO) when the child exits.
+    };
+    let reader = std::thread::spawn(move || {
+        let mut master = std::fs::File::from(master);
+        let mut out = Vec::new();
+        let mut buf = [0u8; 4096];
+        while let Ok(n) = master.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            out.extend_from_slice(&buf[..n]);
+        }
+        String::from_utf8_lossy(&out).into_owned()
+    });
+    let status = wait_with_timeout(&mut child, Duration::from_secs(120));
+    let out = reader.join().unwrap();
+    assert!(status.success(), "exit {status:?}: {out}");
+    out
+}
+
+/// On a terminal, `plan` draws a progress bar (indicatif) through each stage, graph generation
+/// and planning included, and ends it full; on a pipe it writes one plain line per stage
+/// instead, with no bar and no escape codes.
+#[test]
+fn progress_bars_are_drawn_on_a_terminal_and_only_there() {
+    let task = fixture("cube_corner.json");
+    let tty = plan_on_a_terminal(&task);
+    // Each redraw starts over with `\r` and a clear-line code; the frames are the pieces.
+    let frames: Vec<&str> = tty.split(['\r', '\n']).collect();
+    let bar = |stage: &str| {
+        let end = format!("% {stage}");
+        frames
+            .iter()
+            .any(|f| (f.contains('█') || f.contains('░')) && f.ends_with(&end))
+    };
+    for stage in ["models", "graph", "plan", "task generator"] {
+        assert!(bar(stage), "no bar for {stage:?} on the terminal: {tty:?}");
+    }
+    assert!(
+        frames.iter().any(|f| f.ends_with("100% task generator")),
+        "the bar ends full: {tty:?}"
+    );
+    assert!(
+        !tty.contains(" s] graph"),
+        "plain stage lines on a terminal: {tty:?}"
+    );
+
+    let piped = Command::new(BIN)
+        .args(["plan", &task])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .output()
+        .unwrap();
+    assert!(piped.status.success());
+    let err = String::from_utf8(piped.stderr).unwrap();
+    for stage in ["graph", "plan", "task generator"] {
+        assert!(
+            err.lines().any(|l| l.ends_with(&format!(" s] {stage}"))),
+            "no line for {stage:?}: {err:?}"
+        );
+    }
+    assert!(
+        !err.contains('█') && !err.contains('░') && !err.contains('\x1b') && !err.contains('%'),
+        "a bar on a pipe: {err:?}"
+    );
+}

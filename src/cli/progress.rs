@@ -34,6 +34,12 @@ impl StageProgress {
     /// Records that the pipeline is in `stage`, `fraction` of the way through (0 to 1; NaN
     /// or out-of-range values are clamped).
     pub fn update(&mut self, stage: &str, fraction: f64) {
+        let f = if fraction.is_nan() {
+            0.0
+        } else {
+            fraction.clamp(0.0, 1.0)
+        };
+        let position = (f * STEPS as f64).round() as u64;
         if stage != self.stage {
             self.stage = stage.to_owned();
             if self.terminal {
@@ -46,6 +52,10 @@ impl StageProgress {
                     )
                 });
                 bar.set_message(stage.to_owned());
+                bar.set_position(position);
+                // Past the draw rate limit too: a stage shorter than a frame (planning the
+                // cube corner takes well under 50 ms) is still shown.
+                bar.force_draw();
             } else {
                 eprintln!(
                     "  [{:>6.2} s] {stage}",
@@ -54,12 +64,7 @@ impl StageProgress {
             }
         }
         if let Some(bar) = &self.bar {
-            let f = if fraction.is_nan() {
-                0.0
-            } else {
-                fraction.clamp(0.0, 1.0)
-            };
-            bar.set_position((f * STEPS as f64).round() as u64);
+            bar.set_position(position);
         }
     }
 
