@@ -1,7 +1,9 @@
 //! Graph generation cost against the face count (issue 12), for profiling and instruction
 //! counts: the cube in the corner (`cube`) or the n-gon prism seated in the corner (`N`, the
 //! scene of the `graph/prism_corner/N` bench), generated once with the default options.
-//! Prints the node and arc counts, the wall time and how often each oracle question was asked.
+//! Prints the node and arc counts, the wall time, how often each oracle question was asked, and
+//! a fingerprint of the node and arc sets (a hash of the sorted CF labels and label pairs): a
+//! change that must not alter the graph must not alter it.
 //!
 //! ```text
 //! cargo run --release --example graph_scaling -- cube 8 24
@@ -108,8 +110,9 @@ fn main() {
         let graph = generate(&oracle, &[Seed::Pose(seed)], &options, &mut |_| {}).expect("a graph");
         let elapsed = started.elapsed().as_secs_f64();
         let nodes = graph.node_count();
+        let fingerprint = fingerprint(&graph, scene.moving(), scene.fixed());
         println!(
-            "{arg}: {nodes} nodes, {} arcs{}, {:.3} s ({:.2} ms/node); classify {} touching_within {} ecs {} (per node {:.0} / {:.0})",
+            "{arg}: {nodes} nodes, {} arcs{}, {:.3} s ({:.2} ms/node); classify {} touching_within {} ecs {} (per node {:.0} / {:.0}); graph fingerprint {fingerprint:016x}",
             graph.arc_count(),
             if graph.is_partial() { " (partial)" } else { "" },
             elapsed,
@@ -121,4 +124,27 @@ fn main() {
             oracle.touching.get() as f64 / nodes as f64,
         );
     }
+}
+
+/// A hash of the graph's node set (labels) and arc set (label pairs), each sorted: equal for
+/// graphs that are the same node for node and arc for arc, whatever their node order.
+fn fingerprint(graph: &cfplan::graph::ContactStateGraph, a: &Polyhedron, b: &Polyhedron) -> u64 {
+    use std::hash::{DefaultHasher, Hash, Hasher};
+    let g = graph.graph();
+    let label = |i: petgraph::graph::NodeIndex| g[i].cf.label(a, b);
+    let mut nodes: Vec<String> = g.node_indices().map(label).collect();
+    nodes.sort();
+    let mut arcs: Vec<(String, String)> = g
+        .edge_indices()
+        .map(|e| {
+            let (x, y) = g.edge_endpoints(e).expect("an arc's ends");
+            let (x, y) = (label(x), label(y));
+            if x < y { (x, y) } else { (y, x) }
+        })
+        .collect();
+    arcs.sort();
+    let mut h = DefaultHasher::new();
+    nodes.hash(&mut h);
+    arcs.hash(&mut h);
+    h.finish()
 }

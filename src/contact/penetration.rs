@@ -398,54 +398,70 @@ thread_local! {
 const NEAR_FACE_SCAN: usize = 64;
 
 impl PenetrationSolid {
-    /// Whether `p` (own frame) lies within `tol` of the plane of some face and inside that
-    /// face's polygon: then its distance to the surface, and so its depth, is at most `tol`.
-    /// Only for a non-convex solid with few faces (false otherwise: nothing known).
-    fn on_a_face(&self, p: &Point3<f64>, tol: f64) -> bool {
+    /// Whether the depth of `p` (own frame) is known to be at most `tol` without a mesh query:
+    /// `p` lies on a face or is certainly outside, as below. Only for a non-convex solid with
+    /// few faces (false otherwise: nothing known). The faces' plane distances are computed
+    /// once for both tests (into a stack buffer: no allocation).
+    fn depth_within(&self, p: &Point3<f64>, tol: f64) -> bool {
         if self.convex || self.faces.len() > NEAR_FACE_SCAN {
             return false;
         }
-        self.faces.iter().any(|f| {
-            (f.normal.dot(&p.coords) - f.offset).abs() <= tol
-                && point_in_polygon(&f.frame.to2(p), &f.polygon)
-        })
+        let mut side = [0.0_f64; NEAR_FACE_SCAN];
+        for (s, f) in side.iter_mut().zip(&self.faces) {
+            *s = f.normal.dot(&p.coords) - f.offset;
+        }
+        let side = &side[..self.faces.len()];
+        self.on_a_face(p, side, tol) || self.outside_by_face(p, side, tol)
     }
 
-    /// Whether `p` (own frame) is certainly outside the solid (depth 0). Of the faces that `p`
-    /// lies in front of by more than `tol` with its foot `q` on the face's plane inside the
-    /// polygon and farther than `tol` from its boundary, the nearest one `g` is taken; `p` is
-    /// outside when every other face's plane is farther than `tol` from the whole segment
-    /// `p q`, on one side. Then the segment meets no other face, meets `g` only at `q`, an
-    /// interior point of `g` with no other face near it, and the points just in front of `q`
-    /// are outside: so is `p`. Only for a non-convex solid with few faces (false otherwise:
-    /// nothing known).
-    fn outside_by_face(&self, p: &Point3<f64>, tol: f64) -> bool {
-        if self.convex || self.faces.len() > NEAR_FACE_SCAN {
-            return false;
-        }
-        let mut best: Option<(usize, f64)> = None;
-        for (i, g) in self.faces.iter().enumerate() {
-            let s = g.normal.dot(&p.coords) - g.offset;
-            if s <= tol || best.is_some_and(|(_, b)| s >= b) {
-                continue;
+    /// Whether `p` (own frame, `side[i]` its signed distance to face `i`'s plane) lies within
+    /// `tol` of the plane of some face and inside that face's polygon: then its distance to
+    /// the surface, and so its depth, is at most `tol`.
+    fn on_a_face(&self, p: &Point3<f64>, side: &[f64], tol: f64) -> bool {
+        self.faces
+            .iter()
+            .zip(side)
+            .any(|(f, s)| s.abs() <= tol && point_in_polygon(&f.frame.to2(p), &f.polygon))
+    }
+
+    /// Whether `p` (own frame, `side[i]` its signed distance to face `i`'s plane) is certainly
+    /// outside the solid (depth 0). Of the faces that `p` lies in front of by more than `tol`
+    /// with its foot `q` on the face's plane inside the polygon and farther than `tol` from its
+    /// boundary, the nearest one `g` is taken; `p` is outside when every other face's plane is
+    /// farther than `tol` from the whole segment `p q`, on one side. Then the segment meets no
+    /// other face, meets `g` only at `q`, an interior point of `g` with no other face near it,
+    /// and the points just in front of `q` are outside: so is `p`.
+    fn outside_by_face(&self, p: &Point3<f64>, side: &[f64], tol: f64) -> bool {
+        // The faces `p` is in front of by more than `tol`, nearest first (ties by index): the
+        // first whose foot passes the polygon test is the nearest passing face (the one a scan
+        // in index order keeping strictly nearer ones finds), usually after one polygon test.
+        let mut candidates = [(0.0_f64, 0_usize); NEAR_FACE_SCAN];
+        let mut count = 0;
+        for (i, &s) in side.iter().enumerate() {
+            if s > tol {
+                candidates[count] = (s, i);
+                count += 1;
             }
+        }
+        let candidates = &mut candidates[..count];
+        candidates.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        let Some(&(s, i)) = candidates.iter().find(|&&(s, i)| {
+            let g = &self.faces[i];
             let q = p - g.normal.into_inner() * s;
             let at = locate_in_polygon(&g.frame.to2(&q), g.polygon.iter().copied());
-            if at.inside && at.boundary_distance > tol {
-                best = Some((i, s));
-            }
-        }
-        let Some((i, s)) = best else {
+            at.inside && at.boundary_distance > tol
+        }) else {
             return false;
         };
         let q = p - self.faces[i].normal.into_inner() * s;
-        self.faces.iter().enumerate().all(|(k, h)| {
-            let (sp, sq) = (
-                h.normal.dot(&p.coords) - h.offset,
-                h.normal.dot(&q.coords) - h.offset,
-            );
-            k == i || (sp > tol && sq > tol) || (sp < -tol && sq < -tol)
-        })
+        self.faces
+            .iter()
+            .zip(side)
+            .enumerate()
+            .all(|(k, (h, &sp))| {
+                let sq = h.normal.dot(&q.coords) - h.offset;
+                k == i || (sp > tol && sq > tol) || (sp < -tol && sq < -tol)
+            })
     }
 }
 
@@ -494,7 +510,7 @@ fn one_way_with(
     let stop = query == Query::Exceeds;
     let mut best = (0.0, None);
     let test = |p: Point3<f64>, best: &mut (f64, Option<Point3<f64>>)| -> f64 {
-        if !b_box.contains(&p) || (stop && (b.on_a_face(&p, tol) || b.outside_by_face(&p, tol))) {
+        if !b_box.contains(&p) || (stop && b.depth_within(&p, tol)) {
             return 0.0;
         }
         let d = b.depth_of(&p);

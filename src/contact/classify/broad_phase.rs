@@ -301,12 +301,14 @@ fn pair_search(
     let ebox = |boxes: &FeatureBoxes, e: usize| boxes.edges[e].unwrap_or(Aabb::EMPTY);
     // Then only the moving body's features near one of the environment's near features: a
     // pair passes the box test only then, so the pairs tested are the same, and the loops
-    // below run over the few moving features that come near the environment's surface.
+    // below run over the few moving features that come near the environment's surface. The
+    // faces' boxes first: they contain their edges' and vertices' boxes, so the `any` below
+    // usually stops at its first few tests (the answer does not depend on the order).
     nb.boxes.clear();
+    nb.boxes.extend(nb.faces.iter().map(|&g| boxes_b.faces[g]));
+    nb.boxes.extend(nb.edges.iter().map(|&e| ebox(boxes_b, e)));
     nb.boxes
         .extend(nb.vertices.iter().map(|&v| vbox(boxes_b, v)));
-    nb.boxes.extend(nb.edges.iter().map(|&e| ebox(boxes_b, e)));
-    nb.boxes.extend(nb.faces.iter().map(|&g| boxes_b.faces[g]));
     let near_b = |bx: &Aabb| nb.boxes.iter().any(|c| bx.near(c, margin));
     na.vertices.retain(|&v| near_b(&vbox(boxes_a, v)));
     na.edges.retain(|&e| near_b(&ebox(boxes_a, e)));
