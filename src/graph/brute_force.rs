@@ -296,6 +296,23 @@ pub(super) fn enumerate(scene: &ContactScene, seed: &Pose, options: &Enumeration
         }
     }
 
+    finish(scene, seed, nodes, &mut rng, length, options, total)
+}
+
+/// The arcs between the CFs of `nodes` and the seed's relaxation closure (shared by
+/// [`enumerate`] and [`enumerate_lattice`]): `A — B` for `B` a relaxation of `A` with a
+/// relaxing motion from one of `A`'s witnesses, then the CFs reached from the seed's CF by
+/// chains of such motions.
+fn finish(
+    scene: &ContactScene,
+    seed: &Pose,
+    mut nodes: BTreeMap<ContactFormation, Vec<Pose>>,
+    rng: &mut ChaCha8Rng,
+    length: f64,
+    options: &Enumeration,
+    total: usize,
+) -> Enumerated {
+    let (moving, fixed) = (scene.moving(), scene.fixed());
     // Arcs: A → B for B a relaxation of A, with evidence from one of A's witnesses.
     let mut arcs = BTreeSet::new();
     let mut down: BTreeSet<(ContactFormation, ContactFormation)> = BTreeSet::new();
@@ -318,7 +335,7 @@ pub(super) fn enumerate(scene: &ContactScene, seed: &Pose, options: &Enumeration
             };
             'witnesses: for w in &nodes[a] {
                 for _ in 0..options.arc_directions {
-                    if motion(scene, a, b, &cb, w, &mut rng, length) {
+                    if motion(scene, a, b, &cb, w, rng, length) {
                         arcs.insert(ordered(a, b));
                         down.insert((a.clone(), b.clone()));
                         break 'witnesses;
@@ -349,6 +366,178 @@ pub(super) fn enumerate(scene: &ContactScene, seed: &Pose, options: &Enumeration
         arcs,
         candidates: total,
     }
+}
+
+/// The seed CF's *lattice* graph: the enumeration of [`enumerate`] over the PC sets that the
+/// relaxation closure of the seed's CF can contain, for scenes whose region is too rich for
+/// the exhaustive assignment of every moving feature to every local face (the peg in its hole:
+/// eight local faces and convex rim edges).
+///
+/// **Soundness of the restriction.** An arc of the closure goes from a CF `A` to a relaxation
+/// `B`: each PC of `A` is kept, replaced by one of its lattice relaxations or removed (the
+/// relation [`enumerate`] uses for its arcs too). Along a chain from the seed's CF, each PC of
+/// a CF reached is therefore a lattice descendant (itself, or a relaxation of a relaxation …)
+/// of one seed PC, and distinct PCs come from distinct seed PCs. So every CF of the closure is
+/// one of the PC sets decided here: for each seed PC, one of its descendants or nothing. The
+/// node set and arc set of the closure are then decided exactly as in [`enumerate`] (robust
+/// witnesses from seeded restarts, relaxing motions with evidence).
+///
+/// **Witnesses.** The object must be convex. Each chosen PC `(m, f)` touches with a contact
+/// normal `w` in the normal cone of the fixed feature `f` (a face's normal, a positive
+/// combination of a convex edge's two face normals or of a vertex's face normals) and `−w` in
+/// that of `m`: the orientation maps a random direction of `m`'s cone onto `−w` (Kabsch over
+/// the chosen PCs), the translation puts the object's support point in `−w` on the plane of
+/// normal `w` through `f` (least squares about the seed's translation, plus a random offset in
+/// the directions those rows leave free), then Newton projection onto the CF and the robust
+/// check, as in [`enumerate`]. As many restarts again are local: the seed pose turned by a
+/// small rotation and moved a little, then projected (a tight fit's CFs need tilts far smaller
+/// than a random cone direction gives).
+pub(super) fn enumerate_lattice(
+    scene: &ContactScene,
+    seed: &Pose,
+    options: &Enumeration,
+) -> Enumerated {
+    let (moving, fixed) = (scene.moving(), scene.fixed());
+    assert!(moving.is_convex(), "the enumerator needs a convex object");
+    let length = ContactOracle::length(scene);
+    let reach = options.reach * length;
+    let start = ContactOracle::classify(scene, seed).expect("the seed is a CF");
+    // Each seed PC's lattice descendants (itself included).
+    let descendants: Vec<Vec<PrincipalContact>> = start
+        .iter()
+        .map(|pc| {
+            let mut all = BTreeSet::from([*pc]);
+            let mut queue = VecDeque::from([*pc]);
+            while let Some(p) = queue.pop_front() {
+                for q in relaxations(&p, moving, fixed).into_iter().flatten() {
+                    if all.insert(q) {
+                        queue.push_back(q);
+                    }
+                }
+            }
+            all.into_iter().collect()
+        })
+        .collect();
+    let mut nodes: BTreeMap<ContactFormation, Vec<Pose>> = BTreeMap::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(options.seed);
+    let total: usize = descendants.iter().map(|d| d.len() + 1).product();
+    let t0 = seed.translation.vector;
+    for code in 0..total {
+        let mut c = code;
+        let mut pcs: Vec<PrincipalContact> = Vec::new();
+        for d in &descendants {
+            let k = c % (d.len() + 1);
+            c /= d.len() + 1;
+            if k > 0 {
+                pcs.push(d[k - 1]);
+            }
+        }
+        let distinct: BTreeSet<PrincipalContact> = pcs.iter().copied().collect();
+        if distinct.len() < pcs.len() {
+            continue;
+        }
+        let cf = ContactFormation::new(pcs.clone());
+        let Ok(constraints) = Constraints::new(&cf, moving, fixed) else {
+            continue;
+        };
+        let mut found: Vec<Pose> = Vec::new();
+        for restart in 0..2 * options.restarts {
+            // Every other restart is local: the seed pose turned by a small random rotation
+            // (log-uniform from 1e-4 to 0.1 rad) and moved by a small random translation (up to
+            // 0.1 L), then projected. In a tight fit (the peg in its 1 mm-clearance hole) the
+            // CFs near the seed need tilts far smaller than the global construction's.
+            if restart % 2 == 1 {
+                let angle = 10f64.powf(rng.random_range(-4.0..-1.0));
+                let rotation =
+                    UnitQuaternion::from_scaled_axis(random_unit(&mut rng) * angle) * seed.rotation;
+                let shift = random_unit(&mut rng) * rng.random_range(0.0..0.1) * length;
+                let start = Pose::from_parts((t0 + shift).into(), rotation);
+                if let Some(w) = robust_witness(scene, &cf, &constraints, &start)
+                    && (w.translation.vector - t0).norm() <= reach
+                {
+                    found.push(w);
+                    if found.len() >= options.witnesses {
+                        break;
+                    }
+                }
+                continue;
+            }
+            // Contact normals (fixed side, outward) and the moving cones' directions.
+            let mut pairs = Vec::new();
+            let mut normals = Vec::new();
+            for pc in &pcs {
+                let mut w = Vector3::zeros();
+                for g in cone(fixed, pc.fixed()) {
+                    w += g * rng.random_range(0.05..1.0);
+                }
+                let mut u = Vector3::zeros();
+                for g in cone(moving, pc.moving()) {
+                    u += g * rng.random_range(0.05..1.0);
+                }
+                let (Some(w), Some(u)) = (w.try_normalize(1e-12), u.try_normalize(1e-12)) else {
+                    continue;
+                };
+                pairs.push((u, -w));
+                normals.push((w, pc.fixed()));
+            }
+            let rotation = match pairs.len() {
+                0 => UnitQuaternion::from_scaled_axis(
+                    random_unit(&mut rng) * rng.random_range(0.0..3.1),
+                ),
+                1 => {
+                    let (u, w) = pairs[0];
+                    let align = UnitQuaternion::rotation_between(&u, &w).unwrap_or_else(|| {
+                        UnitQuaternion::from_scaled_axis(
+                            random_unit(&mut rng) * std::f64::consts::PI,
+                        )
+                    });
+                    UnitQuaternion::from_scaled_axis(w * rng.random_range(-3.1..3.1)) * align
+                }
+                _ => kabsch(&pairs),
+            };
+            // Translation rows: the support point in −w on the plane through the fixed feature.
+            let rows: Vec<(Vector3<f64>, f64)> = normals
+                .iter()
+                .map(|(w, f)| {
+                    let on = vertices_of(fixed, *f)
+                        .iter()
+                        .map(|&v| w.dot(&fixed.position(v).coords))
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    let low = (0..moving.vertices().len())
+                        .map(|v| w.dot(&(rotation * moving.position(v).coords)))
+                        .fold(f64::INFINITY, f64::min);
+                    (*w, on - low)
+                })
+                .collect();
+            let free = random_unit(&mut rng) * rng.random_range(0.0..0.5) * reach;
+            let t = if rows.is_empty() {
+                t0 + free
+            } else {
+                let a = DMatrix::from_fn(rows.len(), 3, |r, c| rows[r].0[c]);
+                let pinv = a.clone().pseudo_inverse(1e-9).unwrap();
+                let b = nalgebra::DVector::from_fn(rows.len(), |r, _| {
+                    rows[r].1 - rows[r].0.dot(&(t0 + free))
+                });
+                let x = pinv * b;
+                t0 + free + Vector3::new(x[0], x[1], x[2])
+            };
+            let start = Pose::from_parts(t.into(), rotation);
+            let Some(w) = robust_witness(scene, &cf, &constraints, &start) else {
+                continue;
+            };
+            if (w.translation.vector - t0).norm() > reach {
+                continue;
+            }
+            found.push(w);
+            if found.len() >= options.witnesses {
+                break;
+            }
+        }
+        if !found.is_empty() {
+            nodes.insert(cf, found);
+        }
+    }
+    finish(scene, seed, nodes, &mut rng, length, options, total)
 }
 
 /// The pair in order.

@@ -390,6 +390,59 @@ fn cube_corner_graph_is_the_brute_force_enumeration() {
     );
 }
 
+/// Deliverable 3 of issue 12 for the square peg in its hole: the generator's graph seeded at
+/// the inserted pose is exactly the lattice enumeration's (nodes and arcs). The exhaustive
+/// assignment of [`super::brute_force::enumerate`] does not fit this scene (eight local faces,
+/// convex rim edges); [`super::brute_force::enumerate_lattice`] decides every PC set the seed's
+/// relaxation closure can contain instead (sound: see its docs).
+///
+/// **Fails today** (2026-12-25, 7 s): the enumeration has 44 nodes / 194 arcs, all of them in
+/// the generator's 49 / 260 (no node or arc missing from the generator), but the enumeration
+/// finds no robust witness for 5 of the generator's nodes (free space, and four vertex-face /
+/// edge-edge CFs at the rim), so 66 of its arcs are unconfirmed. The generator's witnesses of
+/// those nodes classify as their CFs (`check_witnesses_and_evidence`), but their margins are
+/// not re-checked here: either the enumeration's witness search (restarts from the seed and
+/// from random cone directions only) is too weak for them, or they are not robust nodes. Not
+/// decided; ignored until it is (next: restart from the witnesses of the CFs already found,
+/// and re-check the generator's witnesses with `robust_witness`).
+#[test]
+#[ignore = "issue 12.3: the lattice enumeration misses 5 of the generator's 49 peg-in-hole nodes"]
+fn peg_in_hole_graph_is_the_lattice_enumeration() {
+    let f = &*PEG_IN_HOLE;
+    let seed = Pose::translation(-0.001, -0.001, -0.05);
+    let started = std::time::Instant::now();
+    let e = super::brute_force::enumerate_lattice(&f.scene, &seed, &Default::default());
+    let (extra_nodes, missing_nodes, extra_arcs, missing_arcs) = compare(f, &e);
+    eprintln!(
+        "lattice enumeration: {} PC sets, {} nodes, {} arcs in {:?}; generator: {} nodes, {} \
+         arcs{}; generator-only nodes {}, missing nodes {}, generator-only arcs {}, missing arcs {}",
+        e.candidates,
+        e.nodes.len(),
+        e.arcs.len(),
+        started.elapsed(),
+        f.graph.node_count(),
+        f.graph.arc_count(),
+        if f.graph.is_partial() {
+            " (partial)"
+        } else {
+            ""
+        },
+        extra_nodes.len(),
+        missing_nodes.len(),
+        extra_arcs.len(),
+        missing_arcs.len()
+    );
+    assert!(!f.graph.is_partial(), "the generator stopped early");
+    assert!(
+        extra_nodes.is_empty() && missing_nodes.is_empty(),
+        "generator-only nodes {extra_nodes:#?}\nmissing nodes {missing_nodes:#?}"
+    );
+    assert!(
+        extra_arcs.is_empty() && missing_arcs.is_empty(),
+        "generator-only arcs {extra_arcs:#?}\nmissing arcs {missing_arcs:#?}"
+    );
+}
+
 /// The graph's nodes (with dim T) and arcs as CF sets, frame- and unit-free.
 type Shape = (
     std::collections::BTreeMap<ContactFormation, usize>,
