@@ -69,8 +69,9 @@ fn queue_overhead(url: &str, n: usize) {
 }
 
 /// Posts `tasks` tasks round-robin to `replicas` replicas, waits for all to succeed and
-/// returns the tasks/s.
-async fn throughput(url: &str, replicas: usize, tasks: usize) -> f64 {
+/// returns the tasks/s, and the transactions the watching took (not the queue's: left out of
+/// the transactions per task).
+async fn throughput(url: &str, replicas: usize, tasks: usize) -> (f64, u64) {
     let mut servers = Vec::new();
     for _ in 0..replicas {
         let config = ServerConfig {
@@ -97,8 +98,11 @@ async fn throughput(url: &str, replicas: usize, tasks: usize) -> f64 {
     // Watched through the database (a cheap count), not by listing the tasks over HTTP, which
     // would cost replica 0 a JSON page of every task's spec each poll.
     let watch = Store::open(url.as_ref()).expect("the store opens");
+    let mut watching = 0;
     loop {
+        watching += 1;
         if watch.queued_count().unwrap() == 0 {
+            watching += 1;
             let (rows, _) = watch.tasks(0, tasks as u64).unwrap();
             assert!(
                 rows.iter().all(|t| t.status != TaskStatus::Failed),
@@ -115,16 +119,20 @@ async fn throughput(url: &str, replicas: usize, tasks: usize) -> f64 {
     for s in servers {
         s.shutdown().await.unwrap();
     }
-    tasks as f64 / elapsed
+    (tasks as f64 / elapsed, watching)
 }
 
 fn main() {
     // `cargo bench` passes `--bench`; a filter argument, if any, is ignored (one bench).
-    let Some(pg) = postgres::PgServer::start() else {
+    // pg_stat_statements: the claims, empty ones included, per task (see `claims`).
+    let Some(pg) = postgres::PgServer::start_with("-c shared_preload_libraries=pg_stat_statements")
+    else {
         println!("scale_out: skipped, PostgreSQL is not installed");
         return;
     };
     cfplan::tls::install_crypto_provider();
+    pg.execute("postgres", "CREATE EXTENSION pg_stat_statements")
+        .expect("pg_stat_statements");
     queue_overhead(&pg.database("overhead"), 200);
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
@@ -135,17 +143,26 @@ fn main() {
         let load = load();
         let mut rates = Vec::new();
         let mut per_task = Vec::new();
+        let (mut claims, mut empty) = (Vec::new(), Vec::new());
         for round in 0..ROUNDS {
             let name = format!("throughput{replicas}r{round}");
             let url = pg.database(&name);
-            rates.push(rt.block_on(throughput(&url, replicas, TASKS)));
+            let (rate, watching) = rt.block_on(throughput(&url, replicas, TASKS));
+            rates.push(rate);
             // The replicas are shut down: their connections' statistics are flushed.
             std::thread::sleep(Duration::from_millis(500));
             let (committed, rolled_back) = transactions(&pg, &name);
-            per_task.push((committed + rolled_back) as f64 / TASKS as f64);
+            per_task.push((committed + rolled_back).saturating_sub(watching) as f64 / TASKS as f64);
+            let (calls, found) = claims_of(&pg, &name);
+            claims.push(calls as f64 / TASKS as f64);
+            empty.push((calls - found) as f64 / TASKS as f64);
+            if round == ROUNDS - 1 {
+                breakdown(&pg, &name, replicas, TASKS);
+            }
         }
-        rates.sort_by(f64::total_cmp);
-        per_task.sort_by(f64::total_cmp);
+        for v in [&mut rates, &mut per_task, &mut claims, &mut empty] {
+            v.sort_by(f64::total_cmp);
+        }
         println!(
             "scale_out/throughput/{replicas}_replicas: {:.1} tasks/s [{:.1}, {:.1}] (median [min, max] of {ROUNDS} rounds of {TASKS} tasks, one worker per replica; {load})",
             percentile(&rates, 0.5),
@@ -153,12 +170,57 @@ fn main() {
             rates[ROUNDS - 1]
         );
         println!(
-            "scale_out/db_transactions_per_task/{replicas}_replicas: {:.1} [{:.1}, {:.1}] (pg_stat_database commits + rollbacks of the round, per task, median [min, max]: statements, claims, empty ones included, notifies, polls)",
+            "scale_out/db_transactions_per_task/{replicas}_replicas: {:.1} [{:.1}, {:.1}] (pg_stat_database commits + rollbacks of the round but the bench's own watching, per task, median [min, max]: submissions, claims, empty ones included, notifies, finishes, polls)",
             percentile(&per_task, 0.5),
             per_task[0],
             per_task[ROUNDS - 1]
         );
+        println!(
+            "scale_out/claims_per_task/{replicas}_replicas: {:.2} [{:.2}, {:.2}], of which empty {:.2} [{:.2}, {:.2}] (pg_stat_statements calls of the claim statement, and calls that found no task, per task, median [min, max])",
+            percentile(&claims, 0.5),
+            claims[0],
+            claims[ROUNDS - 1],
+            percentile(&empty, 0.5),
+            empty[0],
+            empty[ROUNDS - 1]
+        );
     }
+}
+
+/// Prints the statements of database `name` that ran most often, per task
+/// (`pg_stat_statements`; BEGIN/COMMIT included).
+fn breakdown(pg: &postgres::PgServer, name: &str, replicas: usize, tasks: usize) {
+    let rows = pg.query(
+        "postgres",
+        &format!(
+            "SELECT s.calls, regexp_replace(left(s.query, 70), '\\s+', ' ', 'g')
+             FROM pg_stat_statements s JOIN pg_database d ON d.oid = s.dbid
+             WHERE d.datname = '{name}' ORDER BY s.calls DESC LIMIT 10"
+        ),
+    );
+    for r in rows {
+        let calls: f64 = r[0].as_deref().unwrap().parse().unwrap();
+        println!(
+            "  {replicas} replicas, last round: {:6.2} per task  {}",
+            calls / tasks as f64,
+            r[1].as_deref().unwrap_or("")
+        );
+    }
+}
+
+/// The calls of the claim statement (`FOR UPDATE SKIP LOCKED`) in database `name`, and the
+/// rows they returned (a claim returns one row or none), from `pg_stat_statements`.
+fn claims_of(pg: &postgres::PgServer, name: &str) -> (u64, u64) {
+    let rows = pg.query(
+        "postgres",
+        &format!(
+            "SELECT COALESCE(SUM(calls), 0), COALESCE(SUM(rows), 0) FROM pg_stat_statements s
+             JOIN pg_database d ON d.oid = s.dbid
+             WHERE d.datname = '{name}' AND s.query LIKE '%SKIP LOCKED%'"
+        ),
+    );
+    let n = |i: usize| rows[0][i].as_deref().unwrap().parse().unwrap();
+    (n(0), n(1))
 }
 
 /// The transactions committed and rolled back in database `name` so far

@@ -13,9 +13,10 @@
 //! the queue is the database's: a worker claims the oldest claimable task
 //! ([`Store::claim`](super::store::Store::claim): `FOR UPDATE SKIP LOCKED`, with a lease), a
 //! heartbeat extends the lease while it runs (and stops the run when the lease is lost: the
-//! task was cancelled on another replica or taken over), and idle workers wake on the
-//! database's queue notices or poll once a second (for leases that expired). The in-memory
-//! queue then only passes wake-ups on.
+//! task was cancelled on another replica or taken over), and idle workers claim only when
+//! this replica heard of a queued task (its own submissions, the database's notices), or
+//! every few seconds for the leases that expired (see `shared`). The in-memory queue then
+//! only passes wake-ups on.
 //!
 //! A cancel or an exhausted time budget cancels the task's [`CancelToken`]: the graph
 //! generation, the planner and the generator's setup check it within milliseconds of work
@@ -48,6 +49,8 @@ pub struct Jobs {
     shared: bool,
     /// On a shared database: the workers looking for work (claiming, or waiting to be woken).
     looking: std::sync::atomic::AtomicUsize,
+    /// On a shared database: the queued tasks this replica heard of.
+    heard: shared::Heard,
 }
 
 /// How a running task is told to stop: the worker waits on `notify`; the library checks
@@ -83,6 +86,15 @@ impl Jobs {
             cancels: Mutex::new(HashMap::new()),
             shared,
             looking: std::sync::atomic::AtomicUsize::new(0),
+            heard: shared::Heard::default(),
+        }
+    }
+
+    /// Notes this replica's own `event` (on a shared database, a task it started, finished
+    /// or cancelled is no longer claimable).
+    pub fn emitted(&self, event: &super::store::TaskEvent) {
+        if self.shared {
+            self.heard.own(event);
         }
     }
 
@@ -107,6 +119,7 @@ impl Jobs {
     /// Enqueues `id` unless the queue is full.
     pub fn try_push(&self, id: String) -> Result<(), QueueFull> {
         if self.shared {
+            self.heard.queued(&id, tokio::time::Instant::now());
             self.wake();
             return Ok(());
         }

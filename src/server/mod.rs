@@ -194,6 +194,7 @@ impl AppState {
             status,
             progress,
         };
+        self.jobs.emitted(&event);
         // To the other replicas (on a shared database), then to this one's streams.
         self.store.publish(&event);
         // No receiver is fine: nobody is watching.

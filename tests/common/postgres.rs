@@ -64,6 +64,12 @@ fn free_port() -> u16 {
 impl PgServer {
     /// Starts a fresh server; `None` when PostgreSQL is not installed and not required.
     pub fn start() -> Option<Self> {
+        Self::start_with("")
+    }
+
+    /// [`start`](Self::start) with more server options (`-c name=value …`, e.g. a bench's
+    /// `shared_preload_libraries=pg_stat_statements`).
+    pub fn start_with(extra_options: &str) -> Option<Self> {
         let Some(bin) = binaries() else {
             if required() {
                 panic!(
@@ -124,7 +130,7 @@ impl PgServer {
         );
         let options = format!(
             "-p {} -k {} -c listen_addresses='' -c fsync=off -c synchronous_commit=off \
-             -c full_page_writes=off -c max_connections=200",
+             -c full_page_writes=off -c max_connections=200 {extra_options}",
             server.port,
             server.dir.display()
         );

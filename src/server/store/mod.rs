@@ -126,8 +126,16 @@ pub enum Claim {
 /// What another replica (or this one) told every replica through the database.
 #[derive(Debug, Clone)]
 pub enum Notice {
-    /// A task was queued somewhere (or the connection came back): idle workers should look.
-    Queued,
+    /// Task `id` was queued by another replica: its idle workers should claim it.
+    Queued {
+        /// The replica that queued it, when it said (`None`: a replica that did not).
+        origin: Option<String>,
+        /// The task.
+        id: String,
+    },
+    /// Tasks may have been queued unheard (this replica's connection to the channels was
+    /// made or came back): idle workers should look once.
+    Missed,
     /// A task's status or progress changed on replica `origin`.
     Event {
         /// The replica that sent it ([`Store::replica`]).

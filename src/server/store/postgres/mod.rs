@@ -14,8 +14,9 @@
 //!   queued task, or of a running one whose lease expired; the lease (replica id, expiry,
 //!   heartbeat) is extended by the worker's heartbeat.
 //! - Events: `NOTIFY cfplan_events` with the change (and its origin replica) as JSON, sent in
-//!   order by one task; `NOTIFY cfplan_queue` on insert. Each replica `LISTEN`s on one
-//!   dedicated connection (reconnecting when it drops) and hands the notices to the server.
+//!   order by one task; `NOTIFY cfplan_queue` on insert, with the task and its origin replica
+//!   as JSON ([`queue_payload`]). Each replica `LISTEN`s on one dedicated connection
+//!   (reconnecting when it drops) and hands the other replicas' notices to the server.
 
 use std::future::Future;
 use std::sync::Mutex;
@@ -75,6 +76,34 @@ fn event_payload(origin: &str, event: &TaskEvent) -> Option<String> {
         event: event.clone(),
     })
     .ok()
+}
+
+/// The payload of `NOTIFY cfplan_queue`.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct QueuePayload {
+    origin: String,
+    id: String,
+}
+
+/// The `NOTIFY cfplan_queue` payload saying that replica `origin` queued task `id`.
+fn queue_payload(origin: &str, id: &str) -> String {
+    serde_json::json!({ "origin": origin, "id": id }).to_string()
+}
+
+/// The notice of a `cfplan_queue` payload; `None` for this replica's own. A payload that is
+/// not [`QueuePayload`] JSON is a bare task id (of a replica that did not say its origin).
+fn queue_notice(payload: &str, replica: &str) -> Option<Notice> {
+    match serde_json::from_str::<QueuePayload>(payload) {
+        Ok(p) if p.origin == replica => None,
+        Ok(p) => Some(Notice::Queued {
+            origin: Some(p.origin),
+            id: p.id,
+        }),
+        Err(_) => Some(Notice::Queued {
+            origin: None,
+            id: payload.to_owned(),
+        }),
+    }
 }
 
 impl Postgres {
@@ -227,9 +256,9 @@ async fn send_notifications(pool: Pool, mut outgoing: mpsc::UnboundedReceiver<St
     }
 }
 
-/// Listens on the queue and event channels, handing each notice (but this replica's own
-/// events) to `notices`; reconnects after a second when the connection drops. Says
-/// [`Notice::Queued`] after each (re)connection: tasks may have been queued meanwhile.
+/// Listens on the queue and event channels, handing each notice (but this replica's own) to
+/// `notices`; reconnects after a second when the connection drops. Says [`Notice::Missed`]
+/// after each (re)connection: tasks may have been queued meanwhile.
 async fn listen(
     config: tokio_postgres::Config,
     replica: String,
@@ -260,10 +289,13 @@ async fn listen(
                 let listening = client
                     .batch_execute(&format!("LISTEN {QUEUE}; LISTEN {EVENTS}"))
                     .await;
-                if listening.is_ok() && notices.send(Notice::Queued).is_ok() {
+                if listening.is_ok() && notices.send(Notice::Missed).is_ok() {
                     while let Some(n) = rx.recv().await {
                         let notice = if n.channel() == QUEUE {
-                            Notice::Queued
+                            match queue_notice(n.payload(), &replica) {
+                                Some(notice) => notice,
+                                None => continue,
+                            }
                         } else {
                             match serde_json::from_str::<EventPayload>(n.payload()) {
                                 Ok(p) if p.origin != replica => Notice::Event {

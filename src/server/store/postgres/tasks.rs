@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use super::{EVENTS, Postgres, QUEUE, event_payload, seconds};
+use super::{EVENTS, Postgres, QUEUE, event_payload, queue_payload, seconds};
 use crate::server::store::rows::{self, Dialect::Postgres as PG};
 use crate::server::store::{
     Claim, ModelRow, StoreError, TaskEvent, TaskResult, TaskRow, TaskStatus,
@@ -23,6 +23,7 @@ impl Postgres {
         spec: &str,
     ) -> Result<(), StoreError> {
         let pool = self.pool.clone();
+        let queued = queue_payload(&self.replica, id);
         let (id, name, kind, spec) = (
             id.to_owned(),
             name.to_owned(),
@@ -39,7 +40,8 @@ impl Postgres {
                 .await?;
             tx.execute(&insert, &[&id, &name, &spec, &kind]).await?;
             // Delivered at commit, to every listening replica.
-            tx.execute("SELECT pg_notify($1, $2)", &[&QUEUE, &id]).await?;
+            tx.execute("SELECT pg_notify($1, $2)", &[&QUEUE, &queued])
+                .await?;
             tx.commit().await?;
             Ok(())
         })
@@ -351,7 +353,7 @@ impl Postgres {
 
     /// Gives up this replica's leases (graceful shutdown): its running tasks go back to
     /// `queued` (progress 0, no worker, interruptions unchanged) and, in the same
-    /// transaction, every replica is told — a `queued` event per task and one queue notice.
+    /// transaction, every replica is told — a `queued` event and a queue notice per task.
     pub fn release(&self) -> Result<Vec<String>, StoreError> {
         let pool = self.pool.clone();
         let replica = self.replica.clone();
@@ -382,9 +384,13 @@ impl Postgres {
                         .await?;
                 }
             }
-            if let Some(first) = ids.first() {
-                tx.execute("SELECT pg_notify($1, $2)", &[&QUEUE, first])
-                    .await?;
+            // Every replica but this one (which is stopping) hears each task queued again.
+            for id in &ids {
+                tx.execute(
+                    "SELECT pg_notify($1, $2)",
+                    &[&QUEUE, &queue_payload(&replica, id)],
+                )
+                .await?;
             }
             tx.commit().await?;
             Ok(ids)
