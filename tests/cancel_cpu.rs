@@ -8,6 +8,8 @@
 
 #![cfg(target_os = "linux")]
 
+mod common;
+
 use std::io::{BufRead, BufReader};
 use std::path::PathBuf;
 use std::process::{Child, Command, Stdio};
@@ -35,8 +37,8 @@ impl ServerProcess {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let mut child = Command::new(env!("CARGO_BIN_EXE_cfplan"))
-            .args(["serve", "--addr", "127.0.0.1:0", "--workers", "1", "--db"])
-            .arg(dir.join("cfplan.db"))
+            .args(["serve", "--addr", "127.0.0.1:0", "--workers", "1"])
+            .args(common::serve_db_args(&dir.join("cfplan.db")))
             .args(extra)
             .env("RUST_LOG", "warn")
             .stdout(Stdio::piped())

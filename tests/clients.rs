@@ -122,8 +122,8 @@ impl Serve {
     fn start() -> Self {
         let dir = TempDir::new();
         let mut child = Command::new(env!("CARGO_BIN_EXE_cfplan"))
-            .args(["serve", "--addr", "127.0.0.1:0", "--db"])
-            .arg(dir.db())
+            .args(["serve", "--addr", "127.0.0.1:0"])
+            .args(common::serve_db_args(&dir.db()))
             .env("RUST_LOG", "warn")
             .env_remove("CFPLAN_TOKEN")
             .stdin(Stdio::null())

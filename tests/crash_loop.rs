@@ -20,8 +20,7 @@ const CRASHING: &str = "crashes-the-server";
 fn serve(dir: &TempDir) -> ServeChild {
     ServeChild::spawn(
         serve_command()
-            .arg("--db")
-            .arg(dir.db())
+            .args(common::serve_db_args(&dir.db()))
             .env("CFPLAN_FAULT_ABORT_TASK", CRASHING),
     )
 }
@@ -57,19 +56,27 @@ async fn a_task_that_crashes_the_server_fails_after_its_retries_and_the_server_c
     let url = last
         .url()
         .unwrap_or_else(|| panic!("the server does not come up: {}", last.exit()));
+    // On SQLite the start itself gives the task up; on PostgreSQL the next claim does, once
+    // the dead server's lease expired (tests/common's short lease).
     let answers = async {
         let health = http.get(format!("{url}/healthz")).send().await.unwrap();
         assert_eq!(health.status(), 200);
-        let page: Value = http
-            .get(format!("{url}/v1/tasks"))
-            .send()
-            .await
-            .unwrap()
-            .json()
-            .await
-            .unwrap();
-        assert_eq!(page["total"], 1, "{page}");
-        page["items"][0].clone()
+        loop {
+            let page: Value = http
+                .get(format!("{url}/v1/tasks"))
+                .send()
+                .await
+                .unwrap()
+                .json()
+                .await
+                .unwrap();
+            assert_eq!(page["total"], 1, "{page}");
+            let t = page["items"][0].clone();
+            if t["status"] != "running" || !common::postgres::selected() {
+                break t;
+            }
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        }
     };
     let t = tokio::time::timeout(Duration::from_secs(30), answers)
         .await

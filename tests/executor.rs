@@ -340,7 +340,7 @@ fn demonstration_fixture_end_to_end_against_the_server() {
     let server = rt
         .block_on(Server::bind(ServerConfig {
             addr: ([127, 0, 0, 1], 0).into(),
-            db: dir.join("t.db"),
+            db: common::database(&dir.join("t.db")),
             // Every change the executor makes (submit, execution, telemetry, finish) must
             // carry the token.
             token: Some("s3cret".into()),
@@ -608,7 +608,7 @@ fn a_request_made_while_the_server_is_down_is_retried_until_it_is_back() {
         .port();
     let dir = std::env::temp_dir().join(format!("cfplan-exec-retry-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let db = dir.join("t.db");
+    let db = common::database(&dir.join("t.db"));
     // The server comes up 0.5 s after the request was first sent, and stays until `done`.
     let (done, stop) = mpsc::channel::<()>();
     let server = std::thread::spawn(move || {

@@ -6,6 +6,8 @@
 //!   --resume` continues the execution from its checkpoint, and the execution succeeds with
 //!   one continuous telemetry sequence.
 
+mod common;
+
 use std::net::TcpListener;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -66,8 +68,8 @@ fn free_port() -> u16 {
 /// `cfplan serve` on `port` with the database in `dir`; returns once `/healthz` answers.
 fn serve(dir: &Path, port: u16) -> Proc {
     let child = Command::new(env!("CARGO_BIN_EXE_cfplan"))
-        .args(["serve", "--addr", &format!("127.0.0.1:{port}"), "--db"])
-        .arg(dir.join("cfplan.db"))
+        .args(["serve", "--addr", &format!("127.0.0.1:{port}")])
+        .args(common::serve_db_args(&dir.join("cfplan.db")))
         .env("RUST_LOG", "warn")
         .env_remove("CFPLAN_TOKEN")
         .stdout(Stdio::null())

@@ -52,8 +52,7 @@ fn make_pki(dir: &Path) -> Pki {
 fn serve_tls(dir: &Path, pki: &Pki) -> (ServeChild, String) {
     let mut child = ServeChild::spawn(
         serve_command()
-            .arg("--db")
-            .arg(dir.join("cfplan.db"))
+            .args(common::serve_db_args(&dir.join("cfplan.db")))
             .arg("--tls-cert")
             .arg(&pki.cert)
             .arg("--tls-key")

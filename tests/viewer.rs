@@ -8,6 +8,8 @@
 //! (`CFPLAN_NODE_MODULES`, default `target/ci-node/node_modules`; `CFPLAN_CHROMIUM`, default
 //! `chromium` on PATH). Without them the test fails and says what is missing: it never skips.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 use std::time::Duration;
@@ -42,7 +44,7 @@ fn the_viewer_shows_a_planned_task_and_its_execution_in_a_browser() {
     let server = rt
         .block_on(Server::bind(ServerConfig {
             addr: "127.0.0.1:0".parse().unwrap(),
-            db: dir.join("cfplan.db"),
+            db: common::database(&dir.join("cfplan.db")),
             ..ServerConfig::default()
         }))
         .unwrap();

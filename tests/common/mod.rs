@@ -56,21 +56,43 @@ impl Drop for TempDir {
     }
 }
 
-/// A config on 127.0.0.1:0 with the database at `db` — or, with
-/// `CFPLAN_TEST_BACKEND=postgres`, in a PostgreSQL database named after `db` (the same path
-/// gives the same database, so a restart finds its data) with a short lease.
-pub fn config(db: PathBuf) -> ServerConfig {
-    let (db, lease) = if postgres::selected() {
-        (
-            PathBuf::from(postgres::database_for(&db)),
-            Duration::from_secs(2),
-        )
+/// The lease of the servers under test on PostgreSQL: short, so that a task of a killed
+/// server is taken over by its restart within seconds (on SQLite a restart recovers at once).
+pub const PG_LEASE: Duration = Duration::from_secs(2);
+
+/// The database of a server under test at `db` (a file path): the path itself, or — with
+/// `CFPLAN_TEST_BACKEND=postgres` — the URL of a PostgreSQL database named after it (the same
+/// path gives the same database, so a restart finds its data).
+pub fn database(db: &Path) -> PathBuf {
+    if postgres::selected() {
+        PathBuf::from(postgres::database_for(db))
     } else {
-        (db, ServerConfig::default().lease)
+        db.to_owned()
+    }
+}
+
+/// `cfplan serve`'s arguments for the database at `db` ([`database`]): `--db`, and on
+/// PostgreSQL the short lease [`PG_LEASE`].
+pub fn serve_db_args(db: &Path) -> Vec<std::ffi::OsString> {
+    let mut args = vec!["--db".into(), database(db).into_os_string()];
+    if postgres::selected() {
+        args.extend(["--lease".into(), PG_LEASE.as_secs().to_string().into()]);
+    }
+    args
+}
+
+/// A config on 127.0.0.1:0 with the database at `db` — or, with
+/// `CFPLAN_TEST_BACKEND=postgres`, in a PostgreSQL database named after `db` ([`database`])
+/// with a short lease ([`PG_LEASE`]).
+pub fn config(db: PathBuf) -> ServerConfig {
+    let lease = if postgres::selected() {
+        PG_LEASE
+    } else {
+        ServerConfig::default().lease
     };
     ServerConfig {
         addr: "127.0.0.1:0".parse().unwrap(),
-        db,
+        db: database(&db),
         workers: 2,
         queue: 16,
         lease,
