@@ -274,3 +274,52 @@ pub(super) fn spawn_heartbeat(
         }
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_task_heard_from_another_replica_waits_for_its_grace_but_not_for_a_worker_just_done() {
+        let heard = Heard::default();
+        let now = Instant::now();
+        assert_eq!(heard.next(now, false), Next::Wait(None));
+        assert_eq!(heard.next(now, true), Next::Wait(None));
+        heard.queued("t1", now + GRACE);
+        assert_eq!(heard.next(now, false), Next::Wait(Some(now + GRACE)));
+        assert!(matches!(heard.next(now, true), Next::Claim(_)));
+        assert!(matches!(heard.next(now + GRACE, false), Next::Claim(_)));
+        // Its `running` event: taken, nothing left to claim.
+        heard.own(&TaskEvent {
+            id: "t1".into(),
+            status: TaskStatus::Running,
+            progress: 0.0,
+        });
+        assert_eq!(heard.next(now + GRACE, true), Next::Wait(None));
+    }
+
+    #[test]
+    fn an_empty_claim_forgets_only_what_was_heard_before_it() {
+        let heard = Heard::default();
+        let now = Instant::now();
+        heard.missed();
+        heard.queued("t1", now);
+        let Next::Claim(mark) = heard.next(now, false) else {
+            panic!("claimable");
+        };
+        heard.queued("t2", now); // heard while the claim ran
+        heard.drained(mark);
+        let Next::Claim(again) = heard.next(now, false) else {
+            panic!("t2 is still claimable");
+        };
+        heard.drained(again);
+        assert_eq!(heard.next(now, true), Next::Wait(None));
+        // A task's own `queued` event does not add it (the submission did).
+        heard.own(&TaskEvent {
+            id: "t3".into(),
+            status: TaskStatus::Queued,
+            progress: 0.0,
+        });
+        assert_eq!(heard.next(now, true), Next::Wait(None));
+    }
+}
