@@ -319,6 +319,25 @@ impl CompliantTask {
         let closing_speed = |approach: Option<(f64, f64)>| {
             approach.map_or(0.0, |(gap, t)| if t > 0.0 { gap / t } else { 0.0 })
         };
+        // The guard of a segment into `cf_index` whose force loop closes `approach` = (gap,
+        // closing time), if predicted.
+        let guard_of = |cf_index: usize, approach: Option<(f64, f64)>| {
+            let (gap, t) = approach.unwrap_or((0.0, 0.0));
+            Ok::<_, TaskGeneratorError>(Guard {
+                cf: cf_index,
+                until_cf: contacts_of(cf_index)?,
+                max_wait_s: law.max_wait(t),
+                approach_speed: closing_speed(approach),
+                gap,
+            })
+        };
+        // A motion segment's duration: its E_kin-limited time, at least the margin times the
+        // force loop's closing time of its approach, at least the shortest segment.
+        let timed = |e_kin_s: f64, approach: Option<(f64, f64)>| {
+            approach
+                .map_or(e_kin_s, |(_, t)| e_kin_s.max(law.approach_margin * t))
+                .max(config.min_segment_s)
+        };
         let o = norms.reference_point.coords;
         let size = path_size(path, &norms.reference_point, norms.twist_length);
         let mut segments = Vec::with_capacity(path.len() - 1);
@@ -366,11 +385,7 @@ impl CompliantTask {
             // The closed loop's time law: an approach lasts long enough for the force loop to
             // close its gap; a transition that makes a contact is guarded.
             let approach = law.approach(&a.pose, &b.pose, &b.contacts, &desired_wrench);
-            let mut duration = duration;
-            if let Some((_, t)) = approach {
-                duration = duration.max(law.approach_margin * t);
-            }
-            duration = duration.max(config.min_segment_s);
+            let duration = timed(duration, approach);
             let entering = segments.is_empty() && b.cf_index != previous_cf
                 || segments
                     .last()
@@ -487,12 +502,7 @@ impl CompliantTask {
                 // force loop translates the object onto them; the rest after it switches to
                 // the CF's own subspaces and wrench, blended.
                 let approach = law.approach(&a.pose, &b.pose, &b.contacts, &f_wrench);
-                let mut duration = profile::PEAK_RATE / s_t;
-                if let Some((_, t)) = approach {
-                    duration = duration.max(law.approach_margin * t);
-                }
-                let duration = duration.max(config.min_segment_s);
-                let (gap, t) = approach.unwrap_or((0.0, 0.0));
+                let duration = timed(profile::PEAK_RATE / s_t, approach);
                 let scale = 1.0 / duration;
                 let motion = Segment {
                     index: i,
@@ -508,13 +518,7 @@ impl CompliantTask {
                     desired_wrench: f_wrench,
                     wrench_cancelled: f_cancelled,
                     subspaces: f_subspaces,
-                    guard: Some(Guard {
-                        cf: b.cf_index,
-                        until_cf: contacts_of(b.cf_index)?,
-                        max_wait_s: law.max_wait(t),
-                        approach_speed: closing_speed(approach),
-                        gap,
-                    }),
+                    guard: Some(guard_of(b.cf_index, approach)?),
                     settle: None,
                     blend_from: None,
                     rest: false,
@@ -542,14 +546,7 @@ impl CompliantTask {
                 continue;
             }
             let guard = if makes_contact {
-                let (gap, t) = approach.unwrap_or((0.0, 0.0));
-                Some(Guard {
-                    cf: b.cf_index,
-                    until_cf: contacts_of(b.cf_index)?,
-                    max_wait_s: law.max_wait(t),
-                    approach_speed: closing_speed(approach),
-                    gap,
-                })
+                Some(guard_of(b.cf_index, approach)?)
             } else {
                 None
             };
